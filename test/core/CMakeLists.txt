@@ -1,0 +1,2 @@
+file(GLOB TERRASTAT_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+terrastat_add_test(core_tests SOURCES ${TERRASTAT_CORE_TESTS} LIBS terrastat_core LABELS core)

@@ -1,0 +1,26 @@
+#pragma once
+// Counts heap allocations made by this process, so that tests can prove a periodic path
+// allocates nothing after initialisation. Every test executable links the counting
+// replacements of operator new (all forms) and, outside sanitizer builds, of malloc,
+// calloc, realloc and aligned_alloc (which forward to glibc's __libc_* entry points).
+#include <cstdint>
+
+namespace terrastat::test {
+
+// Allocations (operator new and the C allocators) since process start.
+std::uint64_t allocation_count() noexcept;
+
+// True when C allocators are counted too (false under ASan/TSan, which own malloc).
+bool counts_c_allocations() noexcept;
+
+// Allocations made while an instance is alive, for `REQUIRE(scope.count() == 0)`.
+class AllocationScope {
+ public:
+  AllocationScope() noexcept : start_(allocation_count()) {}
+  [[nodiscard]] std::uint64_t count() const noexcept { return allocation_count() - start_; }
+
+ private:
+  std::uint64_t start_;
+};
+
+}  // namespace terrastat::test

@@ -1,0 +1,21 @@
+# tools: the terrastat command-line tool, the simulator, the benchmarks.
+# terrastat_tools_libs gathers every library of the layers below for the tools to link.
+add_library(terrastat_tools_libs INTERFACE)
+target_link_libraries(terrastat_tools_libs INTERFACE terrastat_core terrastat_sched terrastat_hal
+                      PkgConfig::LIBPNG)
+if(TARGET terrastat_config)
+  target_link_libraries(terrastat_tools_libs INTERFACE terrastat_config)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim/CMakeLists.txt)
+  add_subdirectory(sim)
+  target_link_libraries(terrastat_tools_libs INTERFACE terrastat_sim)
+endif()
+file(GLOB TERRASTAT_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp)
+if(TERRASTAT_RENDER_SOURCES)
+  add_library(terrastat_render STATIC ${TERRASTAT_RENDER_SOURCES})
+  terrastat_target(terrastat_render)
+  target_link_libraries(terrastat_render PUBLIC terrastat_core PRIVATE PkgConfig::LIBPNG)
+  target_link_libraries(terrastat_tools_libs INTERFACE terrastat_render)
+endif()
+add_subdirectory(terrastat)
+add_subdirectory(bench)

@@ -1,0 +1,11 @@
+# Benchmarks: one binary per area, bench_<area>.cpp, printing `name: value unit` lines.
+# They are not tests: ctest never runs them.
+if(TERRASTAT_BUILD_BENCH)
+  file(GLOB TERRASTAT_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+  foreach(src IN LISTS TERRASTAT_BENCHES)
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    terrastat_target(${name})
+    target_link_libraries(${name} PRIVATE terrastat_tools_libs)
+  endforeach()
+endif()

@@ -1,0 +1,66 @@
+#include "tools/terrastat/args.hpp"
+
+#include <charconv>
+#include <cmath>
+
+namespace terrastat::cli {
+
+Args::Args(std::span<const std::string_view> args, std::initializer_list<std::string_view> valued,
+           std::initializer_list<std::string_view> flags) {
+  const std::set<std::string_view> valued_set(valued);
+  const std::set<std::string_view> flag_set(flags);
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string_view a = args[i];
+    if (a.size() < 3 || a.substr(0, 2) != "--") {
+      positional_.emplace_back(a);
+      continue;
+    }
+    const auto eq = a.find('=');
+    const std::string_view name = a.substr(0, eq);
+    if (flag_set.count(name) != 0 && eq == std::string_view::npos) {
+      flags_.emplace(name);
+    } else if (valued_set.count(name) != 0) {
+      if (eq != std::string_view::npos) {
+        values_[std::string(name)] = std::string(a.substr(eq + 1));
+      } else if (i + 1 < args.size()) {
+        values_[std::string(name)] = std::string(args[++i]);
+      } else {
+        error_ = "option " + std::string(name) + " needs a value";
+      }
+    } else {
+      error_ = "unknown option " + std::string(a);
+    }
+  }
+}
+
+bool Args::flag(std::string_view name) const { return flags_.find(name) != flags_.end(); }
+
+std::optional<std::string> Args::value(std::string_view name) const {
+  const auto it = values_.find(name);
+  if (it == values_.end()) {
+    return std::nullopt;
+  }
+  return it->second;
+}
+
+std::string Args::value_or(std::string_view name, std::string_view fallback) const {
+  const auto v = value(name);
+  return v ? *v : std::string(fallback);
+}
+
+double Args::number_or(std::string_view name, double fallback) {
+  const auto v = value(name);
+  if (!v) {
+    return fallback;
+  }
+  double out = 0.0;
+  const auto* end = v->data() + v->size();
+  const auto [ptr, ec] = std::from_chars(v->data(), end, out);
+  if (ec != std::errc() || ptr != end || !std::isfinite(out)) {
+    error_ = "option " + std::string(name) + " expects a finite number, got '" + *v + "'";
+    return fallback;
+  }
+  return out;
+}
+
+}  // namespace terrastat::cli

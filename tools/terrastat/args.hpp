@@ -1,0 +1,38 @@
+#pragma once
+// Minimal option parsing shared by the subcommands: `--name value`, `--name=value`,
+// `--flag`, and positional arguments. Options are declared up front so that an unknown or
+// malformed option is an error, not a silently ignored typo.
+#include <initializer_list>
+#include <map>
+#include <optional>
+#include <set>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace terrastat::cli {
+
+class Args {
+ public:
+  Args(std::span<const std::string_view> args, std::initializer_list<std::string_view> valued,
+       std::initializer_list<std::string_view> flags);
+
+  [[nodiscard]] bool ok() const { return error_.empty(); }
+  [[nodiscard]] const std::string& error() const { return error_; }
+
+  [[nodiscard]] bool flag(std::string_view name) const;
+  [[nodiscard]] std::optional<std::string> value(std::string_view name) const;
+  [[nodiscard]] std::string value_or(std::string_view name, std::string_view fallback) const;
+  // Parses a number option; records an error (see ok()) when it is present but malformed.
+  double number_or(std::string_view name, double fallback);
+  [[nodiscard]] const std::vector<std::string>& positional() const { return positional_; }
+
+ private:
+  std::map<std::string, std::string, std::less<>> values_;
+  std::set<std::string, std::less<>> flags_;
+  std::vector<std::string> positional_;
+  std::string error_;
+};
+
+}  // namespace terrastat::cli
