@@ -12,6 +12,7 @@ endif()
 option(TERRASTAT_WERROR "Treat warnings as errors" ON)
 option(TERRASTAT_BUILD_TESTS "Build the Catch2 tests" ON)
 option(TERRASTAT_BUILD_BENCH "Build the benchmark binaries" ON)
+option(TERRASTAT_FUZZ "Build the libFuzzer targets (clang; see the fuzz preset)" OFF)
 set(TERRASTAT_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data"
     CACHE PATH "Real captures used by the tests labelled 'data' (skipped when absent)")
 

@@ -1,0 +1,19 @@
+# libFuzzer targets: test/fuzz/<area>_fuzz.cpp, each defining LLVMFuzzerTestOneInput.
+# Built only in the `fuzz` preset (clang, -fsanitize=fuzzer,address,undefined); each runs
+# as a ctest test for a short fixed time with a fixed seed, so CI exercises it every run.
+if(NOT TERRASTAT_FUZZ)
+  return()
+endif()
+file(GLOB TERRASTAT_FUZZ_TARGETS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_fuzz.cpp)
+set(TERRASTAT_FUZZ_SECONDS 20 CACHE STRING "Seconds each fuzz target runs under ctest")
+foreach(src IN LISTS TERRASTAT_FUZZ_TARGETS)
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  terrastat_target(${name})
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_libraries(${name} PRIVATE terrastat_core terrastat_hal)
+  add_test(NAME ${name} COMMAND ${name} -seed=1 -max_total_time=${TERRASTAT_FUZZ_SECONDS}
+                                -print_final_stats=1)
+  set_tests_properties(${name} PROPERTIES LABELS fuzz TIMEOUT 300)
+endforeach()
