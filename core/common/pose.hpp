@@ -21,10 +21,10 @@ struct PoseSigma {
 };
 
 struct Pose {
-  TimeNs t_ns = 0;  // GPS-referenced nanoseconds
-  double x = 0.0;   // metres, map frame (east)
-  double y = 0.0;   // north
-  double z = 0.0;   // up
+  TimeNs t_ns = 0;    // GPS-referenced nanoseconds
+  double x = 0.0;     // metres, map frame (east)
+  double y = 0.0;     // north
+  double z = 0.0;     // up
   double roll = 0.0;  // radians
   double pitch = 0.0;
   double yaw = 0.0;

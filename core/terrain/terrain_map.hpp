@@ -1,0 +1,124 @@
+#pragma once
+// The local, ego-centred, north-referenced, scrolling and wrapping 2.5-D terrain map of
+// weighted elevation moments (paper §3.2; paper-notes §2). Storage is allocated once in the
+// constructor and never resized; ingest and scroll allocate nothing and never throw.
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "core/common/point.hpp"
+#include "core/common/pose.hpp"
+#include "core/terrain/cell_sink.hpp"
+#include "core/terrain/cell_stats.hpp"
+#include "core/terrain/ring_window.hpp"
+#include "core/terrain/rotation.hpp"
+#include "core/terrain/weight.hpp"
+
+namespace terrastat {
+
+struct TerrainMapConfig {
+  std::int32_t cells_x = 300;  // 300 x 0.2 m = 60 m
+  std::int32_t cells_y = 300;
+  double resolution_m = 0.2;
+  // Scroll quantum and change-tracking granularity, in cells (power of two). The
+  // traversability map uses blocks as its cells (0.4 m over 0.2 m: 2).
+  std::int32_t block_cells = 2;
+  double min_height_m = -3.0;  // height band, relative to the vehicle's z
+  double max_height_m = 3.0;
+  double min_range_m = 0.5;  // returns closer than this hit the vehicle itself
+  double max_range_m = 120.0;
+  WeightParams weight;
+};
+
+// nullptr when the configuration is usable, else what is wrong with it.
+const char* check_config(const TerrainMapConfig& c) noexcept;
+
+// Returns dropped, by cause; `accepted` went into cells.
+struct IngestCounts {
+  std::uint64_t accepted = 0;
+  std::uint64_t invalid = 0;       // non-finite coordinates or pose
+  std::uint64_t out_of_range = 0;  // closer than min_range or further than max_range
+  std::uint64_t out_of_band = 0;   // outside the height band
+  std::uint64_t outside_map = 0;   // outside the window
+  IngestCounts& operator+=(const IngestCounts& o) noexcept;
+  [[nodiscard]] std::uint64_t total() const noexcept {
+    return accepted + invalid + out_of_range + out_of_band + outside_map;
+  }
+};
+
+struct ScrollResult {
+  CellIndex shift;                 // origin moved by this many cells
+  std::size_t cells_recycled = 0;  // cells visited (handed over if non-empty, then cleared)
+  std::size_t cells_handed_over = 0;
+};
+
+class TerrainMap {
+ public:
+  // Throws std::invalid_argument (initialisation only) when check_config fails.
+  explicit TerrainMap(const TerrainMapConfig& config, CellIndex origin = {});
+
+  [[nodiscard]] const TerrainMapConfig& config() const noexcept { return config_; }
+  [[nodiscard]] const RingWindow& window() const noexcept { return window_; }
+  [[nodiscard]] double resolution() const noexcept { return config_.resolution_m; }
+  // The global cell that contains a map-frame position.
+  [[nodiscard]] CellIndex cell_of(double x, double y) const noexcept;
+
+  // Re-centres the window on a map-frame position in whole blocks. Cells that leave are
+  // handed to `sink` (if not null) and cleared, in time proportional to their number.
+  ScrollResult scroll_to(double x, double y, CellSink* sink) noexcept;
+  // Hands every non-empty cell to the sink and clears it (shutdown, or before saving).
+  std::size_t handover_all(CellSink& sink) noexcept;
+
+  // Sensor-frame returns taken with one pose (mount extrinsic: lidar -> vehicle).
+  IngestCounts ingest(std::span<const LidarPoint> points, const Pose& pose,
+                      const Extrinsic& extrinsic) noexcept;
+  // One pose per return (poses.size() == points.size(); extra returns count as invalid).
+  IngestCounts ingest(std::span<const LidarPoint> points, std::span<const Pose> poses,
+                      const Extrinsic& extrinsic) noexcept;
+  // A map-frame elevation sample with a given weight (simulation, tests, replays of maps).
+  bool add_sample(double x, double y, double z, double w) noexcept;
+
+  [[nodiscard]] const CellStats* find(CellIndex g) const noexcept {
+    return window_.contains(g) ? &cells_[window_.slot(g)] : nullptr;
+  }
+  [[nodiscard]] std::span<const CellStats> slots() const noexcept { return cells_; }
+  [[nodiscard]] const IngestCounts& totals() const noexcept { return totals_; }
+
+  // Change tracking: calls f(CellIndex block) for each block (block_cells² cells, in block
+  // coordinates: cell / block_cells) whose cells changed, by ingest or by being recycled,
+  // since the last call, and forgets them. Bounded by the number of blocks.
+  template <class F>
+  void drain_changed_blocks(F&& f) noexcept;
+  // The blocks' own window: it scrolls in lockstep with the cells' (same ring rule).
+  [[nodiscard]] const RingWindow& block_window() const noexcept { return blocks_; }
+
+ private:
+  IngestCounts ingest_with(std::span<const LidarPoint> points, const RigidTransform& tf,
+                           const WeightTerms& wt, double vehicle_z) noexcept;
+  void mark_changed(std::size_t slot) noexcept;
+
+  TerrainMapConfig config_;
+  RingWindow window_;
+  RingWindow blocks_;
+  std::int32_t block_shift_;
+  std::vector<CellStats> cells_;       // one per slot, allocated once
+  std::vector<std::uint8_t> changed_;  // one per block slot
+  IngestCounts totals_;
+};
+
+template <class F>
+void TerrainMap::drain_changed_blocks(F&& f) noexcept {
+  const CellIndex b0 = blocks_.origin();
+  for (std::int32_t ly = 0; ly < blocks_.ny(); ++ly) {
+    for (std::int32_t lx = 0; lx < blocks_.nx(); ++lx) {
+      const std::size_t bs = blocks_.slot_local(lx, ly);
+      if (changed_[bs] != 0) {
+        changed_[bs] = 0;
+        f(CellIndex{b0.x + lx, b0.y + ly});
+      }
+    }
+  }
+}
+
+}  // namespace terrastat
