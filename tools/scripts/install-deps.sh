@@ -8,6 +8,11 @@ declare -A GROUPS_PKGS=(
   [build]="build-essential cmake ninja-build pkg-config libeigen3-dev liblapacke-dev libopenblas-dev catch2 libgpiod-dev libtomlplusplus-dev libpng-dev libpcap-dev clang-format clang-tidy"
   [bench]="rt-tests"
   [fuzz]="clang libclang-rt-14-dev"
+  # Bench VM (tools/benchvm): QEMU, the initramfs tools and what an out-of-tree module build needs.
+  [vm]="qemu-system-x86 busybox-static lz4 cpio xz-utils kmod make gcc can-utils iproute2"
+  [vm-arm64]="qemu-system-arm"
+  # aarch64 cross build: the cross compiler, qemu-user for the tests, arm64 -dev packages.
+  [cross]="crossbuild-essential-arm64 qemu-user liblapacke-dev:arm64 libopenblas-dev:arm64 libgpiod-dev:arm64 libtomlplusplus-dev:arm64 libpng-dev:arm64 libpcap-dev:arm64"
 )
 
 groups=("$@")
@@ -32,5 +37,18 @@ if [ "$(id -u)" -ne 0 ]; then
   SUDO=sudo
 fi
 export DEBIAN_FRONTEND=noninteractive
+extra=()
+if printf '%s\n' "${missing[@]}" | grep -q ':arm64$'; then
+  # Foreign-architecture packages: libc6:arm64 is pinned to the host's libc version, or apt
+  # would upgrade the host's glibc in lockstep with it.
+  if ! dpkg --print-foreign-architectures | grep -qx arm64; then
+    $SUDO dpkg --add-architecture arm64
+  fi
+  extra=(--no-remove)
+  for p in libc6 libc6-dev; do
+    v=$(dpkg-query -W -f='${Version}' "$p:amd64" 2>/dev/null || true)
+    [ -n "$v" ] && extra+=("$p:arm64=$v")
+  done
+fi
 $SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+$SUDO apt-get install -y -qq --no-install-recommends "${extra[@]}" "${missing[@]}"
