@@ -1,0 +1,109 @@
+#include "hal/ins/time_base.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace terrastat::hal::ins {
+namespace {
+
+TimeNs floor_div(TimeNs a, TimeNs b) { return a / b - ((a % b != 0) && ((a < 0) != (b < 0))); }
+
+}  // namespace
+
+std::optional<TimeNs> gps_time_ns(std::uint32_t week, double seconds_of_week) noexcept {
+  if (!(seconds_of_week >= 0.0 && seconds_of_week < 604800.0)) {
+    return std::nullopt;
+  }
+  const auto ns = static_cast<TimeNs>(std::llround(seconds_of_week * 1e9));
+  return static_cast<TimeNs>(week) * kNsPerWeek + ns;
+}
+
+void GpsHostClock::observe_message(TimeNs t_gps_ns, TimeNs t_host_ns) noexcept {
+  const TimeNs off = t_host_ns - t_gps_ns;
+  const auto current = offset(t_host_ns);
+  // Against an established mapping, a message cannot arrive before it was stamped and
+  // should not arrive absurdly late; either means a bad stamp, not a clock change.
+  if (current &&
+      (off < *current - config_.max_latency_ns || off > *current + config_.max_latency_ns)) {
+    ++stats_.rejected_latency;
+    return;
+  }
+  if (count_ > 0 && t_host_ns - last_host_ns_ > config_.max_age_ns) {
+    count_ = 0;  // the old window describes a clock we no longer trust
+  }
+  offsets_[next_] = off;
+  next_ = (next_ + 1) % kWindow;
+  count_ = std::min(count_ + 1, kWindow);
+  last_host_ns_ = t_host_ns;
+  message_offset_ =
+      *std::min_element(offsets_.begin(), offsets_.begin() + static_cast<std::ptrdiff_t>(count_));
+  ++stats_.observations;
+}
+
+bool GpsHostClock::observe_pps(TimeNs t_host_ns) noexcept {
+  const auto gps = gps_from_host(t_host_ns);
+  if (!gps) {
+    ++stats_.pps_rejected;
+    return false;
+  }
+  const TimeNs second = floor_div(*gps + kNsPerS / 2, kNsPerS) * kNsPerS;
+  if (std::abs(*gps - second) >= kNsPerS / 2 - kNsPerMs) {
+    ++stats_.pps_rejected;
+    return false;
+  }
+  have_pps_ = true;
+  pps_host_ns_ = t_host_ns;
+  pps_offset_ = t_host_ns - second;
+  ++stats_.pps_edges;
+  return true;
+}
+
+std::optional<TimeNs> GpsHostClock::offset(TimeNs now_host_ns) const noexcept {
+  if (have_pps_ && now_host_ns - pps_host_ns_ <= config_.pps_max_age_ns) {
+    return pps_offset_;
+  }
+  if (count_ == 0 || now_host_ns - last_host_ns_ > config_.max_age_ns) {
+    return std::nullopt;
+  }
+  return message_offset_;
+}
+
+std::optional<TimeNs> GpsHostClock::gps_from_host(TimeNs t_host_ns) const noexcept {
+  const auto off = offset(t_host_ns);
+  if (!off) {
+    return std::nullopt;
+  }
+  return t_host_ns - *off;
+}
+
+std::optional<TimeNs> GpsHostClock::host_from_gps(TimeNs t_gps_ns) const noexcept {
+  if (count_ == 0 && !have_pps_) {
+    return std::nullopt;
+  }
+  const TimeNs guess_host = t_gps_ns + (have_pps_ ? pps_offset_ : message_offset_);
+  const auto off = offset(guess_host);
+  if (!off) {
+    return std::nullopt;
+  }
+  return t_gps_ns + *off;
+}
+
+std::optional<TimeNs> resolve_top_of_hour(std::uint32_t toh_us, TimeNs reference_gps_ns,
+                                          int gps_minus_utc_s) noexcept {
+  const TimeNs toh_ns = static_cast<TimeNs>(toh_us) * kNsPerUs;
+  if (toh_ns >= kNsPerHour) {
+    return std::nullopt;
+  }
+  // UTC on the GPS time scale: the GPS epoch is a UTC midnight, so hours align.
+  const TimeNs leap = static_cast<TimeNs>(gps_minus_utc_s) * kNsPerS;
+  const TimeNs ref_utc = reference_gps_ns - leap;
+  TimeNs t_utc = floor_div(ref_utc, kNsPerHour) * kNsPerHour + toh_ns;
+  if (t_utc - ref_utc > kNsPerHour / 2) {
+    t_utc -= kNsPerHour;
+  } else if (ref_utc - t_utc > kNsPerHour / 2) {
+    t_utc += kNsPerHour;
+  }
+  return t_utc + leap;
+}
+
+}  // namespace terrastat::hal::ins
