@@ -36,8 +36,15 @@ function(terrastat_add_test name)
     ENVIRONMENT "TERRASTAT_SHARED_DATA=${TERRASTAT_SHARED_DATA};OPENBLAS_NUM_THREADS=1")
 endfunction()
 
+# TERRASTAT_TEST_AREAS: a ;-list of test folders to configure (empty: all), so a developer
+# can build one area's tests while another area is mid-change.
+set(TERRASTAT_TEST_AREAS "" CACHE STRING "Test folders to build (empty = all)")
 file(GLOB TERRASTAT_TEST_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir IN LISTS TERRASTAT_TEST_DIRS)
+  get_filename_component(area ${dir} NAME)
+  if(TERRASTAT_TEST_AREAS AND NOT area IN_LIST TERRASTAT_TEST_AREAS)
+    continue()
+  endif()
   if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

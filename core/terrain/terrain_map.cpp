@@ -60,14 +60,22 @@ TerrainMapConfig checked(const TerrainMapConfig& c) {
 }
 }  // namespace
 
-TerrainMap::TerrainMap(const TerrainMapConfig& config, CellIndex origin)
+CellIndex TerrainMap::origin_for(const TerrainMapConfig& c, double x, double y) noexcept {
+  // Callers check finiteness (scroll_to); a non-finite centre at construction means 0.
+  x = std::isfinite(x) ? x : 0.0;
+  y = std::isfinite(y) ? y : 0.0;
+  const auto cx = static_cast<std::int32_t>(std::floor(x / c.resolution_m));
+  const auto cy = static_cast<std::int32_t>(std::floor(y / c.resolution_m));
+  const std::int32_t b = c.block_cells;
+  return CellIndex{floor_div(cx - c.cells_x / 2, b) * b, floor_div(cy - c.cells_y / 2, b) * b};
+}
+
+TerrainMap::TerrainMap(const TerrainMapConfig& config, double centre_x, double centre_y)
     : config_(checked(config)),
-      window_(config.cells_x, config.cells_y,
-              CellIndex{floor_div(origin.x, config.block_cells) * config.block_cells,
-                        floor_div(origin.y, config.block_cells) * config.block_cells}),
+      window_(config.cells_x, config.cells_y, origin_for(config, centre_x, centre_y)),
       blocks_(config.cells_x / config.block_cells, config.cells_y / config.block_cells,
-              CellIndex{floor_div(origin.x, config.block_cells),
-                        floor_div(origin.y, config.block_cells)}),
+              CellIndex{window_.origin().x / config.block_cells,
+                        window_.origin().y / config.block_cells}),
       block_shift_(log2i(config.block_cells)),
       cells_(window_.cell_count()),
       changed_(blocks_.cell_count(), 0) {}
@@ -89,10 +97,7 @@ ScrollResult TerrainMap::scroll_to(double x, double y, CellSink* sink) noexcept 
   if (!std::isfinite(x) || !std::isfinite(y)) {
     return r;
   }
-  const CellIndex c = cell_of(x, y);
-  const std::int32_t b = config_.block_cells;
-  const CellIndex want{floor_div(c.x - window_.nx() / 2, b) * b,
-                       floor_div(c.y - window_.ny() / 2, b) * b};
+  const CellIndex want = origin_for(config_, x, y);
   const CellIndex old = window_.origin();
   if (want == old) {
     return r;

@@ -55,8 +55,9 @@ struct ScrollResult {
 
 class TerrainMap {
  public:
-  // Throws std::invalid_argument (initialisation only) when check_config fails.
-  explicit TerrainMap(const TerrainMapConfig& config, CellIndex origin = {});
+  // Starts centred on a map-frame position. Throws std::invalid_argument (initialisation
+  // only) when check_config fails.
+  explicit TerrainMap(const TerrainMapConfig& config, double centre_x = 0.0, double centre_y = 0.0);
 
   [[nodiscard]] const TerrainMapConfig& config() const noexcept { return config_; }
   [[nodiscard]] const RingWindow& window() const noexcept { return window_; }
@@ -97,6 +98,8 @@ class TerrainMap {
   IngestCounts ingest_with(std::span<const LidarPoint> points, const RigidTransform& tf,
                            const WeightTerms& wt, double vehicle_z) noexcept;
   void mark_changed(std::size_t slot) noexcept;
+  // Window origin that centres a position, in whole blocks.
+  [[nodiscard]] static CellIndex origin_for(const TerrainMapConfig& c, double x, double y) noexcept;
 
   TerrainMapConfig config_;
   RingWindow window_;

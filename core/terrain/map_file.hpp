@@ -1,0 +1,82 @@
+#pragma once
+// The map file family: one versioned format for every persisted grid (global terrain map,
+// global traversability map, ...). Layout, all little-endian:
+//   header (64 bytes): magic "TSTATMAP", format version, header size, kind, record size,
+//                      origin x/y (cells), nx, ny, resolution (m), payload bytes, reserved
+//   payload: nx * ny fixed-size records, row-major from the origin
+//   trailer: CRC-32 (ISO-HDLC) of header and payload
+// Readers validate the header before trusting any size in it, and verify the CRC before
+// handing out a map, so a truncated or corrupted file is refused whole.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+
+#include "core/common/byte_io.hpp"
+#include "core/terrain/global_terrain_map.hpp"
+
+namespace terrastat {
+
+inline constexpr std::uint32_t kMapFormatVersion = 1;
+inline constexpr std::size_t kMapHeaderBytes = 64;
+
+enum class MapKind : std::uint32_t { kTerrain = 1, kTraversability = 2 };
+
+struct MapFileHeader {
+  MapKind kind = MapKind::kTerrain;
+  std::uint32_t record_bytes = 0;
+  GridSpec grid;
+};
+
+// Streams one map file out: header, then exactly nx*ny records, then finish().
+class MapFileWriter {
+ public:
+  MapFileWriter(ByteSink& sink, const MapFileHeader& header) noexcept;
+  bool put_record(std::span<const std::byte> record) noexcept;
+  // Writes the CRC. False if any write failed or the record count is not nx*ny.
+  bool finish() noexcept;
+
+ private:
+  bool emit(std::span<const std::byte> bytes) noexcept;
+  ByteSink& sink_;
+  MapFileHeader header_;
+  std::uint64_t records_ = 0;
+  std::uint32_t crc_ = 0xFFFFFFFFU;
+  bool ok_ = true;
+};
+
+// Streams one map file in. error() says why a step failed, in words for the operator.
+class MapFileReader {
+ public:
+  MapFileReader(ByteSource& source, MapKind expected_kind, std::uint32_t expected_record_bytes);
+  // Reads and validates the header.
+  bool open() noexcept;
+  [[nodiscard]] const MapFileHeader& header() const noexcept { return header_; }
+  bool get_record(std::span<std::byte> out) noexcept;
+  // Reads the trailer; true only if the CRC matches and no byte follows.
+  bool finish() noexcept;
+  [[nodiscard]] const std::string& error() const noexcept { return error_; }
+
+ private:
+  bool fail(const char* why) noexcept;
+  bool take(std::span<std::byte> out) noexcept;
+  ByteSource& source_;
+  MapKind kind_;
+  std::uint32_t record_bytes_;
+  MapFileHeader header_;
+  std::uint32_t crc_ = 0xFFFFFFFFU;
+  std::string error_;
+};
+
+// Global terrain map as a kTerrain file (32-byte records: sw, swd, swd2 f64; zref f32; n u32).
+bool save_terrain_map(const GlobalTerrainMap& map, ByteSink& sink) noexcept;
+
+struct TerrainMapLoad {
+  std::unique_ptr<GlobalTerrainMap> map;  // null on failure
+  std::string error;
+};
+TerrainMapLoad load_terrain_map(ByteSource& source);
+
+}  // namespace terrastat

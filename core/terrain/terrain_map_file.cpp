@@ -1,0 +1,76 @@
+// Global terrain map <-> kTerrain map file (format in map_file.hpp).
+#include <cmath>
+
+#include "core/common/le_bytes.hpp"
+#include "core/terrain/map_file.hpp"
+
+namespace terrastat {
+namespace {
+
+constexpr std::uint32_t kTerrainRecordBytes = 32;
+
+std::array<std::byte, kTerrainRecordBytes> encode(const CellStats& c) noexcept {
+  std::array<std::byte, kTerrainRecordBytes> r{};
+  le::put<double>(r, 0, c.sw);
+  le::put<double>(r, 8, c.swd);
+  le::put<double>(r, 16, c.swd2);
+  le::put<float>(r, 24, c.zref);
+  le::put<std::uint32_t>(r, 28, c.n);
+  return r;
+}
+
+// A record that passed the CRC can still be nonsense if it was written by a broken
+// producer; refuse cells that would put NaN or a negative weight into a map.
+bool decode(std::span<const std::byte> r, CellStats& c) noexcept {
+  c.sw = le::get<double>(r, 0);
+  c.swd = le::get<double>(r, 8);
+  c.swd2 = le::get<double>(r, 16);
+  c.zref = le::get<float>(r, 24);
+  c.n = le::get<std::uint32_t>(r, 28);
+  if (c.n == 0) {
+    return c.sw == 0.0 && c.swd == 0.0 && c.swd2 == 0.0;
+  }
+  return std::isfinite(c.sw) && c.sw > 0.0 && std::isfinite(c.swd) && std::isfinite(c.swd2) &&
+         c.swd2 >= 0.0 && std::isfinite(c.zref);
+}
+
+}  // namespace
+
+bool save_terrain_map(const GlobalTerrainMap& map, ByteSink& sink) noexcept {
+  MapFileWriter w(sink, MapFileHeader{MapKind::kTerrain, kTerrainRecordBytes, map.grid()});
+  for (const CellStats& c : map.cells()) {
+    if (!w.put_record(encode(c))) {
+      return false;
+    }
+  }
+  return w.finish();
+}
+
+TerrainMapLoad load_terrain_map(ByteSource& source) {
+  TerrainMapLoad out;
+  MapFileReader r(source, MapKind::kTerrain, kTerrainRecordBytes);
+  if (!r.open()) {
+    out.error = r.error();
+    return out;
+  }
+  auto map = std::make_unique<GlobalTerrainMap>(r.header().grid);
+  std::array<std::byte, kTerrainRecordBytes> rec{};
+  for (CellStats& c : map->mutable_cells()) {
+    if (!r.get_record(rec)) {
+      out.error = r.error();
+      return out;
+    }
+    if (!decode(rec, c)) {
+      out.error = "map file holds an invalid cell record";
+      return out;
+    }
+  }
+  if (!r.finish()) {
+    out.error = r.error();
+    return out;
+  }
+  out.map = std::move(map);
+  return out;
+}
+
+}  // namespace terrastat

@@ -1,0 +1,26 @@
+#include "core/trav/trav_config.hpp"
+
+#include <cmath>
+
+namespace terrastat {
+
+const char* check_config(const TravConfig& c) noexcept {
+  if (!(c.dz_max_m > 0.0) || !std::isfinite(c.dz_max_m)) {
+    return "traversability: dz_max_m must be a positive number of metres";
+  }
+  if (!(c.confidence > 0.0 && c.confidence < 1.0)) {
+    return "traversability: confidence must be strictly between 0 and 1";
+  }
+  if (!(c.p_max > 0.0 && c.p_max <= 1.0)) {
+    return "traversability: p_max must be in (0, 1]";
+  }
+  if (!(c.min_sigma2_m2 > 0.0) || !std::isfinite(c.min_sigma2_m2)) {
+    return "traversability: min_sigma2_m2 must be a positive, finite variance";
+  }
+  if (c.rule != NeighbourRule::kMaxStep && c.rule != NeighbourRule::kMaxProbability) {
+    return "traversability: unknown neighbour rule";
+  }
+  return nullptr;
+}
+
+}  // namespace terrastat

@@ -1,0 +1,177 @@
+#include "core/trav/trav_grid.hpp"
+
+#include <stdexcept>
+
+namespace terrastat {
+namespace {
+
+TravConfig checked(const TravConfig& c) {
+  if (const char* why = check_config(c)) {
+    throw std::invalid_argument(why);
+  }
+  return c;
+}
+
+constexpr std::array<CellIndex, 4> kSteps{{{1, 0}, {-1, 0}, {0, 1}, {0, -1}}};
+
+}  // namespace
+
+TravGrid::TravGrid(const TerrainMap& map, const TravConfig& config)
+    : config_(checked(config)),
+      layer_(map.block_window().nx(), map.block_window().ny(), map.block_window().origin(),
+             map.resolution() * map.config().block_cells),
+      block_cells_(map.config().block_cells),
+      coarse_(layer_.window().cell_count()),
+      dirty_(layer_.window().cell_count(), 0),
+      dirty_list_(layer_.window().cell_count()) {}
+
+bool TravGrid::matches(const TerrainMap& map) noexcept {
+  const RingWindow& b = map.block_window();
+  const RingWindow& w = layer_.window();
+  if (b.nx() != w.nx() || b.ny() != w.ny() || map.config().block_cells != block_cells_) {
+    ++mismatched_maps_;
+    return false;
+  }
+  return true;
+}
+
+// Cells that scroll out are handed over and cleared; the cells next to them that stay lose
+// a neighbour, so they are recomputed. The cells that scroll in were recycled by the terrain
+// map too, so its change tracking reports them.
+void TravGrid::follow(const RingWindow& blocks, TravSink* sink, TravUpdateStats& st) noexcept {
+  RingWindow& w = layer_.mutable_window();
+  const CellIndex o = blocks.origin();
+  if (o == w.origin()) {
+    return;
+  }
+  const RingWindow next(w.nx(), w.ny(), o);
+  std::span<TravCell> cells = layer_.mutable_slots();
+  st.cells_recycled += w.move_to(o, [&](CellIndex g, std::size_t slot) {
+    if (sink != nullptr && cells[slot].known()) {
+      sink->absorb(g, cells[slot]);
+      ++st.cells_handed_over;
+    }
+    cells[slot] = TravCell{};
+    coarse_[slot] = CoarseCell{};
+    for (const CellIndex d : kSteps) {
+      const CellIndex n{g.x + d.x, g.y + d.y};
+      if (next.contains(n)) {
+        mark(n);
+      }
+    }
+  });
+}
+
+void TravGrid::pool(const TerrainMap& map, CellIndex block) noexcept {
+  const RingWindow& fine = map.window();
+  const std::span<const CellStats> slots = map.slots();
+  CellStats sum;
+  const std::int32_t x0 = block.x * block_cells_;
+  const std::int32_t y0 = block.y * block_cells_;
+  for (std::int32_t j = 0; j < block_cells_; ++j) {
+    for (std::int32_t i = 0; i < block_cells_; ++i) {
+      sum.merge(slots[fine.slot(CellIndex{x0 + i, y0 + j})]);
+    }
+  }
+  coarse_[layer_.window().slot(block)] = derive_coarse(sum, config_);
+}
+
+// By the ring rule alone, so it also holds for a cell of the window being scrolled to.
+void TravGrid::mark(CellIndex block) noexcept {
+  const RingWindow& w = layer_.window();
+  const std::size_t s =
+      static_cast<std::size_t>(floor_mod(block.y, w.ny())) * static_cast<std::size_t>(w.nx()) +
+      static_cast<std::size_t>(floor_mod(block.x, w.nx()));
+  if (dirty_[s] == 0) {
+    dirty_[s] = 1;
+    dirty_list_[dirty_count_++] = block;
+  }
+}
+
+void TravGrid::mark_with_neighbours(CellIndex block) noexcept {
+  const RingWindow& w = layer_.window();
+  mark(block);
+  for (const CellIndex d : kSteps) {
+    const CellIndex n{block.x + d.x, block.y + d.y};
+    if (w.contains(n)) {
+      mark(n);
+    }
+  }
+}
+
+void TravGrid::compute(CellIndex block) noexcept {
+  const RingWindow& w = layer_.window();
+  std::array<const CoarseCell*, 4> nbrs{};
+  for (std::size_t k = 0; k < kSteps.size(); ++k) {
+    const CellIndex n{block.x + kSteps[k].x, block.y + kSteps[k].y};
+    if (w.contains(n)) {
+      const CoarseCell& c = coarse_[w.slot(n)];
+      nbrs[k] = c.valid ? &c : nullptr;
+    }
+  }
+  const std::size_t s = w.slot(block);
+  layer_.mutable_slots()[s] = step_hazard(coarse_[s], nbrs, config_);
+}
+
+TravUpdateStats TravGrid::update(TerrainMap& map, TravSink* sink) noexcept {
+  TravUpdateStats st;
+  if (!matches(map)) {
+    return st;
+  }
+  follow(map.block_window(), sink, st);
+  map.drain_changed_blocks([&](CellIndex block) {
+    pool(map, block);
+    mark_with_neighbours(block);
+    ++st.blocks_changed;
+  });
+  for (std::size_t k = 0; k < dirty_count_; ++k) {
+    const CellIndex b = dirty_list_[k];
+    dirty_[layer_.window().slot(b)] = 0;
+    compute(b);
+  }
+  st.cells_computed = dirty_count_;
+  dirty_count_ = 0;
+  return st;
+}
+
+TravUpdateStats TravGrid::recompute_all(const TerrainMap& map, TravSink* sink) noexcept {
+  TravUpdateStats st;
+  if (!matches(map)) {
+    return st;
+  }
+  follow(map.block_window(), sink, st);
+  const RingWindow& w = layer_.window();
+  const CellIndex o = w.origin();
+  for (std::int32_t ly = 0; ly < w.ny(); ++ly) {
+    for (std::int32_t lx = 0; lx < w.nx(); ++lx) {
+      pool(map, CellIndex{o.x + lx, o.y + ly});
+    }
+  }
+  st.blocks_changed = w.cell_count();
+  for (std::int32_t ly = 0; ly < w.ny(); ++ly) {
+    for (std::int32_t lx = 0; lx < w.nx(); ++lx) {
+      compute(CellIndex{o.x + lx, o.y + ly});
+    }
+  }
+  st.cells_computed = w.cell_count();
+  for (std::size_t k = 0; k < dirty_count_; ++k) {
+    dirty_[w.slot(dirty_list_[k])] = 0;
+  }
+  dirty_count_ = 0;
+  return st;
+}
+
+std::size_t TravGrid::handover_all(TravSink& sink) const noexcept {
+  const RingWindow& w = layer_.window();
+  const std::span<const TravCell> cells = layer_.slots();
+  std::size_t n = 0;
+  for (std::size_t s = 0; s < cells.size(); ++s) {
+    if (cells[s].known()) {
+      sink.absorb(w.cell_at_slot(s), cells[s]);
+      ++n;
+    }
+  }
+  return n;
+}
+
+}  // namespace terrastat

@@ -1,0 +1,63 @@
+#pragma once
+// The local traversability grid (paper §3.4; paper-notes §4): one cell per terrain-map block
+// (0.4 m over 0.2 m by default), the exact moment pool of the block's fine cells, on its own
+// ring window that follows the terrain map's block_window(). update() recomputes only the
+// cells whose blocks changed and their four neighbours; recompute_all() redoes every cell
+// through the same per-cell code, so the two agree bit for bit. Storage is allocated in the
+// constructor; neither update allocates, throws or blocks.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "core/terrain/terrain_map.hpp"
+#include "core/trav/step_hazard.hpp"
+#include "core/trav/trav_config.hpp"
+#include "core/trav/trav_layer.hpp"
+#include "core/trav/trav_sink.hpp"
+
+namespace terrastat {
+
+struct TravUpdateStats {
+  std::size_t blocks_changed = 0;    // blocks reported by the terrain map and re-pooled
+  std::size_t cells_computed = 0;    // step hazards evaluated
+  std::size_t cells_recycled = 0;    // cells that scrolled out
+  std::size_t cells_handed_over = 0;  // of those, known cells given to the sink
+};
+
+class TravGrid {
+ public:
+  // Sized from the map's block window. Throws std::invalid_argument (initialisation only)
+  // when check_config fails.
+  TravGrid(const TerrainMap& map, const TravConfig& config);
+
+  // Incremental: drains the map's changed blocks. Only one consumer may drain a map.
+  TravUpdateStats update(TerrainMap& map, TravSink* sink) noexcept;
+  // Every cell from scratch; leaves the map's change tracking alone.
+  TravUpdateStats recompute_all(const TerrainMap& map, TravSink* sink) noexcept;
+  // Hands every known cell to the sink (shutdown, or before saving the global map).
+  std::size_t handover_all(TravSink& sink) const noexcept;
+
+  [[nodiscard]] const TravLayer& layer() const noexcept { return layer_; }
+  [[nodiscard]] const TravConfig& config() const noexcept { return config_; }
+  // Updates refused because the map is not the one this grid was sized for.
+  [[nodiscard]] std::uint64_t mismatched_maps() const noexcept { return mismatched_maps_; }
+
+ private:
+  bool matches(const TerrainMap& map) noexcept;
+  void follow(const RingWindow& blocks, TravSink* sink, TravUpdateStats& st) noexcept;
+  void pool(const TerrainMap& map, CellIndex block) noexcept;
+  void mark(CellIndex block) noexcept;
+  void mark_with_neighbours(CellIndex block) noexcept;
+  void compute(CellIndex block) noexcept;
+
+  TravConfig config_;
+  TravLayer layer_;
+  std::int32_t block_cells_;
+  std::vector<CoarseCell> coarse_;     // per slot
+  std::vector<std::uint8_t> dirty_;    // per slot: already in dirty_list_
+  std::vector<CellIndex> dirty_list_;  // capacity: every slot once
+  std::size_t dirty_count_ = 0;
+  std::uint64_t mismatched_maps_ = 0;
+};
+
+}  // namespace terrastat

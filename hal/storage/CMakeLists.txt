@@ -1,0 +1,3 @@
+add_library(terrastat_hal_storage STATIC atomic_file.cpp file_source.cpp)
+terrastat_target(terrastat_hal_storage)
+target_link_libraries(terrastat_hal_storage PUBLIC terrastat_core)

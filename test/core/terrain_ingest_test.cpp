@@ -1,0 +1,171 @@
+// Ingest: sensor frame -> map frame checked against an independent Eigen composition, the
+// drop counters by cause, and no allocation after construction.
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "core/terrain/terrain_map.hpp"
+#include "test/support/alloc_counter.hpp"
+
+namespace {
+
+using terrastat::LidarPoint;
+
+Eigen::Matrix3d rot(double roll, double pitch, double yaw) {
+  return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+LidarPoint pt(double x, double y, double z) {
+  LidarPoint p;
+  p.x = static_cast<float>(x);
+  p.y = static_cast<float>(y);
+  p.z = static_cast<float>(z);
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("a return lands where the composed pose and extrinsic put it", "[ingest]") {
+  terrastat::TerrainMapConfig cfg;
+  cfg.max_height_m = 50.0;
+  cfg.min_height_m = -50.0;
+  terrastat::Pose pose;
+  pose.x = 10.3;
+  pose.y = -4.1;
+  pose.z = 250.0;
+  pose.roll = 0.05;
+  pose.pitch = -0.03;
+  pose.yaw = 1.2;
+  terrastat::Extrinsic ext{0.8, 0.1, 1.7, 0.01, 0.2, -0.05};
+  terrastat::TerrainMap map(cfg);
+  map.scroll_to(pose.x, pose.y, nullptr);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-15.0, 15.0);
+  for (int i = 0; i < 200; ++i) {
+    const LidarPoint p = pt(u(rng), u(rng), -1.5 + 0.05 * u(rng));
+    const Eigen::Vector3d s(p.x, p.y, p.z);
+    const Eigen::Vector3d m =
+        rot(pose.roll, pose.pitch, pose.yaw) *
+            (rot(ext.roll, ext.pitch, ext.yaw) * s + Eigen::Vector3d(ext.x, ext.y, ext.z)) +
+        Eigen::Vector3d(pose.x, pose.y, pose.z);
+    terrastat::TerrainMap one(cfg);
+    one.scroll_to(pose.x, pose.y, nullptr);
+    const auto c = one.ingest(std::span(&p, 1), pose, ext);
+    REQUIRE(c.accepted == 1);
+    const auto* cell = one.find(one.cell_of(m.x(), m.y()));
+    REQUIRE(cell != nullptr);
+    CHECK(cell->n == 1);
+    CHECK(cell->mean() == Approx(m.z()).margin(1e-9));
+  }
+}
+
+TEST_CASE("returns are dropped and counted by cause", "[ingest]") {
+  terrastat::TerrainMapConfig cfg;  // 60 m map, band [-3, 3] m, range [0.5, 120] m
+  terrastat::TerrainMap map(cfg);
+  terrastat::Pose pose;
+  const terrastat::Extrinsic ext{};
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  const std::vector<LidarPoint> pts = {
+      pt(5, 0, -1),      // accepted
+      pt(0.1, 0, -0.1),  // out of range: inside the vehicle
+      pt(200, 0, 0),     // out of range: too far
+      pt(5, 0, -4),      // out of band
+      pt(5, 0, 3.5),     // out of band
+      pt(45, 0, 0),      // outside the 60 m window
+      pt(nan, 0, 0),     // invalid
+      pt(0, inf, 0),     // invalid
+  };
+  const auto c = map.ingest(pts, pose, ext);
+  CHECK(c.accepted == 1);
+  CHECK(c.out_of_range == 2);
+  CHECK(c.out_of_band == 2);
+  CHECK(c.outside_map == 1);
+  CHECK(c.invalid == 2);
+  CHECK(c.total() == pts.size());
+  pose.roll = std::nan("");
+  const auto bad = map.ingest(pts, pose, ext);
+  CHECK(bad.invalid == pts.size());
+  CHECK(map.totals().total() == 2 * pts.size());
+  std::size_t filled = 0;
+  for (const auto& cell : map.slots()) {
+    filled += cell.empty() ? 0U : 1U;
+    CHECK(std::isfinite(cell.sw));
+  }
+  CHECK(filled == 1);
+}
+
+TEST_CASE("per-return poses place each return with its own pose", "[ingest]") {
+  terrastat::TerrainMapConfig cfg;
+  terrastat::TerrainMap map(cfg);
+  std::vector<terrastat::Pose> poses(3);
+  poses[1].x = 2.0;
+  poses[2].x = 4.0;
+  poses[2].yaw = M_PI / 2;
+  const std::vector<LidarPoint> pts = {pt(1, 0, -1), pt(1, 0, -1), pt(1, 0, -1), pt(1, 0, -1)};
+  const auto c = map.ingest(pts, poses, terrastat::Extrinsic{});
+  CHECK(c.accepted == 3);
+  CHECK(c.invalid == 1);  // the fourth return has no pose
+  CHECK(map.find(map.cell_of(1.0, 0.0))->n == 1);
+  CHECK(map.find(map.cell_of(3.0, 0.0))->n == 1);
+  CHECK(map.find(map.cell_of(4.0, 1.0))->n == 1);
+}
+
+TEST_CASE("ingest and scroll allocate nothing after construction", "[ingest][alloc]") {
+  terrastat::TerrainMapConfig cfg;
+  terrastat::TerrainMap map(cfg);
+  std::vector<LidarPoint> pts(20000);
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(-25.0, 25.0);
+  for (auto& p : pts) {
+    p = pt(u(rng), u(rng), -1.0);
+  }
+  std::vector<terrastat::Pose> poses(pts.size());
+  struct NullSink final : terrastat::CellSink {
+    std::size_t n = 0;
+    void absorb(terrastat::CellIndex, const terrastat::CellStats&) noexcept override { ++n; }
+  } sink;
+  const terrastat::test::AllocationScope scope;
+  terrastat::Pose pose;
+  std::size_t changed = 0;
+  for (int i = 0; i < 50; ++i) {
+    pose.x = 0.37 * i;
+    pose.y = -0.21 * i;
+    map.scroll_to(pose.x, pose.y, &sink);
+    map.ingest(pts, pose, terrastat::Extrinsic{});
+    map.ingest(std::span(pts).first(100), std::span(poses).first(100), terrastat::Extrinsic{});
+    map.drain_changed_blocks([&](terrastat::CellIndex) { ++changed; });
+  }
+  map.handover_all(sink);
+  CHECK(scope.count() == 0);
+  CHECK(sink.n > 0);
+  CHECK(changed > 0);
+}
+
+TEST_CASE("changed blocks report exactly the blocks touched", "[ingest][changes]") {
+  terrastat::TerrainMapConfig cfg;
+  cfg.cells_x = 20;
+  cfg.cells_y = 20;
+  cfg.block_cells = 4;
+  cfg.resolution_m = 1.0;
+  terrastat::TerrainMap map(cfg);
+  map.scroll_to(0.0, 0.0, nullptr);
+  map.drain_changed_blocks([](terrastat::CellIndex) {});
+  map.add_sample(0.5, 0.5, 0.0, 1.0);    // cell (0,0) -> block (0,0)
+  map.add_sample(-0.5, 3.5, 0.0, 1.0);   // cell (-1,3) -> block (-1,0)
+  map.add_sample(-4.5, -8.5, 0.0, 1.0);  // cell (-5,-9) -> block (-2,-3)
+  std::vector<std::pair<int, int>> got;
+  map.drain_changed_blocks([&](terrastat::CellIndex b) { got.emplace_back(b.x, b.y); });
+  std::sort(got.begin(), got.end());
+  CHECK(got == std::vector<std::pair<int, int>>{{-2, -3}, {-1, 0}, {0, 0}});
+  got.clear();
+  map.drain_changed_blocks([&](terrastat::CellIndex b) { got.emplace_back(b.x, b.y); });
+  CHECK(got.empty());
+}

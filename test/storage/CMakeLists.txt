@@ -1,0 +1,1 @@
+terrastat_add_test(storage_tests SOURCES atomic_file_test.cpp LIBS terrastat_hal_storage LABELS storage)

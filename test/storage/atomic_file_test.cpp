@@ -1,0 +1,107 @@
+// Atomic map files on a real file system: commit replaces the whole file, an abandoned
+// write leaves the old file and no temporary behind, and load refuses a damaged file.
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "core/terrain/map_file.hpp"
+#include "hal/storage/atomic_file.hpp"
+#include "hal/storage/file_source.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path scratch() {
+  const fs::path p =
+      fs::temp_directory_path() / ("terrastat-storage-" + std::to_string(::getpid()));
+  fs::create_directories(p);
+  return p;
+}
+
+std::size_t entries(const fs::path& dir) {
+  std::size_t n = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) {
+    ++n;
+  }
+  return n;
+}
+
+terrastat::GlobalTerrainMap small_map(double z) {
+  terrastat::GlobalMapConfig c;
+  c.extent_x_m = 4.0;
+  c.extent_y_m = 4.0;
+  c.resolution_m = 1.0;
+  terrastat::GlobalTerrainMap m(c);
+  m.mutable_cells()[5].add(z, 2.0);
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("a committed map file replaces the old one whole", "[storage]") {
+  const fs::path dir = scratch();
+  const std::string path = (dir / "map.tstat").string();
+  for (const double z : {1.0, 2.0}) {
+    terrastat::hal::AtomicFileSink sink(path);
+    REQUIRE(sink.is_open());
+    REQUIRE(terrastat::save_terrain_map(small_map(z), sink));
+    REQUIRE(sink.commit());
+  }
+  CHECK(entries(dir) == 1);
+  terrastat::hal::FileSource src(path);
+  const auto loaded = terrastat::load_terrain_map(src);
+  REQUIRE(loaded.map != nullptr);
+  CHECK(loaded.map->cells()[5].mean() == 2.0);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("an abandoned write leaves the old file and no temporary", "[storage]") {
+  const fs::path dir = scratch();
+  const std::string path = (dir / "map.tstat").string();
+  {
+    terrastat::hal::AtomicFileSink sink(path);
+    REQUIRE(terrastat::save_terrain_map(small_map(1.0), sink));
+    REQUIRE(sink.commit());
+  }
+  {
+    terrastat::hal::AtomicFileSink sink(path);
+    REQUIRE(terrastat::save_terrain_map(small_map(7.0), sink));
+    // destroyed without commit: as if the process died mid-save
+  }
+  CHECK(entries(dir) == 1);
+  terrastat::hal::FileSource src(path);
+  const auto loaded = terrastat::load_terrain_map(src);
+  REQUIRE(loaded.map != nullptr);
+  CHECK(loaded.map->cells()[5].mean() == 1.0);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a truncated file on disk is refused with a clear message", "[storage]") {
+  const fs::path dir = scratch();
+  const std::string path = (dir / "map.tstat").string();
+  {
+    terrastat::hal::AtomicFileSink sink(path);
+    REQUIRE(terrastat::save_terrain_map(small_map(1.0), sink));
+    REQUIRE(sink.commit());
+  }
+  fs::resize_file(path, fs::file_size(path) - 10);
+  terrastat::hal::FileSource src(path);
+  const auto loaded = terrastat::load_terrain_map(src);
+  CHECK(loaded.map == nullptr);
+  CHECK(loaded.error.find("truncated") != std::string::npos);
+  terrastat::hal::FileSource missing((dir / "nope").string());
+  CHECK_FALSE(missing.is_open());
+  CHECK(terrastat::load_terrain_map(missing).map == nullptr);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a sink in a folder that does not exist reports it", "[storage]") {
+  terrastat::hal::AtomicFileSink sink("/nonexistent-terrastat-dir/map.tstat");
+  CHECK_FALSE(sink.is_open());
+  CHECK_FALSE(sink.commit());
+  CHECK(sink.error().find("cannot create") != std::string::npos);
+}
