@@ -12,10 +12,10 @@ namespace terrastat {
 
 // What the hazard needs of a coarse cell, derived once from its pooled moments.
 struct CoarseCell {
-  double mean = 0.0;     // z̄, m
-  double sigma2 = 0.0;   // floored variance, m²
+  double mean = 0.0;    // z̄, m
+  double sigma2 = 0.0;  // floored variance, m²
   std::uint32_t returns = 0;
-  bool valid = false;    // at least min_returns returns
+  bool valid = false;  // at least min_returns returns
 };
 
 // Pooled moments -> mean and floored variance (the floor keeps single-return cells from a

@@ -14,15 +14,15 @@ enum class TravState : std::uint8_t {
 };
 
 struct TravCell {
-  float p_obstacle = 1.0F;       // P(O)
-  float p_flat = 0.0F;           // P(T), kept separately so both tails stay resolved
-  float dz_m = 0.0F;             // step Δz (eq. 13) of the deciding neighbour
-  float sigma2_m2 = 0.0F;        // variance of that step, σ_c² + σ_i²
-  float mean_z_m = 0.0F;         // the coarse cell's weighted mean elevation
+  float p_obstacle = 1.0F;         // P(O)
+  float p_flat = 0.0F;             // P(T), kept separately so both tails stay resolved
+  float dz_m = 0.0F;               // step Δz (eq. 13) of the deciding neighbour
+  float sigma2_m2 = 0.0F;          // variance of that step, σ_c² + σ_i²
+  float mean_z_m = 0.0F;           // the coarse cell's weighted mean elevation
   float obstacle_height_m = 0.0F;  // §3.4.1: 2·(z̄_c − lowest neighbour mean), >= 0
-  std::uint32_t returns = 0;     // returns pooled into the coarse cell (saturating)
+  std::uint32_t returns = 0;       // returns pooled into the coarse cell (saturating)
   TravState state = TravState::kUnknown;
-  std::uint8_t neighbours = 0;   // neighbours with data (0..4)
+  std::uint8_t neighbours = 0;  // neighbours with data (0..4)
   std::uint16_t reserved = 0;
 
   [[nodiscard]] bool known() const noexcept { return state == TravState::kKnown; }

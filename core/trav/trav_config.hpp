@@ -11,11 +11,11 @@ enum class NeighbourRule : std::uint8_t {
 };
 
 struct TravConfig {
-  double dz_max_m = 0.35;          // step height threshold Δz_max (§4.2.2: 350 mm)
-  std::uint32_t min_returns = 1;   // a coarse cell with fewer returns holds no data
+  double dz_max_m = 0.35;         // step height threshold Δz_max (§4.2.2: 350 mm)
+  std::uint32_t min_returns = 1;  // a coarse cell with fewer returns holds no data
   NeighbourRule rule = NeighbourRule::kMaxStep;
-  double confidence = 0.95;        // trinary map: obstacle where P(O) >= confidence
-  double p_max = 0.8;              // hybrid map: cost P(O) below p_max, lethal at or above
+  double confidence = 0.95;  // trinary map: obstacle where P(O) >= confidence
+  double p_max = 0.8;        // hybrid map: cost P(O) below p_max, lethal at or above
   // σ² floor of a cell: max(weighted spread, 1/S_w if floor_from_sw, min_sigma2_m2). 1/S_w
   // is the variance of the cell's mean when the terrain weights are inverse variances; with
   // uniform or eq. 5 weights it is not a variance, so turn it off and set min_sigma2_m2.

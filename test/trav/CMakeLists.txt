@@ -1,0 +1,2 @@
+file(GLOB TERRASTAT_TRAV_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+terrastat_add_test(trav_tests SOURCES ${TERRASTAT_TRAV_TESTS} LIBS terrastat_core LABELS trav)
