@@ -1,0 +1,73 @@
+#!/usr/bin/env bash
+# Boots the bench VM (building it first if needed) and runs one host command inside it,
+# against the guest's kernel: the host root is the guest's /host (9p, read-only) and the
+# command runs chrooted there, in the current directory. Prints the guest console, then the
+# verdict line `VM-RESULT rc=N`, and exits with N (124: no verdict before the timeout).
+# Usage: tools/benchvm/run.sh [--timeout SECONDS] [--] COMMAND [ARG...]
+# Env: TERRASTAT_BENCHVM_TIMEOUT (default 120), TERRASTAT_BENCHVM_UART (QEMU chardev for the
+# second UART; default: UDP to itself on 127.0.0.1, so the guest reads back what it sends).
+source "$(dirname "$0")/common.sh"
+
+timeout_s=${TERRASTAT_BENCHVM_TIMEOUT:-120}
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --timeout) timeout_s=$2; shift 2 ;;
+    --) shift; break ;;
+    -h | --help) sed -n '2,9p' "$0"; exit 0 ;;
+    *) break ;;
+  esac
+done
+[ $# -gt 0 ] || die "usage: run.sh [--timeout S] [--] COMMAND [ARG...]"
+
+img=$("$BENCHVM_DIR/build.sh") || exit 1
+work=$(mktemp -d "${TMPDIR:-/tmp}/benchvm.XXXXXX")
+trap 'rm -rf "$work"' EXIT
+chmod 755 "$work"
+
+quote() { printf "'%s' " "${1//\'/\'\\\'\'}"; }
+{
+  printf 'cd %s || exit 126\n' "$(quote "$PWD")"
+  echo "export OPENBLAS_NUM_THREADS=1"
+  for v in TERRASTAT_SHARED_DATA CATCH_CONFIG_COLOUR; do
+    [ -n "${!v:-}" ] && printf 'export %s=%s\n' "$v" "$(quote "${!v}")"
+  done
+  for a in "$@"; do quote "$a"; done
+  echo
+} >"$work/cmd.sh"
+
+port=$((20000 + RANDOM % 40000))
+uart=${TERRASTAT_BENCHVM_UART:-udp:127.0.0.1:$port@127.0.0.1:$port}
+append="console=$BENCHVM_CONSOLE panic=-1 quiet tsvm.cmd=$work/cmd.sh"
+common=(-m 512 -smp 1 -nographic -no-reboot -nodefaults -no-user-config
+  -initrd "$img/initrd.cpio.lz4" -append "$append"
+  -virtfs local,path=/,mount_tag=hostroot,security_model=none,readonly=on,multidevs=remap)
+if [ "$BENCHVM_ARCH" = amd64 ]; then
+  qemu=(qemu-system-x86_64 -M pc -accel tcg -cpu max -kernel "$img/vmlinux"
+    -serial stdio -serial "$uart")
+else
+  # virt has one PL011 (the console); the second UART is a PCI 16550, a real 8250 (ttyS0).
+  qemu=(qemu-system-aarch64 -M virt -accel tcg -cpu cortex-a57 -kernel "$img/root/boot/vmlinuz-"*
+    -serial stdio -chardev "${uart/:/,id=uart1,host=}" -device pci-serial,chardev=uart1)
+fi
+
+start=$(date +%s%N)
+set +e
+timeout -k 5 "$timeout_s" "${qemu[@]}" "${common[@]}" </dev/null 2>"$work/qemu.err" |
+  tr -d '\r' | tee "$work/console.log"
+qrc=${PIPESTATUS[0]}
+set -e
+ms=$((($(date +%s%N) - start) / 1000000))
+rc=$(sed -n 's/^VM-RESULT rc=\([0-9]*\).*/\1/p' "$work/console.log" | tail -1)
+if [ -z "$rc" ]; then
+  [ -s "$work/qemu.err" ] && sed 's/^/qemu: /' "$work/qemu.err" >&2
+  if [ "$qrc" -eq 124 ]; then
+    echo "benchvm: no verdict within ${timeout_s}s: the VM hung (timeout)" >&2
+    rc=124
+  else
+    echo "benchvm: the VM stopped without a verdict (qemu exit $qrc)" >&2
+    rc=125
+  fi
+  echo "VM-RESULT rc=$rc"
+fi
+echo "benchvm: $BENCHVM_ARCH guest, $((ms / 1000)).$(printf %03d $((ms % 1000)))s, rc=$rc" >&2
+exit "$rc"
