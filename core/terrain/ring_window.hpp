@@ -41,14 +41,22 @@ class RingWindow {
     return g.x >= origin_.x && g.x - origin_.x < nx_ && g.y >= origin_.y && g.y - origin_.y < ny_;
   }
 
-  // Storage slot of the cell at (lx, ly) relative to the origin, 0 <= lx < nx, 0 <= ly < ny.
-  [[nodiscard]] std::size_t slot_local(std::int32_t lx, std::int32_t ly) const noexcept {
+  // Storage column and row of the cell at (lx, ly) relative to the origin, 0 <= lx < nx,
+  // 0 <= ly < ny: one conditional subtraction per axis, no division.
+  [[nodiscard]] CellIndex slot_xy(std::int32_t lx, std::int32_t ly) const noexcept {
     std::int32_t sx = lx + slot_origin_.x;
     std::int32_t sy = ly + slot_origin_.y;
     sx -= sx >= nx_ ? nx_ : 0;
     sy -= sy >= ny_ ? ny_ : 0;
-    return static_cast<std::size_t>(sy) * static_cast<std::size_t>(nx_) +
-           static_cast<std::size_t>(sx);
+    return CellIndex{sx, sy};
+  }
+  [[nodiscard]] std::size_t slot_of_xy(CellIndex s) const noexcept {
+    return static_cast<std::size_t>(s.y) * static_cast<std::size_t>(nx_) +
+           static_cast<std::size_t>(s.x);
+  }
+  // Storage slot of the cell at (lx, ly) relative to the origin.
+  [[nodiscard]] std::size_t slot_local(std::int32_t lx, std::int32_t ly) const noexcept {
+    return slot_of_xy(slot_xy(lx, ly));
   }
   // Storage slot of a global cell. Precondition: contains(g).
   [[nodiscard]] std::size_t slot(CellIndex g) const noexcept {

@@ -2,12 +2,29 @@
 // Per return: a 3x3 transform, one division for the weight, no floor() (local coordinates
 // are tested non-negative before truncation), no modulo (the ring slot is a conditional
 // subtraction), no allocation.
+#include <algorithm>
 #include <cmath>
 
 #include "core/terrain/rotation.hpp"
 #include "core/terrain/terrain_map.hpp"
 
 namespace terrastat {
+
+namespace {
+// Returns are processed in chunks: the first pass transforms, gates and locates each return
+// and prefetches its cell; the second accumulates. The map (2.9 MB by default) lives in L3,
+// so the first pass puts a chunk's worth of cache misses in flight at once instead of the
+// handful that out-of-order execution overlaps in a single fused loop.
+constexpr std::size_t kChunk = 64;
+
+struct Located {
+  std::size_t slot[kChunk];
+  std::size_t block[kChunk];
+  double z[kChunk];
+  double w[kChunk];
+  std::size_t n = 0;
+};
+}  // namespace
 
 IngestCounts TerrainMap::ingest_with(std::span<const LidarPoint> points, const RigidTransform& tf,
                                      const WeightTerms& wt, double vehicle_z) noexcept {
@@ -22,32 +39,47 @@ IngestCounts TerrainMap::ingest_with(std::span<const LidarPoint> points, const R
   const double r2_max = config_.max_range_m * config_.max_range_m;
   const double z_lo = vehicle_z + config_.min_height_m;
   const double z_hi = vehicle_z + config_.max_height_m;
-  for (const LidarPoint& p : points) {
-    const double px = p.x, py = p.y, pz = p.z;
-    const double r2 = px * px + py * py + pz * pz;
-    if (!(r2 >= r2_min && r2 <= r2_max)) {
-      // NaN compares false both ways: tell a broken return from a gated one.
-      ++(std::isfinite(r2) ? c.out_of_range : c.invalid);
-      continue;
+  Located loc;
+  for (std::size_t begin = 0; begin < points.size(); begin += kChunk) {
+    const std::size_t end = std::min(points.size(), begin + kChunk);
+    loc.n = 0;
+    for (std::size_t i = begin; i < end; ++i) {
+      const LidarPoint& p = points[i];
+      const double px = p.x, py = p.y, pz = p.z;
+      const double r2 = px * px + py * py + pz * pz;
+      if (!(r2 >= r2_min && r2 <= r2_max)) {
+        // NaN compares false both ways: tell a broken return from a gated one.
+        ++(std::isfinite(r2) ? c.out_of_range : c.invalid);
+        continue;
+      }
+      const double mx = tf.r[0] * px + tf.r[1] * py + tf.r[2] * pz + tf.t[0];
+      const double my = tf.r[3] * px + tf.r[4] * py + tf.r[5] * pz + tf.t[1];
+      const double mz = tf.r[6] * px + tf.r[7] * py + tf.r[8] * pz + tf.t[2];
+      if (!(mz >= z_lo && mz <= z_hi)) {
+        ++c.out_of_band;
+        continue;
+      }
+      const double lx = (mx - x0) * inv_res;
+      const double ly = (my - y0) * inv_res;
+      if (!(lx >= 0.0 && lx < nxd && ly >= 0.0 && ly < nyd)) {
+        ++c.outside_map;
+        continue;
+      }
+      const CellIndex sxy =
+          window_.slot_xy(static_cast<std::int32_t>(lx), static_cast<std::int32_t>(ly));
+      const std::size_t slot = window_.slot_of_xy(sxy);
+      __builtin_prefetch(&cells_[slot], 1);
+      loc.slot[loc.n] = slot;
+      loc.block[loc.n] = block_slot(sxy);
+      loc.z[loc.n] = mz;
+      loc.w[loc.n] = point_weight(wt, r2);
+      ++loc.n;
     }
-    const double mx = tf.r[0] * px + tf.r[1] * py + tf.r[2] * pz + tf.t[0];
-    const double my = tf.r[3] * px + tf.r[4] * py + tf.r[5] * pz + tf.t[1];
-    const double mz = tf.r[6] * px + tf.r[7] * py + tf.r[8] * pz + tf.t[2];
-    if (!(mz >= z_lo && mz <= z_hi)) {
-      ++c.out_of_band;
-      continue;
+    for (std::size_t k = 0; k < loc.n; ++k) {
+      cells_[loc.slot[k]].add(loc.z[k], loc.w[k]);
+      changed_[loc.block[k]] = 1;
     }
-    const double lx = (mx - x0) * inv_res;
-    const double ly = (my - y0) * inv_res;
-    if (!(lx >= 0.0 && lx < nxd && ly >= 0.0 && ly < nyd)) {
-      ++c.outside_map;
-      continue;
-    }
-    const std::size_t slot =
-        window_.slot_local(static_cast<std::int32_t>(lx), static_cast<std::int32_t>(ly));
-    cells_[slot].add(mz, point_weight(wt, r2));
-    mark_changed(slot);
-    ++c.accepted;
+    c.accepted += loc.n;
   }
   totals_ += c;
   return c;

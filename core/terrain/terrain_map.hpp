@@ -98,6 +98,11 @@ class TerrainMap {
   IngestCounts ingest_with(std::span<const LidarPoint> points, const RigidTransform& tf,
                            const WeightTerms& wt, double vehicle_z) noexcept;
   void mark_changed(std::size_t slot) noexcept;
+  [[nodiscard]] std::size_t block_slot(CellIndex slot_xy) const noexcept {
+    return static_cast<std::size_t>(slot_xy.y >> block_shift_) *
+               static_cast<std::size_t>(blocks_.nx()) +
+           static_cast<std::size_t>(slot_xy.x >> block_shift_);
+  }
   // Window origin that centres a position, in whole blocks.
   [[nodiscard]] static CellIndex origin_for(const TerrainMapConfig& c, double x, double y) noexcept;
 
