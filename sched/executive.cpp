@@ -1,0 +1,283 @@
+#include "sched/executive.hpp"
+
+#include <sched.h>
+#include <sys/mman.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+
+#include "sched/release_logic.hpp"
+
+namespace terrastat::sched {
+namespace {
+
+timespec to_timespec(TimeNs t) noexcept {
+  return {static_cast<time_t>(t / kNsPerS), static_cast<long>(t % kNsPerS)};
+}
+
+TimeNs read_clock(clockid_t id) noexcept {
+  timespec ts{};
+  clock_gettime(id, &ts);
+  return static_cast<TimeNs>(ts.tv_sec) * kNsPerS + ts.tv_nsec;
+}
+
+void warn_non_rt(const char* what, int err) noexcept {
+  std::fprintf(stderr,
+               "\n*** terrastat executive WARNING: %s refused (%s). Running WITHOUT real-time "
+               "guarantees because allow_non_rt was given; the audit log records this. ***\n\n",
+               what, std::strerror(err));
+}
+
+}  // namespace
+
+TimeNs Executive::now_ns() noexcept { return read_clock(CLOCK_MONOTONIC); }
+
+Executive::~Executive() {
+  stop();
+  if (stacks_ != nullptr) {
+    ::munmap(stacks_, stacks_bytes_);
+  }
+}
+
+SchedError Executive::add_log_task(const ExecutiveConfig& config) noexcept {
+  TimeNs longest = config.audit_period_ns;
+  for (const TaskInfo& t : table_.tasks()) {
+    longest = std::max(longest, t.period_ns);
+  }
+  TaskSpec spec;
+  spec.name = "audit-log";
+  spec.period_ns = longest;  // ties go to earlier tasks, so this one ranks last
+  spec.entry = &Executive::log_entry;
+  spec.context = this;
+  return table_.add(spec);
+}
+
+SchedError Executive::lock_memory(const ExecutiveConfig& config) noexcept {
+  const int err = config.hooks.lock_memory();
+  rt_.memory_locked = err == 0;
+  rt_.memory_lock_errno = err;
+  if (err == 0) {
+    return SchedError::kOk;
+  }
+  if (!config.allow_non_rt) {
+    std::fprintf(stderr, "terrastat executive: mlockall failed: %s\n", std::strerror(err));
+    return SchedError::kMemoryLockRefused;
+  }
+  warn_non_rt("mlockall", err);
+  return SchedError::kOk;
+}
+
+SchedError Executive::allocate_stacks(std::size_t stack_bytes) noexcept {
+  const auto page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+  const std::size_t usable = std::max(stack_bytes, static_cast<std::size_t>(PTHREAD_STACK_MIN));
+  stride_ = (usable + page - 1) / page * page + page;  // + one guard page below each stack
+  stacks_bytes_ = stride_ * table_.size();
+  // MAP_POPULATE faults every page in now, so the first jobs do not page-fault even when
+  // mlockall was refused.
+  void* p = ::mmap(nullptr, stacks_bytes_, PROT_READ | PROT_WRITE,
+                   MAP_PRIVATE | MAP_ANONYMOUS | MAP_STACK | MAP_POPULATE, -1, 0);
+  if (p == MAP_FAILED) {
+    return SchedError::kStackAllocation;
+  }
+  stacks_ = p;
+  for (std::size_t i = 0; i < table_.size(); ++i) {
+    ::mprotect(static_cast<char*>(p) + i * stride_, page, PROT_NONE);
+  }
+  return SchedError::kOk;
+}
+
+SchedError Executive::create_thread(std::uint32_t task, const ExecutiveConfig& config) noexcept {
+  const TaskInfo& info = table_[task];
+  const auto page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+  void* stack = static_cast<char*>(stacks_) + task * stride_ + page;
+  Worker& w = workers_[task];
+  w.self = this;
+  w.task = task;
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    pthread_attr_t attr;
+    pthread_attr_init(&attr);
+    pthread_attr_setstack(&attr, stack, stride_ - page);
+    pthread_attr_setinheritsched(&attr, PTHREAD_EXPLICIT_SCHED);
+    const sched_param param{fifo_refused_ ? 0 : info.priority};
+    pthread_attr_setschedpolicy(&attr, fifo_refused_ ? SCHED_OTHER : SCHED_FIFO);
+    pthread_attr_setschedparam(&attr, &param);
+    cpu_set_t cpus;
+    if (info.cpu >= 0) {
+      CPU_ZERO(&cpus);
+      CPU_SET(static_cast<unsigned>(info.cpu), &cpus);
+      pthread_attr_setaffinity_np(&attr, sizeof(cpus), &cpus);
+    }
+    const int err = config.hooks.create_thread(&w.thread, &attr, &Executive::thread_main, &w);
+    pthread_attr_destroy(&attr);
+    if (err == 0) {
+      w.created = true;
+      return SchedError::kOk;
+    }
+    if (err != EPERM || fifo_refused_) {
+      std::fprintf(stderr, "terrastat executive: creating task %s: %s\n", info.name.data(),
+                   std::strerror(err));
+      return err == EINVAL && info.cpu >= 0 ? SchedError::kBadCpu : SchedError::kThreadCreate;
+    }
+    rt_.fifo_errno = err;
+    if (!config.allow_non_rt) {
+      std::fprintf(stderr, "terrastat executive: SCHED_FIFO priority %d refused: %s\n",
+                   info.priority, std::strerror(err));
+      return SchedError::kRealtimeRefused;
+    }
+    warn_non_rt("SCHED_FIFO", err);
+    fifo_refused_ = true;  // and retry this task, and create the rest, at SCHED_OTHER
+  }
+  return SchedError::kThreadCreate;
+}
+
+SchedError Executive::init(const ExecutiveConfig& config) noexcept {
+  if (state_.load() != kIdle || table_.frozen()) {
+    return SchedError::kAlreadyStarted;
+  }
+  log_enabled_ = config.audit_log_path != nullptr;
+  SchedError e = log_enabled_ ? add_log_task(config) : SchedError::kOk;
+  if (e == SchedError::kOk) {
+    e = table_.freeze(config.top_priority);
+  }
+  if (e == SchedError::kOk) {
+    e = lock_memory(config);
+  }
+  if (e == SchedError::kOk) {
+    e = allocate_stacks(config.stack_bytes);
+  }
+  if (e != SchedError::kOk) {
+    return e;
+  }
+  state_.store(kParked, std::memory_order_release);
+  for (std::uint32_t i = 0; i < table_.size() && e == SchedError::kOk; ++i) {
+    e = create_thread(i, config);
+  }
+  rt_.fifo = e == SchedError::kOk && !fifo_refused_;
+  if (e == SchedError::kOk && !wait_parked()) {
+    e = SchedError::kThreadCreate;
+  }
+  if (e == SchedError::kOk && log_enabled_ &&
+      !log_.open(config.audit_log_path, table_, audit_flags(), 0)) {
+    std::fprintf(stderr, "terrastat executive: audit log %s: %s\n", config.audit_log_path,
+                 std::strerror(log_.last_errno()));
+    e = SchedError::kAuditLog;
+  }
+  if (e != SchedError::kOk) {
+    stop();
+  }
+  return e;
+}
+
+std::uint32_t Executive::audit_flags() const noexcept {
+  return (rt_.fifo ? 0U : kAuditFlagNonRtScheduling) |
+         (rt_.memory_locked ? 0U : kAuditFlagMemoryNotLocked);
+}
+
+SchedError Executive::start(TimeNs epoch_ns) noexcept {
+  if (state_.load(std::memory_order_acquire) != kParked) {
+    return SchedError::kAlreadyStarted;
+  }
+  epoch_ = epoch_ns != 0 ? epoch_ns : now_ns() + 20 * kNsPerMs;
+  // Release: the threads that acquire kRunning see epoch_.
+  state_.store(kRunning, std::memory_order_release);
+  state_.notify_all();
+  return SchedError::kOk;
+}
+
+// init() returns only once every thread is parked at the start gate, so whatever a new
+// thread does on its way there (its first page faults, TLS set-up) belongs to init.
+bool Executive::wait_parked() noexcept {
+  const TimeNs give_up = now_ns() + 5 * kNsPerS;
+  while (parked_.load(std::memory_order_acquire) < table_.size()) {
+    if (now_ns() > give_up) {
+      std::fprintf(stderr, "terrastat executive: task threads did not start within 5 s\n");
+      return false;
+    }
+    const timespec pause{0, 100'000};
+    nanosleep(&pause, nullptr);
+  }
+  return true;
+}
+
+void Executive::join_all() noexcept {
+  for (std::size_t i = 0; i < table_.size(); ++i) {
+    if (workers_[i].created) {
+      pthread_join(workers_[i].thread, nullptr);
+      workers_[i].created = false;
+    }
+  }
+}
+
+void Executive::stop() noexcept {
+  const int s = state_.exchange(kStopping, std::memory_order_acq_rel);
+  if (s == kIdle || s == kStopping) {
+    if (s == kIdle) {
+      state_.store(kIdle);
+    }
+    return;
+  }
+  state_.notify_all();
+  join_all();
+  if (log_.is_open()) {
+    log_.write_snapshot(audits(), now_ns());
+    log_.close();
+  }
+}
+
+void* Executive::thread_main(void* arg) noexcept {
+  auto* w = static_cast<Worker*>(arg);
+  w->self->run_task(w->task);
+  return nullptr;
+}
+
+void Executive::log_entry(void* context, const JobContext& job) noexcept {
+  auto* self = static_cast<Executive*>(context);
+  self->log_.write_snapshot(self->audits(), job.release_ns);
+}
+
+void Executive::sleep_until(std::uint32_t task, TimeNs t) noexcept {
+  const timespec ts = to_timespec(t);
+  int rc = 0;
+  // EINTR only comes with a signal; each one ends a pass, so this is bounded by them.
+  do {
+    rc = clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+  } while (rc == EINTR);
+  if (rc != 0) {
+    sleep_errors_[task].store(sleep_errors_[task].load(std::memory_order_relaxed) + 1,
+                              std::memory_order_relaxed);
+  }
+}
+
+void Executive::run_task(std::uint32_t task) noexcept {
+  parked_.fetch_add(1, std::memory_order_acq_rel);
+  int s = state_.load(std::memory_order_acquire);
+  while (s == kParked) {  // the parked phase is init, not the periodic path
+    state_.wait(kParked, std::memory_order_acquire);
+    s = state_.load(std::memory_order_acquire);
+  }
+  if (s != kRunning) {
+    return;
+  }
+  const TaskInfo& info = table_[task];
+  TimeNs release = first_release(info, epoch_);
+  for (std::uint64_t job = 0; state_.load(std::memory_order_relaxed) == kRunning; ++job) {
+    sleep_until(task, release);
+    if (state_.load(std::memory_order_relaxed) != kRunning) {
+      break;
+    }
+    JobTimes t;
+    t.release_ns = release;
+    t.start_ns = now_ns();
+    const TimeNs cpu0 = read_clock(CLOCK_THREAD_CPUTIME_ID);
+    info.entry(info.context, {task, job, release, release + info.deadline_ns});
+    t.exec_ns = read_clock(CLOCK_THREAD_CPUTIME_ID) - cpu0;
+    t.end_ns = now_ns();
+    release = complete_job(info, audits_[task], t);
+  }
+}
+
+}  // namespace terrastat::sched

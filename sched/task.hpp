@@ -1,0 +1,60 @@
+#pragma once
+// A periodic task as the executive sees it: what to run, how often, by when, and for how
+// long it may run. The entry is a plain function pointer plus a context pointer so that
+// calling it can never allocate (a std::function could).
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+
+#include "core/common/time.hpp"
+
+namespace terrastat::sched {
+
+inline constexpr std::size_t kMaxTasks = 16;
+inline constexpr std::size_t kTaskNameCapacity = 32;  // bytes, including the terminator
+
+// What a job is told about itself.
+struct JobContext {
+  std::uint32_t task = 0;  // index in the task table
+  std::uint64_t job = 0;   // 0, 1, 2 ... per task (skipped releases get no number)
+  TimeNs release_ns = 0;   // the absolute release time on the executive's clock
+  TimeNs deadline_ns = 0;  // absolute deadline
+};
+
+// Must not throw (the periodic path has no exception handling) and must not block.
+using TaskEntry = void (*)(void* context, const JobContext& job) noexcept;
+
+// Modelled execution time of a job, for the virtual clock (deterministic replay).
+using CostModel = TimeNs (*)(void* context, const JobContext& job) noexcept;
+
+struct TaskSpec {
+  std::string_view name;   // copied; at most kTaskNameCapacity - 1 bytes
+  TimeNs period_ns = 0;    // > 0
+  TimeNs deadline_ns = 0;  // relative, 0 < D <= period; 0 means D = period
+  TimeNs budget_ns = 0;    // execution-time budget, 0 < C <= D; 0 means budget = deadline
+  TimeNs offset_ns = 0;    // first release after the epoch, 0 <= offset < period
+  TaskEntry entry = nullptr;
+  void* context = nullptr;
+  int cpu = -1;              // CPU to pin the thread to; -1 leaves it to the kernel
+  CostModel cost = nullptr;  // virtual clock only; null: measure the entry's CPU time
+};
+
+// A validated task with its rate-monotonic rank (0 = shortest period = highest priority).
+struct TaskInfo {
+  std::array<char, kTaskNameCapacity> name{};
+  TimeNs period_ns = 0;
+  TimeNs deadline_ns = 0;
+  TimeNs budget_ns = 0;
+  TimeNs offset_ns = 0;
+  TaskEntry entry = nullptr;
+  void* context = nullptr;
+  CostModel cost = nullptr;
+  int cpu = -1;
+  std::uint32_t rank = 0;
+  int priority = 0;  // SCHED_FIFO priority (higher runs first)
+
+  [[nodiscard]] std::string_view name_view() const noexcept { return {name.data()}; }
+};
+
+}  // namespace terrastat::sched

@@ -1,0 +1,97 @@
+#include <catch2/catch.hpp>
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <thread>
+
+#include "sched/lockfree/spsc_ring.hpp"
+#include "test/sched/stress_size.hpp"
+
+using terrastat::sched::SpscRing;
+
+namespace {
+
+// Payload derived from the sequence number: a torn copy (half old, half new) would not
+// match its own sequence.
+struct Item {
+  std::uint64_t seq;
+  std::array<std::uint64_t, 5> payload;
+};
+
+Item make_item(std::uint64_t seq) {
+  Item it{seq, {}};
+  for (std::size_t k = 0; k < it.payload.size(); ++k) {
+    it.payload[k] = seq * 0x9E3779B97F4A7C15ULL + k;
+  }
+  return it;
+}
+
+bool consistent(const Item& it) {
+  const Item want = make_item(it.seq);
+  return it.payload == want.payload;
+}
+
+}  // namespace
+
+TEST_CASE("SPSC ring: capacity, FIFO order, wrap-around and counted refusals", "[sched][spsc]") {
+  auto ring = std::make_unique<SpscRing<int, 8>>();
+  int out = 0;
+  REQUIRE_FALSE(ring->pop(out));
+  for (int round = 0; round < 5; ++round) {  // several laps over the 8 slots
+    for (int i = 0; i < 8; ++i) {
+      REQUIRE(ring->push(round * 100 + i));
+    }
+    REQUIRE(ring->size() == 8);
+    REQUIRE_FALSE(ring->push(-1));  // full: refused, not overwritten
+    for (int i = 0; i < 8; ++i) {
+      REQUIRE(ring->pop(out));
+      REQUIRE(out == round * 100 + i);
+    }
+    REQUIRE_FALSE(ring->pop(out));
+  }
+  REQUIRE(ring->refused() == 5);
+}
+
+TEST_CASE("SPSC ring layout keeps the two sides on separate cache lines", "[sched][spsc]") {
+  using Ring = SpscRing<Item, 64>;
+  static_assert(alignof(Ring) >= terrastat::sched::kCacheLine);
+  static_assert(sizeof(Ring) % terrastat::sched::kCacheLine == 0);
+  // Five index/cache lines and the slots.
+  static_assert(sizeof(Ring) >= 5 * terrastat::sched::kCacheLine + 64 * sizeof(Item));
+  SUCCEED("layout checked at compile time");
+}
+
+// Model check against the obvious sequential model: the consumer must see exactly
+// 0, 1, 2, ... N-1 with no loss, no duplicate, no reordering, and every value whole.
+TEST_CASE("SPSC ring under contention: no loss, no duplicate, no torn value", "[sched][spsc]") {
+  constexpr std::uint64_t kItems = terrastat::test::kStressItems;
+  auto ring = std::make_unique<SpscRing<Item, 256>>();
+  std::uint64_t producer_retries = 0;
+  std::thread producer([&] {
+    for (std::uint64_t s = 0; s < kItems; ++s) {
+      const Item it = make_item(s);
+      while (!ring->push(it)) {
+        ++producer_retries;
+        std::this_thread::yield();
+      }
+    }
+  });
+  std::uint64_t expected = 0;
+  std::uint64_t bad = 0;
+  Item got{};
+  while (expected < kItems) {
+    if (!ring->pop(got)) {
+      continue;
+    }
+    if (got.seq != expected || !consistent(got)) {
+      ++bad;
+    }
+    expected = got.seq + 1;
+  }
+  producer.join();
+  REQUIRE(bad == 0);
+  REQUIRE(expected == kItems);
+  REQUIRE_FALSE(ring->pop(got));  // nothing extra
+  REQUIRE(ring->refused() == producer_retries);
+}
