@@ -1,0 +1,125 @@
+// ros-drivers/velodyne_pointcloud style YAML calibration (radians, metres). Purpose-built:
+// flow maps ({a: 1, b: 2}) and block maps are both flattened to `key: value` lines, and
+// a line starting with '-' opens the next laser entry.
+#include <string>
+
+#include "hal/velodyne/calibration.hpp"
+#include "hal/velodyne/calibration_text.hpp"
+
+namespace terrastat::hal::velodyne {
+namespace {
+
+using detail::parse_double;
+using detail::trim;
+
+struct Entry {
+  LaserCalibration laser;
+  int id = -1;
+  bool two_point_key = false;
+};
+
+bool apply_key(Entry& e, std::string_view key, std::string_view value) {
+  if (key == "two_pt_correction_available") {
+    e.two_point_key = true;
+    e.laser.two_point = trim(value) == "true";
+    return true;
+  }
+  const auto v = parse_double(value);
+  if (!v) {
+    return false;
+  }
+  LaserCalibration& l = e.laser;
+  if (key == "laser_id")
+    e.id = static_cast<int>(*v);
+  else if (key == "rot_correction")
+    l.rot_rad = *v;
+  else if (key == "vert_correction")
+    l.vert_rad = *v;
+  else if (key == "dist_correction")
+    l.dist_m = *v;
+  else if (key == "dist_correction_x")
+    l.dist_x_m = *v;
+  else if (key == "dist_correction_y")
+    l.dist_y_m = *v;
+  else if (key == "vert_offset_correction")
+    l.vert_offset_m = *v;
+  else if (key == "horiz_offset_correction")
+    l.horiz_offset_m = *v;
+  else if (key == "focal_distance")
+    l.focal_distance_m = *v;
+  else if (key == "focal_slope")
+    l.focal_slope = *v;
+  else if (key == "min_intensity" && *v >= 0 && *v <= 255)
+    l.min_intensity = static_cast<std::uint8_t>(*v);
+  else if (key == "max_intensity" && *v >= 0 && *v <= 255)
+    l.max_intensity = static_cast<std::uint8_t>(*v);
+  return true;
+}
+
+bool store(const Entry& e, Calibration& c, std::size_t& count, std::string* error) {
+  if (e.id < 0 || e.id >= static_cast<int>(kMaxLasers)) {
+    *error = "laser entry without a valid laser_id";
+    return false;
+  }
+  c.lasers[static_cast<std::size_t>(e.id)] = e.laser;
+  count = std::max(count, static_cast<std::size_t>(e.id) + 1);
+  return true;
+}
+
+std::string flatten(std::string_view text) {
+  std::string flat(text);
+  for (char& ch : flat) {
+    if (ch == '{' || ch == '}' || ch == ',') {
+      ch = '\n';
+    }
+  }
+  return flat;
+}
+
+}  // namespace
+
+std::optional<Calibration> parse_calibration_yaml(std::string_view text, std::string* error) {
+  Calibration c;
+  const std::string flat = flatten(text);
+  std::string_view rest(flat);
+  std::optional<Entry> entry;
+  std::size_t count = 0;
+  std::optional<double> declared;
+  while (!rest.empty()) {
+    const std::size_t eol = std::min(rest.find('\n'), rest.size());
+    std::string_view line = trim(rest.substr(0, eol));
+    rest.remove_prefix(std::min(eol + 1, rest.size()));
+    if (!line.empty() && line.front() == '-') {
+      if (entry && !store(*entry, c, count, error))
+        return std::nullopt;
+      entry = Entry{};
+      line = trim(line.substr(1));
+    }
+    const std::size_t colon = line.find(':');
+    if (line.empty() || line.front() == '#' || colon == std::string_view::npos)
+      continue;
+    const std::string_view key = trim(line.substr(0, colon));
+    const std::string_view value = line.substr(colon + 1);
+    if (key == "distance_resolution")
+      c.distance_resolution_m = parse_double(value).value_or(0.0);
+    else if (key == "num_lasers")
+      declared = parse_double(value);
+    else if (key == "lasers")
+      continue;
+    else if (entry && !apply_key(*entry, key, value)) {
+      *error = "malformed value for " + std::string(key);
+      return std::nullopt;
+    }
+  }
+  if (entry && !store(*entry, c, count, error))
+    return std::nullopt;
+  c.num_lasers = declared ? static_cast<std::size_t>(*declared) : count;
+  if (c.num_lasers > count || c.num_lasers == 0) {
+    *error = "num_lasers does not match the laser entries";
+    return std::nullopt;
+  }
+  c.compute_rings();
+  return c;
+}
+
+}  // namespace terrastat::hal::velodyne
