@@ -1,0 +1,80 @@
+#pragma once
+// The global traversability map (paper §3.5; paper-notes §6): a fixed extent at the
+// traversability resolution, fed by the local grid's hand-overs. Each visit's obstacle
+// probability τ = P(O) is fused with the stored one by variance weighting,
+//   τ' = (σ_v² τ_u + σ_u² τ_v) / (σ_u² + σ_v²),  σ'² = σ_u² σ_v² / (σ_u² + σ_v²),
+// and the fused variance is kept, or the next revisit could not be fused (the paper prints
+// only τ'). The variance of a visit is the step variance σ_Δz² its P(O) was computed with.
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/common/byte_io.hpp"
+#include "core/terrain/global_terrain_map.hpp"
+#include "core/trav/trav_sink.hpp"
+
+namespace terrastat {
+
+struct GlobalTravCell {
+  double tau = 0.0;          // fused P(O)
+  double variance = 0.0;     // fused variance
+  std::uint32_t visits = 0;  // 0: never observed (unknown)
+  std::uint32_t reserved = 0;
+  [[nodiscard]] bool known() const noexcept { return visits != 0; }
+};
+
+class GlobalTravMap final : public TravSink {
+ public:
+  // config.resolution_m is the traversability resolution (0.4 m by default). Variances
+  // below min_variance (e.g. the heuristic baseline's 0) are raised to it. Throws
+  // std::invalid_argument (initialisation only) on a bad grid.
+  explicit GlobalTravMap(const GlobalMapConfig& config, double min_variance = 1e-6);
+  explicit GlobalTravMap(const GridSpec& grid, double min_variance = 1e-6);
+
+  void absorb(CellIndex cell, const TravCell& result) noexcept override;
+  // One visit with an explicit (τ, σ²), for replays and tests.
+  void fuse(CellIndex cell, double tau, double variance) noexcept;
+
+  [[nodiscard]] bool contains(CellIndex g) const noexcept {
+    return g.x >= grid_.origin.x && g.x - grid_.origin.x < grid_.nx && g.y >= grid_.origin.y &&
+           g.y - grid_.origin.y < grid_.ny;
+  }
+  [[nodiscard]] const GlobalTravCell* find(CellIndex g) const noexcept {
+    return contains(g) ? &cells_[index(g)] : nullptr;
+  }
+  [[nodiscard]] const GridSpec& grid() const noexcept { return grid_; }
+  [[nodiscard]] std::span<const GlobalTravCell> cells() const noexcept { return cells_; }
+  [[nodiscard]] std::span<GlobalTravCell> mutable_cells() noexcept { return cells_; }
+  [[nodiscard]] std::uint64_t fused() const noexcept { return fused_; }
+  [[nodiscard]] std::uint64_t dropped_outside() const noexcept { return dropped_outside_; }
+  [[nodiscard]] std::uint64_t dropped_unknown() const noexcept { return dropped_unknown_; }
+  [[nodiscard]] std::uint64_t dropped_invalid() const noexcept { return dropped_invalid_; }
+
+ private:
+  [[nodiscard]] std::size_t index(CellIndex g) const noexcept {
+    return static_cast<std::size_t>(g.y - grid_.origin.y) * static_cast<std::size_t>(grid_.nx) +
+           static_cast<std::size_t>(g.x - grid_.origin.x);
+  }
+
+  GridSpec grid_;
+  double min_variance_;
+  std::vector<GlobalTravCell> cells_;
+  std::uint64_t fused_ = 0;
+  std::uint64_t dropped_outside_ = 0;
+  std::uint64_t dropped_unknown_ = 0;
+  std::uint64_t dropped_invalid_ = 0;
+};
+
+// Persistence in the map file family (core/terrain/map_file.hpp), kind kTraversability,
+// 24-byte records: tau f64, variance f64, visits u32, reserved u32.
+bool save_trav_map(const GlobalTravMap& map, ByteSink& sink) noexcept;
+
+struct TravMapLoad {
+  std::unique_ptr<GlobalTravMap> map;  // null on failure
+  std::string error;
+};
+TravMapLoad load_trav_map(ByteSource& source);
+
+}  // namespace terrastat

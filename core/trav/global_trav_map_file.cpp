@@ -1,0 +1,75 @@
+// Global traversability map <-> kTraversability map file (format in map_file.hpp).
+#include <array>
+#include <cmath>
+
+#include "core/common/le_bytes.hpp"
+#include "core/terrain/map_file.hpp"
+#include "core/trav/global_trav_map.hpp"
+
+namespace terrastat {
+namespace {
+
+constexpr std::uint32_t kTravRecordBytes = 24;
+
+std::array<std::byte, kTravRecordBytes> encode(const GlobalTravCell& c) noexcept {
+  std::array<std::byte, kTravRecordBytes> r{};
+  le::put<double>(r, 0, c.tau);
+  le::put<double>(r, 8, c.variance);
+  le::put<std::uint32_t>(r, 16, c.visits);
+  le::put<std::uint32_t>(r, 20, 0U);
+  return r;
+}
+
+// A record that passed the CRC is still refused if it would put NaN or an impossible
+// probability into the map.
+bool decode(std::span<const std::byte> r, GlobalTravCell& c) noexcept {
+  c.tau = le::get<double>(r, 0);
+  c.variance = le::get<double>(r, 8);
+  c.visits = le::get<std::uint32_t>(r, 16);
+  c.reserved = 0;
+  if (c.visits == 0) {
+    return c.tau == 0.0 && c.variance == 0.0;
+  }
+  return c.tau >= 0.0 && c.tau <= 1.0 && std::isfinite(c.variance) && c.variance > 0.0;
+}
+
+}  // namespace
+
+bool save_trav_map(const GlobalTravMap& map, ByteSink& sink) noexcept {
+  MapFileWriter w(sink, MapFileHeader{MapKind::kTraversability, kTravRecordBytes, map.grid()});
+  for (const GlobalTravCell& c : map.cells()) {
+    if (!w.put_record(encode(c))) {
+      return false;
+    }
+  }
+  return w.finish();
+}
+
+TravMapLoad load_trav_map(ByteSource& source) {
+  TravMapLoad out;
+  MapFileReader r(source, MapKind::kTraversability, kTravRecordBytes);
+  if (!r.open()) {
+    out.error = r.error();
+    return out;
+  }
+  auto map = std::make_unique<GlobalTravMap>(r.header().grid);
+  std::array<std::byte, kTravRecordBytes> rec{};
+  for (GlobalTravCell& c : map->mutable_cells()) {
+    if (!r.get_record(rec)) {
+      out.error = r.error();
+      return out;
+    }
+    if (!decode(rec, c)) {
+      out.error = "map file holds an invalid traversability record";
+      return out;
+    }
+  }
+  if (!r.finish()) {
+    out.error = r.error();
+    return out;
+  }
+  out.map = std::move(map);
+  return out;
+}
+
+}  // namespace terrastat
