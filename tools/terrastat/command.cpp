@@ -14,7 +14,8 @@ std::vector<Command>& registry() {
 bool register_command(const Command& command) {
   auto& all = registry();
   all.push_back(command);
-  std::sort(all.begin(), all.end(), [](const Command& a, const Command& b) { return a.name < b.name; });
+  std::sort(all.begin(), all.end(),
+            [](const Command& a, const Command& b) { return a.name < b.name; });
   return true;
 }
 

@@ -22,8 +22,8 @@ std::span<const Command> commands();
 
 }  // namespace terrastat::cli
 
-#define TERRASTAT_COMMAND(ident, summary, fn)                                   \
-  namespace {                                                                   \
-  [[maybe_unused]] const bool kRegistered_##ident =                            \
-      ::terrastat::cli::register_command({#ident, summary, fn});               \
+#define TERRASTAT_COMMAND(ident, summary, fn)                    \
+  namespace {                                                    \
+  [[maybe_unused]] const bool kRegistered_##ident =              \
+      ::terrastat::cli::register_command({#ident, summary, fn}); \
   }

@@ -1,0 +1,48 @@
+// terrastat render: a saved terrain map file -> elevation and σ PNGs.
+#include <cstdio>
+
+#include "core/terrain/map_file.hpp"
+#include "hal/storage/file_source.hpp"
+#include "tools/terrastat/args.hpp"
+#include "tools/terrastat/command.hpp"
+#include "tools/terrastat/map_images.hpp"
+
+namespace {
+
+int run_render(std::span<const std::string_view> argv) {
+  terrastat::cli::Args a(argv, {"--out", "--px"}, {"--help"});
+  if (a.flag("--help") || a.positional().size() != 1) {
+    std::puts(
+        "usage: terrastat render MAP.tstat --out PREFIX [--px PIXELS_PER_CELL]\n"
+        "Writes PREFIX-elevation.png (viridis, colour bar in metres, scale bar) and\n"
+        "PREFIX-sigma.png (cell standard deviation); unknown cells are grey.");
+    return a.flag("--help") ? 0 : 2;
+  }
+  const double px = a.number_or("--px", 3);
+  if (!a.ok() || px < 1 || px > 32) {
+    std::fprintf(stderr, "render: %s\n", a.ok() ? "--px must be 1..32" : a.error().c_str());
+    return 2;
+  }
+  const std::string& path = a.positional()[0];
+  terrastat::hal::FileSource src(path);
+  if (!src.is_open()) {
+    std::fprintf(stderr, "render: cannot open %s\n", path.c_str());
+    return 1;
+  }
+  const auto loaded = terrastat::load_terrain_map(src);
+  if (!loaded.map) {
+    std::fprintf(stderr, "render: %s: %s\n", path.c_str(), loaded.error.c_str());
+    return 1;
+  }
+  const auto err = terrastat::cli::write_terrain_images(*loaded.map, a.value_or("--out", "map"),
+                                                        static_cast<int>(px));
+  if (!err.empty()) {
+    std::fprintf(stderr, "render: %s\n", err.c_str());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+TERRASTAT_COMMAND(render, "render a saved terrain map file as PNG (elevation, sigma)", run_render)

@@ -1,0 +1,95 @@
+// terrastat replay: a point/pose sequence -> local map -> global terrain map, saved
+// atomically and rendered.
+#include <cstdio>
+#include <filesystem>
+
+#include "core/terrain/map_file.hpp"
+#include "hal/storage/atomic_file.hpp"
+#include "tools/sim/replay.hpp"
+#include "tools/terrastat/args.hpp"
+#include "tools/terrastat/command.hpp"
+#include "tools/terrastat/map_images.hpp"
+
+namespace {
+
+bool parse_weights(const std::string& s, terrastat::WeightMode& m) {
+  if (s == "inverse_variance") {
+    m = terrastat::WeightMode::kInverseVariance;
+  } else if (s == "paper_eq5") {
+    m = terrastat::WeightMode::kPaperEq5;
+  } else if (s == "uniform") {
+    m = terrastat::WeightMode::kUniform;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+void print_counts(const terrastat::sim::ReplayResult& r) {
+  const auto& c = r.counts;
+  std::printf(
+      "replay: %zu batches, %llu returns: %llu mapped, %llu out of range, %llu out of "
+      "band, %llu outside map, %llu invalid\n",
+      r.batches, static_cast<unsigned long long>(c.total()),
+      static_cast<unsigned long long>(c.accepted), static_cast<unsigned long long>(c.out_of_range),
+      static_cast<unsigned long long>(c.out_of_band),
+      static_cast<unsigned long long>(c.outside_map), static_cast<unsigned long long>(c.invalid));
+  std::size_t known = 0;
+  for (const auto& cell : r.global->cells()) {
+    known += cell.empty() ? 0U : 1U;
+  }
+  std::printf("replay: global map %d x %d cells, %zu known, %llu hand-overs\n", r.global->nx(),
+              r.global->ny(), known, static_cast<unsigned long long>(r.global->absorbed()));
+}
+
+int run_replay(std::span<const std::string_view> argv) {
+  terrastat::cli::Args a(argv, {"--out", "--weights", "--extent"}, {"--help"});
+  if (a.flag("--help") || a.positional().size() != 1) {
+    std::puts(
+        "usage: terrastat replay SEQUENCE.tsq --out DIR [--weights "
+        "inverse_variance|paper_eq5|uniform]\n"
+        "                        [--extent M]\n"
+        "Builds the terrain maps from a sequence; writes DIR/terrain.tstat (global map file)\n"
+        "and DIR/terrain-elevation.png, DIR/terrain-sigma.png.");
+    return a.flag("--help") ? 0 : 2;
+  }
+  terrastat::TerrainMapConfig local;
+  terrastat::GlobalMapConfig global;
+  global.extent_x_m = global.extent_y_m = a.number_or("--extent", 200.0);
+  const std::string out = a.value_or("--out", ".");
+  if (!a.ok() || !parse_weights(a.value_or("--weights", "inverse_variance"), local.weight.mode)) {
+    std::fprintf(stderr, "replay: %s\n", a.ok() ? "unknown --weights" : a.error().c_str());
+    return 2;
+  }
+  terrastat::sim::Sequence seq;
+  if (const auto err = terrastat::sim::read_sequence(a.positional()[0], seq); !err.empty()) {
+    std::fprintf(stderr, "replay: %s\n", err.c_str());
+    return 1;
+  }
+  global.center_x_m = seq.batches.empty() ? 0.0 : seq.batches.front().reported.x;
+  global.center_y_m = seq.batches.empty() ? 0.0 : seq.batches.front().reported.y;
+  if (const char* why = terrastat::check_config(global)) {
+    std::fprintf(stderr, "replay: %s\n", why);
+    return 2;
+  }
+  const auto r = terrastat::sim::replay(seq, local, global);
+  print_counts(r);
+  std::filesystem::create_directories(out);
+  terrastat::hal::AtomicFileSink sink(out + "/terrain.tstat");
+  if (!terrastat::save_terrain_map(*r.global, sink) || !sink.commit()) {
+    std::fprintf(stderr, "replay: saving the map failed: %s\n", sink.error().c_str());
+    return 1;
+  }
+  std::printf("replay: wrote %s/terrain.tstat\n", out.c_str());
+  const auto err = terrastat::cli::write_terrain_images(*r.global, out + "/terrain", 3);
+  if (!err.empty()) {
+    std::fprintf(stderr, "replay: %s\n", err.c_str());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+TERRASTAT_COMMAND(replay, "build terrain maps from a point/pose sequence and render them",
+                  run_replay)
