@@ -1,7 +1,7 @@
 file(GLOB TERRASTAT_INS_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_unit_test.cpp)
 file(GLOB TERRASTAT_INS_DATA_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_data_test.cpp)
 
-add_library(terrastat_ins_test_support STATIC census.cpp pcap_stream.cpp)
+add_library(terrastat_ins_test_support STATIC census.cpp pcap_stream.cpp sample_stream.cpp)
 terrastat_target(terrastat_ins_test_support)
 target_link_libraries(terrastat_ins_test_support PUBLIC terrastat_hal_ins PkgConfig::LIBPCAP)
 

@@ -1,0 +1,74 @@
+#include <catch2/catch.hpp>
+
+#include <limits>
+
+#include "hal/ins/time_base.hpp"
+
+namespace ins = terrastat::hal::ins;
+using terrastat::kNsPerMs;
+using terrastat::kNsPerS;
+using terrastat::TimeNs;
+
+TEST_CASE("GPS week and seconds to nanoseconds", "[ins]") {
+  CHECK(ins::gps_time_ns(0, 0.0) == 0);
+  CHECK(ins::gps_time_ns(1820, 160205.9) == 1820LL * 604800 * kNsPerS + 160205900LL * kNsPerMs);
+  CHECK(ins::gps_time_ns(1264, 144088.002284950) == 1264LL * 604800 * kNsPerS + 144088002284950LL);
+  CHECK_FALSE(ins::gps_time_ns(1820, 604800.0));
+  CHECK_FALSE(ins::gps_time_ns(1820, -1.0));
+  CHECK_FALSE(ins::gps_time_ns(1820, std::numeric_limits<double>::quiet_NaN()));
+}
+
+TEST_CASE("GPS-host mapping takes the least-delayed message", "[ins]") {
+  ins::GpsHostClock clock;
+  const TimeNs host0 = 5'000 * kNsPerS;  // host monotonic is unrelated to GPS time
+  const TimeNs gps0 = 1'300'000'000 * kNsPerS;
+  CHECK_FALSE(clock.gps_from_host(host0));
+  const TimeNs delays[] = {7, 3, 12, 4, 9};
+  for (int i = 0; i < 5; ++i) {
+    const TimeNs gps = gps0 + i * 50 * kNsPerMs;
+    clock.observe_message(gps, host0 + (gps - gps0) + delays[i] * kNsPerMs);
+  }
+  const TimeNs now = host0 + 250 * kNsPerMs;
+  REQUIRE(clock.offset(now));
+  CHECK(*clock.offset(now) == host0 - gps0 + 3 * kNsPerMs);
+  CHECK(*clock.gps_from_host(now) == gps0 + 247 * kNsPerMs);
+  CHECK(*clock.host_from_gps(gps0 + 247 * kNsPerMs) == now);
+  // A message claiming to be 2 s old is a bad stamp, not evidence.
+  clock.observe_message(gps0 + 300 * kNsPerMs - 2 * kNsPerS, host0 + 300 * kNsPerMs);
+  CHECK(clock.stats().rejected_latency == 1);
+  CHECK(*clock.offset(now) == host0 - gps0 + 3 * kNsPerMs);
+  // Silence for longer than max_age: no mapping rather than a stale one.
+  CHECK_FALSE(clock.gps_from_host(host0 + 10 * kNsPerS));
+}
+
+TEST_CASE("a PPS edge pins the mapping to the whole second", "[ins]") {
+  ins::GpsHostClock clock;
+  const TimeNs host0 = 77 * kNsPerS;
+  const TimeNs gps0 = 1'300'000'000 * kNsPerS + 400 * kNsPerMs;
+  clock.observe_message(gps0, host0 + 20 * kNsPerMs);  // 20 ms transport delay
+  // The edge of GPS second gps0 + 0.6 s happens at host0 + 600 ms + 1 ms (interrupt latency).
+  REQUIRE(clock.observe_pps(host0 + 601 * kNsPerMs));
+  CHECK(*clock.gps_from_host(host0 + 601 * kNsPerMs) == gps0 + 600 * kNsPerMs);
+  CHECK(clock.stats().pps_edges == 1);
+  ins::GpsHostClock empty;
+  CHECK_FALSE(empty.observe_pps(host0));
+  CHECK(empty.stats().pps_rejected == 1);
+}
+
+TEST_CASE("Velodyne top-of-hour stamps resolve within +-30 min of the reference", "[ins]") {
+  const int leap = 18;
+  // Reference: GPS time whose UTC reading is 10:00:05 on some day (hour index 400000).
+  const TimeNs hour = 3600 * kNsPerS;
+  const TimeNs utc_10h = 400'000 * hour;
+  const TimeNs ref = utc_10h + 5 * kNsPerS + leap * kNsPerS;
+  // A packet stamped 3599.9 s after the hour was sent at 09:59:59.9 UTC.
+  CHECK(*ins::resolve_top_of_hour(3'599'900'000U, ref, leap) ==
+        utc_10h - 100 * kNsPerMs + leap * kNsPerS);
+  // One stamped 4 s after the hour is 10:00:04.
+  CHECK(*ins::resolve_top_of_hour(4'000'000U, ref, leap) == utc_10h + 4 * kNsPerS + leap * kNsPerS);
+  // Reference just before the hour, stamp just after it.
+  const TimeNs ref2 = utc_10h - 2 * kNsPerS + leap * kNsPerS;
+  CHECK(*ins::resolve_top_of_hour(500'000U, ref2, leap) ==
+        utc_10h + 500 * kNsPerMs + leap * kNsPerS);
+  CHECK_FALSE(ins::resolve_top_of_hour(3'600'000'000U, ref, leap));
+}
