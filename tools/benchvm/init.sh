@@ -3,6 +3,7 @@
 # a chroot of the host root (9p, read-only) and prints one verdict line, then powers off:
 #   vcan0   CAN FD virtual bus (mtu 72)
 #   vcan1   CAN FD virtual bus behind a 1 kbit/s token bucket, so its queue fills (ENOBUFS)
+#   vcan2   classic CAN virtual bus (mtu 16)
 #   gpio-sim chip labelled terrastat-sim, lines named after the product's GPIO roles
 #   the second UART (ttyS1 / ttyAMA1), connected to the host by QEMU
 # Kernel command line: tsvm.cmd=HOST_PATH_OF_SCRIPT
@@ -33,6 +34,8 @@ for i in 0 1; do
   ip link add dev vcan$i type vcan && ip link set vcan$i mtu 72 && ip link set up vcan$i ||
     setup_fail "vcan$i"
 done
+ip link add dev vcan2 type vcan && ip link set vcan2 mtu 16 && ip link set up vcan2 ||
+  setup_fail "vcan2"
 
 mount -t configfs none /sys/kernel/config || setup_fail "configfs"
 sim=/sys/kernel/config/gpio-sim/terrastat

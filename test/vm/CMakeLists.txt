@@ -1,0 +1,37 @@
+# Tests that need a real kernel with SocketCAN, gpio-sim and a second 8250 UART. They are
+# built like every test but never run on the host: each ctest test boots the bench VM
+# (tools/benchvm/run.sh), runs one binary there against the guest kernel and takes its exit
+# code. The fixture test vm_image builds (or finds cached) the VM first. Label: vm.
+set(TERRASTAT_BENCHVM_DIR ${PROJECT_SOURCE_DIR}/tools/benchvm)
+if(CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_PROCESSOR MATCHES "aarch64|arm64")
+  set(TERRASTAT_BENCHVM_ARCH arm64)
+else()
+  set(TERRASTAT_BENCHVM_ARCH amd64)
+endif()
+
+add_library(terrastat_vm_support STATIC vm_support.cpp)
+terrastat_target(terrastat_vm_support)
+target_link_libraries(terrastat_vm_support PUBLIC terrastat_core)
+
+add_test(NAME vm_image COMMAND ${TERRASTAT_BENCHVM_DIR}/build.sh)
+set_tests_properties(vm_image PROPERTIES
+  LABELS vm FIXTURES_SETUP benchvm TIMEOUT 900
+  ENVIRONMENT "TERRASTAT_BENCHVM_ARCH=${TERRASTAT_BENCHVM_ARCH}")
+
+# terrastat_add_vm_test(<name> SOURCES ... LIBS ...)
+function(terrastat_add_vm_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES} ${PROJECT_SOURCE_DIR}/test/support/alloc_counter.cpp)
+  terrastat_target(${name})
+  target_link_libraries(${name} PRIVATE terrastat_catch_main terrastat_test_support
+                                        terrastat_vm_support ${T_LIBS})
+  add_test(NAME ${name} COMMAND ${TERRASTAT_BENCHVM_DIR}/run.sh --timeout 240 --
+                                $<TARGET_FILE:${name}> --use-colour no)
+  set_tests_properties(${name} PROPERTIES
+    LABELS vm FIXTURES_REQUIRED benchvm TIMEOUT 300
+    ENVIRONMENT "TERRASTAT_BENCHVM_ARCH=${TERRASTAT_BENCHVM_ARCH}")
+endfunction()
+
+terrastat_add_vm_test(vm_can_tests SOURCES vm_can_test.cpp LIBS terrastat_hal_can)
+terrastat_add_vm_test(vm_gpio_tests SOURCES vm_gpio_test.cpp LIBS terrastat_hal_gpio)
+terrastat_add_vm_test(vm_uart_tests SOURCES vm_uart_test.cpp)
