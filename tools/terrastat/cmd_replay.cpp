@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "config/config.hpp"
 #include "core/terrain/map_file.hpp"
 #include "hal/storage/atomic_file.hpp"
 #include "tools/sim/replay.hpp"
@@ -43,21 +44,33 @@ void print_counts(const terrastat::sim::ReplayResult& r) {
 }
 
 int run_replay(std::span<const std::string_view> argv) {
-  terrastat::cli::Args a(argv, {"--out", "--weights", "--extent"}, {"--help"});
+  terrastat::cli::Args a(argv, {"--out", "--weights", "--extent", "--config"}, {"--help"});
   if (a.flag("--help") || a.positional().size() != 1) {
     std::puts(
         "usage: terrastat replay SEQUENCE.tsq --out DIR [--weights "
         "inverse_variance|paper_eq5|uniform]\n"
-        "                        [--extent M]\n"
+        "                        [--extent M] [--config terrastat.toml]\n"
         "Builds the terrain maps from a sequence; writes DIR/terrain.tstat (global map file)\n"
         "and DIR/terrain-elevation.png, DIR/terrain-sigma.png.");
     return a.flag("--help") ? 0 : 2;
   }
   terrastat::TerrainMapConfig local;
   terrastat::GlobalMapConfig global;
-  global.extent_x_m = global.extent_y_m = a.number_or("--extent", 200.0);
+  if (const auto path = a.value("--config")) {
+    const auto cfg = terrastat::config::load_file(*path);
+    if (!cfg.error.empty()) {
+      std::fprintf(stderr, "replay: %s\n", cfg.error.c_str());
+      return 2;
+    }
+    local = cfg.config.terrain;
+    global = cfg.config.global;
+  }
+  if (a.value("--extent")) {
+    global.extent_x_m = global.extent_y_m = a.number_or("--extent", global.extent_x_m);
+  }
   const std::string out = a.value_or("--out", ".");
-  if (!a.ok() || !parse_weights(a.value_or("--weights", "inverse_variance"), local.weight.mode)) {
+  if (!a.ok() ||
+      (a.value("--weights") && !parse_weights(*a.value("--weights"), local.weight.mode))) {
     std::fprintf(stderr, "replay: %s\n", a.ok() ? "unknown --weights" : a.error().c_str());
     return 2;
   }

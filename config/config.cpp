@@ -1,0 +1,180 @@
+#include "config/config.hpp"
+
+#include <toml++/toml.h>
+
+#include <set>
+#include <sstream>
+#include <string_view>
+
+namespace terrastat::config {
+namespace {
+
+// Reads typed fields of one table, remembering the first problem.
+class Reader {
+ public:
+  Reader(const toml::table& root, std::string_view section, std::string& error)
+      : error_(error), section_(section) {
+    const toml::node* n = root.get(section);
+    table_ = n != nullptr ? n->as_table() : nullptr;
+    if (n != nullptr && table_ == nullptr) {
+      fail("is not a table");
+    }
+  }
+
+  template <class T>
+  void get(std::string_view key, T& out) {
+    seen_.insert(std::string(key));
+    if (table_ == nullptr || !error_.empty()) {
+      return;
+    }
+    const toml::node* n = table_->get(key);
+    if (n == nullptr) {
+      return;  // absent: the documented default stands
+    }
+    if constexpr (std::is_same_v<T, double>) {
+      if (auto v = n->value<double>()) {
+        out = *v;
+        return;
+      }
+    } else if constexpr (std::is_same_v<T, std::string>) {
+      if (auto v = n->value<std::string>()) {
+        out = *v;
+        return;
+      }
+    } else {
+      if (auto v = n->value<std::int64_t>(); v && *v >= INT32_MIN && *v <= INT32_MAX) {
+        out = static_cast<T>(*v);
+        return;
+      }
+    }
+    fail(std::string(key) + " has the wrong type or range");
+  }
+
+  // Any key this reader was not asked for is a typo or a stale option: refuse it.
+  void no_unknown_keys() {
+    if (table_ == nullptr || !error_.empty()) {
+      return;
+    }
+    for (const auto& [k, v] : *table_) {
+      if (seen_.count(std::string(k.str())) == 0) {
+        fail("unknown key '" + std::string(k.str()) + "'");
+        return;
+      }
+    }
+  }
+
+  void fail(const std::string& what) {
+    if (error_.empty()) {
+      // A stream rather than string concatenation: GCC 12 warns falsely (-Wrestrict, GCC
+      // bug 105651) on the inlined operator+ here.
+      std::ostringstream os;
+      os << '[' << section_ << "] " << what;
+      error_ = os.str();
+    }
+  }
+
+ private:
+  std::string& error_;
+  std::string_view section_;
+  const toml::table* table_ = nullptr;
+  std::set<std::string> seen_;
+};
+
+void read_terrain(const toml::table& root, TerrainMapConfig& t, std::string& err) {
+  Reader r(root, "terrain_map", err);
+  r.get("cells_x", t.cells_x);
+  r.get("cells_y", t.cells_y);
+  r.get("resolution_m", t.resolution_m);
+  r.get("block_cells", t.block_cells);
+  r.get("min_height_m", t.min_height_m);
+  r.get("max_height_m", t.max_height_m);
+  r.get("min_range_m", t.min_range_m);
+  r.get("max_range_m", t.max_range_m);
+  r.no_unknown_keys();
+}
+
+void read_weights(const toml::table& root, WeightParams& w, std::string& err) {
+  Reader r(root, "weights", err);
+  std::string mode = "inverse_variance";
+  r.get("mode", mode);
+  r.get("mount_sigma_rad", w.mount_sigma_rad);
+  r.get("timing_sigma_rad", w.timing_sigma_rad);
+  r.get("range_sigma_m", w.range_sigma_m);
+  r.get("position_sigma_m", w.position_sigma_m);
+  r.no_unknown_keys();
+  if (mode == "inverse_variance") {
+    w.mode = WeightMode::kInverseVariance;
+  } else if (mode == "paper_eq5") {
+    w.mode = WeightMode::kPaperEq5;
+  } else if (mode == "uniform") {
+    w.mode = WeightMode::kUniform;
+  } else {
+    r.fail("mode must be inverse_variance, paper_eq5 or uniform");
+  }
+}
+
+void read_global(const toml::table& root, GlobalMapConfig& g, std::string& err) {
+  Reader r(root, "global_map", err);
+  r.get("extent_x_m", g.extent_x_m);
+  r.get("extent_y_m", g.extent_y_m);
+  r.get("resolution_m", g.resolution_m);
+  r.no_unknown_keys();
+}
+
+LoadResult from_table(const toml::table& root) {
+  LoadResult out;
+  const std::set<std::string_view> sections = {"terrain_map", "weights", "global_map"};
+  for (const auto& [k, v] : root) {
+    if (sections.count(k.str()) == 0) {
+      out.error = "unknown section [" + std::string(k.str()) + "]";
+      return out;
+    }
+  }
+  read_terrain(root, out.config.terrain, out.error);
+  read_weights(root, out.config.terrain.weight, out.error);
+  read_global(root, out.config.global, out.error);
+  if (out.error.empty()) {
+    if (const char* why = check_config(out.config.terrain)) {
+      out.error = why;
+    } else if (const char* gwhy = check_config(out.config.global)) {
+      out.error = gwhy;
+    } else if (out.config.global.resolution_m != out.config.terrain.resolution_m) {
+      out.error = "global_map.resolution_m must equal terrain_map.resolution_m";
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+// Debian's toml++ is built with exceptions, so a syntax error arrives as toml::parse_error;
+// loading runs once at start-up, never on a periodic path.
+LoadResult load_string(const std::string& toml_text) {
+  try {
+    return from_table(toml::parse(toml_text));
+  } catch (const toml::parse_error& e) {
+    std::ostringstream os;
+    os << "syntax error at line " << e.source().begin.line << ": " << e.description();
+    LoadResult out;
+    out.error = os.str();
+    return out;
+  }
+}
+
+LoadResult load_file(const std::string& path) {
+  try {
+    auto r = from_table(toml::parse_file(path));
+    if (!r.error.empty()) {
+      r.error = path + ": " + r.error;
+    }
+    return r;
+  } catch (const toml::parse_error& e) {
+    std::ostringstream os;
+    os << path << ": " << e.description() << " (line " << e.source().begin.line << ")";
+    LoadResult out;
+    out.error = os.str();
+    return out;
+  }
+}
+
+}  // namespace terrastat::config

@@ -1,0 +1,25 @@
+#pragma once
+// terrastat.toml -> validated parameter structs. Loading happens once at start-up; any
+// unknown key, wrong type or out-of-range value is reported with its key path and the
+// whole configuration is refused (the executive then does not start).
+#include <string>
+
+#include "core/terrain/global_terrain_map.hpp"
+#include "core/terrain/terrain_map.hpp"
+
+namespace terrastat::config {
+
+struct Config {
+  TerrainMapConfig terrain;
+  GlobalMapConfig global;
+};
+
+struct LoadResult {
+  Config config;
+  std::string error;  // empty when config is valid
+};
+
+LoadResult load_file(const std::string& path);
+LoadResult load_string(const std::string& toml_text);
+
+}  // namespace terrastat::config
