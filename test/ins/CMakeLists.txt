@@ -1,9 +1,11 @@
 file(GLOB TERRASTAT_INS_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_unit_test.cpp)
 file(GLOB TERRASTAT_INS_DATA_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_data_test.cpp)
 
-add_library(terrastat_ins_test_support STATIC census.cpp pcap_stream.cpp sample_stream.cpp)
+add_library(terrastat_ins_test_support STATIC census.cpp pcap_stream.cpp sample_stream.cpp
+            serial_feed.cpp)
 terrastat_target(terrastat_ins_test_support)
-target_link_libraries(terrastat_ins_test_support PUBLIC terrastat_hal_ins PkgConfig::LIBPCAP)
+target_link_libraries(terrastat_ins_test_support PUBLIC terrastat_hal_ins terrastat_hal_serial
+                      PkgConfig::LIBPCAP)
 
 terrastat_add_test(ins_tests SOURCES ${TERRASTAT_INS_UNIT_TESTS}
                    LIBS terrastat_ins_test_support terrastat_hal_ins LABELS ins)
