@@ -144,7 +144,6 @@ DecodeResult PacketDecoder::decode(std::span<const std::uint8_t> packet, TimeNs 
   (void)compute_rate(p, rate);
   prepare_patterns(rate);
   std::size_t n = 0;
-  result.boundary = kMaxPointsPerPacket + 1;
   for (std::size_t b = 0; b < kBlocksPerPacket; ++b) {
     const std::uint8_t* block = p + b * kBlockSize;
     const std::uint16_t az = load_le16(block + 2);
@@ -156,14 +155,15 @@ DecodeResult PacketDecoder::decode(std::span<const std::uint8_t> packet, TimeNs 
       ++counters_.azimuth_out_of_range;
       continue;
     }
-    if (sector_changed(az) && result.boundary > kMaxPointsPerPacket) {
+    if (sector_changed(az) && !result.has_boundary) {
+      result.has_boundary = true;
       result.boundary = n;
     }
     n = decode_block(p, b, packet_time_ns, out, n);
   }
   ++counters_.packets;
   result.count = n;
-  result.boundary = std::min(result.boundary, n);
+  result.boundary = result.has_boundary ? result.boundary : n;
   result.accepted = true;
   return result;
 }

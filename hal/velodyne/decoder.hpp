@@ -44,7 +44,9 @@ struct DecodeCounters {
 
 struct DecodeResult {
   std::size_t count = 0;  // points written
-  // Index of the first point of a new revolution/sector in this packet, or count if none.
+  // A new revolution/sector starts in this packet, at point index `boundary` (<= count;
+  // == count when the returns after it were all dropped).
+  bool has_boundary = false;
   std::size_t boundary = 0;
   bool accepted = false;  // false when the whole packet was dropped
 };

@@ -38,7 +38,7 @@ Frames decode_frames(const std::vector<CapturedPacket>& packets,
     const TimeNs t = static_cast<TimeNs>(data_packet_toh_us(p.payload)) * kNsPerUs;
     const DecodeResult r = decoder.decode(p.payload, t, buf);
     for (std::size_t i = 0; i < r.count; ++i) {
-      if (i == r.boundary && !f.frames.back().empty())
+      if (r.has_boundary && i == r.boundary && !f.frames.back().empty())
         f.frames.emplace_back();
       f.frames.back().push_back(buf[i]);
     }

@@ -1,0 +1,76 @@
+// Position packet, $GPRMC and the top-of-hour rule, against hand-computed values.
+#include <catch2/catch.hpp>
+
+#include "hal/velodyne/encoder.hpp"
+#include "hal/velodyne/position_packet.hpp"
+
+using namespace terrastat;
+using namespace terrastat::hal::velodyne;
+
+namespace {
+constexpr TimeNs kHour = 3600 * kNsPerS;
+}
+
+TEST_CASE("GPRMC sentences give UTC, position and validity", "[velodyne]") {
+  NmeaError e{};
+  // 2016-01-21 = 16821 days after 1970-01-01.
+  // Checksum 0x44 = XOR of the characters between '$' and '*' (computed independently).
+  const auto nock =
+      parse_gprmc("$GPRMC,101530.50,A,3649.7500,N,00224.4500,W,000.0,045.0,210116,,,A*44", &e);
+  REQUIRE(nock);
+  CHECK(nock->valid);
+  CHECK(nock->utc_ns == ((16821LL * 24 + 10) * 3600 + 15 * 60 + 30) * kNsPerS + 500 * kNsPerMs);
+  CHECK(nock->latitude_deg == Approx(36.0 + 49.75 / 60.0));
+  CHECK(nock->longitude_deg == Approx(-(2.0 + 24.45 / 60.0)));
+  CHECK(nock->course_deg == Approx(45.0));
+  CHECK_FALSE(parse_gprmc("$GPGGA,101530,3649.75,N", &e));
+  CHECK(e == NmeaError::kNotRmc);
+  CHECK_FALSE(parse_gprmc("$GPRMC,101530.50,A,3649.7500,N,00224.4500,W,0,0,210116,,,A*00", &e));
+  CHECK(e == NmeaError::kBadChecksum);
+  CHECK_FALSE(parse_gprmc("$GPRMC,251530.50,A,3649.7500,N,00224.4500,W,0,0,210116", &e));
+  CHECK(e == NmeaError::kMalformed);
+}
+
+TEST_CASE("make_gprmc writes sentences that parse back", "[velodyne]") {
+  std::array<char, 100> buf{};
+  const TimeNs t = ((16821LL * 24 + 23) * 3600 + 59 * 60 + 59) * kNsPerS + 250 * kNsPerMs;
+  const std::string_view s = make_gprmc(t, -33.5, 151.25, true, buf);
+  NmeaError e{};
+  const auto r = parse_gprmc(s, &e);
+  REQUIRE(r);
+  CHECK(r->utc_ns == t);
+  CHECK(r->latitude_deg == Approx(-33.5).margin(1e-6));
+  CHECK(r->longitude_deg == Approx(151.25).margin(1e-6));
+}
+
+TEST_CASE("position packets round-trip and reject malformed fields", "[velodyne]") {
+  const TimeNs t = 5 * kHour + 1234 * kNsPerS + 567'000;
+  auto bytes = encode_position_packet(t, PpsStatus::kLocked, "$GPRMC,x");
+  PositionError e{};
+  const auto p = parse_position_packet(bytes, &e);
+  REQUIRE(p);
+  CHECK(p->toh_us == 1'234'000'567U);
+  CHECK(p->pps == PpsStatus::kLocked);
+  CHECK(p->sentence() == "$GPRMC,x");
+  bytes[kPosPpsOffset] = 7;
+  CHECK_FALSE(parse_position_packet(bytes, &e));
+  CHECK(e == PositionError::kBadPps);
+  CHECK_FALSE(parse_position_packet(std::span<const std::uint8_t>(bytes).first(511), &e));
+  CHECK(e == PositionError::kWrongSize);
+  store_le32(bytes.data() + kPosStampOffset, 3'600'000'000U);
+  bytes[kPosPpsOffset] = 0;
+  CHECK_FALSE(parse_position_packet(bytes, &e));
+  CHECK(e == PositionError::kStampOutOfRange);
+}
+
+TEST_CASE("top of hour resolves to within half an hour of the reference", "[velodyne]") {
+  const TimeNs ref = 100 * kHour + 10 * kNsPerS;  // 10 s past an hour
+  CHECK(resolve_top_of_hour(5'000'000U, ref) == 100 * kHour + 5 * kNsPerS);
+  // A stamp of 59:50 with the reference at 00:10 belongs to the previous hour.
+  CHECK(resolve_top_of_hour(3'590'000'000U, ref) == 100 * kHour - 10 * kNsPerS);
+  // Reference at 59:55, stamp 00:03: next hour.
+  CHECK(resolve_top_of_hour(3'000'000U, 101 * kHour - 5 * kNsPerS) == 101 * kHour + 3 * kNsPerS);
+  // Exactly 1800 s away stays in the reference's hour.
+  CHECK(resolve_top_of_hour(1'810'000'000U, ref) == 100 * kHour + 1810 * kNsPerS);
+  CHECK(resolve_top_of_hour(1'811'000'000U, ref) == 99 * kHour + 1811 * kNsPerS);
+}
