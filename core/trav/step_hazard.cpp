@@ -6,23 +6,6 @@
 
 namespace terrastat {
 
-CoarseCell derive_coarse(const CellStats& pooled, const TravConfig& config) noexcept {
-  CoarseCell c;
-  c.returns = pooled.n;
-  if (pooled.n == 0 || pooled.n < config.min_returns || !(pooled.sw > 0.0)) {
-    return c;
-  }
-  c.mean = pooled.mean();
-  double v = pooled.variance();
-  if (config.floor_from_sw) {
-    const double mean_var = 1.0 / pooled.sw;
-    v = v > mean_var ? v : mean_var;
-  }
-  c.sigma2 = v > config.min_sigma2_m2 ? v : config.min_sigma2_m2;
-  c.valid = std::isfinite(c.mean) && std::isfinite(c.sigma2);
-  return c;
-}
-
 namespace {
 
 struct Choice {

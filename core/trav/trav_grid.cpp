@@ -62,18 +62,13 @@ void TravGrid::follow(const RingWindow& blocks, TravSink* sink, TravUpdateStats&
   });
 }
 
-void TravGrid::pool(const TerrainMap& map, CellIndex block) noexcept {
+// The fine window's origin is the block window's times block_cells (they scroll in
+// lockstep), so local block (lx, ly) starts at local fine cell (lx, ly) * block_cells.
+void TravGrid::pool_local(const TerrainMap& map, std::int32_t lx, std::int32_t ly) noexcept {
   const RingWindow& fine = map.window();
-  const std::span<const CellStats> slots = map.slots();
-  CellStats sum;
-  const std::int32_t x0 = block.x * block_cells_;
-  const std::int32_t y0 = block.y * block_cells_;
-  for (std::int32_t j = 0; j < block_cells_; ++j) {
-    for (std::int32_t i = 0; i < block_cells_; ++i) {
-      sum.merge(slots[fine.slot(CellIndex{x0 + i, y0 + j})]);
-    }
-  }
-  coarse_[layer_.window().slot(block)] = derive_coarse(sum, config_);
+  const std::size_t first = fine.slot_local(lx * block_cells_, ly * block_cells_);
+  coarse_[layer_.window().slot_local(lx, ly)] =
+      pool_block(&map.slots()[first], static_cast<std::size_t>(fine.nx()), block_cells_, config_);
 }
 
 // By the ring rule alone, so it also holds for a cell of the window being scrolled to.
@@ -99,17 +94,17 @@ void TravGrid::mark_with_neighbours(CellIndex block) noexcept {
   }
 }
 
-void TravGrid::compute(CellIndex block) noexcept {
+void TravGrid::compute_local(std::int32_t lx, std::int32_t ly) noexcept {
   const RingWindow& w = layer_.window();
-  std::array<const CoarseCell*, 4> nbrs{};
-  for (std::size_t k = 0; k < kSteps.size(); ++k) {
-    const CellIndex n{block.x + kSteps[k].x, block.y + kSteps[k].y};
-    if (w.contains(n)) {
-      const CoarseCell& c = coarse_[w.slot(n)];
-      nbrs[k] = c.valid ? &c : nullptr;
-    }
-  }
-  const std::size_t s = w.slot(block);
+  const auto valid = [&](std::int32_t x, std::int32_t y) -> const CoarseCell* {
+    const CoarseCell& c = coarse_[w.slot_local(x, y)];
+    return c.valid ? &c : nullptr;
+  };
+  // Same order as kSteps: east, west, north, south.
+  const std::array<const CoarseCell*, 4> nbrs{
+      lx + 1 < w.nx() ? valid(lx + 1, ly) : nullptr, lx > 0 ? valid(lx - 1, ly) : nullptr,
+      ly + 1 < w.ny() ? valid(lx, ly + 1) : nullptr, ly > 0 ? valid(lx, ly - 1) : nullptr};
+  const std::size_t s = w.slot_local(lx, ly);
   layer_.mutable_slots()[s] = step_hazard(coarse_[s], nbrs, config_);
 }
 
@@ -119,15 +114,16 @@ TravUpdateStats TravGrid::update(TerrainMap& map, TravSink* sink) noexcept {
     return st;
   }
   follow(map.block_window(), sink, st);
+  const CellIndex o = layer_.window().origin();
   map.drain_changed_blocks([&](CellIndex block) {
-    pool(map, block);
+    pool_local(map, block.x - o.x, block.y - o.y);
     mark_with_neighbours(block);
     ++st.blocks_changed;
   });
   for (std::size_t k = 0; k < dirty_count_; ++k) {
     const CellIndex b = dirty_list_[k];
     dirty_[layer_.window().slot(b)] = 0;
-    compute(b);
+    compute_local(b.x - o.x, b.y - o.y);
   }
   st.cells_computed = dirty_count_;
   dirty_count_ = 0;
@@ -141,16 +137,15 @@ TravUpdateStats TravGrid::recompute_all(const TerrainMap& map, TravSink* sink) n
   }
   follow(map.block_window(), sink, st);
   const RingWindow& w = layer_.window();
-  const CellIndex o = w.origin();
   for (std::int32_t ly = 0; ly < w.ny(); ++ly) {
     for (std::int32_t lx = 0; lx < w.nx(); ++lx) {
-      pool(map, CellIndex{o.x + lx, o.y + ly});
+      pool_local(map, lx, ly);
     }
   }
   st.blocks_changed = w.cell_count();
   for (std::int32_t ly = 0; ly < w.ny(); ++ly) {
     for (std::int32_t lx = 0; lx < w.nx(); ++lx) {
-      compute(CellIndex{o.x + lx, o.y + ly});
+      compute_local(lx, ly);
     }
   }
   st.cells_computed = w.cell_count();

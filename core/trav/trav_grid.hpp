@@ -45,10 +45,10 @@ class TravGrid {
  private:
   bool matches(const TerrainMap& map) noexcept;
   void follow(const RingWindow& blocks, TravSink* sink, TravUpdateStats& st) noexcept;
-  void pool(const TerrainMap& map, CellIndex block) noexcept;
+  void pool_local(const TerrainMap& map, std::int32_t lx, std::int32_t ly) noexcept;
   void mark(CellIndex block) noexcept;
   void mark_with_neighbours(CellIndex block) noexcept;
-  void compute(CellIndex block) noexcept;
+  void compute_local(std::int32_t lx, std::int32_t ly) noexcept;
 
   TravConfig config_;
   TravLayer layer_;

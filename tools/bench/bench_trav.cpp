@@ -76,8 +76,11 @@ int main() {
     changed.push_back(static_cast<double>(st.blocks_changed));
   }
   std::printf("trav_full_update_median: %.4f ms\n", median(full));
+  // The VM is shared: the minimum is the closest to an unloaded core.
+  std::printf("trav_full_update_min: %.4f ms\n", *std::min_element(full.begin(), full.end()));
   std::printf("trav_full_update_max: %.4f ms\n", *std::max_element(full.begin(), full.end()));
   std::printf("trav_incremental_update_median: %.4f ms\n", median(inc));
+  std::printf("trav_incremental_update_min: %.4f ms\n", *std::min_element(inc.begin(), inc.end()));
   std::printf("trav_incremental_update_max: %.4f ms\n", *std::max_element(inc.begin(), inc.end()));
   std::printf("trav_incremental_changed_blocks_median: %.0f blocks\n", median(changed));
   return 0;
