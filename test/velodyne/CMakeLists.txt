@@ -1,8 +1,12 @@
+# Velodyne HAL tests. velodyne_test: closed forms, synthetic packets, loopback UDP.
+# velodyne_data_test: the real captures and the other decoders' expectations (label data).
 terrastat_add_test(velodyne_data_test DATA
-  SOURCES veloview_test.cpp nebula_test.cpp nebula_vlp32_test.cpp calibration_data_test.cpp mrpt_test.cpp capture_support.cpp
-  LIBS terrastat_hal_velodyne
+  SOURCES veloview_test.cpp nebula_test.cpp nebula_vlp32_test.cpp calibration_data_test.cpp
+          mrpt_test.cpp replay_test.cpp capture_support.cpp
+  LIBS terrastat_hal_velodyne Threads::Threads
   LABELS velodyne)
 terrastat_add_test(velodyne_test
   SOURCES decoder_test.cpp encoder_roundtrip_test.cpp position_test.cpp assembler_test.cpp
+          receiver_test.cpp
   LIBS terrastat_hal_velodyne
   LABELS velodyne)

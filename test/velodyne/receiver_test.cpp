@@ -1,0 +1,123 @@
+// The UDP receiver over loopback: exact-size packets from the configured source pass with
+// a kernel timestamp; wrong size, wrong source port and wrong address are counted and
+// dropped; poll() never blocks and allocates nothing.
+#include <catch2/catch.hpp>
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <ctime>
+#include <thread>
+#include <vector>
+
+#include "hal/velodyne/encoder.hpp"
+#include "hal/velodyne/udp_receiver.hpp"
+#include "test/support/alloc_counter.hpp"
+
+namespace {
+
+using namespace terrastat;
+using namespace terrastat::hal::velodyne;
+
+constexpr std::uint32_t kLoopback = 0x7F000001;
+
+struct Sender {
+  int fd;
+  std::uint16_t port;
+  Sender() : fd(::socket(AF_INET, SOCK_DGRAM, 0)), port(0) {
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(kLoopback);
+    REQUIRE(::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0);
+    socklen_t len = sizeof a;
+    ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
+    port = ntohs(a.sin_port);
+  }
+  ~Sender() { ::close(fd); }
+  void send(std::uint16_t to, const void* data, std::size_t n) const {
+    sockaddr_in d{};
+    d.sin_family = AF_INET;
+    d.sin_port = htons(to);
+    d.sin_addr.s_addr = htonl(kLoopback);
+    REQUIRE(::sendto(fd, data, n, 0, reinterpret_cast<sockaddr*>(&d), sizeof d) ==
+            static_cast<ssize_t>(n));
+  }
+};
+
+struct Recorder final : PacketHandler {
+  std::vector<TimeNs> data_times;
+  std::size_t positions = 0;
+  std::uint8_t first_byte = 0;
+  void on_data(std::span<const std::uint8_t> p, TimeNs t) noexcept override {
+    first_byte = p[0];
+    data_times.push_back(t);
+  }
+  void on_position(std::span<const std::uint8_t>, TimeNs) noexcept override { ++positions; }
+};
+
+TimeNs realtime_ns() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<TimeNs>(ts.tv_sec) * kNsPerS + ts.tv_nsec;
+}
+
+}  // namespace
+
+TEST_CASE("loopback receiver filters by source and size and stamps in the kernel", "[velodyne]") {
+  Sender sensor;
+  Sender intruder;
+  ReceiverConfig cfg;
+  cfg.bind_ip = kLoopback;
+  cfg.data_port = 0;
+  cfg.position_port = 0;
+  cfg.sensor_ip = kLoopback;
+  cfg.sensor_data_src_port = sensor.port;
+  cfg.receive_buffer_bytes = 1 << 20;
+  cfg.batch = 8;
+  UdpReceiver rx;
+  std::string error;
+  REQUIRE(rx.open(cfg, &error));
+  CHECK(rx.effective_receive_buffer() >= (1 << 20));
+  Recorder rec;
+  rec.data_times.reserve(64);
+  {
+    test::AllocationScope scope;
+    CHECK(rx.poll(rec) == 0);  // nothing there: returns at once
+    CHECK(scope.count() == 0);
+  }
+  std::array<std::uint8_t, 1300> bytes{};
+  bytes[0] = 0xFF;
+  const TimeNs before = realtime_ns();
+  for (int i = 0; i < 20; ++i)
+    sensor.send(rx.bound_data_port(), bytes.data(), kDataPacketSize);
+  sensor.send(rx.bound_data_port(), bytes.data(), kDataPacketSize - 1);
+  sensor.send(rx.bound_data_port(), bytes.data(), kDataPacketSize + 1);
+  intruder.send(rx.bound_data_port(), bytes.data(), kDataPacketSize);
+  const auto pos = encode_position_packet(0, PpsStatus::kLocked, "");
+  sensor.send(rx.bound_position_port(), pos.data(), pos.size());
+  sensor.send(rx.bound_position_port(), pos.data(), 100);
+  const TimeNs after = realtime_ns();
+  test::AllocationScope scope;
+  for (int tries = 0; tries < 200 && rx.counters().datagrams < 25; ++tries) {
+    (void)rx.poll(rec);
+    if (rx.counters().datagrams < 25)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  CHECK(scope.count() == 0);
+  const ReceiverCounters& c = rx.counters();
+  CHECK(c.datagrams == 25);
+  CHECK(c.data_accepted == 20);
+  CHECK(c.position_accepted == 1);
+  CHECK(c.wrong_size == 3);
+  CHECK(c.wrong_source == 1);
+  CHECK(c.missing_timestamp == 0);
+  CHECK(rec.first_byte == 0xFF);
+  REQUIRE(rec.data_times.size() == 20);
+  for (TimeNs t : rec.data_times) {
+    CHECK(t >= before);
+    CHECK(t <= after);
+  }
+}
