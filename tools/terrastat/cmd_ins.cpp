@@ -232,7 +232,7 @@ int run_ins(std::span<const std::string_view> args) {
       return 1;
     }
     std::fputs(
-        "t_gps_s,x_east_m,y_north_m,z_up_m,roll_rad,pitch_rad,yaw_rad,sigma_east_m,"
+        "t_gps_ns,x_east_m,y_north_m,z_up_m,roll_rad,pitch_rad,yaw_rad,sigma_east_m,"
         "sigma_north_m,sigma_up_m,sigma_roll_rad,sigma_pitch_rad,sigma_yaw_rad\n",
         csv);
   }
