@@ -18,6 +18,7 @@ set(TERRASTAT_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data"
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_SOURCE_DIR}/toolchains/cmake")
 include(TerrastatWarnings)
+include(TerrastatCpuLevel)
 include(TerrastatDependencies)
 
 # Layers, lowest first; each may depend only on the ones listed before it.

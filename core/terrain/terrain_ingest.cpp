@@ -5,82 +5,121 @@
 #include <algorithm>
 #include <cmath>
 
+#include <cstring>
+
+#include "core/terrain/locate_simd.hpp"
 #include "core/terrain/rotation.hpp"
 #include "core/terrain/terrain_map.hpp"
 
 namespace terrastat {
 
 namespace {
-// Returns are processed in chunks: the first pass transforms, gates and locates each return
-// and prefetches its cell; the second accumulates. The map (2.9 MB by default) lives in L3,
-// so the first pass puts a chunk's worth of cache misses in flight at once instead of the
-// handful that out-of-order execution overlaps in a single fused loop.
+// Returns are processed in chunks: the first pass locates four returns at a time (SIMD,
+// locate_simd.hpp) and prefetches their cells; the second accumulates, in double. The map
+// (2.9 MB by default) lives in L3, so a chunk's worth of misses is in flight at once.
 constexpr std::size_t kChunk = 64;
 
+using detail::v4f;
+using detail::v4i;
+
+// Accepted returns of a chunk, compacted (no branch per return: every lane is written and
+// the count advances only for accepted ones).
 struct Located {
-  std::size_t slot[kChunk];
-  std::size_t block[kChunk];
-  double z[kChunk];
-  double w[kChunk];
-  std::size_t n = 0;
+  std::int32_t slot[kChunk];
+  std::int32_t block[kChunk];
+  float dz[kChunk];
+  float r2[kChunk];
 };
+
+detail::LocateParams locate_params(const RigidTransform& tf, const TerrainMapConfig& c,
+                                   const RingWindow& w, const RingWindow& blocks,
+                                   std::int32_t shift, double vehicle_z) {
+  detail::LocateParams k{};
+  for (std::size_t i = 0; i < 9; ++i) {
+    k.r[i] = static_cast<float>(tf.r[i]);
+  }
+  k.x0 = static_cast<float>(tf.t[0] - static_cast<double>(w.origin().x) * c.resolution_m);
+  k.y0 = static_cast<float>(tf.t[1] - static_cast<double>(w.origin().y) * c.resolution_m);
+  k.inv_res = static_cast<float>(1.0 / c.resolution_m);
+  k.nx = static_cast<float>(w.nx());
+  k.ny = static_cast<float>(w.ny());
+  k.r2_min = static_cast<float>(c.min_range_m * c.min_range_m);
+  k.r2_max = static_cast<float>(c.max_range_m * c.max_range_m);
+  k.dz_lo = static_cast<float>(vehicle_z + c.min_height_m - tf.t[2]);
+  k.dz_hi = static_cast<float>(vehicle_z + c.max_height_m - tf.t[2]);
+  k.nxi = w.nx();
+  k.nyi = w.ny();
+  const CellIndex so = w.slot_xy(0, 0);
+  k.slot_x0 = so.x;
+  k.slot_y0 = so.y;
+  k.block_shift = shift;
+  k.blocks_x = blocks.nx();
+  return k;
+}
+
+// Total of per-lane counters (each lane counted its true masks by subtracting -1).
+std::uint64_t lanes(v4i c) { return static_cast<std::uint64_t>(c[0] + c[1] + c[2] + c[3]); }
+
 }  // namespace
 
 IngestCounts TerrainMap::ingest_with(std::span<const LidarPoint> points, const RigidTransform& tf,
                                      const WeightTerms& wt, double vehicle_z) noexcept {
-  IngestCounts c;
-  const double inv_res = 1.0 / config_.resolution_m;
-  const CellIndex o = window_.origin();
-  const double x0 = static_cast<double>(o.x) * config_.resolution_m;
-  const double y0 = static_cast<double>(o.y) * config_.resolution_m;
-  const double nxd = window_.nx();
-  const double nyd = window_.ny();
-  const double r2_min = config_.min_range_m * config_.min_range_m;
-  const double r2_max = config_.max_range_m * config_.max_range_m;
-  const double z_lo = vehicle_z + config_.min_height_m;
-  const double z_hi = vehicle_z + config_.max_height_m;
+  const detail::LocateParams k =
+      locate_params(tf, config_, window_, blocks_, block_shift_, vehicle_z);
+  const double tz = tf.t[2];
+  const WeightTerms w_terms = wt;
+  CellStats* const cells = cells_.data();
+  std::uint8_t* const changed = changed_.data();
+  v4i n_invalid{}, n_range{}, n_band{}, n_ok{};
+  std::uint64_t n_total = 0;
   Located loc;
-  for (std::size_t begin = 0; begin < points.size(); begin += kChunk) {
-    const std::size_t end = std::min(points.size(), begin + kChunk);
-    loc.n = 0;
-    for (std::size_t i = begin; i < end; ++i) {
-      const LidarPoint& p = points[i];
-      const double px = p.x, py = p.y, pz = p.z;
-      const double r2 = px * px + py * py + pz * pz;
-      if (!(r2 >= r2_min && r2 <= r2_max)) {
-        // NaN compares false both ways: tell a broken return from a gated one.
-        ++(std::isfinite(r2) ? c.out_of_range : c.invalid);
-        continue;
+  const LidarPoint* p = points.data();
+  std::size_t left = points.size();
+  while (left > 0) {
+    const std::size_t chunk = std::min(left, kChunk);
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < chunk; i += 4) {
+      v4f x, y, z;
+      v4i live = detail::splat_i(-1);
+      if (chunk - i >= 4) {
+        detail::load_quad(p + i, x, y, z);
+      } else {
+        LidarPoint tail[4] = {};
+        const std::size_t m = chunk - i;
+        std::memcpy(tail, p + i, m * sizeof(LidarPoint));
+        detail::load_quad(tail, x, y, z);
+        live = v4i{-1, m > 1 ? -1 : 0, m > 2 ? -1 : 0, 0};  // m is 1..3
       }
-      const double mx = tf.r[0] * px + tf.r[1] * py + tf.r[2] * pz + tf.t[0];
-      const double my = tf.r[3] * px + tf.r[4] * py + tf.r[5] * pz + tf.t[1];
-      const double mz = tf.r[6] * px + tf.r[7] * py + tf.r[8] * pz + tf.t[2];
-      if (!(mz >= z_lo && mz <= z_hi)) {
-        ++c.out_of_band;
-        continue;
+      detail::LocatedQuad q = detail::locate_quad(k, x, y, z);
+      q.ok &= live;
+      n_invalid -= q.invalid & live;
+      n_range -= q.out_of_range & live;
+      n_band -= q.out_of_band & live;
+      n_ok -= q.ok;
+      for (int lane = 0; lane < 4; ++lane) {
+        __builtin_prefetch(cells + q.slot[lane], 1);
+        loc.slot[n] = q.slot[lane];
+        loc.block[n] = q.block[lane];
+        loc.dz[n] = q.dz[lane];
+        loc.r2[n] = q.r2[lane];
+        n += static_cast<std::size_t>(q.ok[lane] & 1);
       }
-      const double lx = (mx - x0) * inv_res;
-      const double ly = (my - y0) * inv_res;
-      if (!(lx >= 0.0 && lx < nxd && ly >= 0.0 && ly < nyd)) {
-        ++c.outside_map;
-        continue;
-      }
-      const CellIndex sxy =
-          window_.slot_xy(static_cast<std::int32_t>(lx), static_cast<std::int32_t>(ly));
-      const std::size_t slot = window_.slot_of_xy(sxy);
-      __builtin_prefetch(&cells_[slot], 1);
-      loc.slot[loc.n] = slot;
-      loc.block[loc.n] = block_slot(sxy);
-      loc.z[loc.n] = mz;
-      loc.w[loc.n] = point_weight(wt, r2);
-      ++loc.n;
     }
-    for (std::size_t k = 0; k < loc.n; ++k) {
-      cells_[loc.slot[k]].add(loc.z[k], loc.w[k]);
-      changed_[loc.block[k]] = 1;
+    for (std::size_t j = 0; j < n; ++j) {
+      cells[loc.slot[j]].add(tz + static_cast<double>(loc.dz[j]),
+                             point_weight(w_terms, static_cast<double>(loc.r2[j])));
+      changed[loc.block[j]] = 1;
     }
-    c.accepted += loc.n;
+    n_total += chunk;
+    p += chunk;
+    left -= chunk;
   }
+  IngestCounts c;
+  c.accepted = lanes(n_ok);
+  c.invalid = lanes(n_invalid);
+  c.out_of_range = lanes(n_range);
+  c.out_of_band = lanes(n_band);
+  c.outside_map = n_total - c.accepted - c.invalid - c.out_of_range - c.out_of_band;
   totals_ += c;
   return c;
 }

@@ -59,10 +59,18 @@ TEST_CASE("a return lands where the composed pose and extrinsic put it", "[inges
     one.scroll_to(pose.x, pose.y, nullptr);
     const auto c = one.ingest(std::span(&p, 1), pose, ext);
     REQUIRE(c.accepted == 1);
+    // The locating pass rotates in float (locate_simd.hpp): for |p| <= 22 m the error is a
+    // few float ulps of 22 m, well under 2e-5 m. Returns that close to a cell border may
+    // legitimately land on either side, so those are not checked for their cell.
+    const double fx = m.x() / cfg.resolution_m, fy = m.y() / cfg.resolution_m;
+    if (std::fabs(fx - std::round(fx)) * cfg.resolution_m < 1e-4 ||
+        std::fabs(fy - std::round(fy)) * cfg.resolution_m < 1e-4) {
+      continue;
+    }
     const auto* cell = one.find(one.cell_of(m.x(), m.y()));
     REQUIRE(cell != nullptr);
     CHECK(cell->n == 1);
-    CHECK(cell->mean() == Approx(m.z()).margin(1e-9));
+    CHECK(cell->mean() == Approx(m.z()).epsilon(0).margin(2e-5));
   }
 }
 

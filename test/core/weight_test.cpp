@@ -40,7 +40,7 @@ TEST_CASE("uniform weight is one and weights stay finite at zero attitude error"
   p.mode = WeightMode::kInverseVariance;
   const double w = terrastat::point_weight(terrastat::weight_terms(p, 0.0, 0.0), 0.0);
   CHECK(std::isfinite(w));
-  CHECK(w == Approx(1.0 / (p.range_sigma_m * p.range_sigma_m)));
+  CHECK(w == Approx(1.0 / (p.range_sigma_m * p.range_sigma_m)).epsilon(1e-14));
 }
 
 TEST_CASE("weights fall with range and attitude error", "[weight]") {
