@@ -1,5 +1,6 @@
 #include "sched/executive.hpp"
 
+#include <fcntl.h>
 #include <sched.h>
 #include <sys/mman.h>
 #include <time.h>
@@ -41,6 +42,30 @@ Executive::~Executive() {
   if (stacks_ != nullptr) {
     ::munmap(stacks_, stacks_bytes_);
   }
+  if (dma_latency_fd_ >= 0) {
+    ::close(dma_latency_fd_);  // closing the file withdraws the request
+  }
+}
+
+// Not a privilege the executive insists on: without it releases are merely later on
+// machines with deep idle states, so a refusal is reported, not fatal.
+void Executive::hold_dma_latency(int us) noexcept {
+  if (us < 0) {
+    return;
+  }
+  const int fd = ::open("/dev/cpu_dma_latency", O_WRONLY | O_CLOEXEC);
+  const auto value = static_cast<std::int32_t>(us);
+  if (fd < 0 || ::write(fd, &value, sizeof(value)) != static_cast<ssize_t>(sizeof(value))) {
+    rt_.dma_latency_errno = errno;
+    std::fprintf(stderr, "terrastat executive: note: /dev/cpu_dma_latency not held: %s\n",
+                 std::strerror(errno));
+    if (fd >= 0) {
+      ::close(fd);
+    }
+    return;
+  }
+  dma_latency_fd_ = fd;
+  rt_.dma_latency_held = true;
 }
 
 SchedError Executive::add_log_task(const ExecutiveConfig& config) noexcept {
@@ -73,7 +98,7 @@ SchedError Executive::lock_memory(const ExecutiveConfig& config) noexcept {
 
 SchedError Executive::allocate_stacks(std::size_t stack_bytes) noexcept {
   const auto page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
-  const std::size_t usable = std::max(stack_bytes, static_cast<std::size_t>(PTHREAD_STACK_MIN));
+  const std::size_t usable = std::max(stack_bytes, min_stack_bytes());
   stride_ = (usable + page - 1) / page * page + page;  // + one guard page below each stack
   stacks_bytes_ = stride_ * table_.size();
   // MAP_POPULATE faults every page in now, so the first jobs do not page-fault even when
@@ -147,6 +172,7 @@ SchedError Executive::init(const ExecutiveConfig& config) noexcept {
     e = lock_memory(config);
   }
   if (e == SchedError::kOk) {
+    hold_dma_latency(config.cpu_dma_latency_us);
     e = allocate_stacks(config.stack_bytes);
   }
   if (e != SchedError::kOk) {

@@ -34,6 +34,9 @@ struct ExecutiveConfig {
   int top_priority = 80;      // SCHED_FIFO priority of the shortest-period task
   bool allow_non_rt = false;  // run (loudly) without SCHED_FIFO / mlockall
   std::size_t stack_bytes = 256 * 1024;
+  // Held in /dev/cpu_dma_latency (PM QoS) while the executive exists, so idle CPUs stay
+  // out of deep C-states whose exit latency lands on every release. -1: leave it alone.
+  int cpu_dma_latency_us = 0;
   const char* audit_log_path = nullptr;  // null: no audit log task
   TimeNs audit_period_ns = kNsPerS;      // raised to the longest period if shorter
   OsHooks hooks = real_os_hooks();
@@ -44,6 +47,8 @@ struct RtStatus {
   bool fifo = false;
   int memory_lock_errno = 0;
   int fifo_errno = 0;
+  bool dma_latency_held = false;  // cpu_dma_latency request in force
+  int dma_latency_errno = 0;
 };
 
 class Executive {
@@ -92,6 +97,7 @@ class Executive {
   void sleep_until(std::uint32_t task, TimeNs t) noexcept;
   SchedError add_log_task(const ExecutiveConfig& config) noexcept;
   SchedError lock_memory(const ExecutiveConfig& config) noexcept;
+  void hold_dma_latency(int us) noexcept;
   SchedError allocate_stacks(std::size_t stack_bytes) noexcept;
   SchedError create_thread(std::uint32_t task, const ExecutiveConfig& config) noexcept;
   void join_all() noexcept;
@@ -107,6 +113,7 @@ class Executive {
   TimeNs epoch_ = 0;
   RtStatus rt_;
   bool fifo_refused_ = false;
+  int dma_latency_fd_ = -1;
   void* stacks_ = nullptr;
   std::size_t stacks_bytes_ = 0;
   std::size_t stride_ = 0;

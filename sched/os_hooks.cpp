@@ -32,4 +32,12 @@ int real_create_thread(pthread_t* thread, const pthread_attr_t* attr, void* (*fn
 
 OsHooks real_os_hooks() noexcept { return {&real_lock_memory, &real_create_thread}; }
 
+std::size_t min_stack_bytes() noexcept {
+#ifdef TERRASTAT_SANITIZED
+  return std::size_t{4} << 20U;
+#else
+  return static_cast<std::size_t>(PTHREAD_STACK_MIN);
+#endif
+}
+
 }  // namespace terrastat::sched

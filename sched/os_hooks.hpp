@@ -4,6 +4,8 @@
 // they would succeed.
 #include <pthread.h>
 
+#include <cstddef>
+
 namespace terrastat::sched {
 
 struct OsHooks {
@@ -18,5 +20,9 @@ struct OsHooks {
 // terabytes of shadow mappings would exhaust memory) and returns ENOTSUP instead, so the
 // run is recorded as not memory-locked.
 OsHooks real_os_hooks() noexcept;
+
+// Smallest thread stack the executive will give a task: PTHREAD_STACK_MIN, or 4 MiB under
+// the sanitizers, whose pthread_create needs about 1 MiB of its own on the stack.
+std::size_t min_stack_bytes() noexcept;
 
 }  // namespace terrastat::sched

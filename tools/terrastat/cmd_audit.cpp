@@ -2,6 +2,7 @@
 // log (sched/audit_log_format.hpp), prints the per-task table, the Liu-Layland test and the
 // exact response-time analysis with the observed WCETs, and optionally writes histogram
 // PNGs. Exit status: 0 schedulable, 1 not schedulable (or misses observed), 2 usage/input.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -31,6 +32,12 @@ constexpr const char* kHelp =
     "  Exit 0 schedulable and no misses, 1 otherwise, 2 bad usage or unreadable log.\n";
 
 double us(TimeNs ns) { return static_cast<double>(ns) / 1e3; }
+
+std::string label_us(TimeNs ns) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f", us(ns));
+  return buf;
+}
 
 void print_flags(std::uint32_t flags) {
   if ((flags & kAuditFlagVirtualClock) != 0) {
@@ -98,24 +105,28 @@ void draw_panel(terrastat::render::Image& img, int y0, int h, const HistogramCou
   if (lo > hi) {
     return;
   }
+  // Some context either side, so a single busy bin does not fill the panel.
+  lo = lo > 4 ? lo - 4 : 0;
+  hi = std::min(hi + 4, kHistBins - 1);
   double peak = 0.0;
   for (std::size_t b = lo; b <= hi; ++b) {
     peak = std::max(peak, std::log10(1.0 + c.bins[b]));
   }
   const int plot_w = img.width - 20;
   const auto n = static_cast<int>(hi - lo + 1);
-  for (int x = 0; x < plot_w; ++x) {
-    const std::size_t b = lo + static_cast<std::size_t>(x * n / plot_w);
-    const double v = std::log10(1.0 + c.bins[b]) / peak;
+  const int bar_w = std::max(1, plot_w / n);
+  for (int k = 0; k < n; ++k) {
+    const double v = std::log10(1.0 + c.bins[lo + static_cast<std::size_t>(k)]) / peak;
     const int bar = static_cast<int>(v * (h - 24));
-    for (int y = 0; y < bar; ++y) {
-      img.at(10 + x, y0 + h - 14 - y) = colour;
+    for (int x = k * bar_w; x < (k + 1) * bar_w - 1 && x < plot_w; ++x) {
+      for (int y = 0; y < bar; ++y) {
+        img.at(10 + x, y0 + h - 14 - y) = colour;
+      }
     }
   }
   const Rgb ink{0, 0, 0};
-  terrastat::render::draw_text(img, 10, y0 + h - 10,
-                               std::to_string(us(hist_bin_low(lo))).substr(0, 8), ink);
-  const std::string right = std::to_string(us(hist_bin_high(hi))).substr(0, 8);
+  terrastat::render::draw_text(img, 10, y0 + h - 10, label_us(hist_bin_low(lo)), ink);
+  const std::string right = label_us(hist_bin_high(hi));
   terrastat::render::draw_text(img, img.width - 10 - terrastat::render::text_width(right),
                                y0 + h - 10, right, ink);
 }
