@@ -74,23 +74,37 @@ void TravGrid::pool_local(const TerrainMap& map, std::int32_t lx, std::int32_t l
 // By the ring rule alone, so it also holds for a cell of the window being scrolled to.
 void TravGrid::mark(CellIndex block) noexcept {
   const RingWindow& w = layer_.window();
-  const std::size_t s =
+  mark_slot(
       static_cast<std::size_t>(floor_mod(block.y, w.ny())) * static_cast<std::size_t>(w.nx()) +
-      static_cast<std::size_t>(floor_mod(block.x, w.nx()));
-  if (dirty_[s] == 0) {
-    dirty_[s] = 1;
+          static_cast<std::size_t>(floor_mod(block.x, w.nx())),
+      block);
+}
+
+void TravGrid::mark_slot(std::size_t slot, CellIndex block) noexcept {
+  if (dirty_[slot] == 0) {
+    dirty_[slot] = 1;
     dirty_list_[dirty_count_++] = block;
   }
 }
 
+// On the drain path the block is in the current window: local coordinates give the slots
+// without the divisions of the ring rule.
 void TravGrid::mark_with_neighbours(CellIndex block) noexcept {
   const RingWindow& w = layer_.window();
-  mark(block);
-  for (const CellIndex d : kSteps) {
-    const CellIndex n{block.x + d.x, block.y + d.y};
-    if (w.contains(n)) {
-      mark(n);
-    }
+  const std::int32_t lx = block.x - w.origin().x;
+  const std::int32_t ly = block.y - w.origin().y;
+  mark_slot(w.slot_local(lx, ly), block);
+  if (lx + 1 < w.nx()) {
+    mark_slot(w.slot_local(lx + 1, ly), CellIndex{block.x + 1, block.y});
+  }
+  if (lx > 0) {
+    mark_slot(w.slot_local(lx - 1, ly), CellIndex{block.x - 1, block.y});
+  }
+  if (ly + 1 < w.ny()) {
+    mark_slot(w.slot_local(lx, ly + 1), CellIndex{block.x, block.y + 1});
+  }
+  if (ly > 0) {
+    mark_slot(w.slot_local(lx, ly - 1), CellIndex{block.x, block.y - 1});
   }
 }
 

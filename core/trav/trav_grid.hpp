@@ -47,6 +47,7 @@ class TravGrid {
   void follow(const RingWindow& blocks, TravSink* sink, TravUpdateStats& st) noexcept;
   void pool_local(const TerrainMap& map, std::int32_t lx, std::int32_t ly) noexcept;
   void mark(CellIndex block) noexcept;
+  void mark_slot(std::size_t slot, CellIndex block) noexcept;
   void mark_with_neighbours(CellIndex block) noexcept;
   void compute_local(std::int32_t lx, std::int32_t ly) noexcept;
 
