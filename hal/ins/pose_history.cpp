@@ -15,6 +15,12 @@ bool pose_is_finite(const Pose& p) noexcept {
 }
 
 Pose interpolate(const Pose& a, const Pose& b, TimeNs t_ns) noexcept {
+  return interpolate(a, quaternion_from_rpy(a.roll, a.pitch, a.yaw), b,
+                     quaternion_from_rpy(b.roll, b.pitch, b.yaw), t_ns);
+}
+
+Pose interpolate(const Pose& a, const Quaternion& qa, const Pose& b, const Quaternion& qb,
+                 TimeNs t_ns) noexcept {
   const TimeNs span = b.t_ns - a.t_ns;
   const double u = span > 0 ? static_cast<double>(t_ns - a.t_ns) / static_cast<double>(span) : 0.0;
   Pose p;
@@ -22,8 +28,7 @@ Pose interpolate(const Pose& a, const Pose& b, TimeNs t_ns) noexcept {
   p.x = a.x + u * (b.x - a.x);
   p.y = a.y + u * (b.y - a.y);
   p.z = a.z + u * (b.z - a.z);
-  const Quaternion q = slerp(quaternion_from_rpy(a.roll, a.pitch, a.yaw),
-                             quaternion_from_rpy(b.roll, b.pitch, b.yaw), u);
+  const Quaternion q = slerp(qa, qb, u);
   const Attitude att = rpy_from_quaternion(q);
   p.roll = att.roll;
   p.pitch = att.pitch;
@@ -54,7 +59,8 @@ PushResult PoseHistory::push(const Pose& pose) noexcept {
     --size_;
     ++stats_.overwritten;
   }
-  ring_[(head_ + size_) % ring_.size()] = pose;
+  ring_[(head_ + size_) % ring_.size()] = {pose,
+                                           quaternion_from_rpy(pose.roll, pose.pitch, pose.yaw)};
   ++size_;
   ++stats_.pushed;
   return PushResult::kOk;
@@ -65,7 +71,7 @@ std::size_t PoseHistory::floor_index(TimeNs t_ns) const noexcept {
   std::size_t hi = size_;
   while (hi - lo > 1) {
     const std::size_t mid = lo + (hi - lo) / 2;
-    if (get(mid).t_ns <= t_ns) {
+    if (get(mid).pose.t_ns <= t_ns) {
       lo = mid;
     } else {
       hi = mid;
@@ -88,19 +94,19 @@ PoseLookup PoseHistory::at(TimeNs t_ns) const noexcept {
     return r;
   }
   const std::size_t i = floor_index(t_ns);
-  const Pose& a = get(i);
-  if (a.t_ns == t_ns) {
+  const Entry& a = get(i);
+  if (a.pose.t_ns == t_ns) {
     r.status = LookupStatus::kOk;
-    r.pose = a;
+    r.pose = a.pose;
     return r;
   }
-  const Pose& b = get(i + 1);
-  if (b.t_ns - a.t_ns > config_.max_gap_ns) {
+  const Entry& b = get(i + 1);
+  if (b.pose.t_ns - a.pose.t_ns > config_.max_gap_ns) {
     r.status = LookupStatus::kGap;
     return r;
   }
   r.status = LookupStatus::kOk;
-  r.pose = interpolate(a, b, t_ns);
+  r.pose = interpolate(a.pose, a.q, b.pose, b.q, t_ns);
   return r;
 }
 

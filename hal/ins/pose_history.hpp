@@ -13,6 +13,7 @@
 
 #include "core/common/pose.hpp"
 #include "core/common/time.hpp"
+#include "hal/ins/attitude.hpp"
 
 namespace terrastat::hal::ins {
 
@@ -46,25 +47,35 @@ class PoseHistory {
 
   [[nodiscard]] std::size_t size() const noexcept { return size_; }
   [[nodiscard]] std::size_t capacity() const noexcept { return ring_.size(); }
-  [[nodiscard]] const Pose& oldest() const noexcept { return get(0); }
-  [[nodiscard]] const Pose& newest() const noexcept { return get(size_ - 1); }
+  [[nodiscard]] const Pose& oldest() const noexcept { return get(0).pose; }
+  [[nodiscard]] const Pose& newest() const noexcept { return get(size_ - 1).pose; }
   [[nodiscard]] const PoseHistoryStats& stats() const noexcept { return stats_; }
 
  private:
-  [[nodiscard]] const Pose& get(std::size_t i) const noexcept {
-    return ring_[(head_ + i) % ring_.size()];
+  // The attitude quaternion is computed once at push() so lookups need no trigonometry
+  // beyond the slerp and the conversion back.
+  struct Entry {
+    Pose pose;
+    Quaternion q;
+  };
+  [[nodiscard]] const Entry& get(std::size_t i) const noexcept {
+    const std::size_t k = head_ + i;
+    return ring_[k < ring_.size() ? k : k - ring_.size()];
   }
   // Index of the last sample with t <= t_ns; the caller has checked the range.
   [[nodiscard]] std::size_t floor_index(TimeNs t_ns) const noexcept;
 
   PoseHistoryConfig config_;
-  std::vector<Pose> ring_;
+  std::vector<Entry> ring_;
   std::size_t head_ = 0;  // oldest sample
   std::size_t size_ = 0;
   PoseHistoryStats stats_;
 };
 
-// Interpolates between two poses (a.t_ns <= t <= b.t_ns); exposed for tests and tools.
+// Interpolates between two poses (a.t_ns <= t <= b.t_ns) whose attitude quaternions are
+// qa and qb; exposed for tests and tools.
+Pose interpolate(const Pose& a, const Quaternion& qa, const Pose& b, const Quaternion& qb,
+                 TimeNs t_ns) noexcept;
 Pose interpolate(const Pose& a, const Pose& b, TimeNs t_ns) noexcept;
 
 bool pose_is_finite(const Pose& p) noexcept;
