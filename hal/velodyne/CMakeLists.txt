@@ -5,5 +5,6 @@ add_library(terrastat_hal_velodyne STATIC
   decoder.cpp decoder_block.cpp position_packet.cpp scan_assembler.cpp encoder.cpp)
 terrastat_target(terrastat_hal_velodyne)
 target_link_libraries(terrastat_hal_velodyne PUBLIC terrastat_core)
-target_sources(terrastat_hal_velodyne PRIVATE pcap_reader.cpp udp_receiver.cpp replayer.cpp)
+target_sources(terrastat_hal_velodyne PRIVATE pcap_reader.cpp udp_receiver.cpp replayer.cpp
+                                             capture_decoder.cpp)
 target_link_libraries(terrastat_hal_velodyne PRIVATE PkgConfig::LIBPCAP)
