@@ -58,7 +58,9 @@ detail::LocateParams locate_params(const RigidTransform& tf, const TerrainMapCon
 }
 
 // Total of per-lane counters (each lane counted its true masks by subtracting -1).
-std::uint64_t lanes(v4i c) { return static_cast<std::uint64_t>(c[0] + c[1] + c[2] + c[3]); }
+std::uint64_t lanes(v4i c) {
+  return static_cast<std::uint64_t>(std::int64_t{c[0]} + c[1] + c[2] + c[3]);
+}
 
 }  // namespace
 
@@ -72,7 +74,9 @@ IngestCounts TerrainMap::ingest_with(std::span<const LidarPoint> points, const R
   std::uint8_t* const changed = changed_.data();
   v4i n_invalid{}, n_range{}, n_band{}, n_ok{};
   std::uint64_t n_total = 0;
-  Located loc;
+  // Left uninitialised on purpose: the accumulating pass reads only entries [0, n) that the
+  // locating pass of the same chunk wrote, and zeroing 1 KiB per batch is wasted work.
+  Located loc;  // NOLINT(cppcoreguidelines-pro-type-member-init)
   const LidarPoint* p = points.data();
   std::size_t left = points.size();
   while (left > 0) {

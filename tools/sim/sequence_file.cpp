@@ -131,7 +131,9 @@ std::string read_sequence(const std::string& path, Sequence& out) {
   while (read_exact(f, pre, 8)) {
     Batch b;
     if (auto err = read_batch(f, pre, b); !err.empty()) {
-      return path + ": batch " + std::to_string(out.batches.size()) + ": " + err;
+      std::string msg = path;
+      msg.append(": batch ").append(std::to_string(out.batches.size())).append(": ").append(err);
+      return msg;
     }
     out.batches.push_back(std::move(b));
   }

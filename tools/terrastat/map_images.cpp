@@ -11,9 +11,9 @@ namespace terrastat::cli {
 namespace {
 
 struct Layer {
-  const char* name;
+  const char* name = "";
   render::Field field;
-  render::ColourMap cmap;
+  render::ColourMap cmap = nullptr;
 };
 
 }  // namespace
