@@ -94,6 +94,22 @@ int refuse_fifo(pthread_t* t, const pthread_attr_t* attr, void* (*fn)(void*), vo
   return policy == SCHED_FIFO ? EPERM : pthread_create(t, attr, fn, arg);
 }
 
+// Releases epoch + k T (k >= 0) before t: what the executive must account for, each one
+// either run as a job or counted as skipped. A release that falls while stop() is being
+// flagged may go either way, hence the +-1 in the checks.
+std::uint64_t grid_points(TimeNs epoch, TimeNs period, TimeNs t) {
+  return t <= epoch ? 0U : static_cast<std::uint64_t>((t - epoch + period - 1) / period);
+}
+
+void check_accounting(const Executive& ex, std::size_t task, TimeNs stop_at) {
+  const TaskInfo& info = ex.table()[task];
+  const std::uint64_t want = grid_points(ex.epoch_ns() + info.offset_ns, info.period_ns, stop_at);
+  const std::uint64_t got = ex.audit(task).jobs() + ex.audit(task).skipped_releases();
+  CAPTURE(task, want, got);
+  REQUIRE(got + 1 >= want);
+  REQUIRE(got <= want + 1);
+}
+
 std::string temp_log(const char* tag) {
   return (std::filesystem::temp_directory_path() /
           ("terrastat_exec_" + std::string(tag) + "_" + std::to_string(getpid()) + ".bin"))
@@ -180,6 +196,7 @@ TEST_CASE("Executive: absolute-time releases, RM priorities, overrun counted and
   }
   REQUIRE(ex.start(epoch) == SchedError::kOk);
   sleep_ms(420);
+  const TimeNs stop_at = Executive::now_ns();
   ex.stop();
   if (ex.rt_status().fifo) {
     REQUIRE(p[2].policy.load() == SCHED_FIFO);
@@ -194,16 +211,12 @@ TEST_CASE("Executive: absolute-time releases, RM priorities, overrun counted and
     REQUIRE(p[i].off_grid.load() == 0);
     REQUIRE(ex.sleep_errors(i) == 0);
     REQUIRE(ex.audit(i).jobs() == p[i].jobs.load());
+    check_accounting(ex, i, stop_at);
   }
-  // ~400 ms of releases; a loaded CI box may delay the first, never add extra ones.
-  REQUIRE(p[2].jobs.load() <= 201);
-  REQUIRE(p[2].jobs.load() >= 150);
-  REQUIRE(p[0].jobs.load() <= 21);
   const TaskAudit& a = ex.audit(1);
   REQUIRE(a.deadline_misses() >= 1);
   REQUIRE(a.budget_overruns() >= 1);
-  REQUIRE(a.skipped_releases() >= 2);
-  REQUIRE(ex.audit(1).jobs() + ex.audit(1).skipped_releases() <= 101);
+  REQUIRE(a.skipped_releases() >= 2);  // 10 ms of CPU in a 4 ms period
 }
 
 // The zero-heap proof: init allocates; from start() to stop() — several tasks, the audit
@@ -222,15 +235,19 @@ TEST_CASE("Executive: zero heap allocations after init", "[sched][exec][alloc]")
   cfg.audit_period_ns = 100 * kNsPerMs;
   REQUIRE(ex.init(cfg) == SchedError::kOk);
   std::uint64_t during = 0;
+  TimeNs stop_at = 0;
   {
     const terrastat::test::AllocationScope scope;
     REQUIRE(ex.start() == SchedError::kOk);
     sleep_ms(1500);
+    stop_at = Executive::now_ns();
     ex.stop();
     during = scope.count();
   }
   REQUIRE(during == 0);
-  REQUIRE(p[0].jobs.load() > 1000);
+  for (std::size_t i = 0; i < ex.table().size(); ++i) {
+    check_accounting(ex, i, stop_at);
+  }
   REQUIRE(ex.audit_log().snapshots() >= 10);
   REQUIRE(ex.audit_log().write_errors() == 0);
   if (!terrastat::test::counts_c_allocations()) {

@@ -4,11 +4,16 @@
 #  2. release build, all ctest tests
 #  3. ASan+UBSan build, all ctest tests
 #  4. clang libFuzzer build, each fuzz target for a short fixed time (label fuzz)
+#  5. aarch64 cross build (the ECU), unit tests through qemu-aarch64
+# Tests labelled `vm` boot the bench VM (tools/benchvm: real kernel CAN, GPIO, UART) and run
+# inside it; in steps 2 and 3 they are ordinary ctest tests. Its cache (kernel packages,
+# gpio-sim.ko, initramfs) is kept in TERRASTAT_BENCHVM_CACHE (/var/cache/terrastat-benchvm).
 # Tests labelled `data` read ../shared/data and report skipped when it is absent.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 cd "$root"
 tools/scripts/install-deps.sh build fuzz
+tools/scripts/install-deps.sh vm cross
 jobs=$(nproc)
 
 step() { printf '\n=== %s ===\n' "$*"; }
@@ -23,6 +28,16 @@ for preset in release asan; do
   step "test $preset"
   ctest --preset "$preset" -j"$jobs"
 done
+
+step "tsan: sched tests (lock-free primitives, executive) under ThreadSanitizer"
+cmake --preset tsan >/dev/null
+cmake --build --preset tsan -j"$jobs" --target sched_tests sched_rt_tests
+ctest --preset tsan -j"$jobs" -L sched
+
+step "aarch64: cross build, unit tests under qemu-aarch64"
+cmake --preset aarch64 >/dev/null
+cmake --build --preset aarch64 -j"$jobs"
+ctest --preset aarch64 -j"$jobs"
 
 step "fuzz (clang, libFuzzer)"
 cmake --preset fuzz >/dev/null
