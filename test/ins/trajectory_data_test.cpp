@@ -3,6 +3,8 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <map>
+#include <random>
 #include <string>
 
 #include "hal/ins/ins_ingest.hpp"
@@ -114,4 +116,48 @@ TEST_CASE("OEM7 desk test: INSPVAS take their sigmas from INSSTDEV", "[ins][data
   CHECK(d.gate.accepted + d.gate.rejected_no_sigma + d.gate.rejected_status == 243);
   CHECK(d.gate.accepted > 200);
   CHECK(d.distance_m < 5.0);  // stationary on a desk
+}
+
+TEST_CASE("propak6-ins-ppp with 1 % of its bytes bit-flipped: only true poses pass",
+          "[ins][data]") {
+  auto bytes = read_file(shared_data("novatel/propak6-ins-ppp_stream.bin"));
+  const auto clean = bytes;
+  std::mt19937 rng(2026);
+  for (auto& b : bytes) {
+    if (rng() % 100 == 0) {
+      b ^= static_cast<std::byte>(1U << (rng() % 8));
+    }
+  }
+  // The clean run's poses, by time, are the truth the damaged run must reproduce exactly.
+  std::map<terrastat::TimeNs, terrastat::Pose> truth;
+  {
+    ins::PoseHistory h({.capacity = 4000, .max_gap_ns = terrastat::kNsPerS});
+    ins::InsGate g({}, h);
+    run_census(clean, [&](const nv::Message& m) {
+      if (g.on_message(m) == ins::GateResult::kAccepted) {
+        truth[h.newest().t_ns] = h.newest();
+      }
+    });
+  }
+  ins::PoseHistory h({.capacity = 4000, .max_gap_ns = terrastat::kNsPerS});
+  ins::InsGate g({}, h);
+  std::size_t accepted = 0;
+  std::size_t wrong = 0;
+  const auto c = run_census(bytes, [&](const nv::Message& m) {
+    if (g.on_message(m) != ins::GateResult::kAccepted) {
+      return;
+    }
+    ++accepted;
+    const auto it = truth.find(h.newest().t_ns);
+    // Same origin only if the first pose survived; compare the attitude, which is absolute.
+    wrong += (it == truth.end() || it->second.yaw != h.newest().yaw ||
+              it->second.roll != h.newest().roll)
+                 ? 1U
+                 : 0U;
+  });
+  CHECK(c.framer.crc_errors > 500);
+  // An INSPVAX frame is 158 bytes: it survives intact with probability 0.99^158 (~20 %).
+  const double expected = 2289.0 * std::pow(0.99, 158);
+  CHECK(static_cast<double>(accepted) == Approx(expected).epsilon(0.25));
+  CHECK(wrong == 0);
 }
