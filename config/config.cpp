@@ -2,6 +2,7 @@
 
 #include <toml++/toml.h>
 
+#include <limits>
 #include <set>
 #include <sstream>
 #include <string_view>
@@ -36,13 +37,19 @@ class Reader {
         out = *v;
         return;
       }
+    } else if constexpr (std::is_same_v<T, bool>) {
+      if (auto v = n->value<bool>()) {
+        out = *v;
+        return;
+      }
     } else if constexpr (std::is_same_v<T, std::string>) {
       if (auto v = n->value<std::string>()) {
         out = *v;
         return;
       }
     } else {
-      if (auto v = n->value<std::int64_t>(); v && *v >= INT32_MIN && *v <= INT32_MAX) {
+      if (auto v = n->value<std::int64_t>();
+          v && *v >= std::numeric_limits<T>::min() && *v <= std::numeric_limits<T>::max()) {
         out = static_cast<T>(*v);
         return;
       }
@@ -121,9 +128,54 @@ void read_global(const toml::table& root, GlobalMapConfig& g, std::string& err) 
   r.no_unknown_keys();
 }
 
+void read_trav(const toml::table& root, TravConfig& t, std::string& err) {
+  Reader r(root, "traversability", err);
+  std::string rule = "max_step";
+  r.get("dz_max_m", t.dz_max_m);
+  r.get("min_returns", t.min_returns);
+  r.get("neighbour_rule", rule);
+  r.get("confidence", t.confidence);
+  r.get("p_max", t.p_max);
+  r.get("floor_from_sw", t.floor_from_sw);
+  r.get("min_sigma2_m2", t.min_sigma2_m2);
+  r.no_unknown_keys();
+  if (rule == "max_step") {
+    t.rule = NeighbourRule::kMaxStep;
+  } else if (rule == "max_probability") {
+    t.rule = NeighbourRule::kMaxProbability;
+  } else {
+    r.fail("neighbour_rule must be max_step or max_probability");
+  }
+}
+
+void read_rollover(const toml::table& root, RolloverConfig& c, std::string& err) {
+  Reader r(root, "rollover", err);
+  r.get("track_width_m", c.vehicle.track_width_m);
+  r.get("wheelbase_m", c.vehicle.wheelbase_m);
+  r.get("patch_length_m", c.vehicle.patch_length_m);
+  r.get("patch_width_m", c.vehicle.patch_width_m);
+  r.get("roll_max_rad", c.roll_max_rad);
+  r.get("min_returns_per_cell", c.min_returns_per_cell);
+  r.get("min_cells_per_patch", c.min_cells_per_patch);
+  r.no_unknown_keys();
+}
+
+// The first problem any component's own check finds, else nullptr.
+const char* check_all(const Config& c) {
+  const char* checks[] = {check_config(c.terrain), check_config(c.global), check_config(c.trav),
+                          check_config(c.rollover)};
+  for (const char* why : checks) {
+    if (why != nullptr) {
+      return why;
+    }
+  }
+  return nullptr;
+}
+
 LoadResult from_table(const toml::table& root) {
   LoadResult out;
-  const std::set<std::string_view> sections = {"terrain_map", "weights", "global_map"};
+  const std::set<std::string_view> sections = {"terrain_map", "weights", "global_map",
+                                               "traversability", "rollover"};
   for (const auto& [k, v] : root) {
     if (sections.count(k.str()) == 0) {
       out.error = "unknown section [" + std::string(k.str()) + "]";
@@ -133,11 +185,11 @@ LoadResult from_table(const toml::table& root) {
   read_terrain(root, out.config.terrain, out.error);
   read_weights(root, out.config.terrain.weight, out.error);
   read_global(root, out.config.global, out.error);
+  read_trav(root, out.config.trav, out.error);
+  read_rollover(root, out.config.rollover, out.error);
   if (out.error.empty()) {
-    if (const char* why = check_config(out.config.terrain)) {
+    if (const char* why = check_all(out.config)) {
       out.error = why;
-    } else if (const char* gwhy = check_config(out.config.global)) {
-      out.error = gwhy;
     } else if (out.config.global.resolution_m != out.config.terrain.resolution_m) {
       out.error = "global_map.resolution_m must equal terrain_map.resolution_m";
     }

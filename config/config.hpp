@@ -6,12 +6,16 @@
 
 #include "core/terrain/global_terrain_map.hpp"
 #include "core/terrain/terrain_map.hpp"
+#include "core/trav/rollover.hpp"
+#include "core/trav/trav_config.hpp"
 
 namespace terrastat::config {
 
 struct Config {
   TerrainMapConfig terrain;
   GlobalMapConfig global;
+  TravConfig trav;
+  RolloverConfig rollover;
 };
 
 struct LoadResult {

@@ -48,18 +48,19 @@ double rms_error(const terrastat::GlobalTerrainMap& m, const Scene& scene, std::
   return std::sqrt(sum / static_cast<double>(cells));
 }
 
-terrastat::GlobalMapConfig global_config() {
-  terrastat::GlobalMapConfig g;
-  g.extent_x_m = 100.0;
-  g.extent_y_m = 100.0;
-  return g;
+terrastat::sim::ReplayOptions options(
+    terrastat::WeightMode mode = terrastat::WeightMode::kInverseVariance) {
+  terrastat::sim::ReplayOptions o;
+  o.global.extent_x_m = 100.0;
+  o.global.extent_y_m = 100.0;
+  o.local.weight.mode = mode;
+  return o;
 }
 
 }  // namespace
 
 TEST_CASE("replayed terrain matches the ground truth of the open ground", "[replay]") {
-  const auto r =
-      terrastat::sim::replay(demo_sequence(), terrastat::TerrainMapConfig{}, global_config());
+  const auto r = terrastat::sim::replay(demo_sequence(), options());
   CHECK(r.counts.invalid == 0);
   std::size_t cells = 0;
   const double rms = rms_error(*r.global, Scene::demo(), cells);
@@ -69,8 +70,7 @@ TEST_CASE("replayed terrain matches the ground truth of the open ground", "[repl
 }
 
 TEST_CASE("the crate stands 0.6 m above the ground in the map", "[replay]") {
-  const auto r =
-      terrastat::sim::replay(demo_sequence(), terrastat::TerrainMapConfig{}, global_config());
+  const auto r = terrastat::sim::replay(demo_sequence(), options());
   const Scene s = Scene::demo();
   // Centre of the crate at x 8..9, y 3..4.5.
   const auto* c =
@@ -82,14 +82,66 @@ TEST_CASE("the crate stands 0.6 m above the ground in the map", "[replay]") {
 
 TEST_CASE("inverse-variance weights beat simple averaging against ground truth", "[replay]") {
   // The paper's §4.2.1 claim (weighted vs simple statistics), on this scene.
-  terrastat::TerrainMapConfig weighted, simple;
-  simple.weight.mode = terrastat::WeightMode::kUniform;
-  const auto rw = terrastat::sim::replay(demo_sequence(), weighted, global_config());
-  const auto rs = terrastat::sim::replay(demo_sequence(), simple, global_config());
+  const auto rw = terrastat::sim::replay(demo_sequence(), options());
+  const auto rs = terrastat::sim::replay(demo_sequence(), options(terrastat::WeightMode::kUniform));
   std::size_t nw = 0, ns = 0;
   const double ew = rms_error(*rw.global, Scene::demo(), nw);
   const double es = rms_error(*rs.global, Scene::demo(), ns);
   INFO("weighted " << ew << " simple " << es);
   CHECK(nw == ns);
   CHECK(ew < es);
+}
+
+namespace {
+
+// Largest fused P(O) over the traversability cells overlapping a box grown by `grow`.
+double max_p_obstacle(const terrastat::GlobalTravMap& m, double x0, double y0, double x1, double y1,
+                      double grow) {
+  const double res = m.grid().resolution_m;
+  double worst = -1.0;
+  for (auto gy = static_cast<std::int32_t>(std::floor((y0 - grow) / res));
+       gy <= static_cast<std::int32_t>(std::floor((y1 + grow) / res)); ++gy) {
+    for (auto gx = static_cast<std::int32_t>(std::floor((x0 - grow) / res));
+         gx <= static_cast<std::int32_t>(std::floor((x1 + grow) / res)); ++gx) {
+      const auto* c = m.find({gx, gy});
+      if (c != nullptr && c->known()) {
+        worst = std::max(worst, c->tau);
+      }
+    }
+  }
+  return worst;
+}
+
+}  // namespace
+
+TEST_CASE("traversability flags the true obstacles and not the open path", "[replay][trav]") {
+  const auto r = terrastat::sim::replay(demo_sequence(), options());
+  const auto& g = *r.global_trav;
+  const Scene s = Scene::demo();
+  // The 0.6 m crate and the 1.0 m block stand above the 0.35 m step limit. Their edge cells
+  // mix returns from the vertical faces, whose spread (h/sqrt(12): 0.17 m for the crate)
+  // enters σ_Δz (paper §3.4.1): for Δz = 0.6 m, σ_Δz ≈ 0.2 m the closed form gives
+  // P(O) ≈ 0.89, so the crate is an obstacle at the paper's 85 % level, the block at 95 %.
+  CHECK(max_p_obstacle(g, 8.0, 3.0, 9.0, 4.5, 0.2) >= 0.85);
+  CHECK(max_p_obstacle(g, 14.0, -4.5, 15.5, -3.0, 0.2) >= 0.95);
+  // The 0.2 m kerb is below it: at most a minority of phantom doubt.
+  CHECK(max_p_obstacle(g, 20.0, 2.0, 22.0, 2.6, 0.0) < 0.5);
+  // Open ground along the driven path, away from every box: (almost) nothing flagged.
+  std::size_t cells = 0, flagged = 0;
+  for (double x = 1.0; x < 15.0; x += 0.4) {
+    for (double y = -2.0; y < 2.0; y += 0.4) {
+      const auto* c = g.find({static_cast<std::int32_t>(std::floor(x / 0.4)),
+                              static_cast<std::int32_t>(std::floor(y / 0.4))});
+      if (c != nullptr && c->known() && !near_box_edge(s, x, y, 0.8)) {
+        ++cells;
+        flagged += c->tau >= 0.95 ? 1U : 0U;
+      }
+    }
+  }
+  INFO(flagged << " of " << cells << " open cells flagged");
+  CHECK(cells > 200);
+  CHECK(flagged * 100 <= cells);
+  // Rollover along the driven path on gently sloped ground: known, and far from the limit.
+  CHECK(r.path_roll.known);
+  CHECK(r.path_roll.max_p_roll < 0.05);
 }

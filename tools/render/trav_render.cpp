@@ -92,19 +92,49 @@ Image render_hybrid(const TravLayer& layer, double p_max, int px) {
   return img;
 }
 
+namespace {
+
+// Bounding box of the known cells, grown by a margin, within the grid (all of it if none).
+struct Box {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // inclusive
+};
+
+Box known_box(const GlobalTravMap& map, int margin) {
+  const GridSpec& g = map.grid();
+  Box b{g.nx, g.ny, -1, -1};
+  for (int y = 0; y < g.ny; ++y) {
+    for (int x = 0; x < g.nx; ++x) {
+      if (map.cells()[static_cast<std::size_t>(y) * static_cast<std::size_t>(g.nx) +
+                      static_cast<std::size_t>(x)]
+              .known()) {
+        b = Box{std::min(b.x0, x), std::min(b.y0, y), std::max(b.x1, x), std::max(b.y1, y)};
+      }
+    }
+  }
+  if (b.x1 < 0) {
+    return Box{0, 0, g.nx - 1, g.ny - 1};
+  }
+  return Box{std::max(0, b.x0 - margin), std::max(0, b.y0 - margin),
+             std::min(g.nx - 1, b.x1 + margin), std::min(g.ny - 1, b.y1 + margin)};
+}
+
+}  // namespace
+
 Image render_global_cost(const GlobalTravMap& map, int px) {
   px = std::max(px, 1);
   const GridSpec& g = map.grid();
-  Image img(g.nx * px, g.ny * px + kBarRows, kUnknown);
-  for (int y = 0; y < g.ny; ++y) {
-    for (int x = 0; x < g.nx; ++x) {
+  const Box b = known_box(map, 4);
+  const int w = b.x1 - b.x0 + 1, h = b.y1 - b.y0 + 1;
+  Image img(w * px, h * px + kBarRows, kUnknown);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
       const GlobalTravCell& c =
-          map.cells()[static_cast<std::size_t>(y) * static_cast<std::size_t>(g.nx) +
-                      static_cast<std::size_t>(x)];
-      fill_cell(img, x, g.ny - 1 - y, px, c.known() ? inferno(c.tau) : kUnknown);
+          map.cells()[static_cast<std::size_t>(y + b.y0) * static_cast<std::size_t>(g.nx) +
+                      static_cast<std::size_t>(x + b.x0)];
+      fill_cell(img, x, h - 1 - y, px, c.known() ? inferno(c.tau) : kUnknown);
     }
   }
-  colour_bar(img, g.ny * px, inferno);
+  colour_bar(img, h * px, inferno);
   return img;
 }
 

@@ -21,7 +21,8 @@ Image render_trinary(const TravLayer& layer, double confidence, int px);
 Image render_cost(const TravLayer& layer, int px);
 // Interpretation 3: P(O) below p_max on the viridis scale (0 dark blue), lethal cells black.
 Image render_hybrid(const TravLayer& layer, double p_max, int px);
-// The global map's fused P(O), same scale and bar as render_cost.
+// The global map's fused P(O), cropped to its known cells (plus a margin), same scale and
+// bar as render_cost.
 Image render_global_cost(const GlobalTravMap& map, int px);
 
 // Marks each pose of a path on an image of `layer` (same px): a dot coloured green ->

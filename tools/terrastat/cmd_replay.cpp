@@ -54,8 +54,9 @@ int run_replay(std::span<const std::string_view> argv) {
         "and DIR/terrain-elevation.png, DIR/terrain-sigma.png.");
     return a.flag("--help") ? 0 : 2;
   }
-  terrastat::TerrainMapConfig local;
-  terrastat::GlobalMapConfig global;
+  terrastat::sim::ReplayOptions opt;
+  terrastat::TerrainMapConfig& local = opt.local;
+  terrastat::GlobalMapConfig& global = opt.global;
   if (const auto path = a.value("--config")) {
     const auto cfg = terrastat::config::load_file(*path);
     if (!cfg.error.empty()) {
@@ -64,6 +65,8 @@ int run_replay(std::span<const std::string_view> argv) {
     }
     local = cfg.config.terrain;
     global = cfg.config.global;
+    opt.trav = cfg.config.trav;
+    opt.rollover = cfg.config.rollover;
   }
   if (a.value("--extent")) {
     global.extent_x_m = global.extent_y_m = a.number_or("--extent", global.extent_x_m);
@@ -85,7 +88,7 @@ int run_replay(std::span<const std::string_view> argv) {
     std::fprintf(stderr, "replay: %s\n", why);
     return 2;
   }
-  const auto r = terrastat::sim::replay(seq, local, global);
+  const auto r = terrastat::sim::replay(seq, opt);
   print_counts(r);
   std::filesystem::create_directories(out);
   terrastat::hal::AtomicFileSink sink(out + "/terrain.tstat");
@@ -94,7 +97,17 @@ int run_replay(std::span<const std::string_view> argv) {
     return 1;
   }
   std::printf("replay: wrote %s/terrain.tstat\n", out.c_str());
-  const auto err = terrastat::cli::write_terrain_images(*r.global, out + "/terrain", 3);
+  terrastat::hal::AtomicFileSink tsink(out + "/traversability.tstat");
+  if (!terrastat::save_trav_map(*r.global_trav, tsink) || !tsink.commit()) {
+    std::fprintf(stderr, "replay: saving the traversability map failed: %s\n",
+                 tsink.error().c_str());
+    return 1;
+  }
+  std::printf("replay: wrote %s/traversability.tstat\n", out.c_str());
+  std::string err = terrastat::cli::write_terrain_images(*r.global, out + "/terrain", 3);
+  if (err.empty()) {
+    err = terrastat::cli::write_trav_images(r, opt.trav, out + "/trav", 4);
+  }
   if (!err.empty()) {
     std::fprintf(stderr, "replay: %s\n", err.c_str());
     return 1;

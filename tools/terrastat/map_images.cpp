@@ -5,6 +5,7 @@
 #include "tools/render/colormap.hpp"
 #include "tools/render/map_render.hpp"
 #include "tools/render/png_writer.hpp"
+#include "tools/render/trav_render.hpp"
 
 namespace terrastat::cli {
 
@@ -29,6 +30,30 @@ std::string write_terrain_images(const GlobalTerrainMap& map, const std::string&
       return err;
     }
     std::printf("render: wrote %s (%d x %d cells)\n", path.c_str(), crop.nx, crop.ny);
+  }
+  return {};
+}
+
+std::string write_trav_images(const sim::ReplayResult& r, const TravConfig& trav,
+                              const std::string& prefix, int px) {
+  if (!r.final_layer) {
+    return "no traversability layer to render";
+  }
+  const TravLayer& layer = *r.final_layer;
+  render::Image trinary = render::render_trinary(layer, trav.confidence, px);
+  render::draw_rollover(trinary, layer, px, r.path, r.roll);
+  const std::pair<const char*, render::Image> images[] = {
+      {"trinary", std::move(trinary)},
+      {"cost", render::render_cost(layer, px)},
+      {"hybrid", render::render_hybrid(layer, trav.p_max, px)},
+      {"global", render::render_global_cost(*r.global_trav, 2)},
+  };
+  for (const auto& [name, img] : images) {
+    const std::string path = prefix + "-" + name + ".png";
+    if (auto err = render::write_png(img, path); !err.empty()) {
+      return err;
+    }
+    std::printf("render: wrote %s\n", path.c_str());
   }
   return {};
 }

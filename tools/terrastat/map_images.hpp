@@ -1,13 +1,20 @@
 #pragma once
 // Writes the elevation and σ images of a global terrain map: PREFIX-elevation.png and
-// PREFIX-sigma.png. Shared by `render` and `replay`.
+// PREFIX-sigma.png. Shared by `render` and `replay`; and the traversability images.
 #include <string>
 
 #include "core/terrain/global_terrain_map.hpp"
+#include "core/trav/trav_config.hpp"
+#include "tools/sim/replay.hpp"
 
 namespace terrastat::cli {
 
 // Empty string on success, else the reason.
 std::string write_terrain_images(const GlobalTerrainMap& map, const std::string& prefix, int px);
+
+// PREFIX-trinary.png (with the rollover path drawn), PREFIX-cost.png, PREFIX-hybrid.png of
+// the local grid at the end of a replay, and PREFIX-global.png of the fused global map.
+std::string write_trav_images(const sim::ReplayResult& r, const TravConfig& trav,
+                              const std::string& prefix, int px);
 
 }  // namespace terrastat::cli
