@@ -2,12 +2,38 @@
 #include <cstdio>
 
 #include "core/terrain/map_file.hpp"
+#include "core/trav/global_trav_map.hpp"
 #include "hal/storage/file_source.hpp"
+#include "tools/render/png_writer.hpp"
+#include "tools/render/trav_render.hpp"
 #include "tools/terrastat/args.hpp"
 #include "tools/terrastat/command.hpp"
 #include "tools/terrastat/map_images.hpp"
 
 namespace {
+
+// A file that is not a terrain map may be a traversability map; anything else is refused
+// with the terrain reader's reason.
+int render_trav_file(const std::string& path, const std::string& prefix, int px,
+                     const std::string& terrain_error) {
+  terrastat::hal::FileSource src(path);
+  const auto trav = terrastat::load_trav_map(src);
+  if (!trav.map) {
+    const bool other_kind = terrain_error.find("another kind") != std::string::npos;
+    std::fprintf(stderr, "render: %s: %s\n", path.c_str(),
+                 other_kind ? trav.error.c_str() : terrain_error.c_str());
+    return 1;
+  }
+  const std::string out = prefix + "-cost.png";
+  const auto err =
+      terrastat::render::write_png(terrastat::render::render_global_cost(*trav.map, px), out);
+  if (!err.empty()) {
+    std::fprintf(stderr, "render: %s\n", err.c_str());
+    return 1;
+  }
+  std::printf("render: wrote %s\n", out.c_str());
+  return 0;
+}
 
 int run_render(std::span<const std::string_view> argv) {
   terrastat::cli::Args a(argv, {"--out", "--px"}, {"--help"});
@@ -31,8 +57,7 @@ int run_render(std::span<const std::string_view> argv) {
   }
   const auto loaded = terrastat::load_terrain_map(src);
   if (!loaded.map) {
-    std::fprintf(stderr, "render: %s: %s\n", path.c_str(), loaded.error.c_str());
-    return 1;
+    return render_trav_file(path, a.value_or("--out", "map"), static_cast<int>(px), loaded.error);
   }
   const auto err = terrastat::cli::write_terrain_images(*loaded.map, a.value_or("--out", "map"),
                                                         static_cast<int>(px));
