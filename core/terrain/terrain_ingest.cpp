@@ -25,6 +25,7 @@ using detail::v4i;
 // Accepted returns of a chunk, compacted (no branch per return: every lane is written and
 // the count advances only for accepted ones).
 struct Located {
+  std::int32_t index[kChunk];  // position in the chunk, for the accepted-return hook
   std::int32_t slot[kChunk];
   std::int32_t block[kChunk];
   float dz[kChunk];
@@ -64,8 +65,26 @@ std::uint64_t lanes(v4i c) {
 
 }  // namespace
 
+namespace {
+
+// The hook path recomputes map-frame x, y in double from the original return: only the
+// baselines that need per-return data pay for it.
+void give_accepted(ReturnSink& sink, const LidarPoint* chunk, const Located& loc, std::size_t n,
+                   const RigidTransform& tf) noexcept {
+  for (std::size_t j = 0; j < n; ++j) {
+    const LidarPoint& p = chunk[loc.index[j]];
+    const double px = p.x, py = p.y, pz = p.z;
+    sink.accept(tf.r[0] * px + tf.r[1] * py + tf.r[2] * pz + tf.t[0],
+                tf.r[3] * px + tf.r[4] * py + tf.r[5] * pz + tf.t[1],
+                tf.t[2] + static_cast<double>(loc.dz[j]), p.t_ns);
+  }
+}
+
+}  // namespace
+
 IngestCounts TerrainMap::ingest_with(std::span<const LidarPoint> points, const RigidTransform& tf,
-                                     const WeightTerms& wt, double vehicle_z) noexcept {
+                                     const WeightTerms& wt, double vehicle_z,
+                                     ReturnSink* accepted) noexcept {
   const detail::LocateParams k =
       locate_params(tf, config_, window_, blocks_, block_shift_, vehicle_z);
   const double tz = tf.t[2];
@@ -102,6 +121,7 @@ IngestCounts TerrainMap::ingest_with(std::span<const LidarPoint> points, const R
       n_ok -= q.ok;
       for (int lane = 0; lane < 4; ++lane) {
         __builtin_prefetch(cells + q.slot[lane], 1);
+        loc.index[n] = static_cast<std::int32_t>(i) + lane;
         loc.slot[n] = q.slot[lane];
         loc.block[n] = q.block[lane];
         loc.dz[n] = q.dz[lane];
@@ -113,6 +133,9 @@ IngestCounts TerrainMap::ingest_with(std::span<const LidarPoint> points, const R
       cells[loc.slot[j]].add(tz + static_cast<double>(loc.dz[j]),
                              point_weight(w_terms, static_cast<double>(loc.r2[j])));
       changed[loc.block[j]] = 1;
+    }
+    if (accepted != nullptr) {
+      give_accepted(*accepted, p, loc, n, tf);
     }
     n_total += chunk;
     p += chunk;
@@ -156,7 +179,7 @@ bool finite_pose(const Pose& p) noexcept {
 }  // namespace
 
 IngestCounts TerrainMap::ingest(std::span<const LidarPoint> points, const Pose& pose,
-                                const Extrinsic& extrinsic) noexcept {
+                                const Extrinsic& extrinsic, ReturnSink* accepted) noexcept {
   if (!finite_pose(pose)) {
     IngestCounts c;
     c.invalid = points.size();
@@ -164,7 +187,8 @@ IngestCounts TerrainMap::ingest(std::span<const LidarPoint> points, const Pose& 
     return c;
   }
   return ingest_with(points, compose(pose, extrinsic),
-                     weight_terms(config_.weight, pose.sigma.pitch, pose.sigma.roll), pose.z);
+                     weight_terms(config_.weight, pose.sigma.pitch, pose.sigma.roll), pose.z,
+                     accepted);
 }
 
 IngestCounts TerrainMap::ingest(std::span<const LidarPoint> points, std::span<const Pose> poses,

@@ -11,6 +11,7 @@
 #include "core/common/pose.hpp"
 #include "core/terrain/cell_sink.hpp"
 #include "core/terrain/cell_stats.hpp"
+#include "core/terrain/return_sink.hpp"
 #include "core/terrain/ring_window.hpp"
 #include "core/terrain/rotation.hpp"
 #include "core/terrain/weight.hpp"
@@ -71,9 +72,10 @@ class TerrainMap {
   // Hands every non-empty cell to the sink and clears it (shutdown, or before saving).
   std::size_t handover_all(CellSink& sink) noexcept;
 
-  // Sensor-frame returns taken with one pose (mount extrinsic: lidar -> vehicle).
+  // Sensor-frame returns taken with one pose (mount extrinsic: lidar -> vehicle). Each
+  // accepted return is also given to `accepted`, if not null.
   IngestCounts ingest(std::span<const LidarPoint> points, const Pose& pose,
-                      const Extrinsic& extrinsic) noexcept;
+                      const Extrinsic& extrinsic, ReturnSink* accepted = nullptr) noexcept;
   // One pose per return (poses.size() == points.size(); extra returns count as invalid).
   IngestCounts ingest(std::span<const LidarPoint> points, std::span<const Pose> poses,
                       const Extrinsic& extrinsic) noexcept;
@@ -96,7 +98,7 @@ class TerrainMap {
 
  private:
   IngestCounts ingest_with(std::span<const LidarPoint> points, const RigidTransform& tf,
-                           const WeightTerms& wt, double vehicle_z) noexcept;
+                           const WeightTerms& wt, double vehicle_z, ReturnSink* accepted) noexcept;
   void mark_changed(std::size_t slot) noexcept;
   [[nodiscard]] std::size_t block_slot(CellIndex slot_xy) const noexcept {
     return static_cast<std::size_t>(slot_xy.y >> block_shift_) *

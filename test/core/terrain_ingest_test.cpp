@@ -2,6 +2,7 @@
 // drop counters by cause, and no allocation after construction.
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
@@ -176,4 +177,37 @@ TEST_CASE("changed blocks report exactly the blocks touched", "[ingest][changes]
   got.clear();
   map.drain_changed_blocks([&](terrastat::CellIndex b) { got.emplace_back(b.x, b.y); });
   CHECK(got.empty());
+}
+
+TEST_CASE("the accepted-return hook sees exactly the returns the map took", "[ingest][hook]") {
+  struct Recorder final : terrastat::ReturnSink {
+    std::vector<std::array<double, 4>> got;
+    void accept(double x, double y, double z, terrastat::TimeNs t) noexcept override {
+      got.push_back({x, y, z, static_cast<double>(t)});
+    }
+  } rec;
+  terrastat::TerrainMapConfig cfg;
+  terrastat::TerrainMap map(cfg);
+  terrastat::Pose pose;
+  pose.yaw = 0.4;
+  std::vector<LidarPoint> pts;
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> u(-40.0, 40.0);
+  for (int i = 0; i < 301; ++i) {  // not a multiple of 4: the tail path too
+    pts.push_back(pt(u(rng), u(rng), -1.0 + 0.01 * (i % 7)));
+    pts.back().t_ns = 1000 + i;
+  }
+  const auto c = map.ingest(pts, pose, terrastat::Extrinsic{}, &rec);
+  REQUIRE(rec.got.size() == c.accepted);
+  CHECK(c.accepted > 100);
+  CHECK(c.outside_map > 0);
+  std::size_t matched = 0;
+  for (const auto& r : rec.got) {
+    const auto* cell = map.find(map.cell_of(r[0], r[1]));
+    REQUIRE(cell != nullptr);  // the hook's position lies in a mapped cell
+    matched += cell->n > 0 ? 1U : 0U;
+    const auto i = static_cast<std::size_t>(r[3]) - 1000;  // which return it was
+    CHECK(r[2] == Approx(-1.0 + 0.01 * static_cast<double>(i % 7)).epsilon(0).margin(1e-5));
+  }
+  CHECK(matched == rec.got.size());
 }
