@@ -70,13 +70,61 @@ class MapFileReader {
   std::string error_;
 };
 
+// Every cell of a grid as one fixed-size record: `encode(cell)` returns a
+// std::array<std::byte, RecordBytes>.
+template <std::size_t RecordBytes, class Cells, class Encode>
+bool save_grid(ByteSink& sink, MapKind kind, const GridSpec& grid, const Cells& cells,
+               Encode encode) noexcept {
+  MapFileWriter w(sink, MapFileHeader{kind, static_cast<std::uint32_t>(RecordBytes), grid});
+  for (const auto& c : cells) {
+    if (!w.put_record(encode(c))) {
+      return false;
+    }
+  }
+  return w.finish();
+}
+
+template <class Map>
+struct GridLoad {
+  std::unique_ptr<Map> map;  // null on failure
+  std::string error;
+};
+
+// Reads a grid file into a new Map(GridSpec); `decode(record, cell)` refuses a record that
+// would put an invalid value into the map. Nothing is returned unless every record decoded
+// and the CRC matched.
+template <class Map, std::size_t RecordBytes, class Decode>
+GridLoad<Map> load_grid(ByteSource& source, MapKind kind, Decode decode) {
+  GridLoad<Map> out;
+  MapFileReader r(source, kind, static_cast<std::uint32_t>(RecordBytes));
+  if (!r.open()) {
+    out.error = r.error();
+    return out;
+  }
+  auto map = std::make_unique<Map>(r.header().grid);
+  std::array<std::byte, RecordBytes> rec{};
+  for (auto& c : map->mutable_cells()) {
+    if (!r.get_record(rec)) {
+      out.error = r.error();
+      return out;
+    }
+    if (!decode(std::span<const std::byte>(rec), c)) {
+      out.error = "map file holds an invalid cell record";
+      return out;
+    }
+  }
+  if (!r.finish()) {
+    out.error = r.error();
+    return out;
+  }
+  out.map = std::move(map);
+  return out;
+}
+
 // Global terrain map as a kTerrain file (32-byte records: sw, swd, swd2 f64; zref f32; n u32).
 bool save_terrain_map(const GlobalTerrainMap& map, ByteSink& sink) noexcept;
 
-struct TerrainMapLoad {
-  std::unique_ptr<GlobalTerrainMap> map;  // null on failure
-  std::string error;
-};
+using TerrainMapLoad = GridLoad<GlobalTerrainMap>;
 TerrainMapLoad load_terrain_map(ByteSource& source);
 
 }  // namespace terrastat

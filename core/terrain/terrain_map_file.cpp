@@ -7,7 +7,7 @@
 namespace terrastat {
 namespace {
 
-constexpr std::uint32_t kTerrainRecordBytes = 32;
+constexpr std::size_t kTerrainRecordBytes = 32;
 
 std::array<std::byte, kTerrainRecordBytes> encode(const CellStats& c) noexcept {
   std::array<std::byte, kTerrainRecordBytes> r{};
@@ -37,40 +37,11 @@ bool decode(std::span<const std::byte> r, CellStats& c) noexcept {
 }  // namespace
 
 bool save_terrain_map(const GlobalTerrainMap& map, ByteSink& sink) noexcept {
-  MapFileWriter w(sink, MapFileHeader{MapKind::kTerrain, kTerrainRecordBytes, map.grid()});
-  for (const CellStats& c : map.cells()) {
-    if (!w.put_record(encode(c))) {
-      return false;
-    }
-  }
-  return w.finish();
+  return save_grid<kTerrainRecordBytes>(sink, MapKind::kTerrain, map.grid(), map.cells(), encode);
 }
 
 TerrainMapLoad load_terrain_map(ByteSource& source) {
-  TerrainMapLoad out;
-  MapFileReader r(source, MapKind::kTerrain, kTerrainRecordBytes);
-  if (!r.open()) {
-    out.error = r.error();
-    return out;
-  }
-  auto map = std::make_unique<GlobalTerrainMap>(r.header().grid);
-  std::array<std::byte, kTerrainRecordBytes> rec{};
-  for (CellStats& c : map->mutable_cells()) {
-    if (!r.get_record(rec)) {
-      out.error = r.error();
-      return out;
-    }
-    if (!decode(rec, c)) {
-      out.error = "map file holds an invalid cell record";
-      return out;
-    }
-  }
-  if (!r.finish()) {
-    out.error = r.error();
-    return out;
-  }
-  out.map = std::move(map);
-  return out;
+  return load_grid<GlobalTerrainMap, kTerrainRecordBytes>(source, MapKind::kTerrain, decode);
 }
 
 }  // namespace terrastat
