@@ -34,4 +34,4 @@ endfunction()
 
 terrastat_add_vm_test(vm_can_tests SOURCES vm_can_test.cpp LIBS terrastat_hal_can)
 terrastat_add_vm_test(vm_gpio_tests SOURCES vm_gpio_test.cpp LIBS terrastat_hal_gpio)
-terrastat_add_vm_test(vm_uart_tests SOURCES vm_uart_test.cpp)
+terrastat_add_vm_test(vm_uart_tests SOURCES vm_uart_test.cpp LIBS terrastat_hal_serial)
