@@ -15,6 +15,12 @@ cd "$root"
 tools/scripts/install-deps.sh build fuzz
 tools/scripts/install-deps.sh vm cross
 jobs=$(nproc)
+# ccache keeps object files between runs on the same machine (CI clones into a new folder
+# each time, so paths are made relative to the checkout).
+if command -v ccache >/dev/null; then
+  export CMAKE_CXX_COMPILER_LAUNCHER=ccache CMAKE_C_COMPILER_LAUNCHER=ccache
+  export CCACHE_BASEDIR="$root" CCACHE_NOHASHDIR=1 CCACHE_MAXSIZE=${CCACHE_MAXSIZE:-5G}
+fi
 
 step() { printf '\n=== %s ===\n' "$*"; }
 
@@ -40,6 +46,7 @@ cmake --build --preset aarch64 -j"$jobs"
 ctest --preset aarch64 -j"$jobs"
 
 step "fuzz (clang, libFuzzer)"
-cmake --preset fuzz >/dev/null
+# Only the fuzz targets (and the libraries they link): the other tests ran above.
+cmake --preset fuzz -DTERRASTAT_TEST_AREAS=fuzz >/dev/null
 cmake --build --preset fuzz -j"$jobs"
 ctest --preset fuzz -j"$jobs"
