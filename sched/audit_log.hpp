@@ -22,6 +22,8 @@ class AuditLogWriter {
   AuditLogWriter() = default;
   AuditLogWriter(const AuditLogWriter&) = delete;
   AuditLogWriter& operator=(const AuditLogWriter&) = delete;
+  AuditLogWriter(AuditLogWriter&&) = delete;
+  AuditLogWriter& operator=(AuditLogWriter&&) = delete;
   ~AuditLogWriter();
 
   // Creates (truncates) `path` and writes the header and task records. Returns false and

@@ -65,7 +65,8 @@ struct AuditSlotHeader {
 static_assert(sizeof(AuditSlotHeader) == 24);
 
 static_assert(std::is_trivially_copyable_v<TaskAuditCounts>);
-static_assert(sizeof(TaskAuditCounts) == 11 * 8 + 3 * 4 * kHistBins, "format v1 layout");
+static_assert(sizeof(TaskAuditCounts) == std::size_t{88} + std::size_t{12} * kHistBins,
+              "format v1 layout");
 static_assert(std::endian::native == std::endian::little, "the log is little-endian");
 
 constexpr std::uint64_t audit_slot_bytes(std::uint32_t tasks) noexcept {

@@ -33,7 +33,7 @@ namespace terrastat::sched {
 struct ExecutiveConfig {
   int top_priority = 80;      // SCHED_FIFO priority of the shortest-period task
   bool allow_non_rt = false;  // run (loudly) without SCHED_FIFO / mlockall
-  std::size_t stack_bytes = 256 * 1024;
+  std::size_t stack_bytes = std::size_t{256} * 1024;
   // Held in /dev/cpu_dma_latency (PM QoS) while the executive exists, so idle CPUs stay
   // out of deep C-states whose exit latency lands on every release. -1: leave it alone.
   int cpu_dma_latency_us = 0;
@@ -56,6 +56,8 @@ class Executive {
   Executive() noexcept = default;
   Executive(const Executive&) = delete;
   Executive& operator=(const Executive&) = delete;
+  Executive(Executive&&) = delete;  // threads hold its address
+  Executive& operator=(Executive&&) = delete;
   ~Executive();
 
   SchedError add(const TaskSpec& spec) noexcept { return table_.add(spec); }

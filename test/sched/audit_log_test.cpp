@@ -65,7 +65,7 @@ TEST_CASE("Audit log round-trips a run's counters and histograms", "[sched][audi
   const auto path = temp_log("roundtrip");
   AuditLogWriter w;
   REQUIRE(w.open(path.c_str(), fx.table, kAuditFlagVirtualClock, 0));
-  for (int k = 1; k <= 3; ++k) {
+  for (TimeNs k = 1; k <= 3; ++k) {
     fx.ex->run_until(k * 100 * kNsPerMs);
     REQUIRE(w.write_snapshot(fx.ex->audits(), fx.ex->now()));
   }

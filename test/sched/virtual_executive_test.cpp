@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -164,19 +165,19 @@ TEST_CASE("Virtual clock: without a cost model the entry's CPU time is measured"
           "[sched][virtual]") {
   struct Burn {
     static void run(void* ctx, const JobContext&) noexcept {
-      auto* sink = static_cast<volatile std::uint64_t*>(ctx);
+      auto* sink = static_cast<std::atomic<std::uint64_t>*>(ctx);  // not optimised away
       for (std::uint64_t i = 0; i < 200'000; ++i) {
-        *sink = *sink + i;
+        sink->fetch_add(i, std::memory_order_relaxed);
       }
     }
   };
-  volatile std::uint64_t sink = 0;
+  std::atomic<std::uint64_t> sink{0};
   TaskTable table;
   TaskSpec s;
   s.name = "burn";
   s.period_ns = 100 * kNsPerMs;
   s.entry = &Burn::run;
-  s.context = const_cast<std::uint64_t*>(&sink);
+  s.context = &sink;
   REQUIRE(table.add(s) == SchedError::kOk);
   REQUIRE(table.freeze() == SchedError::kOk);
   auto ex = std::make_unique<VirtualExecutive>(table);
