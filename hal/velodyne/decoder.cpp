@@ -1,5 +1,6 @@
 #include "hal/velodyne/decoder.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -53,15 +54,38 @@ bool PacketDecoder::init(const DecoderConfig& config, const Calibration& calibra
                  std::sin(l.rot_rad),
                  calibration.ring[i]};
   }
+  any_two_point_ = false;
+  for (std::size_t i = 0; i < calibration.num_lasers; ++i) {
+    any_two_point_ = any_two_point_ || calibration.lasers[i].two_point;
+  }
   tables_[0] = make_firing_table(config.model, ReturnMode::kStrongest);
   tables_[1] = make_firing_table(config.model, ReturnMode::kLast);
   tables_[2] = make_firing_table(config.model, ReturnMode::kDual);
+  fill_lanes();
   (void)azimuth_table();
   counters_ = {};
   last_rate_ = kNominalRateUnitsPerNs;
   last_sector_ = -1;
   ready_ = true;
   return true;
+}
+
+void PacketDecoder::fill_lanes() noexcept {
+  // The pattern -> laser map and the in-group firing times do not depend on the return mode.
+  const FiringTable& t = tables_[0];
+  for (std::size_t k = 0; k < t.pattern_count; ++k) {
+    const std::uint8_t l = t.pattern_laser[k];
+    const LaserTerms& x = terms_[l];
+    lanes_.cos_vert[k] = static_cast<float>(x.cos_vert);
+    lanes_.sin_vert[k] = static_cast<float>(x.sin_vert);
+    lanes_.vo_sin[k] = static_cast<float>(x.vo_sin);
+    lanes_.vo_cos[k] = static_cast<float>(x.vo_cos);
+    lanes_.horiz[k] = static_cast<float>(x.horiz);
+    lanes_.dist[k] = static_cast<float>(x.dist);
+    lanes_.dt_ns[k] = t.pattern_dt_ns[k];
+    lanes_.laser[k] = l;
+    lanes_.ring[k] = x.ring;
+  }
 }
 
 bool PacketDecoder::accept_header(std::span<const std::uint8_t> packet) noexcept {
@@ -119,7 +143,25 @@ void PacketDecoder::prepare_patterns(double rate) noexcept {
     pat_cos_[k] = cd * t.cos_rot + sd * t.sin_rot;  // cos(d - rot)
     pat_sin_[k] = sd * t.cos_rot - cd * t.sin_rot;  // sin(d - rot)
     pat_daz_rad_[k] = d - calibration_.lasers[table_->pattern_laser[k]].rot_rad;
+    lanes_.pcos[k] = static_cast<float>(pat_cos_[k]);
+    lanes_.psin[k] = static_cast<float>(pat_sin_[k]);
+    lanes_.pdaz[k] = static_cast<float>(pat_daz_rad_[k]);
   }
+}
+
+std::size_t PacketDecoder::decode_block_into(const std::uint8_t* p, std::size_t b, TimeNs t0,
+                                             std::span<LidarPoint> out, std::size_t n) noexcept {
+  // The branch-free path stores all 32 channels: straight into the output when there is
+  // room, else into a scratch block from which what fits is copied.
+  if (out.size() - n >= kChannelsPerBlock) {
+    return n + decode_block_fast(p, b, t0, out.data() + n);
+  }
+  std::array<LidarPoint, kChannelsPerBlock> scratch;
+  const std::size_t kept = decode_block_fast(p, b, t0, scratch.data());
+  const std::size_t fit = std::min(kept, out.size() - n);
+  std::copy_n(scratch.begin(), fit, out.begin() + static_cast<std::ptrdiff_t>(n));
+  counters_.output_full += kept - fit;
+  return n + fit;
 }
 
 bool PacketDecoder::sector_changed(std::uint16_t az) noexcept {
@@ -159,7 +201,8 @@ DecodeResult PacketDecoder::decode(std::span<const std::uint8_t> packet, TimeNs 
       result.has_boundary = true;
       result.boundary = n;
     }
-    n = decode_block(p, b, packet_time_ns, out, n);
+    n = any_two_point_ ? decode_block(p, b, packet_time_ns, out, n)
+                       : decode_block_into(p, b, packet_time_ns, out, n);
   }
   ++counters_.packets;
   result.count = n;

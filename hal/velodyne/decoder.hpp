@@ -74,9 +74,14 @@ class PacketDecoder {
     std::uint8_t ring;
   };
 
+  void fill_lanes() noexcept;
   bool accept_header(std::span<const std::uint8_t> packet) noexcept;
   bool compute_rate(const std::uint8_t* p, double& rate) noexcept;
   void prepare_patterns(double rate_units_per_ns) noexcept;
+  std::size_t decode_block_into(const std::uint8_t* p, std::size_t b, TimeNs t0,
+                                std::span<LidarPoint> out, std::size_t n) noexcept;
+  std::size_t decode_block_fast(const std::uint8_t* p, std::size_t b, TimeNs t0,
+                                LidarPoint* out) noexcept;
   std::size_t decode_block(const std::uint8_t* p, std::size_t b, TimeNs t0,
                            std::span<LidarPoint> out, std::size_t n) noexcept;
   void emit(const std::uint8_t* ret, const Slot& s, double ca, double sa, double az_rad, TimeNs t0,
@@ -91,12 +96,22 @@ class PacketDecoder {
   ReturnMode mode_ = ReturnMode::kUnknown;
   DecodeCounters counters_{};
   // Per-packet: rotation of each firing pattern relative to its block's azimuth.
+  // Struct-of-arrays by firing pattern (laser position in a block, +32 for HDL-64E lower
+  // blocks) for the branch-free, vectorisable path; floats: 4/8 lanes, 16 um at 130 m.
+  struct Lanes {
+    alignas(64) std::array<float, 64> cos_vert, sin_vert, vo_sin, vo_cos, horiz, dist;
+    alignas(64) std::array<float, 64> pcos, psin, pdaz;
+    std::array<std::int32_t, 64> dt_ns;
+    std::array<std::uint8_t, 64> laser, ring;
+  };
+  Lanes lanes_{};
   std::array<double, 64> pat_cos_{};
   std::array<double, 64> pat_sin_{};
   std::array<double, 64> pat_daz_rad_{};
   double last_rate_ = 0.0;  // azimuth units per ns, last plausible value
   std::int64_t last_sector_ = -1;
   std::uint16_t last_azimuth_ = 0;
+  bool any_two_point_ = false;
   bool ready_ = false;
 };
 
