@@ -32,6 +32,7 @@ struct Probe {
   std::atomic<std::uint64_t> off_grid{0};  // releases not on epoch + offset + k T
   std::atomic<int> policy{-1};
   std::atomic<int> priority{-1};
+  std::atomic<int> cpu_seen{-2};  // a CPU the task ran on (last job), -2 before any
   TimeNs epoch = 0;
   TimeNs period = 0;
   TimeNs burn_ns = 0;
@@ -65,6 +66,7 @@ void probe_entry(void* ctx, const JobContext& job) noexcept {
   if (e != 0 && (job.release_ns - e) % p->period != 0) {
     p->off_grid.fetch_add(1, std::memory_order_relaxed);
   }
+  p->cpu_seen.store(sched_getcpu(), std::memory_order_relaxed);
   p->jobs.fetch_add(1, std::memory_order_relaxed);
   burn(static_cast<std::int64_t>(job.job) == p->long_job ? p->long_burn_ns : p->burn_ns);
 }
@@ -217,6 +219,33 @@ TEST_CASE("Executive: absolute-time releases, RM priorities, overrun counted and
   REQUIRE(a.deadline_misses() >= 1);
   REQUIRE(a.budget_overruns() >= 1);
   REQUIRE(a.skipped_releases() >= 2);  // 10 ms of CPU in a 4 ms period
+}
+
+TEST_CASE("Executive: CPU affinity is applied, and a CPU that does not exist is refused",
+          "[sched][exec]") {
+  std::array<Probe, 2> p{};
+  {
+    Executive ex;
+    TaskSpec s = spec("pinned", 2 * kNsPerMs, p[0], 10 * kNsPerUs);
+    s.cpu = 0;
+    REQUIRE(ex.add(s) == SchedError::kOk);
+    ExecutiveConfig cfg;
+    cfg.allow_non_rt = true;
+    REQUIRE(ex.init(cfg) == SchedError::kOk);
+    REQUIRE(ex.start() == SchedError::kOk);
+    sleep_ms(100);
+    ex.stop();
+    REQUIRE(p[0].jobs.load() > 0);
+    REQUIRE(p[0].cpu_seen.load() == 0);
+  }
+  Executive ex;
+  TaskSpec s = spec("nowhere", 2 * kNsPerMs, p[1], 0);
+  s.cpu = CPU_SETSIZE - 1;  // valid index, but no such CPU on any test machine
+  REQUIRE(ex.add(s) == SchedError::kOk);
+  ExecutiveConfig cfg;
+  cfg.allow_non_rt = true;
+  REQUIRE(ex.init(cfg) == SchedError::kBadCpu);
+  REQUIRE(p[1].jobs.load() == 0);
 }
 
 // The zero-heap proof: init allocates; from start() to stop() — several tasks, the audit
