@@ -9,7 +9,7 @@ else()
   set(TERRASTAT_BENCHVM_ARCH amd64)
 endif()
 
-add_library(terrastat_vm_support STATIC vm_support.cpp)
+add_library(terrastat_vm_support STATIC vm_support.cpp tbf_qdisc.cpp)
 terrastat_target(terrastat_vm_support)
 target_link_libraries(terrastat_vm_support PUBLIC terrastat_core)
 

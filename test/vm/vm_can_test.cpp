@@ -1,5 +1,5 @@
 // SocketCAN wrapper against a real kernel (bench VM): vcan0 and vcan2 are plain CAN FD and
-// classic buses, vcan1 sits behind a 1 kbit/s token bucket so its queue fills.
+// classic buses; vcan1 is put behind a 1 kbit/s token bucket here so its queue fills.
 #include <linux/can.h>
 #include <linux/can/error.h>
 #include <unistd.h>
@@ -9,6 +9,7 @@
 
 #include "hal/can/socketcan.hpp"
 #include "test/support/alloc_counter.hpp"
+#include "test/vm/tbf_qdisc.hpp"
 #include "test/vm/vm_support.hpp"
 
 using terrastat::hal::CanFilterRule;
@@ -144,6 +145,9 @@ TEST_CASE("own frames come back only when asked for", "[vm][can]") {
 }
 
 TEST_CASE("a full device queue is reported as no_buffer, never as a block", "[vm][can]") {
+  // 125 B/s, a 1600-byte bucket and a 1000-byte queue: a burst of about 22 FD frames gets
+  // through, about 13 wait, the next is dropped by the qdisc and the kernel says ENOBUFS.
+  REQUIRE(terrastat::test::vm::replace_root_tbf("vcan1", 125, 1600, 1000) == 0);
   CanSocket tx;
   open_or_fail(tx, "vcan1");
   const CanFrame f = frame(0x321, 64, true);

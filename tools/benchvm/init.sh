@@ -2,7 +2,7 @@
 # /init of the bench VM. Sets up what the hardware tests need, runs the host's command in
 # a chroot of the host root (9p, read-only) and prints one verdict line, then powers off:
 #   vcan0   CAN FD virtual bus (mtu 72)
-#   vcan1   CAN FD virtual bus behind a 1 kbit/s token bucket, so its queue fills (ENOBUFS)
+#   vcan1   CAN FD virtual bus for queue tests (the CAN test puts a tbf qdisc on it)
 #   vcan2   classic CAN virtual bus (mtu 16)
 #   gpio-sim chip labelled terrastat-sim, lines named after the product's GPIO roles
 #   the second UART (ttyS1 / ttyAMA1), connected to the host by QEMU
@@ -54,10 +54,6 @@ mount -t 9p -o trans=virtio,version=9p2000.L,ro,cache=loose hostroot /host ||
 mount -o rbind /dev /host/dev && mount -t proc proc /host/proc && mount -o rbind /sys /host/sys ||
   setup_fail "chroot mounts"
 mount -t tmpfs tmpfs /host/run || setup_fail "tmpfs /host/run"
-
-# The queue-limited bus needs iproute2's tc (busybox tc has no tbf): the host's, in chroot.
-chroot /host /usr/sbin/tc qdisc add dev vcan1 root tbf rate 1kbit burst 1600 limit 1000 ||
-  setup_fail "tc tbf on vcan1"
 
 [ -n "$cmd" ] || setup_fail "no tsvm.cmd= on the kernel command line"
 echo "VM-READY $(uname -r) $(cat $sim/dev_name)/$(cat $sim/bank0/chip_name)"
