@@ -70,6 +70,7 @@ bool AuditLogWriter::open(const char* path, const TaskTable& table, std::uint32_
   h.slot_bytes = static_cast<std::uint32_t>(audit_slot_bytes(tasks_));
   h.epoch_ns = epoch_ns;
   h.crc = crc32_iso(bytes_of(h));
+  header_ = h;
   bool ok = write_all(fd_, &h, sizeof(h), 0);
   for (std::uint32_t i = 0; ok && i < tasks_; ++i) {
     const AuditTaskRecord r = record_of(table[i]);
@@ -111,6 +112,21 @@ bool AuditLogWriter::write_snapshot(std::span<const TaskAudit> audits, TimeNs no
     return false;
   }
   sequence_ = h.sequence;
+  return true;
+}
+
+bool AuditLogWriter::set_epoch(TimeNs epoch_ns) noexcept {
+  if (fd_ < 0) {
+    return false;
+  }
+  header_.epoch_ns = epoch_ns;
+  header_.crc = 0;
+  header_.crc = crc32_iso(bytes_of(header_));
+  if (!write_all(fd_, &header_, sizeof(header_), 0)) {
+    errno_ = errno;
+    ++write_errors_;
+    return false;
+  }
   return true;
 }
 

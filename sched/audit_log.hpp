@@ -32,6 +32,8 @@ class AuditLogWriter {
   // Snapshot of `audits` (one per table entry) stamped `now_ns`. Returns false on a write
   // error, which is also counted.
   bool write_snapshot(std::span<const TaskAudit> audits, TimeNs now_ns) noexcept;
+  // Records the run's epoch in the header once it is known (start() comes after open()).
+  bool set_epoch(TimeNs epoch_ns) noexcept;
   void close() noexcept;
 
   [[nodiscard]] bool is_open() const noexcept { return fd_ >= 0; }
@@ -42,6 +44,7 @@ class AuditLogWriter {
  private:
   int fd_ = -1;
   int errno_ = 0;
+  AuditFileHeader header_;
   std::uint32_t tasks_ = 0;
   std::uint64_t sequence_ = 0;
   std::uint64_t write_errors_ = 0;

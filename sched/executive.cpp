@@ -208,6 +208,7 @@ SchedError Executive::start(TimeNs epoch_ns) noexcept {
     return SchedError::kAlreadyStarted;
   }
   epoch_ = epoch_ns != 0 ? epoch_ns : now_ns() + 20 * kNsPerMs;
+  log_.set_epoch(epoch_);  // a no-op without a log; a failure is counted in write_errors()
   // Release: the threads that acquire kRunning see epoch_.
   state_.store(kRunning, std::memory_order_release);
   state_.notify_all();

@@ -148,6 +148,7 @@ TEST_CASE("Executive: SCHED_FIFO refused -> clear error unless allow_non_rt", "[
   REQUIRE(p[1].jobs.load() > 0);
   AuditLog parsed;
   REQUIRE(read_audit_log(log, parsed).empty());
+  REQUIRE(parsed.header.epoch_ns == ex.epoch_ns());
   REQUIRE((parsed.header.flags & kAuditFlagNonRtScheduling) != 0);
   REQUIRE((parsed.header.flags & kAuditFlagMemoryNotLocked) == 0);
   REQUIRE(std::string(parsed.tasks[1].name) == "audit-log");  // the lowest priority
