@@ -58,8 +58,14 @@ if [ ! -f "$OUT/kernel.done" ]; then
   fetch "$IMG_PKG:$BENCHVM_ARCH=$VERSION" "linux-headers-$KVER:$BENCHVM_ARCH=$VERSION" \
     "linux-headers-$ABI-common=$VERSION" "linux-kbuild-$SERIES:amd64=$VERSION" \
     "linux-source-$SERIES=$VERSION"
-  rm -rf "$OUT/root" "$OUT/src"
+  if [ "$BENCHVM_ARCH" = arm64 ]; then
+    fetch "busybox-static:arm64" # the guest's shell and tools; the host's are x86-64
+  fi
+  rm -rf "$OUT/root" "$OUT/src" "$OUT/busybox"
   for d in "$OUT"/debs/linux-{image,headers,kbuild}-*.deb; do dpkg-deb -x "$d" "$OUT/root"; done
+  if [ "$BENCHVM_ARCH" = arm64 ]; then
+    dpkg-deb -x "$OUT"/debs/busybox-static_*.deb "$OUT/busybox"
+  fi
   log "extracting gpio-sim, irq_sim and extract-vmlinux from linux-source-$SERIES"
   mkdir -p "$OUT/src"
   dpkg-deb --fsys-tarfile "$OUT"/debs/linux-source-*.deb |

@@ -29,7 +29,7 @@ case "$BENCHVM_ARCH" in
     BENCHVM_QEMU=qemu-system-aarch64
     BENCHVM_QEMU_PKG=qemu-system-arm
     BENCHVM_CONSOLE=ttyAMA0
-    BENCHVM_UART=ttyAMA1
+    BENCHVM_UART=ttyS0
     ;;
   *) die "TERRASTAT_BENCHVM_ARCH must be amd64 or arm64, not '$BENCHVM_ARCH'" ;;
 esac

@@ -5,7 +5,7 @@
 #   vcan1   CAN FD virtual bus for queue tests (the CAN test puts a tbf qdisc on it)
 #   vcan2   classic CAN virtual bus (mtu 16)
 #   gpio-sim chip labelled terrastat-sim, lines named after the product's GPIO roles
-#   the second UART (ttyS1 / ttyAMA1), connected to the host by QEMU
+#   a second 8250 UART (x86-64: ttyS1; arm64: ttyS0 on PCI), connected to the host by QEMU
 # Kernel command line: tsvm.cmd=HOST_PATH_OF_SCRIPT
 /bin/busybox --install -s /bin
 export PATH=/bin
@@ -58,6 +58,8 @@ mount -t tmpfs tmpfs /host/run || setup_fail "tmpfs /host/run"
 [ -n "$cmd" ] || setup_fail "no tsvm.cmd= on the kernel command line"
 echo "VM-READY $(uname -r) $(cat $sim/dev_name)/$(cat $sim/bank0/chip_name)"
 cp /bin/busybox /host/run/busybox || setup_fail "busybox into /host/run"
+uart=/dev/ttyS1                         # x86-64: the second ISA 8250
+[ "$(uname -m)" = aarch64 ] && uart=/dev/ttyS0 # arm64 virt: a PCI 16550 (console is PL011)
 chroot /host /run/busybox env -i PATH=/usr/local/bin:/usr/bin:/bin:/usr/sbin:/sbin HOME=/root \
-  TERRASTAT_IN_BENCHVM=1 /run/busybox sh "$cmd"
+  TERRASTAT_IN_BENCHVM=1 TERRASTAT_BENCHVM_UART_DEV=$uart /run/busybox sh "$cmd"
 verdict $?

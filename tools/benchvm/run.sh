@@ -46,8 +46,10 @@ if [ "$BENCHVM_ARCH" = amd64 ]; then
     -serial stdio -serial "$uart")
 else
   # virt has one PL011 (the console); the second UART is a PCI 16550, a real 8250 (ttyS0).
+  # TERRASTAT_BENCHVM_UART here is a -chardev backend without id (e.g. pty, file,path=X).
+  uart=${TERRASTAT_BENCHVM_UART:-udp,host=127.0.0.1,port=$port,localaddr=127.0.0.1,localport=$port}
   qemu=(qemu-system-aarch64 -M virt -accel tcg -cpu cortex-a57 -kernel "$img/root/boot/vmlinuz-"*
-    -serial stdio -chardev "${uart/:/,id=uart1,host=}" -device pci-serial,chardev=uart1)
+    -serial stdio -chardev "$uart,id=uart1" -device pci-serial,chardev=uart1)
 fi
 
 start=$(date +%s%N)
