@@ -4,7 +4,7 @@
 #  2. release build, all ctest tests
 #  3. ASan+UBSan build, all ctest tests
 #  4. clang libFuzzer build, each fuzz target for a short fixed time (label fuzz)
-#  5. aarch64 cross build (the ECU), unit tests through qemu-aarch64
+#  5. aarch64 cross build (the ECU), unit tests through qemu-aarch64, VM tests in the arm64 VM
 # Tests labelled `vm` boot the bench VM (tools/benchvm: real kernel CAN, GPIO, UART) and run
 # inside it; in steps 2 and 3 they are ordinary ctest tests. Its cache (kernel packages,
 # gpio-sim.ko, initramfs) is kept in TERRASTAT_BENCHVM_CACHE (/var/cache/terrastat-benchvm).
@@ -13,7 +13,7 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 cd "$root"
 tools/scripts/install-deps.sh build fuzz
-tools/scripts/install-deps.sh vm cross
+tools/scripts/install-deps.sh vm vm-arm64 cross
 jobs=$(nproc)
 # ccache keeps object files between runs on the same machine (CI clones into a new folder
 # each time, so paths are made relative to the checkout).
@@ -40,7 +40,7 @@ cmake --preset tsan >/dev/null
 cmake --build --preset tsan -j"$jobs" --target sched_tests sched_rt_tests
 ctest --preset tsan -j"$jobs" -L sched
 
-step "aarch64: cross build, unit tests under qemu-aarch64"
+step "aarch64: cross build, unit tests under qemu-aarch64, vm tests in the arm64 bench VM"
 cmake --preset aarch64 >/dev/null
 cmake --build --preset aarch64 -j"$jobs"
 ctest --preset aarch64 -j"$jobs"
