@@ -1,7 +1,9 @@
 // ASCII logs: "NAMEA,port,seq,idle,time status,week,seconds,rx status,reserved,sw;body" for
 // '#' frames and "NAMEA,week,seconds;body" for '%' (short) frames; body fields comma
 // separated in the binary order. Parsing uses std::from_chars: no locale, no allocation.
+#include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <optional>
 #include <string_view>
 #include <system_error>
@@ -12,16 +14,24 @@
 namespace terrastat::hal::novatel {
 namespace {
 
+// string_view::substr may throw; these cannot, which keeps the decoders noexcept.
+std::string_view head(std::string_view s, std::size_t n) noexcept {
+  return {s.data(), std::min(n, s.size())};
+}
+std::string_view tail(std::string_view s, std::size_t from) noexcept {
+  return from >= s.size() ? std::string_view{} : std::string_view{s.data() + from, s.size() - from};
+}
+
 class Fields {
  public:
-  explicit Fields(std::string_view text) : rest_(text) {}
+  explicit Fields(std::string_view text) noexcept : rest_(text) {}
 
-  std::optional<std::string_view> next() {
+  std::optional<std::string_view> next() noexcept {
     if (done_) {
       return std::nullopt;
     }
     const auto comma = rest_.find(',');
-    std::string_view field = rest_.substr(0, comma);
+    std::string_view field = head(rest_, comma);
     if (comma == std::string_view::npos) {
       done_ = true;
     } else {
@@ -31,7 +41,7 @@ class Fields {
   }
 
   template <typename T>
-  bool number(T& out, int base = 10) {
+  bool number(T& out, int base = 10) noexcept {
     const auto f = next();
     if (!f || f->empty()) {
       return false;
@@ -46,7 +56,7 @@ class Fields {
   }
 
   template <typename T, typename Lookup>
-  bool named(T& out, Lookup lookup) {
+  bool named(T& out, Lookup lookup) noexcept {
     const auto f = next();
     if (!f) {
       return false;
@@ -59,7 +69,7 @@ class Fields {
     return true;
   }
 
-  bool skip(int n) {
+  bool skip(int n) noexcept {
     for (int i = 0; i < n; ++i) {
       if (!next()) {
         return false;
@@ -73,21 +83,21 @@ class Fields {
   bool done_ = false;
 };
 
-bool seconds_to_ms(double seconds, std::uint32_t& ms) {
+bool seconds_to_ms(double seconds, std::uint32_t& ms) noexcept {
   if (!(seconds >= 0.0 && seconds < 604800.0)) {
     return false;
   }
-  ms = static_cast<std::uint32_t>(seconds * 1000.0 + 0.5);
+  ms = static_cast<std::uint32_t>(std::llround(seconds * 1000.0));
   return true;
 }
 
-bool parse_header(std::string_view text, bool is_short, Header& h) {
+bool parse_header(std::string_view text, bool is_short, Header& h) noexcept {
   Fields f(text);
   const auto name = f.next();
   if (!name || name->size() < 2 || name->back() != 'A') {
     return false;
   }
-  const auto id = message_id_from_name(name->substr(0, name->size() - 1));
+  const auto id = message_id_from_name(head(*name, name->size() - 1));
   h.message_id = id.value_or(0);
   h.ascii = true;
   h.short_header = is_short;
@@ -100,7 +110,7 @@ bool parse_header(std::string_view text, bool is_short, Header& h) {
          seconds_to_ms(seconds, h.ms_of_week) && f.number(h.receiver_status, 16);
 }
 
-bool parse_sigmas(Fields& f, std::array<float, 9>& sigma) {
+bool parse_sigmas(Fields& f, std::array<float, 9>& sigma) noexcept {
   for (float& s : sigma) {
     if (!f.number(s)) {
       return false;
@@ -109,18 +119,18 @@ bool parse_sigmas(Fields& f, std::array<float, 9>& sigma) {
   return true;
 }
 
-bool parse_pva_tail(Fields& f, InsPva& p) {
+bool parse_pva_tail(Fields& f, InsPva& p) noexcept {
   return f.number(p.north_mps) && f.number(p.east_mps) && f.number(p.up_mps) &&
          f.number(p.roll_deg) && f.number(p.pitch_deg) && f.number(p.azimuth_deg);
 }
 
-bool parse_inspva(Fields& f, InsPva& p) {
+bool parse_inspva(Fields& f, InsPva& p) noexcept {
   return f.number(p.week) && f.number(p.seconds) && f.number(p.latitude_deg) &&
          f.number(p.longitude_deg) && f.number(p.height_m) && parse_pva_tail(f, p) &&
          f.named(p.ins_status, ins_status_from_name);
 }
 
-bool parse_inspvax(Fields& f, const Header& h, InsPva& p) {
+bool parse_inspvax(Fields& f, const Header& h, InsPva& p) noexcept {
   p.week = h.week;
   p.seconds = static_cast<double>(h.ms_of_week) * 1e-3;
   p.has_sigma = true;
@@ -131,12 +141,12 @@ bool parse_inspvax(Fields& f, const Header& h, InsPva& p) {
          f.number(p.time_since_update_s);
 }
 
-bool parse_insstdev(Fields& f, InsStdev& s) {
+bool parse_insstdev(Fields& f, InsStdev& s) noexcept {
   return parse_sigmas(f, s.sigma) && f.number(s.extended_status, 16) &&
          f.number(s.time_since_update_s);
 }
 
-bool parse_inscov(Fields& f, InsCov& c) {
+bool parse_inscov(Fields& f, InsCov& c) noexcept {
   if (!f.number(c.week) || !f.number(c.seconds)) {
     return false;
   }
@@ -150,7 +160,7 @@ bool parse_inscov(Fields& f, InsCov& c) {
   return true;
 }
 
-bool parse_corrimu(Fields& f, bool short_form, const Header& h, CorrImu& c) {
+bool parse_corrimu(Fields& f, bool short_form, const Header& h, CorrImu& c) noexcept {
   bool ok = short_form ? f.number(c.imu_data_count) : f.number(c.week);
   if (short_form) {
     c.week = h.week;
@@ -160,7 +170,7 @@ bool parse_corrimu(Fields& f, bool short_form, const Header& h, CorrImu& c) {
          f.number(c.vertical_acc);
 }
 
-bool parse_bestpos(Fields& f, BestPos& p) {
+bool parse_bestpos(Fields& f, BestPos& p) noexcept {
   const bool ok = f.named(p.solution_status, solution_status_from_name) &&
                   f.named(p.position_type, position_type_from_name) && f.number(p.latitude_deg) &&
                   f.number(p.longitude_deg) && f.number(p.height_m) && f.number(p.undulation_m);
@@ -175,16 +185,16 @@ bool parse_bestpos(Fields& f, BestPos& p) {
 }
 
 template <typename T, typename Parse>
-DecodeResult fill(Message& out, Parse parse) {
+DecodeResult fill(Message& out, Parse parse) noexcept {
   T value{};
   if (!parse(value)) {
     return DecodeResult::kBadField;
   }
-  out.body = value;
+  out.body = Body{value};
   return DecodeResult::kOk;
 }
 
-DecodeResult decode_ascii_body(Fields& f, Message& out) {
+DecodeResult decode_ascii_body(Fields& f, Message& out) noexcept {
   const Header& h = out.header;
   switch (static_cast<MessageId>(h.message_id)) {
     case MessageId::kInsPva:
@@ -217,14 +227,14 @@ DecodeResult decode_ascii(const Frame& frame, Message& out) noexcept {
     return DecodeResult::kBadField;
   }
   Header h;
-  if (!parse_header(frame.text.substr(0, semi), frame.format == FrameFormat::kAsciiShort, h)) {
+  if (!parse_header(head(frame.text, semi), frame.format == FrameFormat::kAsciiShort, h)) {
     return DecodeResult::kBadField;
   }
   if (h.message_id == 0) {
     return DecodeResult::kUnknownMessage;
   }
   out.header = h;
-  Fields body(frame.text.substr(semi + 1));
+  Fields body(tail(frame.text, semi + 1));
   return decode_ascii_body(body, out);
 }
 

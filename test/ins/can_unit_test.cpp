@@ -58,10 +58,12 @@ std::vector<std::uint8_t> inspvasdcmp(std::uint16_t week, double seconds) {
   put(p, 0, week, 2);
   put(p, 2, std::llround(seconds * 1000), 4);
   for (int i = 0; i < 6; ++i) {
-    put(p, 6 + 2 * static_cast<std::size_t>(i), 10 * (i + 1), 2);  // 0.010 .. 0.060 m(/s)
+    put(p, 6 + 2 * static_cast<std::size_t>(i), std::int64_t{10} * (i + 1),
+        2);  // 0.010 .. 0.060 m(/s)
   }
   for (int i = 6; i < 9; ++i) {
-    put(p, 6 + 2 * static_cast<std::size_t>(i), 5 * (i - 5), 2);  // 0.05 0.10 0.15 deg
+    put(p, 6 + 2 * static_cast<std::size_t>(i), std::int64_t{5} * (i - 5),
+        2);  // 0.05 0.10 0.15 deg
   }
   put(p, 24, 1, 1);
   put(p, 25, 56, 1);

@@ -83,7 +83,7 @@ TEST_CASE("pose history ring keeps the newest samples and never allocates", "[in
   ins::PoseHistory h({.capacity = 16, .max_gap_ns = 100 * kNsPerMs});
   terrastat::test::AllocationScope scope;
   for (int i = 0; i < 100; ++i) {
-    h.push(pose_at(i * 10 * kNsPerMs, i, 0));
+    h.push(pose_at(terrastat::TimeNs{i} * 10 * kNsPerMs, i, 0));
   }
   double sum = 0.0;
   for (int i = 0; i < 1000; ++i) {

@@ -25,7 +25,7 @@ TEST_CASE("GPS-host mapping takes the least-delayed message", "[ins]") {
   CHECK_FALSE(clock.gps_from_host(host0));
   const TimeNs delays[] = {7, 3, 12, 4, 9};
   for (int i = 0; i < 5; ++i) {
-    const TimeNs gps = gps0 + i * 50 * kNsPerMs;
+    const TimeNs gps = gps0 + TimeNs{i} * 50 * kNsPerMs;
     clock.observe_message(gps, host0 + (gps - gps0) + delays[i] * kNsPerMs);
   }
   const TimeNs now = host0 + 250 * kNsPerMs;

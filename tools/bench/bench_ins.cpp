@@ -84,14 +84,14 @@ double lookup_ns(std::uint64_t& hits) {
   ins::PoseHistory h({.capacity = 4096, .max_gap_ns = 100 * terrastat::kNsPerMs});
   for (int i = 0; i < 4096; ++i) {
     terrastat::Pose p;
-    p.t_ns = i * 50 * terrastat::kNsPerMs;
+    p.t_ns = static_cast<terrastat::TimeNs>(i) * 50 * terrastat::kNsPerMs;
     p.x = i;
     p.yaw = 0.001 * i;
     p.roll = 0.01;
     h.push(p);
   }
   constexpr int kCalls = 2'000'000;
-  const terrastat::TimeNs span = 4095 * 50 * terrastat::kNsPerMs;
+  const terrastat::TimeNs span = terrastat::TimeNs{4095} * 50 * terrastat::kNsPerMs;
   terrastat::TimeNs t = 0;
   double sink = 0.0;
   hits = 0;

@@ -117,7 +117,8 @@ void print_summary(const Summary& s, const nv::FramerStats& f, const ins::InsGat
       static_cast<unsigned long long>(f.text_bytes),
       static_cast<unsigned long long>(f.truncated_bytes),
       static_cast<unsigned long long>(s.decode.unknown_message),
-      static_cast<unsigned long long>(s.decode.bad_length + s.decode.bad_field));
+      static_cast<unsigned long long>(s.decode.bad_length) +
+          static_cast<unsigned long long>(s.decode.bad_field));
   std::printf(
       "poses accepted: %zu (rejected: status %llu, non-finite %llu, range %llu, "
       "no sigma %llu, time backwards %llu)\n",
