@@ -1,3 +1,10 @@
+// The kernel must vectorise. The build keeps GCC's defaults -ftrapping-math and
+// -fmath-errno, under which GCC will not if-convert a select whose arm it has folded to a
+// constant; nothing here reads FP exception flags or errno, and neither option changes a
+// result. Scoped to this file.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC optimize("no-trapping-math", "no-math-errno")
+#endif
 #include "core/trav/step_batch.hpp"
 
 #include <cmath>
@@ -10,15 +17,12 @@ namespace {
 
 constexpr double kMax = std::numeric_limits<double>::max();
 
-struct Pair {
-  double po;
-  double pt;
-};
-
-// Straight-line code on one lane; every branch is a select so the loop vectorises.
-Pair one_step(double dz_signed, double s2, double m) noexcept {
+// One lane, straight-line: every branch is a select so the loop over lanes vectorises.
+// Writes P(O) and P(T) through the references (GCC does not vectorise the loop when this
+// returns a struct).
+inline void one_step(double dz_signed, double s2, double inv, double m, double& p_obstacle,
+                     double& p_flat) noexcept {
   const double dz = std::fabs(dz_signed);
-  const double inv = 1.0 / std::sqrt(s2);
   const double u = (m - dz) * inv;
   const double v = (m + dz) * inv;
   const double a = std::fabs(u);
@@ -33,7 +37,9 @@ Pair one_step(double dz_signed, double s2, double m) noexcept {
   pt = pt < 1.0 ? pt : 1.0;
   // Mean beyond the threshold: P(T) is the mass between |u| and v, from whichever pair
   // of terms cancels less.
-  double pt_far = a >= 1.0 ? qa - qv : cv - ca;
+  const double from_tails = qa - qv;
+  const double from_centre = cv - ca;
+  double pt_far = a >= 1.0 ? from_tails : from_centre;
   pt_far = pt_far > 0.0 ? pt_far : 0.0;
   const bool far = u < 0.0;
   po = far ? 1.0 - pt_far : po;
@@ -45,7 +51,8 @@ Pair one_step(double dz_signed, double s2, double m) noexcept {
   pt = finite_z ? pt : 1.0 - lim_po;
   // Non-finite or negative input: conservative.
   const bool ok = dz <= kMax && s2 >= 0.0 && s2 <= kMax;
-  return Pair{ok ? po : 1.0, ok ? pt : 0.0};
+  p_obstacle = ok ? po : 1.0;
+  p_flat = ok ? pt : 0.0;
 }
 
 }  // namespace
@@ -53,10 +60,17 @@ Pair one_step(double dz_signed, double s2, double m) noexcept {
 void step_probability_batch(StepBatch& b, double dz_max) noexcept {
   const bool m_ok = dz_max > 0.0 && dz_max <= kMax;
   const double m = m_ok ? dz_max : 1.0;
+  // 1/σ in a loop of its own: GCC keeps an errno guard around sqrt even under the pragma,
+  // and that branch would stop the main loop from vectorising. p_flat is its scratch.
   for (std::size_t i = 0; i < kStepBatch; ++i) {
-    const Pair p = one_step(b.dz[i], b.sigma2[i], m);
-    b.p_obstacle[i] = m_ok ? p.po : 1.0;
-    b.p_flat[i] = m_ok ? p.pt : 0.0;
+    b.p_flat[i] = 1.0 / std::sqrt(std::fabs(b.sigma2[i]));  // s2 < 0 is refused in one_step
+  }
+  for (std::size_t i = 0; i < kStepBatch; ++i) {
+    one_step(b.dz[i], b.sigma2[i], b.p_flat[i], m, b.p_obstacle[i], b.p_flat[i]);
+  }
+  if (!m_ok) {  // refused threshold: conservative
+    b.p_obstacle.fill(1.0);
+    b.p_flat.fill(0.0);
   }
 }
 

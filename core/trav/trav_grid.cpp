@@ -1,5 +1,6 @@
 #include "core/trav/trav_grid.hpp"
 
+#include <bit>
 #include <stdexcept>
 
 namespace terrastat {
@@ -14,6 +15,36 @@ TravConfig checked(const TravConfig& c) {
 
 constexpr std::array<CellIndex, 4> kSteps{{{1, 0}, {-1, 0}, {0, 1}, {0, -1}}};
 
+std::size_t index_of(const RingWindow& w, CellIndex sxy) noexcept { return w.slot_of_xy(sxy); }
+
+// Slot coordinates of the four neighbours (east, west, north, south) of the cell stored at
+// slot coordinates sxy; x = -1 where the neighbour is outside the window. Window edges in
+// slot terms: the origin's slot column/row is the west/south edge, the one before it (mod n)
+// the east/north edge, so no division is needed.
+std::array<CellIndex, 4> neighbour_xy(const RingWindow& w, CellIndex sxy) noexcept {
+  const CellIndex o = w.slot_xy(0, 0);
+  const std::int32_t nx = w.nx();
+  const std::int32_t ny = w.ny();
+  const std::int32_t last_x = o.x == 0 ? nx - 1 : o.x - 1;
+  const std::int32_t last_y = o.y == 0 ? ny - 1 : o.y - 1;
+  const std::int32_t east = sxy.x + 1 == nx ? 0 : sxy.x + 1;
+  const std::int32_t west = sxy.x == 0 ? nx - 1 : sxy.x - 1;
+  const std::int32_t north = sxy.y + 1 == ny ? 0 : sxy.y + 1;
+  const std::int32_t south = sxy.y == 0 ? ny - 1 : sxy.y - 1;
+  return {CellIndex{sxy.x != last_x ? east : -1, sxy.y}, CellIndex{sxy.x != o.x ? west : -1, sxy.y},
+          CellIndex{sxy.y != last_y ? sxy.x : -1, north},
+          CellIndex{sxy.y != o.y ? sxy.x : -1, south}};
+}
+
+// Whether a neighbour reading `a` and one reading `b` compute the same (bit for bit).
+bool same_for_neighbours(const CoarseCell& a, const CoarseCell& b) noexcept {
+  if (!a.valid || !b.valid) {
+    return a.valid == b.valid;
+  }
+  return std::bit_cast<std::uint64_t>(a.mean) == std::bit_cast<std::uint64_t>(b.mean) &&
+         std::bit_cast<std::uint64_t>(a.sigma2) == std::bit_cast<std::uint64_t>(b.sigma2);
+}
+
 }  // namespace
 
 TravGrid::TravGrid(const TerrainMap& map, const TravConfig& config)
@@ -21,7 +52,7 @@ TravGrid::TravGrid(const TerrainMap& map, const TravConfig& config)
       layer_(map.block_window().nx(), map.block_window().ny(), map.block_window().origin(),
              map.resolution() * map.config().block_cells),
       block_cells_(map.config().block_cells),
-      coarse_(layer_.window().cell_count()),
+      coarse_(layer_.window().cell_count() + 1),
       dirty_(layer_.window().cell_count(), 0),
       dirty_list_(layer_.window().cell_count()) {}
 
@@ -62,64 +93,82 @@ void TravGrid::follow(const RingWindow& blocks, TravSink* sink, TravUpdateStats&
   });
 }
 
-// The fine window's origin is the block window's times block_cells (they scroll in
-// lockstep), so local block (lx, ly) starts at local fine cell (lx, ly) * block_cells.
-void TravGrid::pool_local(const TerrainMap& map, std::int32_t lx, std::int32_t ly) noexcept {
-  const RingWindow& fine = map.window();
-  const std::size_t first = fine.slot_local(lx * block_cells_, ly * block_cells_);
-  coarse_[layer_.window().slot_local(lx, ly)] =
-      pool_block(&map.slots()[first], static_cast<std::size_t>(fine.nx()), block_cells_, config_);
+// The fine window's origin is the block window's times block_cells and both follow the same
+// ring rule, so block slot (sx, sy) holds fine slots (sx, sy) * block_cells + (0..bc-1).
+// Returns whether the pooled cell changed in a way its neighbours can see.
+bool TravGrid::pool_slot(const TerrainMap& map, CellIndex block_slot) noexcept {
+  const std::size_t stride = static_cast<std::size_t>(map.window().nx());
+  const std::size_t first = static_cast<std::size_t>(block_slot.y * block_cells_) * stride +
+                            static_cast<std::size_t>(block_slot.x * block_cells_);
+  CoarseCell& c = coarse_[index_of(layer_.window(), block_slot)];
+  const CoarseCell before = c;
+  c = pool_block(&map.slots()[first], stride, block_cells_, config_);
+  return !same_for_neighbours(before, c) || before.returns != c.returns;
 }
 
 // By the ring rule alone, so it also holds for a cell of the window being scrolled to.
 void TravGrid::mark(CellIndex block) noexcept {
   const RingWindow& w = layer_.window();
-  mark_slot(
-      static_cast<std::size_t>(floor_mod(block.y, w.ny())) * static_cast<std::size_t>(w.nx()) +
-          static_cast<std::size_t>(floor_mod(block.x, w.nx())),
-      block);
+  mark_slot(CellIndex{floor_mod(block.x, w.nx()), floor_mod(block.y, w.ny())});
 }
 
-void TravGrid::mark_slot(std::size_t slot, CellIndex block) noexcept {
-  if (dirty_[slot] == 0) {
-    dirty_[slot] = 1;
-    dirty_list_[dirty_count_++] = block;
+void TravGrid::mark_slot(CellIndex slot_xy) noexcept {
+  const std::size_t s = index_of(layer_.window(), slot_xy);
+  if (dirty_[s] == 0) {
+    dirty_[s] = 1;
+    dirty_list_[dirty_count_++] = slot_xy;
   }
 }
 
-// On the drain path the block is in the current window: local coordinates give the slots
-// without the divisions of the ring rule.
-void TravGrid::mark_with_neighbours(CellIndex block) noexcept {
+void TravGrid::mark_with_neighbours(CellIndex slot_xy) noexcept {
   const RingWindow& w = layer_.window();
-  const std::int32_t lx = block.x - w.origin().x;
-  const std::int32_t ly = block.y - w.origin().y;
-  mark_slot(w.slot_local(lx, ly), block);
-  if (lx + 1 < w.nx()) {
-    mark_slot(w.slot_local(lx + 1, ly), CellIndex{block.x + 1, block.y});
-  }
-  if (lx > 0) {
-    mark_slot(w.slot_local(lx - 1, ly), CellIndex{block.x - 1, block.y});
-  }
-  if (ly + 1 < w.ny()) {
-    mark_slot(w.slot_local(lx, ly + 1), CellIndex{block.x, block.y + 1});
-  }
-  if (ly > 0) {
-    mark_slot(w.slot_local(lx, ly - 1), CellIndex{block.x, block.y - 1});
+  mark_slot(slot_xy);
+  for (const CellIndex n : neighbour_xy(w, slot_xy)) {
+    if (n.x >= 0) {
+      mark_slot(n);
+    }
   }
 }
 
-void TravGrid::compute_local(std::int32_t lx, std::int32_t ly) noexcept {
+// Stage 1 now; the probabilities when the batch is full (flush).
+void TravGrid::compute_slot(CellIndex slot_xy) noexcept {
   const RingWindow& w = layer_.window();
-  const auto valid = [&](std::int32_t x, std::int32_t y) -> const CoarseCell* {
-    const CoarseCell& c = coarse_[w.slot_local(x, y)];
-    return c.valid ? &c : nullptr;
-  };
-  // Same order as kSteps: east, west, north, south.
-  const std::array<const CoarseCell*, 4> nbrs{
-      lx + 1 < w.nx() ? valid(lx + 1, ly) : nullptr, lx > 0 ? valid(lx - 1, ly) : nullptr,
-      ly + 1 < w.ny() ? valid(lx, ly + 1) : nullptr, ly > 0 ? valid(lx, ly - 1) : nullptr};
-  const std::size_t s = w.slot_local(lx, ly);
-  layer_.mutable_slots()[s] = step_hazard(coarse_[s], nbrs, config_);
+  const std::size_t lanes_per_cell = config_.rule == NeighbourRule::kMaxProbability ? 4 : 1;
+  if (lanes_used_ + lanes_per_cell > kStepBatch) {
+    flush();
+  }
+  const std::size_t s = index_of(w, slot_xy);
+  const std::array<CellIndex, 4> n = neighbour_xy(w, slot_xy);
+  std::array<const CoarseCell*, 4> nbrs{};
+  for (std::size_t k = 0; k < 4; ++k) {  // the sentinel (never valid) where there is none
+    nbrs[k] = &coarse_[n[k].x >= 0 ? index_of(w, n[k]) : w.cell_count()];
+  }
+  Pending& p = pending_[pending_count_];
+  p.prep = step_prepare(coarse_[s], nbrs, config_.rule, &batch_.dz[lanes_used_],
+                        &batch_.sigma2[lanes_used_]);
+  if (p.prep.lanes == 0) {
+    layer_.mutable_slots()[s] = p.prep.cell;
+    return;
+  }
+  p.slot = static_cast<std::uint32_t>(s);
+  p.first_lane = static_cast<std::uint8_t>(lanes_used_);
+  lanes_used_ += p.prep.lanes;
+  ++pending_count_;
+}
+
+void TravGrid::flush() noexcept {
+  if (pending_count_ == 0) {
+    return;
+  }
+  step_probability_batch(batch_, config_.dz_max_m);
+  std::span<TravCell> cells = layer_.mutable_slots();
+  for (std::size_t k = 0; k < pending_count_; ++k) {
+    const Pending& p = pending_[k];
+    cells[p.slot] = step_finish(p.prep, &batch_.dz[p.first_lane], &batch_.sigma2[p.first_lane],
+                                &batch_.p_obstacle[p.first_lane], &batch_.p_flat[p.first_lane]);
+  }
+  pending_count_ = 0;
+  lanes_used_ = 0;
 }
 
 TravUpdateStats TravGrid::update(TerrainMap& map, TravSink* sink) noexcept {
@@ -128,17 +177,26 @@ TravUpdateStats TravGrid::update(TerrainMap& map, TravSink* sink) noexcept {
     return st;
   }
   follow(map.block_window(), sink, st);
-  const CellIndex o = layer_.window().origin();
+  const RingWindow& w = layer_.window();
+  const CellIndex o = w.origin();
   map.drain_changed_blocks([&](CellIndex block) {
-    pool_local(map, block.x - o.x, block.y - o.y);
-    mark_with_neighbours(block);
+    const CellIndex sxy = w.slot_xy(block.x - o.x, block.y - o.y);
+    const CoarseCell before = coarse_[index_of(w, sxy)];
+    if (pool_slot(map, sxy)) {
+      // Neighbours read only validity, mean and variance; the cell itself also its returns.
+      if (same_for_neighbours(before, coarse_[index_of(w, sxy)])) {
+        mark_slot(sxy);
+      } else {
+        mark_with_neighbours(sxy);
+      }
+    }
     ++st.blocks_changed;
   });
   for (std::size_t k = 0; k < dirty_count_; ++k) {
-    const CellIndex b = dirty_list_[k];
-    dirty_[layer_.window().slot(b)] = 0;
-    compute_local(b.x - o.x, b.y - o.y);
+    dirty_[index_of(w, dirty_list_[k])] = 0;
+    compute_slot(dirty_list_[k]);
   }
+  flush();
   st.cells_computed = dirty_count_;
   dirty_count_ = 0;
   return st;
@@ -151,20 +209,22 @@ TravUpdateStats TravGrid::recompute_all(const TerrainMap& map, TravSink* sink) n
   }
   follow(map.block_window(), sink, st);
   const RingWindow& w = layer_.window();
-  for (std::int32_t ly = 0; ly < w.ny(); ++ly) {
-    for (std::int32_t lx = 0; lx < w.nx(); ++lx) {
-      pool_local(map, lx, ly);
+  // Storage order: the fine cells and the coarse cells are read in memory order.
+  for (std::int32_t sy = 0; sy < w.ny(); ++sy) {
+    for (std::int32_t sx = 0; sx < w.nx(); ++sx) {
+      pool_slot(map, CellIndex{sx, sy});
     }
   }
   st.blocks_changed = w.cell_count();
-  for (std::int32_t ly = 0; ly < w.ny(); ++ly) {
-    for (std::int32_t lx = 0; lx < w.nx(); ++lx) {
-      compute_local(lx, ly);
+  for (std::int32_t sy = 0; sy < w.ny(); ++sy) {
+    for (std::int32_t sx = 0; sx < w.nx(); ++sx) {
+      compute_slot(CellIndex{sx, sy});
     }
   }
+  flush();
   st.cells_computed = w.cell_count();
   for (std::size_t k = 0; k < dirty_count_; ++k) {
-    dirty_[w.slot(dirty_list_[k])] = 0;
+    dirty_[index_of(w, dirty_list_[k])] = 0;
   }
   dirty_count_ = 0;
   return st;

@@ -5,11 +5,13 @@
 // cells whose blocks changed and their four neighbours; recompute_all() redoes every cell
 // through the same per-cell code, so the two agree bit for bit. Storage is allocated in the
 // constructor; neither update allocates, throws or blocks.
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
 #include "core/terrain/terrain_map.hpp"
+#include "core/trav/step_batch.hpp"
 #include "core/trav/step_hazard.hpp"
 #include "core/trav/trav_config.hpp"
 #include "core/trav/trav_layer.hpp"
@@ -43,22 +45,35 @@ class TravGrid {
   [[nodiscard]] std::uint64_t mismatched_maps() const noexcept { return mismatched_maps_; }
 
  private:
+  // A cell waiting for the kernel: its slot, stage-1 result and first lane in batch_.
+  struct Pending {
+    std::uint32_t slot = 0;
+    std::uint8_t first_lane = 0;
+    StepPrep prep;
+  };
+
   bool matches(const TerrainMap& map) noexcept;
   void follow(const RingWindow& blocks, TravSink* sink, TravUpdateStats& st) noexcept;
-  void pool_local(const TerrainMap& map, std::int32_t lx, std::int32_t ly) noexcept;
+  bool pool_slot(const TerrainMap& map, CellIndex block_slot) noexcept;
   void mark(CellIndex block) noexcept;
-  void mark_slot(std::size_t slot, CellIndex block) noexcept;
-  void mark_with_neighbours(CellIndex block) noexcept;
-  void compute_local(std::int32_t lx, std::int32_t ly) noexcept;
+  void mark_slot(CellIndex slot_xy) noexcept;
+  void mark_with_neighbours(CellIndex slot_xy) noexcept;
+  void compute_slot(CellIndex slot_xy) noexcept;
+  void flush() noexcept;
 
   TravConfig config_;
   TravLayer layer_;
   std::int32_t block_cells_;
-  std::vector<CoarseCell> coarse_;     // per slot
+  std::vector<CoarseCell> coarse_;     // per slot, plus one never-valid cell at the end
   std::vector<std::uint8_t> dirty_;    // per slot: already in dirty_list_
-  std::vector<CellIndex> dirty_list_;  // capacity: every slot once
+  std::vector<CellIndex> dirty_list_;  // slot coordinates; capacity: every slot once
   std::size_t dirty_count_ = 0;
   std::uint64_t mismatched_maps_ = 0;
+  // The batch in flight (fixed size, part of the object: nothing allocates per update).
+  StepBatch batch_;
+  std::array<Pending, kStepBatch> pending_;
+  std::size_t pending_count_ = 0;
+  std::size_t lanes_used_ = 0;
 };
 
 }  // namespace terrastat

@@ -1,27 +1,60 @@
 // Traversability update cost on the default 300 x 300 terrain map (150 x 150 cells).
 // Targets (issue 3): full <= 0.5 ms, incremental after one lidar revolution <= 0.1 ms.
+//
+// The machine is shared: wall time is inflated by other processes, so each figure is also
+// taken in thread CPU time (CLOCK_THREAD_CPUTIME_ID), and the minimum over repetitions is
+// the figure closest to an unloaded core. One revolution is cast with the simulator
+// (LidarModel::vlp16 at 10 Hz: 0.2° azimuth steps, 16 beams) on flat ground from a lidar
+// 1.8 m up; the older uniform model (29 000 returns spread over 2–20 m) is kept for
+// comparison with the earlier figures.
+#include <time.h>
+
 #include <algorithm>
-#include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <random>
 #include <vector>
 
 #include "core/terrain/terrain_map.hpp"
 #include "core/trav/trav_grid.hpp"
+#include "tools/sim/lidar_sim.hpp"
+#include "tools/sim/scene.hpp"
 
 using namespace terrastat;
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+double now_ms(clockid_t clock) {
+  timespec ts{};
+  clock_gettime(clock, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
 
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+struct Samples {
+  std::vector<double> cpu;
+  std::vector<double> wall;
+};
+
+template <class F>
+auto timed(Samples& s, F&& f) {
+  const double c0 = now_ms(CLOCK_THREAD_CPUTIME_ID);
+  const double w0 = now_ms(CLOCK_MONOTONIC);
+  auto r = f();
+  s.wall.push_back(now_ms(CLOCK_MONOTONIC) - w0);
+  s.cpu.push_back(now_ms(CLOCK_THREAD_CPUTIME_ID) - c0);
+  return r;
 }
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
+}
+
+void print(const char* name, const Samples& s) {
+  std::printf("%s_cpu_min: %.4f ms\n", name, *std::min_element(s.cpu.begin(), s.cpu.end()));
+  std::printf("%s_cpu_median: %.4f ms\n", name, median(s.cpu));
+  std::printf("%s_wall_min: %.4f ms\n", name, *std::min_element(s.wall.begin(), s.wall.end()));
+  std::printf("%s_wall_median: %.4f ms\n", name, median(s.wall));
 }
 
 // Ground with noise everywhere, so every cell is known and every P(O) is evaluated.
@@ -39,9 +72,8 @@ void fill(TerrainMap& map, std::mt19937_64& rng) {
   }
 }
 
-// One VLP-16 revolution at 10 Hz (~29 000 returns) lands on a few thousand cells within
-// ~20 m; model that as a ring of returns around the vehicle.
-void revolution(TerrainMap& map, std::mt19937_64& rng) {
+// The earlier model: 29 000 returns uniform in azimuth and in range over 2–20 m.
+void uniform_revolution(TerrainMap& map, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> az(0.0, 6.283185307179586);
   std::uniform_real_distribution<double> r(2.0, 20.0);
   std::normal_distribution<double> z(0.0, 0.03);
@@ -52,36 +84,83 @@ void revolution(TerrainMap& map, std::mt19937_64& rng) {
   }
 }
 
+// One VLP-16 revolution on flat ground, in the sensor frame (the same at every position).
+std::vector<LidarPoint> vlp16_revolution(const Extrinsic& mount) {
+  sim::Scene flat;
+  flat.slope_x = 0.0;
+  flat.undulation = 0.0;
+  flat.base = 0.0;
+  sim::LidarModel m = sim::LidarModel::vlp16();
+  m.azimuth_step_rad = 0.2 * 3.14159265358979323846 / 180.0;  // 1800 steps at 10 Hz
+  m.max_range_m = 100.0;                                      // VLP-16 data sheet
+  m.march_step_m = 0.2;
+  std::mt19937_64 rng(5);
+  std::vector<LidarPoint> pts;
+  sim::cast_sector(flat, m, Pose{}, mount, 0.0, 2.0 * 3.14159265358979323846, 0, rng, pts);
+  return pts;
+}
+
+struct Run {
+  Samples t;
+  std::vector<double> blocks;
+  std::vector<double> cells;
+};
+
+void print_run(const char* name, const Run& r) {
+  print(name, r.t);
+  std::printf("%s_changed_blocks: %.0f blocks\n", name, median(r.blocks));
+  std::printf("%s_cells_computed: %.0f cells\n", name, median(r.cells));
+}
+
+void record(Run& r, const TravUpdateStats& st) {
+  r.blocks.push_back(static_cast<double>(st.blocks_changed));
+  r.cells.push_back(static_cast<double>(st.cells_computed));
+}
+
 }  // namespace
 
 int main() {
+  constexpr int kReps = 300;
   TerrainMap map{TerrainMapConfig{}};
   TravGrid grid(map, TravConfig{});
   std::mt19937_64 rng(1);
   fill(map, rng);
   grid.update(map, nullptr);
-  std::vector<double> full;
-  std::vector<double> inc;
-  std::vector<double> changed;
-  for (int it = 0; it < 200; ++it) {
-    const auto t0 = Clock::now();
-    grid.recompute_all(map, nullptr);
-    full.push_back(ms_since(t0));
+
+  Samples full;
+  for (int it = 0; it < kReps; ++it) {
+    timed(full, [&] { return grid.recompute_all(map, nullptr); });
   }
-  for (int it = 0; it < 200; ++it) {
-    revolution(map, rng);
-    const auto t0 = Clock::now();
-    const TravUpdateStats st = grid.update(map, nullptr);
-    inc.push_back(ms_since(t0));
-    changed.push_back(static_cast<double>(st.blocks_changed));
+  print("trav_full_update", full);
+
+  Extrinsic mount;
+  mount.z = 1.8;
+  const std::vector<LidarPoint> rev = vlp16_revolution(mount);
+  std::printf("vlp16_returns_per_revolution: %zu returns\n", rev.size());
+  Run still;
+  for (int it = 0; it < kReps; ++it) {
+    map.ingest(rev, Pose{}, mount);
+    record(still, timed(still.t, [&] { return grid.update(map, nullptr); }));
   }
-  std::printf("trav_full_update_median: %.4f ms\n", median(full));
-  // The VM is shared: the minimum is the closest to an unloaded core.
-  std::printf("trav_full_update_min: %.4f ms\n", *std::min_element(full.begin(), full.end()));
-  std::printf("trav_full_update_max: %.4f ms\n", *std::max_element(full.begin(), full.end()));
-  std::printf("trav_incremental_update_median: %.4f ms\n", median(inc));
-  std::printf("trav_incremental_update_min: %.4f ms\n", *std::min_element(inc.begin(), inc.end()));
-  std::printf("trav_incremental_update_max: %.4f ms\n", *std::max_element(inc.begin(), inc.end()));
-  std::printf("trav_incremental_changed_blocks_median: %.0f blocks\n", median(changed));
+  print_run("trav_incremental_vlp16_static", still);
+
+  Run uniform;
+  for (int it = 0; it < kReps; ++it) {
+    uniform_revolution(map, rng);
+    record(uniform, timed(uniform.t, [&] { return grid.update(map, nullptr); }));
+  }
+  print_run("trav_incremental_uniform29k", uniform);
+
+  // Driving at 5 m/s: 0.5 m per revolution, so the window scrolls one 0.4 m block on most.
+  Run moving;
+  Pose pose;
+  for (int it = 0; it < kReps; ++it) {
+    pose.x += 0.5;
+    map.scroll_to(pose.x, pose.y, nullptr);
+    map.ingest(rev, pose, mount);
+    record(moving, timed(moving.t, [&] { return grid.update(map, nullptr); }));
+  }
+  print_run("trav_incremental_vlp16_5mps", moving);
+
   return 0;
 }
