@@ -162,7 +162,7 @@ CanIo CanSocket::send(const CanFrame& frame) noexcept {
     ++counters_.tx_bus_off;
     return CanIo::bus_off;
   }
-  canfd_frame kf;
+  canfd_frame kf{};
   std::size_t size = 0;
   if (encode_frame(frame, fd_enabled_, kf, size) != CanIo::ok) {
     ++counters_.tx_invalid;
@@ -209,7 +209,7 @@ CanIo CanSocket::receive(CanFrame& frame) noexcept {
   if (fd_ < 0) {
     return CanIo::not_open;
   }
-  canfd_frame kf;
+  canfd_frame kf{};
   const ssize_t n = ::read(fd_, &kf, sizeof(kf));
   if (n < 0) {
     last_errno_ = errno;

@@ -34,7 +34,8 @@ TEST_CASE("classic extended frame encodes to the kernel layout", "[can]") {
   f.data[0] = 0xAA;
   f.data[1] = 0xBB;
   f.data[2] = 0xCC;
-  canfd_frame k;
+  canfd_frame k{};
+  std::memset(&k, 0xEE, sizeof(k));  // encode must clear what it does not set
   std::size_t size = 0;
   REQUIRE(encode_frame(f, false, k, size) == CanIo::ok);
   unsigned char raw[72];
@@ -57,7 +58,8 @@ TEST_CASE("FD frame with bit-rate switch encodes flags and 64 bytes", "[can]") {
   for (std::size_t i = 0; i < 64; ++i) {
     f.data[i] = static_cast<std::uint8_t>(i * 3);
   }
-  canfd_frame k;
+  canfd_frame k{};
+  std::memset(&k, 0xEE, sizeof(k));  // encode must clear what it does not set
   std::size_t size = 0;
   REQUIRE(encode_frame(f, true, k, size) == CanIo::ok);
   unsigned char raw[72];
@@ -80,7 +82,8 @@ TEST_CASE("FD frame with bit-rate switch encodes flags and 64 bytes", "[can]") {
 }
 
 TEST_CASE("out-of-range frames are rejected before they reach the kernel", "[can]") {
-  canfd_frame k;
+  canfd_frame k{};
+  std::memset(&k, 0xEE, sizeof(k));  // encode must clear what it does not set
   std::size_t size = 0;
   CanFrame f;
   f.id = 0x800;  // 12 bits in a standard identifier
