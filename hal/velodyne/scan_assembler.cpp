@@ -15,7 +15,9 @@ bool ScanAssembler::init(PacketDecoder* decoder, ScanSink* sink, std::uint32_t s
   sink_ = sink;
   slot_count_ = slots;
   capacity_ = capacity;
-  slots_ = std::make_unique<Slot[]>(slots);
+  // A vector rather than new[]: ASan (clang) poisons new[] cookies, which the test
+  // allocation counter's replacement operator delete[] cannot clear.
+  slots_ = std::vector<Slot>(slots);
   for (std::uint32_t i = 0; i < slots; ++i) {
     slots_[i].storage = std::make_unique<LidarPoint[]>(capacity);
   }

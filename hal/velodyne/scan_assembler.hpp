@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <vector>
 
 #include "core/common/point.hpp"
 #include "core/common/time.hpp"
@@ -72,7 +73,7 @@ class ScanAssembler {
 
   PacketDecoder* decoder_ = nullptr;
   ScanSink* sink_ = nullptr;
-  std::unique_ptr<Slot[]> slots_;
+  std::vector<Slot> slots_;  // sized once in init(); Slot is not movable (atomic)
   std::uint32_t slot_count_ = 0;
   std::size_t capacity_ = 0;
   std::int64_t current_ = -1;
