@@ -49,7 +49,9 @@ fetch() { # fetch PKG[:ARCH]=VERSION ...: apt-get download into the cache, once
     name=${name%%:*}
     ls "${name}"_*.deb >/dev/null 2>&1 && continue
     log "downloading $spec"
+    # A stale package list names versions the mirror no longer has: refresh it once.
     apt-get download -q "$spec" >/dev/null 2>"$OUT/debs/apt.err" ||
+      { apt-get update -qq >/dev/null 2>&1 && apt-get download -q "$spec" >/dev/null 2>"$OUT/debs/apt.err"; } ||
       die "apt-get download $spec failed: $(tail -1 "$OUT/debs/apt.err")"
   done)
 }
