@@ -63,10 +63,6 @@ std::uint64_t lanes(v4i c) {
   return static_cast<std::uint64_t>(std::int64_t{c[0]} + c[1] + c[2] + c[3]);
 }
 
-}  // namespace
-
-namespace {
-
 // The hook path recomputes map-frame x, y in double from the original return: only the
 // baselines that need per-return data pay for it.
 void give_accepted(ReturnSink& sink, const LidarPoint* chunk, const Located& loc, std::size_t n,
