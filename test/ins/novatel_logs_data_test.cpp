@@ -92,6 +92,9 @@ TEST_CASE("swri captures: pcap reassembly against the derived streams", "[ins][d
   require_clean(fix_naive);
   CHECK(fix_naive.framer.garbage_bytes == 0);
   CHECK(fix_naive.by_name == Counts{{"42", 33}, {"99", 33}, {"1163", 43}});
+  // BESTVEL and PSRDOP2 are not decoded here: skipped and counted, BESTPOS decoded.
+  CHECK(fix_naive.decode.unknown_message == 33 + 43);
+  CHECK(fix_naive.decode.ok == 33);
 }
 
 TEST_CASE("ProPak6 SPAN captures frame completely", "[ins][data]") {
@@ -104,6 +107,8 @@ TEST_CASE("ProPak6 SPAN captures frame completely", "[ins][data]") {
     INFO(name);
     CHECK(ppp.by_name.at(name) == n);
   }
+  CHECK(ppp.decode.unknown_message == 0);
+  CHECK(ppp.decode.ok == 2289 + 2289 + 2288 + 115 + 115);
   const auto ppp_pcap = pcap_payload(shared_data("novatel/propak6-ins-ppp.pcap.gz"));
   CHECK((ppp_pcap.bytes == ppp_stream));
 
