@@ -51,6 +51,9 @@ std::size_t PacketDecoder::decode_block(const std::uint8_t* p, std::size_t b, Ti
       continue;
     }
     emit(ret, s, ca, sa, az_rad, t0, out[n]);
+    if (s.second_of_pair && partner_step == 1 && partner[6 + 3 * j] > ret[2]) {
+      out[n].kind = ReturnKind::kSecondStrongest;  // see decoder_fast.cpp
+    }
     ++n;
   }
   return n;

@@ -67,6 +67,9 @@ std::size_t PacketDecoder::decode_block_fast(const std::uint8_t* p, std::size_t 
   }
   const TimeNs tb = t0 + table_->group_start_ns[b];
   const ReturnKind kind = table_->slots[b][0].kind;
+  // 16/32-laser dual: the odd block holds the strongest echo, or the second strongest when
+  // the last echo (even block) is also the strongest, i.e. when it is the brighter one.
+  const bool may_be_second = paired && partner_step == 1;
   std::array<std::uint8_t, kN> idx;
   std::size_t n = 0;
   std::uint32_t zeros = 0;
@@ -91,7 +94,8 @@ std::size_t PacketDecoder::decode_block_fast(const std::uint8_t* p, std::size_t 
     q.t_ns = tb + L.dt_ns[k];
     q.laser = L.laser[k];
     q.ring = L.ring[k];
-    q.kind = kind;
+    q.kind = may_be_second && partner[6 + 3 * j] > block[6 + 3 * j] ? ReturnKind::kSecondStrongest
+                                                                    : kind;
     q.reserved = 0;
     q.azimuth_rad = static_cast<float>(ang);
   }

@@ -96,13 +96,17 @@ TEST_CASE("dual return pairs blocks and drops repeated returns", "[velodyne]") {
   set_return(p, 1, 0, 1000, 10);  // same return repeated: dropped
   set_return(p, 0, 1, 3000, 5);   // last
   set_return(p, 1, 1, 1500, 90);  // strongest, nearer
+  set_return(p, 2, 4, 2000, 80);  // last and strongest
+  set_return(p, 3, 4, 1200, 30);  // so this one is the second strongest
   std::array<LidarPoint, kMaxPointsPerPacket> out{};
   const DecodeResult r = d.decode(p, 0, out);
-  REQUIRE(r.count == 3);
+  REQUIRE(r.count == 5);
   CHECK(d.counters().dual_duplicate == 1);
   CHECK(out[0].kind == ReturnKind::kLast);
   CHECK(out[2].kind == ReturnKind::kStrongest);
   CHECK(out[2].t_ns == out[1].t_ns);  // both returns of one firing share its time
+  CHECK(out[3].kind == ReturnKind::kLast);
+  CHECK(out[4].kind == ReturnKind::kSecondStrongest);
   CHECK(d.return_mode() == ReturnMode::kDual);
 }
 
