@@ -6,12 +6,9 @@ namespace terrastat {
 
 StepPrep step_prepare(const CoarseCell& centre, const std::array<const CoarseCell*, 4>& nbrs,
                       NeighbourRule rule, double* dz, double* sigma2) noexcept {
-  StepPrep out;
-  out.cell.returns = centre.returns;
   if (!centre.valid) {
-    return out;
+    return prepared(centre, 0, 0.0, 0);
   }
-  out.cell.mean_z_m = static_cast<float>(centre.mean);
   std::uint8_t count = 0;
   double lowest = centre.mean;
   double best_dz = -1.0;
@@ -32,34 +29,12 @@ StepPrep step_prepare(const CoarseCell& centre, const std::array<const CoarseCel
     }
     ++count;
   }
-  out.cell.neighbours = count;
-  if (count == 0) {
-    return out;
-  }
-  out.cell.state = TravState::kKnown;
-  out.cell.obstacle_height_m = static_cast<float>(2.0 * (centre.mean - lowest));
-  if (rule == NeighbourRule::kMaxProbability) {
-    out.lanes = count;
-  } else {
+  if (rule != NeighbourRule::kMaxProbability) {
     dz[0] = best_dz;
     sigma2[0] = best_s2;
-    out.lanes = 1;
   }
-  return out;
-}
-
-TravCell step_finish(const StepPrep& prep, const double* dz, const double* sigma2,
-                     const double* p_obstacle, const double* p_flat) noexcept {
-  std::uint8_t best = 0;
-  for (std::uint8_t k = 1; k < prep.lanes; ++k) {
-    best = p_flat[k] < p_flat[best] ? k : best;
-  }
-  TravCell out = prep.cell;
-  out.dz_m = static_cast<float>(dz[best]);
-  out.sigma2_m2 = static_cast<float>(sigma2[best]);
-  out.p_obstacle = static_cast<float>(p_obstacle[best]);
-  out.p_flat = static_cast<float>(p_flat[best]);
-  return out;
+  const auto lanes = static_cast<std::uint8_t>(rule == NeighbourRule::kMaxProbability ? count : 1);
+  return prepared(centre, count, 2.0 * (centre.mean - lowest), lanes);
 }
 
 TravCell step_hazard(const CoarseCell& centre, const std::array<const CoarseCell*, 4>& nbrs,

@@ -13,6 +13,7 @@
 #include "core/terrain/terrain_map.hpp"
 #include "core/trav/step_batch.hpp"
 #include "core/trav/step_hazard.hpp"
+#include "core/trav/step_rows.hpp"
 #include "core/trav/trav_config.hpp"
 #include "core/trav/trav_layer.hpp"
 #include "core/trav/trav_sink.hpp"
@@ -60,6 +61,8 @@ class TravGrid {
   void mark_with_neighbours(CellIndex slot_xy) noexcept;
   void compute_slot(CellIndex slot_xy) noexcept;
   void flush() noexcept;
+  void compute_rows() noexcept;
+  void load_chunk(std::int32_t ly, std::int32_t lx0, std::int32_t len) noexcept;
 
   TravConfig config_;
   TravLayer layer_;
@@ -74,6 +77,7 @@ class TravGrid {
   std::array<Pending, kStepBatch> pending_;
   std::size_t pending_count_ = 0;
   std::size_t lanes_used_ = 0;
+  RowChunk chunk_;  // the full update's row path (kMaxStep)
 };
 
 }  // namespace terrastat
