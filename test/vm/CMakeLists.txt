@@ -35,3 +35,7 @@ endfunction()
 terrastat_add_vm_test(vm_can_tests SOURCES vm_can_test.cpp LIBS terrastat_hal_can)
 terrastat_add_vm_test(vm_gpio_tests SOURCES vm_gpio_test.cpp LIBS terrastat_hal_gpio)
 terrastat_add_vm_test(vm_uart_tests SOURCES vm_uart_test.cpp LIBS terrastat_hal_serial)
+# can-utils from the host root only run in the x86-64 guest.
+if(TERRASTAT_BENCHVM_ARCH STREQUAL "amd64")
+  terrastat_add_vm_test(vm_canutils_tests SOURCES vm_canutils_test.cpp LIBS terrastat_hal_can)
+endif()
