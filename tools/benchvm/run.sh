@@ -35,29 +35,39 @@ quote() { printf "'%s' " "${1//\'/\'\\\'\'}"; }
   echo
 } >"$work/cmd.sh"
 
-port=$((20000 + RANDOM % 40000))
-uart=${TERRASTAT_BENCHVM_UART:-udp:127.0.0.1:$port@127.0.0.1:$port}
-append="console=$BENCHVM_CONSOLE panic=-1 quiet tsvm.cmd=$work/cmd.sh"
-common=(-m 512 -smp 1 -nographic -no-reboot -nodefaults -no-user-config
-  -initrd "$img/initrd.cpio.lz4" -append "$append"
-  -virtfs local,path=/,mount_tag=hostroot,security_model=none,readonly=on,multidevs=remap)
-if [ "$BENCHVM_ARCH" = amd64 ]; then
-  qemu=(qemu-system-x86_64 -M pc -accel tcg -cpu max -kernel "$img/vmlinux"
-    -serial stdio -serial "$uart")
-else
-  # virt has one PL011 (the console); the second UART is a PCI 16550, a real 8250 (ttyS0).
-  # TERRASTAT_BENCHVM_UART here is a -chardev backend without id (e.g. pty, file,path=X).
-  uart=${TERRASTAT_BENCHVM_UART:-udp,host=127.0.0.1,port=$port,localaddr=127.0.0.1,localport=$port}
-  qemu=(qemu-system-aarch64 -M virt -accel tcg -cpu cortex-a57 -kernel "$img/root/boot/vmlinuz-"*
-    -serial stdio -chardev "$uart,id=uart1" -device pci-serial,chardev=uart1)
-fi
+# boot_once PORT: one boot with the second UART looped through UDP port PORT.
+boot_once() {
+  local port=$1 uart
+  uart=${TERRASTAT_BENCHVM_UART:-udp:127.0.0.1:$port@127.0.0.1:$port}
+  local append="console=$BENCHVM_CONSOLE panic=-1 quiet tsvm.cmd=$work/cmd.sh"
+  local common=(-m 512 -smp 1 -nographic -no-reboot -nodefaults -no-user-config
+    -initrd "$img/initrd.cpio.lz4" -append "$append"
+    -virtfs local,path=/,mount_tag=hostroot,security_model=none,readonly=on,multidevs=remap)
+  local qemu
+  if [ "$BENCHVM_ARCH" = amd64 ]; then
+    qemu=(qemu-system-x86_64 -M pc -accel tcg -cpu max -kernel "$img/vmlinux"
+      -serial stdio -serial "$uart")
+  else
+    # virt has one PL011 (the console); the second UART is a PCI 16550, a real 8250 (ttyS0).
+    # TERRASTAT_BENCHVM_UART here is a -chardev backend without id (e.g. pty, file,path=X).
+    uart=${TERRASTAT_BENCHVM_UART:-udp,host=127.0.0.1,port=$port,localaddr=127.0.0.1,localport=$port}
+    qemu=(qemu-system-aarch64 -M virt -accel tcg -cpu cortex-a57 -kernel "$img/root/boot/vmlinuz-"*
+      -serial stdio -chardev "$uart,id=uart1" -device pci-serial,chardev=uart1)
+  fi
+  set +e
+  timeout -k 5 "$timeout_s" "${qemu[@]}" "${common[@]}" </dev/null 2>"$work/qemu.err" |
+    tr -d '\r' | tee "$work/console.log"
+  qrc=${PIPESTATUS[0]}
+  set -e
+}
 
 start=$(date +%s%N)
-set +e
-timeout -k 5 "$timeout_s" "${qemu[@]}" "${common[@]}" </dev/null 2>"$work/qemu.err" |
-  tr -d '\r' | tee "$work/console.log"
-qrc=${PIPESTATUS[0]}
-set -e
+# A random UDP port can be taken by another VM booting at the same moment: try another.
+for attempt in 1 2 3; do
+  boot_once $((20000 + RANDOM % 40000))
+  grep -q 'Address already in use' "$work/qemu.err" && [ ! -s "$work/console.log" ] || break
+  echo "benchvm: UART port taken, retrying (attempt $attempt)" >&2
+done
 ms=$((($(date +%s%N) - start) / 1000000))
 rc=$(sed -n 's/^VM-RESULT rc=\([0-9]*\).*/\1/p' "$work/console.log" | tail -1)
 if [ -z "$rc" ]; then
