@@ -7,6 +7,7 @@
 
 #include "sched/lockfree/spsc_ring.hpp"
 #include "test/sched/stress_size.hpp"
+#include "test/sched/test_thread.hpp"
 
 using terrastat::sched::SpscRing;
 
@@ -68,7 +69,7 @@ TEST_CASE("SPSC ring under contention: no loss, no duplicate, no torn value", "[
   constexpr std::uint64_t kItems = terrastat::test::kStressItems;
   auto ring = std::make_unique<SpscRing<Item, 256>>();
   std::uint64_t producer_retries = 0;
-  std::thread producer([&] {
+  terrastat::test::TestThread producer([&] {
     for (std::uint64_t s = 0; s < kItems; ++s) {
       const Item it = make_item(s);
       while (!ring->push(it)) {

@@ -10,6 +10,7 @@
 #include "sched/lockfree/latest_value.hpp"
 #include "sched/lockfree/triple_buffer.hpp"
 #include "test/sched/stress_size.hpp"
+#include "test/sched/test_thread.hpp"
 
 using terrastat::Pose;
 using terrastat::sched::LatestValue;
@@ -66,7 +67,7 @@ TEST_CASE("Triple buffer under contention: never torn, never older, ends at the 
   const std::uint64_t kWrites = terrastat::test::kStressItems / 20;
   auto tb = std::make_unique<TripleBuffer<Snapshot>>();
   std::atomic<bool> done{false};
-  std::thread writer([&] {
+  terrastat::test::TestThread writer([&] {
     for (std::uint64_t s = 1; s <= kWrites; ++s) {
       fill(tb->back(), s);  // the writer never waits for the reader
       tb->publish();
@@ -102,7 +103,7 @@ TEST_CASE("LatestValue publishes whole poses with sequence numbers", "[sched][la
   const std::uint64_t kPoses = terrastat::test::kStressItems / 4;
   auto pub = std::make_unique<LatestValue<Pose>>();
   REQUIRE(pub->latest().sequence == 0);
-  std::thread writer([&] {
+  terrastat::test::TestThread writer([&] {
     for (std::uint64_t s = 1; s <= kPoses; ++s) {
       Pose p;
       const double v = static_cast<double>(s);
