@@ -67,6 +67,11 @@ class GpsHostClock {
   TimeNs pps_offset_ = 0;
 };
 
+// UTC calendar time (as the TIME log or an NMEA $GPRMC gives it) to GPS nanoseconds;
+// nullopt for an invalid date or time of day. ms_of_day may reach 86'400'999 on a leap second.
+std::optional<TimeNs> gps_from_utc(int year, unsigned month, unsigned day, std::uint32_t ms_of_day,
+                                   int gps_minus_utc_s) noexcept;
+
 // A Velodyne stamp in microseconds since the top of the UTC hour, resolved to GPS time
 // using a reference GPS time known to be within 30 minutes of it (e.g. the mapped host
 // clock at packet arrival). gps_minus_utc_s is the leap-second count (18 since 2017; the

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "hal/ins/novatel_protocol.hpp"
+#include "hal/ins/time_base.hpp"
 #include "test/ins/census.hpp"
 #include "test/ins/pcap_stream.hpp"
 #include "test/support/shared_data.hpp"
@@ -168,4 +169,21 @@ TEST_CASE("swri parser_tests ASCII expectations", "[ins][data]") {
   CHECK(pos[0].second.latitude_deg == 29.44391220792);
   CHECK(pos[0].second.longitude_deg == -98.61476921244);
   CHECK(pos[2].second.position_type == 50);  // NARROW_INT
+}
+
+TEST_CASE("TIME logs: header GPS time and UTC fields agree through the leap seconds",
+          "[ins][data]") {
+  const auto all = messages_of(pcap_payload(shared_data("novatel/corrimudata.pcap")).bytes);
+  const auto times = bodies<nv::TimeLog>(all, nv::MessageId::kTime);
+  REQUIRE(times.size() == 2);
+  for (const auto& [h, t] : times) {
+    CHECK(t.utc_offset_s == -16.0);  // GPS - UTC was 16 s in November 2014
+    CHECK(t.utc_year == 2014);
+    const std::uint32_t ms_of_day = (t.utc_hour * 3600U + t.utc_minute * 60U) * 1000U + t.utc_ms;
+    const auto gps =
+        terrastat::hal::ins::gps_from_utc(static_cast<int>(t.utc_year), t.utc_month, t.utc_day,
+                                          ms_of_day, static_cast<int>(-t.utc_offset_s));
+    REQUIRE(gps);
+    CHECK(*gps == nv::gps_time_ns(h.week, h.ms_of_week));
+  }
 }

@@ -72,3 +72,12 @@ TEST_CASE("Velodyne top-of-hour stamps resolve within +-30 min of the reference"
         utc_10h + 500 * kNsPerMs + leap * kNsPerS);
   CHECK_FALSE(ins::resolve_top_of_hour(3'600'000'000U, ref, leap));
 }
+
+TEST_CASE("UTC calendar time to GPS time", "[ins]") {
+  // The GPS epoch itself, and 2017-01-01, when GPS - UTC became 18 s: GPS week 1930,
+  // Sunday 00:00:18 GPS = 1930 weeks exactly + 18 s.
+  CHECK(*ins::gps_from_utc(1980, 1, 6, 0, 0) == 0);
+  CHECK(*ins::gps_from_utc(2017, 1, 1, 0, 18) == 1930LL * 604800 * kNsPerS + 18 * kNsPerS);
+  CHECK_FALSE(ins::gps_from_utc(2017, 13, 1, 0, 18));
+  CHECK_FALSE(ins::gps_from_utc(1979, 12, 31, 0, 0));
+}
