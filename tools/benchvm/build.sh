@@ -5,7 +5,7 @@
 # Prints the image folder on stdout. Usage: tools/benchvm/build.sh   (see common.sh for env)
 source "$(dirname "$0")/common.sh"
 
-need apt-get apt tools/scripts/install-deps.sh
+need apt-get apt vm
 need dpkg-deb dpkg vm
 need lz4 lz4 vm
 need cpio cpio vm
@@ -27,7 +27,8 @@ flock 9  # one builder at a time per kernel; the others wait and then find it do
 
 # The initramfs is rebuilt when the scripts that make it change; the kernel, the packages
 # and gpio-sim.ko stay keyed by the kernel version alone.
-INIT_KEY=$(cat "$BENCHVM_DIR/build.sh" "$BENCHVM_DIR/build-initramfs.sh" "$BENCHVM_DIR/init.sh" |
+INIT_KEY=$(cat "$BENCHVM_DIR/build.sh" "$BENCHVM_DIR/build-initramfs.sh" "$BENCHVM_DIR/init.sh" \
+  "$BENCHVM_DIR/build-gpio-sim.sh" |
   sha256sum | cut -c1-16)
 if [ -f "$OUT/ready" ] && [ "$(cat "$OUT/ready")" = "$INIT_KEY" ]; then
   echo "$OUT"
@@ -79,10 +80,12 @@ if [ ! -f "$OUT/kernel.done" ]; then
   touch "$OUT/kernel.done"
 fi
 
-if [ ! -f "$OUT/gpio-sim/gpio-sim.ko" ]; then
+GPIO_KEY=$(sha256sum <"$BENCHVM_DIR/build-gpio-sim.sh" | cut -c1-16)
+if [ ! -f "$OUT/gpio-sim/gpio-sim.ko" ] || [ "$(cat "$OUT/gpio-sim/key" 2>/dev/null)" != "$GPIO_KEY" ]; then
   log "building gpio-sim.ko for $KVER"
   "$BENCHVM_DIR/build-gpio-sim.sh" "$OUT" "$KVER" >"$OUT/gpio-sim.log" 2>&1 ||
     die "gpio-sim build failed, see $OUT/gpio-sim.log: $(tail -3 "$OUT/gpio-sim.log")"
+  echo "$GPIO_KEY" >"$OUT/gpio-sim/key"
 fi
 
 if [ "$BENCHVM_ARCH" = amd64 ] && [ ! -f "$OUT/vmlinux" ]; then
