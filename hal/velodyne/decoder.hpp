@@ -51,6 +51,17 @@ struct DecodeResult {
   bool accepted = false;  // false when the whole packet was dropped
 };
 
+namespace detail {
+// Struct-of-arrays by firing pattern (laser position in a block, +32 for HDL-64E lower
+// blocks) for the branch-free, vectorisable path; floats: 4/8 lanes, 16 um at 130 m.
+struct DecoderLanes {
+  alignas(64) std::array<float, 64> cos_vert, sin_vert, vo_sin, vo_cos, horiz, dist;
+  alignas(64) std::array<float, 64> pcos, psin, pdaz;
+  std::array<std::int32_t, 64> dt_ns;
+  std::array<std::uint8_t, 64> laser, ring;
+};
+}  // namespace detail
+
 class PacketDecoder {
  public:
   // Returns false (and the decoder stays unusable) when the model is unknown or the
@@ -96,15 +107,7 @@ class PacketDecoder {
   ReturnMode mode_ = ReturnMode::kUnknown;
   DecodeCounters counters_{};
   // Per-packet: rotation of each firing pattern relative to its block's azimuth.
-  // Struct-of-arrays by firing pattern (laser position in a block, +32 for HDL-64E lower
-  // blocks) for the branch-free, vectorisable path; floats: 4/8 lanes, 16 um at 130 m.
-  struct Lanes {
-    alignas(64) std::array<float, 64> cos_vert, sin_vert, vo_sin, vo_cos, horiz, dist;
-    alignas(64) std::array<float, 64> pcos, psin, pdaz;
-    std::array<std::int32_t, 64> dt_ns;
-    std::array<std::uint8_t, 64> laser, ring;
-  };
-  Lanes lanes_{};
+  detail::DecoderLanes lanes_{};
   std::array<double, 64> pat_cos_{};
   std::array<double, 64> pat_sin_{};
   std::array<double, 64> pat_daz_rad_{};

@@ -7,12 +7,15 @@ namespace {
 
 // Offsets in microseconds for channel j of block b (firing group g = the block's rank
 // among distinct azimuths), per protocols.md and the public decoders cited there.
+// (Integer divisions are meant: firing sequence j / 16, laser pair j / 2.)
 double vlp16_us(std::size_t g, std::size_t j) {
-  return 110.592 * static_cast<double>(g) + 55.296 * static_cast<double>(j / 16) +
+  const std::size_t sequence = j / 16;
+  return 110.592 * static_cast<double>(g) + 55.296 * static_cast<double>(sequence) +
          2.304 * static_cast<double>(j % 16);
 }
 double vlp32c_us(std::size_t g, std::size_t j) {
-  return 55.296 * static_cast<double>(g) + 2.304 * static_cast<double>(j / 2);
+  const std::size_t pair = j / 2;
+  return 55.296 * static_cast<double>(g) + 2.304 * static_cast<double>(pair);
 }
 double hdl32e_us(std::size_t g, std::size_t j) {
   return 46.08 * static_cast<double>(g) + 1.152 * static_cast<double>(j);
@@ -25,9 +28,10 @@ double hdl64e_us(std::size_t b, std::size_t j, bool dual) {
   constexpr std::array<double, 4> kSingle{2.34, 3.54, 4.74, 6.0};
   constexpr std::array<double, 4> kDual{3.5, 4.7, 5.9, 7.2};
   const auto& t = dual ? kDual : kSingle;
-  const double column =
-      dual ? 57.6 * static_cast<double>(br / 4) : 48.0 * static_cast<double>(br / 2);
-  return -(column + t[jr % 4] + static_cast<double>(jr / 4) * t[3]);
+  const std::size_t columns_after = dual ? br / 4 : br / 2;
+  const std::size_t groups_after = jr / 4;
+  const double column = (dual ? 57.6 : 48.0) * static_cast<double>(columns_after);
+  return -(column + t[jr % 4] + static_cast<double>(groups_after) * t[3]);
 }
 
 double offset_us(Model model, std::size_t b, std::size_t j, bool dual) {

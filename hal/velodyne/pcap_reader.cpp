@@ -51,6 +51,11 @@ std::optional<std::size_t> ipv4_offset(int link, std::span<const std::uint8_t> f
 struct PcapReader::Impl {
   pcap_t* handle = nullptr;
   int link = 0;
+  Impl() = default;
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+  Impl(Impl&&) = delete;
+  Impl& operator=(Impl&&) = delete;
   ~Impl() {
     if (handle != nullptr)
       pcap_close(handle);

@@ -96,7 +96,8 @@ bool utc_time(std::string_view hms, std::string_view dmy, TimeNs& out) {
   // Two-digit years: 1980-2079 (GPS era).
   const std::int64_t year = yy < 80 ? 2000 + yy : 1900 + yy;
   const std::int64_t days = days_from_civil(year, mo, dd);
-  out = ((days * 24 + hh) * 3600 + mm * 60 + ss) * kNsPerS + static_cast<TimeNs>(frac * 1e9);
+  const std::int64_t seconds = (days * 24 + hh) * 3600 + std::int64_t{mm} * 60 + ss;
+  out = seconds * kNsPerS + static_cast<TimeNs>(frac * 1e9);
   return true;
 }
 

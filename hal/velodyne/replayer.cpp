@@ -29,6 +29,11 @@ void sleep_until(TimeNs t) {
 
 struct Socket {
   int fd = -1;
+  Socket() = default;
+  Socket(const Socket&) = delete;
+  Socket& operator=(const Socket&) = delete;
+  Socket(Socket&&) = delete;
+  Socket& operator=(Socket&&) = delete;
   ~Socket() {
     if (fd >= 0)
       ::close(fd);

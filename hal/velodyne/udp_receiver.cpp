@@ -48,8 +48,8 @@ std::uint16_t bound_port(int fd) {
   return ntohs(addr.sin_port);
 }
 
-TimeNs kernel_time(const msghdr& h, bool& found) {
-  for (cmsghdr* c = CMSG_FIRSTHDR(&h); c != nullptr; c = CMSG_NXTHDR(const_cast<msghdr*>(&h), c)) {
+TimeNs kernel_time(msghdr& h, bool& found) {
+  for (cmsghdr* c = CMSG_FIRSTHDR(&h); c != nullptr; c = CMSG_NXTHDR(&h, c)) {
     if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMPNS) {
       timespec ts{};
       std::memcpy(&ts, CMSG_DATA(c), sizeof ts);
@@ -73,6 +73,11 @@ struct UdpReceiver::Impl {
   std::vector<sockaddr_in> sources;
   std::vector<iovec> iovs;
   std::vector<mmsghdr> msgs;
+  Impl() = default;
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+  Impl(Impl&&) = delete;
+  Impl& operator=(Impl&&) = delete;
   ~Impl() {
     for (int fd : fds) {
       if (fd >= 0)
@@ -138,7 +143,7 @@ std::size_t UdpReceiver::poll(PacketHandler& handler) noexcept {
     const std::uint16_t want_port =
         s == 0 ? cfg.sensor_data_src_port : cfg.sensor_position_src_port;
     for (int i = 0; i < got; ++i) {
-      const mmsghdr& m = impl_->msgs[static_cast<std::size_t>(i)];
+      mmsghdr& m = impl_->msgs[static_cast<std::size_t>(i)];
       const sockaddr_in& src = impl_->sources[static_cast<std::size_t>(i)];
       ++counters_.datagrams;
       if ((cfg.sensor_ip != 0 && ntohl(src.sin_addr.s_addr) != cfg.sensor_ip) ||

@@ -69,8 +69,9 @@ void bench(const char* name, const std::vector<std::vector<std::uint8_t>>& packe
   std::printf("%s_decode: %.1f Mpoints/s\n", name, static_cast<double>(points) / s * 1e-6);
   std::printf("%s_returns_scanned: %.1f Mreturns/s\n", name,
               static_cast<double>(returns) / s * 1e-6);
-  std::printf("%s_packet: %.0f ns/packet\n", name,
-              s / static_cast<double>(returns / vel::kMaxPointsPerPacket) * 1e9);
+  std::printf(
+      "%s_packet: %.0f ns/packet\n", name,
+      s * static_cast<double>(vel::kMaxPointsPerPacket) / static_cast<double>(returns) * 1e9);
   if (checksum == 12345.678)
     std::puts("");  // keeps the work observable
 }
