@@ -67,19 +67,25 @@ TEST_CASE("Triple buffer under contention: never torn, never older, ends at the 
   const std::uint64_t kWrites = terrastat::test::kStressItems / 20;
   auto tb = std::make_unique<TripleBuffer<Snapshot>>();
   std::atomic<bool> done{false};
+  // Announced after each publish: a reader that has seen the announcement and then updates
+  // must get that snapshot or a newer one ("always the latest complete one").
+  std::atomic<std::uint64_t> announced{0};
   terrastat::test::TestThread writer([&] {
     for (std::uint64_t s = 1; s <= kWrites; ++s) {
       fill(tb->back(), s);  // the writer never waits for the reader
       tb->publish();
+      announced.store(s, std::memory_order_release);
     }
     done.store(true, std::memory_order_release);
   });
   std::uint64_t last = 0;
   std::uint64_t torn = 0;
   std::uint64_t backwards = 0;
+  std::uint64_t stale = 0;
   std::uint64_t distinct = 0;
   for (;;) {
     const bool finished = done.load(std::memory_order_acquire);
+    const std::uint64_t floor = announced.load(std::memory_order_acquire);
     if (tb->update()) {
       const Snapshot& s = tb->front();
       torn += whole(s) ? 0U : 1U;
@@ -87,6 +93,7 @@ TEST_CASE("Triple buffer under contention: never torn, never older, ends at the 
       last = s.seq;
       ++distinct;
     }
+    stale += tb->front().seq < floor ? 1U : 0U;
     if (finished) {
       tb->update();
       break;
@@ -95,6 +102,7 @@ TEST_CASE("Triple buffer under contention: never torn, never older, ends at the 
   writer.join();
   REQUIRE(torn == 0);
   REQUIRE(backwards == 0);
+  REQUIRE(stale == 0);
   REQUIRE(tb->front().seq == kWrites);  // after the writer stops, the reader has the last one
   REQUIRE(distinct >= 1);
 }
