@@ -99,7 +99,6 @@ TEST_CASE("loopback receiver filters by source and size and stamps in the kernel
   const auto pos = encode_position_packet(0, PpsStatus::kLocked, "");
   sensor.send(rx.bound_position_port(), pos.data(), pos.size());
   sensor.send(rx.bound_position_port(), pos.data(), 100);
-  const TimeNs after = realtime_ns();
   test::AllocationScope scope;
   for (int tries = 0; tries < 200 && rx.counters().datagrams < 25; ++tries) {
     (void)rx.poll(rec);
@@ -107,6 +106,9 @@ TEST_CASE("loopback receiver filters by source and size and stamps in the kernel
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   CHECK(scope.count() == 0);
+  // Loopback delivery (and so the kernel stamp) may trail sendto(): the bound is the
+  // moment we had them all.
+  const TimeNs after = realtime_ns();
   const ReceiverCounters& c = rx.counters();
   CHECK(c.datagrams == 25);
   CHECK(c.data_accepted == 20);
@@ -116,8 +118,8 @@ TEST_CASE("loopback receiver filters by source and size and stamps in the kernel
   CHECK(c.missing_timestamp == 0);
   CHECK(rec.first_byte == 0xFF);
   REQUIRE(rec.data_times.size() == 20);
-  for (TimeNs t : rec.data_times) {
-    CHECK(t >= before);
-    CHECK(t <= after);
+  for (std::size_t i = 0; i < rec.data_times.size(); ++i) {
+    CHECK(rec.data_times[i] >= (i == 0 ? before : rec.data_times[i - 1]));
+    CHECK(rec.data_times[i] <= after);
   }
 }
