@@ -10,6 +10,7 @@
 
 #include "hal/velodyne/decoder.hpp"
 #include "hal/velodyne/encoder.hpp"
+#include "hal/velodyne/point_scene.hpp"
 
 namespace {
 
@@ -85,4 +86,41 @@ TEST_CASE("VLP-16 packets written by the encoder decode back to the scene", "[ve
 TEST_CASE("HDL-32E packets written by the encoder decode back to the scene", "[velodyne]") {
   round_trip(Model::kHdl32e, 10.0);
   round_trip(Model::kHdl32e, 5.0);
+}
+
+TEST_CASE("points re-encoded through a PointScene decode back to themselves", "[velodyne]") {
+  // Points of a known wall: laser i at elevation i, every 0.2 deg bin centre, 8 m away.
+  const Calibration cal = *default_calibration(Model::kVlp16);
+  std::vector<LidarPoint> pts;
+  for (std::uint8_t l = 0; l < 16; ++l) {
+    for (int k = 0; k < 1800; ++k) {
+      const double az = (k + 0.5) * 0.2 * std::numbers::pi / 180.0;
+      const double el = cal.lasers[l].vert_rad;
+      LidarPoint p;
+      p.x = static_cast<float>(8.0 * std::cos(el) * std::cos(az));
+      p.y = static_cast<float>(-8.0 * std::cos(el) * std::sin(az));
+      p.z = static_cast<float>(8.0 * std::sin(el));
+      p.intensity = 42.0F;
+      p.laser = l;
+      pts.push_back(p);
+    }
+  }
+  const PointScene scene(pts, 16);
+  PacketEncoder enc;
+  REQUIRE(enc.init(Model::kVlp16, cal, ReturnMode::kStrongest, 10.0, 0.0, 0));
+  DecoderConfig cfg;
+  cfg.model = Model::kVlp16;
+  PacketDecoder dec;
+  REQUIRE(dec.init(cfg, cal));
+  std::array<LidarPoint, kMaxPointsPerPacket> out{};
+  std::size_t n = 0;
+  for (int k = 0; k < 76; ++k) {  // one revolution
+    const TimeNs t = enc.next_packet_time_ns();
+    const auto r = dec.decode(enc.next_packet(scene), t, out);
+    for (std::size_t i = 0; i < r.count; ++i, ++n) {
+      CHECK(std::hypot(out[i].x, out[i].y, out[i].z) == Approx(8.0).margin(0.001));
+      CHECK(out[i].intensity == 42.0F);
+    }
+  }
+  CHECK(n == 76 * 384);  // every firing found a point in its bin
 }
