@@ -1,9 +1,10 @@
 #pragma once
-// Locating pass of TerrainMap ingest, four returns at a time with GCC/Clang vector
-// extensions, which lower to SSE2 on x86-64 and to NEON on aarch64 (the ECU) from one
-// source. Coordinates relative to the lidar are computed in float: the returns arrive as
-// float, and a rotation in float adds at most ~1e-7 of the range (7 µm at 120 m), far below
-// the sensor's 2-4 mm distance resolution. Absolute elevations are formed in double.
+// Locating pass of TerrainMap ingest, eight returns at a time with GCC/Clang vector
+// extensions. One source lowers to AVX2 on x86-64-v3, to pairs of SSE2 registers on
+// baseline x86-64 and to pairs of NEON registers on aarch64 (the ECU). Coordinates relative
+// to the lidar are computed in float: the returns arrive as float, and a rotation in float
+// adds at most ~1e-7 of the range (7 µm at 120 m), far below the sensor's 2-4 mm distance
+// resolution. Absolute elevations are formed in double by the caller.
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -12,8 +13,10 @@
 
 namespace terrastat::detail {
 
+inline constexpr int kLanes = 8;
+using vf = float __attribute__((vector_size(4 * kLanes)));
+using vi = std::int32_t __attribute__((vector_size(4 * kLanes)));
 using v4f = float __attribute__((vector_size(16)));
-using v4i = std::int32_t __attribute__((vector_size(16)));
 
 // Everything the locating pass needs, precomputed once per batch.
 struct LocateParams {
@@ -26,20 +29,24 @@ struct LocateParams {
   std::int32_t nxi, nyi;
   std::int32_t slot_x0, slot_y0;  // storage column/row of the window origin
   std::int32_t block_shift, blocks_x;
+  // Weight terms (weight.hpp) for the whole batch.
+  int weight_mode;    // 0 inverse variance, 1 paper eq. 5, 2 uniform
+  float angular_var;  // dθ² + dφ², rad²
+  float floor_var;    // σ_range² + σ_pos², m²
 };
 
 // Per-lane verdicts: -1 where the condition holds.
-struct LocatedQuad {
-  v4i ok, invalid, out_of_range, out_of_band;  // outside-map is the remainder
-  v4i slot, block;
-  v4f dz, r2;
+struct Located8 {
+  vi ok, invalid, out_of_range, out_of_band;  // outside-map is the remainder
+  vi slot, block;
+  vf dz, w;
 };
 
-inline v4f splat(float v) { return v4f{v, v, v, v}; }
-inline v4i splat_i(std::int32_t v) { return v4i{v, v, v, v}; }
+inline vf splat(float v) { return vf{} + v; }
+inline vi splat_i(std::int32_t v) { return vi{} + v; }
 
-// Loads x, y, z of four consecutive returns (the first 16 bytes of each is x, y, z,
-// intensity) and transposes them into one vector per coordinate.
+// x, y, z of four consecutive returns (the first 16 bytes of each are x, y, z, intensity),
+// transposed into one 4-lane vector per coordinate.
 inline void load_quad(const LidarPoint* p, v4f& x, v4f& y, v4f& z) {
   v4f a, b, c, d;
   std::memcpy(&a, &p[0], sizeof a);
@@ -55,38 +62,61 @@ inline void load_quad(const LidarPoint* p, v4f& x, v4f& y, v4f& z) {
   z = __builtin_shufflevector(ab_hi, cd_hi, 0, 1, 4, 5);
 }
 
-inline LocatedQuad locate_quad(const LocateParams& k, v4f x, v4f y, v4f z) {
-  LocatedQuad q;
-  const v4f rr = x * x + y * y + z * z;
+inline vf join(v4f lo, v4f hi) { return __builtin_shufflevector(lo, hi, 0, 1, 2, 3, 4, 5, 6, 7); }
+
+// x, y, z of eight consecutive returns.
+inline void load_oct(const LidarPoint* p, vf& x, vf& y, vf& z) {
+  v4f x0, y0, z0, x1, y1, z1;
+  load_quad(p, x0, y0, z0);
+  load_quad(p + 4, x1, y1, z1);
+  x = join(x0, x1);
+  y = join(y0, y1);
+  z = join(z0, z1);
+}
+
+inline Located8 locate_oct(const LocateParams& k, vf x, vf y, vf z) {
+  Located8 q;
+  const vf rr = x * x + y * y + z * z;
   // NaN fails every comparison; infinities square to inf. Both are "invalid".
-  const v4i finite = rr < splat(__builtin_inff());
-  const v4i in_range = (rr >= splat(k.r2_min)) & (rr <= splat(k.r2_max));
-  const v4f dz = splat(k.r[6]) * x + splat(k.r[7]) * y + splat(k.r[8]) * z;
-  const v4i in_band = (dz >= splat(k.dz_lo)) & (dz <= splat(k.dz_hi));
-  const v4f lx =
-      (splat(k.r[0]) * x + splat(k.r[1]) * y + splat(k.r[2]) * z + splat(k.x0)) * splat(k.inv_res);
-  const v4f ly =
-      (splat(k.r[3]) * x + splat(k.r[4]) * y + splat(k.r[5]) * z + splat(k.y0)) * splat(k.inv_res);
-  const v4i inside =
-      (lx >= splat(0.0F)) & (lx < splat(k.nx)) & (ly >= splat(0.0F)) & (ly < splat(k.ny));
+  const vi finite = rr < __builtin_inff();
+  const vi in_range = (rr >= k.r2_min) & (rr <= k.r2_max);
+  const vf dz = k.r[6] * x + k.r[7] * y + k.r[8] * z;
+  const vi in_band = (dz >= k.dz_lo) & (dz <= k.dz_hi);
+  const vf lx = (k.r[0] * x + k.r[1] * y + k.r[2] * z + k.x0) * k.inv_res;
+  const vf ly = (k.r[3] * x + k.r[4] * y + k.r[5] * z + k.y0) * k.inv_res;
+  const vi inside = (lx >= 0.0F) & (lx < k.nx) & (ly >= 0.0F) & (ly < k.ny);
   q.invalid = ~finite;
   q.out_of_range = finite & ~in_range;
   q.out_of_band = finite & in_range & ~in_band;
   q.ok = finite & in_range & in_band & inside;
   // Lanes that failed are zeroed before the conversion: converting NaN or a huge float to
   // an integer is undefined. (A zeroed lane then names the origin's slot, harmlessly.)
-  const v4i ix =
-      __builtin_convertvector(__builtin_bit_cast(v4f, __builtin_bit_cast(v4i, lx) & q.ok), v4i);
-  const v4i iy =
-      __builtin_convertvector(__builtin_bit_cast(v4f, __builtin_bit_cast(v4i, ly) & q.ok), v4i);
-  v4i sx = ix + splat_i(k.slot_x0);
-  v4i sy = iy + splat_i(k.slot_y0);
-  sx -= (sx >= splat_i(k.nxi)) & splat_i(k.nxi);
-  sy -= (sy >= splat_i(k.nyi)) & splat_i(k.nyi);
-  q.slot = sy * splat_i(k.nxi) + sx;
-  q.block = (sy >> k.block_shift) * splat_i(k.blocks_x) + (sx >> k.block_shift);
+  const vi ix =
+      __builtin_convertvector(__builtin_bit_cast(vf, __builtin_bit_cast(vi, lx) & q.ok), vi);
+  const vi iy =
+      __builtin_convertvector(__builtin_bit_cast(vf, __builtin_bit_cast(vi, ly) & q.ok), vi);
+  vi sx = ix + k.slot_x0;
+  vi sy = iy + k.slot_y0;
+  sx -= (sx >= k.nxi) & k.nxi;
+  sy -= (sy >= k.nyi) & k.nyi;
+  q.slot = sy * k.nxi + sx;
+  q.block = (sy >> k.block_shift) * k.blocks_x + (sx >> k.block_shift);
   q.dz = dz;
-  q.r2 = rr;
+  // The weight of weight.hpp's point_weight, in float (relative error ~1e-7): one vector
+  // division for eight returns instead of eight scalar ones. Rejected lanes may hold any
+  // value; they are never read.
+  const vf var = rr * k.angular_var + k.floor_var;
+  if (k.weight_mode == 0) {
+    q.w = 1.0F / var;
+  } else if (k.weight_mode == 1) {
+    vf root{};
+    for (int i = 0; i < kLanes; ++i) {
+      root[i] = __builtin_sqrtf(var[i]);
+    }
+    q.w = 1.0F / root;
+  } else {
+    q.w = splat(1.0F);
+  }
   return q;
 }
 

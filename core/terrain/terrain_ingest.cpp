@@ -14,13 +14,14 @@
 namespace terrastat {
 
 namespace {
-// Returns are processed in chunks: the first pass locates four returns at a time (SIMD,
+// Returns are processed in chunks: the first pass locates eight returns at a time (SIMD,
 // locate_simd.hpp) and prefetches their cells; the second accumulates, in double. The map
 // (2.9 MB by default) lives in L3, so a chunk's worth of misses is in flight at once.
 constexpr std::size_t kChunk = 64;
 
-using detail::v4f;
-using detail::v4i;
+using detail::kLanes;
+using detail::vf;
+using detail::vi;
 
 // Accepted returns of a chunk, compacted (no branch per return: every lane is written and
 // the count advances only for accepted ones).
@@ -29,12 +30,12 @@ struct Located {
   std::int32_t slot[kChunk];
   std::int32_t block[kChunk];
   float dz[kChunk];
-  float r2[kChunk];
+  float w[kChunk];
 };
 
 detail::LocateParams locate_params(const RigidTransform& tf, const TerrainMapConfig& c,
                                    const RingWindow& w, const RingWindow& blocks,
-                                   std::int32_t shift, double vehicle_z) {
+                                   std::int32_t shift, double vehicle_z, const WeightTerms& wt) {
   detail::LocateParams k{};
   for (std::size_t i = 0; i < 9; ++i) {
     k.r[i] = static_cast<float>(tf.r[i]);
@@ -55,12 +56,21 @@ detail::LocateParams locate_params(const RigidTransform& tf, const TerrainMapCon
   k.slot_y0 = so.y;
   k.block_shift = shift;
   k.blocks_x = blocks.nx();
+  k.weight_mode = wt.mode == WeightMode::kInverseVariance ? 0
+                  : wt.mode == WeightMode::kPaperEq5      ? 1
+                                                          : 2;
+  k.angular_var = static_cast<float>(wt.angular_var);
+  k.floor_var = static_cast<float>(wt.floor_var);
   return k;
 }
 
 // Total of per-lane counters (each lane counted its true masks by subtracting -1).
-std::uint64_t lanes(v4i c) {
-  return static_cast<std::uint64_t>(std::int64_t{c[0]} + c[1] + c[2] + c[3]);
+std::uint64_t lanes(vi c) {
+  std::int64_t sum = 0;
+  for (int i = 0; i < kLanes; ++i) {
+    sum += c[i];
+  }
+  return static_cast<std::uint64_t>(sum);
 }
 
 // The hook path recomputes map-frame x, y in double from the original return: only the
@@ -82,12 +92,12 @@ IngestCounts TerrainMap::ingest_with(std::span<const LidarPoint> points, const R
                                      const WeightTerms& wt, double vehicle_z,
                                      ReturnSink* accepted) noexcept {
   const detail::LocateParams k =
-      locate_params(tf, config_, window_, blocks_, block_shift_, vehicle_z);
+      locate_params(tf, config_, window_, blocks_, block_shift_, vehicle_z, wt);
   const double tz = tf.t[2];
-  const WeightTerms w_terms = wt;
   CellStats* const cells = cells_.data();
   std::uint8_t* const changed = changed_.data();
-  v4i n_invalid{}, n_range{}, n_band{}, n_ok{};
+  vi n_invalid{}, n_range{}, n_band{}, n_ok{};
+  const vi lane_ids = {0, 1, 2, 3, 4, 5, 6, 7};
   std::uint64_t n_total = 0;
   // Left uninitialised on purpose: the accumulating pass reads only entries [0, n) that the
   // locating pass of the same chunk wrote, and zeroing 1 KiB per batch is wasted work.
@@ -97,37 +107,36 @@ IngestCounts TerrainMap::ingest_with(std::span<const LidarPoint> points, const R
   while (left > 0) {
     const std::size_t chunk = std::min(left, kChunk);
     std::size_t n = 0;
-    for (std::size_t i = 0; i < chunk; i += 4) {
-      v4f x, y, z;
-      v4i live = detail::splat_i(-1);
-      if (chunk - i >= 4) {
-        detail::load_quad(p + i, x, y, z);
+    for (std::size_t i = 0; i < chunk; i += kLanes) {
+      vf x, y, z;
+      vi live = detail::splat_i(-1);
+      if (chunk - i >= kLanes) {
+        detail::load_oct(p + i, x, y, z);
       } else {
-        LidarPoint tail[4] = {};
-        const std::size_t m = chunk - i;
+        LidarPoint tail[kLanes] = {};
+        const std::size_t m = chunk - i;  // 1 .. kLanes - 1
         std::memcpy(tail, p + i, m * sizeof(LidarPoint));
-        detail::load_quad(tail, x, y, z);
-        live = v4i{-1, m > 1 ? -1 : 0, m > 2 ? -1 : 0, 0};  // m is 1..3
+        detail::load_oct(tail, x, y, z);
+        live = lane_ids < static_cast<std::int32_t>(m);
       }
-      detail::LocatedQuad q = detail::locate_quad(k, x, y, z);
+      detail::Located8 q = detail::locate_oct(k, x, y, z);
       q.ok &= live;
       n_invalid -= q.invalid & live;
       n_range -= q.out_of_range & live;
       n_band -= q.out_of_band & live;
       n_ok -= q.ok;
-      for (int lane = 0; lane < 4; ++lane) {
+      for (int lane = 0; lane < kLanes; ++lane) {
         __builtin_prefetch(cells + q.slot[lane], 1);
         loc.index[n] = static_cast<std::int32_t>(i) + lane;
         loc.slot[n] = q.slot[lane];
         loc.block[n] = q.block[lane];
         loc.dz[n] = q.dz[lane];
-        loc.r2[n] = q.r2[lane];
+        loc.w[n] = q.w[lane];
         n += static_cast<std::size_t>(q.ok[lane] & 1);
       }
     }
     for (std::size_t j = 0; j < n; ++j) {
-      cells[loc.slot[j]].add(tz + static_cast<double>(loc.dz[j]),
-                             point_weight(w_terms, static_cast<double>(loc.r2[j])));
+      cells[loc.slot[j]].add(tz + static_cast<double>(loc.dz[j]), static_cast<double>(loc.w[j]));
       changed[loc.block[j]] = 1;
     }
     if (accepted != nullptr) {
