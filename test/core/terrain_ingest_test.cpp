@@ -211,3 +211,27 @@ TEST_CASE("the accepted-return hook sees exactly the returns the map took", "[in
   }
   CHECK(matched == rec.got.size());
 }
+
+TEST_CASE("ingest weights equal point_weight in every mode", "[ingest][weight]") {
+  // The locating pass computes weights itself, in float: it must agree with weight.hpp.
+  for (const auto mode : {terrastat::WeightMode::kInverseVariance,
+                          terrastat::WeightMode::kPaperEq5, terrastat::WeightMode::kUniform}) {
+    terrastat::TerrainMapConfig cfg;
+    cfg.weight.mode = mode;
+    cfg.weight.mount_sigma_rad = 0.002;
+    terrastat::Pose pose;
+    pose.sigma.roll = 0.004;
+    pose.sigma.pitch = 0.007;
+    const auto terms = terrastat::weight_terms(cfg.weight, pose.sigma.pitch, pose.sigma.roll);
+    for (const double r : {0.7, 3.0, 11.0, 29.0}) {
+      terrastat::TerrainMap map(cfg);
+      const LidarPoint p = pt(r * 0.8, r * 0.6, -1.0);
+      REQUIRE(map.ingest(std::span(&p, 1), pose, terrastat::Extrinsic{}).accepted == 1);
+      const double r2 = double{p.x} * p.x + double{p.y} * p.y + double{p.z} * p.z;
+      const auto* cell = map.find(map.cell_of(p.x, p.y));
+      REQUIRE(cell != nullptr);
+      INFO("mode " << static_cast<int>(mode) << " range " << r);
+      CHECK(cell->sw == Approx(terrastat::point_weight(terms, r2)).epsilon(1e-6));
+    }
+  }
+}
