@@ -5,11 +5,13 @@
 #include <net/if.h>
 #include <sys/ioctl.h>
 #include <sys/socket.h>
+#include <sys/uio.h>
 #include <unistd.h>
 
 #include <array>
 #include <cerrno>
 #include <cstring>
+#include <ctime>
 #include <utility>
 
 namespace terrastat::hal {
@@ -140,7 +142,8 @@ CanOpenStatus CanSocket::configure(const char* ifname, const CanSocketOptions& o
       set_option(fd_, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, err_mask) &&
       (options.filters.empty() || set_filters(fd_, options.filters)) &&
       (options.send_buffer_bytes <= 0 ||
-       set_option(fd_, SOL_SOCKET, SO_SNDBUF, options.send_buffer_bytes));
+       set_option(fd_, SOL_SOCKET, SO_SNDBUF, options.send_buffer_bytes)) &&
+      (!options.timestamps || set_option(fd_, SOL_SOCKET, SO_TIMESTAMPNS, 1));
   if (!ok) {
     return fail_open(CanOpenStatus::os_error);
   }
@@ -205,12 +208,7 @@ CanIo CanSocket::note_error_frame() noexcept {
   return CanIo::error_frame;
 }
 
-CanIo CanSocket::receive(CanFrame& frame) noexcept {
-  if (fd_ < 0) {
-    return CanIo::not_open;
-  }
-  canfd_frame kf{};
-  const ssize_t n = ::read(fd_, &kf, sizeof(kf));
+CanIo CanSocket::finish_receive(const canfd_frame& kf, ssize_t n, CanFrame& frame) noexcept {
   if (n < 0) {
     last_errno_ = errno;
     if (last_errno_ == EAGAIN) {
@@ -229,6 +227,38 @@ CanIo CanSocket::receive(CanFrame& frame) noexcept {
   }
   ++counters_.received;
   return CanIo::ok;
+}
+
+CanIo CanSocket::receive(CanFrame& frame) noexcept {
+  if (fd_ < 0) {
+    return CanIo::not_open;
+  }
+  canfd_frame kf{};
+  return finish_receive(kf, ::read(fd_, &kf, sizeof(kf)), frame);
+}
+
+CanIo CanSocket::receive(CanFrame& frame, TimeNs& kernel_rx_realtime_ns) noexcept {
+  kernel_rx_realtime_ns = 0;
+  if (fd_ < 0) {
+    return CanIo::not_open;
+  }
+  canfd_frame kf{};
+  iovec iov{&kf, sizeof(kf)};
+  alignas(cmsghdr) std::array<unsigned char, CMSG_SPACE(sizeof(timespec))> control{};
+  msghdr msg{};
+  msg.msg_iov = &iov;
+  msg.msg_iovlen = 1;
+  msg.msg_control = control.data();
+  msg.msg_controllen = control.size();
+  const ssize_t n = ::recvmsg(fd_, &msg, MSG_DONTWAIT);
+  for (cmsghdr* c = CMSG_FIRSTHDR(&msg); n >= 0 && c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
+    if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMPNS) {
+      timespec ts{};
+      std::memcpy(&ts, CMSG_DATA(c), sizeof(ts));
+      kernel_rx_realtime_ns = static_cast<TimeNs>(ts.tv_sec) * kNsPerS + ts.tv_nsec;
+    }
+  }
+  return finish_receive(kf, n, frame);
 }
 
 }  // namespace terrastat::hal

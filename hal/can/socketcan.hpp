@@ -2,10 +2,13 @@
 // A CAN_RAW socket bound to one interface (SocketCAN). Opened once at initialisation; after
 // that send() and receive() never block, never allocate and never throw: every outcome is a
 // CanIo value and is counted.
+#include <sys/types.h>
 #include <cstddef>
+
 #include <cstdint>
 #include <span>
 
+#include "core/common/time.hpp"
 #include "hal/can/can_frame.hpp"
 #include "hal/can/can_status.hpp"
 #include "hal/can/socketcan_codec.hpp"
@@ -28,6 +31,7 @@ struct CanSocketOptions {
   bool error_frames = true;                  // deliver error frames (all classes) to receive()
   std::span<const CanFilterRule> filters{};  // empty: accept every frame
   int send_buffer_bytes = 0;                 // SO_SNDBUF; 0 keeps the kernel default
+  bool timestamps = false;                   // SO_TIMESTAMPNS: kernel receive time of each frame
 };
 
 class CanSocket {
@@ -52,6 +56,9 @@ class CanSocket {
   // Reads at most one frame without waiting; would_block when none is pending. Error frames
   // update bus_off() and are returned as error_frame with last_error() filled.
   CanIo receive(CanFrame& frame) noexcept;
+  // Same, and with timestamps enabled the kernel's receive time of the frame (CLOCK_REALTIME,
+  // as SO_TIMESTAMPNS gives it); 0 when the kernel attached none.
+  CanIo receive(CanFrame& frame, TimeNs& kernel_rx_realtime_ns) noexcept;
 
   int native_handle() const noexcept { return fd_; }  // for poll()
   bool fd_enabled() const noexcept { return fd_enabled_; }
@@ -64,6 +71,7 @@ class CanSocket {
   CanOpenStatus configure(const char* ifname, const CanSocketOptions& options) noexcept;
   CanOpenStatus fail_open(CanOpenStatus status) noexcept;
   CanIo note_error_frame() noexcept;
+  CanIo finish_receive(const canfd_frame& kf, ssize_t n, CanFrame& frame) noexcept;
 
   int fd_ = -1;
   bool fd_enabled_ = false;

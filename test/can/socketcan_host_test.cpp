@@ -56,6 +56,9 @@ TEST_CASE("a closed socket refuses send and receive", "[can]") {
   CanFrame f;
   CHECK(s.send(f) == CanIo::not_open);
   CHECK(s.receive(f) == CanIo::not_open);
+  terrastat::TimeNs stamp = -1;
+  CHECK(s.receive(f, stamp) == CanIo::not_open);
+  CHECK(stamp == 0);
   CHECK(s.counters().sent == 0);
 }
 

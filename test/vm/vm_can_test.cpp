@@ -12,6 +12,7 @@
 #include "test/vm/tbf_qdisc.hpp"
 #include "test/vm/vm_support.hpp"
 
+using terrastat::TimeNs;
 using terrastat::hal::CanFilterRule;
 using terrastat::hal::CanFrame;
 using terrastat::hal::CanIo;
@@ -208,6 +209,31 @@ TEST_CASE("interfaces that cannot serve the request are named", "[vm][can]") {
   CHECK(s.counters().tx_invalid == 1);
 }
 
+TEST_CASE("receive times come from the kernel when asked for", "[vm][can]") {
+  CanSocketOptions stamped;
+  stamped.timestamps = true;
+  CanSocket tx;
+  CanSocket rx;
+  CanSocket plain;
+  open_or_fail(tx, "vcan0");
+  open_or_fail(rx, "vcan0", stamped);
+  open_or_fail(plain, "vcan0");
+  const TimeNs before = terrastat::test::vm::realtime_now_ns();
+  REQUIRE(tx.send(frame(0x77, 4)) == CanIo::ok);
+  REQUIRE(wait_readable(rx.native_handle(), 1000));
+  CanFrame got;
+  TimeNs stamp = -1;
+  REQUIRE(rx.receive(got, stamp) == CanIo::ok);
+  const TimeNs after = terrastat::test::vm::realtime_now_ns();
+  CHECK(got.id == 0x77);
+  CHECK(stamp >= before);
+  CHECK(stamp <= after);
+  REQUIRE(wait_readable(plain.native_handle(), 1000));
+  REQUIRE(plain.receive(got, stamp) == CanIo::ok);
+  CHECK(stamp == 0);
+  CHECK(rx.receive(got, stamp) == CanIo::would_block);
+}
+
 TEST_CASE("send and receive allocate nothing", "[vm][can][alloc]") {
   CanSocket tx;
   CanSocket rx;
@@ -215,11 +241,12 @@ TEST_CASE("send and receive allocate nothing", "[vm][can][alloc]") {
   open_or_fail(rx, "vcan0");
   const CanFrame f = frame(0x55, 64, true);
   CanFrame got;
+  TimeNs stamp = 0;
   int received = 0;
   const terrastat::test::AllocationScope scope;
   for (int i = 0; i < 100; ++i) {
     if (tx.send(f) == CanIo::ok && wait_readable(rx.native_handle(), 1000) &&
-        rx.receive(got) == CanIo::ok) {
+        ((i & 1) != 0 ? rx.receive(got) : rx.receive(got, stamp)) == CanIo::ok) {
       ++received;
     }
   }

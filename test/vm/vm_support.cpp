@@ -19,6 +19,12 @@ TimeNs monotonic_now_ns() {
   return static_cast<TimeNs>(ts.tv_sec) * kNsPerS + ts.tv_nsec;
 }
 
+TimeNs realtime_now_ns() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<TimeNs>(ts.tv_sec) * kNsPerS + ts.tv_nsec;
+}
+
 std::string read_text(const std::string& path) {
   std::ifstream in(path);
   std::stringstream ss;

@@ -10,6 +10,7 @@ namespace terrastat::test::vm {
 // True when fd became readable within timeout_ms.
 bool wait_readable(int fd, int timeout_ms);
 TimeNs monotonic_now_ns();
+TimeNs realtime_now_ns();
 // Whole content of a small text file without the trailing newline; "" if unreadable.
 std::string read_text(const std::string& path);
 bool write_text(const std::string& path, const std::string& text);
