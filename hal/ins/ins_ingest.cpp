@@ -54,8 +54,12 @@ GateResult InsGate::on_message(const novatel::Message& message) noexcept {
     return on_sample(s);
   }
   if (const auto* sd = std::get_if<novatel::InsStdev>(&message.body)) {
-    const TimeNs t = novatel::gps_time_ns(message.header.week, message.header.ms_of_week);
-    return on_stdev(*sd, t);
+    const auto t = gps_time_from_ms(message.header.week, message.header.ms_of_week);
+    if (!t) {
+      ++stats_.stdev_rejected;
+      return GateResult::kStdevRejected;
+    }
+    return on_stdev(*sd, *t);
   }
   return GateResult::kIgnored;
 }

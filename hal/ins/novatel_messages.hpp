@@ -109,9 +109,4 @@ struct Message {
   Body body;
 };
 
-// GPS time of a header (week, ms) as int64 nanoseconds since the GPS epoch.
-constexpr TimeNs gps_time_ns(std::uint32_t week, std::uint32_t ms_of_week) {
-  return static_cast<TimeNs>(week) * 604'800 * kNsPerS + static_cast<TimeNs>(ms_of_week) * kNsPerMs;
-}
-
 }  // namespace terrastat::hal::novatel

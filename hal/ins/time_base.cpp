@@ -32,8 +32,15 @@ std::optional<TimeNs> gps_from_utc(int year, unsigned month, unsigned day, std::
          static_cast<TimeNs>(gps_minus_utc_s) * kNsPerS;
 }
 
+std::optional<TimeNs> gps_time_from_ms(std::uint32_t week, std::uint32_t ms_of_week) noexcept {
+  if (ms_of_week >= 604'800'000U || week > kMaxGpsWeek) {
+    return std::nullopt;
+  }
+  return static_cast<TimeNs>(week) * kNsPerWeek + static_cast<TimeNs>(ms_of_week) * kNsPerMs;
+}
+
 std::optional<TimeNs> gps_time_ns(std::uint32_t week, double seconds_of_week) noexcept {
-  if (!(seconds_of_week >= 0.0 && seconds_of_week < 604800.0)) {
+  if (!(seconds_of_week >= 0.0 && seconds_of_week < 604800.0) || week > kMaxGpsWeek) {
     return std::nullopt;
   }
   const auto ns = static_cast<TimeNs>(std::llround(seconds_of_week * 1e9));

@@ -19,9 +19,14 @@ namespace terrastat::hal::ins {
 inline constexpr TimeNs kNsPerWeek = 604'800 * kNsPerS;
 inline constexpr TimeNs kNsPerHour = 3'600 * kNsPerS;
 
+// Weeks beyond this (year 2267) are corrupt fields; they would also overflow int64 ns.
+inline constexpr std::uint32_t kMaxGpsWeek = 15'000;
+
 // Week + seconds of week (as the INS logs give them) to GPS nanoseconds, rounded to 1 ns.
-// nullopt for seconds outside [0, 604800) or non-finite.
+// nullopt for seconds outside [0, 604800), non-finite, or a week above kMaxGpsWeek.
 std::optional<TimeNs> gps_time_ns(std::uint32_t week, double seconds_of_week) noexcept;
+// The same from a binary header's week and milliseconds of week.
+std::optional<TimeNs> gps_time_from_ms(std::uint32_t week, std::uint32_t ms_of_week) noexcept;
 
 struct ClockMappingConfig {
   TimeNs max_age_ns = 5 * kNsPerS;         // no mapping once the last observation is older

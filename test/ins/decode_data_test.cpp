@@ -184,6 +184,6 @@ TEST_CASE("TIME logs: header GPS time and UTC fields agree through the leap seco
         terrastat::hal::ins::gps_from_utc(static_cast<int>(t.utc_year), t.utc_month, t.utc_day,
                                           ms_of_day, static_cast<int>(-t.utc_offset_s));
     REQUIRE(gps);
-    CHECK(*gps == nv::gps_time_ns(h.week, h.ms_of_week));
+    CHECK(gps == terrastat::hal::ins::gps_time_from_ms(h.week, h.ms_of_week));
   }
 }

@@ -16,6 +16,12 @@ TEST_CASE("GPS week and seconds to nanoseconds", "[ins]") {
   CHECK_FALSE(ins::gps_time_ns(1820, 604800.0));
   CHECK_FALSE(ins::gps_time_ns(1820, -1.0));
   CHECK_FALSE(ins::gps_time_ns(1820, std::numeric_limits<double>::quiet_NaN()));
+  // Corrupt weeks (found by ins_fuzz: 875444530 overflowed int64 nanoseconds).
+  CHECK_FALSE(ins::gps_time_ns(875'444'530U, 1.0));
+  CHECK_FALSE(ins::gps_time_from_ms(65535, 0));
+  CHECK_FALSE(ins::gps_time_from_ms(1820, 604'800'000U));
+  CHECK(ins::gps_time_from_ms(1820, 160'205'900U) ==
+        1820LL * 604800 * kNsPerS + 160205900LL * kNsPerMs);
 }
 
 TEST_CASE("GPS-host mapping takes the least-delayed message", "[ins]") {
