@@ -35,9 +35,9 @@ class TripleBuffer {
   // slot; acquire so that the slot we get back (which the reader may have just released)
   // has all of the reader's reads of it ordered before our coming writes.
   void publish() noexcept {
-    const std::uint8_t old = middle_.value.exchange(
-        static_cast<std::uint8_t>(writer_.back | kFreshBit), std::memory_order_acq_rel);
-    writer_.back = static_cast<std::uint8_t>(old & kIndexMask);
+    const std::uint32_t old =
+        middle_.value.exchange(writer_.back | kFreshBit, std::memory_order_acq_rel);
+    writer_.back = old & kIndexMask;
     writer_.published.store(writer_.published.load(std::memory_order_relaxed) + 1,
                             std::memory_order_relaxed);
   }
@@ -54,8 +54,8 @@ class TripleBuffer {
     if ((middle_.value.load(std::memory_order_relaxed) & kFreshBit) == 0) {
       return false;  // a relaxed peek is enough: a stale "not fresh" only delays by a call
     }
-    const std::uint8_t old = middle_.value.exchange(reader_.front, std::memory_order_acq_rel);
-    reader_.front = static_cast<std::uint8_t>(old & kIndexMask);
+    const std::uint32_t old = middle_.value.exchange(reader_.front, std::memory_order_acq_rel);
+    reader_.front = old & kIndexMask;
     return true;
   }
 
@@ -68,23 +68,25 @@ class TripleBuffer {
   }
 
  private:
-  static constexpr std::uint8_t kIndexMask = 0x3;
-  static constexpr std::uint8_t kFreshBit = 0x4;  // set by publish, cleared by update
+  static constexpr std::uint32_t kIndexMask = 0x3;
+  static constexpr std::uint32_t kFreshBit = 0x4;  // set by publish, cleared by update
 
   struct alignas(kCacheLine) Slot {
     T value{};
   };
   struct alignas(kCacheLine) WriterSide {
-    std::uint8_t back = 0;
+    std::uint32_t back = 0;
     std::atomic<std::uint64_t> published{0};
   };
   struct alignas(kCacheLine) ReaderSide {
-    std::uint8_t front = 1;
+    std::uint32_t front = 1;
   };
+  // A 32-bit word rather than a byte: every target's native atomic width, and GCC's TSan at
+  // -O1 reports false races around byte-wide exchanges that it does not for words.
   struct alignas(kCacheLine) Middle {
-    std::atomic<std::uint8_t> value{2};  // initially slot 2, not fresh
+    std::atomic<std::uint32_t> value{2};  // initially slot 2, not fresh
   };
-  static_assert(std::atomic<std::uint8_t>::is_always_lock_free);
+  static_assert(std::atomic<std::uint32_t>::is_always_lock_free);
   static_assert(sizeof(WriterSide) == kCacheLine && sizeof(ReaderSide) == kCacheLine);
   static_assert(sizeof(Middle) == kCacheLine);
   // Slots start on line boundaries and fill whole lines, so writing the back slot never
