@@ -11,6 +11,15 @@
 
 #include "core/common/point.hpp"
 
+// GCC and Clang warn that passing 32-byte vectors by value has a different ABI with and without
+// AVX. Everything here is inline and used inside terrain_ingest.cpp only: no call crosses an
+// ABI boundary.
+#if defined(__clang__)
+#pragma clang diagnostic ignored "-Wpsabi"
+#elif defined(__GNUC__)
+#pragma GCC diagnostic ignored "-Wpsabi"
+#endif
+
 namespace terrastat::detail {
 
 inline constexpr int kLanes = 8;

@@ -214,8 +214,8 @@ TEST_CASE("the accepted-return hook sees exactly the returns the map took", "[in
 
 TEST_CASE("ingest weights equal point_weight in every mode", "[ingest][weight]") {
   // The locating pass computes weights itself, in float: it must agree with weight.hpp.
-  for (const auto mode : {terrastat::WeightMode::kInverseVariance,
-                          terrastat::WeightMode::kPaperEq5, terrastat::WeightMode::kUniform}) {
+  for (const auto mode : {terrastat::WeightMode::kInverseVariance, terrastat::WeightMode::kPaperEq5,
+                          terrastat::WeightMode::kUniform}) {
     terrastat::TerrainMapConfig cfg;
     cfg.weight.mode = mode;
     cfg.weight.mount_sigma_rad = 0.002;
@@ -225,7 +225,8 @@ TEST_CASE("ingest weights equal point_weight in every mode", "[ingest][weight]")
     const auto terms = terrastat::weight_terms(cfg.weight, pose.sigma.pitch, pose.sigma.roll);
     for (const double r : {0.7, 3.0, 11.0, 29.0}) {
       terrastat::TerrainMap map(cfg);
-      const LidarPoint p = pt(r * 0.8, r * 0.6, -1.0);
+      // Off the cell borders: there float and double may round to either neighbour.
+      const LidarPoint p = pt(r * 0.8 + 0.05, r * 0.6 + 0.05, -1.0);
       REQUIRE(map.ingest(std::span(&p, 1), pose, terrastat::Extrinsic{}).accepted == 1);
       const double r2 = double{p.x} * p.x + double{p.y} * p.y + double{p.z} * p.z;
       const auto* cell = map.find(map.cell_of(p.x, p.y));
