@@ -83,7 +83,7 @@ inline void load_oct(const LidarPoint* p, vf& x, vf& y, vf& z) {
   z = join(z0, z1);
 }
 
-inline Located8 locate_oct(const LocateParams& k, vf x, vf y, vf z) {
+inline Located8 locate_oct(const LocateParams& k, const vf& x, const vf& y, const vf& z) {
   Located8 q;
   const vf rr = x * x + y * y + z * z;
   // NaN fails every comparison; infinities square to inf. Both are "invalid".

@@ -65,7 +65,7 @@ detail::LocateParams locate_params(const RigidTransform& tf, const TerrainMapCon
 }
 
 // Total of per-lane counters (each lane counted its true masks by subtracting -1).
-std::uint64_t lanes(vi c) {
+std::uint64_t lanes(const vi& c) {
   std::int64_t sum = 0;
   for (int i = 0; i < kLanes; ++i) {
     sum += c[i];
