@@ -8,6 +8,7 @@
 #include "hal/ins/attitude.hpp"
 #include "hal/ins/ins_can.hpp"
 #include "hal/ins/ins_ingest.hpp"
+#include "test/support/alloc_counter.hpp"
 
 namespace ins = terrastat::hal::ins;
 namespace n2k = terrastat::hal::n2k;
@@ -156,12 +157,30 @@ TEST_CASE("INSPVACMP + INSPVASDCMP decode to an INS sample the gate accepts", "[
   ins::InsCanDecoder dec;
   ins::InsSample s;
   bool got = false;
-  for (const auto& fr : frames_of(130816, 0, cmp)) {
+  const auto first = frames_of(130816, 0, cmp);
+  const auto sd_frames = frames_of(130817, 1, inspvasdcmp(1820, 160205.0));
+  {
+    // The decoder's periodic path allocates nothing (a separate decoder, same frames).
+    ins::InsCanDecoder probe;
+    ins::InsSample out;
+    terrastat::test::AllocationScope scope;
+    for (int rep = 0; rep < 50; ++rep) {
+      for (const auto& fr : sd_frames) {
+        probe.push(fr, 0, out);
+      }
+      for (const auto& fr : first) {
+        probe.push(fr, 0, out);
+      }
+    }
+    CHECK(scope.count() == 0);
+    CHECK(probe.stats().samples == 50);
+  }
+  for (const auto& fr : first) {
     got = dec.push(fr, 0, s) || got;
   }
   CHECK_FALSE(got);  // no week yet
   CHECK(dec.stats().waiting_for_week == 1);
-  for (const auto& fr : frames_of(130817, 1, inspvasdcmp(1820, 160205.0))) {
+  for (const auto& fr : sd_frames) {
     dec.push(fr, 0, s);
   }
   for (const auto& fr : frames_of(130816, 2, inspvacmp(160206.0, lat, lon, 94.2))) {

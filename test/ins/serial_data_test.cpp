@@ -9,7 +9,8 @@
 namespace sr = terrastat::hal::serial;
 
 TEST_CASE("real logs through a pty frame as the files do", "[ins][serial][data]") {
-  for (const char* name : {"ins1.gps", "ins2.gps", "bestpos.gps", "corrimudata_stream.bin"}) {
+  for (const char* name : {"ins1.gps", "ins2.gps", "bestpos.gps", "corrimudata_stream.bin",
+                           "propak6-ins-ppp_stream.bin"}) {
     INFO(name);
     const auto bytes =
         terrastat::test::read_file(terrastat::test::shared_data(std::string("novatel/") + name));

@@ -11,6 +11,7 @@
 #include "test/ins/pty_pair.hpp"
 #include "test/ins/sample_stream.hpp"
 #include "test/ins/serial_feed.hpp"
+#include "test/support/alloc_counter.hpp"
 
 namespace sr = terrastat::hal::serial;
 using terrastat::test::PtyPair;
@@ -48,13 +49,20 @@ TEST_CASE("serial: raw mode at the configured rate over a pty", "[ins][serial]")
   CHECK(empty.bytes == 0);  // nothing waiting: returns at once
 
   REQUIRE(pty.write_master(all) == all.size());
-  std::vector<std::byte> got;
-  for (int i = 0; i < 100 && got.size() < all.size(); ++i) {
-    port.wait_readable(10);
-    const auto r = port.read(small);
-    REQUIRE(r.ok());
-    got.insert(got.end(), small.begin(), small.begin() + static_cast<std::ptrdiff_t>(r.bytes));
+  std::array<std::byte, 512> got_buf{};
+  std::size_t got_n = 0;
+  {
+    terrastat::test::AllocationScope scope;  // the read path allocates nothing
+    for (int i = 0; i < 100 && got_n < all.size(); ++i) {
+      port.wait_readable(10);
+      const auto r = port.read(small);
+      REQUIRE(r.ok());
+      std::copy_n(small.begin(), r.bytes, got_buf.begin() + static_cast<std::ptrdiff_t>(got_n));
+      got_n += r.bytes;
+    }
+    CHECK(scope.count() == 0);
   }
+  const std::span<const std::byte> got(got_buf.data(), got_n);
   CHECK(std::equal(got.begin(), got.end(), all.begin(), all.end()));
   CHECK(port.stats().full_reads >= 3);  // a 64-byte buffer for 256 bytes fills up
 
