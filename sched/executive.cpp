@@ -291,6 +291,7 @@ void Executive::run_task(std::uint32_t task) noexcept {
   }
   const TaskInfo& info = table_[task];
   TimeNs release = first_release(info, epoch_);
+  next_release_[task].store(release, std::memory_order_relaxed);
   for (std::uint64_t job = 0; state_.load(std::memory_order_relaxed) == kRunning; ++job) {
     sleep_until(task, release);
     if (state_.load(std::memory_order_relaxed) != kRunning) {
@@ -304,6 +305,7 @@ void Executive::run_task(std::uint32_t task) noexcept {
     t.exec_ns = read_clock(CLOCK_THREAD_CPUTIME_ID) - cpu0;
     t.end_ns = now_ns();
     release = complete_job(info, audits_[task], t);
+    next_release_[task].store(release, std::memory_order_relaxed);
   }
 }
 

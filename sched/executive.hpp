@@ -83,6 +83,11 @@ class Executive {
     return sleep_errors_[task].load(std::memory_order_relaxed);
   }
   [[nodiscard]] const AuditLogWriter& audit_log() const noexcept { return log_; }
+  // The release the task will run next (any thread; relaxed). Every grid point before it
+  // was either run as a job or counted as skipped: (next - first) / T == jobs + skipped.
+  [[nodiscard]] TimeNs next_release(std::size_t task) const noexcept {
+    return next_release_[task].load(std::memory_order_relaxed);
+  }
 
  private:
   struct Worker {
@@ -110,6 +115,7 @@ class Executive {
   std::array<TaskAudit, kMaxTasks> audits_{};
   std::array<Worker, kMaxTasks> workers_{};
   std::array<std::atomic<std::uint64_t>, kMaxTasks> sleep_errors_{};
+  std::array<std::atomic<TimeNs>, kMaxTasks> next_release_{};
   std::atomic<int> state_{kIdle};
   std::atomic<std::uint32_t> parked_{0};  // threads that reached the start gate
   TimeNs epoch_ = 0;

@@ -96,20 +96,25 @@ int refuse_fifo(pthread_t* t, const pthread_attr_t* attr, void* (*fn)(void*), vo
   return policy == SCHED_FIFO ? EPERM : pthread_create(t, attr, fn, arg);
 }
 
-// Releases epoch + k T (k >= 0) before t: what the executive must account for, each one
-// either run as a job or counted as skipped. A release that falls while stop() is being
-// flagged may go either way, hence the +-1 in the checks.
-std::uint64_t grid_points(TimeNs epoch, TimeNs period, TimeNs t) {
-  return t <= epoch ? 0U : static_cast<std::uint64_t>((t - epoch + period - 1) / period);
-}
-
+// Every grid point epoch + offset + k T before the task's next release was either run as
+// a job or counted as skipped: exact, whatever the load. With SCHED_FIFO the next release
+// must also be the first grid point after stop() was called (+-1 for a release that falls
+// while stop is being flagged); without it a descheduled thread may stop earlier.
 void check_accounting(const Executive& ex, std::size_t task, TimeNs stop_at) {
   const TaskInfo& info = ex.table()[task];
-  const std::uint64_t want = grid_points(ex.epoch_ns() + info.offset_ns, info.period_ns, stop_at);
+  const TimeNs first = ex.epoch_ns() + info.offset_ns;
+  const TimeNs next = ex.next_release(task);
+  REQUIRE((next - first) % info.period_ns == 0);
+  const auto grid = static_cast<std::uint64_t>((next - first) / info.period_ns);
   const std::uint64_t got = ex.audit(task).jobs() + ex.audit(task).skipped_releases();
-  CAPTURE(task, want, got);
-  REQUIRE(got + 1 >= want);
-  REQUIRE(got <= want + 1);
+  CAPTURE(task, grid, got);
+  REQUIRE(got == grid);
+  if (ex.rt_status().fifo) {
+    const auto want =
+        static_cast<std::uint64_t>((stop_at - first + info.period_ns - 1) / info.period_ns);
+    REQUIRE(grid + 1 >= want);
+    REQUIRE(grid <= want + 1);
+  }
 }
 
 std::string temp_log(const char* tag) {
