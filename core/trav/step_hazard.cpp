@@ -4,10 +4,11 @@
 
 namespace terrastat {
 
-StepPrep step_prepare(const CoarseCell& centre, const std::array<const CoarseCell*, 4>& nbrs,
-                      NeighbourRule rule, double* dz, double* sigma2) noexcept {
+void step_prepare(const CoarseCell& centre, const std::array<const CoarseCell*, 4>& nbrs,
+                  NeighbourRule rule, double* dz, double* sigma2, StepPrep& out) noexcept {
   if (!centre.valid) {
-    return prepared(centre, 0, 0.0, 0);
+    prepared(out, centre, 0, 0.0, 0);
+    return;
   }
   std::uint8_t count = 0;
   double lowest = centre.mean;
@@ -34,18 +35,21 @@ StepPrep step_prepare(const CoarseCell& centre, const std::array<const CoarseCel
     sigma2[0] = best_s2;
   }
   const auto lanes = static_cast<std::uint8_t>(rule == NeighbourRule::kMaxProbability ? count : 1);
-  return prepared(centre, count, 2.0 * (centre.mean - lowest), lanes);
+  prepared(out, centre, count, 2.0 * (centre.mean - lowest), lanes);
 }
 
 TravCell step_hazard(const CoarseCell& centre, const std::array<const CoarseCell*, 4>& nbrs,
                      const TravConfig& config) noexcept {
   StepBatch b;
-  const StepPrep prep = step_prepare(centre, nbrs, config.rule, b.dz.data(), b.sigma2.data());
+  StepPrep prep;
+  step_prepare(centre, nbrs, config.rule, b.dz.data(), b.sigma2.data(), prep);
   if (prep.lanes == 0) {
     return prep.cell;
   }
   step_probability_batch(b, config.dz_max_m);
-  return step_finish(prep, b.dz.data(), b.sigma2.data(), b.p_obstacle.data(), b.p_flat.data());
+  TravCell out;
+  step_finish(prep, b.dz.data(), b.sigma2.data(), b.p_obstacle.data(), b.p_flat.data(), out);
+  return out;
 }
 
 }  // namespace terrastat

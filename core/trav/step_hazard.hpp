@@ -103,42 +103,42 @@ struct StepPrep {
   std::uint8_t lanes = 0;
 };
 // The stage-1 result from the neighbour count and 2·(z̄ − lowest neighbour mean), with
-// `lanes` (0 or more) steps to come; shared by step_prepare and the row path of the grid.
-inline StepPrep prepared(const CoarseCell& centre, std::uint8_t neighbours, double height,
-                         std::uint8_t lanes) noexcept {
-  StepPrep out;
-  out.cell.returns = centre.returns;
-  if (!centre.valid) {
-    return out;
-  }
-  out.cell.mean_z_m = static_cast<float>(centre.mean);
-  out.cell.neighbours = neighbours;
-  if (neighbours == 0) {
-    return out;
-  }
-  out.cell.state = TravState::kKnown;
-  out.cell.obstacle_height_m = static_cast<float>(height);
-  out.lanes = lanes;
-  return out;
+// `lanes` steps to come. Written field by field: a TravCell built in a temporary and copied
+// costs a store-forwarding stall per cell.
+inline void prepared(StepPrep& out, const CoarseCell& centre, std::uint8_t neighbours,
+                     double height, std::uint8_t lanes) noexcept {
+  const bool known = centre.valid && neighbours != 0;
+  TravCell& c = out.cell;
+  c.p_obstacle = 1.0F;
+  c.p_flat = 0.0F;
+  c.dz_m = 0.0F;
+  c.sigma2_m2 = 0.0F;
+  c.mean_z_m = centre.valid ? static_cast<float>(centre.mean) : 0.0F;
+  c.obstacle_height_m = known ? static_cast<float>(height) : 0.0F;
+  c.returns = centre.returns;
+  c.state = known ? TravState::kKnown : TravState::kUnknown;
+  c.neighbours = centre.valid ? neighbours : std::uint8_t{0};
+  c.reserved = 0;
+  out.lanes = known ? lanes : std::uint8_t{0};
 }
 
 // nbrs: nullptr, or a cell with valid == false, where there is no neighbour with data.
-StepPrep step_prepare(const CoarseCell& centre, const std::array<const CoarseCell*, 4>& nbrs,
-                      NeighbourRule rule, double* dz, double* sigma2) noexcept;
+void step_prepare(const CoarseCell& centre, const std::array<const CoarseCell*, 4>& nbrs,
+                  NeighbourRule rule, double* dz, double* sigma2, StepPrep& out) noexcept;
+
 // Stage 2: the lane with the smallest P(T) decides (the first on ties), given the kernel's
 // p_obstacle and p_flat for the prepared lanes. Precondition: prep.lanes > 0.
-inline TravCell step_finish(const StepPrep& prep, const double* dz, const double* sigma2,
-                            const double* p_obstacle, const double* p_flat) noexcept {
+inline void step_finish(const StepPrep& prep, const double* dz, const double* sigma2,
+                        const double* p_obstacle, const double* p_flat, TravCell& out) noexcept {
   std::uint8_t best = 0;
   for (std::uint8_t k = 1; k < prep.lanes; ++k) {
     best = p_flat[k] < p_flat[best] ? k : best;
   }
-  TravCell out = prep.cell;
+  out = prep.cell;
   out.dz_m = static_cast<float>(dz[best]);
   out.sigma2_m2 = static_cast<float>(sigma2[best]);
   out.p_obstacle = static_cast<float>(p_obstacle[best]);
   out.p_flat = static_cast<float>(p_flat[best]);
-  return out;
 }
 
 // Step hazard of `centre` against its four neighbours (nullptr: outside the window, or no

@@ -1,5 +1,7 @@
 #include "core/trav/trav_grid.hpp"
 
+#include "core/trav/trav_grid_detail.hpp"
+
 #include <algorithm>
 #include <bit>
 #include <stdexcept>
@@ -16,26 +18,8 @@ TravConfig checked(const TravConfig& c) {
 
 constexpr std::array<CellIndex, 4> kSteps{{{1, 0}, {-1, 0}, {0, 1}, {0, -1}}};
 
-std::size_t index_of(const RingWindow& w, CellIndex sxy) noexcept { return w.slot_of_xy(sxy); }
-
-// Slot coordinates of the four neighbours (east, west, north, south) of the cell stored at
-// slot coordinates sxy; x = -1 where the neighbour is outside the window. Window edges in
-// slot terms: the origin's slot column/row is the west/south edge, the one before it (mod n)
-// the east/north edge, so no division is needed.
-std::array<CellIndex, 4> neighbour_xy(const RingWindow& w, CellIndex sxy) noexcept {
-  const CellIndex o = w.slot_xy(0, 0);
-  const std::int32_t nx = w.nx();
-  const std::int32_t ny = w.ny();
-  const std::int32_t last_x = o.x == 0 ? nx - 1 : o.x - 1;
-  const std::int32_t last_y = o.y == 0 ? ny - 1 : o.y - 1;
-  const std::int32_t east = sxy.x + 1 == nx ? 0 : sxy.x + 1;
-  const std::int32_t west = sxy.x == 0 ? nx - 1 : sxy.x - 1;
-  const std::int32_t north = sxy.y + 1 == ny ? 0 : sxy.y + 1;
-  const std::int32_t south = sxy.y == 0 ? ny - 1 : sxy.y - 1;
-  return {CellIndex{sxy.x != last_x ? east : -1, sxy.y}, CellIndex{sxy.x != o.x ? west : -1, sxy.y},
-          CellIndex{sxy.y != last_y ? sxy.x : -1, north},
-          CellIndex{sxy.y != o.y ? sxy.x : -1, south}};
-}
+using trav_detail::index_of;
+using trav_detail::neighbour_xy;
 
 // Whether a neighbour reading `a` and one reading `b` compute the same (bit for bit).
 bool same_for_neighbours(const CoarseCell& a, const CoarseCell& b) noexcept {
@@ -145,8 +129,8 @@ void TravGrid::compute_slot(CellIndex slot_xy) noexcept {
     nbrs[k] = &coarse_[n[k].x >= 0 ? index_of(w, n[k]) : w.cell_count()];
   }
   Pending& p = pending_[pending_count_];
-  p.prep = step_prepare(coarse_[s], nbrs, config_.rule, &batch_.dz[lanes_used_],
-                        &batch_.sigma2[lanes_used_]);
+  step_prepare(coarse_[s], nbrs, config_.rule, &batch_.dz[lanes_used_], &batch_.sigma2[lanes_used_],
+               p.prep);
   if (p.prep.lanes == 0) {
     layer_.mutable_slots()[s] = p.prep.cell;
     return;
@@ -165,96 +149,11 @@ void TravGrid::flush() noexcept {
   std::span<TravCell> cells = layer_.mutable_slots();
   for (std::size_t k = 0; k < pending_count_; ++k) {
     const Pending& p = pending_[k];
-    cells[p.slot] = step_finish(p.prep, &batch_.dz[p.first_lane], &batch_.sigma2[p.first_lane],
-                                &batch_.p_obstacle[p.first_lane], &batch_.p_flat[p.first_lane]);
+    step_finish(p.prep, &batch_.dz[p.first_lane], &batch_.sigma2[p.first_lane],
+                &batch_.p_obstacle[p.first_lane], &batch_.p_flat[p.first_lane], cells[p.slot]);
   }
   pending_count_ = 0;
   lanes_used_ = 0;
-}
-
-namespace {
-
-// Cells first .. first + count - 1 of a local row (all inside the window) into SoA arrays.
-void copy_run(const CoarseCell* row, std::int32_t slot_x, std::int32_t nx, std::int32_t count,
-              double* mean, double* sigma2, double* valid) noexcept {
-  for (std::int32_t i = 0; i < count; ++i) {
-    const CoarseCell& c = row[slot_x];
-    const auto e = static_cast<std::size_t>(i);
-    mean[e] = c.mean;
-    sigma2[e] = c.sigma2;
-    valid[e] = c.valid ? 1.0 : 0.0;
-    slot_x = slot_x + 1 == nx ? 0 : slot_x + 1;
-  }
-}
-
-void clear_run(std::size_t from, std::size_t to, double* valid) noexcept {
-  for (std::size_t e = from; e < to; ++e) {
-    valid[e] = 0.0;
-  }
-}
-
-}  // namespace
-
-// Copies cells lx0 - 1 .. lx0 + len of local row ly (the chunk and its west and east
-// neighbours) and cells lx0 .. lx0 + len - 1 of the rows north and south into the chunk's
-// arrays; cells outside the window and lanes past the chunk are marked without data.
-void TravGrid::load_chunk(std::int32_t ly, std::int32_t lx0, std::int32_t len) noexcept {
-  const RingWindow& w = layer_.window();
-  const std::int32_t nx = w.nx();
-  const auto row = [&](std::int32_t y) {
-    return &coarse_[static_cast<std::size_t>(w.slot_xy(0, y).y) * static_cast<std::size_t>(nx)];
-  };
-  RowChunk& k = chunk_;
-  const auto n = static_cast<std::size_t>(len);
-  // Centre row: element e is cell lx0 + e - 1.
-  const std::int32_t first = lx0 > 0 ? lx0 - 1 : 0;
-  const std::int32_t last = lx0 + len < nx ? lx0 + len : nx - 1;  // inclusive
-  const auto e0 = static_cast<std::size_t>(first - lx0 + 1);
-  k.valid[0] = 0.0;
-  copy_run(row(ly), w.slot_xy(first, ly).x, nx, last - first + 1, &k.mean[e0], &k.sigma2[e0],
-           &k.valid[e0]);
-  clear_run(static_cast<std::size_t>(last - lx0 + 2), kRowChunk + 2, k.valid.data());
-  // North and south rows, or nothing at the window's edge.
-  const bool has_north = ly + 1 < w.ny();
-  const bool has_south = ly > 0;
-  if (has_north) {
-    copy_run(row(ly + 1), w.slot_xy(lx0, ly + 1).x, nx, len, k.north_mean.data(),
-             k.north_sigma2.data(), k.north_valid.data());
-  }
-  clear_run(has_north ? n : 0, kRowChunk, k.north_valid.data());
-  if (has_south) {
-    copy_run(row(ly - 1), w.slot_xy(lx0, ly - 1).x, nx, len, k.south_mean.data(),
-             k.south_sigma2.data(), k.south_valid.data());
-  }
-  clear_run(has_south ? n : 0, kRowChunk, k.south_valid.data());
-}
-
-// The full update under kMaxStep: stage 1 vectorised over chunks of a row, the chunk's
-// steps straight into the kernel, then the same finish as the incremental path.
-void TravGrid::compute_rows() noexcept {
-  const RingWindow& w = layer_.window();
-  std::span<TravCell> cells = layer_.mutable_slots();
-  RowChunk& k = chunk_;
-  for (std::int32_t ly = 0; ly < w.ny(); ++ly) {
-    for (std::int32_t lx0 = 0; lx0 < w.nx(); lx0 += static_cast<std::int32_t>(kRowChunk)) {
-      const std::int32_t len = std::min(static_cast<std::int32_t>(kRowChunk), w.nx() - lx0);
-      load_chunk(ly, lx0, len);
-      prepare_chunk_max_step(k);
-      step_probability_batch(k.batch, config_.dz_max_m);
-      const std::size_t row0 =
-          static_cast<std::size_t>(w.slot_xy(0, ly).y) * static_cast<std::size_t>(w.nx());
-      std::int32_t sx = w.slot_xy(lx0, ly).x;
-      for (std::int32_t i = 0; i < len; ++i, sx = sx + 1 == w.nx() ? 0 : sx + 1) {
-        const auto e = static_cast<std::size_t>(i);
-        const std::size_t s = row0 + static_cast<std::size_t>(sx);
-        const StepPrep p =
-            prepared(coarse_[s], static_cast<std::uint8_t>(k.neighbours[e]), k.height[e], 1);
-        cells[s] = p.lanes == 0 ? p.cell
-                                : step_finish(p, &k.batch.dz[e], &k.batch.sigma2[e],
-                                              &k.batch.p_obstacle[e], &k.batch.p_flat[e]);
-      }
-    }
-  }
 }
 
 TravUpdateStats TravGrid::update(TerrainMap& map, TravSink* sink) noexcept {
@@ -278,14 +177,36 @@ TravUpdateStats TravGrid::update(TerrainMap& map, TravSink* sink) noexcept {
     }
     ++st.blocks_changed;
   });
+  const bool chunked = config_.rule == NeighbourRule::kMaxStep;
   for (std::size_t k = 0; k < dirty_count_; ++k) {
     dirty_[index_of(w, dirty_list_[k])] = 0;
-    compute_slot(dirty_list_[k]);
+    if (chunked) {
+      gather(dirty_list_[k]);
+    } else {
+      compute_slot(dirty_list_[k]);
+    }
   }
+  run_chunk(false);
   flush();
   st.cells_computed = dirty_count_;
   dirty_count_ = 0;
   return st;
+}
+
+// Local row ly, in storage order within the row, so fine and coarse cells are read and
+// written in memory order (the same pool_block as the incremental path; block slots map to
+// fine slots as there).
+void TravGrid::pool_row(const TerrainMap& map, std::int32_t ly) noexcept {
+  const RingWindow& w = layer_.window();
+  const auto bc = static_cast<std::size_t>(block_cells_);
+  const auto stride = static_cast<std::size_t>(map.window().nx());
+  const auto nx = static_cast<std::size_t>(w.nx());
+  const auto sy = static_cast<std::size_t>(w.slot_xy(0, ly).y);
+  const CellStats* fine = &map.slots()[sy * bc * stride];
+  CoarseCell* coarse = &coarse_[sy * nx];
+  for (std::size_t sx = 0; sx < nx; ++sx) {
+    coarse[sx] = pool_block(fine + sx * bc, stride, block_cells_, config_);
+  }
 }
 
 TravUpdateStats TravGrid::recompute_all(const TerrainMap& map, TravSink* sink) noexcept {
@@ -295,22 +216,21 @@ TravUpdateStats TravGrid::recompute_all(const TerrainMap& map, TravSink* sink) n
   }
   follow(map.block_window(), sink, st);
   const RingWindow& w = layer_.window();
-  // Storage order, so the fine and the coarse cells are read and written in memory order
-  // (the same pool_block as the incremental path; block slots map to fine slots as there).
-  const auto bc = static_cast<std::size_t>(block_cells_);
-  const auto stride = static_cast<std::size_t>(map.window().nx());
-  const auto nx = static_cast<std::size_t>(w.nx());
-  for (std::size_t sy = 0; sy < static_cast<std::size_t>(w.ny()); ++sy) {
-    const CellStats* fine = &map.slots()[sy * bc * stride];
-    CoarseCell* coarse = &coarse_[sy * nx];
-    for (std::size_t sx = 0; sx < nx; ++sx) {
-      coarse[sx] = pool_block(fine + sx * bc, stride, block_cells_, config_);
-    }
-  }
   st.blocks_changed = w.cell_count();
   if (config_.rule == NeighbourRule::kMaxStep) {
-    compute_rows();
+    // Row by row, each pooled just before the row below it is computed, so the three rows a
+    // row reads are still in cache.
+    pool_row(map, 0);
+    for (std::int32_t ly = 0; ly < w.ny(); ++ly) {
+      if (ly + 1 < w.ny()) {
+        pool_row(map, ly + 1);
+      }
+      compute_row(ly);
+    }
   } else {
+    for (std::int32_t ly = 0; ly < w.ny(); ++ly) {
+      pool_row(map, ly);
+    }
     for (std::int32_t sy = 0; sy < w.ny(); ++sy) {
       for (std::int32_t sx = 0; sx < w.nx(); ++sx) {
         compute_slot(CellIndex{sx, sy});

@@ -12,8 +12,8 @@
 
 #include "core/terrain/terrain_map.hpp"
 #include "core/trav/step_batch.hpp"
+#include "core/trav/step_chunk.hpp"
 #include "core/trav/step_hazard.hpp"
-#include "core/trav/step_rows.hpp"
 #include "core/trav/trav_config.hpp"
 #include "core/trav/trav_layer.hpp"
 #include "core/trav/trav_sink.hpp"
@@ -46,7 +46,7 @@ class TravGrid {
   [[nodiscard]] std::uint64_t mismatched_maps() const noexcept { return mismatched_maps_; }
 
  private:
-  // A cell waiting for the kernel: its slot, stage-1 result and first lane in batch_.
+  // kMaxProbability: a cell waiting for the kernel, its slot, stage-1 result and first lane.
   struct Pending {
     std::uint32_t slot = 0;
     std::uint8_t first_lane = 0;
@@ -61,8 +61,12 @@ class TravGrid {
   void mark_with_neighbours(CellIndex slot_xy) noexcept;
   void compute_slot(CellIndex slot_xy) noexcept;
   void flush() noexcept;
-  void compute_rows() noexcept;
-  void load_chunk(std::int32_t ly, std::int32_t lx0, std::int32_t len) noexcept;
+  // kMaxStep, both updates: cells go through chunk_ (trav_grid_chunk.cpp).
+  void gather(CellIndex slot_xy) noexcept;
+  void run_chunk(bool row_layout) noexcept;
+  void pool_row(const TerrainMap& map, std::int32_t ly) noexcept;
+  void compute_row(std::int32_t ly) noexcept;
+  void load_row_chunk(std::int32_t ly, std::int32_t lx0, std::int32_t len) noexcept;
 
   TravConfig config_;
   TravLayer layer_;
@@ -77,7 +81,7 @@ class TravGrid {
   std::array<Pending, kStepBatch> pending_;
   std::size_t pending_count_ = 0;
   std::size_t lanes_used_ = 0;
-  RowChunk chunk_;  // the full update's row path (kMaxStep)
+  CellChunk chunk_;  // kMaxStep cells in flight
 };
 
 }  // namespace terrastat
