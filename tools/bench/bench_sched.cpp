@@ -249,7 +249,9 @@ int main(int argc, char** argv) {
       return 1;
     }
     if (!run_cyclictest(o, round_s, cyc)) {
-      std::printf("cyclictest: unavailable (tools/scripts/install-deps.sh bench)\n");
+      std::printf(
+          "cyclictest: no samples (not installed: tools/scripts/install-deps.sh bench; "
+          "or its SCHED_FIFO/mlockall refused)\n");
       return 1;
     }
   }
