@@ -65,9 +65,18 @@ Recording make_recording(std::uint64_t seed) {
   return r;
 }
 
+// FNV-1a over 64-bit words (a byte tail, if any, byte by byte): every bit of the outputs
+// reaches the hash, at an eighth of the byte-wise cost (this runs under TSan too).
 std::uint64_t fnv1a(std::uint64_t h, const void* data, std::size_t n) {
   const auto* b = static_cast<const unsigned char*>(data);
-  for (std::size_t i = 0; i < n; ++i) {
+  std::size_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    std::uint64_t w = 0;
+    std::memcpy(&w, b + i, 8);
+    h = (h ^ w) * 0x100000001B3ULL;
+    h ^= h >> 29;
+  }
+  for (; i < n; ++i) {
     h = (h ^ b[i]) * 0x100000001B3ULL;
   }
   return h;

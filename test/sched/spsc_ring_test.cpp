@@ -83,6 +83,7 @@ TEST_CASE("SPSC ring under contention: no loss, no duplicate, no torn value", "[
   Item got{};
   while (expected < kItems) {
     if (!ring->pop(got)) {
+      std::this_thread::yield();  // on a loaded 2-core box, let the producer have the CPU
       continue;
     }
     if (got.seq != expected || !consistent(got)) {
