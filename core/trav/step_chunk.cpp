@@ -48,27 +48,47 @@ void prepare_chunk_max_step(CellChunk& k) noexcept {
   }
 }
 
-void prepare_run_max_step(CellChunk& k) noexcept {
+namespace {
+
+// Restrict-qualified parameters: the row buffers and the chunk never overlap, and without
+// the promise GCC would need more run-time alias checks than it is willing to emit.
+void rows_kernel(const double* __restrict cm, const double* __restrict cs,
+                 const double* __restrict cv, const double* __restrict nm,
+                 const double* __restrict ns, const double* __restrict nv,
+                 const double* __restrict sm, const double* __restrict ss,
+                 const double* __restrict sv, double* __restrict dz, double* __restrict s2,
+                 double* __restrict neighbours, double* __restrict height) noexcept {
   for (std::size_t i = 0; i < kChunk; ++i) {
-    const double c = k.run_mean[i + 1];
-    const double s2c = k.run_sigma2[i + 1];
+    // Cell i is element i + 1; east i + 2, west i.
+    const double c = cm[i + 1];
+    const double s2c = cs[i + 1];
     Best b;
     b.lowest = c;
-    consider(k.run_valid[i + 2], c, s2c, k.run_mean[i + 2], k.run_sigma2[i + 2], b);
-    consider(k.run_valid[i], c, s2c, k.run_mean[i], k.run_sigma2[i], b);
-    consider(k.nb_valid[kNorth][i], c, s2c, k.nb_mean[kNorth][i], k.nb_sigma2[kNorth][i], b);
-    consider(k.nb_valid[kSouth][i], c, s2c, k.nb_mean[kSouth][i], k.nb_sigma2[kSouth][i], b);
-    k.batch.dz[i] = b.dz;
-    k.batch.sigma2[i] = b.sigma2;
+    consider(cv[i + 2], c, s2c, cm[i + 2], cs[i + 2], b);
+    consider(cv[i], c, s2c, cm[i], cs[i], b);
+    consider(nv[i + 1], c, s2c, nm[i + 1], ns[i + 1], b);
+    consider(sv[i + 1], c, s2c, sm[i + 1], ss[i + 1], b);
+    dz[i] = b.dz;
+    s2[i] = b.sigma2;
     // The same sum in the same order as prepare_chunk_max_step.
     double count = 0.0;
-    count += k.run_valid[i + 2];
-    count += k.run_valid[i];
-    count += k.nb_valid[kNorth][i];
-    count += k.nb_valid[kSouth][i];
-    k.neighbours[i] = count;
-    k.height[i] = 2.0 * (c - b.lowest);
+    count += cv[i + 2];
+    count += cv[i];
+    count += nv[i + 1];
+    count += sv[i + 1];
+    neighbours[i] = count;
+    height[i] = 2.0 * (c - b.lowest);
   }
+}
+
+}  // namespace
+
+void prepare_rows_max_step(const CoarseRow& row, const CoarseRow& north, const CoarseRow& south,
+                           std::size_t lx0, CellChunk& k) noexcept {
+  rows_kernel(row.mean + lx0, row.sigma2 + lx0, row.valid + lx0, north.mean + lx0,
+              north.sigma2 + lx0, north.valid + lx0, south.mean + lx0, south.sigma2 + lx0,
+              south.valid + lx0, k.batch.dz.data(), k.batch.sigma2.data(), k.neighbours.data(),
+              k.height.data());
 }
 
 }  // namespace terrastat

@@ -29,11 +29,6 @@ struct CellChunk {
   std::array<Lanes, 4> nb_mean{};  // their neighbours, east, west, north, south
   std::array<Lanes, 4> nb_sigma2{};
   std::array<Lanes, 4> nb_valid{};
-  // The full update's layout for the centre row: run[e] is cell e − 1 of the chunk, so the
-  // centre, east and west of lane i are run[i + 1], run[i + 2], run[i] (no copies).
-  std::array<double, kChunk + 2> run_mean{};
-  std::array<double, kChunk + 2> run_sigma2{};
-  std::array<double, kChunk + 2> run_valid{};
   // Out: neighbours with data, 2·(z̄ − lowest neighbour mean), and in `batch` the deciding
   // step and its variance (kernel input), then P(O) and P(T) once the kernel has run.
   Lanes neighbours{};
@@ -46,7 +41,16 @@ struct CellChunk {
 // Every lane, used or not (lanes past `count` hold stale but finite data). The gathered
 // layout: centres in mean/sigma2/valid, all four neighbours in nb_*.
 void prepare_chunk_max_step(CellChunk& c) noexcept;
-// The row layout: centre, east and west from run_*, north and south from nb_*.
-void prepare_run_max_step(CellChunk& c) noexcept;
+// A row of coarse cells in local x order with one never-valid cell at each end: element
+// lx + 1 is cell lx (the full update keeps the window's rows this way while it runs).
+struct CoarseRow {
+  const double* mean = nullptr;
+  const double* sigma2 = nullptr;
+  const double* valid = nullptr;
+};
+// The row layout: lanes are cells lx0 .. lx0 + kChunk − 1 of `row` (the row buffers must
+// hold lx0 + kChunk + 2 elements), read in place with their neighbours in `north`/`south`.
+void prepare_rows_max_step(const CoarseRow& row, const CoarseRow& north, const CoarseRow& south,
+                           std::size_t lx0, CellChunk& c) noexcept;
 
 }  // namespace terrastat

@@ -39,7 +39,8 @@ TravGrid::TravGrid(const TerrainMap& map, const TravConfig& config)
       block_cells_(map.config().block_cells),
       coarse_(layer_.window().cell_count() + 1),
       dirty_(layer_.window().cell_count(), 0),
-      dirty_list_(layer_.window().cell_count()) {}
+      dirty_list_(layer_.window().cell_count()),
+      row_buf_(12 * (static_cast<std::size_t>(layer_.window().nx()) + kChunk + 2), 0.0) {}
 
 bool TravGrid::matches(const TerrainMap& map) noexcept {
   const RingWindow& b = map.block_window();
@@ -80,15 +81,21 @@ void TravGrid::follow(const RingWindow& blocks, TravSink* sink, TravUpdateStats&
 
 // The fine window's origin is the block window's times block_cells and both follow the same
 // ring rule, so block slot (sx, sy) holds fine slots (sx, sy) * block_cells + (0..bc-1).
-// Returns whether the pooled cell changed in a way its neighbours can see.
-bool TravGrid::pool_slot(const TerrainMap& map, CellIndex block_slot) noexcept {
+// Returns what the re-pooled cell changed for: nothing, itself only, or its neighbours too.
+TravGrid::PoolChange TravGrid::pool_slot(const TerrainMap& map, CellIndex block_slot) noexcept {
   const std::size_t stride = static_cast<std::size_t>(map.window().nx());
   const std::size_t first = static_cast<std::size_t>(block_slot.y * block_cells_) * stride +
                             static_cast<std::size_t>(block_slot.x * block_cells_);
   CoarseCell& c = coarse_[index_of(layer_.window(), block_slot)];
-  const CoarseCell before = c;
-  c = pool_block(&map.slots()[first], stride, block_cells_, config_);
-  return !same_for_neighbours(before, c) || before.returns != c.returns;
+  const CoarseCell now = pool_block(&map.slots()[first], stride, block_cells_, config_);
+  const PoolChange change = !same_for_neighbours(c, now) ? PoolChange::kNeighbours
+                            : c.returns != now.returns   ? PoolChange::kSelf
+                                                         : PoolChange::kNone;
+  c.mean = now.mean;  // field by field, as in pool_row
+  c.sigma2 = now.sigma2;
+  c.returns = now.returns;
+  c.valid = now.valid;
+  return change;
 }
 
 // By the ring rule alone, so it also holds for a cell of the window being scrolled to.
@@ -166,14 +173,12 @@ TravUpdateStats TravGrid::update(TerrainMap& map, TravSink* sink) noexcept {
   const CellIndex o = w.origin();
   map.drain_changed_blocks([&](CellIndex block) {
     const CellIndex sxy = w.slot_xy(block.x - o.x, block.y - o.y);
-    const CoarseCell before = coarse_[index_of(w, sxy)];
-    if (pool_slot(map, sxy)) {
-      // Neighbours read only validity, mean and variance; the cell itself also its returns.
-      if (same_for_neighbours(before, coarse_[index_of(w, sxy)])) {
-        mark_slot(sxy);
-      } else {
-        mark_with_neighbours(sxy);
-      }
+    // Neighbours read only validity, mean and variance; the cell itself also its returns.
+    const PoolChange change = pool_slot(map, sxy);
+    if (change == PoolChange::kNeighbours) {
+      mark_with_neighbours(sxy);
+    } else if (change == PoolChange::kSelf) {
+      mark_slot(sxy);
     }
     ++st.blocks_changed;
   });
@@ -186,7 +191,7 @@ TravUpdateStats TravGrid::update(TerrainMap& map, TravSink* sink) noexcept {
       compute_slot(dirty_list_[k]);
     }
   }
-  run_chunk(false);
+  run_chunk();
   flush();
   st.cells_computed = dirty_count_;
   dirty_count_ = 0;
@@ -201,11 +206,29 @@ void TravGrid::pool_row(const TerrainMap& map, std::int32_t ly) noexcept {
   const auto bc = static_cast<std::size_t>(block_cells_);
   const auto stride = static_cast<std::size_t>(map.window().nx());
   const auto nx = static_cast<std::size_t>(w.nx());
-  const auto sy = static_cast<std::size_t>(w.slot_xy(0, ly).y);
+  const CellIndex s0 = w.slot_xy(0, ly);
+  const auto sy = static_cast<std::size_t>(s0.y);
   const CellStats* fine = &map.slots()[sy * bc * stride];
   CoarseCell* coarse = &coarse_[sy * nx];
-  for (std::size_t sx = 0; sx < nx; ++sx) {
-    coarse[sx] = pool_block(fine + sx * bc, stride, block_cells_, config_);
+  // The row buffer in local order: storage column sx is local column sx − s0.x (mod nx),
+  // element + 1 for the pad.
+  const std::size_t n = row_buf_.size() / 12;
+  double* mean = &row_buf_[3 * static_cast<std::size_t>(ly % 3) * n];
+  double* sigma2 = mean + n;
+  double* valid = mean + 2 * n;
+  // Element of storage column 0 (local column nx − s0.x, or 0 when the ring is unrotated).
+  std::size_t e = (s0.x == 0 ? 0 : nx - static_cast<std::size_t>(s0.x)) + 1;
+  for (std::size_t sx = 0; sx < nx; ++sx, e = e == nx ? 1 : e + 1) {
+    const CoarseCell c = pool_block(fine + sx * bc, stride, block_cells_, config_);
+    // Field by field: copying the returned struct whole reads back bytes just stored one
+    // by one (returns, valid), a store-forwarding stall per block.
+    coarse[sx].mean = c.mean;
+    coarse[sx].sigma2 = c.sigma2;
+    coarse[sx].returns = c.returns;
+    coarse[sx].valid = c.valid;
+    mean[e] = c.mean;
+    sigma2[e] = c.sigma2;
+    valid[e] = c.valid ? 1.0 : 0.0;
   }
 }
 

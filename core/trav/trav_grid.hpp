@@ -55,7 +55,8 @@ class TravGrid {
 
   bool matches(const TerrainMap& map) noexcept;
   void follow(const RingWindow& blocks, TravSink* sink, TravUpdateStats& st) noexcept;
-  bool pool_slot(const TerrainMap& map, CellIndex block_slot) noexcept;
+  enum class PoolChange : std::uint8_t { kNone, kSelf, kNeighbours };
+  PoolChange pool_slot(const TerrainMap& map, CellIndex block_slot) noexcept;
   void mark(CellIndex block) noexcept;
   void mark_slot(CellIndex slot_xy) noexcept;
   void mark_with_neighbours(CellIndex slot_xy) noexcept;
@@ -63,10 +64,11 @@ class TravGrid {
   void flush() noexcept;
   // kMaxStep, both updates: cells go through chunk_ (trav_grid_chunk.cpp).
   void gather(CellIndex slot_xy) noexcept;
-  void run_chunk(bool row_layout) noexcept;
+  void run_chunk() noexcept;
+  void finish_chunk() noexcept;
+  [[nodiscard]] CoarseRow row_view(std::size_t r) const noexcept;
   void pool_row(const TerrainMap& map, std::int32_t ly) noexcept;
   void compute_row(std::int32_t ly) noexcept;
-  void load_row_chunk(std::int32_t ly, std::int32_t lx0, std::int32_t len) noexcept;
 
   TravConfig config_;
   TravLayer layer_;
@@ -82,6 +84,9 @@ class TravGrid {
   std::size_t pending_count_ = 0;
   std::size_t lanes_used_ = 0;
   CellChunk chunk_;  // kMaxStep cells in flight
+  // The full update's rows in local order, padded (CoarseRow): three rolling rows and one
+  // never-valid row, each mean, sigma2 and valid of nx + kChunk + 2 elements.
+  std::vector<double> row_buf_;
 };
 
 }  // namespace terrastat

@@ -37,19 +37,6 @@ void finish_lane(const CoarseCell& c, const CellChunk& k, std::size_t e, TravCel
   t.reserved = 0;
 }
 
-// `count` cells of a local row from storage column slot_x on (wrapping), into lanes
-// 0..count-1; lanes count..kChunk-1 are marked without data.
-void copy_run(const CoarseCell* row, std::int32_t slot_x, std::int32_t nx, std::int32_t count,
-              CellChunk::Lanes& mean, CellChunk::Lanes& sigma2, CellChunk::Lanes& valid) noexcept {
-  for (std::size_t e = 0; e < kChunk; ++e) {
-    valid[e] = 0.0;
-  }
-  for (std::int32_t i = 0; i < count; ++i) {
-    put(mean, sigma2, valid, static_cast<std::size_t>(i), row[slot_x]);
-    slot_x = slot_x + 1 == nx ? 0 : slot_x + 1;
-  }
-}
-
 }  // namespace
 
 void TravGrid::gather(CellIndex slot_xy) noexcept {
@@ -65,20 +52,21 @@ void TravGrid::gather(CellIndex slot_xy) noexcept {
   }
   k.slot[e] = static_cast<std::uint32_t>(s);
   if (++k.count == kChunk) {
-    run_chunk(false);
+    run_chunk();
   }
 }
 
-void TravGrid::run_chunk(bool row_layout) noexcept {
+void TravGrid::run_chunk() noexcept {
   CellChunk& k = chunk_;
   if (k.count == 0) {
     return;
   }
-  if (row_layout) {
-    prepare_run_max_step(k);
-  } else {
-    prepare_chunk_max_step(k);
-  }
+  prepare_chunk_max_step(k);
+  finish_chunk();
+}
+
+void TravGrid::finish_chunk() noexcept {
+  CellChunk& k = chunk_;
   step_probability_batch(k.batch, config_.dz_max_m);
   std::span<TravCell> cells = layer_.mutable_slots();
   for (std::size_t e = 0; e < k.count; ++e) {
@@ -87,54 +75,34 @@ void TravGrid::run_chunk(bool row_layout) noexcept {
   k.count = 0;
 }
 
-// Cells lx0 .. lx0 + len - 1 of local row ly and their four neighbours, by row runs: the
-// centre run once with one more cell on each side (none beyond the window's edge), in the
-// chunk's row layout, and the same cells of the rows north and south.
-void TravGrid::load_row_chunk(std::int32_t ly, std::int32_t lx0, std::int32_t len) noexcept {
-  const RingWindow& w = layer_.window();
-  const std::int32_t nx = w.nx();
-  const auto row = [&](std::int32_t y) {
-    return &coarse_[static_cast<std::size_t>(w.slot_xy(0, y).y) * static_cast<std::size_t>(nx)];
-  };
-  CellChunk& k = chunk_;
-  // run[e] is cell lx0 - 1 + e.
-  const std::int32_t first = lx0 > 0 ? lx0 - 1 : 0;
-  const std::int32_t end = std::min(lx0 + len + 1, nx);
-  const auto skip = static_cast<std::size_t>(first - (lx0 - 1));
-  for (std::size_t e = 0; e < k.run_valid.size(); ++e) {
-    k.run_valid[e] = 0.0;
-  }
-  std::int32_t sx = w.slot_xy(first, ly).x;
-  const CoarseCell* centre = row(ly);
-  for (std::int32_t i = 0; i < end - first; ++i, sx = sx + 1 == nx ? 0 : sx + 1) {
-    const CoarseCell& c = centre[sx];
-    const std::size_t e = skip + static_cast<std::size_t>(i);
-    k.run_mean[e] = c.mean;
-    k.run_sigma2[e] = c.sigma2;
-    k.run_valid[e] = c.valid ? 1.0 : 0.0;
-  }
-  const bool north = ly + 1 < w.ny();
-  const bool south = ly > 0;
-  copy_run(row(north ? ly + 1 : ly), w.slot_xy(lx0, north ? ly + 1 : ly).x, nx, north ? len : 0,
-           k.nb_mean[kNorth], k.nb_sigma2[kNorth], k.nb_valid[kNorth]);
-  copy_run(row(south ? ly - 1 : ly), w.slot_xy(lx0, south ? ly - 1 : ly).x, nx, south ? len : 0,
-           k.nb_mean[kSouth], k.nb_sigma2[kSouth], k.nb_valid[kSouth]);
-  const std::size_t row0 =
-      static_cast<std::size_t>(w.slot_xy(0, ly).y) * static_cast<std::size_t>(nx);
-  sx = w.slot_xy(lx0, ly).x;
-  for (std::int32_t i = 0; i < len; ++i, sx = sx + 1 == nx ? 0 : sx + 1) {
-    k.slot[static_cast<std::size_t>(i)] =
-        static_cast<std::uint32_t>(row0 + static_cast<std::size_t>(sx));
-  }
-  k.count = static_cast<std::size_t>(len);
+CoarseRow TravGrid::row_view(std::size_t r) const noexcept {
+  const std::size_t n = row_buf_.size() / 12;
+  const double* base = &row_buf_[3 * r * n];
+  return CoarseRow{base, base + n, base + 2 * n};
 }
 
-// The full update: local row ly in chunks of up to kChunk cells.
+// The full update: local row ly in chunks of up to kChunk cells, read in place from the
+// row buffers that pool_row filled (rows ly − 1, ly, ly + 1; the empty row outside).
 void TravGrid::compute_row(std::int32_t ly) noexcept {
   const RingWindow& w = layer_.window();
-  for (std::int32_t lx0 = 0; lx0 < w.nx(); lx0 += static_cast<std::int32_t>(kChunk)) {
-    load_row_chunk(ly, lx0, std::min(static_cast<std::int32_t>(kChunk), w.nx() - lx0));
-    run_chunk(true);
+  const std::int32_t nx = w.nx();
+  const auto r = [](std::int32_t y) { return static_cast<std::size_t>(y % 3); };
+  const CoarseRow row = row_view(r(ly));
+  const CoarseRow north = row_view(ly + 1 < w.ny() ? r(ly + 1) : 3);
+  const CoarseRow south = row_view(ly > 0 ? r(ly - 1) : 3);
+  const std::size_t row0 =
+      static_cast<std::size_t>(w.slot_xy(0, ly).y) * static_cast<std::size_t>(nx);
+  CellChunk& k = chunk_;
+  std::int32_t sx = w.slot_xy(0, ly).x;
+  for (std::int32_t lx0 = 0; lx0 < nx; lx0 += static_cast<std::int32_t>(kChunk)) {
+    const std::int32_t len = std::min(static_cast<std::int32_t>(kChunk), nx - lx0);
+    prepare_rows_max_step(row, north, south, static_cast<std::size_t>(lx0), k);
+    for (std::int32_t i = 0; i < len; ++i, sx = sx + 1 == nx ? 0 : sx + 1) {
+      k.slot[static_cast<std::size_t>(i)] =
+          static_cast<std::uint32_t>(row0 + static_cast<std::size_t>(sx));
+    }
+    k.count = static_cast<std::size_t>(len);
+    finish_chunk();
   }
 }
 
