@@ -40,6 +40,7 @@ TravGrid::TravGrid(const TerrainMap& map, const TravConfig& config)
       coarse_(layer_.window().cell_count() + 1),
       dirty_(layer_.window().cell_count(), 0),
       dirty_list_(layer_.window().cell_count()),
+      changed_list_(layer_.window().cell_count()),
       row_buf_(12 * (static_cast<std::size_t>(layer_.window().nx()) + kChunk + 2), 0.0) {}
 
 bool TravGrid::matches(const TerrainMap& map) noexcept {
@@ -171,8 +172,22 @@ TravUpdateStats TravGrid::update(TerrainMap& map, TravSink* sink) noexcept {
   follow(map.block_window(), sink, st);
   const RingWindow& w = layer_.window();
   const CellIndex o = w.origin();
-  map.drain_changed_blocks([&](CellIndex block) {
-    const CellIndex sxy = w.slot_xy(block.x - o.x, block.y - o.y);
+  // Collect first, then pool with the fine cells of a later block already on their way
+  // (they are rarely in cache: ingest has touched the whole map since).
+  std::size_t changed = 0;
+  map.drain_changed_blocks(
+      [&](CellIndex block) { changed_list_[changed++] = w.slot_xy(block.x - o.x, block.y - o.y); });
+  st.blocks_changed = changed;
+  const std::size_t stride = static_cast<std::size_t>(map.window().nx());
+  for (std::size_t k = 0; k < changed; ++k) {
+    if (k + kPrefetch < changed) {
+      const CellIndex a = changed_list_[k + kPrefetch];
+      const CellStats* f = &map.slots()[static_cast<std::size_t>(a.y * block_cells_) * stride +
+                                        static_cast<std::size_t>(a.x * block_cells_)];
+      __builtin_prefetch(f);
+      __builtin_prefetch(f + stride);
+    }
+    const CellIndex sxy = changed_list_[k];
     // Neighbours read only validity, mean and variance; the cell itself also its returns.
     const PoolChange change = pool_slot(map, sxy);
     if (change == PoolChange::kNeighbours) {
@@ -180,10 +195,16 @@ TravUpdateStats TravGrid::update(TerrainMap& map, TravSink* sink) noexcept {
     } else if (change == PoolChange::kSelf) {
       mark_slot(sxy);
     }
-    ++st.blocks_changed;
-  });
+  }
   const bool chunked = config_.rule == NeighbourRule::kMaxStep;
+  const auto nx = static_cast<std::size_t>(w.nx());
   for (std::size_t k = 0; k < dirty_count_; ++k) {
+    if (k + kPrefetch < dirty_count_) {  // the cell and the rows north and south of it
+      const std::size_t s = index_of(w, dirty_list_[k + kPrefetch]);
+      __builtin_prefetch(&coarse_[s]);
+      __builtin_prefetch(&coarse_[s >= nx ? s - nx : s]);
+      __builtin_prefetch(&coarse_[s + nx < w.cell_count() ? s + nx : s]);
+    }
     dirty_[index_of(w, dirty_list_[k])] = 0;
     if (chunked) {
       gather(dirty_list_[k]);

@@ -73,9 +73,11 @@ class TravGrid {
   TravConfig config_;
   TravLayer layer_;
   std::int32_t block_cells_;
-  std::vector<CoarseCell> coarse_;     // per slot, plus one never-valid cell at the end
-  std::vector<std::uint8_t> dirty_;    // per slot: already in dirty_list_
-  std::vector<CellIndex> dirty_list_;  // slot coordinates; capacity: every slot once
+  std::vector<CoarseCell> coarse_;             // per slot, plus one never-valid cell at the end
+  std::vector<std::uint8_t> dirty_;            // per slot: already in dirty_list_
+  std::vector<CellIndex> dirty_list_;          // slot coordinates; capacity: every slot once
+  std::vector<CellIndex> changed_list_;        // blocks drained from the map, slot coordinates
+  static constexpr std::size_t kPrefetch = 8;  // entries ahead
   std::size_t dirty_count_ = 0;
   std::uint64_t mismatched_maps_ = 0;
   // The batch in flight (fixed size, part of the object: nothing allocates per update).

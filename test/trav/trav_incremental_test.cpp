@@ -87,6 +87,39 @@ TEST_CASE("incremental update equals full recomputation, bit for bit", "[trav][i
   }
 }
 
+// The default 150-block rows take three 64-cell chunks in the full update (the last one
+// partial) while the incremental update gathers cells one by one; scrolls rotate the ring so
+// chunks straddle the storage wrap. Every update is compared, under both rules.
+TEST_CASE("incremental equals full on the default map, across chunks and the ring wrap",
+          "[trav][incremental]") {
+  for (NeighbourRule rule : {NeighbourRule::kMaxStep, NeighbourRule::kMaxProbability}) {
+    TerrainMap map(TerrainMapConfig{});
+    TravConfig cfg;
+    cfg.rule = rule;
+    TravGrid inc(map, cfg);
+    TravGrid full(map, cfg);
+    std::mt19937_64 rng(9);
+    std::normal_distribution<double> step(0.0, 3.0);
+    double vx = 0.0;
+    double vy = 0.0;
+    std::size_t mismatches = 0;
+    for (int it = 0; it < 40; ++it) {
+      vx += step(rng);
+      vy += step(rng);
+      map.scroll_to(vx, vy, nullptr);
+      for (int k = 0; k < 6; ++k) {  // sprinkle() covers ±5 m; spread it over the window
+        sprinkle(map, rng, vx + 50.0 * (k / 5.0 - 0.5), vy + 8.0 * (k - 3), 3000);
+      }
+      inc.update(map, nullptr);
+      full.recompute_all(map, nullptr);
+      mismatches += same_cells(inc, full) ? 0U : 1U;
+    }
+    INFO("rule " << static_cast<int>(rule));
+    CHECK(mismatches == 0);
+    CHECK(map.block_window().origin().x % map.block_window().nx() != 0);  // ring rotated
+  }
+}
+
 TEST_CASE("an update touches only changed blocks and their neighbours", "[trav][incremental]") {
   TerrainMap map = test::make_map(40);
   test::fill_blocks(
