@@ -1,7 +1,7 @@
 // Binary log bodies (protocols.md section 3; offsets from the end of the header).
 #include <span>
 
-#include "hal/ins/byte_io.hpp"
+#include "core/common/le_bytes.hpp"
 #include "hal/ins/novatel_decode.hpp"
 #include "hal/ins/novatel_protocol.hpp"
 
@@ -9,11 +9,11 @@ namespace terrastat::hal::novatel {
 namespace {
 
 using Bytes = std::span<const std::byte>;
-using wire::f32;
-using wire::f64;
-using wire::u16;
-using wire::u32;
-using wire::u8;
+using le::f32;
+using le::f64;
+using le::u16;
+using le::u32;
+using le::u8;
 
 Header decode_header(const Frame& f) {
   Header h;

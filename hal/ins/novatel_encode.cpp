@@ -1,18 +1,18 @@
 #include "hal/ins/novatel_encode.hpp"
 
 #include "core/common/crc.hpp"
-#include "hal/ins/byte_io.hpp"
+#include "core/common/le_bytes.hpp"
 #include "hal/ins/novatel_protocol.hpp"
 
 namespace terrastat::hal::novatel {
 namespace {
 
 using Out = std::span<std::byte>;
-using wire::put_f32;
-using wire::put_f64;
-using wire::put_u16;
-using wire::put_u32;
-using wire::put_u8;
+using le::put_f32;
+using le::put_f64;
+using le::put_u16;
+using le::put_u32;
+using le::put_u8;
 
 void put_long_header(Out s, const Header& h, MessageId id, std::size_t body) {
   put_u8(s, 0, kSync0);

@@ -6,7 +6,7 @@
 #include <cstring>
 #include <random>
 
-#include "hal/ins/byte_io.hpp"
+#include "core/common/le_bytes.hpp"
 #include "hal/ins/novatel_encode.hpp"
 #include "test/ins/census.hpp"
 #include "test/ins/sample_stream.hpp"
@@ -109,7 +109,7 @@ TEST_CASE("framer: garbage between frames loses nothing", "[ins]") {
 TEST_CASE("framer: absurd length is rejected at once, in-bounds bad length recovers", "[ins]") {
   auto s = inspvax_stream(3);
   std::vector<std::byte> huge(s.begin(), s.begin() + 158);
-  terrastat::hal::wire::put_u16(huge, 8, 0xFFFF);  // body length far past any sane size
+  terrastat::le::put_u16(huge, 8, 0xFFFF);  // body length far past any sane size
   huge.insert(huge.end(), s.begin() + 158, s.end());
   nv::Framer framer;
   nv::Frame frame;
@@ -118,7 +118,7 @@ TEST_CASE("framer: absurd length is rejected at once, in-bounds bad length recov
   CHECK(framer.stats().length_errors == 1);
 
   auto t = inspvax_stream(40);
-  terrastat::hal::wire::put_u16(t, 8, 3000);  // plausible but wrong: waits, then CRC fails
+  terrastat::le::put_u16(t, 8, 3000);  // plausible but wrong: waits, then CRC fails
   const auto c = run_census(t);
   CHECK(c.by_name.at("1465") == 39);
   CHECK(c.framer.crc_errors >= 1);
