@@ -14,8 +14,8 @@ namespace terrastat::test {
 template <typename F>
 class TestThread {
  public:
-  explicit TestThread(F fn, std::size_t stack_bytes = std::size_t{8} << 20U) : fn_(std::move(fn)) {
-    stack_bytes_ = stack_bytes;
+  explicit TestThread(F fn, std::size_t stack_bytes = std::size_t{8} << 20U)
+      : fn_(std::move(fn)), stack_bytes_(stack_bytes) {
     stack_ = mmap(nullptr, stack_bytes_, PROT_READ | PROT_WRITE,
                   MAP_PRIVATE | MAP_ANONYMOUS | MAP_STACK, -1, 0);
     if (stack_ == MAP_FAILED) {
