@@ -143,6 +143,19 @@ int main() {
     record(still, timed(still.t, [&] { return grid.update(map, nullptr); }));
   }
   print_run("trav_incremental_vlp16_static", still);
+  // Of that, TerrainMap::drain_changed_blocks alone (core/terrain: it visits every block
+  // flag of the window, changed or not), after the same ingest.
+  Samples drain;
+  for (int it = 0; it < kReps; ++it) {
+    map.ingest(rev, Pose{}, mount);
+    timed(drain, [&] {
+      std::size_t n = 0;
+      map.drain_changed_blocks([&](CellIndex) { ++n; });
+      return n;
+    });
+  }
+  print("terrain_drain_changed_blocks_vlp16", drain);
+  grid.recompute_all(map, nullptr);  // the drained changes, so the next runs start clean
 
   Run uniform;
   for (int it = 0; it < kReps; ++it) {
