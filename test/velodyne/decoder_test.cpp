@@ -152,7 +152,8 @@ TEST_CASE("malformed packets are counted per cause and dropped", "[velodyne]") {
   CHECK(d.decode(bad, 0, out).count == 10);
   CHECK(d.counters().bad_block_flag == 1);
   CHECK(d.counters().azimuth_out_of_range == 1);
-  CHECK(d.counters().no_return == 10 * 31);  // the 10 accepted blocks have one return each
+  CHECK(d.counters().no_return ==
+        std::uint64_t{10} * 31);  // the 10 accepted blocks have one return each
   Packet vlp = p;
   vlp[kProductIdOffset] = 0x22;
   CHECK_FALSE(d.decode(vlp, 0, out).accepted);

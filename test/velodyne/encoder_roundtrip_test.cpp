@@ -73,7 +73,7 @@ void round_trip(Model model, double spin_hz) {
       static_cast<double>(enc.packet_period_ns()) * (199.0 + 11.0 / 12.0) * 1e-9;
   CHECK(boundaries ==
         static_cast<std::size_t>(std::floor((359.0 + 360.0 * spin_hz * last_block_s) / 360.0)));
-  CHECK(dec.counters().no_return == 200 * 12 * (model == Model::kVlp16 ? 2 : 1));
+  CHECK(dec.counters().no_return == std::uint64_t{200} * 12 * (model == Model::kVlp16 ? 2 : 1));
 }
 
 }  // namespace
@@ -122,5 +122,5 @@ TEST_CASE("points re-encoded through a PointScene decode back to themselves", "[
       CHECK(out[i].intensity == 42.0F);
     }
   }
-  CHECK(n == 76 * 384);  // every firing found a point in its bin
+  CHECK(n == std::size_t{76} * 384);  // every firing found a point in its bin
 }

@@ -97,7 +97,7 @@ std::vector<Decoded> decode_scan(std::size_t first, std::size_t last) {
       const LidarPoint& q = buf[i];
       const int g = static_cast<int>(q.t_ns / 110592);
       const int b = 2 * g + (q.kind == ReturnKind::kLast ? 0 : 1);
-      const double dt = static_cast<double>(q.t_ns - g * 110592);
+      const double dt = static_cast<double>(q.t_ns - TimeNs{g} * 110592);
       const auto [az, tol] = predict_nebula_azimuth(pk[k].payload, b, dt);
       out.push_back({q, k, b, az, tol, b % 2 == 0 && b <= 8});
     }
@@ -126,7 +126,8 @@ TEST_CASE("VLP-16 dual return matches nebula's reference cloud", "[velodyne][dat
     Decoded* hit = nullptr;
     for (auto it = lo; it != hi; ++it) {
       Decoded& d = mine[it->second];
-      if (!d.matched && std::abs(d.nebula_az - n_az) <= 1 && d.p.intensity == n.intensity)
+      if (!d.matched && std::abs(d.nebula_az - n_az) <= 1 &&
+          d.p.intensity == static_cast<float>(n.intensity))
         hit = &d;
     }
     if (hit == nullptr) {

@@ -55,7 +55,8 @@ void check_own_azimuth(const LidarPoint& q, const std::vector<std::uint8_t>& pkt
   const int base = az_of(pkt, b);
   const int diff = (az_of(pkt, b + 1) - base + 36000) % 36000;
   const double average = ((az_of(pkt, 11) - az_of(pkt, 0) + 36000) % 36000) / 11.0;
-  const double frac = 2.304 * static_cast<double>(j / 2) / 55.296;
+  const std::size_t pair = j / 2;  // lasers fire in pairs
+  const double frac = 2.304 * static_cast<double>(pair) / 55.296;
   const double expected = base + diff * frac - rot_units;
   double got = static_cast<double>(q.azimuth_rad) * 18000.0 / M_PI;
   double err = std::remainder(got - expected, 36000.0);

@@ -75,7 +75,7 @@ void block(Bytes& out, std::uint32_t type, const Bytes& body) {
 }
 
 std::string write(const std::string& name, const Bytes& bytes) {
-  const auto path = (std::filesystem::temp_directory_path() / name).string();
+  auto path = (std::filesystem::temp_directory_path() / name).string();
   std::ofstream(path, std::ios::binary)
       .write(reinterpret_cast<const char*>(bytes.data()),
              static_cast<std::streamsize>(bytes.size()));

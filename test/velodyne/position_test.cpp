@@ -19,7 +19,7 @@ TEST_CASE("GPRMC sentences give UTC, position and validity", "[velodyne]") {
       parse_gprmc("$GPRMC,101530.50,A,3649.7500,N,00224.4500,W,000.0,045.0,210116,,,A*44", &e);
   REQUIRE(nock);
   CHECK(nock->valid);
-  CHECK(nock->utc_ns == ((16821LL * 24 + 10) * 3600 + 15 * 60 + 30) * kNsPerS + 500 * kNsPerMs);
+  CHECK(nock->utc_ns == ((16821LL * 24 + 10) * 3600 + 15LL * 60 + 30) * kNsPerS + 500 * kNsPerMs);
   CHECK(nock->latitude_deg == Approx(36.0 + 49.75 / 60.0));
   CHECK(nock->longitude_deg == Approx(-(2.0 + 24.45 / 60.0)));
   CHECK(nock->course_deg == Approx(45.0));
@@ -33,7 +33,7 @@ TEST_CASE("GPRMC sentences give UTC, position and validity", "[velodyne]") {
 
 TEST_CASE("make_gprmc writes sentences that parse back", "[velodyne]") {
   std::array<char, 100> buf{};
-  const TimeNs t = ((16821LL * 24 + 23) * 3600 + 59 * 60 + 59) * kNsPerS + 250 * kNsPerMs;
+  const TimeNs t = ((16821LL * 24 + 23) * 3600 + 59LL * 60 + 59) * kNsPerS + 250 * kNsPerMs;
   const std::string_view s = make_gprmc(t, -33.5, 151.25, true, buf);
   NmeaError e{};
   const auto r = parse_gprmc(s, &e);

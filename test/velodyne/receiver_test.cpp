@@ -36,6 +36,10 @@ struct Sender {
     ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
     port = ntohs(a.sin_port);
   }
+  Sender(const Sender&) = delete;
+  Sender& operator=(const Sender&) = delete;
+  Sender(Sender&&) = delete;
+  Sender& operator=(Sender&&) = delete;
   ~Sender() { ::close(fd); }
   void send(std::uint16_t to, const void* data, std::size_t n) const {
     sockaddr_in d{};
