@@ -89,7 +89,10 @@ void PacketDecoder::fill_lanes() noexcept {
 }
 
 bool PacketDecoder::accept_header(std::span<const std::uint8_t> packet) noexcept {
-  if (!ready_ || packet.size() != kDataPacketSize) {
+  if (!ready_) {
+    return false;  // init() failed or was not called: nothing to count against
+  }
+  if (packet.size() != kDataPacketSize) {
     ++counters_.wrong_size;
     return false;
   }
