@@ -82,6 +82,10 @@ void PacketDecoder::fill_lanes() noexcept {
     lanes_.vo_cos[k] = static_cast<float>(x.vo_cos);
     lanes_.horiz[k] = static_cast<float>(x.horiz);
     lanes_.dist[k] = static_cast<float>(x.dist);
+    const LaserCalibration& lc = calibration_.lasers[l];
+    lanes_.two_point[k] = lc.two_point ? 1.0F : 0.0F;
+    lanes_.dist_x[k] = static_cast<float>(lc.dist_x_m);
+    lanes_.dist_y[k] = static_cast<float>(lc.dist_y_m);
     lanes_.dt_ns[k] = t.pattern_dt_ns[k];
     lanes_.laser[k] = l;
     lanes_.ring[k] = x.ring;
@@ -204,8 +208,8 @@ DecodeResult PacketDecoder::decode(std::span<const std::uint8_t> packet, TimeNs 
       result.has_boundary = true;
       result.boundary = n;
     }
-    n = any_two_point_ ? decode_block(p, b, packet_time_ns, out, n)
-                       : decode_block_into(p, b, packet_time_ns, out, n);
+    n = config_.reference_path ? decode_block(p, b, packet_time_ns, out, n)
+                               : decode_block_into(p, b, packet_time_ns, out, n);
   }
   ++counters_.packets;
   result.count = n;

@@ -20,6 +20,9 @@ struct DecoderConfig {
   // Packets whose factory byte names another model are dropped unless this is set
   // (old VLP-16 firmware reports HDL-32E).
   bool override_product_id = false;
+  // Decode every return through the checked per-return code instead of the vectorised
+  // block path (reference for tests; slower).
+  bool reference_path = false;
   double min_range_m = 0.0;  // returns closer (after correction) are dropped and counted
   double max_range_m = 500.0;
   // Azimuth sectors per revolution for DecodeResult::boundary (1 = whole revolutions).
@@ -57,6 +60,8 @@ namespace detail {
 struct DecoderLanes {
   alignas(64) std::array<float, 64> cos_vert, sin_vert, vo_sin, vo_cos, horiz, dist;
   alignas(64) std::array<float, 64> pcos, psin, pdaz;
+  // Two-point correction (HDL-64E): per lane 1/0, and the near-x / near-y corrections.
+  alignas(64) std::array<float, 64> two_point, dist_x, dist_y;
   std::array<std::int32_t, 64> dt_ns;
   std::array<std::uint8_t, 64> laser, ring;
 };

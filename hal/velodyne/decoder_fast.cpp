@@ -1,10 +1,11 @@
-// Branch-free hot path of PacketDecoder for calibrations without two-point correction.
+// Branch-free hot path of PacketDecoder (two-point calibrations use a variant of pass 2).
 // Pass 1 reads the 32 returns of a block; pass 2 computes all of them from
 // struct-of-arrays lanes (vectorised: no branches, no gathers); pass 3 compacts the kept
 // channels branch-free and stores only those, so dropouts (often a third of the returns)
 // cost no mispredictions. Loop inputs live in locals: the byte-sized stores into
 // LidarPoint may alias any member, which would otherwise force reloads after every point.
 #include <array>
+#include <cmath>
 #include <numbers>
 
 #include "hal/velodyne/azimuth_table.hpp"
@@ -64,6 +65,35 @@ void compute_block(const detail::DecoderLanes& L, const double* pdaz, const Bloc
   }
 }
 
+// ros-drivers' two-point correction (near x 2.4 m, near y 1.93 m, far 25.04 m), blended in
+// per lane with a 1/0 mask so the loop stays branch-free.
+void compute_block_two_point(const detail::DecoderLanes& L, const double* pdaz,
+                             const BlockInputs& in, BlockWork& w) noexcept {
+  for (std::size_t j = 0; j < kN; ++j) {
+    const std::size_t k = in.base + j;
+    const float d = w.raw[j] * in.res + L.dist[k];
+    const float c = in.ca * L.pcos[k] - in.sa * L.psin[k];
+    const float s = in.sa * L.pcos[k] + in.ca * L.psin[k];
+    const float xy = d * L.cos_vert[k] - L.vo_sin[k];
+    const float xx = std::fabs(xy * s - L.horiz[k] * c);
+    const float yy = std::fabs(xy * c + L.horiz[k] * s);
+    const float far = L.dist[k];
+    const float cx =
+        L.two_point[k] * ((far - L.dist_x[k]) * (xx - 2.4F) / (25.04F - 2.4F) + L.dist_x[k] - far);
+    const float cy = L.two_point[k] *
+                     ((far - L.dist_y[k]) * (yy - 1.93F) / (25.04F - 1.93F) + L.dist_y[k] - far);
+    const float xy_x = (d + cx) * L.cos_vert[k] - L.vo_sin[k];
+    const float xy_y = (d + cy) * L.cos_vert[k] - L.vo_sin[k];
+    w.x[j] = xy_y * c + L.horiz[k] * s;
+    w.y[j] = L.horiz[k] * c - xy_x * s;
+    w.z[j] = (d + cy) * L.sin_vert[k] + L.vo_cos[k];
+    w.a[j] = in.az_rad + pdaz[k];
+    const std::uint32_t in_range =
+        static_cast<std::uint32_t>(d >= in.rmin) & static_cast<std::uint32_t>(d <= in.rmax);
+    w.keep[j] = (1U - (w.zero[j] | w.dup[j])) & in_range;
+  }
+}
+
 std::size_t compact(BlockWork& w) noexcept {
   std::size_t n = 0;
   for (std::size_t j = 0; j < kN; ++j) {
@@ -92,7 +122,11 @@ std::size_t PacketDecoder::decode_block_fast(const std::uint8_t* p, std::size_t 
   const std::uint8_t* partner = paired ? block - partner_step * kBlockSize : block;
   BlockWork w;  // NOLINT(cppcoreguidelines-pro-type-member-init): see BlockWork
   read_returns(block, partner, paired, w);
-  compute_block(lanes_, pat_daz_rad_.data(), in, w);
+  if (any_two_point_) {
+    compute_block_two_point(lanes_, pat_daz_rad_.data(), in, w);
+  } else {
+    compute_block(lanes_, pat_daz_rad_.data(), in, w);
+  }
   const std::size_t n = compact(w);
   const detail::DecoderLanes& L = lanes_;
   const TimeNs tb = t0 + table_->group_start_ns[b];

@@ -192,3 +192,64 @@ TEST_CASE("garbage never yields a non-finite point and never allocates", "[velod
   CHECK(points > 1000);
   CHECK(points < 1000000);
 }
+
+TEST_CASE("the vectorised path agrees with the checked one, two-point terms included",
+          "[velodyne]") {
+  Calibration c;
+  c.num_lasers = 64;
+  for (std::size_t i = 0; i < 64; ++i) {
+    const double f = static_cast<double>(i);
+    c.lasers[i] = {0.002 * (f - 32),
+                   (-24.0 + 0.45 * f) * kDeg,
+                   1.4 + 0.002 * f,
+                   1.5,
+                   1.45,
+                   0.2 - 0.001 * f,
+                   i % 2 ? 0.026 : -0.026,
+                   10.0,
+                   1.0,
+                   0,
+                   255,
+                   i % 3 != 0};
+  }
+  c.compute_rings();
+  DecoderConfig cfg;
+  cfg.model = Model::kHdl64e;
+  cfg.min_range_m = 2.0;
+  PacketDecoder fast;
+  PacketDecoder checked;
+  REQUIRE(fast.init(cfg, c));
+  cfg.reference_path = true;
+  REQUIRE(checked.init(cfg, c));
+  std::array<LidarPoint, kMaxPointsPerPacket> a{};
+  std::array<LidarPoint, kMaxPointsPerPacket> b{};
+  std::uint32_t state = 99;
+  for (int n = 0; n < 300; ++n) {
+    Packet p =
+        blank_packet(0, ReturnMode::kUnknown, static_cast<std::uint16_t>((n * 35) % 36000), 0);
+    for (std::size_t blk = 0; blk < kBlocksPerPacket; ++blk) {
+      store_le16(p.data() + blk * kBlockSize, blk % 2 ? kFlagLower : kFlagUpper);
+      store_le16(
+          p.data() + blk * kBlockSize + 2,
+          static_cast<std::uint16_t>((static_cast<std::size_t>(n) * 35 + 6 * (blk / 2)) % 36000));
+      for (std::size_t j = 0; j < kChannelsPerBlock; ++j) {
+        state = state * 1664525U + 1013904223U;
+        set_return(p, blk, j, static_cast<std::uint16_t>((state >> 16U) % 30000),
+                   static_cast<std::uint8_t>(state >> 8U));
+      }
+    }
+    const auto ra = fast.decode(p, 1000, a);
+    const auto rb = checked.decode(p, 1000, b);
+    REQUIRE(ra.count == rb.count);
+    for (std::size_t i = 0; i < ra.count; ++i) {
+      const double r = std::hypot(b[i].x, b[i].y, b[i].z);
+      CHECK(std::hypot(a[i].x - b[i].x, a[i].y - b[i].y, a[i].z - b[i].z) <= 2e-6 * r + 1e-5);
+      CHECK(a[i].t_ns == b[i].t_ns);
+      CHECK(a[i].laser == b[i].laser);
+      CHECK(a[i].ring == b[i].ring);
+      CHECK(a[i].azimuth_rad == b[i].azimuth_rad);
+    }
+  }
+  CHECK(fast.counters().out_of_range == checked.counters().out_of_range);
+  CHECK(fast.counters().no_return == checked.counters().no_return);
+}
