@@ -45,59 +45,50 @@ double inv_sqrt(double x) noexcept {
   return x > 0.0 ? y * scale_out : inf;
 }
 
-// The batch's scratch: z-scores |u| (lanes 0..63) and v (lanes 64..127), their tails and
-// centre masses. Separate passes keep each loop's dependency chain short, so the core
-// overlaps iterations instead of waiting on one long chain per lane.
-// Not value-initialised: every element is written before it is read.
-struct Scratch {
-  std::array<double, 2 * kStepBatch> t;
-  std::array<double, 2 * kStepBatch> q;
-  std::array<double, 2 * kStepBatch> c;
-  std::array<double, kStepBatch> u;
-};
-
-void z_scores(const StepBatch& b, double m, Scratch& w) noexcept {
+// Separate passes keep each loop's dependency chain short, so the core overlaps
+// iterations instead of waiting on one long chain per lane.
+void z_scores(StepBatch& b, double m) noexcept {
   for (std::size_t i = 0; i < kStepBatch; ++i) {
     const double inv = inv_sqrt(std::fabs(b.sigma2[i]));  // s2 < 0 is refused in combine
     const double dz = std::fabs(b.dz[i]);
     const double u = (m - dz) * inv;
-    w.u[i] = u;
-    w.t[i] = std::fabs(u);
-    w.t[kStepBatch + i] = (m + dz) * inv;
+    b.work_u[i] = u;
+    b.work_t[i] = std::fabs(u);
+    b.work_t[kStepBatch + i] = (m + dz) * inv;
   }
 }
 
 // C(t) takes the series only below t = 1; when no lane is there (flat, well-measured
 // ground: every z-score large) the batch skips it. Either loop gives each lane the value
 // normal_centre would, so results do not depend on the neighbours in the batch.
-void tails(Scratch& w) noexcept {
+void tails(StepBatch& w) noexcept {
   std::int64_t small = 0;
   for (std::size_t i = 0; i < 2 * kStepBatch; ++i) {
-    w.q[i] = normal_upper_tail(w.t[i]);
-    small += w.t[i] < 1.0 ? 1 : 0;
+    w.work_q[i] = normal_upper_tail(w.work_t[i]);
+    small += w.work_t[i] < 1.0 ? 1 : 0;
   }
   if (small != 0) {
     for (std::size_t i = 0; i < 2 * kStepBatch; ++i) {
-      w.c[i] = normal_centre(w.t[i], w.q[i]);
+      w.work_c[i] = normal_centre(w.work_t[i], w.work_q[i]);
     }
   } else {
     for (std::size_t i = 0; i < 2 * kStepBatch; ++i) {
-      w.c[i] = 0.5 - w.q[i];
+      w.work_c[i] = 0.5 - w.work_q[i];
     }
   }
 }
 
 // One lane, straight-line: every branch is a select so the loop over lanes vectorises.
-void combine(StepBatch& b, double m, const Scratch& w) noexcept {
+void combine(StepBatch& b, double m) noexcept {
   for (std::size_t i = 0; i < kStepBatch; ++i) {
     const double dz = std::fabs(b.dz[i]);
     const double s2 = b.sigma2[i];
-    const double a = w.t[i];
-    const double v = w.t[kStepBatch + i];
-    const double qa = w.q[i];
-    const double qv = w.q[kStepBatch + i];
-    const double ca = w.c[i];
-    const double cv = w.c[kStepBatch + i];
+    const double a = b.work_t[i];
+    const double v = b.work_t[kStepBatch + i];
+    const double qa = b.work_q[i];
+    const double qv = b.work_q[kStepBatch + i];
+    const double ca = b.work_c[i];
+    const double cv = b.work_c[kStepBatch + i];
     // Threshold beyond the mean: two tails (P(O) small on flat, well-measured ground).
     double po = qa + qv;
     double pt = ca + cv;
@@ -107,7 +98,7 @@ void combine(StepBatch& b, double m, const Scratch& w) noexcept {
     // of terms cancels less.
     double pt_far = a >= 1.0 ? qa - qv : cv - ca;
     pt_far = pt_far > 0.0 ? pt_far : 0.0;
-    const bool far = w.u[i] < 0.0;
+    const bool far = b.work_u[i] < 0.0;
     po = far ? 1.0 - pt_far : po;
     pt = far ? pt_far : pt;
     // σ == 0 (or so small that the z-scores overflow): the deterministic limit.
@@ -127,10 +118,9 @@ void combine(StepBatch& b, double m, const Scratch& w) noexcept {
 void step_probability_batch(StepBatch& b, double dz_max) noexcept {
   const bool m_ok = dz_max > 0.0 && dz_max <= kMax;
   const double m = m_ok ? dz_max : 1.0;
-  Scratch w;
-  z_scores(b, m, w);
-  tails(w);
-  combine(b, m, w);
+  z_scores(b, m);
+  tails(b);
+  combine(b, m);
   if (!m_ok) {  // refused threshold: conservative
     b.p_obstacle.fill(1.0);
     b.p_flat.fill(0.0);

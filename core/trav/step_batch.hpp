@@ -26,6 +26,12 @@ struct StepBatch {
   std::array<double, kStepBatch> sigma2{};  // its variance, m²
   std::array<double, kStepBatch> p_obstacle{};
   std::array<double, kStepBatch> p_flat{};
+  // The kernel's working arrays (z-scores |u| then v, their tails and centre masses, u),
+  // kept with the batch so a call neither zeroes nor allocates them.
+  std::array<double, 2 * kStepBatch> work_t{};
+  std::array<double, 2 * kStepBatch> work_q{};
+  std::array<double, 2 * kStepBatch> work_c{};
+  std::array<double, kStepBatch> work_u{};
 };
 
 // Fills p_obstacle and p_flat of every lane. Same edge rules as step_probability: never NaN
