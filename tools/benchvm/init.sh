@@ -58,8 +58,9 @@ mount -t tmpfs tmpfs /host/run || setup_fail "tmpfs /host/run"
 [ -n "$cmd" ] || setup_fail "no tsvm.cmd= on the kernel command line"
 echo "VM-READY $(uname -r) $(cat $sim/dev_name)/$(cat $sim/bank0/chip_name)"
 cp /bin/busybox /host/run/busybox || setup_fail "busybox into /host/run"
+mkdir -p /host/run/tmp # the host root is read-only: temporary files go to the guest's RAM
 uart=/dev/ttyS1                         # x86-64: the second ISA 8250
 [ "$(uname -m)" = aarch64 ] && uart=/dev/ttyS0 # arm64 virt: a PCI 16550 (console is PL011)
 chroot /host /run/busybox env -i PATH=/usr/local/bin:/usr/bin:/bin:/usr/sbin:/sbin HOME=/root \
-  TERRASTAT_IN_BENCHVM=1 TERRASTAT_BENCHVM_UART_DEV=$uart /run/busybox sh "$cmd"
+  TMPDIR=/run/tmp TERRASTAT_IN_BENCHVM=1 TERRASTAT_BENCHVM_UART_DEV=$uart /run/busybox sh "$cmd"
 verdict $?
