@@ -12,6 +12,8 @@ export PATH=/bin
 mount -t proc proc /proc
 mount -t sysfs sys /sys
 mount -t devtmpfs dev /dev
+mkdir -p /dev/pts && mount -t devpts -o ptmxmode=0666 devpts /dev/pts # ptys for serial tests
+ip link set lo up # loopback UDP/TCP for replay tests
 
 verdict() {
   echo "VM-RESULT rc=$1"
