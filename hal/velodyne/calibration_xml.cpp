@@ -71,7 +71,7 @@ bool read_laser(std::string_view px, Calibration& c, std::string* error) {
   const auto id = element_number(px, "id_");
   const auto rot = element_number(px, "rotCorrection_");
   const auto vert = element_number(px, "vertCorrection_");
-  if (!id || !rot || !vert || *id < 0 || *id >= static_cast<double>(kMaxLasers)) {
+  if (!id || !rot || !vert || !(*id >= 0.0 && *id < static_cast<double>(kMaxLasers))) {
     *error = "laser entry without valid id_/rotCorrection_/vertCorrection_";
     return false;
   }

@@ -29,8 +29,8 @@ bool apply_key(Entry& e, std::string_view key, std::string_view value) {
     return false;
   }
   LaserCalibration& l = e.laser;
-  if (key == "laser_id")
-    e.id = static_cast<int>(*v);
+  if (key == "laser_id")  // range-checked before the cast (NaN and huge values too)
+    e.id = *v >= 0.0 && *v < static_cast<double>(kMaxLasers) ? static_cast<int>(*v) : -1;
   else if (key == "rot_correction")
     l.rot_rad = *v;
   else if (key == "vert_correction")
@@ -113,6 +113,12 @@ std::optional<Calibration> parse_calibration_yaml(std::string_view text, std::st
   }
   if (entry && !store(*entry, c, count, error))
     return std::nullopt;
+  const bool declared_ok =
+      declared && *declared >= 0.0 && *declared <= static_cast<double>(kMaxLasers);
+  if (declared && !declared_ok) {
+    *error = "num_lasers out of range";
+    return std::nullopt;
+  }
   c.num_lasers = declared ? static_cast<std::size_t>(*declared) : count;
   if (c.num_lasers > count || c.num_lasers == 0) {
     *error = "num_lasers does not match the laser entries";

@@ -7,6 +7,6 @@ terrastat_add_test(velodyne_data_test DATA
   LABELS velodyne)
 terrastat_add_test(velodyne_test
   SOURCES decoder_test.cpp encoder_roundtrip_test.cpp position_test.cpp assembler_test.cpp
-          receiver_test.cpp handoff_test.cpp pcap_reader_test.cpp
+          receiver_test.cpp handoff_test.cpp pcap_reader_test.cpp calibration_test.cpp
   LIBS terrastat_hal_velodyne Threads::Threads
   LABELS velodyne)
