@@ -15,5 +15,6 @@ foreach(src IN LISTS TERRASTAT_FUZZ_TARGETS)
   target_link_libraries(${name} PRIVATE terrastat_core terrastat_hal)
   add_test(NAME ${name} COMMAND ${name} -seed=1 -max_total_time=${TERRASTAT_FUZZ_SECONDS}
                                 -print_final_stats=1)
-  set_tests_properties(${name} PROPERTIES LABELS fuzz TIMEOUT 300)
+  set_tests_properties(${name} PROPERTIES LABELS fuzz TIMEOUT 300
+    ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0;OPENBLAS_NUM_THREADS=1")
 endforeach()

@@ -5,7 +5,18 @@
 #include <cstdlib>
 #include <new>
 
+// GCC says it is sanitizing with __SANITIZE_*__, Clang only through __has_feature. Under a
+// sanitizer, malloc belongs to the sanitizer's allocator: interposing glibc's would hand it
+// memory it never saw (false overflow reports on new[] cookies, seen with clang ASan).
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define TERRASTAT_SANITIZED 1
+#endif
+#endif
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define TERRASTAT_SANITIZED 1
+#endif
+#if defined(TERRASTAT_SANITIZED)
 #define TERRASTAT_COUNT_C_ALLOC 0
 #else
 #define TERRASTAT_COUNT_C_ALLOC 1

@@ -74,7 +74,7 @@ TEST_CASE("a capture replayed at 10x over loopback is received and assembled", "
   CHECK(rx.counters().position_accepted == 57);
   CHECK(feed.positions == 57);
   CHECK(sink.slots.size() == 4);
-  // Pacing never sends early; how late it finishes depends on the (shared) machine.
+  // Pacing never sends early. How late it finishes depends on the machine (it ran 10x slower
+  // under qemu-aarch64), so no upper bound here: replay speed belongs in a benchmark.
   CHECK(stats.wall_seconds >= stats.capture_seconds / 10.0 - 1e-3);
-  CHECK(stats.wall_seconds < stats.capture_seconds / 10.0 + 0.25);
 }
