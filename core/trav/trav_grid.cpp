@@ -41,6 +41,7 @@ TravGrid::TravGrid(const TerrainMap& map, const TravConfig& config)
       dirty_(layer_.window().cell_count(), 0),
       dirty_list_(layer_.window().cell_count()),
       changed_list_(layer_.window().cell_count()),
+      work_(1),
       row_buf_(12 * (static_cast<std::size_t>(layer_.window().nx()) + kChunk + 2), 0.0) {}
 
 bool TravGrid::matches(const TerrainMap& map) noexcept {
@@ -136,9 +137,10 @@ void TravGrid::compute_slot(CellIndex slot_xy) noexcept {
   for (std::size_t k = 0; k < 4; ++k) {  // the sentinel (never valid) where there is none
     nbrs[k] = &coarse_[n[k].x >= 0 ? index_of(w, n[k]) : w.cell_count()];
   }
-  Pending& p = pending_[pending_count_];
-  step_prepare(coarse_[s], nbrs, config_.rule, &batch_.dz[lanes_used_], &batch_.sigma2[lanes_used_],
-               p.prep);
+  Work& work = work_.front();
+  Pending& p = work.pending[pending_count_];
+  step_prepare(coarse_[s], nbrs, config_.rule, &work.batch.dz[lanes_used_],
+               &work.batch.sigma2[lanes_used_], p.prep);
   if (p.prep.lanes == 0) {
     layer_.mutable_slots()[s] = p.prep.cell;
     return;
@@ -153,12 +155,14 @@ void TravGrid::flush() noexcept {
   if (pending_count_ == 0) {
     return;
   }
-  step_probability_batch(batch_, config_.dz_max_m);
+  Work& work = work_.front();
+  StepBatch& b = work.batch;
+  step_probability_batch(b, config_.dz_max_m);
   std::span<TravCell> cells = layer_.mutable_slots();
   for (std::size_t k = 0; k < pending_count_; ++k) {
-    const Pending& p = pending_[k];
-    step_finish(p.prep, &batch_.dz[p.first_lane], &batch_.sigma2[p.first_lane],
-                &batch_.p_obstacle[p.first_lane], &batch_.p_flat[p.first_lane], cells[p.slot]);
+    const Pending& p = work.pending[k];
+    step_finish(p.prep, &b.dz[p.first_lane], &b.sigma2[p.first_lane], &b.p_obstacle[p.first_lane],
+                &b.p_flat[p.first_lane], cells[p.slot]);
   }
   pending_count_ = 0;
   lanes_used_ = 0;

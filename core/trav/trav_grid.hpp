@@ -80,12 +80,17 @@ class TravGrid {
   static constexpr std::size_t kPrefetch = 8;  // entries ahead
   std::size_t dirty_count_ = 0;
   std::uint64_t mismatched_maps_ = 0;
-  // The batch in flight (fixed size, part of the object: nothing allocates per update).
-  StepBatch batch_;
-  std::array<Pending, kStepBatch> pending_;
+  // The cells in flight (21 KB): allocated once in the constructor rather than held in the
+  // object, so a TravGrid stays small enough for any thread's stack. Nothing allocates per
+  // update.
+  struct Work {
+    StepBatch batch;  // kMaxProbability
+    std::array<Pending, kStepBatch> pending;
+    CellChunk chunk;  // kMaxStep
+  };
+  std::vector<Work> work_;  // exactly one
   std::size_t pending_count_ = 0;
   std::size_t lanes_used_ = 0;
-  CellChunk chunk_;  // kMaxStep cells in flight
   // The full update's rows in local order, padded (CoarseRow): three rolling rows and one
   // never-valid row, each mean, sigma2 and valid of nx + kChunk + 2 elements.
   std::vector<double> row_buf_;

@@ -41,7 +41,7 @@ void finish_lane(const CoarseCell& c, const CellChunk& k, std::size_t e, TravCel
 
 void TravGrid::gather(CellIndex slot_xy) noexcept {
   const RingWindow& w = layer_.window();
-  CellChunk& k = chunk_;
+  CellChunk& k = work_.front().chunk;
   const std::size_t e = k.count;
   const std::size_t s = index_of(w, slot_xy);
   put(k.mean, k.sigma2, k.valid, e, coarse_[s]);
@@ -57,7 +57,7 @@ void TravGrid::gather(CellIndex slot_xy) noexcept {
 }
 
 void TravGrid::run_chunk() noexcept {
-  CellChunk& k = chunk_;
+  CellChunk& k = work_.front().chunk;
   if (k.count == 0) {
     return;
   }
@@ -66,7 +66,7 @@ void TravGrid::run_chunk() noexcept {
 }
 
 void TravGrid::finish_chunk() noexcept {
-  CellChunk& k = chunk_;
+  CellChunk& k = work_.front().chunk;
   step_probability_batch(k.batch, config_.dz_max_m);
   std::span<TravCell> cells = layer_.mutable_slots();
   for (std::size_t e = 0; e < k.count; ++e) {
@@ -92,7 +92,7 @@ void TravGrid::compute_row(std::int32_t ly) noexcept {
   const CoarseRow south = row_view(ly > 0 ? r(ly - 1) : 3);
   const std::size_t row0 =
       static_cast<std::size_t>(w.slot_xy(0, ly).y) * static_cast<std::size_t>(nx);
-  CellChunk& k = chunk_;
+  CellChunk& k = work_.front().chunk;
   std::int32_t sx = w.slot_xy(0, ly).x;
   for (std::int32_t lx0 = 0; lx0 < nx; lx0 += static_cast<std::int32_t>(kChunk)) {
     const std::int32_t len = std::min(static_cast<std::int32_t>(kChunk), nx - lx0);
