@@ -57,8 +57,8 @@ void rows_kernel(const double* __restrict cm, const double* __restrict cs,
                  const double* __restrict ns, const double* __restrict nv,
                  const double* __restrict sm, const double* __restrict ss,
                  const double* __restrict sv, double* __restrict dz, double* __restrict s2,
-                 double* __restrict neighbours, double* __restrict height) noexcept {
-  for (std::size_t i = 0; i < kChunk; ++i) {
+                 double* __restrict neighbours, double* __restrict height, std::size_t n) noexcept {
+  for (std::size_t i = 0; i < n; ++i) {
     // Cell i is element i + 1; east i + 2, west i.
     const double c = cm[i + 1];
     const double s2c = cs[i + 1];
@@ -84,11 +84,12 @@ void rows_kernel(const double* __restrict cm, const double* __restrict cs,
 }  // namespace
 
 void prepare_rows_max_step(const CoarseRow& row, const CoarseRow& north, const CoarseRow& south,
-                           std::size_t lx0, CellChunk& k) noexcept {
+                           std::size_t lx0, std::size_t n, CellChunk& k) noexcept {
+  const std::size_t l = k.count;
   rows_kernel(row.mean + lx0, row.sigma2 + lx0, row.valid + lx0, north.mean + lx0,
               north.sigma2 + lx0, north.valid + lx0, south.mean + lx0, south.sigma2 + lx0,
-              south.valid + lx0, k.batch.dz.data(), k.batch.sigma2.data(), k.neighbours.data(),
-              k.height.data());
+              south.valid + lx0, k.batch.dz.data() + l, k.batch.sigma2.data() + l,
+              k.neighbours.data() + l, k.height.data() + l, n);
 }
 
 }  // namespace terrastat

@@ -48,9 +48,11 @@ struct CoarseRow {
   const double* sigma2 = nullptr;
   const double* valid = nullptr;
 };
-// The row layout: lanes are cells lx0 .. lx0 + kChunk − 1 of `row` (the row buffers must
-// hold lx0 + kChunk + 2 elements), read in place with their neighbours in `north`/`south`.
+// The row layout: cells lx0 .. lx0 + n − 1 of `row` into lanes count .. count + n − 1
+// (n <= kChunk − count; the row buffers must hold lx0 + n + 2 elements), read in place
+// with their neighbours in `north`/`south`. A chunk may so take the end of one row and the
+// start of the next: no lane of the kernel is spent on padding.
 void prepare_rows_max_step(const CoarseRow& row, const CoarseRow& north, const CoarseRow& south,
-                           std::size_t lx0, CellChunk& c) noexcept;
+                           std::size_t lx0, std::size_t n, CellChunk& c) noexcept;
 
 }  // namespace terrastat

@@ -275,6 +275,9 @@ TravUpdateStats TravGrid::recompute_all(const TerrainMap& map, TravSink* sink) n
       }
       compute_row(ly);
     }
+    if (work_.front().chunk.count != 0) {
+      finish_chunk();
+    }
   } else {
     for (std::int32_t ly = 0; ly < w.ny(); ++ly) {
       pool_row(map, ly);

@@ -81,8 +81,9 @@ CoarseRow TravGrid::row_view(std::size_t r) const noexcept {
   return CoarseRow{base, base + n, base + 2 * n};
 }
 
-// The full update: local row ly in chunks of up to kChunk cells, read in place from the
-// row buffers that pool_row filled (rows ly − 1, ly, ly + 1; the empty row outside).
+// The full update: local row ly into the chunk, which is run whenever it fills (the caller
+// runs the last, partial one), read in place from the row buffers that pool_row filled
+// (rows ly − 1, ly, ly + 1; the empty row outside).
 void TravGrid::compute_row(std::int32_t ly) noexcept {
   const RingWindow& w = layer_.window();
   const std::int32_t nx = w.nx();
@@ -94,15 +95,18 @@ void TravGrid::compute_row(std::int32_t ly) noexcept {
       static_cast<std::size_t>(w.slot_xy(0, ly).y) * static_cast<std::size_t>(nx);
   CellChunk& k = work_.front().chunk;
   std::int32_t sx = w.slot_xy(0, ly).x;
-  for (std::int32_t lx0 = 0; lx0 < nx; lx0 += static_cast<std::int32_t>(kChunk)) {
-    const std::int32_t len = std::min(static_cast<std::int32_t>(kChunk), nx - lx0);
-    prepare_rows_max_step(row, north, south, static_cast<std::size_t>(lx0), k);
+  for (std::int32_t lx0 = 0; lx0 < nx;) {
+    const auto room = static_cast<std::int32_t>(kChunk - k.count);
+    const std::int32_t len = std::min(room, nx - lx0);
+    prepare_rows_max_step(row, north, south, static_cast<std::size_t>(lx0),
+                          static_cast<std::size_t>(len), k);
     for (std::int32_t i = 0; i < len; ++i, sx = sx + 1 == nx ? 0 : sx + 1) {
-      k.slot[static_cast<std::size_t>(i)] =
-          static_cast<std::uint32_t>(row0 + static_cast<std::size_t>(sx));
+      k.slot[k.count++] = static_cast<std::uint32_t>(row0 + static_cast<std::size_t>(sx));
     }
-    k.count = static_cast<std::size_t>(len);
-    finish_chunk();
+    lx0 += len;
+    if (k.count == kChunk) {
+      finish_chunk();
+    }
   }
 }
 
