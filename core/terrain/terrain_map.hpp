@@ -4,6 +4,7 @@
 // constructor and never resized; ingest and scroll allocate nothing and never throw.
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <span>
 #include <vector>
 
@@ -119,13 +120,35 @@ class TerrainMap {
 
 template <class F>
 void TerrainMap::drain_changed_blocks(F&& f) noexcept {
-  const CellIndex b0 = blocks_.origin();
-  for (std::int32_t ly = 0; ly < blocks_.ny(); ++ly) {
-    for (std::int32_t lx = 0; lx < blocks_.nx(); ++lx) {
-      const std::size_t bs = blocks_.slot_local(lx, ly);
-      if (changed_[bs] != 0) {
-        changed_[bs] = 0;
-        f(CellIndex{b0.x + lx, b0.y + ly});
+  // Storage order, eight flags per 64-bit load: after a lidar revolution most flags are
+  // clear, so the scan costs a few thousand loads and the slot-to-cell arithmetic is done
+  // only for the blocks that changed.
+  const std::int32_t bnx = blocks_.nx();
+  const std::int32_t bny = blocks_.ny();
+  const CellIndex o = blocks_.origin();
+  const CellIndex so = blocks_.slot_xy(0, 0);
+  for (std::int32_t sy = 0; sy < bny; ++sy) {
+    std::uint8_t* row =
+        changed_.data() + static_cast<std::size_t>(sy) * static_cast<std::size_t>(bnx);
+    const std::int32_t gy = o.y + sy - so.y + (sy < so.y ? bny : 0);
+    std::int32_t sx = 0;
+    for (; sx + 8 <= bnx; sx += 8) {
+      std::uint64_t word = 0;
+      std::memcpy(&word, row + sx, sizeof word);
+      if (word == 0) {
+        continue;
+      }
+      for (std::int32_t k = sx; k < sx + 8; ++k) {
+        if (row[k] != 0) {
+          row[k] = 0;
+          f(CellIndex{o.x + k - so.x + (k < so.x ? bnx : 0), gy});
+        }
+      }
+    }
+    for (; sx < bnx; ++sx) {
+      if (row[sx] != 0) {
+        row[sx] = 0;
+        f(CellIndex{o.x + sx - so.x + (sx < so.x ? bnx : 0), gy});
       }
     }
   }
