@@ -13,6 +13,7 @@
 
 #include "core/common/byte_io.hpp"
 #include "core/terrain/global_terrain_map.hpp"
+#include "core/terrain/map_file.hpp"
 #include "core/trav/trav_sink.hpp"
 
 namespace terrastat {
@@ -71,10 +72,7 @@ class GlobalTravMap final : public TravSink {
 // 24-byte records: tau f64, variance f64, visits u32, reserved u32.
 bool save_trav_map(const GlobalTravMap& map, ByteSink& sink) noexcept;
 
-struct TravMapLoad {
-  std::unique_ptr<GlobalTravMap> map;  // null on failure
-  std::string error;
-};
+using TravMapLoad = GridLoad<GlobalTravMap>;
 TravMapLoad load_trav_map(ByteSource& source);
 
 }  // namespace terrastat

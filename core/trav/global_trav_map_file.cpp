@@ -9,7 +9,7 @@
 namespace terrastat {
 namespace {
 
-constexpr std::uint32_t kTravRecordBytes = 24;
+constexpr std::size_t kTravRecordBytes = 24;
 
 std::array<std::byte, kTravRecordBytes> encode(const GlobalTravCell& c) noexcept {
   std::array<std::byte, kTravRecordBytes> r{};
@@ -36,40 +36,12 @@ bool decode(std::span<const std::byte> r, GlobalTravCell& c) noexcept {
 }  // namespace
 
 bool save_trav_map(const GlobalTravMap& map, ByteSink& sink) noexcept {
-  MapFileWriter w(sink, MapFileHeader{MapKind::kTraversability, kTravRecordBytes, map.grid()});
-  for (const GlobalTravCell& c : map.cells()) {
-    if (!w.put_record(encode(c))) {
-      return false;
-    }
-  }
-  return w.finish();
+  return save_grid<kTravRecordBytes>(sink, MapKind::kTraversability, map.grid(), map.cells(),
+                                     encode);
 }
 
 TravMapLoad load_trav_map(ByteSource& source) {
-  TravMapLoad out;
-  MapFileReader r(source, MapKind::kTraversability, kTravRecordBytes);
-  if (!r.open()) {
-    out.error = r.error();
-    return out;
-  }
-  auto map = std::make_unique<GlobalTravMap>(r.header().grid);
-  std::array<std::byte, kTravRecordBytes> rec{};
-  for (GlobalTravCell& c : map->mutable_cells()) {
-    if (!r.get_record(rec)) {
-      out.error = r.error();
-      return out;
-    }
-    if (!decode(rec, c)) {
-      out.error = "map file holds an invalid traversability record";
-      return out;
-    }
-  }
-  if (!r.finish()) {
-    out.error = r.error();
-    return out;
-  }
-  out.map = std::move(map);
-  return out;
+  return load_grid<GlobalTravMap, kTravRecordBytes>(source, MapKind::kTraversability, decode);
 }
 
 }  // namespace terrastat
