@@ -5,3 +5,9 @@ file(GLOB_RECURSE TERRASTAT_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURC
 add_library(terrastat_core STATIC ${TERRASTAT_CORE_SOURCES})
 terrastat_target(terrastat_core)
 target_link_libraries(terrastat_core PUBLIC Eigen3::Eigen PkgConfig::LAPACKE PkgConfig::OPENBLAS)
+# The traversability kernels vectorise only when the compiler may assume that nothing reads
+# floating-point exception flags or libm's errno; nothing in them does, and neither option
+# changes a result. Scoped to these files (GCC documents #pragma optimize as a debug aid).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/trav/step_batch.cpp
+                            ${CMAKE_CURRENT_SOURCE_DIR}/trav/step_chunk.cpp
+                            PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-fno-math-errno")

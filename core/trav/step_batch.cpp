@@ -1,10 +1,7 @@
-// The kernel must vectorise. The build keeps GCC's defaults -ftrapping-math and
-// -fmath-errno, under which GCC will not if-convert a select whose arm it has folded to a
-// constant; nothing here reads FP exception flags or errno, and neither option changes a
-// result. Scoped to this file.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC optimize("no-trapping-math", "no-math-errno")
-#endif
+// The kernel must vectorise. Under GCC's defaults -ftrapping-math and -fmath-errno it will
+// not if-convert a select whose arm it has folded to a constant, so core/CMakeLists.txt
+// builds this file (and step_chunk.cpp) with -fno-trapping-math -fno-math-errno; nothing here
+// reads FP exception flags or errno, and neither option changes a result.
 #include "core/trav/step_batch.hpp"
 
 #include <array>
@@ -23,7 +20,7 @@ constexpr double kMax = std::numeric_limits<double>::max();
 // 1/√x for x > 0 by Newton's iteration from the exponent-halving guess (relative error
 // <= 3.5e-2, then 1.8e-3, 4.7e-6, 3.3e-11, below 2⁻⁵² after four steps); x outside
 // [2⁻¹⁰⁰⁰, 2¹⁰⁰⁰] is scaled by 2^∓200 first so the guess is a normal number. x == 0 gives
-// +inf. std::sqrt would not vectorise here: GCC guards it for errno even under the pragma.
+// +inf. std::sqrt would not vectorise here: GCC guards it for errno even with -fno-math-errno.
 double inv_sqrt(double x) noexcept {
   constexpr double kLow = 9.3326361850321887899e-302;   // 2^-1000
   constexpr double kHigh = 1.0715086071862673209e+301;  // 2^1000

@@ -1,7 +1,4 @@
 // Vectorised like step_batch.cpp, for the same reason (selects that feed arithmetic).
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC optimize("no-trapping-math")
-#endif
 #include "core/trav/step_chunk.hpp"
 
 #include <cmath>
