@@ -31,11 +31,11 @@ void note() noexcept { g_allocations.fetch_add(1, std::memory_order_relaxed); }
 
 #if TERRASTAT_COUNT_C_ALLOC
 extern "C" {
-void* __libc_malloc(std::size_t);                  // NOLINT(bugprone-reserved-identifier)
-void* __libc_calloc(std::size_t, std::size_t);     // NOLINT(bugprone-reserved-identifier)
-void* __libc_realloc(void*, std::size_t);          // NOLINT(bugprone-reserved-identifier)
-void* __libc_memalign(std::size_t, std::size_t);   // NOLINT(bugprone-reserved-identifier)
-void __libc_free(void*);                           // NOLINT(bugprone-reserved-identifier)
+void* __libc_malloc(std::size_t);                 // NOLINT(bugprone-reserved-identifier)
+void* __libc_calloc(std::size_t, std::size_t);    // NOLINT(bugprone-reserved-identifier)
+void* __libc_realloc(void*, std::size_t);         // NOLINT(bugprone-reserved-identifier)
+void* __libc_memalign(std::size_t, std::size_t);  // NOLINT(bugprone-reserved-identifier)
+void __libc_free(void*);                          // NOLINT(bugprone-reserved-identifier)
 }
 #endif
 
@@ -46,8 +46,9 @@ void* raw_alloc(std::size_t n, std::size_t align) {
   p = align <= alignof(std::max_align_t) ? __libc_malloc(n == 0 ? 1 : n)
                                          : __libc_memalign(align, n == 0 ? 1 : n);
 #else
-  p = align <= alignof(std::max_align_t) ? std::malloc(n == 0 ? 1 : n)  // NOLINT
-                                         : std::aligned_alloc(align, ((n + align - 1) / align) * align);
+  p = align <= alignof(std::max_align_t)
+          ? std::malloc(n == 0 ? 1 : n)  // NOLINT
+          : std::aligned_alloc(align, ((n + align - 1) / align) * align);
 #endif
   return p;
 }
@@ -92,7 +93,8 @@ extern "C" void free(void* p) { __libc_free(p); }
 // Replacement operator new/delete: every form funnels into raw_alloc/raw_free.
 void* operator new(std::size_t n) {
   void* p = raw_alloc(n, alignof(std::max_align_t));
-  if (p == nullptr) throw std::bad_alloc();
+  if (p == nullptr)
+    throw std::bad_alloc();
   return p;
 }
 void* operator new[](std::size_t n) { return operator new(n); }
@@ -104,7 +106,8 @@ void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
 }
 void* operator new(std::size_t n, std::align_val_t a) {
   void* p = raw_alloc(n, static_cast<std::size_t>(a));
-  if (p == nullptr) throw std::bad_alloc();
+  if (p == nullptr)
+    throw std::bad_alloc();
   return p;
 }
 void* operator new[](std::size_t n, std::align_val_t a) { return operator new(n, a); }

@@ -73,7 +73,7 @@ struct Ref {
   long double po;
   long double pt;
   long double amplification;  // (A + B)/(A − B) of the terms P(T) is a difference of
-  bool near;                   // the mean is inside the threshold: sums only
+  bool near;                  // the mean is inside the threshold: sums only
 };
 
 // P(|N(dz, s2)| > m) and its complement, each from non-cancelling long-double terms.
