@@ -7,7 +7,7 @@
 
 #include "sched/lockfree/spsc_ring.hpp"
 #include "test/sched/stress_size.hpp"
-#include "test/sched/test_thread.hpp"
+#include "test/support/test_thread.hpp"
 
 using terrastat::sched::SpscRing;
 

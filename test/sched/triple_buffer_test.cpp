@@ -10,7 +10,7 @@
 #include "sched/lockfree/latest_value.hpp"
 #include "sched/lockfree/triple_buffer.hpp"
 #include "test/sched/stress_size.hpp"
-#include "test/sched/test_thread.hpp"
+#include "test/support/test_thread.hpp"
 
 using terrastat::Pose;
 using terrastat::sched::LatestValue;

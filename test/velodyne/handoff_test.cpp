@@ -11,6 +11,7 @@
 #include "hal/velodyne/encoder.hpp"
 #include "hal/velodyne/scan_assembler.hpp"
 #include "sched/lockfree/spsc_ring.hpp"
+#include "test/support/test_thread.hpp"
 
 namespace {
 
@@ -44,7 +45,8 @@ TEST_CASE("scans cross threads through the SPSC ring whole and in order", "[velo
   std::uint64_t consumed = 0;
   std::uint64_t bad = 0;
   std::uint64_t last_sequence = 0;
-  std::thread consumer([&] {
+  // A caller-allocated stack: std::thread hangs under qemu-aarch64 7.2 (test_thread.hpp).
+  terrastat::test::TestThread consumer([&] {
     std::uint32_t slot = 0;
     for (;;) {
       if (!ring.pop(slot)) {

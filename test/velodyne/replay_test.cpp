@@ -11,6 +11,7 @@
 #include "hal/velodyne/scan_assembler.hpp"
 #include "hal/velodyne/udp_receiver.hpp"
 #include "test/support/shared_data.hpp"
+#include "test/support/test_thread.hpp"
 #include "test/velodyne/test_sink.hpp"
 
 namespace {
@@ -56,7 +57,8 @@ TEST_CASE("a capture replayed at 10x over loopback is received and assembled", "
   ReplayStats stats;
   std::atomic<bool> done{false};
   bool ok = false;
-  std::thread sender([&] {
+  // A caller-allocated stack: std::thread hangs under qemu-aarch64 7.2 (test_thread.hpp).
+  terrastat::test::TestThread sender([&] {
     ok = replay_capture(cfg, &stats, &error);
     done = true;
   });
