@@ -56,7 +56,8 @@ void draw_text(Image& img, int x, int y, std::string_view text, Rgb colour, int 
     if (const Glyph* g = find(c)) {
       for (int r = 0; r < kGlyphH; ++r) {
         for (int col = 0; col < kGlyphW; ++col) {
-          if (((g->rows[static_cast<std::size_t>(r)] >> (kGlyphW - 1 - col)) & 1U) == 0) {
+          const auto bits = static_cast<unsigned>(g->rows[static_cast<std::size_t>(r)]);
+          if (((bits >> static_cast<unsigned>(kGlyphW - 1 - col)) & 1U) == 0) {
             continue;
           }
           for (int dy = 0; dy < scale; ++dy) {
