@@ -115,7 +115,12 @@ double max_p_obstacle(const terrastat::GlobalTravMap& m, double x0, double y0, d
 }  // namespace
 
 TEST_CASE("traversability flags the true obstacles and not the open path", "[replay][trav]") {
-  const auto r = terrastat::sim::replay(demo_sequence(), options());
+  auto opt = options();
+  // Rollover over the last 8 m of the 16 m drive: ground the lidar saw ahead of the vehicle.
+  // Nearer the start, the rear wheels stand in the blind circle (the -15° beam first meets
+  // the ground 6.7 m out) with only a cell or two of data: genuinely (nearly) unknown.
+  opt.rollover_path_m = 8.0;
+  const auto r = terrastat::sim::replay(demo_sequence(), opt);
   const auto& g = *r.global_trav;
   const Scene s = Scene::demo();
   // The 0.6 m crate and the 1.0 m block stand above the 0.35 m step limit. Their edge cells
