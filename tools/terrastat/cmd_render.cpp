@@ -70,4 +70,4 @@ int run_render(std::span<const std::string_view> argv) {
 
 }  // namespace
 
-TERRASTAT_COMMAND(render, "render a saved terrain map file as PNG (elevation, sigma)", run_render)
+TERRASTAT_COMMAND(render, "render a saved terrain or traversability map file as PNG", run_render)
