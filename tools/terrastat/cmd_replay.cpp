@@ -117,5 +117,4 @@ int run_replay(std::span<const std::string_view> argv) {
 
 }  // namespace
 
-TERRASTAT_COMMAND(replay, "build terrain maps from a point/pose sequence and render them",
-                  run_replay)
+TERRASTAT_COMMAND(replay, "terrain and traversability maps from a point/pose sequence", run_replay)
