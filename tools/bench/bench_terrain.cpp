@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/terrain/terrain_map.hpp"
+#include "tools/sim/drive.hpp"
 
 namespace {
 
@@ -74,6 +75,31 @@ double scroll_ns(std::int32_t block_cells, std::int32_t cells) {
   return std::chrono::duration<double, std::nano>(t1 - t0).count() / kReps;
 }
 
+// Real scans arrive in azimuth order, so consecutive returns hit neighbouring cells: the
+// simulated VLP-16 sectors of a short drive, each ingested with its own reported pose.
+double scan_ns_per_point() {
+  terrastat::sim::DriveConfig drive;
+  drive.length_m = 4.0;
+  const auto seq = terrastat::sim::simulate_drive(terrastat::sim::Scene::demo(),
+                                                  terrastat::sim::LidarModel::vlp16(), drive);
+  std::size_t n = 0;
+  for (const auto& b : seq.batches) {
+    n += b.points.size();
+  }
+  terrastat::TerrainMap map(terrastat::TerrainMapConfig{});
+  double best = 1e30;
+  for (int rep = 0; rep < 7; ++rep) {
+    const auto t0 = Clock::now();
+    for (const auto& b : seq.batches) {
+      map.ingest(b.points, b.reported, seq.mount);
+    }
+    const auto t1 = Clock::now();
+    best = std::min(
+        best, std::chrono::duration<double, std::nano>(t1 - t0).count() / static_cast<double>(n));
+  }
+  return best;
+}
+
 }  // namespace
 
 int main() {
@@ -100,6 +126,7 @@ int main() {
               terrastat::floor_mod(o.y, cfg.cells_y));
   std::printf("ingest_wrapped: %.2f ns/point\n", ns_per_point(wrapped, pts, pose));
 
+  std::printf("ingest_vlp16_scan_order: %.2f ns/point\n", scan_ns_per_point());
   std::printf("scroll_1_cell: %.0f ns\n", scroll_ns(1, 1));
   std::printf("scroll_10_cells: %.0f ns\n", scroll_ns(1, 10));
   std::printf("scroll_1_block_2_cells: %.0f ns\n", scroll_ns(2, 2));
