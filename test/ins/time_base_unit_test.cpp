@@ -87,3 +87,12 @@ TEST_CASE("UTC calendar time to GPS time", "[ins]") {
   CHECK_FALSE(ins::gps_from_utc(2017, 13, 1, 0, 18));
   CHECK_FALSE(ins::gps_from_utc(1979, 12, 31, 0, 0));
 }
+
+TEST_CASE("time base: absurd week numbers are refused, not overflowed", "[ins][time]") {
+  // Found by the ins fuzz target: a CRC-valid log with a huge week overflowed int64 ns.
+  CHECK(ins::gps_time_ns(ins::kMaxGpsWeek, 604799.0).has_value());
+  CHECK_FALSE(ins::gps_time_ns(ins::kMaxGpsWeek + 1, 0.0).has_value());
+  CHECK_FALSE(ins::gps_time_ns(UINT32_MAX, 0.0).has_value());
+  CHECK_FALSE(ins::gps_time_from_ms(UINT32_MAX, 0).has_value());
+  CHECK(*ins::gps_time_ns(ins::kMaxGpsWeek, 604799.0) > 0);  // still inside int64 nanoseconds
+}
