@@ -13,8 +13,9 @@ foreach(src IN LISTS TERRASTAT_FUZZ_TARGETS)
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   target_link_libraries(${name} PRIVATE terrastat_core terrastat_hal)
+  # Crash inputs go to the build folder, never into the source tree.
   add_test(NAME ${name} COMMAND ${name} -seed=1 -max_total_time=${TERRASTAT_FUZZ_SECONDS}
-                                -print_final_stats=1)
+                                -print_final_stats=1 -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/)
   set_tests_properties(${name} PROPERTIES LABELS fuzz TIMEOUT 300
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0;OPENBLAS_NUM_THREADS=1")
 endforeach()
