@@ -88,6 +88,53 @@ void give_accepted(ReturnSink& sink, const LidarPoint* chunk, const Located& loc
 
 }  // namespace
 
+namespace {
+
+// Per-lane counters of one batch (each lane counts by subtracting its -1 masks).
+struct LaneCounts {
+  vi invalid{}, range{}, band{}, ok{};
+};
+
+// Locating pass over one chunk of at most kChunk returns: the accepted ones, compacted into
+// `loc` with their cells prefetched; returns how many were accepted.
+std::size_t locate_chunk(const detail::LocateParams& k, const LidarPoint* p, std::size_t chunk,
+                         const CellStats* cells, Located& loc, LaneCounts& counts) noexcept {
+  const vi lane_ids = {0, 1, 2, 3, 4, 5, 6, 7};
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < chunk; i += kLanes) {
+    vf x, y, z;
+    vi live = detail::splat_i(-1);
+    if (chunk - i >= kLanes) {
+      detail::load_oct(p + i, x, y, z);
+    } else {
+      LidarPoint tail[kLanes] = {};
+      const std::size_t m = chunk - i;  // 1 .. kLanes - 1
+      std::memcpy(tail, p + i, m * sizeof(LidarPoint));
+      detail::load_oct(tail, x, y, z);
+      live = lane_ids < static_cast<std::int32_t>(m);
+    }
+    detail::Located8 q = detail::locate_oct(k, x, y, z);
+    q.ok &= live;
+    counts.invalid -= q.invalid & live;
+    counts.range -= q.out_of_range & live;
+    counts.band -= q.out_of_band & live;
+    counts.ok -= q.ok;
+    for (int lane = 0; lane < kLanes; ++lane) {
+      __builtin_prefetch(cells + q.slot[lane], 1);
+      // Every lane is written; the count advances only for accepted ones (no branch).
+      loc.index[n] = static_cast<std::int32_t>(i) + lane;
+      loc.slot[n] = q.slot[lane];
+      loc.block[n] = q.block[lane];
+      loc.dz[n] = q.dz[lane];
+      loc.w[n] = q.w[lane];
+      n += static_cast<std::size_t>(q.ok[lane] & 1);
+    }
+  }
+  return n;
+}
+
+}  // namespace
+
 IngestCounts TerrainMap::ingest_with(std::span<const LidarPoint> points, const RigidTransform& tf,
                                      const WeightTerms& wt, double vehicle_z,
                                      ReturnSink* accepted) noexcept {
@@ -96,45 +143,14 @@ IngestCounts TerrainMap::ingest_with(std::span<const LidarPoint> points, const R
   const double tz = tf.t[2];
   CellStats* const cells = cells_.data();
   std::uint8_t* const changed = changed_.data();
-  vi n_invalid{}, n_range{}, n_band{}, n_ok{};
-  const vi lane_ids = {0, 1, 2, 3, 4, 5, 6, 7};
-  std::uint64_t n_total = 0;
+  LaneCounts lanes_count;
   // Left uninitialised on purpose: the accumulating pass reads only entries [0, n) that the
   // locating pass of the same chunk wrote, and zeroing 1 KiB per batch is wasted work.
   Located loc;  // NOLINT(cppcoreguidelines-pro-type-member-init)
-  const LidarPoint* p = points.data();
-  std::size_t left = points.size();
-  while (left > 0) {
-    const std::size_t chunk = std::min(left, kChunk);
-    std::size_t n = 0;
-    for (std::size_t i = 0; i < chunk; i += kLanes) {
-      vf x, y, z;
-      vi live = detail::splat_i(-1);
-      if (chunk - i >= kLanes) {
-        detail::load_oct(p + i, x, y, z);
-      } else {
-        LidarPoint tail[kLanes] = {};
-        const std::size_t m = chunk - i;  // 1 .. kLanes - 1
-        std::memcpy(tail, p + i, m * sizeof(LidarPoint));
-        detail::load_oct(tail, x, y, z);
-        live = lane_ids < static_cast<std::int32_t>(m);
-      }
-      detail::Located8 q = detail::locate_oct(k, x, y, z);
-      q.ok &= live;
-      n_invalid -= q.invalid & live;
-      n_range -= q.out_of_range & live;
-      n_band -= q.out_of_band & live;
-      n_ok -= q.ok;
-      for (int lane = 0; lane < kLanes; ++lane) {
-        __builtin_prefetch(cells + q.slot[lane], 1);
-        loc.index[n] = static_cast<std::int32_t>(i) + lane;
-        loc.slot[n] = q.slot[lane];
-        loc.block[n] = q.block[lane];
-        loc.dz[n] = q.dz[lane];
-        loc.w[n] = q.w[lane];
-        n += static_cast<std::size_t>(q.ok[lane] & 1);
-      }
-    }
+  for (std::size_t begin = 0; begin < points.size(); begin += kChunk) {
+    const LidarPoint* p = points.data() + begin;
+    const std::size_t n =
+        locate_chunk(k, p, std::min(points.size() - begin, kChunk), cells, loc, lanes_count);
     for (std::size_t j = 0; j < n; ++j) {
       cells[loc.slot[j]].add(tz + static_cast<double>(loc.dz[j]), static_cast<double>(loc.w[j]));
       changed[loc.block[j]] = 1;
@@ -142,16 +158,13 @@ IngestCounts TerrainMap::ingest_with(std::span<const LidarPoint> points, const R
     if (accepted != nullptr) {
       give_accepted(*accepted, p, loc, n, tf);
     }
-    n_total += chunk;
-    p += chunk;
-    left -= chunk;
   }
   IngestCounts c;
-  c.accepted = lanes(n_ok);
-  c.invalid = lanes(n_invalid);
-  c.out_of_range = lanes(n_range);
-  c.out_of_band = lanes(n_band);
-  c.outside_map = n_total - c.accepted - c.invalid - c.out_of_range - c.out_of_band;
+  c.accepted = lanes(lanes_count.ok);
+  c.invalid = lanes(lanes_count.invalid);
+  c.out_of_range = lanes(lanes_count.range);
+  c.out_of_band = lanes(lanes_count.band);
+  c.outside_map = points.size() - c.accepted - c.invalid - c.out_of_range - c.out_of_band;
   totals_ += c;
   return c;
 }

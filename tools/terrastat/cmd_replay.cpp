@@ -43,67 +43,51 @@ void print_counts(const terrastat::sim::ReplayResult& r) {
               r.global->ny(), known, static_cast<unsigned long long>(r.global->absorbed()));
 }
 
-int run_replay(std::span<const std::string_view> argv) {
-  terrastat::cli::Args a(argv, {"--out", "--weights", "--extent", "--config"}, {"--help"});
-  if (a.flag("--help") || a.positional().size() != 1) {
-    std::puts(
-        "usage: terrastat replay SEQUENCE.tsq --out DIR [--weights "
-        "inverse_variance|paper_eq5|uniform]\n"
-        "                        [--extent M] [--config terrastat.toml]\n"
-        "Builds the terrain maps from a sequence; writes DIR/terrain.tstat (global map file)\n"
-        "and DIR/terrain-elevation.png, DIR/terrain-sigma.png.");
-    return a.flag("--help") ? 0 : 2;
-  }
-  terrastat::sim::ReplayOptions opt;
-  terrastat::TerrainMapConfig& local = opt.local;
-  terrastat::GlobalMapConfig& global = opt.global;
+// Config file, then command-line overrides. False (after saying why) on a bad option.
+bool read_options(terrastat::cli::Args& a, terrastat::sim::ReplayOptions& opt) {
   if (const auto path = a.value("--config")) {
     const auto cfg = terrastat::config::load_file(*path);
     if (!cfg.error.empty()) {
       std::fprintf(stderr, "replay: %s\n", cfg.error.c_str());
-      return 2;
+      return false;
     }
-    local = cfg.config.terrain;
-    global = cfg.config.global;
+    opt.local = cfg.config.terrain;
+    opt.global = cfg.config.global;
     opt.trav = cfg.config.trav;
     opt.rollover = cfg.config.rollover;
   }
   if (a.value("--extent")) {
-    global.extent_x_m = global.extent_y_m = a.number_or("--extent", global.extent_x_m);
+    opt.global.extent_x_m = opt.global.extent_y_m = a.number_or("--extent", opt.global.extent_x_m);
   }
-  const std::string out = a.value_or("--out", ".");
   if (!a.ok() ||
-      (a.value("--weights") && !parse_weights(*a.value("--weights"), local.weight.mode))) {
+      (a.value("--weights") && !parse_weights(*a.value("--weights"), opt.local.weight.mode))) {
     std::fprintf(stderr, "replay: %s\n", a.ok() ? "unknown --weights" : a.error().c_str());
-    return 2;
+    return false;
   }
-  terrastat::sim::Sequence seq;
-  if (const auto err = terrastat::sim::read_sequence(a.positional()[0], seq); !err.empty()) {
-    std::fprintf(stderr, "replay: %s\n", err.c_str());
-    return 1;
+  return true;
+}
+
+// One map file, written atomically by `save(sink)`.
+template <class Save>
+bool save_file(const std::string& path, Save save) {
+  terrastat::hal::AtomicFileSink sink(path);
+  if (!save(sink) || !sink.commit()) {
+    std::fprintf(stderr, "replay: saving %s failed: %s\n", path.c_str(), sink.error().c_str());
+    return false;
   }
-  global.center_x_m = seq.batches.empty() ? 0.0 : seq.batches.front().reported.x;
-  global.center_y_m = seq.batches.empty() ? 0.0 : seq.batches.front().reported.y;
-  if (const char* why = terrastat::check_config(global)) {
-    std::fprintf(stderr, "replay: %s\n", why);
-    return 2;
-  }
-  const auto r = terrastat::sim::replay(seq, opt);
-  print_counts(r);
+  std::printf("replay: wrote %s\n", path.c_str());
+  return true;
+}
+
+int write_outputs(const terrastat::sim::ReplayResult& r, const terrastat::sim::ReplayOptions& opt,
+                  const std::string& out) {
   std::filesystem::create_directories(out);
-  terrastat::hal::AtomicFileSink sink(out + "/terrain.tstat");
-  if (!terrastat::save_terrain_map(*r.global, sink) || !sink.commit()) {
-    std::fprintf(stderr, "replay: saving the map failed: %s\n", sink.error().c_str());
+  if (!save_file(out + "/terrain.tstat",
+                 [&](auto& sink) { return terrastat::save_terrain_map(*r.global, sink); }) ||
+      !save_file(out + "/traversability.tstat",
+                 [&](auto& sink) { return terrastat::save_trav_map(*r.global_trav, sink); })) {
     return 1;
   }
-  std::printf("replay: wrote %s/terrain.tstat\n", out.c_str());
-  terrastat::hal::AtomicFileSink tsink(out + "/traversability.tstat");
-  if (!terrastat::save_trav_map(*r.global_trav, tsink) || !tsink.commit()) {
-    std::fprintf(stderr, "replay: saving the traversability map failed: %s\n",
-                 tsink.error().c_str());
-    return 1;
-  }
-  std::printf("replay: wrote %s/traversability.tstat\n", out.c_str());
   std::string err = terrastat::cli::write_terrain_images(*r.global, out + "/terrain", 3);
   if (err.empty()) {
     err = terrastat::cli::write_trav_images(r, opt.trav, out + "/trav", 4);
@@ -113,6 +97,38 @@ int run_replay(std::span<const std::string_view> argv) {
     return 1;
   }
   return 0;
+}
+
+int run_replay(std::span<const std::string_view> argv) {
+  terrastat::cli::Args a(argv, {"--out", "--weights", "--extent", "--config"}, {"--help"});
+  if (a.flag("--help") || a.positional().size() != 1) {
+    std::puts(
+        "usage: terrastat replay SEQUENCE.tsq --out DIR [--config terrastat.toml]\n"
+        "       [--weights inverse_variance|paper_eq5|uniform] [--extent M]\n"
+        "Builds the terrain and traversability maps from a sequence; writes DIR/terrain.tstat\n"
+        "and DIR/traversability.tstat (global map files), DIR/terrain-{elevation,sigma}.png,\n"
+        "DIR/trav-{trinary,cost,hybrid}.png (the local grid at the end, with the rollover\n"
+        "hazard along the last part of the path) and DIR/trav-global.png.");
+    return a.flag("--help") ? 0 : 2;
+  }
+  terrastat::sim::ReplayOptions opt;
+  if (!read_options(a, opt)) {
+    return 2;
+  }
+  terrastat::sim::Sequence seq;
+  if (const auto err = terrastat::sim::read_sequence(a.positional()[0], seq); !err.empty()) {
+    std::fprintf(stderr, "replay: %s\n", err.c_str());
+    return 1;
+  }
+  opt.global.center_x_m = seq.batches.empty() ? 0.0 : seq.batches.front().reported.x;
+  opt.global.center_y_m = seq.batches.empty() ? 0.0 : seq.batches.front().reported.y;
+  if (const char* why = terrastat::check_config(opt.global)) {
+    std::fprintf(stderr, "replay: %s\n", why);
+    return 2;
+  }
+  const auto r = terrastat::sim::replay(seq, opt);
+  print_counts(r);
+  return write_outputs(r, opt, a.value_or("--out", "."));
 }
 
 }  // namespace
