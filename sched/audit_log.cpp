@@ -1,8 +1,13 @@
 #include "sched/audit_log.hpp"
 
+#include <dirent.h>
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <charconv>
+#include <cstdio>
+
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -57,7 +62,8 @@ bool AuditLogWriter::open(const char* path, const TaskTable& table, std::uint32_
   close();
   tasks_ = static_cast<std::uint32_t>(table.size());
   slot_ = std::make_unique<std::byte[]>(audit_slot_bytes(tasks_));
-  fd_ = ::open(path, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  path_ = path;
+  fd_ = ::open(path, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   if (fd_ < 0) {
     errno_ = errno;
     return false;
@@ -84,7 +90,9 @@ bool AuditLogWriter::open(const char* path, const TaskTable& table, std::uint32_
   }
   if (!ok) {
     errno_ = errno;
-    close();
+    ::close(fd_);
+    fd_ = -1;
+    ::unlink(path);  // ours (O_EXCL): leave nothing partial behind
   }
   return ok;
 }
@@ -132,10 +140,62 @@ bool AuditLogWriter::set_epoch(TimeNs epoch_ns) noexcept {
 
 void AuditLogWriter::close() noexcept {
   if (fd_ >= 0) {
-    ::fdatasync(fd_);
+    sync();
     ::close(fd_);
     fd_ = -1;
   }
+}
+
+bool AuditLogWriter::sync() noexcept {
+  if (fd_ < 0 || ::fdatasync(fd_) != 0) {
+    errno_ = fd_ < 0 ? EBADF : errno;
+    ++sync_errors_;
+    return false;
+  }
+  ++syncs_;
+  return true;
+}
+
+std::uint32_t audit_log_index(std::string_view name) noexcept {
+  constexpr std::string_view kPrefix = "audit-";
+  constexpr std::string_view kSuffix = ".tslog";
+  if (name.size() != kPrefix.size() + 6 + kSuffix.size() || !name.starts_with(kPrefix) ||
+      !name.ends_with(kSuffix)) {
+    return 0;
+  }
+  const std::string_view digits = name.substr(kPrefix.size(), 6);
+  std::uint32_t v = 0;
+  const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), v);
+  return ec == std::errc{} && end == digits.data() + digits.size() ? v : 0;
+}
+
+bool AuditLogWriter::open_next(const char* dir, const TaskTable& table, std::uint32_t flags,
+                               TimeNs epoch_ns) {
+  DIR* d = ::opendir(dir);
+  if (d == nullptr) {
+    errno_ = errno;
+    return false;
+  }
+  std::uint32_t highest = 0;
+  // Bounded by the directory's entries.
+  for (const dirent* e = ::readdir(d); e != nullptr; e = ::readdir(d)) {
+    highest = std::max(highest, audit_log_index(e->d_name));
+  }
+  ::closedir(d);
+  if (highest >= 999'999) {
+    errno_ = ENOSPC;  // six digits used up: refuse rather than reuse a name
+    return false;
+  }
+  // Another process may take the same index between our scan and the create: O_EXCL
+  // makes that an EEXIST, and the next index is tried (a few times, then give up).
+  for (std::uint32_t k = highest + 1; k <= highest + 8 && k <= 999'999; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "/audit-%06u.tslog", k);
+    if (open((std::string(dir) + name).c_str(), table, flags, epoch_ns) || errno_ != EEXIST) {
+      return is_open();
+    }
+  }
+  return false;
 }
 
 namespace {

@@ -26,9 +26,18 @@ class AuditLogWriter {
   AuditLogWriter& operator=(AuditLogWriter&&) = delete;
   ~AuditLogWriter();
 
-  // Creates (truncates) `path` and writes the header and task records. Returns false and
-  // leaves the writer closed on any error (errno() says which).
+  // Creates `path`, which must not exist (O_EXCL: an earlier run's log is never
+  // truncated; EEXIST otherwise), and writes the header and task records. Returns false
+  // and leaves the writer closed on any error (last_errno() says which).
   bool open(const char* path, const TaskTable& table, std::uint32_t flags, TimeNs epoch_ns);
+  // Per-boot log: creates DIR/audit-NNNNNN.tslog with NNNNNN (6 digits, from 000001) one
+  // more than the highest index already in `dir`, as open() does. Logs from earlier boots
+  // are kept; deleting old ones is the operator's (or logrotate's) call.
+  bool open_next(const char* dir, const TaskTable& table, std::uint32_t flags, TimeNs epoch_ns);
+  // fdatasync: the snapshots written so far survive a power cut. Blocks on the disk, so
+  // only a non-real-time thread calls it (the executive's background audit-log task, or a
+  // worker). Not concurrently with write_snapshot(). Returns false (and counts) on error.
+  bool sync() noexcept;
   // Snapshot of `audits` (one per table entry) stamped `now_ns`. Returns false on a write
   // error, which is also counted.
   bool write_snapshot(std::span<const TaskAudit> audits, TimeNs now_ns) noexcept;
@@ -40,8 +49,15 @@ class AuditLogWriter {
   [[nodiscard]] int last_errno() const noexcept { return errno_; }
   [[nodiscard]] std::uint64_t snapshots() const noexcept { return sequence_; }
   [[nodiscard]] std::uint64_t write_errors() const noexcept { return write_errors_; }
+  [[nodiscard]] std::uint64_t syncs() const noexcept { return syncs_; }
+  [[nodiscard]] std::uint64_t sync_errors() const noexcept { return sync_errors_; }
+  // The file opened last (empty before).
+  [[nodiscard]] const char* path() const noexcept { return path_.c_str(); }
 
  private:
+  std::string path_;
+  std::uint64_t syncs_ = 0;
+  std::uint64_t sync_errors_ = 0;
   int fd_ = -1;
   int errno_ = 0;
   AuditFileHeader header_;
@@ -59,6 +75,9 @@ struct AuditLog {
   std::uint64_t sequence = 0;
   TimeNs written_ns = 0;
 };
+
+// The index of a per-boot log name ("audit-000042.tslog" -> 42), or 0 if `name` is not one.
+std::uint32_t audit_log_index(std::string_view name) noexcept;
 
 // Reads and validates `path`. Returns an empty string on success, else what is wrong.
 std::string read_audit_log(const std::string& path, AuditLog& out);

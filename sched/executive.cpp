@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <sched.h>
+#include <signal.h>
 #include <sys/mman.h>
 #include <time.h>
 #include <unistd.h>
@@ -11,14 +12,12 @@
 #include <cstdio>
 #include <cstring>
 
+#include "sched/cpu_placement.hpp"
+#include "sched/os_wait.hpp"
 #include "sched/release_logic.hpp"
 
 namespace terrastat::sched {
 namespace {
-
-timespec to_timespec(TimeNs t) noexcept {
-  return {static_cast<time_t>(t / kNsPerS), static_cast<long>(t % kNsPerS)};
-}
 
 TimeNs read_clock(clockid_t id) noexcept {
   timespec ts{};
@@ -35,10 +34,12 @@ void warn_non_rt(const char* what, int err) noexcept {
 
 }  // namespace
 
-TimeNs Executive::now_ns() noexcept { return read_clock(CLOCK_MONOTONIC); }
+TimeNs Executive::now_ns() noexcept { return monotonic_now_ns(); }
 
 Executive::~Executive() {
   stop();
+  join_abandoned();  // blocks until a stuck job returns: see stop() in the header
+  log_.close();
   if (stacks_ != nullptr) {
     ::munmap(stacks_, stacks_bytes_);
   }
@@ -73,12 +74,31 @@ SchedError Executive::add_log_task(const ExecutiveConfig& config) noexcept {
   for (const TaskInfo& t : table_.tasks()) {
     longest = std::max(longest, t.period_ns);
   }
-  TaskSpec spec;
-  spec.name = "audit-log";
-  spec.period_ns = longest;  // ties go to earlier tasks, so this one ranks last
-  spec.entry = &Executive::log_entry;
-  spec.context = this;
-  return table_.add(spec);
+  // Background class: its pwrite and fdatasync may block on the disk, which no
+  // real-time task may do; SCHED_OTHER keeps it below them all and off their CPU.
+  log_task_ = static_cast<std::uint32_t>(table_.size());
+  return table_.add({.name = "audit-log",
+                     .period_ns = longest,
+                     .entry = &Executive::log_entry,
+                     .context = this,
+                     .task_class = TaskClass::kBackground});
+}
+
+SchedError Executive::open_log(const ExecutiveConfig& config) noexcept {
+  bool ok = false;
+  if (config.audit_log_dir != nullptr) {
+    ok = log_.open_next(config.audit_log_dir, table_, audit_flags(), 0);
+  } else {
+    ok = log_.open(config.audit_log_path, table_, audit_flags(), 0);
+  }
+  if (!ok) {
+    std::fprintf(stderr, "terrastat executive: audit log %s: %s\n",
+                 config.audit_log_dir != nullptr ? config.audit_log_dir : config.audit_log_path,
+                 std::strerror(log_.last_errno()));
+    return SchedError::kAuditLog;
+  }
+  std::snprintf(log_path_.data(), log_path_.size(), "%s", log_.path());
+  return SchedError::kOk;
 }
 
 SchedError Executive::lock_memory(const ExecutiveConfig& config) noexcept {
@@ -122,22 +142,33 @@ SchedError Executive::create_thread(std::uint32_t task, const ExecutiveConfig& c
   Worker& w = workers_[task];
   w.self = this;
   w.task = task;
+  const int cpu = info.cpu >= 0 || info.realtime() ? info.cpu : background_cpu_;
+  // The new thread inherits the creator's signal mask: block everything around the
+  // creation, so the thread never runs a single instruction with a signal deliverable.
+  sigset_t all;
+  sigset_t old;
+  sigfillset(&all);
+  pthread_sigmask(SIG_SETMASK, &all, &old);
   for (int attempt = 0; attempt < 2; ++attempt) {
+    const bool fifo = info.realtime() && !fifo_refused_;
     pthread_attr_t attr;
     pthread_attr_init(&attr);
     pthread_attr_setstack(&attr, stack, stride_ - page);
     pthread_attr_setinheritsched(&attr, PTHREAD_EXPLICIT_SCHED);
-    const sched_param param{fifo_refused_ ? 0 : info.priority};
-    pthread_attr_setschedpolicy(&attr, fifo_refused_ ? SCHED_OTHER : SCHED_FIFO);
+    const sched_param param{fifo ? info.priority : 0};
+    pthread_attr_setschedpolicy(&attr, fifo ? SCHED_FIFO : SCHED_OTHER);
     pthread_attr_setschedparam(&attr, &param);
     cpu_set_t cpus;
-    if (info.cpu >= 0) {
+    if (cpu >= 0) {
       CPU_ZERO(&cpus);
-      CPU_SET(static_cast<unsigned>(info.cpu), &cpus);
+      CPU_SET(static_cast<unsigned>(cpu), &cpus);
       pthread_attr_setaffinity_np(&attr, sizeof(cpus), &cpus);
     }
     const int err = config.hooks.create_thread(&w.thread, &attr, &Executive::thread_main, &w);
     pthread_attr_destroy(&attr);
+    if (err == 0 || err != EPERM || !fifo) {
+      pthread_sigmask(SIG_SETMASK, &old, nullptr);
+    }
     if (err == 0) {
       w.created = true;
       return SchedError::kOk;
@@ -145,10 +176,11 @@ SchedError Executive::create_thread(std::uint32_t task, const ExecutiveConfig& c
     if (err != EPERM || fifo_refused_) {
       std::fprintf(stderr, "terrastat executive: creating task %s: %s\n", info.name.data(),
                    std::strerror(err));
-      return err == EINVAL && info.cpu >= 0 ? SchedError::kBadCpu : SchedError::kThreadCreate;
+      return err == EINVAL && cpu >= 0 ? SchedError::kBadCpu : SchedError::kThreadCreate;
     }
     rt_.fifo_errno = err;
     if (!config.allow_non_rt) {
+      pthread_sigmask(SIG_SETMASK, &old, nullptr);
       std::fprintf(stderr, "terrastat executive: SCHED_FIFO priority %d refused: %s\n",
                    info.priority, std::strerror(err));
       return SchedError::kRealtimeRefused;
@@ -156,6 +188,7 @@ SchedError Executive::create_thread(std::uint32_t task, const ExecutiveConfig& c
     warn_non_rt("SCHED_FIFO", err);
     fifo_refused_ = true;  // and retry this task, and create the rest, at SCHED_OTHER
   }
+  pthread_sigmask(SIG_SETMASK, &old, nullptr);
   return SchedError::kThreadCreate;
 }
 
@@ -163,11 +196,16 @@ SchedError Executive::init(const ExecutiveConfig& config) noexcept {
   if (state_.load() != kIdle || table_.frozen()) {
     return SchedError::kAlreadyStarted;
   }
-  log_enabled_ = config.audit_log_path != nullptr;
+  log_enabled_ = config.audit_log_dir != nullptr || config.audit_log_path != nullptr;
+  stop_timeout_ns_ = std::max<TimeNs>(config.stop_timeout_ns, 0);
+  audit_sync_period_ns_ = config.audit_sync_period_ns;
   SchedError e = log_enabled_ ? add_log_task(config) : SchedError::kOk;
   if (e == SchedError::kOk) {
     e = table_.freeze(config.top_priority);
   }
+  background_cpu_ = config.background_cpu == ExecutiveConfig::kAutoCpu
+                        ? pick_non_rt_cpu(table_.tasks())
+                        : std::max(config.background_cpu, -1);
   if (e == SchedError::kOk) {
     e = lock_memory(config);
   }
@@ -186,11 +224,8 @@ SchedError Executive::init(const ExecutiveConfig& config) noexcept {
   if (e == SchedError::kOk && !wait_parked()) {
     e = SchedError::kThreadCreate;
   }
-  if (e == SchedError::kOk && log_enabled_ &&
-      !log_.open(config.audit_log_path, table_, audit_flags(), 0)) {
-    std::fprintf(stderr, "terrastat executive: audit log %s: %s\n", config.audit_log_path,
-                 std::strerror(log_.last_errno()));
-    e = SchedError::kAuditLog;
+  if (e == SchedError::kOk && log_enabled_) {
+    e = open_log(config);
   }
   if (e != SchedError::kOk) {
     stop();
@@ -211,7 +246,7 @@ SchedError Executive::start(TimeNs epoch_ns) noexcept {
   log_.set_epoch(epoch_);  // a no-op without a log; a failure is counted in write_errors()
   // Release: the threads that acquire kRunning see epoch_.
   state_.store(kRunning, std::memory_order_release);
-  state_.notify_all();
+  wake_all(state_);
   return SchedError::kOk;
 }
 
@@ -230,7 +265,59 @@ bool Executive::wait_parked() noexcept {
   return true;
 }
 
-void Executive::join_all() noexcept {
+std::uint32_t Executive::abandoned_count() const noexcept {
+  std::uint32_t n = 0;
+  for (std::size_t i = 0; i < table_.size(); ++i) {
+    n += workers_[i].abandoned ? 1U : 0U;
+  }
+  return n;
+}
+
+TaskProgress Executive::progress(std::size_t task) const noexcept {
+  TaskProgress p;
+  p.next_release_ns = tasks_[task].next_release.load(std::memory_order_acquire);
+  p.job_start_ns = tasks_[task].job_start.load(std::memory_order_relaxed);
+  p.jobs = audits_[task].jobs();
+  p.deadline_misses = audits_[task].deadline_misses();
+  return p;
+}
+
+// Waits (1 ms naps: this is shutdown, not the periodic path) until every created thread
+// has said it is exiting or `give_up_ns` has passed, then joins the ones that said so
+// (their join returns at once) and marks the others abandoned.
+void Executive::join_all(TimeNs give_up_ns) noexcept {
+  for (;;) {
+    bool all = true;
+    for (std::size_t i = 0; i < table_.size(); ++i) {
+      all = all && (!workers_[i].created || tasks_[i].exited.load(std::memory_order_acquire));
+    }
+    if (all || now_ns() >= give_up_ns) {
+      break;
+    }
+    const timespec nap{0, 1'000'000};
+    nanosleep(&nap, nullptr);
+  }
+  for (std::size_t i = 0; i < table_.size(); ++i) {
+    Worker& w = workers_[i];
+    if (!w.created) {
+      continue;
+    }
+    if (tasks_[i].exited.load(std::memory_order_acquire)) {
+      pthread_join(w.thread, nullptr);
+      w.created = false;
+      continue;
+    }
+    w.abandoned = true;
+    const TimeNs since = tasks_[i].job_start.load(std::memory_order_relaxed);
+    std::fprintf(stderr,
+                 "terrastat executive: stop: task %s did not end within %.0f ms (job running "
+                 "for %.0f ms); its thread is left behind\n",
+                 table_[i].name.data(), static_cast<double>(stop_timeout_ns_) / 1e6,
+                 since != 0 ? static_cast<double>(now_ns() - since) / 1e6 : 0.0);
+  }
+}
+
+void Executive::join_abandoned() noexcept {
   for (std::size_t i = 0; i < table_.size(); ++i) {
     if (workers_[i].created) {
       pthread_join(workers_[i].thread, nullptr);
@@ -239,7 +326,17 @@ void Executive::join_all() noexcept {
   }
 }
 
+void Executive::write_final_snapshot() noexcept {
+  // The writer's buffer belongs to the audit-log task while its thread lives.
+  if (!log_.is_open() || workers_[log_task_].abandoned) {
+    return;
+  }
+  log_.write_snapshot(audits(), now_ns());
+  log_.sync();
+}
+
 void Executive::stop() noexcept {
+  const TimeNs give_up = now_ns() + stop_timeout_ns_;
   const int s = state_.exchange(kStopping, std::memory_order_acq_rel);
   if (s == kIdle || s == kStopping) {
     if (s == kIdle) {
@@ -247,65 +344,72 @@ void Executive::stop() noexcept {
     }
     return;
   }
-  state_.notify_all();
-  join_all();
-  if (log_.is_open()) {
-    log_.write_snapshot(audits(), now_ns());
-    log_.close();
-  }
+  wake_all(state_);  // cuts every release sleep short
+  join_all(give_up);
+  write_final_snapshot();
 }
 
 void* Executive::thread_main(void* arg) noexcept {
   auto* w = static_cast<Worker*>(arg);
-  w->self->run_task(w->task);
+  Executive& self = *w->self;
+  // The kernel keeps 15 bytes of a thread name; prctl on ourselves, no allocation.
+  std::array<char, 16> name{};
+  std::memcpy(name.data(), self.table_[w->task].name.data(), name.size() - 1);
+  pthread_setname_np(pthread_self(), name.data());
+  self.run_task(w->task);
+  // Release: everything the thread did happens before stop() sees it gone.
+  self.tasks_[w->task].exited.store(true, std::memory_order_release);
   return nullptr;
 }
 
 void Executive::log_entry(void* context, const JobContext& job) noexcept {
   auto* self = static_cast<Executive*>(context);
   self->log_.write_snapshot(self->audits(), job.release_ns);
+  if (job.release_ns - self->last_sync_ns_ >= self->audit_sync_period_ns_) {
+    self->log_.sync();  // may block on the disk: this task is SCHED_OTHER, never real-time
+    self->last_sync_ns_ = job.release_ns;
+  }
 }
 
-void Executive::sleep_until(std::uint32_t task, TimeNs t) noexcept {
-  const timespec ts = to_timespec(t);
-  int rc = 0;
-  // EINTR only comes with a signal; each one ends a pass, so this is bounded by them.
-  do {
-    rc = clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
-  } while (rc == EINTR);
-  if (rc != 0) {
-    sleep_errors_[task].store(sleep_errors_[task].load(std::memory_order_relaxed) + 1,
-                              std::memory_order_relaxed);
+// Returns false when the executive is stopping.
+bool Executive::sleep_until(std::uint32_t task, TimeNs t) noexcept {
+  const WaitResult r = wait_until(state_, kRunning, t);
+  if (r == WaitResult::kError) {
+    std::atomic<std::uint64_t>& n = tasks_[task].sleep_errors;
+    n.store(n.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
   }
+  return state_.load(std::memory_order_relaxed) == kRunning;
 }
 
 void Executive::run_task(std::uint32_t task) noexcept {
   parked_.fetch_add(1, std::memory_order_acq_rel);
   int s = state_.load(std::memory_order_acquire);
   while (s == kParked) {  // the parked phase is init, not the periodic path
-    state_.wait(kParked, std::memory_order_acquire);
+    wait_until(state_, kParked, now_ns() + kNsPerS);
     s = state_.load(std::memory_order_acquire);
   }
   if (s != kRunning) {
     return;
   }
   const TaskInfo& info = table_[task];
+  Published& pub = tasks_[task];
   TimeNs release = first_release(info, epoch_);
-  next_release_[task].store(release, std::memory_order_relaxed);
-  for (std::uint64_t job = 0; state_.load(std::memory_order_relaxed) == kRunning; ++job) {
-    sleep_until(task, release);
-    if (state_.load(std::memory_order_relaxed) != kRunning) {
-      break;
-    }
+  pub.next_release.store(release, std::memory_order_release);
+  if (task == log_task_) {
+    last_sync_ns_ = release;
+  }
+  for (std::uint64_t job = 0; sleep_until(task, release); ++job) {
     JobTimes t;
     t.release_ns = release;
     t.start_ns = now_ns();
+    pub.job_start.store(t.start_ns, std::memory_order_relaxed);
     const TimeNs cpu0 = read_clock(CLOCK_THREAD_CPUTIME_ID);
     info.entry(info.context, {task, job, release, release + info.deadline_ns});
     t.exec_ns = read_clock(CLOCK_THREAD_CPUTIME_ID) - cpu0;
     t.end_ns = now_ns();
     release = complete_job(info, audits_[task], t);
-    next_release_[task].store(release, std::memory_order_relaxed);
+    pub.next_release.store(release, std::memory_order_release);  // see progress()
+    pub.job_start.store(0, std::memory_order_relaxed);
   }
 }
 

@@ -26,6 +26,8 @@ std::string_view to_string(SchedError e) noexcept {
       return "task has no entry function";
     case SchedError::kBadCpu:
       return "CPU index out of range";
+    case SchedError::kBadClass:
+      return "unknown task class";
     case SchedError::kTooManyPriorities:
       return "too many tasks for the priority range";
     case SchedError::kMemoryLockRefused:

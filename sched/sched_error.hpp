@@ -17,6 +17,7 @@ enum class SchedError {
   kBadOffset,
   kNoEntry,
   kBadCpu,
+  kBadClass,
   kTooManyPriorities,  // the table does not fit below the top priority
   kMemoryLockRefused,  // mlockall failed and allow_non_rt was not given
   kRealtimeRefused,    // SCHED_FIFO refused and allow_non_rt was not given

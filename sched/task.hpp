@@ -28,8 +28,24 @@ using TaskEntry = void (*)(void* context, const JobContext& job) noexcept;
 // Modelled execution time of a job, for the virtual clock (deterministic replay).
 using CostModel = TimeNs (*)(void* context, const JobContext& job) noexcept;
 
+// Priority class. Classes are strictly ordered: every monitor task runs above every data
+// task (so the task that watches the others, and toggles the heartbeat, is never starved
+// by the ones it watches), and both run at SCHED_FIFO. Background tasks run at
+// SCHED_OTHER below all of them (non-real-time periodic work: the audit log's file
+// writes), and by default on a CPU no real-time task is pinned to, when there is one.
+enum class TaskClass : std::uint8_t {
+  kMonitor = 0,
+  kData = 1,
+  kBackground = 2,
+};
+
+std::string_view to_string(TaskClass c) noexcept;
+
+// Fill with designated initialisers: {.name = "map", .period_ns = ..., .entry = ...}.
 struct TaskSpec {
-  std::string_view name;   // copied; at most kTaskNameCapacity - 1 bytes
+  // Copied; at most kTaskNameCapacity - 1 bytes. The thread gets its first 15 bytes as
+  // its kernel name (pthread_setname_np; the kernel's limit), so keep them distinctive.
+  std::string_view name;
   TimeNs period_ns = 0;    // > 0
   TimeNs deadline_ns = 0;  // relative, 0 < D <= period; 0 means D = period
   TimeNs budget_ns = 0;    // execution-time budget, 0 < C <= D; 0 means budget = deadline
@@ -38,9 +54,10 @@ struct TaskSpec {
   void* context = nullptr;
   int cpu = -1;              // CPU to pin the thread to; -1 leaves it to the kernel
   CostModel cost = nullptr;  // virtual clock only; null: measure the entry's CPU time
+  TaskClass task_class = TaskClass::kData;
 };
 
-// A validated task with its rate-monotonic rank (0 = shortest period = highest priority).
+// A validated task with its rank (0 = highest priority; see task_table.hpp for the order).
 struct TaskInfo {
   std::array<char, kTaskNameCapacity> name{};
   TimeNs period_ns = 0;
@@ -51,10 +68,12 @@ struct TaskInfo {
   void* context = nullptr;
   CostModel cost = nullptr;
   int cpu = -1;
+  TaskClass task_class = TaskClass::kData;
   std::uint32_t rank = 0;
-  int priority = 0;  // SCHED_FIFO priority (higher runs first)
+  int priority = 0;  // SCHED_FIFO priority (higher runs first); 0 for background tasks
 
   [[nodiscard]] std::string_view name_view() const noexcept { return {name.data()}; }
+  [[nodiscard]] bool realtime() const noexcept { return task_class != TaskClass::kBackground; }
 };
 
 }  // namespace terrastat::sched

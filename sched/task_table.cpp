@@ -29,10 +29,26 @@ SchedError validate(const TaskSpec& s, TimeNs deadline, TimeNs budget) noexcept 
   if (s.cpu < -1 || s.cpu >= 1024) {  // CPU_SETSIZE
     return SchedError::kBadCpu;
   }
+  if (s.task_class != TaskClass::kMonitor && s.task_class != TaskClass::kData &&
+      s.task_class != TaskClass::kBackground) {
+    return SchedError::kBadClass;
+  }
   return SchedError::kOk;
 }
 
 }  // namespace
+
+std::string_view to_string(TaskClass c) noexcept {
+  switch (c) {
+    case TaskClass::kMonitor:
+      return "monitor";
+    case TaskClass::kData:
+      return "data";
+    case TaskClass::kBackground:
+      return "background";
+  }
+  return "unknown";
+}
 
 SchedError TaskTable::add(const TaskSpec& spec) noexcept {
   if (frozen_) {
@@ -62,6 +78,7 @@ SchedError TaskTable::add(const TaskSpec& spec) noexcept {
   t.context = spec.context;
   t.cost = spec.cost;
   t.cpu = spec.cpu;
+  t.task_class = spec.task_class;
   ++count_;
   return SchedError::kOk;
 }
@@ -73,7 +90,10 @@ SchedError TaskTable::freeze(int top_priority) noexcept {
   if (count_ == 0) {
     return SchedError::kTableEmpty;
   }
-  if (top_priority > 99 || top_priority - static_cast<int>(count_) + 1 < 1) {
+  const auto realtime = static_cast<int>(
+      std::count_if(tasks_.begin(), tasks_.begin() + static_cast<std::ptrdiff_t>(count_),
+                    [](const TaskInfo& t) { return t.realtime(); }));
+  if (top_priority > 99 || top_priority - realtime + 1 < 1) {
     return SchedError::kTooManyPriorities;
   }
   for (std::uint32_t i = 0; i < count_; ++i) {
@@ -84,14 +104,19 @@ SchedError TaskTable::freeze(int top_priority) noexcept {
                    [this](std::uint32_t a, std::uint32_t b) {
                      const TaskInfo& x = tasks_[a];
                      const TaskInfo& y = tasks_[b];
-                     if (x.period_ns != y.period_ns) {
-                       return x.period_ns < y.period_ns;
+                     if (x.task_class != y.task_class) {
+                       return x.task_class < y.task_class;
                      }
-                     return x.deadline_ns < y.deadline_ns;
+                     if (x.deadline_ns != y.deadline_ns) {
+                       return x.deadline_ns < y.deadline_ns;
+                     }
+                     return x.period_ns < y.period_ns;
                    });
   for (std::uint32_t r = 0; r < count_; ++r) {
-    tasks_[order_[r]].rank = r;
-    tasks_[order_[r]].priority = top_priority - static_cast<int>(r);
+    TaskInfo& t = tasks_[order_[r]];
+    t.rank = r;
+    // Ranks of real-time tasks come first, so r counts down from the top priority.
+    t.priority = t.realtime() ? top_priority - static_cast<int>(r) : 0;
   }
   frozen_ = true;
   return SchedError::kOk;

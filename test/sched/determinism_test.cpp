@@ -140,12 +140,23 @@ struct RunResult {
 RunResult run(const Recording& rec) {
   auto pipe = std::make_unique<Pipeline>(rec);
   TaskTable table;
-  TaskSpec lidar{"lidar", 10 * kNsPerMs,        0, 0, 0, &Pipeline::lidar, pipe.get(),
-                 -1,      &Pipeline::small_cost};
-  TaskSpec ins{"ins", 10 * kNsPerMs,        0, 0, 5 * kNsPerMs, &Pipeline::ins, pipe.get(),
-               -1,    &Pipeline::small_cost};
-  TaskSpec mapper{"mapper",          50 * kNsPerMs, 0,  20 * kNsPerMs,         0,
-                  &Pipeline::mapper, pipe.get(),    -1, &Pipeline::mapper_cost};
+  const TaskSpec lidar{.name = "lidar",
+                       .period_ns = 10 * kNsPerMs,
+                       .entry = &Pipeline::lidar,
+                       .context = pipe.get(),
+                       .cost = &Pipeline::small_cost};
+  const TaskSpec ins{.name = "ins",
+                     .period_ns = 10 * kNsPerMs,
+                     .offset_ns = 5 * kNsPerMs,
+                     .entry = &Pipeline::ins,
+                     .context = pipe.get(),
+                     .cost = &Pipeline::small_cost};
+  const TaskSpec mapper{.name = "mapper",
+                        .period_ns = 50 * kNsPerMs,
+                        .budget_ns = 20 * kNsPerMs,
+                        .entry = &Pipeline::mapper,
+                        .context = pipe.get(),
+                        .cost = &Pipeline::mapper_cost};
   REQUIRE(table.add(lidar) == SchedError::kOk);
   REQUIRE(table.add(ins) == SchedError::kOk);
   REQUIRE(table.add(mapper) == SchedError::kOk);

@@ -188,3 +188,29 @@ TEST_CASE("Virtual clock: without a cost model the entry's CPU time is measured"
   REQUIRE(c->max_exec_ns > 0);
   REQUIRE(c->max_response_ns == c->max_exec_ns);  // nothing else ran
 }
+
+// Deadline-monotonic order schedules what rate-monotonic order cannot (task_table_test.cpp
+// works the set): (C, T, D) = a (2, 5, 5), b (2, 10, 3) ms, both released at 0.
+// b runs 0-2 (response 2 <= 3), a runs 2-4 (response 4 <= 5), then a alone at 5, 10, ...
+// Over 100 ms no task misses; the worst responses are exactly 2 and 4 ms.
+TEST_CASE("Virtual clock: deadline-monotonic priorities meet D < T", "[sched][virtual]") {
+  std::array<Probe, 2> p{};
+  TaskTable table;
+  REQUIRE(table.add(spec("a", 5 * kNsPerMs, 2 * kNsPerMs, p[0])) == SchedError::kOk);
+  TaskSpec b = spec("b", 10 * kNsPerMs, 2 * kNsPerMs, p[1]);
+  b.deadline_ns = 3 * kNsPerMs;
+  REQUIRE(table.add(b) == SchedError::kOk);
+  REQUIRE(table.freeze() == SchedError::kOk);
+  auto ex = std::make_unique<VirtualExecutive>(table);
+  ex->run_until(100 * kNsPerMs);
+  auto ca = std::make_unique<TaskAuditCounts>();
+  auto cb = std::make_unique<TaskAuditCounts>();
+  ex->audit(0).snapshot(*ca);
+  ex->audit(1).snapshot(*cb);
+  REQUIRE(ca->deadline_misses == 0);
+  REQUIRE(cb->deadline_misses == 0);
+  REQUIRE(cb->max_response_ns == 2 * kNsPerMs);
+  REQUIRE(ca->max_response_ns == 4 * kNsPerMs);
+  REQUIRE(ca->jobs == 20);
+  REQUIRE(cb->jobs == 10);
+}

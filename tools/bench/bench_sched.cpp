@@ -10,6 +10,7 @@
 //
 // usage: bench_sched [--seconds S] [--period-us P] [--priority N] [--cpu C]
 //                    [--audit-log PATH] [--allow-non-rt]
+// The audit log at PATH is the bench's own scratch file: replaced every round.
 #include <time.h>
 #include <unistd.h>
 
@@ -94,10 +95,16 @@ Burn g_burn_a{2 * kNsPerMs};   // 10 ms period: 20 % of the CPU
 Burn g_burn_b{10 * kNsPerMs};  // 50 ms period: 20 %
 
 void add_burners(Executive& ex, int cpu) {
-  TaskSpec a{"burn-10ms", 10 * kNsPerMs, 0, 0, 0, &burn_entry, &g_burn_a, cpu, nullptr};
-  TaskSpec b{"burn-50ms", 50 * kNsPerMs, 0, 0, 0, &burn_entry, &g_burn_b, cpu, nullptr};
-  ex.add(a);
-  ex.add(b);
+  ex.add({.name = "burn-10ms",
+          .period_ns = 10 * kNsPerMs,
+          .entry = &burn_entry,
+          .context = &g_burn_a,
+          .cpu = cpu});
+  ex.add({.name = "burn-50ms",
+          .period_ns = 50 * kNsPerMs,
+          .entry = &burn_entry,
+          .context = &g_burn_b,
+          .cpu = cpu});
 }
 
 void sleep_s(int s) {
@@ -145,12 +152,17 @@ struct ExecResult {
 
 bool run_executive(const Options& o, int round_s, Samples& out, ExecResult& r) {
   auto ex = std::make_unique<Executive>();
-  TaskSpec probe{"probe", o.period_us * kNsPerUs, 0, 0, 0, &burn_entry, &g_probe, o.cpu, nullptr};
-  ex->add(probe);
+  ex->add({.name = "probe",
+           .period_ns = o.period_us * kNsPerUs,
+           .entry = &burn_entry,
+           .context = &g_probe,
+           .cpu = o.cpu});
   add_burners(*ex, o.cpu);
   ExecutiveConfig cfg;
   cfg.top_priority = o.priority;
   cfg.allow_non_rt = o.allow_non_rt;
+  // The executive never overwrites a log; this file is the bench's own, one per round.
+  std::remove(o.audit_log.c_str());
   cfg.audit_log_path = o.audit_log.c_str();
   if (const SchedError e = ex->init(cfg); e != SchedError::kOk) {
     std::fprintf(stderr, "bench_sched: init: %.*s\n", static_cast<int>(to_string(e).size()),
