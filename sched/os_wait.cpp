@@ -16,9 +16,10 @@ namespace {
 static_assert(sizeof(std::atomic<int>) == sizeof(int));
 static_assert(std::atomic<int>::is_always_lock_free);
 
-int* futex_word(const std::atomic<int>& word) noexcept {
-  // The kernel only compares and queues on the address; it never writes through it.
-  return const_cast<int*>(reinterpret_cast<const int*>(&word));
+// The kernel only compares and queues on the address (FUTEX_WAIT/WAKE never write it), so
+// a pointer to const is what syscall() passes on.
+const int* futex_word(const std::atomic<int>& word) noexcept {
+  return reinterpret_cast<const int*>(&word);
 }
 
 }  // namespace

@@ -9,3 +9,25 @@ set(SCHED_UNIT_TESTS
 terrastat_add_test(sched_tests SOURCES ${SCHED_UNIT_TESTS} LIBS terrastat_sched LABELS sched)
 terrastat_add_test(sched_rt_tests SOURCES executive_test.cpp executive_monitor_test.cpp LIBS terrastat_sched LABELS sched
                    TIMEOUT 120)
+
+# Every binary is linked with -z now and -z relro (toolchains/cmake/TerrastatLinking.cmake).
+# Checked on the executive's test binary and the CLI; the negative control is a probe
+# linked lazily without RELRO, which the same check must reject.
+find_program(TERRASTAT_READELF NAMES ${CMAKE_READELF} readelf)
+if(TERRASTAT_READELF)
+  add_executable(link_flags_lazy_probe link_flags_probe.cpp)
+  target_link_options(link_flags_lazy_probe PRIVATE LINKER:-z,lazy LINKER:-z,norelro)
+  set(_check ${CMAKE_CURRENT_SOURCE_DIR}/check_link_flags.cmake)
+  add_test(NAME link_flags_sched_rt_tests COMMAND ${CMAKE_COMMAND} -DREADELF=${TERRASTAT_READELF}
+           -DBINARY=$<TARGET_FILE:sched_rt_tests> -P ${_check})
+  add_test(NAME link_flags_negative_control COMMAND ${CMAKE_COMMAND}
+           -DREADELF=${TERRASTAT_READELF} -DBINARY=$<TARGET_FILE:link_flags_lazy_probe> -P ${_check})
+  set_tests_properties(link_flags_negative_control PROPERTIES WILL_FAIL TRUE)
+  set(_link_tests link_flags_sched_rt_tests link_flags_negative_control)
+  if(TARGET terrastat)
+    add_test(NAME link_flags_terrastat COMMAND ${CMAKE_COMMAND} -DREADELF=${TERRASTAT_READELF}
+             -DBINARY=$<TARGET_FILE:terrastat> -P ${_check})
+    list(APPEND _link_tests link_flags_terrastat)
+  endif()
+  set_tests_properties(${_link_tests} PROPERTIES LABELS link)
+endif()

@@ -12,3 +12,6 @@ function(terrastat_target target)
   target_link_libraries(${target} PRIVATE terrastat_warnings)
   target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR})
 endfunction()
+
+# Link flags every first-party binary gets (-z now, -z relro).
+include(TerrastatLinking)
