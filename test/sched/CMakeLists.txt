@@ -7,7 +7,8 @@ set(SCHED_UNIT_TESTS
   task_watch_test.cpp
   determinism_test.cpp)
 terrastat_add_test(sched_tests SOURCES ${SCHED_UNIT_TESTS} LIBS terrastat_sched LABELS sched)
-terrastat_add_test(sched_rt_tests SOURCES executive_test.cpp executive_monitor_test.cpp LIBS terrastat_sched LABELS sched
+terrastat_add_test(sched_rt_tests SOURCES executive_test.cpp executive_monitor_test.cpp
+                   worker_thread_test.cpp LIBS terrastat_sched LABELS sched
                    TIMEOUT 120)
 
 # Every binary is linked with -z now and -z relro (toolchains/cmake/TerrastatLinking.cmake).
