@@ -2,6 +2,7 @@
 
 #include <dirent.h>
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <charconv>
@@ -10,8 +11,6 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
-#include <fstream>
-#include <iterator>
 
 #include "core/common/crc.hpp"
 
@@ -50,6 +49,8 @@ AuditTaskRecord record_of(const TaskInfo& t) noexcept {
   r.priority = t.priority;
   r.rank = static_cast<std::int32_t>(t.rank);
   r.cpu = t.cpu;
+  r.task_class = static_cast<std::uint32_t>(t.task_class);
+  r.crc = crc32_iso(bytes_of(r));  // computed with crc = 0
   return r;
 }
 
@@ -75,6 +76,7 @@ bool AuditLogWriter::open(const char* path, const TaskTable& table, std::uint32_
   h.task_record_bytes = sizeof(AuditTaskRecord);
   h.slot_bytes = static_cast<std::uint32_t>(audit_slot_bytes(tasks_));
   h.epoch_ns = epoch_ns;
+  h.boot_index = boot_index_;
   h.crc = crc32_iso(bytes_of(h));
   header_ = h;
   bool ok = write_all(fd_, &h, sizeof(h), 0);
@@ -191,8 +193,11 @@ bool AuditLogWriter::open_next(const char* dir, const TaskTable& table, std::uin
   for (std::uint32_t k = highest + 1; k <= highest + 8 && k <= 999'999; ++k) {
     char name[32];
     std::snprintf(name, sizeof name, "/audit-%06u.tslog", k);
-    if (open((std::string(dir) + name).c_str(), table, flags, epoch_ns) || errno_ != EEXIST) {
-      return is_open();
+    boot_index_ = k;
+    const bool ok = open((std::string(dir) + name).c_str(), table, flags, epoch_ns);
+    boot_index_ = 0;
+    if (ok || errno_ != EEXIST) {
+      return ok;
     }
   }
   return false;
@@ -207,7 +212,8 @@ std::string check_header(const AuditFileHeader& h, std::size_t file_bytes) {
     return "not a terrastat audit log (bad magic)";
   }
   if (h.version != kAuditVersion) {
-    return "unsupported audit log version " + std::to_string(h.version);
+    return "unsupported audit log version " + std::to_string(h.version) + " (this build reads " +
+           std::to_string(kAuditVersion) + ")";
   }
   if (crc32_iso(bytes_of(copy)) != h.crc) {
     return "header CRC mismatch";
@@ -220,6 +226,25 @@ std::string check_header(const AuditFileHeader& h, std::size_t file_bytes) {
   }
   if (file_bytes < audit_slot_offset(h.task_count, 2)) {
     return "file truncated";
+  }
+  return {};
+}
+
+// A task record must pass its CRC (a flipped bit in a priority or a period would change
+// the analysis without a word) and then make sense as a validated task.
+std::string check_record(const AuditTaskRecord& r, std::uint32_t index) {
+  AuditTaskRecord copy = r;
+  copy.crc = 0;
+  const std::string which = "task record " + std::to_string(index);
+  if (crc32_iso(bytes_of(copy)) != r.crc) {
+    return which + " CRC mismatch (the log's task table is corrupt)";
+  }
+  if (std::memchr(r.name, '\0', sizeof(r.name)) == nullptr || r.name[0] == '\0' ||
+      r.period_ns <= 0 || r.deadline_ns <= 0 || r.deadline_ns > r.period_ns || r.budget_ns <= 0 ||
+      r.budget_ns > r.deadline_ns || r.offset_ns < 0 || r.offset_ns >= r.period_ns ||
+      r.task_class > static_cast<std::uint32_t>(TaskClass::kBackground) || r.rank < 0 ||
+      r.priority < 0 || r.priority > 99) {
+    return which + " holds values no task table can have";
   }
   return {};
 }
@@ -237,19 +262,56 @@ bool slot_valid(const std::byte* slot, std::uint32_t tasks, AuditSlotHeader& h) 
   return crc32_iso(copy) == h.crc;
 }
 
+// The whole file, read with POSIX calls so that nothing throws: a directory, a device or
+// a file larger than any log is refused by name before a byte is read.
+std::string read_file(const std::string& path, std::vector<std::byte>& raw) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    return "cannot open: " + std::string(std::strerror(errno));
+  }
+  struct stat st {};
+  std::string err;
+  if (::fstat(fd, &st) != 0) {
+    err = "cannot stat: " + std::string(std::strerror(errno));
+  } else if (S_ISDIR(st.st_mode)) {
+    err = "is a directory, not an audit log";
+  } else if (!S_ISREG(st.st_mode)) {
+    err = "not a regular file";
+  } else if (static_cast<std::uint64_t>(st.st_size) > kAuditLogMaxBytes) {
+    err = "too large for an audit log (" + std::to_string(st.st_size) + " bytes, at most " +
+          std::to_string(kAuditLogMaxBytes) + ")";
+  }
+  if (err.empty()) {
+    raw.resize(static_cast<std::size_t>(st.st_size));
+    std::size_t done = 0;
+    // Bounded: each pass reads at least one byte, or ends the loop.
+    while (done < raw.size()) {
+      const ssize_t n = ::read(fd, raw.data() + done, raw.size() - done);
+      if (n < 0 && errno == EINTR) {
+        continue;
+      }
+      if (n <= 0) {
+        err = n < 0 ? "read error: " + std::string(std::strerror(errno)) : "file shrank while read";
+        break;
+      }
+      done += static_cast<std::size_t>(n);
+    }
+  }
+  ::close(fd);
+  return err;
+}
+
 }  // namespace
 
 std::string read_audit_log(const std::string& path, AuditLog& out) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    return "cannot open " + path;
+  std::vector<std::byte> raw;
+  if (std::string e = read_file(path, raw); !e.empty()) {
+    return e;
   }
-  const std::vector<char> raw((std::istreambuf_iterator<char>(in)),
-                              std::istreambuf_iterator<char>());
   if (raw.size() < sizeof(AuditFileHeader)) {
     return "file too short for an audit log header";
   }
-  const auto* base = reinterpret_cast<const std::byte*>(raw.data());
+  const std::byte* base = raw.data();
   std::memcpy(&out.header, base, sizeof(AuditFileHeader));
   if (std::string e = check_header(out.header, raw.size()); !e.empty()) {
     return e;
@@ -257,8 +319,10 @@ std::string read_audit_log(const std::string& path, AuditLog& out) {
   const std::uint32_t n = out.header.task_count;
   out.tasks.resize(n);
   std::memcpy(out.tasks.data(), base + sizeof(AuditFileHeader), n * sizeof(AuditTaskRecord));
-  for (auto& t : out.tasks) {
-    t.name[kTaskNameCapacity - 1] = '\0';  // never trust a file's terminator
+  for (std::uint32_t i = 0; i < n; ++i) {
+    if (std::string e = check_record(out.tasks[i], i); !e.empty()) {
+      return e;
+    }
   }
   int best = -1;
   AuditSlotHeader best_h{};

@@ -56,6 +56,7 @@ class AuditLogWriter {
 
  private:
   std::string path_;
+  std::uint32_t boot_index_ = 0;  // set by open_next() for open()
   std::uint64_t syncs_ = 0;
   std::uint64_t sync_errors_ = 0;
   int fd_ = -1;
@@ -79,7 +80,9 @@ struct AuditLog {
 // The index of a per-boot log name ("audit-000042.tslog" -> 42), or 0 if `name` is not one.
 std::uint32_t audit_log_index(std::string_view name) noexcept;
 
-// Reads and validates `path`. Returns an empty string on success, else what is wrong.
+// Reads and validates `path`: a regular file of at most kAuditLogMaxBytes, header and
+// every task record passing their CRCs and range checks, the newest slot whose CRC holds.
+// Returns an empty string on success, else what is wrong. Never throws (beyond bad_alloc).
 std::string read_audit_log(const std::string& path, AuditLog& out);
 
 }  // namespace terrastat::sched

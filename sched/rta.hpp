@@ -9,7 +9,8 @@
 //     R_i = w_i + J_i,  starting from w_i^0 = C_i + B_i, until w stops changing.
 //   Task i is schedulable iff R_i <= D_i. The iteration is monotonic, so it stops as soon
 //   as R_i exceeds D_i (then R_i is only a lower bound and the verdict is "no").
-// Integer nanoseconds throughout, so textbook examples come out exact.
+// Integer nanoseconds throughout, so textbook examples come out exact; every sum and
+// product is overflow-checked (an overflow is "not schedulable", never a wrapped value).
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -31,6 +32,7 @@ struct RtaResult {
   TimeNs slack_ns = 0;     // D - R (negative when not schedulable)
   std::uint32_t iterations = 0;
   bool schedulable = false;
+  bool overflow = false;  // the sums left int64 range: not schedulable, response_ns meaningless
 };
 
 // n (2^(1/n) - 1).

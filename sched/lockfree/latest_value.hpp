@@ -17,6 +17,9 @@ namespace terrastat::sched {
 template <typename T>
 class LatestValue {
   static_assert(std::is_trivially_copyable_v<T>, "published by copy");
+  // Copied out on every latest(): keep it to a few cache lines (a Pose is 104 bytes). Large
+  // snapshots go through TripleBuffer directly, read in place through front().
+  static_assert(sizeof(T) <= 512, "use TripleBuffer<T> for large snapshots");
 
  public:
   struct Stamped {
@@ -32,8 +35,11 @@ class LatestValue {
     buffer_.publish();
   }
 
-  // Reader: the newest complete value (sequence 0 when none has been published).
-  [[nodiscard]] const Stamped& latest() noexcept {
+  // Reader: a copy of the newest complete value (sequence 0 when none has been
+  // published). By value, so it stays valid whatever the reader calls next: the front
+  // slot it is copied from is reused by the reader's next call, and a reference into it
+  // (what this returned before) silently changed under the caller.
+  [[nodiscard]] Stamped latest() noexcept {
     buffer_.update();
     return buffer_.front();
   }

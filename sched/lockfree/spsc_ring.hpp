@@ -68,10 +68,27 @@ class SpscRing {
     return refused_.value.load(std::memory_order_relaxed);
   }
 
-  // Approximate when called concurrently; exact when both sides are quiescent.
+  // Slots in use, in [0, N]. Any thread may call it: the producer, the consumer or a
+  // third one (a monitor). Exact when the other side is quiescent; while both run, a
+  // value the ring held at some moment during the call, or N when pushes and pops in
+  // between made the difference larger.
+  //
+  // Order matters: tail is read first (acquire), then head. The consumer only ever
+  // advances tail to a value it has read from head, so once we have acquired a tail
+  // value we also see a head at least that large (write-read coherence through the
+  // consumer's acquire of head), and head - tail cannot go negative. Reading head first,
+  // as this did before, let the consumer move tail past it in between: a third thread
+  // saw 2^64 - 64 in 4 of 4e8 calls.
   [[nodiscard]] std::size_t size() const noexcept {
-    return static_cast<std::size_t>(head_.value.load(std::memory_order_acquire) -
-                                    tail_.value.load(std::memory_order_acquire));
+    const std::uint64_t tail = tail_.value.load(std::memory_order_acquire);
+    const std::uint64_t head = head_.value.load(std::memory_order_acquire);
+    return ring_occupancy(tail, head);
+  }
+
+  // size()'s arithmetic, given a tail read before a head; exposed for its test.
+  static constexpr std::size_t ring_occupancy(std::uint64_t tail, std::uint64_t head) noexcept {
+    const std::uint64_t used = head >= tail ? head - tail : 0;  // cannot happen in this order
+    return static_cast<std::size_t>(used < N ? used : N);
   }
 
  private:

@@ -32,3 +32,16 @@ if(TERRASTAT_READELF)
   endif()
   set_tests_properties(${_link_tests} PROPERTIES LABELS link)
 endif()
+
+# terrastat audit end to end on logs written by the fixture tool (exit codes, messages,
+# path sanitising, atomic PNGs). Needs the CLI, so it is not in the `sched` label that the
+# TSan build runs with only the sched test binaries.
+if(TARGET terrastat)
+  add_executable(audit_cli_fixtures audit_cli_fixtures.cpp)
+  terrastat_target(audit_cli_fixtures)
+  target_link_libraries(audit_cli_fixtures PRIVATE terrastat_sched)
+  add_test(NAME audit_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/audit_cli_test.sh
+           $<TARGET_FILE:terrastat> $<TARGET_FILE:audit_cli_fixtures>
+           ${CMAKE_CURRENT_BINARY_DIR}/audit_cli_work)
+  set_tests_properties(audit_cli PROPERTIES LABELS "cli;audit" TIMEOUT 60)
+endif()

@@ -111,7 +111,7 @@ struct Pipeline {
   }
   static void mapper(void* c, const JobContext& job) noexcept {
     auto* p = static_cast<Pipeline*>(c);
-    const auto& latest = p->pose.latest();
+    const auto latest = p->pose.latest();  // a copy: valid whatever comes next
     p->map.scroll_to(latest.value.x, latest.value.y, nullptr);
     Packet pk;
     p->last_points = 0;

@@ -13,11 +13,13 @@
 
 #include <array>
 #include <atomic>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <set>
 #include <string>
 
+#include "sched/audit_log.hpp"
 #include "sched/cpu_placement.hpp"
 #include "sched/executive.hpp"
 #include "sched/task_watch.hpp"
@@ -270,4 +272,43 @@ TEST_CASE("Executive: stop() does not wait out long periods", "[sched][exec][mon
   REQUIRE(Executive::now_ns() - t0 < 50 * kNsPerMs);
   REQUIRE(ex->abandoned_count() == 0);
   REQUIRE(ex->audit(0).jobs() == 1);
+}
+
+// The audit log as the firmware uses it: one file per boot in a folder, synced by the
+// background audit-log task every audit_sync_period_ns, never by a real-time task.
+TEST_CASE("Executive: per-boot audit log, synced periodically off the real-time path",
+          "[sched][exec][audit]") {
+  const std::string dir = "/tmp/terrastat_boot_logs_" + std::to_string(getpid());
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  std::array<Seen, 2> seen{};
+  for (int boot = 1; boot <= 2; ++boot) {
+    auto ex = std::make_unique<Executive>();
+    REQUIRE(ex->add({.name = "t",
+                     .period_ns = 5 * kNsPerMs,
+                     .entry = &look,
+                     .context = &seen[static_cast<std::size_t>(boot - 1)]}) == SchedError::kOk);
+    ExecutiveConfig cfg;
+    cfg.allow_non_rt = true;
+    cfg.audit_log_dir = dir.c_str();
+    cfg.audit_period_ns = 20 * kNsPerMs;
+    cfg.audit_sync_period_ns = 50 * kNsPerMs;
+    REQUIRE(ex->init(cfg) == SchedError::kOk);
+    const std::string want = dir + "/audit-00000" + std::to_string(boot) + ".tslog";
+    REQUIRE(std::string(ex->audit_log_file()) == want);
+    const TaskInfo& log_task = ex->table()[ex->table().lowest()];
+    REQUIRE(log_task.name_view() == "audit-log");
+    REQUIRE(log_task.task_class == TaskClass::kBackground);
+    REQUIRE(ex->start() == SchedError::kOk);
+    sleep_ms(320);
+    ex->stop();
+    // Syncs at releases 50, 100, ... 300 ms after the first (about 6) and the final one.
+    REQUIRE(ex->audit_log().syncs() >= 4);
+    REQUIRE(ex->audit_log().sync_errors() == 0);
+    AuditLog parsed;
+    REQUIRE(read_audit_log(want, parsed).empty());
+    REQUIRE(parsed.header.boot_index == static_cast<std::uint32_t>(boot));
+    REQUIRE(parsed.counts[0].jobs > 0);
+  }
+  std::filesystem::remove_all(dir);
 }

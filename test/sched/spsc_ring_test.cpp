@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <thread>
@@ -96,4 +97,64 @@ TEST_CASE("SPSC ring under contention: no loss, no duplicate, no torn value", "[
   REQUIRE(expected == kItems);
   REQUIRE_FALSE(ring->pop(got));  // nothing extra
   REQUIRE(ring->refused() == producer_retries);
+}
+
+// size()'s arithmetic: head - tail with tail read first, never negative, clamped to N.
+TEST_CASE("SPSC ring: occupancy from a tail read before a head", "[sched][spsc]") {
+  using Ring = SpscRing<int, 64>;
+  REQUIRE(Ring::ring_occupancy(0, 0) == 0);
+  REQUIRE(Ring::ring_occupancy(10, 15) == 5);
+  REQUIRE(Ring::ring_occupancy(10, 74) == 64);
+  // Pushes and pops between the two reads can make head - tail exceed N: clamped.
+  REQUIRE(Ring::ring_occupancy(10, 200) == 64);
+  // The old order (head read first, then tail) could see head 36 and then tail 100:
+  // 36 - 100 in 64-bit unsigned is the 2^64 - 64 the review observed.
+  REQUIRE(std::uint64_t{36} - std::uint64_t{100} == ~std::uint64_t{0} - 63);
+  REQUIRE(Ring::ring_occupancy(100, 36) == 0);
+}
+
+// size() from the producer, the consumer and a third thread while both run: always in
+// [0, N]. (The old read order failed about once in 10^8 calls from a third thread, too
+// rarely for a test of this length to catch; the ordering argument in the header and the
+// arithmetic test above carry the proof, this checks nothing else broke.)
+TEST_CASE("SPSC ring: size() in range from any thread under contention", "[sched][spsc]") {
+  constexpr std::size_t kN = 64;
+  auto ring = std::make_unique<SpscRing<std::uint64_t, kN>>();
+  const std::uint64_t items = terrastat::test::kStressItems / 4;
+  std::atomic<bool> done{false};
+  std::atomic<std::uint64_t> out_of_range{0};
+  auto check = [&](std::size_t s) {
+    if (s > kN) {
+      out_of_range.fetch_add(1, std::memory_order_relaxed);
+    }
+  };
+  terrastat::test::TestThread observer([&] {
+    while (!done.load(std::memory_order_relaxed)) {
+      check(ring->size());
+    }
+  });
+  terrastat::test::TestThread producer([&] {
+    for (std::uint64_t i = 0; i < items;) {
+      if (ring->push(i)) {
+        ++i;
+      }
+      check(ring->size());
+    }
+  });
+  std::uint64_t next = 0;
+  std::uint64_t v = 0;
+  std::uint64_t misordered = 0;
+  while (next < items) {
+    if (ring->pop(v)) {
+      misordered += v == next ? 0U : 1U;
+      ++next;
+    }
+    check(ring->size());
+  }
+  REQUIRE(misordered == 0);
+  producer.join();
+  done.store(true);
+  observer.join();
+  REQUIRE(out_of_range.load() == 0);
+  REQUIRE(ring->size() == 0);
 }

@@ -127,7 +127,7 @@ TEST_CASE("LatestValue publishes whole poses with sequence numbers", "[sched][la
   std::uint64_t last = 0;
   std::uint64_t bad = 0;
   while (last < kPoses) {
-    const auto& got = pub->latest();
+    const auto got = pub->latest();
     if (got.sequence == 0) {
       continue;
     }
@@ -141,4 +141,24 @@ TEST_CASE("LatestValue publishes whole poses with sequence numbers", "[sched][la
   writer.join();
   REQUIRE(bad == 0);
   REQUIRE(last == kPoses);
+}
+
+// The review found latest() returning a reference into the reader's front slot, which the
+// reader's next call hands back to the writer. Now it returns a copy; the static_assert
+// is the check that fails against the old signature.
+TEST_CASE("LatestValue::latest() returns a value the next calls cannot change", "[sched][latest]") {
+  auto pub = std::make_unique<LatestValue<Pose>>();
+  static_assert(!std::is_reference_v<decltype(pub->latest())>);
+  Pose p;
+  p.x = 1.0;
+  pub->publish(p);
+  const auto first = pub->latest();
+  // Enough publish/read rounds to cycle every slot through the writer's hands.
+  for (int k = 2; k <= 6; ++k) {
+    p.x = k;
+    pub->publish(p);
+    REQUIRE(pub->latest().value.x == k);
+  }
+  REQUIRE(first.sequence == 1);
+  REQUIRE(first.value.x == 1.0);
 }

@@ -1,12 +1,25 @@
 // terrastat audit LOG: the timing audit of a run of the executive. Reads the binary audit
-// log (sched/audit_log_format.hpp), prints the per-task table, the Liu-Layland test and the
-// exact response-time analysis with the observed WCETs, and optionally writes histogram
-// PNGs. Exit status: 0 schedulable, 1 not schedulable (or misses observed), 2 usage/input.
+// log (sched/audit_log_format.hpp), prints the per-task table, the Liu-Layland test (or why
+// it does not apply) and the exact response-time analysis with the observed WCETs, the
+// verdict with every reason it fails, and optionally writes histogram PNGs.
+// Exit status (docs/cli.md): 0 the verdict passes; 1 it fails, or the log cannot be read,
+// or an output cannot be written; 2 bad usage (the option is named on stderr).
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <array>
+#include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <optional>
 #include <string>
+#include <system_error>
 
 #include "sched/audit_analysis.hpp"
 #include "sched/audit_log.hpp"
@@ -25,11 +38,18 @@ constexpr const char* kHelp =
     "  Timing audit of an executive run from its audit log:\n"
     "  per-task table (period, priority, observed WCET, execution-time p50/p99/p99.9,\n"
     "  max response, release jitter, misses, overruns, skipped releases, utilisation),\n"
-    "  the Liu-Layland bound test and an exact response-time analysis (Joseph-Pandya,\n"
-    "  observed WCETs, blocking B for all but the lowest task, release jitter = the top\n"
-    "  task's observed wake-up latency) with each task's worst-case response and slack.\n"
-    "  --png DIR  writes DIR/<task>.png: execution, response and jitter histograms.\n"
-    "  Exit 0 schedulable and no misses, 1 otherwise, 2 bad usage or unreadable log.\n";
+    "  the Liu-Layland bound test where it applies (D = T, no blocking, no jitter,\n"
+    "  rate-monotonic priorities; otherwise it says which condition fails) and an exact\n"
+    "  response-time analysis of the real-time tasks (Joseph-Pandya, observed WCETs,\n"
+    "  blocking B for all but the lowest, release jitter = the top task's observed\n"
+    "  wake-up latency) with each task's worst-case response and slack, then the verdict.\n"
+    "  The verdict fails on any deadline miss, budget overrun, clock anomaly, task that\n"
+    "  never ran, unschedulable task, response above its bound, or a degraded run.\n"
+    "  --blocking-us B  blocking term in microseconds, 0 <= B <= 3.6e9 (default 0).\n"
+    "  --png DIR  writes DIR/NN-<task>.png (NN = rank; task names reduced to [A-Za-z0-9_-]):\n"
+    "             execution, response and jitter histograms; each file written to a\n"
+    "             temporary name in DIR and renamed only when complete.\n"
+    "  Exit 0 the verdict passes, 1 it fails or the log/output is bad, 2 bad usage.\n";
 
 double us(TimeNs ns) { return static_cast<double>(ns) / 1e3; }
 
@@ -72,21 +92,33 @@ void print_table(const AuditAnalysis& a) {
 }
 
 void print_rta(const AuditAnalysis& a) {
-  std::printf("\nLiu-Layland: U = %.4f, bound n(2^(1/n)-1) = %.4f for n = %zu: %s\n", a.utilisation,
-              a.liu_layland_bound, a.rows.size(),
-              a.liu_layland_pass ? "schedulable (sufficient test)"
-                                 : "inconclusive (exact analysis below decides)");
+  if (a.liu_layland_applies) {
+    std::printf("\nLiu-Layland: U = %.4f, bound n(2^(1/n)-1) = %.4f for n = %zu: %s\n",
+                a.utilisation, a.liu_layland_bound, a.analysed,
+                a.liu_layland_pass ? "schedulable (sufficient test)"
+                                   : "inconclusive (exact analysis below decides)");
+  } else {
+    std::printf("\nLiu-Layland: U = %.4f; the test does not apply (%s): see the exact analysis\n",
+                a.utilisation, a.liu_layland_why_not.c_str());
+  }
   std::printf("\nResponse-time analysis (Joseph-Pandya, observed WCETs):\n");
   std::printf("%-16s %10s %10s %10s %12s %12s %12s %5s  %s\n", "task", "C[us]", "B[us]", "J[us]",
               "R[us]", "D[us]", "slack[us]", "iter", "verdict");
   for (const AuditTaskRow& r : a.rows) {
+    if (!r.analysed) {
+      std::printf("%-16s not analysed: background task (SCHED_OTHER)\n", r.name.c_str());
+      continue;
+    }
+    if (r.rta.overflow) {
+      std::printf("%-16s NOT schedulable (the sums overflow: inputs out of range)\n",
+                  r.name.c_str());
+      continue;
+    }
     std::printf("%-16s %10.1f %10.1f %10.1f %12.1f %12.1f %12.1f %5u  %s%s\n", r.name.c_str(),
                 us(r.rta_in.wcet_ns), us(r.rta_in.blocking_ns), us(r.rta_in.jitter_ns),
                 us(r.rta.response_ns), us(r.deadline_ns), us(r.rta.slack_ns), r.rta.iterations,
                 r.rta.schedulable ? "schedulable" : "NOT schedulable",
-                r.rta.schedulable && r.response_max_ns > r.rta.response_ns
-                    ? " (observed response above the bound: model violated)"
-                    : "");
+                r.model_violated ? " (observed response above the bound: model violated)" : "");
   }
 }
 
@@ -131,23 +163,135 @@ void draw_panel(terrastat::render::Image& img, int y0, int h, const HistogramCou
                                y0 + h - 10, right, ink);
 }
 
+// A file name from a task name read from the log: rank prefix (unique, since ranks are),
+// then the name with every byte outside [A-Za-z0-9_-] replaced by '_', so no name can
+// climb out of the folder ("../x"), hide itself (".x") or carry a separator.
+std::string png_name(std::size_t rank, const std::string& task) {
+  std::array<char, 16> prefix{};
+  std::snprintf(prefix.data(), prefix.size(), "%02zu-", rank);
+  std::string out = prefix.data();
+  for (const char c : task) {
+    const bool keep = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                      c == '_' || c == '-';
+    out += keep ? c : '_';
+  }
+  return out + ".png";
+}
+
+// A complete PNG ends with its IEND chunk; a write cut short by a full disk (whose error
+// the C library may only report at fclose) does not.
+bool png_complete(const std::string& path) {
+  static constexpr std::array<unsigned char, 12> kIend = {0,   0,   0,    0,    'I',  'E',
+                                                          'N', 'D', 0xAE, 0x42, 0x60, 0x82};
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    return false;
+  }
+  struct stat st {};
+  std::array<unsigned char, 12> tail{};
+  const bool ok = ::fstat(fd, &st) == 0 && st.st_size >= 12 &&
+                  ::pread(fd, tail.data(), tail.size(), st.st_size - 12) == 12 && tail == kIend &&
+                  ::fsync(fd) == 0;
+  ::close(fd);
+  return ok;
+}
+
+// Writes `img` as dir/name through a temporary in the same folder, renamed only when the
+// file is complete and synced: an existing file of that name is replaced whole or not at
+// all, and nothing partial is left behind.
+std::string write_png_atomic(const terrastat::render::Image& img, const std::string& dir,
+                             const std::string& name) {
+  const std::string path = dir + "/" + name;
+  const std::string tmp = dir + "/." + name + ".tmp." + std::to_string(::getpid());
+  std::string e = terrastat::render::write_png(img, tmp);
+  if (e.empty() && !png_complete(tmp)) {
+    e = "incomplete write (disk full?)";
+  }
+  if (e.empty() && std::rename(tmp.c_str(), path.c_str()) != 0) {
+    e = std::string("rename: ") + std::strerror(errno);
+  }
+  if (!e.empty()) {
+    std::remove(tmp.c_str());
+  }
+  return e;
+}
+
+// Temporaries a killed earlier run left for `name` (".NAME.tmp.PID" whose PID no longer
+// runs) are removed, so they do not pile up; a live run's are left alone.
+void remove_stale_temporaries(const std::string& dir, const std::string& name) {
+  const std::string prefix = "." + name + ".tmp.";
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string f = e.path().filename().string();
+    if (f.rfind(prefix, 0) != 0) {
+      continue;
+    }
+    int pid = 0;
+    const char* first = f.data() + prefix.size();
+    const char* last = f.data() + f.size();
+    const auto [ptr, err] = std::from_chars(first, last, pid);
+    if (err == std::errc() && ptr == last && pid > 0 && ::kill(pid, 0) != 0 && errno == ESRCH) {
+      std::filesystem::remove(e.path(), ec);
+    }
+  }
+}
+
+// Returns the exit status: 0, or 1 when the folder or a file cannot be written.
 int write_pngs(const AuditLog& log, const std::string& dir) {
-  std::filesystem::create_directories(dir);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir, ec)) {
+    std::fprintf(stderr, "terrastat audit: --png %s: cannot create the folder: %s\n", dir.c_str(),
+                 ec ? ec.message().c_str() : "not a directory");
+    return 1;
+  }
   for (std::size_t i = 0; i < log.tasks.size(); ++i) {
     constexpr int kPanel = 120;
     terrastat::render::Image img(480, 3 * kPanel, {255, 255, 255});
     draw_panel(img, 0, kPanel, log.counts[i].exec, {40, 90, 200});
     draw_panel(img, kPanel, kPanel, log.counts[i].response, {200, 90, 40});
     draw_panel(img, 2 * kPanel, kPanel, log.counts[i].jitter, {40, 160, 60});
-    const std::string path = dir + "/" + log.tasks[i].name + ".png";
-    if (const std::string e = terrastat::render::write_png(img, path); !e.empty()) {
-      std::fprintf(stderr, "terrastat audit: %s: %s\n", path.c_str(), e.c_str());
-      return 2;
+    const std::string name =
+        png_name(static_cast<std::size_t>(log.tasks[i].rank), std::string(log.tasks[i].name));
+    remove_stale_temporaries(dir, name);
+    if (const std::string e = write_png_atomic(img, dir, name); !e.empty()) {
+      std::fprintf(stderr, "terrastat audit: %s/%s: %s\n", dir.c_str(), name.c_str(), e.c_str());
+      return 1;
     }
-    std::printf("wrote %s (panels: execution, response, jitter; x in us, log counts)\n",
-                path.c_str());
+    std::printf("wrote %s/%s (panels: execution, response, jitter; x in us, log counts)\n",
+                dir.c_str(), name.c_str());
   }
   return 0;
+}
+
+// --blocking-us: a finite number of microseconds in [0, kMaxBlockingNs]; nullopt (and the
+// message printed) otherwise. Range-checked before the conversion to nanoseconds, which
+// overflowed for 1e308 and made every bound small.
+std::optional<TimeNs> parse_blocking(const std::optional<std::string>& v) {
+  if (!v) {
+    return TimeNs{0};
+  }
+  constexpr double kMaxUs = static_cast<double>(kMaxBlockingNs) / 1e3;
+  double x = 0.0;
+  const char* end = v->data() + v->size();
+  const auto [ptr, err] = std::from_chars(v->data(), end, x);
+  if (err != std::errc() || ptr != end || !std::isfinite(x) || x < 0.0 || x > kMaxUs) {
+    std::fprintf(stderr,
+                 "terrastat audit: --blocking-us expects microseconds in [0, %.1e], got '%s'\n",
+                 kMaxUs, v->c_str());
+    return std::nullopt;
+  }
+  return static_cast<TimeNs>(std::llround(x * 1e3));
+}
+
+void print_verdict(const AuditAnalysis& an) {
+  std::printf("\nverdict: %s; %llu deadline misses, %llu budget overruns observed\n",
+              an.pass() ? "PASS (schedulable, every deadline and budget met)" : "FAIL",
+              static_cast<unsigned long long>(an.misses),
+              static_cast<unsigned long long>(an.overruns));
+  for (const std::string& f : an.failures) {
+    std::printf("  - %s\n", f.c_str());
+  }
 }
 
 int run_audit(std::span<const std::string_view> args) {
@@ -156,36 +300,37 @@ int run_audit(std::span<const std::string_view> args) {
     std::fputs(kHelp, stdout);
     return 0;
   }
-  const double blocking_us = a.number_or("--blocking-us", 0.0);
-  if (!a.ok() || a.positional().size() != 1 || blocking_us < 0.0) {
+  if (!a.ok() || a.positional().size() != 1) {
     std::fprintf(stderr, "terrastat audit: %s\n%s",
-                 a.ok() ? "expected one LOG file and B >= 0" : a.error().c_str(), kHelp);
+                 a.ok() ? "expected exactly one LOG file" : a.error().c_str(), kHelp);
     return 2;
   }
+  const std::optional<TimeNs> blocking = parse_blocking(a.value("--blocking-us"));
+  if (!blocking) {
+    return 2;
+  }
+  const std::string& path = a.positional()[0];
   AuditLog log;
-  if (const std::string e = read_audit_log(a.positional()[0], log); !e.empty()) {
-    std::fprintf(stderr, "terrastat audit: %s: %s\n", a.positional()[0].c_str(), e.c_str());
-    return 2;
+  if (const std::string e = read_audit_log(path, log); !e.empty()) {
+    std::fprintf(stderr, "terrastat audit: %s: %s\n", path.c_str(), e.c_str());
+    return 1;
   }
-  const AuditAnalysis an = analyse_audit(log, static_cast<TimeNs>(blocking_us * 1e3));
+  const AuditAnalysis an = analyse_audit(log, *blocking);
   std::printf("audit log %s: version %u, %u tasks, snapshot %llu, %.3f s of releases\n",
-              a.positional()[0].c_str(), log.header.version, log.header.task_count,
+              path.c_str(), log.header.version, log.header.task_count,
               static_cast<unsigned long long>(log.sequence),
               static_cast<double>(an.elapsed_ns) * 1e-9);
+  if (log.header.boot_index != 0) {
+    std::printf("boot %u\n", log.header.boot_index);
+  }
   print_flags(log.header.flags);
   print_table(an);
   print_rta(an);
-  std::uint64_t misses = 0;
-  for (const AuditTaskRow& r : an.rows) {
-    misses += r.misses;
-  }
-  std::printf("\nverdict: %s; %llu deadline misses observed\n",
-              an.rta_pass ? "SCHEDULABLE" : "NOT SCHEDULABLE",
-              static_cast<unsigned long long>(misses));
+  print_verdict(an);
   if (const auto dir = a.value("--png"); dir && write_pngs(log, *dir) != 0) {
-    return 2;
+    return 1;
   }
-  return an.rta_pass && misses == 0 ? 0 : 1;
+  return an.pass() ? 0 : 1;
 }
 
 }  // namespace
