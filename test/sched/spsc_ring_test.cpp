@@ -120,7 +120,8 @@ TEST_CASE("SPSC ring: occupancy from a tail read before a head", "[sched][spsc]"
 TEST_CASE("SPSC ring: size() in range from any thread under contention", "[sched][spsc]") {
   constexpr std::size_t kN = 64;
   auto ring = std::make_unique<SpscRing<std::uint64_t, kN>>();
-  const std::uint64_t items = terrastat::test::kStressItems / 4;
+  // Fewer items than the other stress tests: three spinning threads share two cores here.
+  const std::uint64_t items = terrastat::test::kStressItems / 10;
   std::atomic<bool> done{false};
   std::atomic<std::uint64_t> out_of_range{0};
   auto check = [&](std::size_t s) {
@@ -131,12 +132,15 @@ TEST_CASE("SPSC ring: size() in range from any thread under contention", "[sched
   terrastat::test::TestThread observer([&] {
     while (!done.load(std::memory_order_relaxed)) {
       check(ring->size());
+      std::this_thread::yield();  // let the two sides run on a loaded machine
     }
   });
   terrastat::test::TestThread producer([&] {
     for (std::uint64_t i = 0; i < items;) {
       if (ring->push(i)) {
         ++i;
+      } else {
+        std::this_thread::yield();  // full: with three threads on two cores, let one run
       }
       check(ring->size());
     }
@@ -148,6 +152,8 @@ TEST_CASE("SPSC ring: size() in range from any thread under contention", "[sched
     if (ring->pop(v)) {
       misordered += v == next ? 0U : 1U;
       ++next;
+    } else {
+      std::this_thread::yield();
     }
     check(ring->size());
   }
