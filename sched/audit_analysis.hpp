@@ -20,8 +20,9 @@
 //
 // The verdict passes only when: every real-time task is schedulable by the RTA; no task
 // missed a deadline, overran its budget or had a clock anomaly; every task ran at least
-// one job; no observed response exceeded its RTA bound (the model held); the run was
-// SCHED_FIFO with memory locked (header flags).
+// one job; the run was SCHED_FIFO with memory locked (header flags). An observed
+// response above its RTA bound (the model did not hold) is a warning, not a failure:
+// the deadlines themselves are checked by the miss count.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -77,6 +78,7 @@ struct AuditAnalysis {
   std::uint64_t anomalies = 0;
   std::uint32_t never_ran = 0;
   std::vector<std::string> failures;  // every reason the verdict fails; empty: it passes
+  std::vector<std::string> warnings;  // what the verdict does not fail on but a reader must see
   [[nodiscard]] bool pass() const noexcept { return failures.empty(); }
 };
 

@@ -216,3 +216,16 @@ TEST_CASE("RTA: overflow is 'not schedulable', never a wrapped bound", "[sched][
   REQUIRE(a.rows[0].rta_in.blocking_ns == kMaxBlockingNs);
   REQUIRE_FALSE(a.rta_pass);
 }
+
+// An observed response above the RTA bound is a warning, not a failure: here "b" was seen
+// at 3.5 ms while its bound is R_b = 2 + 1 = 3 ms (both under D = 20 ms).
+TEST_CASE("A violated model is a warning with every deadline met", "[sched][audit]") {
+  AuditLog log = hand_log({{"a", 10, 10, 1000}, {"b", 20, 20, 2000}});
+  log.counts[1].max_response_ns = 3'500'000;
+  const AuditAnalysis a = analyse_audit(log, 0);
+  REQUIRE(a.rows[1].rta.response_ns == 3 * kNsPerMs);
+  REQUIRE(a.rows[1].model_violated);
+  REQUIRE(a.model_violations == 1);
+  REQUIRE(a.pass());
+  REQUIRE(a.warnings.size() == 1);
+}

@@ -44,7 +44,8 @@ constexpr const char* kHelp =
     "  blocking B for all but the lowest, release jitter = the top task's observed\n"
     "  wake-up latency) with each task's worst-case response and slack, then the verdict.\n"
     "  The verdict fails on any deadline miss, budget overrun, clock anomaly, task that\n"
-    "  never ran, unschedulable task, response above its bound, or a degraded run.\n"
+    "  never ran, unschedulable task or a degraded run; a response above its RTA bound\n"
+    "  is a warning (the model did not hold).\n"
     "  --blocking-us B  blocking term in microseconds, 0 <= B <= 3.6e9 (default 0).\n"
     "  --png DIR  writes DIR/NN-<task>.png (NN = rank; task names reduced to [A-Za-z0-9_-]):\n"
     "             execution, response and jitter histograms; each file written to a\n"
@@ -291,6 +292,9 @@ void print_verdict(const AuditAnalysis& an) {
               static_cast<unsigned long long>(an.overruns));
   for (const std::string& f : an.failures) {
     std::printf("  - %s\n", f.c_str());
+  }
+  for (const std::string& w : an.warnings) {
+    std::printf("  warning: %s\n", w.c_str());
   }
 }
 
