@@ -22,7 +22,14 @@ namespace terrastat {
 inline constexpr std::uint32_t kMapFormatVersion = 1;
 inline constexpr std::size_t kMapHeaderBytes = 64;
 
-enum class MapKind : std::uint32_t { kTerrain = 1, kTraversability = 2 };
+// Kinds 1 and 2 are grids (a whole dense map, or one tile of a tiled map: the same file);
+// 3 and 4 are the manifests of tiled checkpoints (core/terrain/tile_directory.hpp).
+enum class MapKind : std::uint32_t {
+  kTerrain = 1,
+  kTraversability = 2,
+  kTerrainManifest = 3,
+  kTraversabilityManifest = 4,
+};
 
 struct MapFileHeader {
   MapKind kind = MapKind::kTerrain;
@@ -121,7 +128,13 @@ GridLoad<Map> load_grid(ByteSource& source, MapKind kind, Decode decode) {
   return out;
 }
 
-// Global terrain map as a kTerrain file (32-byte records: sw, swd, swd2 f64; zref f32; n u32).
+// One terrain cell as a kTerrain record (32 bytes: sw, swd, swd2 f64; zref f32; n u32), and
+// back. decode refuses a record that would put NaN or a negative weight into a map.
+inline constexpr std::size_t kTerrainRecordBytes = 32;
+std::array<std::byte, kTerrainRecordBytes> encode_terrain_record(const CellStats& c) noexcept;
+bool decode_terrain_record(std::span<const std::byte> r, CellStats& c) noexcept;
+
+// Global terrain map as a kTerrain file (32-byte records as above).
 bool save_terrain_map(const GlobalTerrainMap& map, ByteSink& sink) noexcept;
 
 using TerrainMapLoad = GridLoad<GlobalTerrainMap>;

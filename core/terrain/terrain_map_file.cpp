@@ -5,11 +5,8 @@
 #include "core/terrain/map_file.hpp"
 
 namespace terrastat {
-namespace {
 
-constexpr std::size_t kTerrainRecordBytes = 32;
-
-std::array<std::byte, kTerrainRecordBytes> encode(const CellStats& c) noexcept {
+std::array<std::byte, kTerrainRecordBytes> encode_terrain_record(const CellStats& c) noexcept {
   std::array<std::byte, kTerrainRecordBytes> r{};
   le::put<double>(r, 0, c.sw);
   le::put<double>(r, 8, c.swd);
@@ -21,7 +18,7 @@ std::array<std::byte, kTerrainRecordBytes> encode(const CellStats& c) noexcept {
 
 // A record that passed the CRC can still be nonsense if it was written by a broken
 // producer; refuse cells that would put NaN or a negative weight into a map.
-bool decode(std::span<const std::byte> r, CellStats& c) noexcept {
+bool decode_terrain_record(std::span<const std::byte> r, CellStats& c) noexcept {
   c.sw = le::get<double>(r, 0);
   c.swd = le::get<double>(r, 8);
   c.swd2 = le::get<double>(r, 16);
@@ -34,14 +31,14 @@ bool decode(std::span<const std::byte> r, CellStats& c) noexcept {
          c.swd2 >= 0.0 && std::isfinite(c.zref);
 }
 
-}  // namespace
-
 bool save_terrain_map(const GlobalTerrainMap& map, ByteSink& sink) noexcept {
-  return save_grid<kTerrainRecordBytes>(sink, MapKind::kTerrain, map.grid(), map.cells(), encode);
+  return save_grid<kTerrainRecordBytes>(sink, MapKind::kTerrain, map.grid(), map.cells(),
+                                        encode_terrain_record);
 }
 
 TerrainMapLoad load_terrain_map(ByteSource& source) {
-  return load_grid<GlobalTerrainMap, kTerrainRecordBytes>(source, MapKind::kTerrain, decode);
+  return load_grid<GlobalTerrainMap, kTerrainRecordBytes>(source, MapKind::kTerrain,
+                                                          decode_terrain_record);
 }
 
 }  // namespace terrastat

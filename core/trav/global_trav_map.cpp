@@ -45,21 +45,11 @@ void GlobalTravMap::fuse(CellIndex cell, double tau, double variance) noexcept {
     ++dropped_outside_;
     return;
   }
-  if (!(tau >= 0.0 && tau <= 1.0) || !std::isfinite(variance)) {
+  if (!fusable_visit(tau, variance)) {
     ++dropped_invalid_;
     return;
   }
-  const double v = variance > min_variance_ ? variance : min_variance_;
-  GlobalTravCell& c = cells_[index(cell)];
-  if (c.visits == 0) {
-    c.tau = tau;
-    c.variance = v;
-  } else {
-    const double sum = c.variance + v;
-    c.tau = (v * c.tau + c.variance * tau) / sum;
-    c.variance = c.variance * v / sum;
-  }
-  c.visits += c.visits != UINT32_MAX ? 1U : 0U;
+  fuse_visit(cells_[index(cell)], tau, variance > min_variance_ ? variance : min_variance_);
   ++fused_;
 }
 

@@ -5,6 +5,9 @@
 //   τ' = (σ_v² τ_u + σ_u² τ_v) / (σ_u² + σ_v²),  σ'² = σ_u² σ_v² / (σ_u² + σ_v²),
 // and the fused variance is kept, or the next revisit could not be fused (the paper prints
 // only τ'). The variance of a visit is the step variance σ_Δz² its P(O) was computed with.
+#include <array>
+#include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -25,6 +28,25 @@ struct GlobalTravCell {
   std::uint32_t reserved = 0;
   [[nodiscard]] bool known() const noexcept { return visits != 0; }
 };
+
+// Fuses one visit (τ ∈ [0, 1], σ² already floored, both finite) into `c` (eq. above); the
+// dense and the tiled maps share it so that they fuse bit for bit alike.
+inline void fuse_visit(GlobalTravCell& c, double tau, double v) noexcept {
+  if (c.visits == 0) {
+    c.tau = tau;
+    c.variance = v;
+  } else {
+    const double sum = c.variance + v;
+    c.tau = (v * c.tau + c.variance * tau) / sum;
+    c.variance = c.variance * v / sum;
+  }
+  c.visits += c.visits != UINT32_MAX ? 1U : 0U;
+}
+
+// A visit the maps accept: τ a probability, σ² finite.
+inline bool fusable_visit(double tau, double variance) noexcept {
+  return tau >= 0.0 && tau <= 1.0 && std::isfinite(variance);
+}
 
 class GlobalTravMap final : public TravSink {
  public:
@@ -69,7 +91,12 @@ class GlobalTravMap final : public TravSink {
 };
 
 // Persistence in the map file family (core/terrain/map_file.hpp), kind kTraversability,
-// 24-byte records: tau f64, variance f64, visits u32, reserved u32.
+// 24-byte records: tau f64, variance f64, visits u32, reserved u32. decode refuses a record
+// that would put NaN or an impossible probability into a map.
+inline constexpr std::size_t kTravRecordBytes = 24;
+std::array<std::byte, kTravRecordBytes> encode_trav_record(const GlobalTravCell& c) noexcept;
+bool decode_trav_record(std::span<const std::byte> r, GlobalTravCell& c) noexcept;
+
 bool save_trav_map(const GlobalTravMap& map, ByteSink& sink) noexcept;
 
 using TravMapLoad = GridLoad<GlobalTravMap>;

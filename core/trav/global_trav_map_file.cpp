@@ -7,11 +7,8 @@
 #include "core/trav/global_trav_map.hpp"
 
 namespace terrastat {
-namespace {
 
-constexpr std::size_t kTravRecordBytes = 24;
-
-std::array<std::byte, kTravRecordBytes> encode(const GlobalTravCell& c) noexcept {
+std::array<std::byte, kTravRecordBytes> encode_trav_record(const GlobalTravCell& c) noexcept {
   std::array<std::byte, kTravRecordBytes> r{};
   le::put<double>(r, 0, c.tau);
   le::put<double>(r, 8, c.variance);
@@ -22,7 +19,7 @@ std::array<std::byte, kTravRecordBytes> encode(const GlobalTravCell& c) noexcept
 
 // A record that passed the CRC is still refused if it would put NaN or an impossible
 // probability into the map.
-bool decode(std::span<const std::byte> r, GlobalTravCell& c) noexcept {
+bool decode_trav_record(std::span<const std::byte> r, GlobalTravCell& c) noexcept {
   c.tau = le::get<double>(r, 0);
   c.variance = le::get<double>(r, 8);
   c.visits = le::get<std::uint32_t>(r, 16);
@@ -33,15 +30,14 @@ bool decode(std::span<const std::byte> r, GlobalTravCell& c) noexcept {
   return c.tau >= 0.0 && c.tau <= 1.0 && std::isfinite(c.variance) && c.variance > 0.0;
 }
 
-}  // namespace
-
 bool save_trav_map(const GlobalTravMap& map, ByteSink& sink) noexcept {
   return save_grid<kTravRecordBytes>(sink, MapKind::kTraversability, map.grid(), map.cells(),
-                                     encode);
+                                     encode_trav_record);
 }
 
 TravMapLoad load_trav_map(ByteSource& source) {
-  return load_grid<GlobalTravMap, kTravRecordBytes>(source, MapKind::kTraversability, decode);
+  return load_grid<GlobalTravMap, kTravRecordBytes>(source, MapKind::kTraversability,
+                                                    decode_trav_record);
 }
 
 }  // namespace terrastat

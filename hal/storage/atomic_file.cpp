@@ -3,8 +3,8 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
-#include <cstdio>
 #include <cstring>
 
 namespace terrastat::hal {
@@ -20,43 +20,54 @@ std::string folder_of(const std::string& path) {
 
 }  // namespace
 
-AtomicFileSink::AtomicFileSink(std::string path)
+AtomicFileSink::AtomicFileSink(std::string path, FileOps& ops, std::size_t buffer_bytes)
     : path_(std::move(path)),
       tmp_path_(path_ + ".tmp." + std::to_string(::getpid())),
-      fd_(::open(tmp_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644)) {
+      ops_(ops),
+      buffer_(std::make_unique<std::byte[]>(std::max<std::size_t>(buffer_bytes, 1))),
+      capacity_(std::max<std::size_t>(buffer_bytes, 1)),
+      fd_(ops_.open(tmp_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644)) {
   if (fd_ < 0) {
-    fail("cannot create temporary file");
+    fail("cannot create temporary file", errno);
   }
 }
 
 AtomicFileSink::~AtomicFileSink() {
   if (fd_ >= 0) {
-    ::close(fd_);
-    ::unlink(tmp_path_.c_str());
+    ops_.close(fd_);
+    ops_.unlink(tmp_path_.c_str());
   }
 }
 
-bool AtomicFileSink::fail(const char* what) noexcept {
+bool AtomicFileSink::fail(const char* what, int err) noexcept {
   if (error_.empty()) {
-    error_ = std::string(what) + " (" + tmp_path_ + "): " + std::strerror(errno);
+    error_ = std::string(what) + " (" + tmp_path_ + "): " + std::strerror(err);
   }
   return false;
 }
 
+bool AtomicFileSink::flush() noexcept {
+  if (used_ == 0) {
+    return true;
+  }
+  ++write_calls_;  // write_all retries short writes; one call is the usual case
+  const int err = write_all(ops_, fd_, buffer_.get(), used_);
+  used_ = 0;
+  return err == 0 || fail("write failed", err);
+}
+
 bool AtomicFileSink::write(std::span<const std::byte> data) noexcept {
-  if (fd_ < 0) {
+  if (fd_ < 0 || !error_.empty()) {
     return false;
   }
-  std::size_t done = 0;
-  while (done < data.size()) {
-    const ssize_t n = ::write(fd_, data.data() + done, data.size() - done);
-    if (n < 0 && errno == EINTR) {
-      continue;
+  while (!data.empty()) {
+    const std::size_t n = std::min(data.size(), capacity_ - used_);
+    std::memcpy(buffer_.get() + used_, data.data(), n);
+    used_ += n;
+    data = data.subspan(n);
+    if (used_ == capacity_ && !flush()) {
+      return false;
     }
-    if (n <= 0) {
-      return fail("write failed");
-    }
-    done += static_cast<std::size_t>(n);
   }
   return true;
 }
@@ -65,21 +76,31 @@ bool AtomicFileSink::commit() noexcept {
   if (fd_ < 0 || !error_.empty()) {
     return false;
   }
-  const bool synced = ::fsync(fd_) == 0;
-  const bool closed = ::close(fd_) == 0;
+  bool ok = flush();
+  const bool synced = ok && ops_.fsync(fd_) == 0;
+  if (ok && !synced) {
+    ok = fail("cannot fsync", errno);
+  }
+  const bool closed = ops_.close(fd_) == 0;
   fd_ = -1;
-  if (!synced || !closed || std::rename(tmp_path_.c_str(), path_.c_str()) != 0) {
-    fail("cannot commit file");
-    ::unlink(tmp_path_.c_str());
+  if (ok && !closed) {
+    ok = fail("cannot close", errno);
+  }
+  if (ok && ops_.rename(tmp_path_.c_str(), path_.c_str()) != 0) {
+    ok = fail("cannot commit file", errno);
+  }
+  if (!ok) {
+    ops_.unlink(tmp_path_.c_str());
     return false;
   }
   // The rename is durable only once the folder's entry is on disk too.
   const int dir = ::open(folder_of(path_).c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  const bool dir_synced = dir >= 0 && ops_.fsync(dir) == 0;
+  const int dir_err = errno;
   if (dir >= 0) {
-    ::fsync(dir);
     ::close(dir);
   }
-  return true;
+  return dir_synced || fail("cannot sync the folder", dir_err);
 }
 
 }  // namespace terrastat::hal
