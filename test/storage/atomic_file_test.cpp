@@ -1,8 +1,10 @@
 // Atomic map files on a real file system: commit replaces the whole file, an abandoned
-// write leaves the old file and no temporary behind, and load refuses a damaged file.
+// write leaves the old file and no temporary behind, and load refuses a damaged file;
+// writes are buffered; a full disk or a kill mid-save never harms the destination.
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
+#include <cerrno>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -10,6 +12,7 @@
 #include "core/terrain/map_file.hpp"
 #include "hal/storage/atomic_file.hpp"
 #include "hal/storage/file_source.hpp"
+#include "test/storage/faulty_file_ops.hpp"
 
 namespace fs = std::filesystem;
 
@@ -104,4 +107,81 @@ TEST_CASE("a sink in a folder that does not exist reports it", "[storage]") {
   CHECK_FALSE(sink.is_open());
   CHECK_FALSE(sink.commit());
   CHECK(sink.error().find("cannot create") != std::string::npos);
+}
+
+TEST_CASE("the sink writes in buffer-sized calls, not one per record", "[storage]") {
+  const fs::path dir = scratch();
+  const std::string path = (dir / "big.tstat").string();
+  terrastat::GlobalMapConfig c;
+  c.extent_x_m = c.extent_y_m = 100.0;
+  c.resolution_m = 0.25;  // 400 × 400 cells: 5.1 MB of records
+  const terrastat::GlobalTerrainMap m(c);
+  terrastat::hal::AtomicFileSink sink(path);
+  REQUIRE(terrastat::save_terrain_map(m, sink));
+  REQUIRE(sink.commit());
+  const auto bytes = fs::file_size(path);
+  CHECK(bytes == terrastat::kMapHeaderBytes + 32 * 160000 + 4);
+  // One call per MiB (rounded up); the unbuffered writer made one per record (160 002).
+  CHECK(sink.write_calls() == (bytes + (1U << 20U) - 1) >> 20U);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a full disk fails the save, keeps the old file and leaves no temporary", "[storage]") {
+  const fs::path dir = scratch();
+  const std::string path = (dir / "map.tstat").string();
+  {
+    terrastat::hal::AtomicFileSink sink(path);
+    REQUIRE(terrastat::save_terrain_map(small_map(1.0), sink));
+    REQUIRE(sink.commit());
+  }
+  terrastat::test::FaultyFileOps ops;
+  ops.write_errno = ENOSPC;
+  {
+    terrastat::hal::AtomicFileSink sink(path, ops, 64);  // small buffer: fails mid-save
+    CHECK_FALSE(terrastat::save_terrain_map(small_map(7.0), sink));
+    CHECK_FALSE(sink.commit());
+    CHECK(sink.error().find("No space left") != std::string::npos);
+  }
+  CHECK(entries(dir) == 1);
+  terrastat::hal::FileSource src(path);
+  const auto loaded = terrastat::load_terrain_map(src);
+  REQUIRE(loaded.map != nullptr);
+  CHECK(loaded.map->cells()[5].mean() == 1.0);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a kill at any call of a save leaves the old file or the new one, whole", "[storage]") {
+  const fs::path dir = scratch();
+  const std::string path = (dir / "map.tstat").string();
+  bool saw_new = false;
+  for (std::uint64_t n = 0; n < 40 && !saw_new; ++n) {
+    {
+      terrastat::hal::AtomicFileSink sink(path);
+      REQUIRE(terrastat::save_terrain_map(small_map(1.0), sink));
+      REQUIRE(sink.commit());
+    }
+    terrastat::test::FaultyFileOps ops;
+    ops.die_after = n;
+    {
+      terrastat::hal::AtomicFileSink sink(path, ops, 128);
+      (void)terrastat::save_terrain_map(small_map(7.0), sink);
+      (void)sink.commit();
+    }
+    // A killed run may leave its temporary (the next FileTileStore::open removes it); the
+    // destination is never partial.
+    terrastat::hal::FileSource src(path);
+    const auto loaded = terrastat::load_terrain_map(src);
+    INFO("killed after call " << n);
+    REQUIRE(loaded.map != nullptr);
+    const double mean = loaded.map->cells()[5].mean();
+    REQUIRE((mean == 1.0 || mean == 7.0));
+    saw_new = mean == 7.0;
+    for (const auto& e : fs::directory_iterator(dir)) {
+      if (e.path() != fs::path(path)) {
+        fs::remove(e.path());
+      }
+    }
+  }
+  CHECK(saw_new);
+  fs::remove_all(dir);
 }
