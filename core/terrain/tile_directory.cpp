@@ -5,7 +5,6 @@
 #include <bit>
 #include <cstring>
 #include <sstream>
-#include <utility>
 
 #include "core/common/le_bytes.hpp"
 #include "core/terrain/map_file_buffers.hpp"
@@ -78,21 +77,24 @@ std::size_t TileDirectory::probe_start(TileKey key) const noexcept {
   return static_cast<std::size_t>((packed * 0x9E3779B97F4A7C15ULL) >> 20U) & (table_.size() - 1);
 }
 
-const TileEntry* TileDirectory::find(TileKey key) const noexcept {
+std::int32_t TileDirectory::index_of(TileKey key) const noexcept {
   // The table is at most half full, so a probe ends at an empty slot within a few steps.
   for (std::size_t i = probe_start(key);; i = (i + 1) & (table_.size() - 1)) {
     const std::int32_t e = table_[i];
-    if (e < 0) {
-      return nullptr;
-    }
-    if (entries_[static_cast<std::size_t>(e)].key == key) {
-      return &entries_[static_cast<std::size_t>(e)];
+    if (e < 0 || entries_[static_cast<std::size_t>(e)].key == key) {
+      return e;
     }
   }
 }
 
+const TileEntry* TileDirectory::find(TileKey key) const noexcept {
+  const std::int32_t e = index_of(key);
+  return e < 0 ? nullptr : &entries_[static_cast<std::size_t>(e)];
+}
+
 TileEntry* TileDirectory::find(TileKey key) noexcept {
-  return const_cast<TileEntry*>(std::as_const(*this).find(key));
+  const std::int32_t e = index_of(key);
+  return e < 0 ? nullptr : &entries_[static_cast<std::size_t>(e)];
 }
 
 void TileDirectory::clear() noexcept {

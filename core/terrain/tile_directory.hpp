@@ -53,6 +53,7 @@ class TileDirectory {
 
  private:
   [[nodiscard]] std::size_t probe_start(TileKey key) const noexcept;
+  [[nodiscard]] std::int32_t index_of(TileKey key) const noexcept;  // -1: absent
   std::vector<TileEntry> entries_;
   std::vector<std::int32_t> table_;  // entry index or -1; power-of-two size ≥ 2 × capacity
   std::size_t count_ = 0;
