@@ -7,6 +7,8 @@
 #include <sstream>
 #include <string_view>
 
+#include "config/global_map_config_toml.hpp"
+
 namespace terrastat::config {
 namespace {
 
@@ -174,8 +176,8 @@ const char* check_all(const Config& c) {
 
 LoadResult from_table(const toml::table& root) {
   LoadResult out;
-  const std::set<std::string_view> sections = {"terrain_map", "weights", "global_map",
-                                               "traversability", "rollover"};
+  const std::set<std::string_view> sections = {"terrain_map",    "weights",  "global_map",
+                                               "traversability", "rollover", "global_tiles"};
   for (const auto& [k, v] : root) {
     if (sections.count(k.str()) == 0) {
       out.error = "unknown section [" + std::string(k.str()) + "]";
@@ -188,10 +190,15 @@ LoadResult from_table(const toml::table& root) {
   read_trav(root, out.config.trav, out.error);
   read_rollover(root, out.config.rollover, out.error);
   if (out.error.empty()) {
+    out.error = read_global_tiles(root, out.config.global_tiles);
+  }
+  if (out.error.empty()) {
     if (const char* why = check_all(out.config)) {
       out.error = why;
     } else if (out.config.global.resolution_m != out.config.terrain.resolution_m) {
       out.error = "global_map.resolution_m must equal terrain_map.resolution_m";
+    } else {
+      out.error = resolve_global_tiles(out.config.global_tiles, out.config.terrain);
     }
   }
   return out;

@@ -4,6 +4,7 @@
 // whole configuration is refused (the executive then does not start).
 #include <string>
 
+#include "config/global_map_config.hpp"
 #include "core/terrain/global_terrain_map.hpp"
 #include "core/terrain/terrain_map.hpp"
 #include "core/trav/rollover.hpp"
@@ -14,6 +15,7 @@ namespace terrastat::config {
 struct Config {
   TerrainMapConfig terrain;
   GlobalMapConfig global;
+  GlobalTilesConfig global_tiles;  // the tiled global maps ([global_tiles])
   TravConfig trav;
   RolloverConfig rollover;
 };
