@@ -289,3 +289,36 @@ TEST_CASE("tiled map: a dense window equals the reference; an oversized one is r
   CHECK(tiled.to_dense(huge, 64, err) == nullptr);
   CHECK(err.find("needs") != std::string::npos);
 }
+
+TEST_CASE("tiled map: a 10 km drive keeps every cell with a pool of four tiles", "[tiled]") {
+  // Coarse cells (2 m) so the test stays fast: a 10 km straight drive with a 20 m swath is
+  // 50 000 cells over 625 tiles of 16 m, through a pool of four. The fixed 400 m window it
+  // replaces keeps only the cells within 200 m of the start.
+  TiledMapConfig c;
+  c.resolution_m = 2.0;
+  c.tile_cells = 8;
+  c.pool_tiles = 4;
+  c.max_tiles = 4096;
+  c.memory_budget_mib = 4;
+  MemoryTileStore store;
+  TiledTerrainMap tiled(c, &store);
+  terrastat::GlobalMapConfig window;
+  window.resolution_m = 2.0;  // today's 400 m × 400 m, centred on the start
+  terrastat::GlobalTerrainMap fixed(window);
+  long double given = 0;
+  for (std::int32_t x = 0; x < 5000; ++x) {
+    for (std::int32_t y = -5; y < 5; ++y) {
+      CellStats s;
+      s.add(0.01 * x, 1.0 + x % 3);
+      given += s.sw;
+      tiled.absorb(CellIndex{x, y}, s);
+      fixed.absorb(CellIndex{x, y}, s);
+    }
+  }
+  CHECK(tiled.counters().dropped_total() == 0);
+  CHECK(tiled.resident_tiles() <= 4);
+  CHECK(tiled.known_tiles() == 625 * 2);  // y from -5 to 4 spans tiles -1 and 0
+  CHECK(std::fabs(static_cast<double>((total_weight(tiled) - given) / given)) <= 1e-12);
+  CHECK(tiled.find(CellIndex{4999, 4})->n == 1);
+  CHECK(fixed.dropped_outside() == 49000);  // all but the first 100 columns
+}
