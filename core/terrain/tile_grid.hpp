@@ -20,8 +20,9 @@
 // Thread role: one thread, the global-map worker (SCHED_OTHER). With a store attached any
 // call except the const lookups may block on file I/O; never call it from a real-time task
 // (the map task hands cells over through a ring). Allocation: everything at construction;
-// absorbing, evicting, reloading and checkpointing allocate nothing (error texts of a failed
-// reload, resume() and open_fresh() excepted). No exceptions after construction.
+// absorbing, evicting, reloading and checkpointing allocate nothing (tested), except the
+// error text of a reload that fails, the folder listing of the prune that follows a failed
+// manifest write, and resume()/open_fresh() at start-up. No exceptions after construction.
 #include <array>
 #include <cstddef>
 #include <cstdint>

@@ -28,8 +28,9 @@ terrastat::TerrainMapConfig small_local() {
   return c;
 }
 
-// 8-cell tiles of 0.25 m (2 m), six in RAM: a drive of tens of metres evicts constantly.
-TiledMapConfig small_tiles(std::uint32_t pool = 6) {
+// 8-cell tiles of 0.25 m (2 m), twelve in RAM (the local window spans twenty): a drive of
+// tens of metres evicts constantly.
+TiledMapConfig small_tiles(std::uint32_t pool = 12) {
   TiledMapConfig c;
   c.resolution_m = 0.25;
   c.tile_cells = 8;
@@ -68,21 +69,26 @@ Drive drive(terrastat::TerrainMap& local, terrastat::CellSink& sink, int steps, 
   return d;
 }
 
-// Cells of `m` that differ in any bit from the reference, plus non-empty cells of `m`
-// the reference does not have.
+// Cells of `m` that differ in any bit from the reference, non-empty cells the reference
+// does not have, and reference cells `m` does not have. Tile by tile, so each stored tile
+// is read back once.
 std::size_t mismatches(TiledTerrainMap& m, const ReferenceTerrain& ref) {
-  std::size_t bad = 0;
-  for (const auto& [xy, want] : ref.cells) {
-    const CellStats* got = m.find(CellIndex{xy.first, xy.second});
-    bad += got == nullptr || !terrastat::test::same_bits(*got, want) ? 1U : 0U;
-  }
-  std::size_t non_empty = 0;
-  m.visit_tiles([&](terrastat::TileKey, std::span<const CellStats> cells) {
-    for (const CellStats& c : cells) {
-      non_empty += c.empty() ? 0U : 1U;
+  std::size_t bad = 0, matched = 0;
+  const std::int32_t n = m.config().tile_cells;
+  m.visit_tiles([&](terrastat::TileKey k, std::span<const CellStats> cells) {
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      const std::int32_t x = k.tx * n + static_cast<std::int32_t>(i) % n;
+      const std::int32_t y = k.ty * n + static_cast<std::int32_t>(i) / n;
+      const auto it = ref.cells.find({x, y});
+      if (it == ref.cells.end()) {
+        bad += cells[i].empty() ? 0U : 1U;
+      } else {
+        ++matched;
+        bad += terrastat::test::same_bits(cells[i], it->second) ? 0U : 1U;
+      }
     }
   });
-  return bad + (non_empty > ref.cells.size() ? non_empty - ref.cells.size() : 0U);
+  return bad + (ref.cells.size() - matched);
 }
 
 long double total_weight(TiledTerrainMap& m) {
@@ -106,10 +112,11 @@ TEST_CASE("tiled map: a long drive with evictions keeps every cell bit for bit",
   terrastat::TerrainMap local(small_local());
   const Drive d = drive(local, ref, 1500, 77);
   // The drive must really exercise eviction and reload, or the test proves nothing.
+  INFO("evictions " << tiled.counters().evictions << ", reads " << tiled.counters().tile_reads);
   CHECK(tiled.counters().evictions > 200);
   CHECK(tiled.counters().tile_reads > 100);
   CHECK(tiled.known_tiles() > 30);
-  CHECK(tiled.resident_tiles() <= 6);
+  CHECK(tiled.resident_tiles() <= 12);
   for (std::size_t i = 0; i < terrastat::kTileDropCauses; ++i) {
     INFO(terrastat::to_string(static_cast<TileDrop>(i)));
     CHECK(tiled.counters().dropped[i] == 0);

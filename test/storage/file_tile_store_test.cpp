@@ -84,20 +84,24 @@ terrastat::TerrainMapConfig tiny_local() {
   return c;
 }
 
+// Cells that differ in any bit, either way (tile by tile: each stored tile read once).
 std::size_t mismatches(TiledTerrainMap& m,
                        const std::map<std::pair<std::int32_t, std::int32_t>, CellStats>& ref) {
-  std::size_t bad = 0;
-  for (const auto& [xy, want] : ref) {
-    const CellStats* got = m.find(CellIndex{xy.first, xy.second});
-    bad += got == nullptr || !terrastat::test::same_bits(*got, want) ? 1U : 0U;
-  }
-  std::size_t non_empty = 0;
-  m.visit_tiles([&](TileKey, std::span<const CellStats> cells) {
-    for (const CellStats& c : cells) {
-      non_empty += c.empty() ? 0U : 1U;
+  std::size_t bad = 0, matched = 0;
+  const std::int32_t n = m.config().tile_cells;
+  m.visit_tiles([&](TileKey k, std::span<const CellStats> cells) {
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      const auto it = ref.find({k.tx * n + static_cast<std::int32_t>(i) % n,
+                                k.ty * n + static_cast<std::int32_t>(i) / n});
+      if (it == ref.end()) {
+        bad += cells[i].empty() ? 0U : 1U;
+      } else {
+        ++matched;
+        bad += terrastat::test::same_bits(cells[i], it->second) ? 0U : 1U;
+      }
     }
   });
-  return bad + (non_empty != ref.size() ? 1U : 0U);
+  return bad + (ref.size() - matched);
 }
 
 // Every file under its final name in the folder is a whole, valid map file.

@@ -35,20 +35,26 @@ bool same_bits(const GlobalTravCell& a, const GlobalTravCell& b) {
   return std::memcmp(&a, &b, sizeof a) == 0;
 }
 
-// Cells where the tiled map differs in any bit from the dense one (over the dense extent).
+// Cells where the tiled map differs in any bit from the dense one, plus dense cells with
+// visits that the tiled map lacks (tile by tile: each stored tile read once).
 std::size_t mismatches(TiledTravMap& tiled, const GlobalTravMap& dense) {
-  std::size_t bad = 0;
-  const GridSpec& g = dense.grid();
-  for (std::int32_t y = 0; y < g.ny; ++y) {
-    for (std::int32_t x = 0; x < g.nx; ++x) {
-      const CellIndex c{g.origin.x + x, g.origin.y + y};
+  std::size_t bad = 0, matched = 0;
+  const std::int32_t n = tiled.config().tile_cells;
+  tiled.visit_tiles([&](TileKey k, std::span<const GlobalTravCell> cells) {
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      const CellIndex c{k.tx * n + static_cast<std::int32_t>(i) % n,
+                        k.ty * n + static_cast<std::int32_t>(i) / n};
       const GlobalTravCell* d = dense.find(c);
-      const GlobalTravCell* t = tiled.find(c);
       const GlobalTravCell empty{};
-      bad += same_bits(t != nullptr ? *t : empty, *d) ? 0U : 1U;
+      bad += same_bits(cells[i], d != nullptr ? *d : empty) ? 0U : 1U;
+      matched += d != nullptr && d->known() ? 1U : 0U;
     }
+  });
+  std::size_t known = 0;
+  for (const GlobalTravCell& c : dense.cells()) {
+    known += c.known() ? 1U : 0U;
   }
-  return bad;
+  return bad + (known - matched);
 }
 
 }  // namespace
