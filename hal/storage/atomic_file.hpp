@@ -34,7 +34,9 @@ class AtomicFileSink final : public ByteSink {
 
   [[nodiscard]] bool is_open() const noexcept { return fd_ >= 0; }
   bool write(std::span<const std::byte> data) noexcept override;
-  // True when the destination now holds everything written.
+  // True when the destination now holds everything written, durably. False with error()
+  // on any failure; if only the final folder fsync failed, the new file is in place but its
+  // survival of a power loss is not known, and that is reported rather than hidden.
   bool commit() noexcept;
   // errno-style description of the first failure.
   [[nodiscard]] const std::string& error() const noexcept { return error_; }
