@@ -236,9 +236,9 @@ bool TerrainMap::add_sample(double x, double y, double z, double w) noexcept {
     ++totals_.outside_map;
     return false;
   }
-  const std::size_t slot = window_.slot(g);
-  cells_[slot].add(z, w);
-  mark_changed(slot);
+  const CellIndex sxy = window_.slot_xy(g.x - window_.origin().x, g.y - window_.origin().y);
+  cells_[window_.slot_of_xy(sxy)].add(z, w);
+  changed_[block_slot(sxy)] = 1;
   ++totals_.accepted;
   return true;
 }

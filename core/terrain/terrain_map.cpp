@@ -1,7 +1,9 @@
 #include "core/terrain/terrain_map.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
+#include <type_traits>
 
 namespace terrastat {
 namespace {
@@ -85,11 +87,72 @@ CellIndex TerrainMap::cell_of(double x, double y) const noexcept {
                    static_cast<std::int32_t>(std::floor(y / config_.resolution_m))};
 }
 
-void TerrainMap::mark_changed(std::size_t slot) noexcept {
-  const auto nx = static_cast<std::size_t>(window_.nx());
-  const std::size_t sx = (slot % nx) >> static_cast<std::size_t>(block_shift_);
-  const std::size_t sy = (slot / nx) >> static_cast<std::size_t>(block_shift_);
-  changed_[sy * static_cast<std::size_t>(blocks_.nx()) + sx] = 1;
+namespace {
+
+// Whether every byte of `cells` cells is zero, hence every count n (an OR of wide loads, no
+// branch per cell). Cleared cells are all-zero bytes.
+bool all_zero(const CellStats* run, std::size_t cells) noexcept {
+  const auto* bytes = reinterpret_cast<const unsigned char*>(run);
+  std::uint64_t any = 0;
+  for (std::size_t i = 0; i < cells * (sizeof(CellStats) / 8); ++i) {
+    std::uint64_t w = 0;
+    std::memcpy(&w, bytes + 8 * i, sizeof w);
+    any |= w;
+  }
+  return any == 0;
+}
+
+// The non-empty cells of a run to the sink; returns how many there were.
+std::size_t hand_over(const CellStats* run, CellIndex g, std::int32_t count,
+                      CellSink* sink) noexcept {
+  std::size_t handed = 0;
+  for (std::int32_t i = 0; i < count; ++i) {
+    if (!run[i].empty()) {
+      if (sink != nullptr) {
+        sink->absorb(CellIndex{g.x + i, g.y}, run[i]);
+      }
+      ++handed;
+    }
+  }
+  return handed;
+}
+
+// A rectangle of leaving cells, `rows` storage rows `stride` cells apart: per row, the
+// non-empty cells to the sink, then one memset while the row is still in L1. Returns the
+// cells handed over.
+std::size_t recycle_rect(CellStats* first, std::size_t stride, CellIndex g, std::int32_t cols,
+                         std::int32_t rows, CellSink* sink) noexcept {
+  static_assert(std::is_trivially_copyable_v<CellStats>);  // CellStats{} is all-zero bytes
+  const auto n = static_cast<std::size_t>(cols);
+  std::size_t handed = 0;
+  CellStats* run = first;
+  for (std::int32_t j = 0; j < rows; ++j, run += stride) {
+    // Usually the whole run is empty (its cells were handed over when they left the other
+    // way, or never observed): decided without a branch per cell.
+    if (!all_zero(run, n)) {
+      handed += hand_over(run, CellIndex{g.x, g.y + j}, cols, sink);
+    }
+    std::memset(static_cast<void*>(run), 0, n * sizeof(CellStats));
+  }
+  return handed;
+}
+
+}  // namespace
+
+void TerrainMap::mark_rect_changed(CellIndex slot_xy, std::int32_t cols,
+                                   std::int32_t rows) noexcept {
+  // The blocks that cols x rows >= 1 cells from slot_xy overlap: shifts, no division.
+  const std::int32_t bx0 = slot_xy.x >> block_shift_;
+  const std::int32_t bx1 = (slot_xy.x + cols - 1) >> block_shift_;
+  const std::int32_t by0 = slot_xy.y >> block_shift_;
+  const std::int32_t by1 = (slot_xy.y + rows - 1) >> block_shift_;
+  const auto bnx = static_cast<std::size_t>(blocks_.nx());
+  for (std::int32_t by = by0; by <= by1; ++by) {
+    std::uint8_t* row = changed_.data() + static_cast<std::size_t>(by) * bnx;
+    for (std::int32_t bx = bx0; bx <= bx1; ++bx) {
+      row[bx] = 1;
+    }
+  }
 }
 
 ScrollResult TerrainMap::scroll_to(double x, double y, CellSink* sink) noexcept {
@@ -103,30 +166,33 @@ ScrollResult TerrainMap::scroll_to(double x, double y, CellSink* sink) noexcept 
     return r;
   }
   r.shift = CellIndex{want.x - old.x, want.y - old.y};
-  r.cells_recycled = window_.move_to(want, [&](CellIndex g, std::size_t slot) {
-    CellStats& cell = cells_[slot];
-    if (!cell.empty()) {
-      if (sink != nullptr) {
-        sink->absorb(g, cell);
-      }
-      ++r.cells_handed_over;
-      cell.clear();
-    }
-    mark_changed(slot);
-  });
-  blocks_.move_to(CellIndex{want.x >> block_shift_, want.y >> block_shift_},
-                  [](CellIndex, std::size_t) {});
+  // Per rectangle of leaving cells: per storage row, hand over the non-empty cells and clear
+  // the row's run with one memset; then mark the rectangle's blocks. No division, no slot
+  // arithmetic per cell.
+  const auto stride = static_cast<std::size_t>(window_.nx());
+  r.cells_recycled = window_.move_to_rects(
+      want, [&](CellIndex g, CellIndex slot_xy, std::int32_t cols, std::int32_t rows) {
+        r.cells_handed_over +=
+            recycle_rect(cells_.data() + window_.slot_of_xy(slot_xy), stride, g, cols, rows, sink);
+        mark_rect_changed(slot_xy, cols, rows);
+      });
+  blocks_.reset_origin(CellIndex{want.x >> block_shift_, want.y >> block_shift_});
   return r;
 }
 
 std::size_t TerrainMap::handover_all(CellSink& sink) noexcept {
   std::size_t handed = 0;
-  for (std::size_t s = 0; s < cells_.size(); ++s) {
-    if (!cells_[s].empty()) {
-      sink.absorb(window_.cell_at_slot(s), cells_[s]);
-      cells_[s].clear();
-      mark_changed(s);
-      ++handed;
+  const auto nx = static_cast<std::size_t>(window_.nx());
+  for (std::int32_t sy = 0; sy < window_.ny(); ++sy) {
+    for (std::int32_t sx = 0; sx < window_.nx(); ++sx) {
+      const CellIndex sxy{sx, sy};
+      CellStats& cell = cells_[static_cast<std::size_t>(sy) * nx + static_cast<std::size_t>(sx)];
+      if (!cell.empty()) {
+        sink.absorb(window_.cell_at_slot(window_.slot_of_xy(sxy)), cell);
+        cell.clear();
+        changed_[block_slot(sxy)] = 1;
+        ++handed;
+      }
     }
   }
   return handed;

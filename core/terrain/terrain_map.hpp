@@ -100,7 +100,8 @@ class TerrainMap {
  private:
   IngestCounts ingest_with(std::span<const LidarPoint> points, const RigidTransform& tf,
                            const WeightTerms& wt, double vehicle_z, ReturnSink* accepted) noexcept;
-  void mark_changed(std::size_t slot) noexcept;
+  // Marks the blocks overlapped by cols x rows cells from storage column/row slot_xy.
+  void mark_rect_changed(CellIndex slot_xy, std::int32_t cols, std::int32_t rows) noexcept;
   [[nodiscard]] std::size_t block_slot(CellIndex slot_xy) const noexcept {
     return static_cast<std::size_t>(slot_xy.y >> block_shift_) *
                static_cast<std::size_t>(blocks_.nx()) +

@@ -143,3 +143,47 @@ TEST_CASE("window is centred on the vehicle in whole blocks", "[ring]") {
   CHECK(std::abs(c.x - (o.x + 150)) <= 1);
   CHECK(std::abs(c.y - (o.y + 150)) <= 1);
 }
+
+// Scrolling marks exactly the blocks whose slots it recycled: those of the cells entering the
+// window (each slot's new cell). The change marks drive incremental traversability, so a
+// missed block is a stale traversability cell and an extra one is wasted work. Checked
+// against the ring rule alone, over random scrolls with block sizes 1, 2 and 4 (a run that
+// covers part of a block, whole blocks, or wraps). A mutation marking only the first block
+// of each run (or skipping the wrapped part of a row) fails it.
+TEST_CASE("scroll marks exactly the blocks of the recycled slots", "[ring][property]") {
+  for (const std::int32_t bc : {1, 2, 4}) {
+    terrastat::TerrainMapConfig cfg;
+    cfg.cells_x = 16;
+    cfg.cells_y = 12;
+    cfg.block_cells = bc;
+    cfg.resolution_m = 0.5;
+    terrastat::TerrainMap map(cfg);
+    std::mt19937_64 rng(99 + static_cast<std::uint64_t>(bc));
+    std::uniform_int_distribution<int> step(-7, 7);
+    std::uniform_int_distribution<int> jump(0, 12);
+    double vx = 0.0, vy = 0.0;
+    map.drain_changed_blocks([](CellIndex) {});
+    for (int iter = 0; iter < 300; ++iter) {
+      const CellIndex before = map.window().origin();
+      const double f = jump(rng) == 0 ? 20.0 : 1.0;
+      vx += step(rng) * cfg.resolution_m * f;
+      vy += step(rng) * cfg.resolution_m * f;
+      map.scroll_to(vx, vy, nullptr);
+      const CellIndex after = map.window().origin();
+      std::map<Key, int> expected;
+      for (std::int32_t y = after.y; y < after.y + cfg.cells_y; ++y) {
+        for (std::int32_t x = after.x; x < after.x + cfg.cells_x; ++x) {
+          const bool was_inside = x >= before.x && x < before.x + cfg.cells_x && y >= before.y &&
+                                  y < before.y + cfg.cells_y;
+          if (!was_inside) {
+            expected[{terrastat::floor_div(x, bc), terrastat::floor_div(y, bc)}] = 1;
+          }
+        }
+      }
+      std::map<Key, int> got;
+      map.drain_changed_blocks([&](CellIndex b) { ++got[{b.x, b.y}]; });
+      INFO("block " << bc << " iteration " << iter);
+      REQUIRE(got == expected);  // also: each block reported once
+    }
+  }
+}
