@@ -10,6 +10,7 @@
 
 #include "core/common/point.hpp"
 #include "core/common/pose.hpp"
+#include "core/terrain/cache_aligned.hpp"
 #include "core/terrain/cell_sink.hpp"
 #include "core/terrain/cell_stats.hpp"
 #include "core/terrain/return_sink.hpp"
@@ -114,8 +115,10 @@ class TerrainMap {
   RingWindow window_;
   RingWindow blocks_;
   std::int32_t block_shift_;
-  std::vector<CellStats> cells_;       // one per slot, allocated once
-  std::vector<std::uint8_t> changed_;  // one per block slot
+  // One per slot, allocated once, on a cache line: no 32-byte cell straddles two lines.
+  std::vector<CellStats, CacheAlignedAllocator<CellStats>> cells_;
+  // One per block slot; rows are scanned 8 flags per load.
+  std::vector<std::uint8_t, CacheAlignedAllocator<std::uint8_t>> changed_;
   IngestCounts totals_;
 };
 

@@ -48,6 +48,15 @@ struct Soa {
   }
 };
 
+// Returns [begin, begin + count) of a Soa.
+struct SoaSlice {
+  const float *x, *y, *z;
+  std::size_t n;
+  SoaSlice(const Soa& s, std::size_t begin, std::size_t count)
+      : x(s.x.data() + begin), y(s.y.data() + begin), z(s.z.data() + begin), n(count) {}
+  explicit SoaSlice(const Soa& s) : SoaSlice(s, 0, s.x.size()) {}
+};
+
 // Map <- vehicle <- lidar (as TerrainMap::ingest composes it).
 RigidTransform compose(const Pose& pose, const Extrinsic& e) {
   const Mat3 rv = rotation_zyx(pose.roll, pose.pitch, pose.yaw);
@@ -76,7 +85,7 @@ struct PlainGrid {
 };
 
 // The plain reference loop: what ingest does, written the obvious way.
-std::size_t plain_ingest(const Soa& r, const Pose& pose, const Extrinsic& e,
+std::size_t plain_ingest(const SoaSlice& r, const Pose& pose, const Extrinsic& e,
                          const TerrainMapConfig& c, CellIndex origin, PlainGrid& g) {
   const RigidTransform tf = compose(pose, e);
   float m[9];
@@ -95,7 +104,7 @@ std::size_t plain_ingest(const Soa& r, const Pose& pose, const Extrinsic& e,
   const auto flo = static_cast<float>(wt.floor_var);
   CellStats* cells = g.cells();
   std::size_t accepted = 0;
-  for (std::size_t i = 0; i < r.x.size(); ++i) {
+  for (std::size_t i = 0; i < r.n; ++i) {
     const float x = r.x[i], y = r.y[i], z = r.z[i];
     const float rr = x * x + y * y + z * z;
     const float dz = m[6] * x + m[7] * y + m[8] * z;
@@ -124,19 +133,26 @@ double total_weight(std::span<const CellStats> cells) {
   return s;
 }
 
-// Random returns: the map's ingest against the plain loop over the same returns.
+// Random returns: the map's ingest against the plain loop over the same returns, slice by
+// slice (0.3-0.5 ms each, alternating): on a loaded machine, the shorter the sample the
+// likelier some samples of each are undisturbed, and the minimum is taken over all of them.
+constexpr std::size_t kSlice = 50'000;
+
 BestPair ingest_random(TerrainMap& map, const std::vector<LidarPoint>& pts, const Pose& pose,
                        std::size_t grid_offset, const char* check_name) {
   const Soa soa(pts);
   PlainGrid plain(map.window().nx(), map.window().ny(), grid_offset);
   BestPair best;
-  const auto n = static_cast<double>(pts.size());
   for (int rep = 0; rep < kReps; ++rep) {
-    const double t_map = bench::time_ns([&] { map.ingest(pts, pose, Extrinsic{}); });
-    const double t_plain = bench::time_ns([&] {
-      bench::keep(plain_ingest(soa, pose, Extrinsic{}, map.config(), map.window().origin(), plain));
-    });
-    best.add(t_map / n, t_plain / n);
+    for (std::size_t b = 0; b + kSlice <= pts.size(); b += kSlice) {
+      const std::span<const LidarPoint> slice(pts.data() + b, kSlice);
+      const double t_map = bench::time_ns([&] { map.ingest(slice, pose, Extrinsic{}); });
+      const double t_plain = bench::time_ns([&] {
+        bench::keep(plain_ingest(SoaSlice(soa, b, kSlice), pose, Extrinsic{}, map.config(),
+                                 map.window().origin(), plain));
+      });
+      best.add(t_map / kSlice, t_plain / kSlice);
+    }
   }
   // Same returns, same cells: the totals of weight must agree (float weights summed in a
   // different order: 1e-9 relative is far above the rounding, far below one lost return).
@@ -154,11 +170,14 @@ void alignment_effect(const std::vector<LidarPoint>& pts, const Pose& pose,
   PlainGrid straddling(cfg.cells_x, cfg.cells_y, 16);  // every other cell crosses a line
   BestPair best;
   for (int rep = 0; rep < kReps; ++rep) {
-    const double t_off = bench::time_ns(
-        [&] { bench::keep(plain_ingest(soa, pose, Extrinsic{}, cfg, origin, straddling)); });
-    const double t_al = bench::time_ns(
-        [&] { bench::keep(plain_ingest(soa, pose, Extrinsic{}, cfg, origin, aligned)); });
-    best.add(t_off, t_al);
+    for (std::size_t b = 0; b + kSlice <= pts.size(); b += kSlice) {
+      const SoaSlice slice(soa, b, kSlice);
+      const double t_off = bench::time_ns(
+          [&] { bench::keep(plain_ingest(slice, pose, Extrinsic{}, cfg, origin, straddling)); });
+      const double t_al = bench::time_ns(
+          [&] { bench::keep(plain_ingest(slice, pose, Extrinsic{}, cfg, origin, aligned)); });
+      best.add(t_off, t_al);
+    }
   }
   bench::print_ratio("plain_cells_offset16_vs_aligned", best.ratio());
 }
@@ -177,21 +196,27 @@ BestPair ingest_scan_order() {
   }
   TerrainMap map(TerrainMapConfig{});
   PlainGrid plain(map.window().nx(), map.window().ny());
+  // Samples of kGroup consecutive sectors, alternating (see kSlice).
+  constexpr std::size_t kGroup = 10;
   BestPair best;
   for (int rep = 0; rep < kReps; ++rep) {
-    const double t_map = bench::time_ns([&] {
-      for (const auto& b : seq.batches) {
-        map.ingest(b.points, b.reported, seq.mount);
-      }
-    });
-    const double t_plain = bench::time_ns([&] {
-      for (std::size_t k = 0; k < soa.size(); ++k) {
-        bench::keep(plain_ingest(soa[k], seq.batches[k].reported, seq.mount, map.config(),
-                                 map.window().origin(), plain));
-      }
-    });
-    best.add(t_map / static_cast<double>(n), t_plain / static_cast<double>(n));
+    for (std::size_t g = 0; g + kGroup <= soa.size(); g += kGroup) {
+      std::size_t m = 0;
+      const double t_map = bench::time_ns([&] {
+        for (std::size_t k = g; k < g + kGroup; ++k) {
+          m += map.ingest(seq.batches[k].points, seq.batches[k].reported, seq.mount).total();
+        }
+      });
+      const double t_plain = bench::time_ns([&] {
+        for (std::size_t k = g; k < g + kGroup; ++k) {
+          bench::keep(plain_ingest(SoaSlice(soa[k]), seq.batches[k].reported, seq.mount,
+                                   map.config(), map.window().origin(), plain));
+        }
+      });
+      best.add(t_map / static_cast<double>(m), t_plain / static_cast<double>(m));
+    }
   }
+  std::printf("ingest_vlp16_scan_order_returns: %zu returns\n", n);
   return best;
 }
 
