@@ -1,5 +1,8 @@
-// Traversability update cost on the default 300 x 300 terrain map (150 x 150 cells).
-// Targets (issue 3): full <= 0.5 ms, incremental after one lidar revolution <= 0.1 ms.
+// Traversability update cost on the default 300 x 300 terrain map (150 x 150 cells), with
+// ratios to floors measured in the same process (issue 15): the full update against one
+// read-and-write memory pass over as many bytes as the terrain map holds, and every
+// incremental update against the full update, sampled in alternation with it.
+// Target: incremental after one VLP-16 revolution <= 0.25 x full.
 //
 // The machine is shared: wall time is inflated by other processes, so each figure is also
 // taken in thread CPU time (CLOCK_THREAD_CPUTIME_ID), and the minimum over repetitions is
@@ -17,6 +20,7 @@
 
 #include "core/terrain/terrain_map.hpp"
 #include "core/trav/trav_grid.hpp"
+#include "tools/bench/floors.hpp"
 #include "tools/sim/lidar_sim.hpp"
 #include "tools/sim/scene.hpp"
 
@@ -117,32 +121,39 @@ void record(Run& r, const TravUpdateStats& st) {
   r.cells.push_back(static_cast<double>(st.cells_computed));
 }
 
-}  // namespace
-
-int main() {
-  constexpr int kReps = 300;
-  TerrainMap map{TerrainMapConfig{}};
-  TravGrid grid(map, TravConfig{});
-  std::mt19937_64 rng(1);
-  fill(map, rng);
-  grid.update(map, nullptr);
-
+// Full updates in alternation with memory passes over a buffer the size of the terrain map.
+Samples full_vs_memory(TravGrid& grid, const TerrainMap& map, int reps, double& memory_min) {
+  bench::AlignedBytes bytes(map.slots().size_bytes());
   Samples full;
-  for (int it = 0; it < kReps; ++it) {
+  memory_min = 1e300;
+  for (int it = 0; it < reps; ++it) {
     timed(full, [&] { return grid.recompute_all(map, nullptr); });
+    const double c0 = now_ms(CLOCK_THREAD_CPUTIME_ID);
+    bench::memory_pass(bytes.span());
+    memory_min = std::min(memory_min, now_ms(CLOCK_THREAD_CPUTIME_ID) - c0);
   }
-  print("trav_full_update", full);
+  return full;
+}
 
-  Extrinsic mount;
-  mount.z = 1.8;
-  const std::vector<LidarPoint> rev = vlp16_revolution(mount);
-  std::printf("vlp16_returns_per_revolution: %zu returns\n", rev.size());
+double min_of(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
+
+constexpr int kReps = 300;
+
+// Incremental updates after one static VLP-16 revolution, each followed by a full update
+// (which leaves the change marks alone) so that both see the same load; then the drain alone.
+// Returns the full update's samples (the incremental figures' floor).
+Samples static_revolution(TerrainMap& map, TravGrid& grid, const std::vector<LidarPoint>& rev,
+                          const Extrinsic& mount) {
   Run still;
+  Samples full_still;
   for (int it = 0; it < kReps; ++it) {
     map.ingest(rev, Pose{}, mount);
     record(still, timed(still.t, [&] { return grid.update(map, nullptr); }));
+    timed(full_still, [&] { return grid.recompute_all(map, nullptr); });
   }
   print_run("trav_incremental_vlp16_static", still);
+  bench::print_ratio("trav_incremental_vlp16_static_vs_full",
+                     min_of(still.t.cpu) / min_of(full_still.cpu));
   // Of that, TerrainMap::drain_changed_blocks alone (core/terrain: it visits every block
   // flag of the window, changed or not), after the same ingest.
   Samples drain;
@@ -155,8 +166,32 @@ int main() {
     });
   }
   print("terrain_drain_changed_blocks_vlp16", drain);
+  bench::print_ratio("terrain_drain_changed_blocks_vlp16_vs_full",
+                     min_of(drain.cpu) / min_of(full_still.cpu));
   grid.recompute_all(map, nullptr);  // the drained changes, so the next runs start clean
+  return full_still;
+}
 
+}  // namespace
+
+int main() {
+  TerrainMap map{TerrainMapConfig{}};
+  TravGrid grid(map, TravConfig{});
+  std::mt19937_64 rng(1);
+  fill(map, rng);
+  grid.update(map, nullptr);
+
+  double memory_min = 0.0;
+  const Samples full = full_vs_memory(grid, map, kReps, memory_min);
+  print("trav_full_update", full);
+  std::printf("terrain_map_memory_pass_cpu_min: %.4f ms\n", memory_min);
+  bench::print_ratio("trav_full_update_vs_memory_pass", min_of(full.cpu) / memory_min);
+
+  Extrinsic mount;
+  mount.z = 1.8;
+  const std::vector<LidarPoint> rev = vlp16_revolution(mount);
+  std::printf("vlp16_returns_per_revolution: %zu returns\n", rev.size());
+  const Samples full_still = static_revolution(map, grid, rev, mount);
   Run uniform;
   for (int it = 0; it < kReps; ++it) {
     uniform_revolution(map, rng);
@@ -174,6 +209,8 @@ int main() {
     record(moving, timed(moving.t, [&] { return grid.update(map, nullptr); }));
   }
   print_run("trav_incremental_vlp16_5mps", moving);
+  bench::print_ratio("trav_incremental_vlp16_5mps_vs_full",
+                     min_of(moving.t.cpu) / min_of(full_still.cpu));
 
   return 0;
 }

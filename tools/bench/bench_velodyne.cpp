@@ -1,11 +1,19 @@
 // Velodyne decode benchmark: points/s decoded from memory (no I/O) into LidarPoint with
 // per-point time, per model on the real captures of ../shared/data (argument 1 or
 // TERRASTAT_SHARED_DATA), plus a synthetic HDL-64E stream (no real capture is shipped).
-// Thread CPU time, so other processes on the shared machine do not count. Not a test.
+// Per capture: points kept per second, returns scanned per second (every return slot of
+// every packet, kept or not: dual streams keep about half, sparse captures two thirds),
+// ns per packet, and the ratio to a floor measured in alternation on the same packets: a
+// memory pass that reads each packet and writes as many output bytes as its kept points
+// occupy. The sparse MRPT VLP-16 capture (35 % empty returns) is also given per packet
+// against the dense VeloView VLP-16 one. Thread CPU time, minimum over short passes, so other
+// processes on the shared machine do not count. Not a test.
 #include <time.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -38,42 +46,72 @@ std::vector<std::vector<std::uint8_t>> load(const std::string& path) {
   return out;
 }
 
-void bench(const char* name, const std::vector<std::vector<std::uint8_t>>& packets,
-           vel::Model model, const vel::Calibration& cal) {
+using Packets = std::vector<std::vector<std::uint8_t>>;
+
+// The floor over packets [b, e): each packet's bytes read, its kept points' bytes written.
+void memory_floor(const Packets& packets, const std::vector<std::size_t>& kept, std::size_t b,
+                  std::size_t e, std::vector<terrastat::LidarPoint>& out) {
+  auto* dst = reinterpret_cast<unsigned char*>(out.data());
+  for (std::size_t k = b; k < e; ++k) {
+    const std::size_t bytes = kept[k] * sizeof(terrastat::LidarPoint);
+    const std::size_t copied = std::min(bytes, packets[k].size());
+    std::memcpy(dst, packets[k].data(), copied);
+    std::memset(dst + copied, 0, bytes - copied);
+    asm volatile("" : : "g"(dst) : "memory");
+  }
+}
+
+// Returns the decode's ns per packet (0 when skipped).
+double bench(const char* name, const Packets& packets, vel::Model model,
+             const vel::Calibration& cal) {
   if (packets.empty()) {
     std::printf("%s: skipped (capture not found)\n", name);
-    return;
+    return 0.0;
   }
   vel::DecoderConfig cfg;
   cfg.model = model;
   cfg.override_product_id = true;
   vel::PacketDecoder dec;
   if (!dec.init(cfg, cal))
-    return;
+    return 0.0;
   std::vector<terrastat::LidarPoint> out(vel::PacketDecoder::max_points_per_packet());
-  std::uint64_t points = 0;
-  std::uint64_t returns = 0;
-  double checksum = 0.0;
-  const double t0 = cpu_seconds();
-  double t1 = t0;
-  for (int pass = 0; t1 - t0 < 1.0; ++pass) {
-    for (const auto& p : packets) {
-      const vel::DecodeResult r = dec.decode(p, 0, out);
-      points += r.count;
-      returns += vel::kMaxPointsPerPacket;
-      checksum += r.count > 0 ? static_cast<double>(out[0].x) : 0.0;
-    }
-    t1 = cpu_seconds();
+  std::vector<std::size_t> kept(packets.size());
+  double kept_total = 0.0;
+  for (std::size_t k = 0; k < packets.size(); ++k) {
+    kept[k] = dec.decode(packets[k], 0, out).count;
+    kept_total += static_cast<double>(kept[k]);
   }
-  const double s = t1 - t0;
-  std::printf("%s_decode: %.1f Mpoints/s\n", name, static_cast<double>(points) / s * 1e-6);
-  std::printf("%s_returns_scanned: %.1f Mreturns/s\n", name,
-              static_cast<double>(returns) / s * 1e-6);
-  std::printf(
-      "%s_packet: %.0f ns/packet\n", name,
-      s * static_cast<double>(vel::kMaxPointsPerPacket) / static_cast<double>(returns) * 1e9);
+  // Passes of at most kPass packets, decode and floor in alternation, minimum of each.
+  constexpr std::size_t kPass = 200;
+  double best = 1e300;
+  double best_floor = 1e300;
+  double checksum = 0.0;
+  for (const double t0 = cpu_seconds(); cpu_seconds() - t0 < 1.0;) {
+    for (std::size_t b = 0; b < packets.size(); b += kPass) {
+      const std::size_t e = std::min(packets.size(), b + kPass);
+      const double a0 = cpu_seconds();
+      for (std::size_t k = b; k < e; ++k) {
+        const vel::DecodeResult r = dec.decode(packets[k], 0, out);
+        checksum += r.count > 0 ? static_cast<double>(out[0].x) : 0.0;
+      }
+      const double a1 = cpu_seconds();
+      memory_floor(packets, kept, b, e, out);
+      const double a2 = cpu_seconds();
+      const auto n = static_cast<double>(e - b);
+      best = std::min(best, (a1 - a0) / n);
+      best_floor = std::min(best_floor, (a2 - a1) / n);
+    }
+  }
+  const double kept_per_packet = kept_total / static_cast<double>(packets.size());
+  const auto slots = static_cast<double>(vel::kMaxPointsPerPacket);
+  std::printf("%s_decode: %.1f Mpoints/s\n", name, kept_per_packet / best * 1e-6);
+  std::printf("%s_returns_scanned: %.1f Mreturns/s\n", name, slots / best * 1e-6);
+  std::printf("%s_kept_fraction: %.3f ratio\n", name, kept_per_packet / slots);
+  std::printf("%s_packet: %.0f ns/packet\n", name, best * 1e9);
+  std::printf("%s_packet_vs_memory_pass: %.2f ratio\n", name, best / best_floor);
   if (checksum == 12345.678)
     std::puts("");  // keeps the work observable
+  return best * 1e9;
 }
 
 std::vector<std::vector<std::uint8_t>> synthetic_hdl64(std::size_t n) {
@@ -103,10 +141,14 @@ int main(int argc, char** argv) {
   const std::string v = root + "/velodyne/";
   using vel::Model;
   const auto def = [](Model m) { return *vel::default_calibration(m); };
-  bench("vlp16_mrpt", load(v + "sample_velodyne_vlp16_gps.pcap"), Model::kVlp16,
-        def(Model::kVlp16));
-  bench("vlp16_veloview", load(v + "vlp-16-test-90deg-1-50-frames.pcap"), Model::kVlp16,
-        def(Model::kVlp16));
+  const double sparse = bench("vlp16_mrpt", load(v + "sample_velodyne_vlp16_gps.pcap"),
+                              Model::kVlp16, def(Model::kVlp16));
+  const double dense = bench("vlp16_veloview", load(v + "vlp-16-test-90deg-1-50-frames.pcap"),
+                             Model::kVlp16, def(Model::kVlp16));
+  if (sparse > 0.0 && dense > 0.0) {
+    // Same model, same 384 return slots per packet: the cost of the empty ones.
+    std::printf("vlp16_sparse_vs_dense_per_packet: %.2f ratio\n", sparse / dense);
+  }
   bench("vlp16_dual_nebula", load(v + "nebula-vlp16-dual/nebula_vlp16_derived.pcap"), Model::kVlp16,
         def(Model::kVlp16));
   bench("vlp32c_nebula", load(v + "nebula-vlp32c/nebula_vlp32_derived.pcap"), Model::kVlp32c,
