@@ -5,9 +5,14 @@
 // to the lidar are computed in float: the returns arrive as float, and a rotation in float
 // adds at most ~1e-7 of the range (7 µm at 120 m), far below the sensor's 2-4 mm distance
 // resolution. Absolute elevations are formed in double by the caller.
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+
+#if defined(__AVX2__)
+#include <immintrin.h>
+#endif
 
 #include "core/common/point.hpp"
 
@@ -128,5 +133,64 @@ inline Located8 locate_oct(const LocateParams& k, const vf& x, const vf& y, cons
   }
   return q;
 }
+
+// Stores the accepted lanes of q (ok = -1), in lane order, at the front of each output array
+// and returns how many there are. All kLanes entries of each array may be written.
+#if defined(__AVX2__)
+// x86-64-v3: one permutation per field from a 256-entry table of lane indices (2 KB),
+// instead of a scalar store per lane and field.
+inline constexpr std::array<std::uint64_t, 256> kCompactLanes = [] {
+  std::array<std::uint64_t, 256> t{};
+  for (std::size_t m = 0; m < 256; ++m) {
+    std::uint64_t packed = 0;
+    std::size_t k = 0;
+    for (std::uint64_t lane = 0; lane < 8; ++lane) {
+      if (((m >> lane) & 1U) != 0) {
+        packed |= lane << (8 * k++);
+      }
+    }
+    t[m] = packed;
+  }
+  return t;
+}();
+
+inline std::size_t compact_oct(const Located8& q, const vi& index, std::int32_t* index_out,
+                               std::int32_t* slot_out, std::int32_t* block_out, float* dz_out,
+                               float* w_out) noexcept {
+  const auto mask = static_cast<unsigned>(_mm256_movemask_ps(__builtin_bit_cast(__m256, q.ok)));
+  const __m256i perm =
+      _mm256_cvtepu8_epi32(_mm_cvtsi64_si128(static_cast<long long>(kCompactLanes[mask])));
+  const auto put_i = [&](const vi& v, std::int32_t* out) {
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out),
+                        _mm256_permutevar8x32_epi32(__builtin_bit_cast(__m256i, v), perm));
+  };
+  const auto put_f = [&](const vf& v, float* out) {
+    _mm256_storeu_ps(out, _mm256_permutevar8x32_ps(__builtin_bit_cast(__m256, v), perm));
+  };
+  put_i(index, index_out);
+  put_i(q.slot, slot_out);
+  put_i(q.block, block_out);
+  put_f(q.dz, dz_out);
+  put_f(q.w, w_out);
+  return static_cast<std::size_t>(__builtin_popcount(mask));
+}
+#else
+// Portable: every lane is written at the current count, which advances only for accepted
+// lanes (no branch per lane).
+inline std::size_t compact_oct(const Located8& q, const vi& index, std::int32_t* index_out,
+                               std::int32_t* slot_out, std::int32_t* block_out, float* dz_out,
+                               float* w_out) noexcept {
+  std::size_t n = 0;
+  for (int lane = 0; lane < kLanes; ++lane) {
+    index_out[n] = index[lane];
+    slot_out[n] = q.slot[lane];
+    block_out[n] = q.block[lane];
+    dz_out[n] = q.dz[lane];
+    w_out[n] = q.w[lane];
+    n += static_cast<std::size_t>(q.ok[lane] & 1);
+  }
+  return n;
+}
+#endif
 
 }  // namespace terrastat::detail

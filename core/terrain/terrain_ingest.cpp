@@ -24,13 +24,14 @@ using detail::vf;
 using detail::vi;
 
 // Accepted returns of a chunk, compacted (no branch per return: every lane is written and
-// the count advances only for accepted ones).
+// the count advances only for accepted ones). kLanes of slack: a group's eight lanes are
+// stored at once from the current count, whatever it is.
 struct Located {
-  std::int32_t index[kChunk];  // position in the chunk, for the accepted-return hook
-  std::int32_t slot[kChunk];
-  std::int32_t block[kChunk];
-  float dz[kChunk];
-  float w[kChunk];
+  std::int32_t index[kChunk + kLanes];  // position in the chunk, for the accepted-return hook
+  std::int32_t slot[kChunk + kLanes];
+  std::int32_t block[kChunk + kLanes];
+  float dz[kChunk + kLanes];
+  float w[kChunk + kLanes];
 };
 
 detail::LocateParams locate_params(const RigidTransform& tf, const TerrainMapConfig& c,
@@ -120,15 +121,11 @@ std::size_t locate_chunk(const detail::LocateParams& k, const LidarPoint* p, std
     counts.band -= q.out_of_band & live;
     counts.ok -= q.ok;
     for (int lane = 0; lane < kLanes; ++lane) {
+      // Every lane names a valid cell (rejected ones the origin's), so all are prefetched.
       __builtin_prefetch(cells + q.slot[lane], 1);
-      // Every lane is written; the count advances only for accepted ones (no branch).
-      loc.index[n] = static_cast<std::int32_t>(i) + lane;
-      loc.slot[n] = q.slot[lane];
-      loc.block[n] = q.block[lane];
-      loc.dz[n] = q.dz[lane];
-      loc.w[n] = q.w[lane];
-      n += static_cast<std::size_t>(q.ok[lane] & 1);
     }
+    n += detail::compact_oct(q, lane_ids + static_cast<std::int32_t>(i), loc.index + n,
+                             loc.slot + n, loc.block + n, loc.dz + n, loc.w + n);
   }
   return n;
 }

@@ -305,10 +305,16 @@ void scrolls() {
 
 }  // namespace
 
-// usage: bench_terrain [scroll]   (scroll: the scroll figures only, e.g. under callgrind)
+// usage: bench_terrain [scroll|scan]   (one part only, e.g. under callgrind)
 int main(int argc, char** argv) {
   if (argc > 1 && std::string_view(argv[1]) == "scroll") {
     scrolls();
+    return 0;
+  }
+  if (argc > 1 && std::string_view(argv[1]) == "scan") {
+    const BestPair scan = ingest_scan_order();
+    print_pair("ingest_vlp16_scan_order", "ingest_vlp16_scan_order_vs_plain", scan, "ns/point",
+               1.0);
     return 0;
   }
   constexpr std::size_t kPoints = 1'000'000;
