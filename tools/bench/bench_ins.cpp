@@ -2,6 +2,9 @@
 // above any serial link: 921600 baud is 0.09 MB/s) and pose-history lookup cost.
 //
 // Times are thread CPU time, so a loaded machine does not understate the per-core figure.
+// Beside each throughput, its ratio to a floor measured in the same process (issue 15): a
+// memory pass over the same stream, read in the same 4 KiB chunks and copied to a buffer
+// (what a serial read into the framer's buffer costs at least).
 //
 // usage: bench_ins [FILE]   (default: ../shared/data/novatel/propak6-ins-ppp_stream.bin when
 //                            present, else a synthetic INSPVAX stream)
@@ -11,6 +14,7 @@
 #include <array>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <string>
@@ -20,6 +24,7 @@
 #include "hal/ins/novatel_decode.hpp"
 #include "hal/ins/novatel_encode.hpp"
 #include "hal/ins/novatel_framer.hpp"
+#include "tools/bench/floors.hpp"
 
 namespace {
 
@@ -80,6 +85,21 @@ double throughput(const std::vector<std::byte>& s, int reps, bool decode, std::u
   return static_cast<double>(s.size()) * reps / sec / 1e6;
 }
 
+// The floor: the stream read in 4 KiB chunks and copied into a buffer, MB/s.
+double memory_pass_mbs(const std::vector<std::byte>& s, int reps) {
+  std::vector<std::byte> buf(4096);
+  const double t0 = cpu_seconds();
+  for (int r = 0; r < reps; ++r) {
+    for (std::size_t off = 0; off < s.size(); off += 4096) {
+      const std::size_t n = std::min<std::size_t>(4096, s.size() - off);
+      std::memcpy(buf.data(), s.data() + off, n);
+      terrastat::bench::keep(buf);
+    }
+  }
+  const double sec = cpu_seconds() - t0;
+  return static_cast<double>(s.size()) * reps / sec / 1e6;
+}
+
 double lookup_ns(std::uint64_t& hits) {
   ins::PoseHistory h({.capacity = 4096, .max_gap_ns = 100 * terrastat::kNsPerMs});
   for (int i = 0; i < 4096; ++i) {
@@ -124,11 +144,16 @@ int main(int argc, char** argv) {
   std::uint64_t decoded = 0;
   throughput(stream, 1, true, decoded);  // warm-up
   const double frame_mbs = throughput(stream, reps, false, frames);
+  const double memory_mbs = memory_pass_mbs(stream, reps);
   const double decode_mbs = throughput(stream, reps, true, decoded);
   std::printf("frames per pass: %llu\n",
               static_cast<unsigned long long>(frames / static_cast<std::uint64_t>(reps)));
   std::printf("ins_framing_crc: %.1f MB/s\n", frame_mbs);
   std::printf("ins_framing_crc_decode: %.1f MB/s\n", decode_mbs);
+  std::printf("ins_memory_pass: %.1f MB/s\n", memory_mbs);
+  // Time per byte against the floor's (throughputs inverted).
+  terrastat::bench::print_ratio("ins_framing_crc_vs_memory_pass", memory_mbs / frame_mbs);
+  terrastat::bench::print_ratio("ins_framing_crc_decode_vs_memory_pass", memory_mbs / decode_mbs);
   std::uint64_t hits = 0;
   const double ns = lookup_ns(hits);
   std::printf("pose_lookup: %.1f ns/call\n", ns);
