@@ -10,6 +10,7 @@
 
 #include "core/common/point.hpp"
 #include "core/common/pose.hpp"
+#include "core/terrain/cache_aligned.hpp"
 #include "core/terrain/cell_sink.hpp"
 #include "core/terrain/cell_stats.hpp"
 #include "core/terrain/return_sink.hpp"
@@ -100,7 +101,8 @@ class TerrainMap {
  private:
   IngestCounts ingest_with(std::span<const LidarPoint> points, const RigidTransform& tf,
                            const WeightTerms& wt, double vehicle_z, ReturnSink* accepted) noexcept;
-  void mark_changed(std::size_t slot) noexcept;
+  // Marks the blocks overlapped by cols x rows cells from storage column/row slot_xy.
+  void mark_rect_changed(CellIndex slot_xy, std::int32_t cols, std::int32_t rows) noexcept;
   [[nodiscard]] std::size_t block_slot(CellIndex slot_xy) const noexcept {
     return static_cast<std::size_t>(slot_xy.y >> block_shift_) *
                static_cast<std::size_t>(blocks_.nx()) +
@@ -113,8 +115,10 @@ class TerrainMap {
   RingWindow window_;
   RingWindow blocks_;
   std::int32_t block_shift_;
-  std::vector<CellStats> cells_;       // one per slot, allocated once
-  std::vector<std::uint8_t> changed_;  // one per block slot
+  // One per slot, allocated once, on a cache line: no 32-byte cell straddles two lines.
+  std::vector<CellStats, CacheAlignedAllocator<CellStats>> cells_;
+  // One per block slot; rows are scanned 8 flags per load.
+  std::vector<std::uint8_t, CacheAlignedAllocator<std::uint8_t>> changed_;
   IngestCounts totals_;
 };
 
