@@ -5,3 +5,29 @@ terrastat_add_test(cancost_tests
   SOURCES e2e_test.cpp round_trip_test.cpp receiver_fault_test.cpp bus_load_test.cpp
   LIBS terrastat_cancost terrastat_cancost_rx terrastat_core
   LABELS cancost)
+
+# The DBC through canmatrix: the fixture writes a log through the transmitter and the
+# values the inputs imply; dbc_check.py decodes and compares (exit 77 without canmatrix).
+# Debian's python3-canmatrix lives in the system interpreter, not in a pyenv or venv one.
+add_executable(cancost_dbc_fixture dbc_fixture.cpp)
+terrastat_target(cancost_dbc_fixture)
+target_link_libraries(cancost_dbc_fixture PRIVATE terrastat_hal_can terrastat_cancost
+                                                  terrastat_cancost_rx terrastat_core)
+find_program(TERRASTAT_SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT TERRASTAT_SYSTEM_PYTHON3)
+  find_program(TERRASTAT_SYSTEM_PYTHON3 python3)
+endif()
+set(TERRASTAT_DBC ${PROJECT_SOURCE_DIR}/core/cancost/terrastat_cost.dbc)
+foreach(mode classic fd)
+  set(dir ${CMAKE_CURRENT_BINARY_DIR}/dbc_${mode})
+  file(MAKE_DIRECTORY ${dir})
+  add_test(NAME cancost_dbc_${mode}
+           COMMAND sh -c "$<TARGET_FILE:cancost_dbc_fixture> ${dir} ${mode} && ${TERRASTAT_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/dbc_check.py ${TERRASTAT_DBC} ${dir}")
+  set_tests_properties(cancost_dbc_${mode} PROPERTIES LABELS cancost SKIP_RETURN_CODE 77 TIMEOUT 120)
+endforeach()
+# Negative control: one corrupted expectation must make the check fail.
+add_test(NAME cancost_dbc_mutant
+         COMMAND sh -c "$<TARGET_FILE:cancost_dbc_fixture> ${CMAKE_CURRENT_BINARY_DIR}/dbc_classic classic && ${TERRASTAT_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/dbc_check.py ${TERRASTAT_DBC} ${CMAKE_CURRENT_BINARY_DIR}/dbc_classic --mutate; test $? -eq 1")
+set_tests_properties(cancost_dbc_mutant PROPERTIES LABELS cancost TIMEOUT 120
+                     DEPENDS cancost_dbc_classic RESOURCE_LOCK cancost_dbc_classic_dir)
+set_tests_properties(cancost_dbc_classic PROPERTIES RESOURCE_LOCK cancost_dbc_classic_dir)

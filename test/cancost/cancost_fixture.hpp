@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/cancost/cost_encoder.hpp"
+#include "core/cancost/quantise.hpp"
 #include "core/cancost/rx/cost_receiver.hpp"
 #include "core/cancost/trav_snapshot.hpp"
 #include "core/cancost/wire/bits.hpp"
