@@ -3,7 +3,8 @@
 # when it is not installed).
 terrastat_add_test(cancost_tests
   SOURCES e2e_test.cpp round_trip_test.cpp receiver_fault_test.cpp bus_load_test.cpp
-  LIBS terrastat_cancost terrastat_cancost_rx terrastat_core
+          transmitter_test.cpp
+  LIBS terrastat_hal_can terrastat_cancost terrastat_cancost_rx terrastat_core
   LABELS cancost)
 
 # The DBC through canmatrix: the fixture writes a log through the transmitter and the
@@ -31,3 +32,8 @@ add_test(NAME cancost_dbc_mutant
 set_tests_properties(cancost_dbc_mutant PROPERTIES LABELS cancost TIMEOUT 120
                      DEPENDS cancost_dbc_classic RESOURCE_LOCK cancost_dbc_classic_dir)
 set_tests_properties(cancost_dbc_classic PROPERTIES RESOURCE_LOCK cancost_dbc_classic_dir)
+
+# The receiver links nothing: its archive has no undefined symbol (sanitizer hooks aside).
+add_test(NAME cancost_rx_freestanding
+         COMMAND sh -c "! nm -u $<TARGET_FILE:terrastat_cancost_rx> | grep -vE '^$|:$|__(asan|ubsan|sanitizer|tsan)|memcpy|memset|memmove'")
+set_tests_properties(cancost_rx_freestanding PROPERTIES LABELS cancost)
