@@ -4,5 +4,5 @@ file(GLOB TERRASTAT_CONFIG_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}
 if(TERRASTAT_CONFIG_SOURCES)
   add_library(terrastat_config STATIC ${TERRASTAT_CONFIG_SOURCES})
   terrastat_target(terrastat_config)
-  target_link_libraries(terrastat_config PUBLIC terrastat_core PRIVATE PkgConfig::TOMLPP)
+  target_link_libraries(terrastat_config PUBLIC terrastat_core terrastat_cancost PRIVATE PkgConfig::TOMLPP)
 endif()

@@ -175,7 +175,7 @@ const char* check_all(const Config& c) {
 LoadResult from_table(const toml::table& root) {
   LoadResult out;
   const std::set<std::string_view> sections = {"terrain_map", "weights", "global_map",
-                                               "traversability", "rollover"};
+                                               "traversability", "rollover", "can_output"};
   for (const auto& [k, v] : root) {
     if (sections.count(k.str()) == 0) {
       out.error = "unknown section [" + std::string(k.str()) + "]";
@@ -187,6 +187,7 @@ LoadResult from_table(const toml::table& root) {
   read_global(root, out.config.global, out.error);
   read_trav(root, out.config.trav, out.error);
   read_rollover(root, out.config.rollover, out.error);
+  read_can_output(root, out.config.can_output, out.error);
   if (out.error.empty()) {
     if (const char* why = check_all(out.config)) {
       out.error = why;

@@ -4,6 +4,7 @@
 // whole configuration is refused (the executive then does not start).
 #include <string>
 
+#include "config/can_config.hpp"
 #include "core/terrain/global_terrain_map.hpp"
 #include "core/terrain/terrain_map.hpp"
 #include "core/trav/rollover.hpp"
@@ -16,6 +17,7 @@ struct Config {
   GlobalMapConfig global;
   TravConfig trav;
   RolloverConfig rollover;
+  CanOutputSection can_output;  // [can_output], config/can_config.hpp
 };
 
 struct LoadResult {

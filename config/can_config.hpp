@@ -1,0 +1,23 @@
+#pragma once
+// [can_output] of terrastat.toml -> the cost-cell output's configuration
+// (core/cancost/can_output_config.hpp) plus the interface it is sent on. Start-up only.
+#include <string>
+
+#include "core/cancost/can_output_config.hpp"
+
+namespace terrastat::config {
+
+struct CanOutputSection {
+  cancost::CanOutputConfig protocol;
+  std::string interface = "can0";  // SocketCAN interface name
+};
+
+// Reads [can_output] of a parsed document if present (absent keys keep their defaults),
+// refusing unknown keys, wrong types and what cancost::check_config() rejects. On the first
+// problem sets err to "[can_output] ..." unless err already holds an earlier one.
+// Table is toml::table (instantiated in can_config.cpp; a template so that this header
+// does not pull toml++ into every includer of config.hpp).
+template <class Table>
+void read_can_output(const Table& root, CanOutputSection& out, std::string& err);
+
+}  // namespace terrastat::config
