@@ -1,11 +1,10 @@
 #include "hal/can/candump_log.hpp"
 
-#include <unistd.h>
-
-#include <cerrno>
+#include <algorithm>
 #include <cinttypes>
 #include <cstdio>
 #include <cstring>
+#include <span>
 
 #include "core/cancost/bus_time.hpp"
 
@@ -165,9 +164,9 @@ bool parse_candump_line(std::string_view line, CandumpRecord& out) noexcept {
   return parse_data(rest, f);
 }
 
-CandumpLogPort::CandumpLogPort(int fd, std::string_view ifname, std::uint32_t nominal_bps,
+CandumpLogPort::CandumpLogPort(ByteSink& sink, std::string_view ifname, std::uint32_t nominal_bps,
                                std::uint32_t data_bps) noexcept
-    : fd_(fd), nominal_bps_(nominal_bps), data_bps_(data_bps) {
+    : sink_(sink), nominal_bps_(nominal_bps), data_bps_(data_bps) {
   std::memcpy(ifname_, ifname.data(), std::min(ifname.size(), sizeof ifname_ - 1));
 }
 
@@ -178,9 +177,8 @@ void CandumpLogPort::begin_job(TimeNs realtime_ns) noexcept {
 CanIo CandumpLogPort::send(const CanFrame& frame) noexcept {
   char line[kCandumpLineMax + 8];
   const std::size_t n = format_candump_line(clock_ns_, ifname_, frame, line);
-  const ssize_t w = ::write(fd_, line, n);
-  if (w != static_cast<ssize_t>(n)) {
-    last_errno_ = w < 0 ? errno : EIO;
+  if (!sink_.write(std::as_bytes(std::span<const char>(line, n)))) {
+    ++failed_writes_;
     return CanIo::os_error;
   }
   cancost::WireFrame wf;

@@ -4,11 +4,13 @@
 //   (1436509052.249713) vcan0 1ABCDEF0#00           8 hex digits: 29-bit id
 //   (1436509052.249713) vcan0 123##5AABB            CAN FD: flags nibble (BRS 1, ESI 2, FDF 4),
 //   data (1436509052.249713) vcan0 123#R                 remote request
-// format_candump_line and parse_candump_line are pure; CandumpLogPort writes lines to a file
-// descriptor with one write(2) per frame (no allocation; a failed or short write is os_error).
+// format_candump_line and parse_candump_line are pure; CandumpLogPort writes each line to a
+// ByteSink (e.g. hal/storage's AtomicFileSink) in one call, no allocation; a failed write is
+// os_error.
 #include <cstddef>
 #include <string_view>
 
+#include "core/common/byte_io.hpp"
 #include "hal/can/can_tx_port.hpp"
 
 namespace terrastat::hal {
@@ -31,25 +33,25 @@ bool parse_candump_line(std::string_view line, CandumpRecord& out) noexcept;
 
 class CandumpLogPort final : public CanTxPort {
  public:
-  // fd: an open file the caller owns. Stamps start at begin_job's time and advance by each
-  // frame's worst-case bus time at `rates` (nominal / data bit/s), as the bus would space
+  // sink: owned by the caller, outlives the port. Stamps start at begin_job's time and advance by
+  // each frame's worst-case bus time at `rates` (nominal / data bit/s), as the bus would space
   // them; the log so shows the load the frames put on the bus.
-  CandumpLogPort(int fd, std::string_view ifname, std::uint32_t nominal_bps,
+  CandumpLogPort(ByteSink& sink, std::string_view ifname, std::uint32_t nominal_bps,
                  std::uint32_t data_bps) noexcept;
   void begin_job(TimeNs realtime_ns) noexcept override;
   CanIo send(const CanFrame& frame) noexcept override;
   [[nodiscard]] bool bus_off() const noexcept override { return false; }
   [[nodiscard]] std::size_t lines() const noexcept { return lines_; }
-  [[nodiscard]] int last_errno() const noexcept { return last_errno_; }
+  [[nodiscard]] std::size_t failed_writes() const noexcept { return failed_writes_; }
 
  private:
-  int fd_;
+  ByteSink& sink_;
   char ifname_[16] = {};
   std::uint32_t nominal_bps_;
   std::uint32_t data_bps_;
   TimeNs clock_ns_ = 0;
   std::size_t lines_ = 0;
-  int last_errno_ = 0;
+  std::size_t failed_writes_ = 0;
 };
 
 }  // namespace terrastat::hal

@@ -19,7 +19,8 @@ terrastat_add_test(cancost_tests
 # Debian's python3-canmatrix lives in the system interpreter, not in a pyenv or venv one.
 add_executable(cancost_dbc_fixture dbc_fixture.cpp)
 terrastat_target(cancost_dbc_fixture)
-target_link_libraries(cancost_dbc_fixture PRIVATE terrastat_hal_can terrastat_cancost
+target_link_libraries(cancost_dbc_fixture PRIVATE terrastat_hal_can terrastat_hal_storage
+                                                  terrastat_cancost
                                                   terrastat_cancost_rx terrastat_core)
 find_program(TERRASTAT_SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT TERRASTAT_SYSTEM_PYTHON3)

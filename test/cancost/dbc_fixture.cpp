@@ -3,9 +3,6 @@
 // computed here from the encoder's inputs (layer, pose, health, configuration) with this
 // file's own arithmetic -- and the signal positions of core/cancost/wire/layout.hpp.
 // Usage: cancost_dbc_fixture OUT_DIR classic|fd
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -14,6 +11,7 @@
 
 #include "hal/can/candump_log.hpp"
 #include "hal/can/cost_transmitter.hpp"
+#include "hal/storage/atomic_file.hpp"
 #include "test/cancost/cancost_fixture.hpp"
 
 using namespace terrastat;                 // NOLINT(google-build-using-namespace)
@@ -90,12 +88,12 @@ int main(int argc, char** argv) {
   cfg.roi_behind_m = 1.2;
   std::mt19937 rng(42);
   const TravLayer layer = random_layer(rng, 150, 150, CellIndex{-75, -75}, 0.4);
-  const int log_fd = ::open((dir + "/frames.log").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (log_fd < 0) {
-    std::perror("frames.log");
+  hal::AtomicFileSink log(dir + "/frames.log");
+  if (!log.is_open()) {
+    std::fprintf(stderr, "frames.log: %s\n", log.error().c_str());
     return 1;
   }
-  hal::CandumpLogPort port(log_fd, "vcan0", cfg.bit_rate, cfg.data_bit_rate);
+  hal::CandumpLogPort port(log, "vcan0", cfg.bit_rate, cfg.data_bit_rate);
   hal::CostTransmitter tx;
   if (const char* why = tx.init(cfg, port)) {
     std::fprintf(stderr, "init: %s\n", why);
@@ -169,7 +167,10 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
-  ::close(log_fd);
+  if (!log.commit()) {
+    std::fprintf(stderr, "frames.log: %s\n", log.error().c_str());
+    return 1;
+  }
   std::printf("frames %zu cells/frame %u blocks %u\n", port.lines(), cells_per_frame(cfg),
               tx.encoder().block_count());
   return 0;

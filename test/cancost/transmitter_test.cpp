@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 #include <vector>
 
+#include "hal/can/candump_log.hpp"
 #include "hal/can/cost_transmitter.hpp"
 #include "test/cancost/cancost_fixture.hpp"
 #include "test/support/alloc_counter.hpp"
@@ -164,4 +165,47 @@ TEST_CASE("job() allocates nothing", "[cancost][tx][alloc]") {
     r.job();
   }
   CHECK(scope.count() == 0);
+}
+
+TEST_CASE("candump -L lines format and parse as can-utils writes them", "[cancost][candump]") {
+  CanFrame c;
+  c.id = 0x1ABCDEF;
+  c.extended = true;
+  c.len = 3;
+  c.data[0] = 0xDE;
+  c.data[1] = 0xAD;
+  c.data[2] = 0x01;
+  char line[hal::kCandumpLineMax];
+  std::size_t n = hal::format_candump_line(1436509052249713000LL, "vcan0", c, line);
+  // The same text vm_canutils_tests sees candump print for this frame.
+  CHECK(std::string(line, n) == "(1436509052.249713) vcan0 01ABCDEF#DEAD01\n");
+  CanFrame f;
+  f.id = 0x42;
+  f.fd = true;
+  f.brs = true;
+  f.len = 8;
+  for (std::uint8_t i = 0; i < 8; ++i) {
+    f.data[i] = static_cast<std::uint8_t>(0x11 * i);
+  }
+  n = hal::format_candump_line(0, "vcan0", f, line);
+  CHECK(std::string(line, n) == "(0.000000) vcan0 042##50011223344556677\n");
+  hal::CandumpRecord rec;
+  REQUIRE(hal::parse_candump_line(std::string_view(line, n), rec));
+  CHECK(rec.frame.fd);
+  CHECK(rec.frame.brs);
+  CHECK(rec.frame.id == 0x42);
+  CHECK(rec.frame.len == 8);
+  CHECK(rec.frame.data[7] == 0x77);
+  CHECK(std::string(rec.ifname) == "vcan0");
+  REQUIRE(hal::parse_candump_line("(1.5) can0 7FF#R", rec));
+  CHECK(rec.frame.rtr);
+  CHECK(rec.realtime_ns == 1'500'000'000);
+  // Refused: bad id width, id out of range, odd hex, too long, FD length that is no DLC.
+  CHECK_FALSE(hal::parse_candump_line("(1.0) can0 12#00", rec));
+  CHECK_FALSE(hal::parse_candump_line("(1.0) can0 800#00", rec));
+  CHECK_FALSE(hal::parse_candump_line("(1.0) can0 123#0", rec));
+  CHECK_FALSE(hal::parse_candump_line("(1.0) can0 123#000000000000000000", rec));
+  CHECK_FALSE(hal::parse_candump_line("(1.0) can0 123##1000000000000000000", rec));
+  CHECK_FALSE(hal::parse_candump_line("garbage", rec));
+  CHECK_FALSE(hal::parse_candump_line("(x.1) can0 123#00", rec));
 }
