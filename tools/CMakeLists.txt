@@ -6,6 +6,8 @@ target_link_libraries(terrastat_tools_libs INTERFACE terrastat_core terrastat_sc
 if(TARGET terrastat_config)
   target_link_libraries(terrastat_tools_libs INTERFACE terrastat_config)
 endif()
+# The CAN cost receiver (core/cancost/rx) for terrastat can-decode.
+target_link_libraries(terrastat_tools_libs INTERFACE terrastat_cancost_rx)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim/CMakeLists.txt)
   add_subdirectory(sim)
   target_link_libraries(terrastat_tools_libs INTERFACE terrastat_sim)
