@@ -39,3 +39,5 @@ terrastat_add_vm_test(vm_uart_tests SOURCES vm_uart_test.cpp LIBS terrastat_hal_
 if(TERRASTAT_BENCHVM_ARCH STREQUAL "amd64")
   terrastat_add_vm_test(vm_canutils_tests SOURCES vm_canutils_test.cpp LIBS terrastat_hal_can)
 endif()
+terrastat_add_vm_test(vm_cancost_tests SOURCES vm_cancost_test.cpp
+                      LIBS terrastat_hal_can terrastat_cancost terrastat_cancost_rx terrastat_core)
