@@ -174,7 +174,7 @@ const char* check_all(const Config& c) {
 
 LoadResult from_table(const toml::table& root) {
   LoadResult out;
-  const std::set<std::string_view> sections = {"terrain_map", "weights", "global_map",
+  const std::set<std::string_view> sections = {"terrain_map",    "weights",  "global_map",
                                                "traversability", "rollover", "can_output"};
   for (const auto& [k, v] : root) {
     if (sections.count(k.str()) == 0) {

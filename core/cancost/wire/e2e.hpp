@@ -23,8 +23,9 @@ constexpr std::uint8_t crc8_j1850_update(std::uint8_t reg, const std::uint8_t* d
   for (std::size_t i = 0; i < n; ++i) {
     reg = static_cast<std::uint8_t>(reg ^ data[i]);
     for (int b = 0; b < 8; ++b) {
-      reg = (reg & 0x80U) != 0 ? static_cast<std::uint8_t>((reg << 1U) ^ 0x1DU)
-                               : static_cast<std::uint8_t>(reg << 1U);
+      const unsigned r = reg;
+      reg = (r & 0x80U) != 0 ? static_cast<std::uint8_t>((r << 1U) ^ 0x1DU)
+                             : static_cast<std::uint8_t>(r << 1U);
     }
   }
   return reg;
@@ -40,8 +41,9 @@ constexpr std::uint16_t crc16_ccitt_update(std::uint16_t reg, const std::uint8_t
   for (std::size_t i = 0; i < n; ++i) {
     reg = static_cast<std::uint16_t>(reg ^ static_cast<std::uint16_t>(data[i] << 8U));
     for (int b = 0; b < 8; ++b) {
-      reg = (reg & 0x8000U) != 0 ? static_cast<std::uint16_t>((reg << 1U) ^ 0x1021U)
-                                 : static_cast<std::uint16_t>(reg << 1U);
+      const unsigned r = reg;
+      reg = (r & 0x8000U) != 0 ? static_cast<std::uint16_t>((r << 1U) ^ 0x1021U)
+                               : static_cast<std::uint16_t>(r << 1U);
     }
   }
   return reg;
