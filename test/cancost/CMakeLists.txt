@@ -45,3 +45,18 @@ set_tests_properties(cancost_dbc_classic PROPERTIES RESOURCE_LOCK cancost_dbc_cl
 add_test(NAME cancost_rx_freestanding
          COMMAND sh -c "! nm -u $<TARGET_FILE:terrastat_cancost_rx> | grep -vE '^$|:$|__(asan|ubsan|sanitizer|tsan)|memcpy|memset|memmove'")
 set_tests_properties(cancost_rx_freestanding PROPERTIES LABELS cancost)
+
+# The two commands end to end: encode a random field, decode it (every snapshot complete);
+# a log with a garbage line is refused with exit 1 and leaves no output behind.
+set(cli_dir ${CMAKE_CURRENT_BINARY_DIR}/cli)
+file(MAKE_DIRECTORY ${cli_dir})
+add_test(NAME cancost_cli
+         COMMAND sh -c "set -e; T=$<TARGET_FILE:terrastat>; D=${cli_dir}; rm -f $D/*;
+           $T can-encode --random 2 --cycles 20 --out $D/a.log > $D/enc.txt;
+           $T can-decode $D/a.log --out $D/a > $D/dec.txt;
+           grep -q 'snapshots:        20 complete, 0 partial' $D/dec.txt;
+           grep -q 'cells/s' $D/enc.txt; test -s $D/a-cells.csv;
+           head -5 $D/a.log > $D/b.log; echo 'not a frame' >> $D/b.log;
+           if $T can-decode $D/b.log --out $D/b; then exit 1; fi; test ! -e $D/b-snapshots.csv;
+           if $T can-encode --random 2 --out /nonexistent/x.log; then exit 1; fi")
+set_tests_properties(cancost_cli PROPERTIES LABELS cancost TIMEOUT 60)

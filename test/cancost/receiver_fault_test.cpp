@@ -201,3 +201,18 @@ TEST_CASE("status frames: inhibit and invalid health make the region unusable", 
   }
   CHECK(b.rxr.status().bus_off_count == 1);
 }
+
+TEST_CASE("a restarted transmitter is taken over after a few refused frames", "[cancost][faults]") {
+  Bench b(false);
+  b.good_cycle();
+  b.good_cycle();
+  // The firmware restarts: a fresh encoder whose alive counters and sequence begin again.
+  b.enc = CostEncoder{};
+  REQUIRE(b.enc.init(b.cfg) == nullptr);
+  bool recovered = false;
+  for (int c = 0; c < 4 && !recovered; ++c) {
+    recovered = b.deliver(b.next_cycle(0.3)) == rx::FrameResult::committed;
+  }
+  CHECK(recovered);
+  CHECK(b.rxr.counters().resyncs >= 1);
+}

@@ -266,7 +266,8 @@ int usage(bool help) {
       "shown. Prints a summary (snapshots complete/partial/stale, E2E failures, bus load).\n"
       "With --out: PREFIX-snapshots.csv (one row per commit), PREFIX-cells.csv (the last\n"
       "complete snapshot), --png PREFIX-snapNNNNN.png per snapshot, --strip PREFIX-strip.png.\n"
-      "Exit 0 when the log was read (whatever it held), 1 on unreadable input or a failed\n"
+      "Exit 0 when every line was a frame (whatever the frames held), 1 on an unreadable\n"
+      "file, a line that is no candump -L frame (counted; nothing written) or a failed\n"
       "write, 2 on bad options.");
   return help ? 0 : 2;
 }
@@ -349,6 +350,12 @@ int run_can_decode(std::span<const std::string_view> argv) {
     return 1;
   }
   print_summary(path, s, receiver->counters(), o);
+  if (s.malformed > 0) {
+    std::fprintf(stderr,
+                 "can-decode: %s: %" PRIu64 " lines are no candump -L frame; nothing written\n",
+                 path.c_str(), s.malformed);
+    return 1;
+  }
   if (!o.prefix.empty()) {
     out.ok = out.ok && write_text(o.prefix + "-snapshots.csv", out.snapshots_csv);
     out.ok =

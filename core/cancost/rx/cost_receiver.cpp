@@ -94,9 +94,18 @@ FrameResult CostReceiver::check_counter(std::uint8_t kind, std::uint8_t counter)
   if (step == 0) {
     return FrameResult::repeated;
   }
-  if (step > modulo / 2) {
+  if (step > modulo / 2 && t.behind < kResyncAfter) {
+    ++t.behind;
     return FrameResult::out_of_order;
   }
+  if (step > modulo / 2) {
+    ++counters_.resyncs;
+    asm_damaged_ = asm_damaged_ || kind != static_cast<std::uint8_t>(MessageKind::status);
+    t.behind = 0;
+    t.last = counter;
+    return FrameResult::accepted;
+  }
+  t.behind = 0;
   if (step > 1) {
     counters_.lost_frames += step - 1;
     if (kind != static_cast<std::uint8_t>(MessageKind::status)) {

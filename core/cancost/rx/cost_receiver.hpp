@@ -85,6 +85,7 @@ struct RxCounters {
   std::uint32_t repeated = 0;
   std::uint32_t out_of_order = 0;
   std::uint32_t lost_frames = 0;  // counter gaps, summed
+  std::uint32_t resyncs = 0;      // counters taken over after kResyncAfter frames behind
   std::uint32_t wrong_snapshot = 0;
   std::uint32_t bad_values = 0;
   std::uint32_t snapshots_complete = 0;
@@ -124,7 +125,11 @@ class CostReceiver {
   struct CounterTrack {
     bool have = false;
     std::uint8_t last = 0;
+    std::uint8_t behind = 0;  // consecutive frames refused as behind
   };
+  // After this many consecutive frames "behind", the sender is taken to have restarted
+  // (its counter began again): the next one resynchronises, and its snapshot is partial.
+  static constexpr std::uint8_t kResyncAfter = 3;
   FrameResult check_counter(std::uint8_t kind, std::uint8_t counter) noexcept;
   std::uint32_t field(const std::uint8_t* data, const Field& f) const noexcept;
   FrameResult on_status(const std::uint8_t* data, std::uint32_t now_ms) noexcept;
