@@ -94,6 +94,10 @@ def main():
                 fail(f"{msg}.{sig}: factor DBC {s.factor}, code {factor}")
             if int(mux) >= 0 and s.mux_val != int(mux):
                 fail(f"{msg}.{sig}: multiplexer value DBC {s.mux_val}, code {mux}")
+    with open(f"{d}/capacity.txt") as f:
+        capacity = int(f.read())
+    if int(db.attributes.get("TsMaxRegionCells", -1)) != capacity:
+        fail(f"TsMaxRegionCells: DBC {db.attributes.get('TsMaxRegionCells')}, receiver {capacity}")
     fd_layout = any(m.endswith("Fd") for m in known)
     for frame in db.frames:
         if frame.name.endswith("Fd") != fd_layout:

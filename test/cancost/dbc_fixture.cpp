@@ -82,6 +82,7 @@ int main(int argc, char** argv) {
   const std::string dir = argv[1];
   const bool fd = std::string(argv[2]) == "fd";
   write_layout(dir + "/layout.csv", fd);
+  std::ofstream(dir + "/capacity.txt") << kMaxRegionCells << '\n';
 
   CanOutputConfig cfg;
   cfg.fd = fd;

@@ -268,7 +268,7 @@ void CostReceiver::publish() noexcept {
   const bool geometry_same =
       have_pub_ && pub_header_.nx == asm_header_.nx && pub_header_.ny == asm_header_.ny;
   for (std::uint32_t k = 0; k < n; ++k) {
-    const bool written = (written_[k / 8] >> (k % 8) & 1U) != 0;
+    const bool written = ((static_cast<unsigned>(written_[k / 8]) >> (k % 8)) & 1U) != 0;
     pub_codes_[k] = work_[k];
     if (written || asm_header_.pending_blocks == 0) {
       pub_confirmed_ms_[k] = asm_header_.timestamp_ms;
