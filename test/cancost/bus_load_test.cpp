@@ -62,7 +62,8 @@ Load run(const CanOutputConfig& cfg, int cycles) {
       for (std::uint32_t k = b * 8; k < std::min(b * 8 + 8, g.cell_count()); ++k) {
         const auto nx = static_cast<std::uint32_t>(g.nx);
         const double x = g.near_x_m + (k % nx + 0.5) * g.resolution_m();
-        const double y = g.right_y_m + (k / nx + 0.5) * g.resolution_m();
+        const std::uint32_t row = k / nx;  // integer: the cell's row
+        const double y = g.right_y_m + (row + 0.5) * g.resolution_m();
         best = std::min(best, std::hypot(x, y));
       }
       return best;

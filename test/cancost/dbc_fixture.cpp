@@ -72,6 +72,63 @@ void write_layout(const std::string& path, bool fd) {
   layout_row(o, "TsCostCommit", "PendingBlocks", commit::kPendingBlocks, fd);
 }
 
+// Header values from the inputs: heading rounded to 2 pi / 65536, the pose to 0.01 m, the
+// corner (-behind, -width/2) turned by the rounded heading, rounded to 0.01 m.
+rx::RegionHeader expect_header(std::ofstream& hdr, unsigned seq, const CanOutputConfig& cfg,
+                               double yaw, double vx, double vy, TimeNs stamp) {
+  double turns = std::fmod(yaw / (2 * std::numbers::pi), 1.0);
+  turns += turns < 0 ? 1 : 0;
+  const long hq = std::lround(turns * 65536.0) & 0xFFFF;
+  const double th = static_cast<double>(hq) * 2 * std::numbers::pi / 65536.0;
+  const double pvx = std::round(vx * 100) / 100;
+  const double pvy = std::round(vy * 100) / 100;
+  const double cx = -cfg.roi_behind_m;
+  const double cy = -0.5 * cfg.roi_width_m;
+  const double ox = std::round((pvx + std::cos(th) * cx - std::sin(th) * cy) * 100) / 100;
+  const double oy = std::round((pvy + std::sin(th) * cx + std::cos(th) * cy) * 100) / 100;
+  hdr << seq << ",TimestampMs," << stamp / kNsPerMs << '\n'
+      << seq << ",CostLevels," << cfg.cost_levels << '\n'
+      << seq << ",OriginX," << ox << '\n'
+      << seq << ",OriginY," << oy << '\n'
+      << seq << ",CellsX," << std::lround((cfg.roi_ahead_m + cfg.roi_behind_m) / 0.4) << '\n'
+      << seq << ",CellsY," << std::lround(cfg.roi_width_m / 0.4) << '\n'
+      << seq << ",Heading," << th << '\n'
+      << seq << ",Resolution," << cfg.roi_resolution_m << '\n'
+      << seq << ",LethalP," << cfg.lethal_p << '\n'
+      << seq << ",VehicleX," << pvx << '\n'
+      << seq << ",VehicleY," << pvy << '\n';
+  rx::RegionHeader rh;
+  rh.origin_x_cm = static_cast<std::int32_t>(std::lround(ox * 100));
+  rh.origin_y_cm = static_cast<std::int32_t>(std::lround(oy * 100));
+  rh.heading_raw = static_cast<std::uint16_t>(hq);
+  rh.resolution_mm = 400;
+  rh.scale = code_scale(cfg.cost_levels, cfg.lethal_p);
+  return rh;
+}
+
+void expect_status(std::ofstream& sta, unsigned seq, const OutputHealth& h) {
+  sta << seq << ",OutputState," << (h.ins == InsHealth::stale ? 1 : 0) << '\n'
+      << seq << ",Reason_InsStale," << (h.ins == InsHealth::stale ? 1 : 0) << '\n'
+      << seq << ",Reason_Inhibit,0\n"
+      << seq << ",Reason_MapInvalid,0\n"
+      << seq << ",Seq," << seq << '\n'
+      << seq << ",DeadlineMisses," << (h.deadline_misses % 256) << '\n'
+      << seq << ",Overruns," << h.overruns << '\n'
+      << seq << ",BusOffCount,0\n";
+}
+
+void expect_cells(std::ofstream& cel, unsigned seq, const TravLayer& layer,
+                  const rx::RegionHeader& rh, const RegionGeometry& g) {
+  for (std::int32_t j = 0; j < g.ny; ++j) {
+    for (std::int32_t i = 0; i < g.nx; ++i) {
+      cel << seq << ',' << j * g.nx + i << ','
+          << int{expected_code(layer, rh, static_cast<std::uint32_t>(i),
+                               static_cast<std::uint32_t>(j), 0.8)}
+          << '\n';
+    }
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -104,7 +161,6 @@ int main(int argc, char** argv) {
   std::ofstream cel(dir + "/expected_cells.csv");
   std::ofstream sta(dir + "/expected_status.csv");
   hdr.precision(17);
-  const RegionGeometry g = region_geometry(cfg);
   OutputHealth h = healthy();
   h.deadline_misses = 300;  // 300 mod 256 = 44 on the wire
   h.overruns = 7;
@@ -113,55 +169,13 @@ int main(int argc, char** argv) {
     const double yaw = 0.7 + 0.4 * cycle;
     const double vx = 1.5 * cycle - 3.0;
     const double vy = -0.8 * cycle + 2.0;
-    const TimeNs stamp = (5'000'000'000LL + cycle * 100 * kNsPerMs);
+    const TimeNs stamp = 5'000'000'000LL + static_cast<TimeNs>(cycle) * 100 * kNsPerMs;
     LayerSnapshot ls(layer, 0.8, vx, vy, yaw, stamp);
     tx.job(&ls.snap, h, stamp, stamp);
     const unsigned seq = tx.last_plan().seq;
-    // Header values from the inputs: heading rounded to 2 pi / 65536, the pose to 0.01 m,
-    // the corner (-behind, -width/2) turned by the rounded heading, rounded to 0.01 m.
-    double turns = std::fmod(yaw / (2 * std::numbers::pi), 1.0);
-    turns += turns < 0 ? 1 : 0;
-    const long hq = std::lround(turns * 65536.0) & 0xFFFF;
-    const double th = static_cast<double>(hq) * 2 * std::numbers::pi / 65536.0;
-    const double pvx = std::round(vx * 100) / 100;
-    const double pvy = std::round(vy * 100) / 100;
-    const double cx = -cfg.roi_behind_m;
-    const double cy = -0.5 * cfg.roi_width_m;
-    const double ox = std::round((pvx + std::cos(th) * cx - std::sin(th) * cy) * 100) / 100;
-    const double oy = std::round((pvy + std::sin(th) * cx + std::cos(th) * cy) * 100) / 100;
-    hdr << seq << ",TimestampMs," << stamp / kNsPerMs << '\n'
-        << seq << ",CostLevels," << cfg.cost_levels << '\n'
-        << seq << ",OriginX," << ox << '\n'
-        << seq << ",OriginY," << oy << '\n'
-        << seq << ",CellsX," << std::lround((cfg.roi_ahead_m + cfg.roi_behind_m) / 0.4) << '\n'
-        << seq << ",CellsY," << std::lround(cfg.roi_width_m / 0.4) << '\n'
-        << seq << ",Heading," << th << '\n'
-        << seq << ",Resolution," << cfg.roi_resolution_m << '\n'
-        << seq << ",LethalP," << cfg.lethal_p << '\n'
-        << seq << ",VehicleX," << pvx << '\n'
-        << seq << ",VehicleY," << pvy << '\n';
-    sta << seq << ",OutputState," << (h.ins == InsHealth::stale ? 1 : 0) << '\n'
-        << seq << ",Reason_InsStale," << (h.ins == InsHealth::stale ? 1 : 0) << '\n'
-        << seq << ",Reason_Inhibit,0\n"
-        << seq << ",Reason_MapInvalid,0\n"
-        << seq << ",Seq," << seq << '\n'
-        << seq << ",DeadlineMisses," << (h.deadline_misses % 256) << '\n'
-        << seq << ",Overruns," << h.overruns << '\n'
-        << seq << ",BusOffCount,0\n";
-    rx::RegionHeader rh;
-    rh.origin_x_cm = static_cast<std::int32_t>(std::lround(ox * 100));
-    rh.origin_y_cm = static_cast<std::int32_t>(std::lround(oy * 100));
-    rh.heading_raw = static_cast<std::uint16_t>(hq);
-    rh.resolution_mm = 400;
-    rh.scale = code_scale(cfg.cost_levels, cfg.lethal_p);
-    for (std::int32_t j = 0; j < g.ny; ++j) {
-      for (std::int32_t i = 0; i < g.nx; ++i) {
-        cel << seq << ',' << j * g.nx + i << ','
-            << int{expected_code(layer, rh, static_cast<std::uint32_t>(i),
-                                 static_cast<std::uint32_t>(j), 0.8)}
-            << '\n';
-      }
-    }
+    const rx::RegionHeader rh = expect_header(hdr, seq, cfg, yaw, vx, vy, stamp);
+    expect_status(sta, seq, h);
+    expect_cells(cel, seq, layer, rh, region_geometry(cfg));
     // Drain the cycle (one slice per cycle by default: the job sent it all).
     if (tx.counters().cycles_completed != static_cast<std::uint64_t>(cycle)) {
       std::fprintf(stderr, "cycle %d did not complete\n", cycle);
