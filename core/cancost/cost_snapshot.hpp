@@ -20,7 +20,10 @@ enum class SnapshotLayout : std::uint8_t {
 
 struct CostSnapshot {
   std::span<const float> p_obstacle;  // P(O) per cell, nx * ny; read where class is cost
-  std::span<const CellClass> cls;     // nx * ny
+  // nx * ny classes; or empty: then a negative P(O) means unknown and every other cell is a
+  // cost (lethal at or above lethal_p) -- the firmware's pipeline::CostSnapshot as it is
+  // (p_obstacle -1 where unknown), without a copy.
+  std::span<const CellClass> cls;
   std::int32_t nx = 0;
   std::int32_t ny = 0;
   std::int32_t origin_x = 0;  // global index of the window's minimum-x, minimum-y cell

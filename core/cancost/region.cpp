@@ -79,8 +79,9 @@ std::uint32_t sample_region(const RegionGeometry& g, const RegionPlacement& p,
   const double res = g.resolution_m();
   const double inv = 1.0 / s.resolution_m;
   const auto n = static_cast<std::int64_t>(s.nx) * s.ny;
-  const bool spans_ok =
-      s.resolution_m > 0.0 && std::ssize(s.p_obstacle) >= n && std::ssize(s.cls) >= n;
+  const bool derive_class = s.cls.empty();
+  const bool spans_ok = s.resolution_m > 0.0 && std::ssize(s.p_obstacle) >= n &&
+                        (derive_class || std::ssize(s.cls) >= n);
   for (std::int32_t j = 0; j < g.ny; ++j) {
     for (std::int32_t i = 0; i < g.nx; ++i) {
       const double u = (i + 0.5) * res;
@@ -94,8 +95,11 @@ std::uint32_t sample_region(const RegionGeometry& g, const RegionPlacement& p,
                    : -1;
       if (at >= 0) {
         bool bad = false;
-        code = quantise(s.cls[static_cast<std::size_t>(at)],
-                        s.p_obstacle[static_cast<std::size_t>(at)], scale, bad);
+        const float po = s.p_obstacle[static_cast<std::size_t>(at)];
+        const CellClass cls = !derive_class ? s.cls[static_cast<std::size_t>(at)]
+                              : po < 0.0F   ? CellClass::unknown
+                                            : CellClass::cost;
+        code = quantise(cls, po, scale, bad);
         refused += bad ? 1U : 0U;
       }
       codes[static_cast<std::size_t>(j) * static_cast<std::size_t>(g.nx) +

@@ -149,3 +149,34 @@ TEST_CASE("plan() and on_frame() allocate nothing", "[cancost][alloc]") {
   CHECK(scope.count() == 0);
   CHECK(rxr.counters().snapshots_complete == 20);
 }
+
+TEST_CASE("a row-major snapshot without classes (P(O) -1 unknown) samples the same codes",
+          "[cancost][roundtrip]") {
+  // The firmware's snapshot layout: row-major from the origin, no class array.
+  std::mt19937 rng(31);
+  const TravLayer layer = random_layer(rng, 120, 90, CellIndex{-60, -40}, 0.4);
+  LayerSnapshot ring(layer, 0.8, 3.0, -2.0, 0.9, 0);
+  std::vector<float> p(layer.slots().size());
+  const RingWindow& w = layer.window();
+  for (std::int32_t ly = 0; ly < w.ny(); ++ly) {
+    for (std::int32_t lx = 0; lx < w.nx(); ++lx) {
+      const TravCell& c = layer.slots()[w.slot_local(lx, ly)];
+      p[static_cast<std::size_t>(ly * w.nx() + lx)] = c.known() ? c.p_obstacle : -1.0F;
+    }
+  }
+  CostSnapshot flat = ring.snap;
+  flat.p_obstacle = p;
+  flat.cls = {};
+  flat.layout = SnapshotLayout::row_major;
+  const CanOutputConfig cfg;
+  const RegionGeometry g = region_geometry(cfg);
+  const CodeScale s = code_scale(cfg.cost_levels, cfg.lethal_p);
+  const RegionPlacement pl = place_region(g, 3.0, -2.0, 0.9);
+  std::vector<std::uint8_t> a(g.cell_count());
+  std::vector<std::uint8_t> b(g.cell_count());
+  CHECK(sample_region(g, pl, ring.snap, s, a.data()) == 0);
+  CHECK(sample_region(g, pl, flat, s, b.data()) == 0);
+  CHECK(a == b);
+  CHECK(std::count(a.begin(), a.end(), kCodeUnknown) > 0);
+  CHECK(std::count(a.begin(), a.end(), kCodeLethal) > 0);
+}
