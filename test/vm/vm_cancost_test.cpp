@@ -208,7 +208,11 @@ TEST_CASE("a full device queue paces the cycle over later jobs, never blocking",
   CHECK(tx.counters().cycles_deferred >= 1);   // a cycle still going out when the next was due
   CHECK(sent_after_refusal > 0);               // the refused frames went out later
   CHECK(tx.counters().cycles_abandoned == 0);  // nothing dropped
-  CHECK(longest < 50 * kNsPerMs);              // a job never waits for the queue
+  // A job never waits for the queue. A send that blocked here would wait for the bucket:
+  // 16 bytes at 125 B/s is 128 ms per frame, and dozens of frames of the cycle were
+  // still queued behind it, so blocking would show as seconds. 2 s leaves room for a job's
+  // own work (the region sampling) under emulation on a loaded host, which reached 80 ms.
+  CHECK(longest < 2 * kNsPerS);
 }
 
 TEST_CASE("bus-off stops the output until the restart; the status reports it", "[vm][cancost]") {
