@@ -177,7 +177,8 @@ const char* check_all(const Config& c) {
 LoadResult from_table(const toml::table& root) {
   LoadResult out;
   const std::set<std::string_view> sections = {"terrain_map",    "weights",  "global_map",
-                                               "traversability", "rollover", "global_tiles"};
+                                               "traversability", "rollover", "global_tiles",
+                                               "can_output"};
   for (const auto& [k, v] : root) {
     if (sections.count(k.str()) == 0) {
       out.error = "unknown section [" + std::string(k.str()) + "]";
@@ -189,6 +190,7 @@ LoadResult from_table(const toml::table& root) {
   read_global(root, out.config.global, out.error);
   read_trav(root, out.config.trav, out.error);
   read_rollover(root, out.config.rollover, out.error);
+  read_can_output(root, out.config.can_output, out.error);
   if (out.error.empty()) {
     out.error = read_global_tiles(root, out.config.global_tiles);
   }

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "config/global_map_config.hpp"
+#include "config/can_config.hpp"
 #include "core/terrain/global_terrain_map.hpp"
 #include "core/terrain/terrain_map.hpp"
 #include "core/trav/rollover.hpp"
@@ -18,6 +19,7 @@ struct Config {
   GlobalTilesConfig global_tiles;  // the tiled global maps ([global_tiles])
   TravConfig trav;
   RolloverConfig rollover;
+  CanOutputSection can_output;  // [can_output], config/can_config.hpp
 };
 
 struct LoadResult {
