@@ -160,14 +160,19 @@ bool parse_inscov(Fields& f, InsCov& c) noexcept {
   return true;
 }
 
+// CORRIMUS has no time field: count, the six increments, two reserved words; the time
+// is the header's. CORRIMUDATA starts with week and seconds.
 bool parse_corrimu(Fields& f, bool short_form, const Header& h, CorrImu& c) noexcept {
-  bool ok = short_form ? f.number(c.imu_data_count) : f.number(c.week);
+  bool ok = false;
   if (short_form) {
+    ok = f.number(c.imu_data_count);
     c.week = h.week;
+    c.seconds = static_cast<double>(h.ms_of_week) * 1e-3;
+  } else {
+    ok = f.number(c.week) && f.number(c.seconds);
   }
-  return ok && f.number(c.seconds) && f.number(c.pitch_rate) && f.number(c.roll_rate) &&
-         f.number(c.yaw_rate) && f.number(c.lateral_acc) && f.number(c.longitudinal_acc) &&
-         f.number(c.vertical_acc);
+  return ok && f.number(c.pitch_rate) && f.number(c.roll_rate) && f.number(c.yaw_rate) &&
+         f.number(c.lateral_acc) && f.number(c.longitudinal_acc) && f.number(c.vertical_acc);
 }
 
 bool parse_bestpos(Fields& f, BestPos& p) noexcept {

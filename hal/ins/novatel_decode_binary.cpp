@@ -104,22 +104,28 @@ InsCov decode_inscov(Bytes b) {
   return c;
 }
 
-// CORRIMUDATA starts with the week, CORRIMUS with the IMU sample count; the rest match.
+// CORRIMUDATA (812): week u32, seconds f64, then the six f64 increments. CORRIMUS (2264,
+// OEM7 layout): IMU data count u32, the six f64 increments, two reserved u32; it has no
+// time field of its own, so week and seconds come from the (short) header.
 CorrImu decode_corrimu(Bytes b, bool short_form, const Header& h) {
   CorrImu c;
+  std::size_t at = 0;
   if (short_form) {
     c.imu_data_count = u32(b, 0);
     c.week = h.week;
+    c.seconds = static_cast<double>(h.ms_of_week) * 1e-3;
+    at = 4;
   } else {
     c.week = u32(b, 0);
+    c.seconds = f64(b, 4);
+    at = 12;
   }
-  c.seconds = f64(b, 4);
-  c.pitch_rate = f64(b, 12);
-  c.roll_rate = f64(b, 20);
-  c.yaw_rate = f64(b, 28);
-  c.lateral_acc = f64(b, 36);
-  c.longitudinal_acc = f64(b, 44);
-  c.vertical_acc = f64(b, 52);
+  c.pitch_rate = f64(b, at);
+  c.roll_rate = f64(b, at + 8);
+  c.yaw_rate = f64(b, at + 16);
+  c.lateral_acc = f64(b, at + 24);
+  c.longitudinal_acc = f64(b, at + 32);
+  c.vertical_acc = f64(b, at + 40);
   return c;
 }
 

@@ -67,7 +67,7 @@ std::size_t Framer::write(std::span<const std::byte> data) noexcept {
   }
   end_ += n;
   stats_.bytes_in += n;
-  stats_.bytes_dropped_full += data.size() - n;
+  stats_.short_writes += n < data.size() ? 1U : 0U;
   return n;
 }
 

@@ -32,8 +32,11 @@ struct Frame {
 };
 
 struct FramerStats {
-  std::uint64_t bytes_in = 0;
-  std::uint64_t bytes_dropped_full = 0;  // write() could not take them (caller must drain)
+  std::uint64_t bytes_in = 0;  // bytes write() took (each byte once)
+  // write() calls that took fewer bytes than offered because the buffer was full: back-
+  // pressure, not loss (the caller keeps the rest and offers it again after next()), so it
+  // counts calls, never bytes; a caller that discards what write() refused counts its own.
+  std::uint64_t short_writes = 0;
   std::uint64_t garbage_bytes = 0;       // non-text bytes skipped while searching for a sync
   std::uint64_t text_bytes = 0;          // printable text skipped: prompts, replies, NMEA
   std::uint64_t frames_binary = 0;

@@ -121,8 +121,8 @@ bool PacketDecoder::accept_header(std::span<const std::uint8_t> packet) noexcept
 
 bool PacketDecoder::compute_rate(const std::uint8_t* p, double& rate) noexcept {
   constexpr std::size_t kLast = kBlocksPerPacket - 1;
-  const std::uint16_t first = load_le16(p + 2);
-  const std::uint16_t last = load_le16(p + kLast * kBlockSize + 2);
+  const std::uint16_t first = block_azimuth(p);
+  const std::uint16_t last = block_azimuth(p + kLast * kBlockSize);
   const std::int32_t dt = table_->group_start_ns[kLast] - table_->group_start_ns[0];
   if (first < kAzimuthUnits && last < kAzimuthUnits && dt > 0) {
     const int diff =
@@ -195,7 +195,7 @@ DecodeResult PacketDecoder::decode(std::span<const std::uint8_t> packet, TimeNs 
   std::size_t n = 0;
   for (std::size_t b = 0; b < kBlocksPerPacket; ++b) {
     const std::uint8_t* block = p + b * kBlockSize;
-    const std::uint16_t az = load_le16(block + 2);
+    const std::uint16_t az = block_azimuth(block);
     if (load_le16(block) != table_->expected_flag[b]) {
       ++counters_.bad_block_flag;
       continue;

@@ -20,7 +20,7 @@ constexpr double kFar = 25.04;
 std::size_t PacketDecoder::decode_block(const std::uint8_t* p, std::size_t b, TimeNs t0,
                                         std::span<LidarPoint> out, std::size_t n) noexcept {
   const std::uint8_t* block = p + b * kBlockSize;
-  const std::uint16_t az = load_le16(block + 2);
+  const std::uint16_t az = block_azimuth(block);
   const AzimuthTable& trig = azimuth_table();
   const double ca = trig.cos[az];
   const double sa = trig.sin[az];

@@ -108,7 +108,7 @@ std::size_t compact(BlockWork& w) noexcept {
 std::size_t PacketDecoder::decode_block_fast(const std::uint8_t* p, std::size_t b, TimeNs t0,
                                              LidarPoint* out) noexcept {
   const std::uint8_t* block = p + b * kBlockSize;
-  const std::uint16_t az = load_le16(block + 2);
+  const std::uint16_t az = block_azimuth(block);
   const AzimuthTable& trig = azimuth_table();
   const BlockInputs in{static_cast<float>(trig.cos[az]),
                        static_cast<float>(trig.sin[az]),

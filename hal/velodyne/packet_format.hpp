@@ -40,6 +40,13 @@ enum class ReturnMode : std::uint8_t {
 constexpr std::uint16_t load_le16(const std::uint8_t* p) noexcept {
   return static_cast<std::uint16_t>(p[0] | (p[1] << 8U));
 }
+// A block's azimuth in 0.01 degree units. 36000 (360.00 degrees) is the same direction as 0
+// and some firmware sends it on the rotation's track; VeloView and nebula keep those
+// blocks, so it is folded to 0. Values above 36000 stay out of range (counted, dropped).
+constexpr std::uint16_t block_azimuth(const std::uint8_t* block) noexcept {
+  const std::uint16_t az = load_le16(block + 2);
+  return az == kAzimuthUnits ? std::uint16_t{0} : az;
+}
 constexpr std::uint32_t load_le32(const std::uint8_t* p) noexcept {
   return static_cast<std::uint32_t>(p[0]) | (static_cast<std::uint32_t>(p[1]) << 8U) |
          (static_cast<std::uint32_t>(p[2]) << 16U) | (static_cast<std::uint32_t>(p[3]) << 24U);

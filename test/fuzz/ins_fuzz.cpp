@@ -68,11 +68,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   nv::Framer framer;
   nv::Frame frame;
   nv::Message msg;
-  std::size_t offered = 0;
+  std::size_t taken_total = 0;
   while (!rest.empty()) {
     const auto piece = rest.first(std::min(chunk, rest.size()));
     const std::size_t taken = framer.write(piece);
-    offered += piece.size();
+    taken_total += taken;
     rest = rest.subspan(taken);
     require(framer.buffered() <= nv::Framer::kCapacity);
     while (framer.next(frame)) {
@@ -85,8 +85,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   framer.finish();
   const auto& s = framer.stats();
-  require(s.bytes_in + s.bytes_dropped_full == offered);
-  require(s.bytes_dropped_full == 0);  // we always drained before writing more
+  require(s.bytes_in == taken_total);
+  require(s.short_writes == 0);  // we always drained before writing more
   require(framer.buffered() == 0);
   return 0;
 }

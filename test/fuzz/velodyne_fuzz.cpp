@@ -1,6 +1,7 @@
 // libFuzzer target for the Velodyne HAL parsers: data packets for every model (as is and
-// with valid block flags forced, so the geometry runs), position packets, NMEA, and the two
-// calibration parsers. Aborts on a non-finite or absurd point.
+// with valid block flags forced, so the geometry runs), position packets and NMEA. Aborts
+// on a non-finite or absurd point. The calibration parsers have their own target
+// (calibration_fuzz.cpp) so that their text seeds are not wasted on packet decoding.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -91,10 +92,5 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   vel::NmeaError ne{};
   (void)vel::parse_gprmc(text, &ne);
-  std::string error;
-  if (auto c = vel::parse_calibration_xml(text, &error))
-    (void)c->validate();
-  if (auto c = vel::parse_calibration_yaml(text, &error))
-    (void)c->validate();
   return 0;
 }

@@ -5,6 +5,7 @@
 #include <map>
 #include <string>
 
+#include "hal/ins/novatel_framer.hpp"
 #include "test/ins/census.hpp"
 #include "test/ins/pcap_stream.hpp"
 #include "test/support/shared_data.hpp"
@@ -23,7 +24,7 @@ void require_clean(const Census& c) {
   CHECK(c.framer.length_errors == 0);
   CHECK(c.framer.ascii_format_errors == 0);
   CHECK(c.framer.truncated_bytes == 0);
-  CHECK(c.framer.bytes_dropped_full == 0);
+  CHECK(c.framer.short_writes == 0);  // run_census offers at most 4096 bytes at a time
   CHECK(c.decode.bad_length == 0);
   CHECK(c.decode.bad_field == 0);
 }
@@ -108,6 +109,29 @@ TEST_CASE("ProPak6 SPAN captures frame completely", "[ins][data]") {
     CHECK(ppp.by_name.at(name) == n);
   }
   CHECK(ppp.decode.unknown_message == 0);
+  CHECK(ppp.framer.bytes_in == ppp_stream.size());
+
+  // Offered whole, as `terrastat ins` does: write() takes what fits and the rest is offered
+  // again, so every byte is counted once (864,872) and nothing is reported lost. The old
+  // counter added each refused remainder and read 10,993,372 here.
+  {
+    terrastat::hal::novatel::Framer framer;
+    terrastat::hal::novatel::Frame frame;
+    std::span<const std::byte> rest(ppp_stream);
+    std::uint64_t frames = 0;
+    while (!rest.empty()) {
+      rest = rest.subspan(framer.write(rest));
+      while (framer.next(frame)) {
+        ++frames;
+      }
+    }
+    framer.finish();
+    CHECK(ppp_stream.size() == 864872);
+    CHECK(framer.stats().bytes_in == ppp_stream.size());
+    CHECK(framer.stats().short_writes > 0);  // the 32 KiB buffer filled: back-pressure seen
+    CHECK(framer.stats().truncated_bytes == 0);
+    CHECK(frames == 2289U + 2289U + 2288U + 115U + 115U);
+  }
   CHECK(ppp.decode.ok == 2289 + 2289 + 2288 + 115 + 115);
   const auto ppp_pcap = pcap_payload(shared_data("novatel/propak6-ins-ppp.pcap.gz"));
   CHECK((ppp_pcap.bytes == ppp_stream));

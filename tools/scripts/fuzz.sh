@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# Runs every libFuzzer target (fuzz preset: clang, ASan + UBSan) on seed corpora built from
+# ../shared/data at run time (tools/scripts/fuzz-seeds.py), for a time or a number of
+# executions each, niced, one after another. Findings go to build/fuzz/findings/<target>/;
+# each target's last lines of libFuzzer statistics go to build/fuzz/findings/summary.txt.
+#
+#   tools/scripts/fuzz.sh --time 60            # 60 s per target
+#   tools/scripts/fuzz.sh --runs 10000000      # the long run of docs/fuzzing.md
+#   tools/scripts/fuzz.sh --runs 1000000 ins_fuzz config_fuzz   # some targets only
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+limit=(-max_total_time=60)
+case "${1:-}" in
+  --time) limit=(-max_total_time="$2"); shift 2 ;;
+  --runs) limit=(-runs="$2"); shift 2 ;;
+esac
+data=${TERRASTAT_DATA:-../shared/data}
+build=build/fuzz
+cmake --preset fuzz -DTERRASTAT_TEST_AREAS=fuzz >/dev/null
+cmake --build --preset fuzz -j"${JOBS:-2}"
+targets=("$@")
+if [ ${#targets[@]} -eq 0 ]; then
+  mapfile -t targets < <(cd test/fuzz && ls ./*_fuzz.cpp | sed 's|^\./||; s|\.cpp$||')
+fi
+corpus=$build/corpus
+mkdir -p "$corpus/made" "$build/findings"
+# A small sequence and map files for the file-format targets, from the release tool.
+tool=build/release/tools/terrastat/terrastat
+if [ -x "$tool" ] && [ ! -e "$corpus/made/seed.tsq" ]; then
+  "$tool" simulate --length 0.1 --out "$corpus/made/seed.tsq" --quiet >/dev/null || true
+  "$tool" replay "$corpus/made/seed.tsq" --extent 8 --out "$corpus/made" --quiet >/dev/null || true
+fi
+python3 tools/scripts/fuzz-seeds.py "$data" . "$corpus"
+declare -A max_len=([velodyne_fuzz]=1300 [ins_fuzz]=8192 [calibration_fuzz]=65536
+                    [config_fuzz]=8192 [map_file_fuzz]=65536 [sequence_fuzz]=65536
+                    [can_ins_fuzz]=2048 [audit_log_fuzz]=16384)
+summary=$build/findings/summary.txt
+: >"$summary"
+status=0
+for t in "${targets[@]}"; do
+  out=$build/findings/$t
+  mkdir -p "$out" "$corpus/$t"
+  work=$(mktemp -d)  # new inputs found in this run; the seed folder stays as built
+  echo "== $t" | tee -a "$summary"
+  set +e
+  LSAN_OPTIONS=suppressions=$PWD/test/fuzz/lsan.supp:print_suppressions=0 OPENBLAS_NUM_THREADS=1 \
+    nice -n 19 "$build/test/fuzz/$t" "${limit[@]}" -max_len="${max_len[$t]:-4096}" \
+    -print_final_stats=1 -artifact_prefix="$out/" -rss_limit_mb=2048 "$work" "$corpus/$t" \
+    >"$out/log.txt" 2>&1
+  rc=$?
+  set -e
+  grep -E "^(stat::number_of_executed_units|stat::peak_rss_mb|Done|==[0-9]+==ERROR|SUMMARY)" \
+    "$out/log.txt" | tee -a "$summary" || true
+  echo "exit $rc, corpus $(find "$work" -type f | wc -l) new inputs" | tee -a "$summary"
+  rm -rf "$work"
+  [ $rc -eq 0 ] || status=1
+done
+exit $status
