@@ -37,8 +37,8 @@ struct FramerStats {
   // pressure, not loss (the caller keeps the rest and offers it again after next()), so it
   // counts calls, never bytes; a caller that discards what write() refused counts its own.
   std::uint64_t short_writes = 0;
-  std::uint64_t garbage_bytes = 0;       // non-text bytes skipped while searching for a sync
-  std::uint64_t text_bytes = 0;          // printable text skipped: prompts, replies, NMEA
+  std::uint64_t garbage_bytes = 0;  // non-text bytes skipped while searching for a sync
+  std::uint64_t text_bytes = 0;     // printable text skipped: prompts, replies, NMEA
   std::uint64_t frames_binary = 0;
   std::uint64_t frames_ascii = 0;
   std::uint64_t crc_errors = 0;           // binary and ASCII

@@ -65,9 +65,9 @@ struct CorrImu {
   std::uint32_t week = 0;            // CORRIMUDATA only (CORRIMUS takes it from the header)
   std::uint32_t imu_data_count = 0;  // CORRIMUS only
   double seconds = 0.0;              // GPS seconds of week (CORRIMUS: from the header)
-  double pitch_rate = 0.0;  // rad about x (right)
-  double roll_rate = 0.0;   // rad about y (forward)
-  double yaw_rate = 0.0;    // rad about z (up)
+  double pitch_rate = 0.0;           // rad about x (right)
+  double roll_rate = 0.0;            // rad about y (forward)
+  double yaw_rate = 0.0;             // rad about z (up)
   double lateral_acc = 0.0;
   double longitudinal_acc = 0.0;
   double vertical_acc = 0.0;

@@ -1,6 +1,7 @@
 // ros-drivers/velodyne_pointcloud style YAML calibration (radians, metres). Purpose-built:
 // flow maps ({a: 1, b: 2}) and block maps are both flattened to `key: value` lines, and
 // a line starting with '-' opens the next laser entry.
+#include <cmath>
 #include <string>
 
 #include "hal/velodyne/calibration.hpp"
@@ -18,6 +19,15 @@ struct Entry {
   bool two_point_key = false;
 };
 
+// Laser ids a real sensor may carry (VLS-128: 0..127); beyond this an id is corrupt.
+constexpr double kMaxLaserId = 1024.0;
+
+std::string unsupported_model(double lasers) {
+  return "unsupported model: the file describes " + std::to_string(static_cast<int>(lasers)) +
+         " or more lasers, terrastat decodes sensors of at most 64 (VLS-128 and VLP-32A/B are "
+         "not supported)";
+}
+
 bool apply_key(Entry& e, std::string_view key, std::string_view value) {
   if (key == "two_pt_correction_available") {
     e.two_point_key = true;
@@ -29,8 +39,11 @@ bool apply_key(Entry& e, std::string_view key, std::string_view value) {
     return false;
   }
   LaserCalibration& l = e.laser;
-  if (key == "laser_id")  // range-checked before the cast (NaN and huge values too)
-    e.id = *v >= 0.0 && *v < static_cast<double>(kMaxLasers) ? static_cast<int>(*v) : -1;
+  // Range-checked before the cast (NaN and huge values too). Ids past the 64 lasers the
+  // decoders handle are kept (kMaxLaserId) so that store() can say "unsupported model"
+  // rather than call a valid VLS-128 file malformed.
+  if (key == "laser_id")
+    e.id = *v >= 0.0 && *v < kMaxLaserId && *v == std::floor(*v) ? static_cast<int>(*v) : -1;
   else if (key == "rot_correction")
     l.rot_rad = *v;
   else if (key == "vert_correction")
@@ -57,7 +70,11 @@ bool apply_key(Entry& e, std::string_view key, std::string_view value) {
 }
 
 bool store(const Entry& e, Calibration& c, std::size_t& count, std::string* error) {
-  if (e.id < 0 || e.id >= static_cast<int>(kMaxLasers)) {
+  if (e.id >= static_cast<int>(kMaxLasers)) {
+    *error = unsupported_model(static_cast<double>(e.id) + 1.0);
+    return false;
+  }
+  if (e.id < 0) {
     *error = "laser entry without a valid laser_id";
     return false;
   }
@@ -115,6 +132,10 @@ std::optional<Calibration> parse_calibration_yaml(std::string_view text, std::st
     return std::nullopt;
   const bool declared_ok =
       declared && *declared >= 0.0 && *declared <= static_cast<double>(kMaxLasers);
+  if (declared && *declared > static_cast<double>(kMaxLasers) && *declared < kMaxLaserId) {
+    *error = unsupported_model(*declared);
+    return std::nullopt;
+  }
   if (declared && !declared_ok) {
     *error = "num_lasers out of range";
     return std::nullopt;

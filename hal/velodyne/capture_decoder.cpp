@@ -1,6 +1,8 @@
 #include "hal/velodyne/capture_decoder.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <vector>
 
 namespace terrastat::hal::velodyne {
@@ -36,12 +38,81 @@ void note_position(std::span<const std::uint8_t> payload, CaptureSummary& s, Tim
   s.gps_time = true;
 }
 
+// Packets a model sends per second in a return mode: dual return fills two blocks per
+// firing, so twice the single-return rate.
+double expected_interval_us(Model m, ReturnMode mode) {
+  const double rate =
+      model_info(m).nominal_packet_rate_hz * (mode == ReturnMode::kDual ? 2.0 : 1.0);
+  return 1e6 / rate;
+}
+
+constexpr std::size_t kTimingPackets = 64;
+constexpr double kTimingTolerance = 0.10;  // packet timing is crystal-locked: 10 % is ample
+
+// Median interval between consecutive data packets' top-of-hour stamps at the start of the
+// capture (a lost packet makes one interval a multiple; the median ignores a few), and the
+// return mode byte. Reads the capture a second time, only its first packets.
+ModelCheck measure_timing(const std::string& path, Model model) {
+  ModelCheck c;
+  PcapReader reader;
+  std::string ignored;
+  if (!reader.open(path, &ignored) || model == Model::kUnknown || model == Model::kHdl64e) {
+    return c;  // HDL-64E timing depends on its configured block layout: not checked
+  }
+  std::vector<double> gaps;
+  std::optional<std::uint32_t> last;
+  ReturnMode mode = ReturnMode::kUnknown;
+  UdpDatagram d;
+  while (gaps.size() < kTimingPackets && reader.next(d)) {
+    if (d.dst_port != kDataPort || d.payload.size() != kDataPacketSize) {
+      continue;
+    }
+    const std::uint32_t t = data_packet_toh_us(d.payload);
+    if (mode == ReturnMode::kUnknown) {
+      mode = return_mode_from_byte(d.payload[kReturnModeOffset]);
+    }
+    if (last && t > *last) {
+      gaps.push_back(static_cast<double>(t - *last));
+    }
+    last = t;
+  }
+  if (gaps.size() < 8) {
+    return c;
+  }
+  std::nth_element(gaps.begin(), gaps.begin() + static_cast<std::ptrdiff_t>(gaps.size() / 2),
+                   gaps.end());
+  c.checked = true;
+  c.interval_us = gaps[gaps.size() / 2];
+  c.expected_us = expected_interval_us(model, mode);
+  c.fits = std::abs(c.interval_us / c.expected_us - 1.0) <= kTimingTolerance;
+  for (const Model m : {Model::kVlp16, Model::kVlp16HiRes, Model::kVlp32c, Model::kHdl32e}) {
+    if (std::abs(c.interval_us / expected_interval_us(m, mode) - 1.0) <= kTimingTolerance) {
+      c.candidates += (c.candidates.empty() ? "" : ", ") + std::string(model_info(m).name);
+    }
+  }
+  return c;
+}
+
+std::string mismatch_message(const CaptureSummary& s) {
+  const ModelCheck& c = s.model_check;
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                "the data do not fit %.*s (%s): its packets come every %.0f us, %.*s sends one "
+                "every %.0f us; the timing fits %s. Give --model (or accept the mismatch "
+                "explicitly)",
+                static_cast<int>(model_info(s.model).name.size()), model_info(s.model).name.data(),
+                s.model_overridden ? "--model" : "factory byte", c.interval_us,
+                static_cast<int>(model_info(s.model).name.size()), model_info(s.model).name.data(),
+                c.expected_us, c.candidates.empty() ? "no supported model" : c.candidates.c_str());
+  return buf;
+}
+
 bool setup(const CaptureOptions& o, Model detected, PacketDecoder& dec, CaptureSummary& s,
            std::string* error) {
   s.model = o.model.value_or(detected);
   s.model_overridden = o.model.has_value();
   if (s.model == Model::kUnknown) {
-    *error = "unknown sensor model (factory byte); give --model";
+    *error = "unknown or unsupported sensor model (factory byte); give --model";
     return false;
   }
   std::optional<Calibration> cal = o.calibration_path.empty()
@@ -62,6 +133,16 @@ bool setup(const CaptureOptions& o, Model detected, PacketDecoder& dec, CaptureS
     return false;
   }
   return true;
+}
+
+bool check_model(const std::string& path, const CaptureOptions& o, CaptureSummary& s,
+                 std::string* error) {
+  s.model_check = measure_timing(path, s.model);
+  if (s.model_check.fits || o.accept_model_mismatch) {
+    return true;
+  }
+  *error = mismatch_message(s);
+  return false;
 }
 
 }  // namespace
@@ -88,8 +169,13 @@ bool decode_capture(const std::string& path, const CaptureOptions& options,
       continue;
     }
     ++s.data_packets;
+    if (d.payload.size() != kDataPacketSize) {
+      ++s.wrong_size_datagrams;  // the decoder would count it too; no model from it
+      continue;
+    }
     if (!ready) {
-      if (!setup(options, detect_model(d.payload), dec, s, error))
+      if (!setup(options, detect_model(d.payload), dec, s, error) ||
+          !check_model(path, options, s, error))
         return false;
       ready = true;
       s.scans = 1;

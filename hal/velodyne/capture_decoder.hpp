@@ -22,6 +22,20 @@ struct CaptureOptions {
   std::string calibration_path;  // empty: built-in table
   double min_range_m = 0.0;
   double max_range_m = 500.0;
+  // The data are checked against the model (given or from the factory byte): the interval
+  // between data packets' stamps must fit the model's firing timing in the capture's return
+  // mode. A mismatch (old VLP-16 firmware reporting HDL-32E, a wrong --model) refuses the
+  // capture unless this is set; then it is decoded as told and the summary says so.
+  bool accept_model_mismatch = false;
+};
+
+// What the packet timing of a capture says about the model.
+struct ModelCheck {
+  bool checked = false;      // enough consecutive data packets to measure
+  double interval_us = 0.0;  // median interval between consecutive packet stamps
+  double expected_us = 0.0;  // what the model sends in the capture's return mode
+  bool fits = true;          // within 10 % (timing jitter is far below that)
+  std::string candidates;    // models whose timing fits, comma separated
 };
 
 struct CaptureSummary {
@@ -43,6 +57,8 @@ struct CaptureSummary {
   std::uint64_t nmea_errors = 0;
   std::uint64_t position_errors = 0;
   std::optional<Gprmc> first_fix;
+  std::uint64_t wrong_size_datagrams = 0;  // on the data port, not 1206 bytes
+  ModelCheck model_check;
   DecodeCounters decoder;
   PcapCounters pcap;
 };

@@ -64,8 +64,7 @@ TEST_CASE("CORRIMUS has no seconds field: count, six increments, two reserved wo
   }
 }
 
-TEST_CASE("INSPVAS and INSSTDEV of ins1.gps decode to the hand-unpacked values",
-          "[ins][data]") {
+TEST_CASE("INSPVAS and INSSTDEV of ins1.gps decode to the hand-unpacked values", "[ins][data]") {
   const auto pva = of_id(nv::MessageId::kInsPvaS);
   REQUIRE_FALSE(pva.empty());
   const auto& p = std::get<nv::InsPva>(pva[0].body);

@@ -5,6 +5,7 @@
 # qemu-user stage leaves them out.
 terrastat_add_test(velodyne_data_test DATA
   SOURCES veloview_test.cpp nebula_test.cpp nebula_vlp32_test.cpp calibration_data_test.cpp
+          azimuth_model_data_test.cpp
           mrpt_test.cpp capture_support.cpp
   LIBS terrastat_hal_velodyne Threads::Threads
   LABELS velodyne)

@@ -96,5 +96,7 @@ TEST_CASE("a VLS-128 file is refused with a reason", "[velodyne][data]") {
   std::string error;
   CHECK_FALSE(load_calibration_file(test::shared_data("velodyne/calibration/VLS128.yaml").string(),
                                     &error));
-  CHECK_FALSE(error.empty());
+  // Its laser ids are valid (0..127): the reason is the model, not a malformed entry.
+  CHECK(error.find("unsupported model") != std::string::npos);
+  CHECK(error.find("laser entry") == std::string::npos);
 }

@@ -148,7 +148,7 @@ TEST_CASE("malformed packets are counted per cause and dropped", "[velodyne]") {
   CHECK(d.counters().wrong_size == 2);
   Packet bad = p;
   store_le16(bad.data() + 2 * kBlockSize, 0xABCD);
-  store_le16(bad.data() + 3 * kBlockSize + 2, 36000);
+  store_le16(bad.data() + 3 * kBlockSize + 2, 36001);  // 36000 is 0 deg (kept), 36001 is not
   CHECK(d.decode(bad, 0, out).count == 10);
   CHECK(d.counters().bad_block_flag == 1);
   CHECK(d.counters().azimuth_out_of_range == 1);

@@ -2,15 +2,26 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 
 namespace terrastat::cli {
 
 Args::Args(std::span<const std::string_view> args, std::initializer_list<std::string_view> valued,
            std::initializer_list<std::string_view> flags) {
   const std::set<std::string_view> valued_set(valued);
-  const std::set<std::string_view> flag_set(flags);
+  std::set<std::string_view> flag_set(flags);
+  flag_set.insert({"--help", "--json", "--quiet"});
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string_view a = args[i];
+    if (a == "-h") {
+      flags_.emplace("--help");
+      continue;
+    }
+    if (a.size() >= 2 && a[0] == '-' && a != "--" && (a.size() < 3 || a[1] != '-') &&
+        !(a[1] >= '0' && a[1] <= '9') && a[1] != '.') {
+      error("unknown option " + std::string(a));
+      continue;
+    }
     if (a.size() < 3 || a.substr(0, 2) != "--") {
       positional_.emplace_back(a);
       continue;
@@ -19,16 +30,18 @@ Args::Args(std::span<const std::string_view> args, std::initializer_list<std::st
     const std::string_view name = a.substr(0, eq);
     if (flag_set.count(name) != 0 && eq == std::string_view::npos) {
       flags_.emplace(name);
+    } else if (flag_set.count(name) != 0) {
+      error("option " + std::string(name) + " takes no value");
     } else if (valued_set.count(name) != 0) {
       if (eq != std::string_view::npos) {
         values_[std::string(name)] = std::string(a.substr(eq + 1));
       } else if (i + 1 < args.size()) {
         values_[std::string(name)] = std::string(args[++i]);
       } else {
-        error_ = "option " + std::string(name) + " needs a value";
+        error("option " + std::string(name) + " needs a value");
       }
     } else {
-      error_ = "unknown option " + std::string(a);
+      error("unknown option " + std::string(name));
     }
   }
 }
@@ -56,8 +69,42 @@ double Args::number_or(std::string_view name, double fallback) {
   double out = 0.0;
   const auto* end = v->data() + v->size();
   const auto [ptr, ec] = std::from_chars(v->data(), end, out);
-  if (ec != std::errc() || ptr != end || !std::isfinite(out)) {
-    error_ = "option " + std::string(name) + " expects a finite number, got '" + *v + "'";
+  if (v->empty() || ec != std::errc() || ptr != end || !std::isfinite(out)) {
+    error("option " + std::string(name) + " expects a finite number, got '" + *v + "'");
+    return fallback;
+  }
+  return out;
+}
+
+void Args::error(std::string message) {
+  if (error_.empty()) {
+    error_ = std::move(message);
+  }
+}
+
+double Args::number_in(std::string_view name, double fallback, double lo, double hi) {
+  const double v = number_or(name, fallback);
+  if (value(name) && ok() && !(v >= lo && v <= hi)) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "option %.*s must be in [%g, %g], got %s",
+                  static_cast<int>(name.size()), name.data(), lo, hi, value(name)->c_str());
+    error(buf);
+    return fallback;
+  }
+  return v;
+}
+
+long long Args::integer_in(std::string_view name, long long fallback, long long lo, long long hi) {
+  const auto v = value(name);
+  if (!v) {
+    return fallback;
+  }
+  long long out = 0;
+  const auto* end = v->data() + v->size();
+  const auto [ptr, ec] = std::from_chars(v->data(), end, out);
+  if (v->empty() || ec != std::errc() || ptr != end || out < lo || out > hi) {
+    error("option " + std::string(name) + " expects an integer in [" + std::to_string(lo) + ", " +
+          std::to_string(hi) + "], got '" + *v + "'");
     return fallback;
   }
   return out;

@@ -1,7 +1,8 @@
 #pragma once
 // Minimal option parsing shared by the subcommands: `--name value`, `--name=value`,
 // `--flag`, and positional arguments. Options are declared up front so that an unknown or
-// malformed option is an error, not a silently ignored typo.
+// malformed option is an error, not a silently ignored typo; every error message names
+// the option. `--help`, `--json` and `--quiet` are accepted by every command (report.hpp).
 #include <initializer_list>
 #include <map>
 #include <optional>
@@ -26,6 +27,16 @@ class Args {
   [[nodiscard]] std::string value_or(std::string_view name, std::string_view fallback) const;
   // Parses a number option; records an error (see ok()) when it is present but malformed.
   double number_or(std::string_view name, double fallback);
+  // As number_or, and records an error naming the range when the value is outside
+  // [lo, hi].
+  double number_in(std::string_view name, double fallback, double lo, double hi);
+  // An integer option in [lo, hi] (no fraction, no exponent overflow).
+  long long integer_in(std::string_view name, long long fallback, long long lo, long long hi);
+  // Records a usage error (the first one wins).
+  void error(std::string message);
+  [[nodiscard]] bool help() const { return flag("--help"); }
+  [[nodiscard]] bool json() const { return flag("--json"); }
+  [[nodiscard]] bool quiet() const { return flag("--quiet"); }
   [[nodiscard]] const std::vector<std::string>& positional() const { return positional_; }
 
  private:

@@ -1,20 +1,34 @@
 // terrastat decode: summary of a Velodyne capture, optional point export (CSV or binary).
 #include <cinttypes>
 #include <cstdio>
-#include <memory>
 
 #include "hal/velodyne/capture_decoder.hpp"
 #include "tools/terrastat/args.hpp"
 #include "tools/terrastat/command.hpp"
+#include "tools/terrastat/files.hpp"
+#include "tools/terrastat/report.hpp"
 
 namespace {
 
 namespace vel = terrastat::hal::velodyne;
+namespace cli = terrastat::cli;
 
-struct FileCloser {
-  void operator()(std::FILE* f) const { std::fclose(f); }
-};
-using File = std::unique_ptr<std::FILE, FileCloser>;
+constexpr std::uint64_t kMaxCaptureBytes = 16 * 1024 * cli::kMiB;
+constexpr double kMaxRangeLimitM = 500.0;  // beyond any supported sensor's reach
+
+constexpr const char* kHelp =
+    "usage: terrastat decode FILE.pcap[ng] [--model VLP-16|VLP-16-HiRes|VLP-32C|HDL-32E|HDL-64E]\n"
+    "       [--calibration FILE.xml|.yaml] [--csv OUT.csv] [--bin OUT.bin]\n"
+    "       [--min-range M] [--max-range M] [--accept-model-mismatch] [--allow-empty]\n"
+    "       [--json] [--quiet]\n"
+    "Prints model, return mode, packets, scans, points, time span and GPS status.\n"
+    "--csv: scan,t_ns,x,y,z,intensity,laser,ring,kind,azimuth_rad (sensor frame, REP-103).\n"
+    "--bin: raw 32-byte terrastat::LidarPoint records (core/common/point.hpp).\n"
+    "--model overrides the factory byte (old VLP-16 firmware reports HDL-32E). The packet\n"
+    "timing is checked against the model; a mismatch is refused unless\n"
+    "--accept-model-mismatch. A capture without any decoded point fails unless --allow-empty.\n"
+    "Outputs are written to a temporary file and renamed when complete.\n"
+    "Exit 0 success, 1 bad input or failed write, 2 usage error.\n";
 
 const char* mode_name(vel::ReturnMode m) {
   switch (m) {
@@ -29,112 +43,182 @@ const char* mode_name(vel::ReturnMode m) {
   }
 }
 
-void write_points(std::FILE* csv, std::FILE* bin, std::span<const terrastat::LidarPoint> pts,
-                  std::uint64_t scan) {
-  for (const auto& p : pts) {
-    if (csv != nullptr) {
-      std::fprintf(csv, "%" PRIu64 ",%" PRId64 ",%.4f,%.4f,%.4f,%.0f,%u,%u,%u,%.6f\n", scan, p.t_ns,
-                   static_cast<double>(p.x), static_cast<double>(p.y), static_cast<double>(p.z),
-                   static_cast<double>(p.intensity), p.laser, p.ring, static_cast<unsigned>(p.kind),
-                   static_cast<double>(p.azimuth_rad));
+void write_points(cli::OutputFile* csv, cli::OutputFile* bin,
+                  std::span<const terrastat::LidarPoint> pts, std::uint64_t scan) {
+  if (csv != nullptr) {
+    for (const auto& p : pts) {
+      csv->print("%" PRIu64 ",%" PRId64 ",%.4f,%.4f,%.4f,%.0f,%u,%u,%u,%.6f\n", scan, p.t_ns,
+                 static_cast<double>(p.x), static_cast<double>(p.y), static_cast<double>(p.z),
+                 static_cast<double>(p.intensity), p.laser, p.ring, static_cast<unsigned>(p.kind),
+                 static_cast<double>(p.azimuth_rad));
     }
   }
   // Binary: the 32-byte LidarPoint records as they are in memory (little-endian hosts).
-  if (bin != nullptr)
-    std::fwrite(pts.data(), sizeof(terrastat::LidarPoint), pts.size(), bin);
+  if (bin != nullptr) {
+    bin->write(std::as_bytes(pts));
+  }
 }
 
-void print_summary(const std::string& path, const vel::CaptureSummary& s) {
+std::string_view model_name(vel::Model m) { return vel::model_info(m).name; }
+
+void print_summary(cli::Report& r, const std::string& path, const vel::CaptureSummary& s) {
   const auto& d = s.decoder;
-  std::printf("file:          %s\n", path.c_str());
-  std::printf("model:         %.*s%s\n", static_cast<int>(vel::model_info(s.model).name.size()),
-              vel::model_info(s.model).name.data(),
-              s.model_overridden ? " (from --model)" : " (factory byte)");
-  std::printf("return mode:   %s\n", mode_name(s.return_mode));
-  std::printf("packets:       %" PRIu64 " data, %" PRIu64 " position, %" PRIu64 " other\n",
-              s.data_packets, s.position_packets, s.other_datagrams);
-  std::printf("scans:         %" PRIu64 " (revolutions started, incl. the partial first)\n",
-              s.scans);
-  std::printf("points:        %" PRIu64 "\n", s.points);
-  std::printf("time span:     %.6f s (%s clock)\n",
-              terrastat::to_seconds(s.last_point_ns - s.first_point_ns),
-              s.gps_time ? "GPRMC-referenced" : "capture-referenced");
-  std::printf("gps:           PPS absent/sync/locked/error %" PRIu64 "/%" PRIu64 "/%" PRIu64
-              "/%" PRIu64 ", GPRMC valid %" PRIu64 " void %" PRIu64 ", empty NMEA %" PRIu64
-              ", bad %" PRIu64 "\n",
-              s.pps[0], s.pps[1], s.pps[2], s.pps[3], s.gprmc_valid, s.gprmc_invalid, s.nmea_empty,
-              s.nmea_errors + s.position_errors);
-  if (s.first_fix) {
-    std::printf("first fix:     %.6f %.6f at %.3f s UTC\n", s.first_fix->latitude_deg,
-                s.first_fix->longitude_deg, terrastat::to_seconds(s.first_fix->utc_ns));
+  const auto name = model_name(s.model);
+  r.say("file:          %s\n", path.c_str());
+  r.say("model:         %.*s%s\n", static_cast<int>(name.size()), name.data(),
+        s.model_overridden ? " (from --model)" : " (factory byte)");
+  if (s.model_check.checked) {
+    r.say("packet timing: every %.0f us (%.*s: %.0f us)%s\n", s.model_check.interval_us,
+          static_cast<int>(name.size()), name.data(), s.model_check.expected_us,
+          s.model_check.fits ? "" : "  MISMATCH (accepted)");
   }
-  std::printf("dropped:       size %" PRIu64 ", product %" PRIu64 ", flag %" PRIu64
-              ", azimuth %" PRIu64 ", rate %" PRIu64 ", range %" PRIu64 ", dual-dup %" PRIu64
-              ", no-return %" PRIu64 "\n",
-              d.wrong_size, d.product_mismatch, d.bad_block_flag, d.azimuth_out_of_range,
-              d.azimuth_rate_invalid, d.out_of_range, d.dual_duplicate, d.no_return);
+  r.say("return mode:   %s\n", mode_name(s.return_mode));
+  r.say("packets:       %" PRIu64 " data (%" PRIu64 " of the wrong size), %" PRIu64
+        " position, %" PRIu64 " other\n",
+        s.data_packets, s.wrong_size_datagrams, s.position_packets, s.other_datagrams);
+  r.say("scans:         %" PRIu64 " (revolutions started, incl. the partial first)\n", s.scans);
+  r.say("points:        %" PRIu64 "\n", s.points);
+  r.say("time span:     %.6f s (%s clock)\n",
+        terrastat::to_seconds(s.last_point_ns - s.first_point_ns),
+        s.gps_time ? "GPRMC-referenced" : "capture-referenced");
+  r.say("gps:           PPS absent/sync/locked/error %" PRIu64 "/%" PRIu64 "/%" PRIu64 "/%" PRIu64
+        ", GPRMC valid %" PRIu64 " void %" PRIu64 ", empty NMEA %" PRIu64 ", bad %" PRIu64 "\n",
+        s.pps[0], s.pps[1], s.pps[2], s.pps[3], s.gprmc_valid, s.gprmc_invalid, s.nmea_empty,
+        s.nmea_errors + s.position_errors);
+  if (s.first_fix) {
+    r.say("first fix:     %.6f %.6f at %.3f s UTC\n", s.first_fix->latitude_deg,
+          s.first_fix->longitude_deg, terrastat::to_seconds(s.first_fix->utc_ns));
+  }
+  r.say("dropped:       size %" PRIu64 ", product %" PRIu64 ", flag %" PRIu64 ", azimuth %" PRIu64
+        ", rate %" PRIu64 ", range %" PRIu64 ", dual-dup %" PRIu64 ", no-return %" PRIu64 "\n",
+        d.wrong_size, d.product_mismatch, d.bad_block_flag, d.azimuth_out_of_range,
+        d.azimuth_rate_invalid, d.out_of_range, d.dual_duplicate, d.no_return);
+  r.field("file", path);
+  r.field("model", std::string(name));
+  r.field("model_from_option", s.model_overridden);
+  r.field("model_timing_fits", s.model_check.fits);
+  r.field("return_mode", mode_name(s.return_mode));
+  r.field("data_packets", s.data_packets);
+  r.field("wrong_size_datagrams", s.wrong_size_datagrams);
+  r.field("position_packets", s.position_packets);
+  r.field("other_datagrams", s.other_datagrams);
+  r.field("scans", s.scans);
+  r.field("points", s.points);
+  r.field("time_span_s", terrastat::to_seconds(s.last_point_ns - s.first_point_ns));
+  r.field("gps_time", s.gps_time);
+  r.field("gprmc_valid", s.gprmc_valid);
+  r.field("dropped_azimuth", d.azimuth_out_of_range);
+  r.field("dropped_range", d.out_of_range);
+  r.field("dropped_flag", d.bad_block_flag);
 }
 
-int run_decode(std::span<const std::string_view> argv) {
-  terrastat::cli::Args a(
-      argv, {"--model", "--calibration", "--csv", "--bin", "--min-range", "--max-range"},
-      {"--help"});
-  if (a.flag("--help") || a.positional().size() != 1) {
-    std::puts(
-        "usage: terrastat decode FILE.pcap[ng] [--model "
-        "VLP-16|VLP-16-HiRes|VLP-32C|HDL-32E|HDL-64E]\n"
-        "       [--calibration FILE.xml|.yaml] [--csv OUT.csv] [--bin OUT.bin]\n"
-        "       [--min-range M] [--max-range M]\n"
-        "Prints model, return mode, packets, scans, points, time span and GPS status.\n"
-        "--csv: scan,t_ns,x,y,z,intensity,laser,ring,kind,azimuth_rad (sensor frame, REP-103).\n"
-        "--bin: raw 32-byte terrastat::LidarPoint records (core/common/point.hpp).\n"
-        "--model overrides the factory byte (old VLP-16 firmware reports HDL-32E).");
-    return a.flag("--help") ? 0 : 2;
+// Parses the options into `o`; false after a usage error was reported.
+bool read_options(cli::Args& a, vel::CaptureOptions& o, cli::Report& r) {
+  o.min_range_m = a.number_in("--min-range", 0.0, 0.0, kMaxRangeLimitM);
+  o.max_range_m = a.number_in("--max-range", kMaxRangeLimitM, 0.0, kMaxRangeLimitM);
+  if (a.ok() && !(o.min_range_m < o.max_range_m)) {
+    a.error("option --min-range must be less than --max-range");
   }
-  vel::CaptureOptions o;
-  o.min_range_m = a.number_or("--min-range", 0.0);
-  o.max_range_m = a.number_or("--max-range", 500.0);
-  if (const auto m = a.value("--model")) {
+  if (const auto m = a.value("--model"); m && a.ok()) {
     o.model = vel::model_from_name(*m);
     if (!o.model) {
-      std::fprintf(stderr, "decode: unknown model %s\n", m->c_str());
-      return 2;
+      a.error("option --model: unknown model '" + *m +
+              "' (VLP-16, VLP-16-HiRes, VLP-32C, HDL-32E, HDL-64E)");
     }
   }
   o.calibration_path = a.value_or("--calibration", "");
+  o.accept_model_mismatch = a.flag("--accept-model-mismatch");
   if (!a.ok()) {
-    std::fprintf(stderr, "decode: %s\n", a.error().c_str());
-    return 2;
+    r.usage("%s", a.error().c_str());
+    return false;
   }
-  File csv;
-  File bin;
-  if (const auto p = a.value("--csv"))
-    csv.reset(std::fopen(p->c_str(), "w"));
-  if (const auto p = a.value("--bin"))
-    bin.reset(std::fopen(p->c_str(), "wb"));
-  if ((a.value("--csv") && !csv) || (a.value("--bin") && !bin)) {
-    std::fprintf(stderr, "decode: cannot open output file\n");
-    return 1;
+  return true;
+}
+
+int run(cli::Args& a, cli::Report& r) {
+  if (!a.ok()) {
+    return r.usage("%s", a.error().c_str());
   }
-  if (csv)
-    std::fputs("scan,t_ns,x,y,z,intensity,laser,ring,kind,azimuth_rad\n", csv.get());
+  if (a.positional().size() != 1) {
+    return r.usage("needs exactly one capture FILE, got %zu arguments", a.positional().size());
+  }
+  vel::CaptureOptions o;
+  if (!read_options(a, o, r)) {
+    return cli::kUsage;
+  }
+  const std::string& path = a.positional()[0];
+  if (auto err = cli::check_input(path, kMaxCaptureBytes, false); !err.empty()) {
+    return r.fail(cli::kFailed, "%s", err.c_str());
+  }
+  if (!o.calibration_path.empty()) {
+    if (auto err = cli::check_input(o.calibration_path, 16 * cli::kMiB, false); !err.empty()) {
+      return r.fail(cli::kFailed, "--calibration: %s", err.c_str());
+    }
+  }
+  // Outputs first: an unwritable destination fails before the capture is read, and an
+  // existing file is replaced only once the new one is complete.
+  std::unique_ptr<cli::OutputFile> csv;
+  std::unique_ptr<cli::OutputFile> bin;
+  if (const auto p = a.value("--csv")) {
+    csv = std::make_unique<cli::OutputFile>(*p);
+    if (!csv->ok()) {
+      return r.fail(cli::kFailed, "--csv: %s", csv->error().c_str());
+    }
+    csv->print("scan,t_ns,x,y,z,intensity,laser,ring,kind,azimuth_rad\n");
+  }
+  if (const auto p = a.value("--bin")) {
+    bin = std::make_unique<cli::OutputFile>(*p);
+    if (!bin->ok()) {
+      return r.fail(cli::kFailed, "--bin: %s", bin->error().c_str());
+    }
+  }
   std::uint64_t scan = 0;
   auto on_points = [&](std::span<const terrastat::LidarPoint> pts, bool boundary, std::size_t at) {
-    if (!csv && !bin)
+    if (!csv && !bin) {
       return;
+    }
     const std::size_t cut = boundary ? at : pts.size();
     write_points(csv.get(), bin.get(), pts.first(cut), scan);
-    if (boundary)
+    if (boundary) {
       write_points(csv.get(), bin.get(), pts.subspan(cut), ++scan);
+    }
   };
   vel::CaptureSummary s;
   std::string error;
-  if (!vel::decode_capture(a.positional()[0], o, on_points, &s, &error)) {
-    std::fprintf(stderr, "decode: %s\n", error.c_str());
-    return 1;
+  if (!vel::decode_capture(path, o, on_points, &s, &error)) {
+    return r.fail(cli::kFailed, "%s: %s", path.c_str(), error.c_str());
   }
-  print_summary(a.positional()[0], s);
-  return 0;
+  if (!s.model_check.fits) {
+    r.warn("the packet timing does not fit %.*s; decoded as told (--accept-model-mismatch)",
+           static_cast<int>(model_name(s.model).size()), model_name(s.model).data());
+  }
+  print_summary(r, path, s);
+  if (s.points == 0 && !a.flag("--allow-empty")) {
+    return r.fail(cli::kFailed,
+                  "%s: no Velodyne points decoded (%" PRIu64 " data packets, %" PRIu64
+                  " of the wrong size, %" PRIu64 " other datagrams); --allow-empty accepts that",
+                  path.c_str(), s.data_packets, s.wrong_size_datagrams, s.other_datagrams);
+  }
+  for (cli::OutputFile* f : {csv.get(), bin.get()}) {
+    if (f != nullptr) {
+      if (auto err = f->commit(); !err.empty()) {
+        return r.fail(cli::kFailed, "%s", err.c_str());
+      }
+      r.say("wrote %s\n", f->path().c_str());
+    }
+  }
+  return cli::kOk;
+}
+
+int run_decode(std::span<const std::string_view> argv) {
+  cli::Args a(argv, {"--model", "--calibration", "--csv", "--bin", "--min-range", "--max-range"},
+              {"--accept-model-mismatch", "--allow-empty"});
+  cli::Report r("decode", a.json(), a.quiet());
+  if (a.help()) {
+    std::fputs(kHelp, stdout);
+    return cli::kOk;
+  }
+  return r.finish(run(a, r));
 }
 
 }  // namespace

@@ -4,10 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <iterator>
 #include <limits>
 #include <map>
+#include <memory>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -18,6 +17,8 @@
 #include "hal/ins/novatel_protocol.hpp"
 #include "tools/terrastat/args.hpp"
 #include "tools/terrastat/command.hpp"
+#include "tools/terrastat/files.hpp"
+#include "tools/terrastat/report.hpp"
 
 namespace {
 
@@ -25,13 +26,26 @@ namespace ins = terrastat::hal::ins;
 namespace nv = terrastat::hal::novatel;
 constexpr double kToDeg = 180.0 / std::numbers::pi;
 
+namespace cli = terrastat::cli;
+
+constexpr std::uint64_t kMaxLogBytes = 1024 * cli::kMiB;
+constexpr std::uint64_t kDefaultDeviceBytes = 64 * cli::kMiB;
+
 constexpr const char* kHelp =
-    "usage: terrastat ins FILE [--csv OUT.csv] [--good-status LIST]\n"
+    "usage: terrastat ins FILE [--csv OUT.csv] [--good-status LIST] [--max-bad-percent P]\n"
+    "       [--device [--max-bytes N]] [--allow-empty] [--json] [--quiet]\n"
     "  Frames and decodes a NovAtel byte stream (binary and ASCII logs) and reports message\n"
     "  counts, framing/CRC errors, duration, horizontal distance travelled, INS status\n"
     "  changes and sigma ranges of the poses the INS gate accepted.\n"
-    "  --csv OUT.csv      write the accepted trajectory (ENU map frame, SI units)\n"
-    "  --good-status L    INS status values accepted, comma separated (default 3)\n";
+    "  --csv OUT.csv       write the accepted trajectory (ENU map frame, SI units); written\n"
+    "                      to a temporary file and renamed when complete\n"
+    "  --good-status L     INS status values accepted, comma separated (default 3)\n"
+    "  --max-bad-percent P fail when more than P %% of the candidate frames fail their CRC or\n"
+    "                      length check (default 1)\n"
+    "  --device            FILE may be a character device or FIFO (read up to --max-bytes,\n"
+    "                      default 64 MiB); otherwise only regular files are read\n"
+    "  --allow-empty       succeed even when no frame (or, with --csv, no pose) was found\n"
+    "  Exit 0 success, 1 bad input or failed write, 2 usage error.\n";
 
 struct Range {
   double lo = std::numeric_limits<double>::infinity();
@@ -78,7 +92,8 @@ void note_status(Summary& s, const nv::Message& m) {
   s.status = pva->ins_status;
 }
 
-void note_pose(Summary& s, const terrastat::Pose& p, const terrastat::Pose* prev, std::FILE* csv) {
+void note_pose(Summary& s, const terrastat::Pose& p, const terrastat::Pose* prev,
+               cli::OutputFile* csv) {
   if (prev != nullptr) {
     s.distance_m += std::hypot(p.x - prev->x, p.y - prev->y);
   } else {
@@ -92,56 +107,68 @@ void note_pose(Summary& s, const terrastat::Pose& p, const terrastat::Pose* prev
     s.sigma[i].add(sig[i]);
   }
   if (csv != nullptr) {
-    std::fprintf(csv, "%lld,%.4f,%.4f,%.4f,%.7f,%.7f,%.7f,%.4f,%.4f,%.4f,%.7f,%.7f,%.7f\n",
-                 static_cast<long long>(p.t_ns), p.x, p.y, p.z, p.roll, p.pitch, p.yaw,
-                 p.sigma.east, p.sigma.north, p.sigma.up, p.sigma.roll, p.sigma.pitch, p.sigma.yaw);
+    csv->print("%lld,%.4f,%.4f,%.4f,%.7f,%.7f,%.7f,%.4f,%.4f,%.4f,%.7f,%.7f,%.7f\n",
+               static_cast<long long>(p.t_ns), p.x, p.y, p.z, p.roll, p.pitch, p.yaw, p.sigma.east,
+               p.sigma.north, p.sigma.up, p.sigma.roll, p.sigma.pitch, p.sigma.yaw);
   }
 }
 
-void print_summary(const Summary& s, const nv::FramerStats& f, const ins::InsGateStats& g) {
-  std::printf("bytes: %llu\nframes: %llu binary, %llu ASCII\n",
-              static_cast<unsigned long long>(f.bytes_in),
-              static_cast<unsigned long long>(f.frames_binary),
-              static_cast<unsigned long long>(f.frames_ascii));
+using ull = unsigned long long;
+
+void print_summary(cli::Report& r, const Summary& s, const nv::FramerStats& f,
+                   const ins::InsGateStats& g) {
+  r.say("bytes: %llu\nframes: %llu binary, %llu ASCII\n", static_cast<ull>(f.bytes_in),
+        static_cast<ull>(f.frames_binary), static_cast<ull>(f.frames_ascii));
+  std::string counts = "{";
   for (const auto& [name, n] : s.counts) {
-    std::printf("  %-20s %d\n", name.c_str(), n);
+    r.say("  %-20s %d\n", name.c_str(), n);
+    counts.append(counts.size() > 1 ? "," : "").append(cli::json_quote(name));
+    counts.append(":").append(std::to_string(n));
   }
-  std::printf(
+  r.say(
       "crc failures: %llu\nlength errors: %llu\nascii format errors: %llu\n"
       "garbage bytes: %llu\ntext bytes (replies, NMEA): %llu\ntruncated bytes: %llu\n"
       "unknown logs skipped: %llu\nbad log bodies: %llu\n",
-      static_cast<unsigned long long>(f.crc_errors),
-      static_cast<unsigned long long>(f.length_errors),
-      static_cast<unsigned long long>(f.ascii_format_errors),
-      static_cast<unsigned long long>(f.garbage_bytes),
-      static_cast<unsigned long long>(f.text_bytes),
-      static_cast<unsigned long long>(f.truncated_bytes),
-      static_cast<unsigned long long>(s.decode.unknown_message),
-      static_cast<unsigned long long>(s.decode.bad_length) +
-          static_cast<unsigned long long>(s.decode.bad_field));
-  std::printf(
+      static_cast<ull>(f.crc_errors), static_cast<ull>(f.length_errors),
+      static_cast<ull>(f.ascii_format_errors), static_cast<ull>(f.garbage_bytes),
+      static_cast<ull>(f.text_bytes), static_cast<ull>(f.truncated_bytes),
+      static_cast<ull>(s.decode.unknown_message),
+      static_cast<ull>(s.decode.bad_length) + static_cast<ull>(s.decode.bad_field));
+  r.say(
       "poses accepted: %zu (rejected: status %llu, non-finite %llu, range %llu, "
       "no sigma %llu, time backwards %llu)\n",
-      s.poses, static_cast<unsigned long long>(g.rejected_status),
-      static_cast<unsigned long long>(g.rejected_non_finite),
-      static_cast<unsigned long long>(g.rejected_out_of_range),
-      static_cast<unsigned long long>(g.rejected_no_sigma),
-      static_cast<unsigned long long>(g.rejected_time_backwards));
-  std::printf("duration: %.3f s\ndistance travelled (horizontal): %.2f m\n",
-              terrastat::to_seconds(s.last_ns - s.first_ns), s.distance_m);
-  std::printf("INS status changes: %zu\n",
-              s.status_changes.empty() ? 0 : s.status_changes.size() - 1);
+      s.poses, static_cast<ull>(g.rejected_status), static_cast<ull>(g.rejected_non_finite),
+      static_cast<ull>(g.rejected_out_of_range), static_cast<ull>(g.rejected_no_sigma),
+      static_cast<ull>(g.rejected_time_backwards));
+  r.say("duration: %.3f s\ndistance travelled (horizontal): %.2f m\n",
+        terrastat::to_seconds(s.last_ns - s.first_ns), s.distance_m);
+  r.say("INS status changes: %zu\n", s.status_changes.empty() ? 0 : s.status_changes.size() - 1);
   for (const auto& line : s.status_changes) {
-    std::printf("%s\n", line.c_str());
+    r.say("%s\n", line.c_str());
   }
   if (s.poses > 0) {
     const char* names[6] = {"east", "north", "up", "roll", "pitch", "yaw"};
     for (int i = 0; i < 6; ++i) {
       const double k = i < 3 ? 1.0 : kToDeg;
-      std::printf("sigma %-5s: %.4f .. %.4f %s\n", names[i], s.sigma[i].lo * k, s.sigma[i].hi * k,
-                  i < 3 ? "m" : "deg");
+      r.say("sigma %-5s: %.4f .. %.4f %s\n", names[i], s.sigma[i].lo * k, s.sigma[i].hi * k,
+            i < 3 ? "m" : "deg");
     }
   }
+  r.field("bytes", f.bytes_in);
+  r.field("frames_binary", f.frames_binary);
+  r.field("frames_ascii", f.frames_ascii);
+  counts.append("}");
+  r.field_raw("messages", counts);
+  r.field("crc_errors", f.crc_errors);
+  r.field("length_errors", f.length_errors);
+  r.field("ascii_format_errors", f.ascii_format_errors);
+  r.field("garbage_bytes", f.garbage_bytes);
+  r.field("truncated_bytes", f.truncated_bytes);
+  r.field("unknown_logs", s.decode.unknown_message);
+  r.field("bad_log_bodies", static_cast<std::uint64_t>(s.decode.bad_length + s.decode.bad_field));
+  r.field("poses", static_cast<std::uint64_t>(s.poses));
+  r.field("duration_s", terrastat::to_seconds(s.last_ns - s.first_ns));
+  r.field("distance_m", s.distance_m);
 }
 
 bool parse_status_list(const std::string& list, std::uint32_t& mask) {
@@ -161,18 +188,9 @@ bool parse_status_list(const std::string& list, std::uint32_t& mask) {
   return true;
 }
 
-std::vector<std::byte> read_all(const std::string& path, bool& ok) {
-  std::ifstream in(path, std::ios::binary);
-  ok = static_cast<bool>(in);
-  std::vector<char> chars((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::vector<std::byte> out(chars.size());
-  std::transform(chars.begin(), chars.end(), out.begin(),
-                 [](char c) { return static_cast<std::byte>(c); });
-  return out;
-}
-
-int summarise(const std::vector<std::byte>& bytes, const ins::InsGateConfig& gate_cfg,
-              std::FILE* csv) {
+Summary summarise(const std::vector<std::byte>& bytes, const ins::InsGateConfig& gate_cfg,
+                  cli::OutputFile* csv, const cli::Report& report, nv::FramerStats& framing,
+                  ins::InsGateStats& gating) {
   ins::PoseHistory history({.capacity = 16, .max_gap_ns = terrastat::kNsPerS});
   ins::InsGate gate(gate_cfg, history);
   nv::Framer framer;
@@ -180,9 +198,11 @@ int summarise(const std::vector<std::byte>& bytes, const ins::InsGateConfig& gat
   nv::Message msg;
   Summary s;
   terrastat::Pose prev;
+  cli::Progress progress(report, "ins", bytes.size());
   std::span<const std::byte> rest(bytes);
   while (!rest.empty()) {
     rest = rest.subspan(framer.write(rest));
+    progress.update(bytes.size() - rest.size());
     while (framer.next(frame)) {
       ++s.counts[name_of(frame)];
       const auto r = nv::decode(frame, msg);
@@ -198,50 +218,108 @@ int summarise(const std::vector<std::byte>& bytes, const ins::InsGateConfig& gat
     }
   }
   framer.finish();
-  print_summary(s, framer.stats(), gate.stats());
-  return 0;
+  framing = framer.stats();
+  gating = gate.stats();
+  return s;
+}
+
+// Exit status from what was decoded: nothing at all, or mostly damaged frames, is a failure.
+int judge(cli::Report& r, const cli::Args& a, const std::string& path, const Summary& s,
+          const nv::FramerStats& f, double max_bad_percent, bool want_poses) {
+  const std::uint64_t good = f.frames_binary + f.frames_ascii;
+  const std::uint64_t bad = f.crc_errors + f.length_errors + f.ascii_format_errors;
+  const bool allow_empty = a.flag("--allow-empty");
+  if (good == 0 && !allow_empty) {
+    return r.fail(cli::kFailed,
+                  "%s: no NovAtel frame found (%llu bytes, %llu failed frames); not a NovAtel "
+                  "log? (--allow-empty accepts that)",
+                  path.c_str(), static_cast<ull>(f.bytes_in), static_cast<ull>(bad));
+  }
+  const double bad_percent =
+      good + bad == 0 ? 0.0 : 100.0 * static_cast<double>(bad) / static_cast<double>(good + bad);
+  if (bad_percent > max_bad_percent) {
+    return r.fail(cli::kFailed,
+                  "%s: %.1f %% of the frames failed their CRC or length check (%llu of %llu), "
+                  "more than --max-bad-percent %g",
+                  path.c_str(), bad_percent, static_cast<ull>(bad), static_cast<ull>(good + bad),
+                  max_bad_percent);
+  }
+  if (want_poses && s.poses == 0 && !allow_empty) {
+    return r.fail(cli::kFailed,
+                  "%s: no pose passed the INS gate, the --csv trajectory would be empty "
+                  "(--allow-empty accepts that)",
+                  path.c_str());
+  }
+  return cli::kOk;
+}
+
+int run(cli::Args& a, cli::Report& r) {
+  ins::InsGateConfig cfg;
+  if (const auto list = a.value("--good-status");
+      a.ok() && list && !parse_status_list(*list, cfg.good_status_mask)) {
+    a.error("option --good-status expects status numbers 0..31, comma separated, got '" + *list +
+            "'");
+  }
+  const double max_bad = a.number_in("--max-bad-percent", 1.0, 0.0, 100.0);
+  const bool device = a.flag("--device");
+  const auto max_bytes = static_cast<std::uint64_t>(a.integer_in(
+      "--max-bytes", static_cast<long long>(device ? kDefaultDeviceBytes : kMaxLogBytes), 1,
+      static_cast<long long>(kMaxLogBytes)));
+  if (a.ok() && a.value("--max-bytes") && !device) {
+    a.error("option --max-bytes applies to --device only");
+  }
+  if (!a.ok()) {
+    return r.usage("%s", a.error().c_str());
+  }
+  if (a.positional().size() != 1) {
+    return r.usage("needs exactly one FILE, got %zu arguments", a.positional().size());
+  }
+  const std::string& path = a.positional()[0];
+  std::vector<std::byte> bytes;
+  bool truncated = false;
+  if (auto err = cli::read_input(path, max_bytes, device, bytes, &truncated); !err.empty()) {
+    return r.fail(cli::kFailed, "%s", err.c_str());
+  }
+  if (truncated) {
+    r.warn("%s: stopped after %llu bytes (--max-bytes)", path.c_str(),
+           static_cast<ull>(bytes.size()));
+  }
+  std::unique_ptr<cli::OutputFile> csv;
+  if (const auto out = a.value("--csv")) {
+    csv = std::make_unique<cli::OutputFile>(*out);
+    if (!csv->ok()) {
+      return r.fail(cli::kFailed, "--csv: %s", csv->error().c_str());
+    }
+    csv->print(
+        "t_gps_ns,x_east_m,y_north_m,z_up_m,roll_rad,pitch_rad,yaw_rad,sigma_east_m,"
+        "sigma_north_m,sigma_up_m,sigma_roll_rad,sigma_pitch_rad,sigma_yaw_rad\n");
+  }
+  nv::FramerStats framing;
+  ins::InsGateStats gating;
+  const Summary s = summarise(bytes, cfg, csv.get(), r, framing, gating);
+  print_summary(r, s, framing, gating);
+  r.field("input_truncated", truncated);
+  if (const int rc = judge(r, a, path, s, framing, max_bad, csv != nullptr); rc != cli::kOk) {
+    return rc;
+  }
+  if (csv) {
+    if (auto err = csv->commit(); !err.empty()) {
+      return r.fail(cli::kFailed, "%s", err.c_str());
+    }
+    r.say("wrote %s\n", csv->path().c_str());
+  }
+  return cli::kOk;
 }
 
 int run_ins(std::span<const std::string_view> args) {
-  terrastat::cli::Args a(args, {"--csv", "--good-status"}, {"--help"});
-  if (a.flag("--help")) {
+  cli::Args a(args, {"--csv", "--good-status", "--max-bad-percent", "--max-bytes"},
+              {"--device", "--allow-empty"});
+  cli::Report r("ins", a.json(), a.quiet());
+  if (a.help()) {
     std::fputs(kHelp, stdout);
-    return 0;
+    return cli::kOk;
   }
-  if (!a.ok() || a.positional().size() != 1) {
-    std::fprintf(stderr, "terrastat ins: %s\n%s", a.ok() ? "need one FILE" : a.error().c_str(),
-                 kHelp);
-    return 2;
-  }
-  ins::InsGateConfig cfg;
-  if (const auto list = a.value("--good-status");
-      list && !parse_status_list(*list, cfg.good_status_mask)) {
-    std::fprintf(stderr, "terrastat ins: bad --good-status '%s'\n", list->c_str());
-    return 2;
-  }
-  bool ok = false;
-  const auto bytes = read_all(a.positional()[0], ok);
-  if (!ok) {
-    std::fprintf(stderr, "terrastat ins: cannot read %s\n", a.positional()[0].c_str());
-    return 1;
-  }
-  std::FILE* csv = nullptr;
-  if (const auto path = a.value("--csv")) {
-    csv = std::fopen(path->c_str(), "w");
-    if (csv == nullptr) {
-      std::fprintf(stderr, "terrastat ins: cannot write %s\n", path->c_str());
-      return 1;
-    }
-    std::fputs(
-        "t_gps_ns,x_east_m,y_north_m,z_up_m,roll_rad,pitch_rad,yaw_rad,sigma_east_m,"
-        "sigma_north_m,sigma_up_m,sigma_roll_rad,sigma_pitch_rad,sigma_yaw_rad\n",
-        csv);
-  }
-  const int rc = summarise(bytes, cfg, csv);
-  if (csv != nullptr) {
-    std::fclose(csv);
-  }
-  return rc;
+  return r.finish(run(a, r));
 }
 
 }  // namespace

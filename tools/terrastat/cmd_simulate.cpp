@@ -1,46 +1,84 @@
 // terrastat simulate: write the point/pose sequence of a simulated drive.
 #include <cstdio>
+#include <numbers>
 
 #include "tools/sim/drive.hpp"
 #include "tools/terrastat/args.hpp"
 #include "tools/terrastat/command.hpp"
+#include "tools/terrastat/files.hpp"
+#include "tools/terrastat/report.hpp"
 
 namespace {
 
-int run_simulate(std::span<const std::string_view> argv) {
-  terrastat::cli::Args a(argv, {"--out", "--length", "--attitude-sigma-deg", "--seed"}, {"--help"});
-  if (a.flag("--help")) {
-    std::puts(
-        "usage: terrastat simulate --out FILE.tsq [--length M] [--attitude-sigma-deg D] [--seed "
-        "N]\n"
-        "Drives a simulated VLP-16 through the demo scene (obstacles, ditch, kerb, wall) and\n"
-        "writes each sector's returns with the true pose and the pose a noisy INS reports.");
-    return 0;
-  }
+namespace cli = terrastat::cli;
+
+constexpr const char* kHelp =
+    "usage: terrastat simulate --out FILE.tsq [--length M] [--attitude-sigma-deg D] [--seed N]\n"
+    "       [--json] [--quiet]\n"
+    "Drives a simulated VLP-16 through the demo scene (obstacles, ditch, kerb, wall) and\n"
+    "writes each sector's returns with the true pose and the pose a noisy INS reports.\n"
+    "  --length M               drive length, 0 < M <= 1000 (default 40)\n"
+    "  --attitude-sigma-deg D   INS attitude noise (1 sigma), 0..10 degrees (default 0.5)\n"
+    "  --seed N                 random seed, 0..2^53 (default 2013)\n"
+    "The file is written to a temporary file and renamed when complete.\n"
+    "Exit 0 success, 1 failed write, 2 usage error.\n";
+
+int run(cli::Args& a, cli::Report& r) {
   terrastat::sim::DriveConfig cfg;
   cfg.length_m = a.number_or("--length", cfg.length_m);
-  cfg.ins_attitude_sigma_rad =
-      a.number_or("--attitude-sigma-deg", 0.5) * 3.14159265358979323846 / 180.0;
-  cfg.seed = static_cast<std::uint64_t>(a.number_or("--seed", 2013));
-  const auto out = a.value("--out");
-  if (!a.ok() || !out || !(cfg.length_m > 0.0) || cfg.length_m > 1000.0) {
-    std::fprintf(stderr, "simulate: %s\n",
-                 a.ok() ? "--out FILE is required; 0 < --length <= 1000" : a.error().c_str());
-    return 2;
+  if (a.ok() && !(cfg.length_m > 0.0 && cfg.length_m <= 1000.0)) {
+    a.error("option --length must be in (0, 1000] metres, got " + *a.value("--length"));
   }
-  const auto seq = terrastat::sim::simulate_drive(terrastat::sim::Scene::demo(),
-                                                  terrastat::sim::LidarModel::vlp16(), cfg);
+  cfg.ins_attitude_sigma_rad =
+      a.number_in("--attitude-sigma-deg", 0.5, 0.0, 10.0) * std::numbers::pi / 180.0;
+  cfg.seed = static_cast<std::uint64_t>(a.integer_in("--seed", 2013, 0, 1LL << 53));
+  const auto out = a.value("--out");
+  if (a.ok() && !out) {
+    a.error("option --out FILE is required");
+  }
+  if (!a.ok()) {
+    return r.usage("%s", a.error().c_str());
+  }
+  if (!a.positional().empty()) {
+    return r.usage("unexpected argument '%s'", a.positional()[0].c_str());
+  }
+  // Prove the destination writable before a possibly long simulation.
+  {
+    cli::OutputFile probe(*out);
+    if (!probe.ok()) {
+      return r.fail(cli::kFailed, "--out: %s", probe.error().c_str());
+    }
+  }
+  terrastat::sim::Sequence seq;
+  {
+    const cli::Activity busy(r, "simulate: driving");
+    seq = terrastat::sim::simulate_drive(terrastat::sim::Scene::demo(),
+                                         terrastat::sim::LidarModel::vlp16(), cfg);
+  }
   std::size_t points = 0;
   for (const auto& b : seq.batches) {
     points += b.points.size();
   }
   if (const auto err = terrastat::sim::write_sequence(seq, *out); !err.empty()) {
-    std::fprintf(stderr, "simulate: %s\n", err.c_str());
-    return 1;
+    return r.fail(cli::kFailed, "%s", err.c_str());
   }
-  std::printf("simulate: %zu batches, %zu returns, %.1f m drive -> %s\n", seq.batches.size(),
-              points, cfg.length_m, out->c_str());
-  return 0;
+  r.say("simulate: %zu batches, %zu returns, %.1f m drive -> %s\n", seq.batches.size(), points,
+        cfg.length_m, out->c_str());
+  r.field("batches", static_cast<std::uint64_t>(seq.batches.size()));
+  r.field("returns", static_cast<std::uint64_t>(points));
+  r.field("length_m", cfg.length_m);
+  r.field("out", *out);
+  return cli::kOk;
+}
+
+int run_simulate(std::span<const std::string_view> argv) {
+  cli::Args a(argv, {"--out", "--length", "--attitude-sigma-deg", "--seed"}, {});
+  cli::Report r("simulate", a.json(), a.quiet());
+  if (a.help()) {
+    std::fputs(kHelp, stdout);
+    return cli::kOk;
+  }
+  return r.finish(run(a, r));
 }
 
 }  // namespace

@@ -4,8 +4,9 @@
 
 #include "tools/render/colormap.hpp"
 #include "tools/render/map_render.hpp"
-#include "tools/render/png_writer.hpp"
 #include "tools/render/trav_render.hpp"
+#include "tools/terrastat/files.hpp"
+#include "tools/terrastat/report.hpp"
 
 namespace terrastat::cli {
 
@@ -17,25 +18,35 @@ struct Layer {
   render::ColourMap cmap = nullptr;
 };
 
+void wrote(Report* report, const std::string& what) {
+  if (report != nullptr) {
+    report->say("render: wrote %s\n", what.c_str());
+  } else {
+    std::printf("render: wrote %s\n", what.c_str());
+  }
+}
+
 }  // namespace
 
-std::string write_terrain_images(const GlobalTerrainMap& map, const std::string& prefix, int px) {
+std::string write_terrain_images(const GlobalTerrainMap& map, const std::string& prefix, int px,
+                                 Report* report) {
   const auto crop = render::known_extent(map, 5);
   const Layer layers[] = {{"elevation", render::elevation_field(map, crop), &render::viridis},
                           {"sigma", render::sigma_field(map, crop), &render::inferno}};
   for (const Layer& l : layers) {
     const std::string path = prefix + "-" + l.name + ".png";
-    if (auto err = render::write_png(render::render_field(l.field, l.cmap, px), path);
+    if (auto err = write_png_atomic(render::render_field(l.field, l.cmap, px), path);
         !err.empty()) {
       return err;
     }
-    std::printf("render: wrote %s (%d x %d cells)\n", path.c_str(), crop.nx, crop.ny);
+    wrote(report,
+          path + " (" + std::to_string(crop.nx) + " x " + std::to_string(crop.ny) + " cells)");
   }
   return {};
 }
 
 std::string write_trav_images(const sim::ReplayResult& r, const TravConfig& trav,
-                              const std::string& prefix, int px) {
+                              const std::string& prefix, int px, Report* report) {
   if (!r.final_layer) {
     return "no traversability layer to render";
   }
@@ -50,10 +61,10 @@ std::string write_trav_images(const sim::ReplayResult& r, const TravConfig& trav
   };
   for (const auto& [name, img] : images) {
     const std::string path = prefix + "-" + name + ".png";
-    if (auto err = render::write_png(img, path); !err.empty()) {
+    if (auto err = write_png_atomic(img, path); !err.empty()) {
       return err;
     }
-    std::printf("render: wrote %s\n", path.c_str());
+    wrote(report, path);
   }
   return {};
 }
