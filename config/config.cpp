@@ -1,6 +1,10 @@
 #include "config/config.hpp"
 
+#include <sys/stat.h>
 #include <toml++/toml.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <limits>
 #include <set>
@@ -9,6 +13,8 @@
 
 namespace terrastat::config {
 namespace {
+
+constexpr off_t kMaxConfigBytes = 1 << 20;
 
 // Reads typed fields of one table, remembering the first problem.
 class Reader {
@@ -30,8 +36,9 @@ class Reader {
     }
     const toml::node* n = table_->get(key);
     if (n == nullptr) {
-      return;  // absent: the documented default stands
+      return;  // absent: the default (equal to the shipped file, test/config) stands
     }
+    const auto line = n->source().begin.line;
     if constexpr (std::is_same_v<T, double>) {
       if (auto v = n->value<double>()) {
         out = *v;
@@ -54,7 +61,29 @@ class Reader {
         return;
       }
     }
-    fail(std::string(key) + " has the wrong type or range");
+    fail_at(line, std::string(key) + " has the wrong type or range: expected " + expected<T>());
+  }
+
+  template <class T>
+  static std::string expected() {
+    if constexpr (std::is_same_v<T, double>) {
+      return "a number";
+    } else if constexpr (std::is_same_v<T, bool>) {
+      return "true or false";
+    } else if constexpr (std::is_same_v<T, std::string>) {
+      return "a string";
+    } else {
+      return "an integer in [" + std::to_string(std::numeric_limits<T>::min()) + ", " +
+             std::to_string(std::numeric_limits<T>::max()) + "]";
+    }
+  }
+
+  // A failure of the component's own check (which states the allowed range): reported at
+  // the section's line.
+  void fail_check(const char* why) {
+    if (why != nullptr) {
+      fail_at(table_ != nullptr ? table_->source().begin.line : 0, why);
+    }
   }
 
   // Any key this reader was not asked for is a typo or a stale option: refuse it.
@@ -64,17 +93,25 @@ class Reader {
     }
     for (const auto& [k, v] : *table_) {
       if (seen_.count(std::string(k.str())) == 0) {
-        fail("unknown key '" + std::string(k.str()) + "'");
+        fail_at(v.source().begin.line, "unknown key '" + std::string(k.str()) + "'");
         return;
       }
     }
   }
 
   void fail(const std::string& what) {
+    fail_at(table_ != nullptr ? table_->source().begin.line : 0, what);
+  }
+
+  // "line N: [section] what" (line 0: unknown, left out).
+  void fail_at(std::uint32_t line, const std::string& what) {
     if (error_.empty()) {
       // A stream rather than string concatenation: GCC 12 warns falsely (-Wrestrict, GCC
       // bug 105651) on the inlined operator+ here.
       std::ostringstream os;
+      if (line > 0) {
+        os << "line " << line << ": ";
+      }
       os << '[' << section_ << "] " << what;
       error_ = os.str();
     }
@@ -98,6 +135,9 @@ void read_terrain(const toml::table& root, TerrainMapConfig& t, std::string& err
   r.get("min_range_m", t.min_range_m);
   r.get("max_range_m", t.max_range_m);
   r.no_unknown_keys();
+  if (err.empty()) {
+    r.fail_check(check_config(t));
+  }
 }
 
 void read_weights(const toml::table& root, WeightParams& w, std::string& err) {
@@ -118,6 +158,11 @@ void read_weights(const toml::table& root, WeightParams& w, std::string& err) {
   } else {
     r.fail("mode must be inverse_variance, paper_eq5 or uniform");
   }
+  if (err.empty() && !weight_params_valid(w)) {
+    r.fail(
+        "weight parameters must be finite, non-negative, with a range or position noise "
+        "floor above zero (range_sigma_m or position_sigma_m > 0)");
+  }
 }
 
 void read_global(const toml::table& root, GlobalMapConfig& g, std::string& err) {
@@ -126,6 +171,9 @@ void read_global(const toml::table& root, GlobalMapConfig& g, std::string& err) 
   r.get("extent_y_m", g.extent_y_m);
   r.get("resolution_m", g.resolution_m);
   r.no_unknown_keys();
+  if (err.empty()) {
+    r.fail_check(check_config(g));
+  }
 }
 
 void read_trav(const toml::table& root, TravConfig& t, std::string& err) {
@@ -146,6 +194,9 @@ void read_trav(const toml::table& root, TravConfig& t, std::string& err) {
   } else {
     r.fail("neighbour_rule must be max_step or max_probability");
   }
+  if (err.empty()) {
+    r.fail_check(check_config(t));
+  }
 }
 
 void read_rollover(const toml::table& root, RolloverConfig& c, std::string& err) {
@@ -158,6 +209,9 @@ void read_rollover(const toml::table& root, RolloverConfig& c, std::string& err)
   r.get("min_returns_per_cell", c.min_returns_per_cell);
   r.get("min_cells_per_patch", c.min_cells_per_patch);
   r.no_unknown_keys();
+  if (err.empty()) {
+    r.fail_check(check_config(c));
+  }
 }
 
 // The first problem any component's own check finds, else nullptr.
@@ -176,9 +230,15 @@ LoadResult from_table(const toml::table& root) {
   LoadResult out;
   const std::set<std::string_view> sections = {"terrain_map", "weights", "global_map",
                                                "traversability", "rollover"};
+  if (root.empty()) {
+    out.error = "empty configuration (no sections); config/terrastat.toml lists every key";
+    return out;
+  }
   for (const auto& [k, v] : root) {
     if (sections.count(k.str()) == 0) {
-      out.error = "unknown section [" + std::string(k.str()) + "]";
+      std::ostringstream os;
+      os << "line " << v.source().begin.line << ": unknown section [" << k.str() << "]";
+      out.error = os.str();
       return out;
     }
   }
@@ -191,7 +251,7 @@ LoadResult from_table(const toml::table& root) {
     if (const char* why = check_all(out.config)) {
       out.error = why;
     } else if (out.config.global.resolution_m != out.config.terrain.resolution_m) {
-      out.error = "global_map.resolution_m must equal terrain_map.resolution_m";
+      out.error = "[global_map] resolution_m must equal terrain_map.resolution_m";
     }
   }
   return out;
@@ -214,16 +274,30 @@ LoadResult load_string(const std::string& toml_text) {
 }
 
 LoadResult load_file(const std::string& path) {
+  LoadResult out;
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) {
+    out.error = path + ": cannot open: " + std::strerror(errno);
+    return out;
+  }
+  if (!S_ISREG(st.st_mode)) {
+    out.error = path + ": not a regular file (a configuration is one .toml file)";
+    return out;
+  }
+  if (st.st_size > kMaxConfigBytes) {
+    out.error = path + ": larger than 1 MiB, not a configuration";
+    return out;
+  }
   try {
     auto r = from_table(toml::parse_file(path));
     if (!r.error.empty()) {
+      // "file: line N: [section] key ..." reads as file:line in editors.
       r.error = path + ": " + r.error;
     }
     return r;
   } catch (const toml::parse_error& e) {
     std::ostringstream os;
-    os << path << ": " << e.description() << " (line " << e.source().begin.line << ")";
-    LoadResult out;
+    os << path << ": line " << e.source().begin.line << ": syntax error: " << e.description();
     out.error = os.str();
     return out;
   }

@@ -16,10 +16,12 @@ enum class WeightMode : std::uint8_t {
 
 struct WeightParams {
   WeightMode mode = WeightMode::kInverseVariance;
-  double mount_sigma_rad = 0.0;   // lidar mounting calibration, per axis (1σ)
-  double timing_sigma_rad = 0.0;  // attitude change over the lidar-to-INS time misalignment
-  double range_sigma_m = 0.02;    // sensor range noise (1σ)
-  double position_sigma_m = 0.0;  // INS vertical position noise (1σ)
+  // Defaults equal config/terrastat.toml (test/config compares every key): one set of
+  // defaults, so a run without --config builds the same maps as one with the shipped file.
+  double mount_sigma_rad = 0.0017;   // lidar mounting calibration, per axis (1σ, 0.1 deg)
+  double timing_sigma_rad = 0.0005;  // attitude change over the lidar-to-INS time misalignment
+  double range_sigma_m = 0.02;       // sensor range noise (1σ)
+  double position_sigma_m = 0.02;    // INS vertical position noise (1σ)
 };
 
 // Terms that are constant over a batch of returns taken with one pose, so the per-return

@@ -1,5 +1,10 @@
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
 #include "config/config.hpp"
 
 using terrastat::config::load_file;
@@ -46,4 +51,69 @@ TEST_CASE("absent keys keep the documented defaults", "[config]") {
   REQUIRE(r.error.empty());
   CHECK(r.config.terrain.cells_x == 100);
   CHECK(r.config.terrain.cells_y == 300);
+}
+
+TEST_CASE("compiled defaults equal the shipped configuration, key by key", "[config]") {
+  const auto shipped = load_file(TERRASTAT_DEFAULT_CONFIG);
+  REQUIRE(shipped.error.empty());
+  const terrastat::config::Config d;  // what a command uses without --config
+  const auto& f = shipped.config;
+  // Exact equality: both are the same decimal literals parsed to the nearest double.
+  CHECK(f.terrain.cells_x == d.terrain.cells_x);
+  CHECK(f.terrain.cells_y == d.terrain.cells_y);
+  CHECK(f.terrain.resolution_m == d.terrain.resolution_m);
+  CHECK(f.terrain.block_cells == d.terrain.block_cells);
+  CHECK(f.terrain.min_height_m == d.terrain.min_height_m);
+  CHECK(f.terrain.max_height_m == d.terrain.max_height_m);
+  CHECK(f.terrain.min_range_m == d.terrain.min_range_m);
+  CHECK(f.terrain.max_range_m == d.terrain.max_range_m);
+  CHECK(f.terrain.weight.mode == d.terrain.weight.mode);
+  CHECK(f.terrain.weight.mount_sigma_rad == d.terrain.weight.mount_sigma_rad);
+  CHECK(f.terrain.weight.timing_sigma_rad == d.terrain.weight.timing_sigma_rad);
+  CHECK(f.terrain.weight.range_sigma_m == d.terrain.weight.range_sigma_m);
+  CHECK(f.terrain.weight.position_sigma_m == d.terrain.weight.position_sigma_m);
+  CHECK(f.global.extent_x_m == d.global.extent_x_m);
+  CHECK(f.global.extent_y_m == d.global.extent_y_m);
+  CHECK(f.global.resolution_m == d.global.resolution_m);
+  CHECK(f.trav.dz_max_m == d.trav.dz_max_m);
+  CHECK(f.trav.min_returns == d.trav.min_returns);
+  CHECK(f.trav.rule == d.trav.rule);
+  CHECK(f.trav.confidence == d.trav.confidence);
+  CHECK(f.trav.p_max == d.trav.p_max);
+  CHECK(f.trav.floor_from_sw == d.trav.floor_from_sw);
+  CHECK(f.trav.min_sigma2_m2 == d.trav.min_sigma2_m2);
+  CHECK(f.rollover.vehicle.track_width_m == d.rollover.vehicle.track_width_m);
+  CHECK(f.rollover.vehicle.wheelbase_m == d.rollover.vehicle.wheelbase_m);
+  CHECK(f.rollover.vehicle.patch_length_m == d.rollover.vehicle.patch_length_m);
+  CHECK(f.rollover.vehicle.patch_width_m == d.rollover.vehicle.patch_width_m);
+  CHECK(f.rollover.roll_max_rad == d.rollover.roll_max_rad);
+  CHECK(f.rollover.min_returns_per_cell == d.rollover.min_returns_per_cell);
+  CHECK(f.rollover.min_cells_per_patch == d.rollover.min_cells_per_patch);
+  // Negative control: a file that changes one value is seen as different.
+  const auto changed = load_string("[weights]\nmount_sigma_rad = 0.0\n");
+  REQUIRE(changed.error.empty());
+  CHECK(changed.config.terrain.weight.mount_sigma_rad != d.terrain.weight.mount_sigma_rad);
+}
+
+TEST_CASE("a directory, an empty file or a bad value is refused with file, line and key",
+          "[config]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("cfg-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  CHECK(load_file(dir.string()).error.find("not a regular file") != std::string::npos);
+  const fs::path empty = dir / "empty.toml";
+  std::ofstream(empty).close();
+  CHECK(load_file(empty.string()).error.find("empty configuration") != std::string::npos);
+  const fs::path bad = dir / "bad.toml";
+  std::ofstream(bad) << "# comment\n[terrain_map]\ncells_x = 300\ncells_y = \"many\"\n";
+  const auto e = load_file(bad.string()).error;
+  INFO(e);
+  CHECK(e.find(bad.string() + ": line 4: [terrain_map] cells_y") == 0);
+  CHECK(e.find("an integer in") != std::string::npos);
+  std::ofstream(bad) << "[traversability]\nconfidence = 1.5\n";
+  const auto range = load_file(bad.string()).error;
+  INFO(range);
+  CHECK(range.find("line 1: [traversability]") != std::string::npos);
+  CHECK(range.find("strictly between 0 and 1") != std::string::npos);
+  fs::remove_all(dir);
 }

@@ -24,6 +24,8 @@ TEST_CASE("inverse-variance weight is 1 / (r²(dθ²+dφ²) + σr² + σp²)", "
 
 TEST_CASE("paper eq. 5 weight is 1/δs with the same floor", "[weight]") {
   WeightParams p;
+  p.mount_sigma_rad = 0.0;  // only the INS attitude term, as the closed form below
+  p.timing_sigma_rad = 0.0;
   p.mode = WeightMode::kPaperEq5;
   p.range_sigma_m = 0.0;
   p.position_sigma_m = 0.01;
@@ -40,7 +42,10 @@ TEST_CASE("uniform weight is one and weights stay finite at zero attitude error"
   p.mode = WeightMode::kInverseVariance;
   const double w = terrastat::point_weight(terrastat::weight_terms(p, 0.0, 0.0), 0.0);
   CHECK(std::isfinite(w));
-  CHECK(w == Approx(1.0 / (p.range_sigma_m * p.range_sigma_m)).epsilon(1e-14));
+  // At zero range only the noise floor is left: σ_range² + σ_pos².
+  CHECK(w ==
+        Approx(1.0 / (p.range_sigma_m * p.range_sigma_m + p.position_sigma_m * p.position_sigma_m))
+            .epsilon(1e-14));
 }
 
 TEST_CASE("weights fall with range and attitude error", "[weight]") {

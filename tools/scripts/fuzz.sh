@@ -34,7 +34,7 @@ python3 tools/scripts/fuzz-seeds.py "$data" . "$corpus"
 declare -A max_len=([velodyne_fuzz]=1300 [ins_fuzz]=8192 [calibration_fuzz]=65536
                     [config_fuzz]=8192 [map_file_fuzz]=65536 [sequence_fuzz]=65536
                     [can_ins_fuzz]=2048 [audit_log_fuzz]=16384)
-summary=$build/findings/summary.txt
+summary=${FUZZ_SUMMARY:-$build/findings/summary.txt}
 : >"$summary"
 status=0
 for t in "${targets[@]}"; do
