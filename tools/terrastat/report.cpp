@@ -11,7 +11,7 @@
 namespace terrastat::cli {
 namespace {
 
-std::string vformat(const char* fmt, std::va_list ap) {
+__attribute__((format(printf, 1, 0))) std::string vformat(const char* fmt, std::va_list ap) {
   std::va_list copy;
   va_copy(copy, ap);
   const int n = std::vsnprintf(nullptr, 0, fmt, copy);
