@@ -7,13 +7,19 @@
 #   tools/scripts/fuzz.sh --time 60            # 60 s per target
 #   tools/scripts/fuzz.sh --runs 10000000      # the long run of docs/fuzzing.md
 #   tools/scripts/fuzz.sh --runs 1000000 ins_fuzz config_fuzz   # some targets only
+#   FUZZ_PARALLEL=1 tools/scripts/fuzz.sh --time 3600   # all targets at once (shared CPU)
+# A limit of both kinds: --runs N --time S (whichever comes first).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-limit=(-max_total_time=60)
-case "${1:-}" in
-  --time) limit=(-max_total_time="$2"); shift 2 ;;
-  --runs) limit=(-runs="$2"); shift 2 ;;
-esac
+limit=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --time) limit+=(-max_total_time="$2"); shift 2 ;;
+    --runs) limit+=(-runs="$2"); shift 2 ;;
+    *) break ;;
+  esac
+done
+[ ${#limit[@]} -gt 0 ] || limit=(-max_total_time=60)
 data=${TERRASTAT_DATA:-../shared/data}
 build=build/fuzz
 cmake --preset fuzz -DTERRASTAT_TEST_AREAS=fuzz >/dev/null
@@ -36,12 +42,11 @@ declare -A max_len=([velodyne_fuzz]=1300 [ins_fuzz]=8192 [calibration_fuzz]=6553
                     [can_ins_fuzz]=2048 [audit_log_fuzz]=16384)
 summary=${FUZZ_SUMMARY:-$build/findings/summary.txt}
 : >"$summary"
-status=0
-for t in "${targets[@]}"; do
-  out=$build/findings/$t
+
+run_target() {
+  local t=$1 out=$build/findings/$1 work rc
   mkdir -p "$out" "$corpus/$t"
   work=$(mktemp -d)  # new inputs found in this run; the seed folder stays as built
-  echo "== $t" | tee -a "$summary"
   set +e
   LSAN_OPTIONS=suppressions=$PWD/test/fuzz/lsan.supp:print_suppressions=0 OPENBLAS_NUM_THREADS=1 \
     nice -n 19 "$build/test/fuzz/$t" "${limit[@]}" -max_len="${max_len[$t]:-4096}" \
@@ -49,10 +54,29 @@ for t in "${targets[@]}"; do
     >"$out/log.txt" 2>&1
   rc=$?
   set -e
-  grep -E "^(stat::number_of_executed_units|stat::peak_rss_mb|Done|==[0-9]+==ERROR|SUMMARY)" \
-    "$out/log.txt" | tee -a "$summary" || true
-  echo "exit $rc, corpus $(find "$work" -type f | wc -l) new inputs" | tee -a "$summary"
+  {
+    echo "== $t"
+    grep -E "^(stat::number_of_executed_units|stat::peak_rss_mb|Done|==[0-9]+==ERROR|SUMMARY)" \
+      "$out/log.txt" || true
+    echo "exit $rc, $(find "$work" -type f | wc -l) new inputs"
+  } >"$out/summary.txt"
   rm -rf "$work"
-  [ $rc -eq 0 ] || status=1
+  return $rc
+}
+
+status=0
+pids=()
+for t in "${targets[@]}"; do
+  if [ -n "${FUZZ_PARALLEL:-}" ]; then
+    run_target "$t" &
+    pids+=($!)
+  else
+    run_target "$t" || status=1
+    cat "$build/findings/$t/summary.txt" | tee -a "$summary"
+  fi
+done
+for i in "${!pids[@]}"; do
+  wait "${pids[$i]}" || status=1
+  cat "$build/findings/${targets[$i]}/summary.txt" | tee -a "$summary"
 done
 exit $status
