@@ -1,6 +1,7 @@
 #include "hal/velodyne/udp_receiver.hpp"
 
 #include <arpa/inet.h>
+#include <net/if.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -18,10 +19,18 @@ namespace {
 constexpr std::size_t kSlotBytes = 2048;  // larger than either payload: oversize is visible
 constexpr std::size_t kControlBytes = CMSG_SPACE(sizeof(timespec));
 
-int open_socket(std::uint32_t ip, std::uint16_t port, int rcvbuf, std::string* error) {
+int open_socket(std::uint32_t ip, std::uint16_t port, const std::string& device, int rcvbuf,
+                std::string* error) {
   const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
   if (fd < 0) {
     *error = std::string("socket: ") + std::strerror(errno);
+    return -1;
+  }
+  if (!device.empty() &&
+      ::setsockopt(fd, SOL_SOCKET, SO_BINDTODEVICE, device.c_str(),
+                   static_cast<socklen_t>(device.size())) != 0) {
+    *error = "cannot bind to interface " + device + ": " + std::strerror(errno);
+    ::close(fd);
     return -1;
   }
   const int one = 1;
@@ -109,11 +118,17 @@ bool UdpReceiver::open(const ReceiverConfig& config, std::string* error) {
   }
   impl_ = std::make_unique<Impl>();
   impl_->config = config;
-  impl_->fds[0] = open_socket(config.bind_ip, config.data_port, config.receive_buffer_bytes, error);
+  if (config.bind_interface.size() >= IFNAMSIZ) {
+    *error = "receiver: interface name too long: " + config.bind_interface;
+    return false;
+  }
+  impl_->fds[0] = open_socket(config.bind_ip, config.data_port, config.bind_interface,
+                              config.receive_buffer_bytes, error);
   if (impl_->fds[0] < 0)
     return false;
   impl_->fds[1] =
-      open_socket(config.bind_ip, config.position_port, config.receive_buffer_bytes, error);
+      open_socket(config.bind_ip, config.position_port, config.bind_interface,
+                  config.receive_buffer_bytes, error);
   if (impl_->fds[1] < 0)
     return false;
   const std::size_t n = config.batch;

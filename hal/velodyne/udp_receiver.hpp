@@ -13,8 +13,15 @@
 
 namespace terrastat::hal::velodyne {
 
+// On the ECU the sensor sits on its own Ethernet port: bind to that interface and that
+// address, and accept only the sensor's source address, so nothing else on the vehicle
+// network reaches the decoder (what is dropped is counted, wrong_source).
 struct ReceiverConfig {
   std::uint32_t bind_ip = 0;       // host byte order; 0 = INADDR_ANY
+  // SO_BINDTODEVICE: only datagrams that arrived on this interface ("" = any). Since Linux
+  // 5.7 an unprivileged process may bind an unbound socket to a device, so this needs no
+  // CAP_NET_RAW on the ECU's kernel (docs/hardening.md).
+  std::string bind_interface;
   std::uint16_t data_port = 2368;  // 0 = ephemeral (tests)
   std::uint16_t position_port = 8308;
   std::uint32_t sensor_ip = 0;                 // accepted source address; 0 = any

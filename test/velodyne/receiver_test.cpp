@@ -127,3 +127,32 @@ TEST_CASE("loopback receiver filters by source and size and stamps in the kernel
     CHECK(rec.data_times[i] <= after);
   }
 }
+
+TEST_CASE("receiver binds to the configured interface or refuses to open", "[velodyne]") {
+  ReceiverConfig cfg;
+  cfg.bind_ip = kLoopback;
+  cfg.data_port = 0;
+  cfg.position_port = 0;
+  cfg.sensor_ip = kLoopback;
+  cfg.bind_interface = "lo";
+  UdpReceiver rx;
+  std::string error;
+  REQUIRE(rx.open(cfg, &error));
+  Sender sensor;
+  Recorder rec;
+  std::array<std::uint8_t, kDataPacketSize> bytes{};
+  sensor.send(rx.bound_data_port(), bytes.data(), bytes.size());
+  for (int tries = 0; tries < 200 && rx.counters().datagrams < 1; ++tries) {
+    (void)rx.poll(rec);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  CHECK(rx.counters().data_accepted == 1);  // loopback traffic arrives on "lo"
+  // An interface that does not exist: open fails and says which (never a silent "any").
+  cfg.bind_interface = "nosuch0";
+  UdpReceiver other;
+  CHECK_FALSE(other.open(cfg, &error));
+  CHECK(error.find("nosuch0") != std::string::npos);
+  cfg.bind_interface = std::string(40, 'x');
+  CHECK_FALSE(other.open(cfg, &error));
+  CHECK(error.find("too long") != std::string::npos);
+}

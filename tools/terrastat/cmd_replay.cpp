@@ -9,7 +9,9 @@
 #include "tools/sim/replay.hpp"
 #include "tools/terrastat/args.hpp"
 #include "tools/terrastat/command.hpp"
+#include "tools/terrastat/files.hpp"
 #include "tools/terrastat/map_images.hpp"
+#include "tools/terrastat/memory_check.hpp"
 
 namespace {
 
@@ -114,6 +116,17 @@ int run_replay(std::span<const std::string_view> argv) {
   terrastat::sim::ReplayOptions opt;
   if (!read_options(a, opt)) {
     return 2;
+  }
+  // Hook (helper robust, issue 17): the output folder and the memory are checked before any
+  // work, so an uncreatable --out or an unallocatable configuration fails at once, clearly.
+  if (const auto err = terrastat::cli::prepare_output_dir(a.value_or("--out", "."));
+      !err.empty()) {
+    std::fprintf(stderr, "replay: --out: %s\n", err.c_str());
+    return 1;
+  }
+  if (const auto err = terrastat::cli::check_memory(opt, 0); !err.empty()) {
+    std::fprintf(stderr, "replay: %s\n", err.c_str());
+    return 1;
   }
   terrastat::sim::Sequence seq;
   if (const auto err = terrastat::sim::read_sequence(a.positional()[0], seq); !err.empty()) {
