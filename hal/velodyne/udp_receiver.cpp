@@ -26,9 +26,8 @@ int open_socket(std::uint32_t ip, std::uint16_t port, const std::string& device,
     *error = std::string("socket: ") + std::strerror(errno);
     return -1;
   }
-  if (!device.empty() &&
-      ::setsockopt(fd, SOL_SOCKET, SO_BINDTODEVICE, device.c_str(),
-                   static_cast<socklen_t>(device.size())) != 0) {
+  if (!device.empty() && ::setsockopt(fd, SOL_SOCKET, SO_BINDTODEVICE, device.c_str(),
+                                      static_cast<socklen_t>(device.size())) != 0) {
     *error = "cannot bind to interface " + device + ": " + std::strerror(errno);
     ::close(fd);
     return -1;
@@ -126,9 +125,8 @@ bool UdpReceiver::open(const ReceiverConfig& config, std::string* error) {
                               config.receive_buffer_bytes, error);
   if (impl_->fds[0] < 0)
     return false;
-  impl_->fds[1] =
-      open_socket(config.bind_ip, config.position_port, config.bind_interface,
-                  config.receive_buffer_bytes, error);
+  impl_->fds[1] = open_socket(config.bind_ip, config.position_port, config.bind_interface,
+                              config.receive_buffer_bytes, error);
   if (impl_->fds[1] < 0)
     return false;
   const std::size_t n = config.batch;

@@ -17,7 +17,7 @@ namespace terrastat::hal::velodyne {
 // address, and accept only the sensor's source address, so nothing else on the vehicle
 // network reaches the decoder (what is dropped is counted, wrong_source).
 struct ReceiverConfig {
-  std::uint32_t bind_ip = 0;       // host byte order; 0 = INADDR_ANY
+  std::uint32_t bind_ip = 0;  // host byte order; 0 = INADDR_ANY
   // SO_BINDTODEVICE: only datagrams that arrived on this interface ("" = any). Since Linux
   // 5.7 an unprivileged process may bind an unbound socket to a device, so this needs no
   // CAP_NET_RAW on the ECU's kernel (docs/hardening.md).

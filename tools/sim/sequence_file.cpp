@@ -205,6 +205,11 @@ std::string decode_sequence(ByteSource& source, Sequence& out) {
 }
 
 std::string write_sequence(const Sequence& seq, const std::string& path) {
+  // Never rename over something that is not a regular file (a device node, a folder).
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
+    return "cannot write " + path + ": exists and is not a regular file";
+  }
   hal::AtomicFileSink sink(path);
   if (!encode_sequence(seq, sink) || !sink.commit()) {
     return "cannot write " + path + ": " +

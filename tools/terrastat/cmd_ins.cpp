@@ -223,6 +223,17 @@ Summary summarise(const std::vector<std::byte>& bytes, const ins::InsGateConfig&
   return s;
 }
 
+// pcap (either byte order, µs or ns) and pcapng section header magics.
+bool looks_like_pcap(const std::vector<std::byte>& b) {
+  if (b.size() < 4) {
+    return false;
+  }
+  const auto m = static_cast<std::uint32_t>(b[0]) | static_cast<std::uint32_t>(b[1]) << 8U |
+                 static_cast<std::uint32_t>(b[2]) << 16U | static_cast<std::uint32_t>(b[3]) << 24U;
+  return m == 0xA1B2C3D4U || m == 0xD4C3B2A1U || m == 0xA1B23C4DU || m == 0x4D3CB2A1U ||
+         m == 0x0A0D0D0AU;
+}
+
 // Exit status from what was decoded: nothing at all, or mostly damaged frames, is a failure.
 int judge(cli::Report& r, const cli::Args& a, const std::string& path, const Summary& s,
           const nv::FramerStats& f, double max_bad_percent, bool want_poses) {
@@ -279,6 +290,12 @@ int run(cli::Args& a, cli::Report& r) {
   bool truncated = false;
   if (auto err = cli::read_input(path, max_bytes, device, bytes, &truncated); !err.empty()) {
     return r.fail(cli::kFailed, "%s", err.c_str());
+  }
+  if (looks_like_pcap(bytes)) {
+    return r.fail(cli::kFailed,
+                  "%s is a packet capture (pcap/pcapng), not a NovAtel byte stream: extract the "
+                  "TCP or serial payload first",
+                  path.c_str());
   }
   if (truncated) {
     r.warn("%s: stopped after %llu bytes (--max-bytes)", path.c_str(),

@@ -119,8 +119,7 @@ int run_replay(std::span<const std::string_view> argv) {
   }
   // Hook (helper robust, issue 17): the output folder and the memory are checked before any
   // work, so an uncreatable --out or an unallocatable configuration fails at once, clearly.
-  if (const auto err = terrastat::cli::prepare_output_dir(a.value_or("--out", "."));
-      !err.empty()) {
+  if (const auto err = terrastat::cli::prepare_output_dir(a.value_or("--out", ".")); !err.empty()) {
     std::fprintf(stderr, "replay: --out: %s\n", err.c_str());
     return 1;
   }

@@ -1,6 +1,9 @@
 // terrastat simulate: write the point/pose sequence of a simulated drive.
 #include <cstdio>
 #include <numbers>
+#include <span>
+
+#include "core/common/byte_io.hpp"
 
 #include "tools/sim/drive.hpp"
 #include "tools/terrastat/args.hpp"
@@ -11,6 +14,20 @@
 namespace {
 
 namespace cli = terrastat::cli;
+
+// The sequence encoder writes to a ByteSink; an OutputFile handles regular files (temporary
+// + rename) and devices (/dev/null, /dev/full, pipes: direct, every write checked) alike.
+class OutputSink final : public terrastat::ByteSink {
+ public:
+  explicit OutputSink(cli::OutputFile& file) : file_(file) {}
+  bool write(std::span<const std::byte> data) noexcept override {
+    file_.write(data);
+    return file_.ok();
+  }
+
+ private:
+  cli::OutputFile& file_;
+};
 
 constexpr const char* kHelp =
     "usage: terrastat simulate --out FILE.tsq [--length M] [--attitude-sigma-deg D] [--seed N]\n"
@@ -42,12 +59,10 @@ int run(cli::Args& a, cli::Report& r) {
   if (!a.positional().empty()) {
     return r.usage("unexpected argument '%s'", a.positional()[0].c_str());
   }
-  // Prove the destination writable before a possibly long simulation.
-  {
-    cli::OutputFile probe(*out);
-    if (!probe.ok()) {
-      return r.fail(cli::kFailed, "--out: %s", probe.error().c_str());
-    }
+  // Opened before a possibly long simulation: an unwritable destination fails at once.
+  cli::OutputFile file(*out);
+  if (!file.ok()) {
+    return r.fail(cli::kFailed, "--out: %s", file.error().c_str());
   }
   terrastat::sim::Sequence seq;
   {
@@ -59,8 +74,10 @@ int run(cli::Args& a, cli::Report& r) {
   for (const auto& b : seq.batches) {
     points += b.points.size();
   }
-  if (const auto err = terrastat::sim::write_sequence(seq, *out); !err.empty()) {
-    return r.fail(cli::kFailed, "%s", err.c_str());
+  OutputSink sink(file);
+  if (!terrastat::sim::encode_sequence(seq, sink) || !file.commit().empty()) {
+    return r.fail(cli::kFailed, "%s",
+                  file.ok() ? "a batch is too large to encode" : file.error().c_str());
   }
   r.say("simulate: %zu batches, %zu returns, %.1f m drive -> %s\n", seq.batches.size(), points,
         cfg.length_m, out->c_str());
