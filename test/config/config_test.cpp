@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "config/config.hpp"
+#include "config/config_paths.hpp"
 
 using terrastat::config::load_file;
 using terrastat::config::load_string;
@@ -116,4 +117,25 @@ TEST_CASE("a directory, an empty file or a bad value is refused with file, line 
   CHECK(range.find("line 1: [traversability]") != std::string::npos);
   CHECK(range.find("strictly between 0 and 1") != std::string::npos);
   fs::remove_all(dir);
+}
+
+TEST_CASE("paths from the configuration stay inside their folder", "[config]") {
+  using terrastat::config::path_within;
+  std::string why;
+  CHECK(path_within("/var/lib/terrastat", "maps/terrain.tstat", "storage.map_file", &why) ==
+        std::string("/var/lib/terrastat/maps/terrain.tstat"));
+  CHECK(path_within("/var/lib/terrastat/", "a/../b.tstat", "k", &why) ==
+        std::string("/var/lib/terrastat/a/../b.tstat"));  // stays inside: accepted as given
+  struct Bad {
+    const char* name;
+    const char* reason;
+  };
+  for (const Bad& b : {Bad{"/etc/passwd", "absolute"}, Bad{"../escaped", "climbs out"},
+                       Bad{"a/../../x", "climbs out"}, Bad{"", "empty"}, Bad{".", "folder itself"},
+                       Bad{"a/..", "folder itself"}, Bad{"x\ny", "control character"}}) {
+    INFO(b.name);
+    CHECK_FALSE(path_within("/var/lib/terrastat", b.name, "storage.map_file", &why));
+    CHECK(why.find(b.reason) != std::string::npos);
+    CHECK(why.find("storage.map_file") == 0);
+  }
 }
