@@ -55,10 +55,14 @@ class Reader {
         return;
       }
     } else {
-      if (auto v = n->value<std::int64_t>();
-          v && *v >= std::numeric_limits<T>::min() && *v <= std::numeric_limits<T>::max()) {
-        out = static_cast<T>(*v);
-        return;
+      // Integers only: toml++'s value<int64_t>() also converts a float node, and a float
+      // beyond int64 (cells_x = 3e42) made that conversion undefined (found by config_fuzz).
+      if (const auto* i = n->as_integer(); i != nullptr) {
+        const std::int64_t v = i->get();
+        if (v >= std::numeric_limits<T>::min() && v <= std::numeric_limits<T>::max()) {
+          out = static_cast<T>(v);
+          return;
+        }
       }
     }
     fail_at(line, std::string(key) + " has the wrong type or range: expected " + expected<T>());

@@ -38,6 +38,12 @@ TEST_CASE("bad configurations are refused with the key that is wrong", "[config]
       {"[global_map]\nextent_x_m = 1e9\n", "2^24"},
       {"[terrain_map\ncells_x = 3", "syntax error"},
       {"terrain_map = 3\n", "is not a table"},
+      // config_fuzz crash (UBSan: float-to-integer overflow inside toml++): an integer key
+      // given a float beyond int64 is a type error, never a conversion.
+      {"[terrain_map]\ncells_x = 2999999999999999999999999999999999999999999.0",
+       "cells_x has the "
+       "wrong type"},
+      {"[terrain_map]\ncells_x = 300.0\n", "expected an integer"},
   };
   for (const auto& c : cases) {
     const auto r = load_string(c.toml);
