@@ -253,3 +253,31 @@ TEST_CASE("the vectorised path agrees with the checked one, two-point terms incl
   CHECK(fast.counters().out_of_range == checked.counters().out_of_range);
   CHECK(fast.counters().no_return == checked.counters().no_return);
 }
+
+TEST_CASE("a block at azimuth 36000 decodes exactly as one at 0", "[velodyne]") {
+  // 36000 x 0.01 deg is a full turn: the same direction as 0. Two packets that differ only in
+  // that field of block 0 (the rest of the track the same) give identical points.
+  PacketDecoder a = make_decoder(Model::kHdl32e);
+  PacketDecoder b = make_decoder(Model::kHdl32e);
+  Packet at_zero = blank_packet(0x21, ReturnMode::kStrongest, 0, 16);
+  for (std::size_t blk = 0; blk < kBlocksPerPacket; ++blk)
+    set_return(at_zero, blk, 5, 4000, 9);
+  Packet at_full_turn = at_zero;
+  store_le16(at_full_turn.data() + 2, 36000);
+  std::array<LidarPoint, kMaxPointsPerPacket> out_a{};
+  std::array<LidarPoint, kMaxPointsPerPacket> out_b{};
+  const auto ra = a.decode(at_zero, 0, out_a);
+  const auto rb = b.decode(at_full_turn, 0, out_b);
+  REQUIRE(ra.count == kBlocksPerPacket);
+  REQUIRE(rb.count == ra.count);
+  CHECK(b.counters().azimuth_out_of_range == 0);
+  for (std::size_t i = 0; i < ra.count; ++i) {
+    CHECK(out_a[i].x == out_b[i].x);
+    CHECK(out_a[i].y == out_b[i].y);
+    CHECK(out_a[i].azimuth_rad == out_b[i].azimuth_rad);
+  }
+  // 36001 is no direction: the block is dropped and counted.
+  store_le16(at_full_turn.data() + 2, 36001);
+  CHECK(b.decode(at_full_turn, 0, out_b).count == kBlocksPerPacket - 1);
+  CHECK(b.counters().azimuth_out_of_range == 1);
+}

@@ -7,7 +7,7 @@ set -euo pipefail
 declare -A GROUPS_PKGS=(
   [build]="build-essential cmake ninja-build ccache pkg-config libeigen3-dev liblapacke-dev libopenblas-dev catch2 libgpiod-dev libtomlplusplus-dev libpng-dev libpcap-dev clang-format clang-tidy"
   [bench]="rt-tests"
-  [fuzz]="clang libclang-rt-14-dev"
+  [fuzz]="clang libclang-rt-14-dev python3"
   # Bench VM (tools/benchvm): QEMU, the initramfs tools and what an out-of-tree module build needs.
   [vm]="qemu-system-x86 busybox-static lz4 cpio xz-utils kmod make gcc can-utils iproute2"
   [vm-arm64]="qemu-system-arm"

@@ -13,7 +13,7 @@ namespace {
 namespace vel = terrastat::hal::velodyne;
 namespace cli = terrastat::cli;
 
-constexpr std::uint64_t kMaxCaptureBytes = 16 * 1024 * cli::kMiB;
+constexpr std::uint64_t kMaxCaptureBytes = std::uint64_t{16} * 1024 * cli::kMiB;
 constexpr double kMaxRangeLimitM = 500.0;  // beyond any supported sensor's reach
 
 constexpr const char* kHelp =
@@ -135,30 +135,10 @@ bool read_options(cli::Args& a, vel::CaptureOptions& o, cli::Report& r) {
   return true;
 }
 
-int run(cli::Args& a, cli::Report& r) {
-  if (!a.ok()) {
-    return r.usage("%s", a.error().c_str());
-  }
-  if (a.positional().size() != 1) {
-    return r.usage("needs exactly one capture FILE, got %zu arguments", a.positional().size());
-  }
-  vel::CaptureOptions o;
-  if (!read_options(a, o, r)) {
-    return cli::kUsage;
-  }
-  const std::string& path = a.positional()[0];
-  if (auto err = cli::check_input(path, kMaxCaptureBytes, false); !err.empty()) {
-    return r.fail(cli::kFailed, "%s", err.c_str());
-  }
-  if (!o.calibration_path.empty()) {
-    if (auto err = cli::check_input(o.calibration_path, 16 * cli::kMiB, false); !err.empty()) {
-      return r.fail(cli::kFailed, "--calibration: %s", err.c_str());
-    }
-  }
-  // Outputs first: an unwritable destination fails before the capture is read, and an
-  // existing file is replaced only once the new one is complete.
-  std::unique_ptr<cli::OutputFile> csv;
-  std::unique_ptr<cli::OutputFile> bin;
+// Opens --csv / --bin before any decoding (an unwritable destination fails at once, an
+// existing file is replaced only when the new one is complete). kOk or the exit status.
+int open_outputs(const cli::Args& a, cli::Report& r, std::unique_ptr<cli::OutputFile>& csv,
+                 std::unique_ptr<cli::OutputFile>& bin) {
   if (const auto p = a.value("--csv")) {
     csv = std::make_unique<cli::OutputFile>(*p);
     if (!csv->ok()) {
@@ -171,6 +151,40 @@ int run(cli::Args& a, cli::Report& r) {
     if (!bin->ok()) {
       return r.fail(cli::kFailed, "--bin: %s", bin->error().c_str());
     }
+  }
+  return cli::kOk;
+}
+
+// Inputs exist and are regular files of a sane size. kOk or the exit status.
+int check_inputs(cli::Report& r, const std::string& path, const vel::CaptureOptions& o) {
+  if (auto err = cli::check_input(path, kMaxCaptureBytes, false); !err.empty()) {
+    return r.fail(cli::kFailed, "%s", err.c_str());
+  }
+  if (!o.calibration_path.empty()) {
+    if (auto err = cli::check_input(o.calibration_path, 16 * cli::kMiB, false); !err.empty()) {
+      return r.fail(cli::kFailed, "--calibration: %s", err.c_str());
+    }
+  }
+  return cli::kOk;
+}
+
+int run(cli::Args& a, cli::Report& r) {
+  if (a.ok() && a.positional().size() != 1) {
+    a.error("needs exactly one capture FILE, got " + std::to_string(a.positional().size()) +
+            " arguments");
+  }
+  vel::CaptureOptions o;
+  if (!read_options(a, o, r)) {
+    return cli::kUsage;
+  }
+  const std::string& path = a.positional()[0];
+  std::unique_ptr<cli::OutputFile> csv;
+  std::unique_ptr<cli::OutputFile> bin;
+  if (const int rc = check_inputs(r, path, o); rc != cli::kOk) {
+    return rc;
+  }
+  if (const int rc = open_outputs(a, r, csv, bin); rc != cli::kOk) {
+    return rc;
   }
   std::uint64_t scan = 0;
   auto on_points = [&](std::span<const terrastat::LidarPoint> pts, bool boundary, std::size_t at) {

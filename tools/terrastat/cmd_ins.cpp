@@ -252,8 +252,8 @@ int judge(cli::Report& r, const cli::Args& a, const std::string& path, const Sum
     return r.fail(cli::kFailed,
                   "%s: %.1f %% of the frames failed their CRC or length check (%llu of %llu), "
                   "more than --max-bad-percent %g",
-                  path.c_str(), bad_percent, static_cast<ull>(bad), static_cast<ull>(good + bad),
-                  max_bad_percent);
+                  path.c_str(), bad_percent, static_cast<ull>(bad),
+                  static_cast<ull>(good) + static_cast<ull>(bad), max_bad_percent);
   }
   if (want_poses && s.poses == 0 && !allow_empty) {
     return r.fail(cli::kFailed,
@@ -264,31 +264,39 @@ int judge(cli::Report& r, const cli::Args& a, const std::string& path, const Sum
   return cli::kOk;
 }
 
-int run(cli::Args& a, cli::Report& r) {
-  ins::InsGateConfig cfg;
+struct Options {
+  ins::InsGateConfig gate;
+  double max_bad_percent = 1.0;
+  bool device = false;
+  std::uint64_t max_bytes = kMaxLogBytes;
+};
+
+// The options, or a usage error recorded in `a`.
+Options parse_options(cli::Args& a) {
+  Options o;
   if (const auto list = a.value("--good-status");
-      a.ok() && list && !parse_status_list(*list, cfg.good_status_mask)) {
+      a.ok() && list && !parse_status_list(*list, o.gate.good_status_mask)) {
     a.error("option --good-status expects status numbers 0..31, comma separated, got '" + *list +
             "'");
   }
-  const double max_bad = a.number_in("--max-bad-percent", 1.0, 0.0, 100.0);
-  const bool device = a.flag("--device");
-  const auto max_bytes = static_cast<std::uint64_t>(a.integer_in(
-      "--max-bytes", static_cast<long long>(device ? kDefaultDeviceBytes : kMaxLogBytes), 1,
+  o.max_bad_percent = a.number_in("--max-bad-percent", 1.0, 0.0, 100.0);
+  o.device = a.flag("--device");
+  o.max_bytes = static_cast<std::uint64_t>(a.integer_in(
+      "--max-bytes", static_cast<long long>(o.device ? kDefaultDeviceBytes : kMaxLogBytes), 1,
       static_cast<long long>(kMaxLogBytes)));
-  if (a.ok() && a.value("--max-bytes") && !device) {
+  if (a.ok() && a.value("--max-bytes") && !o.device) {
     a.error("option --max-bytes applies to --device only");
   }
-  if (!a.ok()) {
-    return r.usage("%s", a.error().c_str());
+  if (a.ok() && a.positional().size() != 1) {
+    a.error("needs exactly one FILE, got " + std::to_string(a.positional().size()) + " arguments");
   }
-  if (a.positional().size() != 1) {
-    return r.usage("needs exactly one FILE, got %zu arguments", a.positional().size());
-  }
-  const std::string& path = a.positional()[0];
-  std::vector<std::byte> bytes;
-  bool truncated = false;
-  if (auto err = cli::read_input(path, max_bytes, device, bytes, &truncated); !err.empty()) {
+  return o;
+}
+
+// Reads the input (bounded) and refuses captures; kOk or the reported exit status.
+int read_stream(cli::Report& r, const std::string& path, const Options& o,
+                std::vector<std::byte>& bytes, bool& truncated) {
+  if (auto err = cli::read_input(path, o.max_bytes, o.device, bytes, &truncated); !err.empty()) {
     return r.fail(cli::kFailed, "%s", err.c_str());
   }
   if (looks_like_pcap(bytes)) {
@@ -300,6 +308,20 @@ int run(cli::Args& a, cli::Report& r) {
   if (truncated) {
     r.warn("%s: stopped after %llu bytes (--max-bytes)", path.c_str(),
            static_cast<ull>(bytes.size()));
+  }
+  return cli::kOk;
+}
+
+int run(cli::Args& a, cli::Report& r) {
+  const Options o = parse_options(a);
+  if (!a.ok()) {
+    return r.usage("%s", a.error().c_str());
+  }
+  const std::string& path = a.positional()[0];
+  std::vector<std::byte> bytes;
+  bool truncated = false;
+  if (const int rc = read_stream(r, path, o, bytes, truncated); rc != cli::kOk) {
+    return rc;
   }
   std::unique_ptr<cli::OutputFile> csv;
   if (const auto out = a.value("--csv")) {
@@ -313,10 +335,11 @@ int run(cli::Args& a, cli::Report& r) {
   }
   nv::FramerStats framing;
   ins::InsGateStats gating;
-  const Summary s = summarise(bytes, cfg, csv.get(), r, framing, gating);
+  const Summary s = summarise(bytes, o.gate, csv.get(), r, framing, gating);
   print_summary(r, s, framing, gating);
   r.field("input_truncated", truncated);
-  if (const int rc = judge(r, a, path, s, framing, max_bad, csv != nullptr); rc != cli::kOk) {
+  if (const int rc = judge(r, a, path, s, framing, o.max_bad_percent, csv != nullptr);
+      rc != cli::kOk) {
     return rc;
   }
   if (csv) {

@@ -22,7 +22,7 @@ namespace vel = terrastat::hal::velodyne;
 namespace cli = terrastat::cli;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-constexpr std::uint64_t kMaxCaptureBytes = 16 * 1024 * cli::kMiB;
+constexpr std::uint64_t kMaxCaptureBytes = std::uint64_t{16} * 1024 * cli::kMiB;
 
 constexpr const char* kHelp =
     "usage: terrastat map FILE.pcap --out DIR [--model M] [--calibration FILE]\n"

@@ -18,7 +18,7 @@
 namespace terrastat::cli {
 namespace {
 
-constexpr std::size_t kFlushBytes = 256 * 1024;
+constexpr std::size_t kFlushBytes = std::size_t{256} * 1024;
 
 std::string errno_text() { return std::strerror(errno); }
 
@@ -70,7 +70,7 @@ std::string read_input(const std::string& path, std::uint64_t max_bytes, bool al
     return "cannot open " + path + ": " + errno_text();
   }
   out.clear();
-  std::array<std::byte, 64 * 1024> chunk{};
+  std::array<std::byte, std::size_t{64} * 1024> chunk{};
   std::string err;
   bool more = false;
   while (true) {
