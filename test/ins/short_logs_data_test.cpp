@@ -1,4 +1,5 @@
-// Field values of the short-header binary logs in ins1.gps (CORRIMUS, INSPVAS, INSSTDEV)
+// Field values of the short-header binary logs in ins1.gps (CORRIMUS, INSPVAS, INSSTDEV) and
+// the long-header INSCOV of the ppp stream
 // against an independent decode: the frames' bytes unpacked by hand with Python's struct
 // module following the public OEM7 message definitions (novatel_oem7_msgs: CORRIMU is
 // count, six doubles, two reserved words; INSPVAS week, seconds, ten doubles, status;
@@ -92,4 +93,33 @@ TEST_CASE("INSPVAS and INSSTDEV of ins1.gps decode to the hand-unpacked values",
   CHECK(s.sigma[8] == static_cast<float>(14.40955924987793));
   CHECK(s.extended_status == 318767109U);
   CHECK(s.time_since_update_s == 0);
+}
+
+TEST_CASE("binary INSCOV of the ppp stream decodes to the hand-unpacked values", "[ins][data]") {
+  // Long header; body week u32, seconds f64, three row-major 3x3 f64 covariances (position,
+  // attitude, velocity), unpacked with struct('<Id9d9d9d').
+  std::vector<nv::InsCov> all;
+  run_census(read_file(shared_data("novatel/propak6-ins-ppp_stream.bin")),
+             [&](const nv::Message& m) {
+               if (const auto* c = std::get_if<nv::InsCov>(&m.body)) {
+                 all.push_back(*c);
+               }
+             });
+  REQUIRE(all.size() == 115);
+  const nv::InsCov& c = all.front();
+  CHECK(c.week == 1820);
+  CHECK(c.seconds == 160206.0);
+  CHECK(c.position[0] == 0.0005174033643440713);
+  CHECK(c.position[1] == -5.4867118740617045e-05);
+  CHECK(c.position[8] == 0.0014234462012442104);
+  CHECK(c.attitude[0] == 0.00044560282763936505);
+  CHECK(c.attitude[8] == 0.07879669994035689);
+  CHECK(c.velocity[4] == 4.6617948039609344e-07);
+  CHECK(c.velocity[8] == 5.09708703441895e-07);
+  // Covariances are symmetric: an independent check on the element order.
+  for (const auto* m : {&c.position, &c.attitude, &c.velocity}) {
+    CHECK((*m)[1] == (*m)[3]);
+    CHECK((*m)[2] == (*m)[6]);
+    CHECK((*m)[5] == (*m)[7]);
+  }
 }
