@@ -58,6 +58,7 @@ std::string check_laser(const LaserCalibration& l, std::size_t i) {
 }  // namespace
 
 void Calibration::compute_rings() noexcept {
+  num_lasers = std::min(num_lasers, kMaxLasers);  // never index past the tables
   std::array<std::uint8_t, kMaxLasers> order{};
   std::iota(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(num_lasers), 0);
   std::stable_sort(

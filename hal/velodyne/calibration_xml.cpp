@@ -119,6 +119,13 @@ std::optional<Calibration> parse_calibration_xml(std::string_view text, std::str
     return std::nullopt;
   }
   for_each_item(*enabled, [&](std::size_t, double v) { c.num_lasers += v == 1.0 ? 1U : 0U; });
+  // More enabled lasers than the decoders handle overran the ring computation (found by
+  // calibration_fuzz); a real file like that is a VLS-128 or similar.
+  if (c.num_lasers > kMaxLasers) {
+    *error = "unsupported model: " + std::to_string(c.num_lasers) +
+             " enabled lasers, terrastat decodes sensors of at most 64";
+    return std::nullopt;
+  }
   pos = 0;
   const auto points = next_element(text, "points_", pos);
   if (!points) {

@@ -75,6 +75,10 @@ bool angle(std::string_view value, std::string_view hemi, int deg_digits, double
   double raw = 0.0;
   if (value.size() < static_cast<std::size_t>(deg_digits) + 2 || !to_double(value, raw))
     return false;
+  // dddmm.mmmm is at most 18000: anything else (huge, negative, NaN) is refused before the
+  // integer cast, which would be undefined beyond int (found by velodyne_fuzz).
+  if (!(raw >= 0.0 && raw < 18100.0))
+    return false;
   const double deg = static_cast<double>(static_cast<int>(raw / 100.0));
   out = deg + (raw - deg * 100.0) / 60.0;
   if (hemi == "S" || hemi == "W")

@@ -55,6 +55,15 @@ TEST_CASE("malformed calibration text is refused with a reason", "[velodyne]") {
                             "<rotCorrection_>0</rotCorrection_><vertCorrection_>1</"
                             "vertCorrection_></px></item></points_>",
                             &error));
+  // calibration_fuzz: 65 enabled lasers overran the ring table (ASan stack overflow): now
+  // refused as an unsupported model.
+  std::string many = "<enabled_>";
+  for (int i = 0; i < 65; ++i) {
+    many += "<item>1</item>";
+  }
+  many += "</enabled_><points_></points_>";
+  CHECK_FALSE(parse_calibration_xml(many, &error));
+  CHECK(error.find("unsupported model") != std::string::npos);
   // Values that parse but are not physical are caught by validate().
   auto c = parse_calibration_yaml(yaml_lasers(16, true), &error);
   REQUIRE(c);

@@ -1,6 +1,8 @@
 // Position packet, $GPRMC and the top-of-hour rule, against hand-computed values.
 #include <catch2/catch.hpp>
 
+#include <string>
+
 #include "hal/velodyne/encoder.hpp"
 #include "hal/velodyne/position_packet.hpp"
 
@@ -29,6 +31,15 @@ TEST_CASE("GPRMC sentences give UTC, position and validity", "[velodyne]") {
   CHECK(e == NmeaError::kBadChecksum);
   CHECK_FALSE(parse_gprmc("$GPRMC,251530.50,A,3649.7500,N,00224.4500,W,0,0,210116", &e));
   CHECK(e == NmeaError::kMalformed);
+  // velodyne_fuzz: a latitude of 3.9e77 made the degree cast undefined (UBSan); it and a
+  // negative or over-range ddmm value are malformed.
+  for (const char* lat :
+       {"3888888888888888888888888888888888888888888888888888888888888888649.7458", "-3649.7500",
+        "18100.0000", "nan"}) {
+    INFO(lat);
+    const std::string s = std::string("$GPRMC,101530.50,A,") + lat + ",N,00224.4500,W,0,0,210116";
+    CHECK_FALSE(parse_gprmc(s, &e));
+  }
 }
 
 TEST_CASE("make_gprmc writes sentences that parse back", "[velodyne]") {
