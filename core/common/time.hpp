@@ -10,6 +10,7 @@ using TimeNs = std::int64_t;
 inline constexpr TimeNs kNsPerUs = 1'000;
 inline constexpr TimeNs kNsPerMs = 1'000'000;
 inline constexpr TimeNs kNsPerS = 1'000'000'000;
+inline constexpr TimeNs kNsPerHour = 3'600 * kNsPerS;
 
 constexpr double to_seconds(TimeNs t) { return static_cast<double>(t) * 1e-9; }
 constexpr TimeNs from_seconds(double s) { return static_cast<TimeNs>(s * 1e9); }

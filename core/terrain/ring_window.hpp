@@ -10,6 +10,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "core/common/floor_div.hpp"
+
 namespace terrastat {
 
 struct CellIndex {
@@ -17,13 +19,6 @@ struct CellIndex {
   std::int32_t y = 0;
   friend bool operator==(CellIndex, CellIndex) = default;
 };
-
-// Floor division and non-negative modulo for possibly negative cell indices.
-constexpr std::int32_t floor_div(std::int32_t a, std::int32_t b) {
-  const std::int32_t q = a / b;
-  return (a % b != 0 && ((a < 0) != (b < 0))) ? q - 1 : q;
-}
-constexpr std::int32_t floor_mod(std::int32_t a, std::int32_t b) { return a - floor_div(a, b) * b; }
 
 class RingWindow {
  public:

@@ -2,13 +2,13 @@
 
 #include <cstdio>
 
+#include "core/common/floor_div.hpp"
+
 namespace terrastat::hal::velodyne {
 namespace {
 
-constexpr TimeNs kHourNs = 3600 * kNsPerS;
-
 std::uint32_t toh_us_of(TimeNs t) {
-  const TimeNs in_hour = ((t % kHourNs) + kHourNs) % kHourNs;
+  const TimeNs in_hour = floor_mod(t, kNsPerHour);
   return static_cast<std::uint32_t>(in_hour / kNsPerUs);
 }
 
