@@ -117,22 +117,4 @@ std::optional<TimeNs> GpsHostClock::host_from_gps(TimeNs t_gps_ns) const noexcep
   return t_gps_ns + *off;
 }
 
-std::optional<TimeNs> resolve_top_of_hour(std::uint32_t toh_us, TimeNs reference_gps_ns,
-                                          int gps_minus_utc_s) noexcept {
-  const TimeNs toh_ns = static_cast<TimeNs>(toh_us) * kNsPerUs;
-  if (toh_ns >= kNsPerHour) {
-    return std::nullopt;
-  }
-  // UTC on the GPS time scale: the GPS epoch is a UTC midnight, so hours align.
-  const TimeNs leap = static_cast<TimeNs>(gps_minus_utc_s) * kNsPerS;
-  const TimeNs ref_utc = reference_gps_ns - leap;
-  TimeNs t_utc = floor_div(ref_utc, kNsPerHour) * kNsPerHour + toh_ns;
-  if (t_utc - ref_utc > kNsPerHour / 2) {
-    t_utc -= kNsPerHour;
-  } else if (ref_utc - t_utc > kNsPerHour / 2) {
-    t_utc += kNsPerHour;
-  }
-  return t_utc + leap;
-}
-
 }  // namespace terrastat::hal::ins

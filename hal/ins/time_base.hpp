@@ -17,7 +17,6 @@
 namespace terrastat::hal::ins {
 
 inline constexpr TimeNs kNsPerWeek = 604'800 * kNsPerS;
-inline constexpr TimeNs kNsPerHour = 3'600 * kNsPerS;
 
 // Weeks beyond this (year 2267) are corrupt fields; they would also overflow int64 ns.
 inline constexpr std::uint32_t kMaxGpsWeek = 15'000;
@@ -77,11 +76,7 @@ class GpsHostClock {
 std::optional<TimeNs> gps_from_utc(int year, unsigned month, unsigned day, std::uint32_t ms_of_day,
                                    int gps_minus_utc_s) noexcept;
 
-// A Velodyne stamp in microseconds since the top of the UTC hour, resolved to GPS time
-// using a reference GPS time known to be within 30 minutes of it (e.g. the mapped host
-// clock at packet arrival). gps_minus_utc_s is the leap-second count (18 since 2017; the
-// TIME log's utc_offset is its negative). nullopt if the stamp is not below one hour.
-std::optional<TimeNs> resolve_top_of_hour(std::uint32_t toh_us, TimeNs reference_gps_ns,
-                                          int gps_minus_utc_s) noexcept;
+// Velodyne top-of-hour stamps resolve against GPS time with terrastat::resolve_top_of_hour
+// (core/common/top_of_hour.hpp), scale_minus_utc_s = the GPS−UTC leap-second count.
 
 }  // namespace terrastat::hal::ins

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <vector>
 
+#include "core/common/top_of_hour.hpp"
+
 namespace terrastat::hal::velodyne {
 namespace {
 
@@ -95,8 +97,13 @@ bool decode_capture(const std::string& path, const CaptureOptions& options,
       s.scans = 1;
     }
     const TimeNs ref = s.gps_time ? reference : d.capture_time_ns;
-    const TimeNs t = resolve_top_of_hour(data_packet_toh_us(d.payload), ref);
-    const DecodeResult r = dec.decode(d.payload, t, buf);
+    // Both references are UTC (GPRMC, the capture's realtime stamps): no leap seconds.
+    const auto t = resolve_top_of_hour(data_packet_toh_us(d.payload), ref, 0);
+    if (!t) {
+      ++s.bad_stamps;
+      continue;
+    }
+    const DecodeResult r = dec.decode(d.payload, *t, buf);
     if (!r.accepted)
       continue;
     s.return_mode = dec.return_mode();

@@ -42,6 +42,7 @@ struct CaptureSummary {
   std::uint64_t nmea_empty = 0;
   std::uint64_t nmea_errors = 0;
   std::uint64_t position_errors = 0;
+  std::uint64_t bad_stamps = 0;  // data packets whose ToH is not below one hour (dropped)
   std::optional<Gprmc> first_fix;
   DecodeCounters decoder;
   PcapCounters pcap;

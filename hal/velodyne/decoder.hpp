@@ -73,7 +73,8 @@ class PacketDecoder {
   // calibration does not match it / fails validation.
   bool init(const DecoderConfig& config, const Calibration& calibration) noexcept;
 
-  // packet_time_ns: absolute time of the packet's ToH stamp (see TimeOfHourResolver).
+  // packet_time_ns: absolute time of the packet's ToH stamp (see resolve_top_of_hour,
+  // core/common/top_of_hour.hpp).
   DecodeResult decode(std::span<const std::uint8_t> packet, TimeNs packet_time_ns,
                       std::span<LidarPoint> out) noexcept;
 

@@ -7,7 +7,6 @@
 namespace terrastat::hal::velodyne {
 namespace {
 
-constexpr TimeNs kHourNs = 3600 * kNsPerS;
 constexpr std::uint32_t kHourUs = 3'600'000'000U;
 
 // Days from 1970-01-01 to y-m-d (proleptic Gregorian), Howard Hinnant's algorithm.
@@ -157,16 +156,6 @@ std::optional<Gprmc> parse_gprmc(std::string_view s, NmeaError* error) noexcept 
     r.speed_mps = knots * 1852.0 / 3600.0;
   (void)to_double(field(body, 8), r.course_deg);
   return r;
-}
-
-TimeNs resolve_top_of_hour(std::uint32_t toh_us, TimeNs reference_ns) noexcept {
-  const TimeNs hour = (reference_ns >= 0 ? reference_ns : reference_ns - kHourNs + 1) / kHourNs;
-  TimeNs t = hour * kHourNs + static_cast<TimeNs>(toh_us) * kNsPerUs;
-  if (t - reference_ns > kHourNs / 2)
-    t -= kHourNs;
-  if (reference_ns - t > kHourNs / 2)
-    t += kHourNs;
-  return t;
 }
 
 }  // namespace terrastat::hal::velodyne

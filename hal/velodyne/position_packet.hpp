@@ -42,9 +42,7 @@ enum class NmeaError : std::uint8_t { kNone, kNotRmc, kBadChecksum, kMalformed }
 // $GPRMC / $GNRMC. The checksum is verified when present.
 std::optional<Gprmc> parse_gprmc(std::string_view sentence, NmeaError* error) noexcept;
 
-// Resolves the sensor's microseconds-since-top-of-hour against a reference clock that is
-// right to within half an hour (INS/GPS time, NMEA time, host clock): the hour is taken from
-// the reference and moved by one when the result would be more than 1800 s away from it.
-TimeNs resolve_top_of_hour(std::uint32_t toh_us, TimeNs reference_ns) noexcept;
+// Data-packet stamps (microseconds since the top of the UTC hour) resolve with
+// terrastat::resolve_top_of_hour (core/common/top_of_hour.hpp).
 
 }  // namespace terrastat::hal::velodyne

@@ -61,24 +61,6 @@ TEST_CASE("a PPS edge pins the mapping to the whole second", "[ins]") {
   CHECK(empty.stats().pps_rejected == 1);
 }
 
-TEST_CASE("Velodyne top-of-hour stamps resolve within +-30 min of the reference", "[ins]") {
-  const int leap = 18;
-  // Reference: GPS time whose UTC reading is 10:00:05 on some day (hour index 400000).
-  const TimeNs hour = 3600 * kNsPerS;
-  const TimeNs utc_10h = 400'000 * hour;
-  const TimeNs ref = utc_10h + 5 * kNsPerS + leap * kNsPerS;
-  // A packet stamped 3599.9 s after the hour was sent at 09:59:59.9 UTC.
-  CHECK(*ins::resolve_top_of_hour(3'599'900'000U, ref, leap) ==
-        utc_10h - 100 * kNsPerMs + leap * kNsPerS);
-  // One stamped 4 s after the hour is 10:00:04.
-  CHECK(*ins::resolve_top_of_hour(4'000'000U, ref, leap) == utc_10h + 4 * kNsPerS + leap * kNsPerS);
-  // Reference just before the hour, stamp just after it.
-  const TimeNs ref2 = utc_10h - 2 * kNsPerS + leap * kNsPerS;
-  CHECK(*ins::resolve_top_of_hour(500'000U, ref2, leap) ==
-        utc_10h + 500 * kNsPerMs + leap * kNsPerS);
-  CHECK_FALSE(ins::resolve_top_of_hour(3'600'000'000U, ref, leap));
-}
-
 TEST_CASE("UTC calendar time to GPS time", "[ins]") {
   // The GPS epoch itself, and 2017-01-01, when GPS - UTC became 18 s: GPS week 1930,
   // Sunday 00:00:18 GPS = 1930 weeks exactly + 18 s.

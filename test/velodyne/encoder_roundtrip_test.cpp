@@ -8,6 +8,7 @@
 #include <numbers>
 #include <vector>
 
+#include "core/common/top_of_hour.hpp"
 #include "hal/velodyne/decoder.hpp"
 #include "hal/velodyne/encoder.hpp"
 #include "hal/velodyne/point_scene.hpp"
@@ -50,7 +51,7 @@ void round_trip(Model model, double spin_hz) {
     const TimeNs t_packet = enc.next_packet_time_ns();
     const DataPacket p = enc.next_packet(scene);
     // The sensor stamps microseconds: the decoder gets the packet time at that resolution.
-    const TimeNs t_stamp = resolve_top_of_hour(data_packet_toh_us(p), t_packet);
+    const TimeNs t_stamp = resolve_top_of_hour(data_packet_toh_us(p), t_packet, 0).value();
     const DecodeResult r = dec.decode(p, t_stamp, out);
     boundaries += r.has_boundary ? 1U : 0U;
     REQUIRE(r.count == truth.size());

@@ -8,6 +8,7 @@
 
 #include <cmath>
 
+#include "core/common/top_of_hour.hpp"
 #include "hal/velodyne/position_packet.hpp"
 #include "hal/velodyne/scan_assembler.hpp"
 #include "test/support/shared_data.hpp"
@@ -53,8 +54,9 @@ Counted run(const char* pcap, Model model) {
       }
       continue;
     }
-    const TimeNs t = reference != 0 ? resolve_top_of_hour(data_packet_toh_us(p.payload), reference)
-                                    : TimeNs{data_packet_toh_us(p.payload)} * kNsPerUs;
+    const TimeNs t = reference != 0
+                         ? resolve_top_of_hour(data_packet_toh_us(p.payload), reference, 0).value()
+                         : TimeNs{data_packet_toh_us(p.payload)} * kNsPerUs;
     if (reference != 0)
       c.worst_stamp_gap_ns = std::max(c.worst_stamp_gap_ns, std::abs(t - reference));
     asm_.push(p.payload, t);

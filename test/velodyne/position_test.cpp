@@ -1,4 +1,5 @@
-// Position packet, $GPRMC and the top-of-hour rule, against hand-computed values.
+// Position packet and $GPRMC, against hand-computed values (the top-of-hour rule is tested
+// once, in test/core/top_of_hour_test.cpp).
 #include <catch2/catch.hpp>
 
 #include "hal/velodyne/encoder.hpp"
@@ -61,16 +62,4 @@ TEST_CASE("position packets round-trip and reject malformed fields", "[velodyne]
   bytes[kPosPpsOffset] = 0;
   CHECK_FALSE(parse_position_packet(bytes, &e));
   CHECK(e == PositionError::kStampOutOfRange);
-}
-
-TEST_CASE("top of hour resolves to within half an hour of the reference", "[velodyne]") {
-  const TimeNs ref = 100 * kHour + 10 * kNsPerS;  // 10 s past an hour
-  CHECK(resolve_top_of_hour(5'000'000U, ref) == 100 * kHour + 5 * kNsPerS);
-  // A stamp of 59:50 with the reference at 00:10 belongs to the previous hour.
-  CHECK(resolve_top_of_hour(3'590'000'000U, ref) == 100 * kHour - 10 * kNsPerS);
-  // Reference at 59:55, stamp 00:03: next hour.
-  CHECK(resolve_top_of_hour(3'000'000U, 101 * kHour - 5 * kNsPerS) == 101 * kHour + 3 * kNsPerS);
-  // Exactly 1800 s away stays in the reference's hour.
-  CHECK(resolve_top_of_hour(1'810'000'000U, ref) == 100 * kHour + 1810 * kNsPerS);
-  CHECK(resolve_top_of_hour(1'811'000'000U, ref) == 99 * kHour + 1811 * kNsPerS);
 }
