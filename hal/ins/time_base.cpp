@@ -3,24 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/common/civil_date.hpp"
 #include "core/common/floor_div.hpp"
 
 namespace terrastat::hal::ins {
-namespace {
-
-// Days since 1970-01-01 of a proleptic Gregorian date (H. Hinnant's days_from_civil).
-std::int64_t days_from_civil(std::int64_t y, unsigned m, unsigned d) {
-  y -= m <= 2 ? 1 : 0;
-  const std::int64_t era = (y >= 0 ? y : y - 399) / 400;
-  const auto yoe = static_cast<unsigned>(y - era * 400);
-  const unsigned doy = (153 * (m > 2 ? m - 3 : m + 9) + 2) / 5 + d - 1;
-  const unsigned doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
-  return era * 146097 + static_cast<std::int64_t>(doe) - 719468;
-}
-
-constexpr std::int64_t kGpsEpochDays = 3657;  // 1980-01-06 since 1970-01-01
-
-}  // namespace
 
 std::optional<TimeNs> gps_from_utc(int year, unsigned month, unsigned day, std::uint32_t ms_of_day,
                                    int gps_minus_utc_s) noexcept {

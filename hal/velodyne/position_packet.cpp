@@ -2,23 +2,13 @@
 
 #include <charconv>
 
+#include "core/common/civil_date.hpp"
 #include "hal/velodyne/packet_format.hpp"
 
 namespace terrastat::hal::velodyne {
 namespace {
 
 constexpr std::uint32_t kHourUs = 3'600'000'000U;
-
-// Days from 1970-01-01 to y-m-d (proleptic Gregorian), Howard Hinnant's algorithm.
-constexpr std::int64_t days_from_civil(std::int64_t y, unsigned m, unsigned d) {
-  y -= m <= 2 ? 1 : 0;
-  const std::int64_t era = (y >= 0 ? y : y - 399) / 400;
-  const auto yoe = static_cast<unsigned>(y - era * 400);
-  const unsigned mp = m > 2 ? m - 3 : m + 9;
-  const unsigned doy = (153 * mp + 2) / 5 + d - 1;
-  const unsigned doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
-  return era * 146097 + static_cast<std::int64_t>(doe) - 719468;
-}
 
 int hex_digit(char c) {
   if (c >= '0' && c <= '9')
