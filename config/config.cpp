@@ -109,12 +109,8 @@ void read_weights(const toml::table& root, WeightParams& w, std::string& err) {
   r.get("range_sigma_m", w.range_sigma_m);
   r.get("position_sigma_m", w.position_sigma_m);
   r.no_unknown_keys();
-  if (mode == "inverse_variance") {
-    w.mode = WeightMode::kInverseVariance;
-  } else if (mode == "paper_eq5") {
-    w.mode = WeightMode::kPaperEq5;
-  } else if (mode == "uniform") {
-    w.mode = WeightMode::kUniform;
+  if (const auto m = parse_weight_mode(mode)) {
+    w.mode = *m;
   } else {
     r.fail("mode must be inverse_variance, paper_eq5 or uniform");
   }
@@ -198,6 +194,19 @@ LoadResult from_table(const toml::table& root) {
 }
 
 }  // namespace
+
+std::optional<WeightMode> parse_weight_mode(std::string_view name) {
+  if (name == "inverse_variance") {
+    return WeightMode::kInverseVariance;
+  }
+  if (name == "paper_eq5") {
+    return WeightMode::kPaperEq5;
+  }
+  if (name == "uniform") {
+    return WeightMode::kUniform;
+  }
+  return std::nullopt;
+}
 
 // Debian's toml++ is built with exceptions, so a syntax error arrives as toml::parse_error;
 // loading runs once at start-up, never on a periodic path.

@@ -2,7 +2,9 @@
 // terrastat.toml -> validated parameter structs. Loading happens once at start-up; any
 // unknown key, wrong type or out-of-range value is reported with its key path and the
 // whole configuration is refused (the executive then does not start).
+#include <optional>
 #include <string>
+#include <string_view>
 
 #include "core/terrain/global_terrain_map.hpp"
 #include "core/terrain/terrain_map.hpp"
@@ -25,5 +27,10 @@ struct LoadResult {
 
 LoadResult load_file(const std::string& path);
 LoadResult load_string(const std::string& toml_text);
+
+// The weight-mode names, one spelling for [weights] mode and the CLI's --weights:
+// inverse_variance | paper_eq5 | uniform. nullopt for anything else.
+std::optional<WeightMode> parse_weight_mode(std::string_view name);
+inline constexpr std::string_view kWeightModeNames = "inverse_variance|paper_eq5|uniform";
 
 }  // namespace terrastat::config

@@ -47,3 +47,29 @@ TEST_CASE("absent keys keep the documented defaults", "[config]") {
   CHECK(r.config.terrain.cells_x == 100);
   CHECK(r.config.terrain.cells_y == 300);
 }
+
+TEST_CASE("weight-mode names: one spelling for [weights] mode and --weights", "[config]") {
+  using terrastat::WeightMode;
+  using terrastat::config::parse_weight_mode;
+  CHECK(parse_weight_mode("inverse_variance") == WeightMode::kInverseVariance);
+  CHECK(parse_weight_mode("paper_eq5") == WeightMode::kPaperEq5);
+  CHECK(parse_weight_mode("uniform") == WeightMode::kUniform);
+  CHECK_FALSE(parse_weight_mode("Uniform"));
+  CHECK_FALSE(parse_weight_mode(""));
+  // Every name the help text lists loads through the file to the mode parse_weight_mode
+  // gives, and a name the list lacks is refused by both.
+  std::string_view names = terrastat::config::kWeightModeNames;
+  int count = 0;
+  while (!names.empty()) {
+    const auto bar = names.find('|');
+    const std::string name(names.substr(0, bar));
+    names = bar == std::string_view::npos ? std::string_view{} : names.substr(bar + 1);
+    const auto r = load_string("[weights]\nmode = \"" + name + "\"\n");
+    REQUIRE(r.error.empty());
+    REQUIRE(parse_weight_mode(name));
+    CHECK(r.config.terrain.weight.mode == *parse_weight_mode(name));
+    ++count;
+  }
+  CHECK(count == 3);
+  CHECK_FALSE(load_string("[weights]\nmode = \"median\"\n").error.empty());
+}

@@ -6,11 +6,11 @@
 #include <filesystem>
 #include <numbers>
 
-#include "config/config.hpp"
 #include "hal/velodyne/capture_decoder.hpp"
 #include "tools/sim/replay.hpp"
 #include "tools/terrastat/args.hpp"
 #include "tools/terrastat/command.hpp"
+#include "tools/terrastat/config_options.hpp"
 #include "tools/terrastat/map_images.hpp"
 
 namespace {
@@ -32,16 +32,8 @@ void usage() {
 
 bool read_options(terrastat::cli::Args& a, vel::CaptureOptions& o,
                   terrastat::sim::ReplayOptions& opt, terrastat::Extrinsic& mount) {
-  if (const auto path = a.value("--config")) {
-    const auto cfg = terrastat::config::load_file(*path);
-    if (!cfg.error.empty()) {
-      std::fprintf(stderr, "map: %s\n", cfg.error.c_str());
-      return false;
-    }
-    opt.local = cfg.config.terrain;
-    opt.global = cfg.config.global;
-    opt.trav = cfg.config.trav;
-    opt.rollover = cfg.config.rollover;
+  if (!terrastat::cli::apply_config_option(a, "map", opt)) {
+    return false;
   }
   if (const auto m = a.value("--model")) {
     o.model = vel::model_from_name(*m);

@@ -3,28 +3,15 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "config/config.hpp"
 #include "core/terrain/map_file.hpp"
 #include "hal/storage/atomic_file.hpp"
 #include "tools/sim/replay.hpp"
 #include "tools/terrastat/args.hpp"
 #include "tools/terrastat/command.hpp"
+#include "tools/terrastat/config_options.hpp"
 #include "tools/terrastat/map_images.hpp"
 
 namespace {
-
-bool parse_weights(const std::string& s, terrastat::WeightMode& m) {
-  if (s == "inverse_variance") {
-    m = terrastat::WeightMode::kInverseVariance;
-  } else if (s == "paper_eq5") {
-    m = terrastat::WeightMode::kPaperEq5;
-  } else if (s == "uniform") {
-    m = terrastat::WeightMode::kUniform;
-  } else {
-    return false;
-  }
-  return true;
-}
 
 void print_counts(const terrastat::sim::ReplayResult& r) {
   const auto& c = r.counts;
@@ -45,26 +32,17 @@ void print_counts(const terrastat::sim::ReplayResult& r) {
 
 // Config file, then command-line overrides. False (after saying why) on a bad option.
 bool read_options(terrastat::cli::Args& a, terrastat::sim::ReplayOptions& opt) {
-  if (const auto path = a.value("--config")) {
-    const auto cfg = terrastat::config::load_file(*path);
-    if (!cfg.error.empty()) {
-      std::fprintf(stderr, "replay: %s\n", cfg.error.c_str());
-      return false;
-    }
-    opt.local = cfg.config.terrain;
-    opt.global = cfg.config.global;
-    opt.trav = cfg.config.trav;
-    opt.rollover = cfg.config.rollover;
+  if (!terrastat::cli::apply_config_option(a, "replay", opt)) {
+    return false;
   }
   if (a.value("--extent")) {
     opt.global.extent_x_m = opt.global.extent_y_m = a.number_or("--extent", opt.global.extent_x_m);
   }
-  if (!a.ok() ||
-      (a.value("--weights") && !parse_weights(*a.value("--weights"), opt.local.weight.mode))) {
-    std::fprintf(stderr, "replay: %s\n", a.ok() ? "unknown --weights" : a.error().c_str());
+  if (!a.ok()) {
+    std::fprintf(stderr, "replay: %s\n", a.error().c_str());
     return false;
   }
-  return true;
+  return terrastat::cli::apply_weights_option(a, "replay", opt.local.weight.mode);
 }
 
 // One map file, written atomically by `save(sink)`.
