@@ -84,7 +84,7 @@ inline void load_oct(const LidarPoint* p, vf& x, vf& y, vf& z) {
 }
 
 inline Located8 locate_oct(const LocateParams& k, const vf& x, const vf& y, const vf& z) {
-  Located8 q;
+  Located8 q{};  // every member is assigned below; the zeroing folds away
   const vf rr = x * x + y * y + z * z;
   // NaN fails every comparison; infinities square to inf. Both are "invalid".
   const vi finite = rr < __builtin_inff();

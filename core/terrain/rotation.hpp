@@ -31,12 +31,9 @@ inline Mat3 rotation_zyx(double roll, double pitch, double yaw) noexcept {
 
 inline Mat3 mat_mul(const Mat3& a, const Mat3& b) noexcept {
   Mat3 c{};
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) {
-      c[static_cast<std::size_t>(3 * i + j)] =
-          a[static_cast<std::size_t>(3 * i)] * b[static_cast<std::size_t>(j)] +
-          a[static_cast<std::size_t>(3 * i + 1)] * b[static_cast<std::size_t>(3 + j)] +
-          a[static_cast<std::size_t>(3 * i + 2)] * b[static_cast<std::size_t>(6 + j)];
+  for (std::size_t i = 0; i < 3; ++i) {
+    for (std::size_t j = 0; j < 3; ++j) {
+      c[3 * i + j] = a[3 * i] * b[j] + a[3 * i + 1] * b[3 + j] + a[3 * i + 2] * b[6 + j];
     }
   }
   return c;

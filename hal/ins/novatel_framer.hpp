@@ -51,7 +51,7 @@ struct FramerConfig {
 
 class Framer {
  public:
-  static constexpr std::size_t kCapacity = 32 * 1024;
+  static constexpr std::size_t kCapacity = std::size_t{32} * 1024;
 
   explicit Framer(const FramerConfig& config = {}) noexcept;
 

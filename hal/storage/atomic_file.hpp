@@ -13,6 +13,11 @@ class AtomicFileSink final : public ByteSink {
  public:
   explicit AtomicFileSink(std::string path);
   ~AtomicFileSink() override;
+  // Owns the temporary file: neither copied nor moved.
+  AtomicFileSink(const AtomicFileSink&) = delete;
+  AtomicFileSink& operator=(const AtomicFileSink&) = delete;
+  AtomicFileSink(AtomicFileSink&&) = delete;
+  AtomicFileSink& operator=(AtomicFileSink&&) = delete;
 
   [[nodiscard]] bool is_open() const noexcept { return fd_ >= 0; }
   bool write(std::span<const std::byte> data) noexcept override;

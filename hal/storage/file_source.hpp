@@ -11,6 +11,11 @@ class FileSource final : public ByteSource {
  public:
   explicit FileSource(const std::string& path);
   ~FileSource() override;
+  // Owns the open file: neither copied nor moved.
+  FileSource(const FileSource&) = delete;
+  FileSource& operator=(const FileSource&) = delete;
+  FileSource(FileSource&&) = delete;
+  FileSource& operator=(FileSource&&) = delete;
   [[nodiscard]] bool is_open() const noexcept { return file_ != nullptr; }
   std::size_t read(std::span<std::byte> out) noexcept override;
 

@@ -34,6 +34,8 @@ class PcapReader {
   ~PcapReader();
   PcapReader(const PcapReader&) = delete;
   PcapReader& operator=(const PcapReader&) = delete;
+  PcapReader(PcapReader&&) = delete;
+  PcapReader& operator=(PcapReader&&) = delete;
 
   bool open(const std::string& path, std::string* error);
   // Next UDP datagram; false at end of file (or on a read error, see error()).

@@ -30,6 +30,11 @@ struct Scan {
 // Where finished scans go. try_publish must not block; false = the consumer is behind.
 class ScanSink {
  public:
+  ScanSink() = default;
+  ScanSink(const ScanSink&) = default;
+  ScanSink& operator=(const ScanSink&) = default;
+  ScanSink(ScanSink&&) = default;
+  ScanSink& operator=(ScanSink&&) = default;
   virtual ~ScanSink() = default;
   virtual bool try_publish(std::uint32_t slot) noexcept = 0;
 };

@@ -36,6 +36,11 @@ struct ReceiverCounters {
 
 class PacketHandler {
  public:
+  PacketHandler() = default;
+  PacketHandler(const PacketHandler&) = default;
+  PacketHandler& operator=(const PacketHandler&) = default;
+  PacketHandler(PacketHandler&&) = default;
+  PacketHandler& operator=(PacketHandler&&) = default;
   virtual ~PacketHandler() = default;
   virtual void on_data(std::span<const std::uint8_t> payload, TimeNs kernel_ns) noexcept = 0;
   virtual void on_position(std::span<const std::uint8_t> payload, TimeNs kernel_ns) noexcept = 0;
@@ -47,6 +52,8 @@ class UdpReceiver {
   ~UdpReceiver();
   UdpReceiver(const UdpReceiver&) = delete;
   UdpReceiver& operator=(const UdpReceiver&) = delete;
+  UdpReceiver(UdpReceiver&&) = delete;
+  UdpReceiver& operator=(UdpReceiver&&) = delete;
 
   bool open(const ReceiverConfig& config, std::string* error);
   // Real-time path: never blocks; returns the number of packets handed to the handler.
