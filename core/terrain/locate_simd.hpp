@@ -13,10 +13,13 @@
 
 // GCC and Clang warn that passing 32-byte vectors by value has a different ABI with and without
 // AVX. Everything here is inline and used inside terrain_ingest.cpp only: no call crosses an
-// ABI boundary.
+// ABI boundary. The warning is silenced for this header's text only (push here, pop at the
+// end), so an includer's own functions are still checked.
 #if defined(__clang__)
+#pragma clang diagnostic push
 #pragma clang diagnostic ignored "-Wpsabi"
 #elif defined(__GNUC__)
+#pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wpsabi"
 #endif
 
@@ -130,3 +133,9 @@ inline Located8 locate_oct(const LocateParams& k, const vf& x, const vf& y, cons
 }
 
 }  // namespace terrastat::detail
+
+#if defined(__clang__)
+#pragma clang diagnostic pop
+#elif defined(__GNUC__)
+#pragma GCC diagnostic pop
+#endif

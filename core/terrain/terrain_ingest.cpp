@@ -11,6 +11,16 @@
 #include "core/terrain/rotation.hpp"
 #include "core/terrain/terrain_map.hpp"
 
+// This file passes locate_simd.hpp's 32-byte vectors between its own inline functions, which
+// GCC flags when AVX is off (baseline x86-64) because such a call's ABI differs with AVX. No
+// such call crosses a translation unit, so the warning is off for this file only (the
+// header scopes its own suppression with push/pop and no longer leaks it to includers).
+#if defined(__clang__)
+#pragma clang diagnostic ignored "-Wpsabi"
+#elif defined(__GNUC__)
+#pragma GCC diagnostic ignored "-Wpsabi"
+#endif
+
 namespace terrastat {
 
 namespace {
