@@ -1,5 +1,5 @@
 #pragma once
-// Weighted moments of the elevations in one cell (paper §3.2, Table 1; paper-notes §2).
+// Weighted moments of the elevations in one cell (paper §3.2, Table 1; docs/paper-departures.md).
 //
 // The paper's computing form (S_w, S_wz, S_wz²) cancels catastrophically once elevations
 // are hundreds of metres and spreads are millimetres. We keep the same three sums taken
@@ -53,7 +53,7 @@ struct CellStats {
     return v > 0.0 ? v : 0.0;
   }
 
-  // Pool another cell's moments into this one (paper-notes §3: exact moment pooling). The
+  // Pool another cell's moments into this one (exact pooling, docs/paper-departures.md eq. 11). The
   // heavier cell's reference is kept so the shifted terms stay small.
   void merge(const CellStats& o) noexcept;
 

@@ -1,5 +1,5 @@
 #pragma once
-// The global terrain map (paper §3.3, eq. 11; paper-notes §3): a fixed extent, allocated
+// The global terrain map (paper §3.3, eq. 11; docs/paper-departures.md): a fixed extent, allocated
 // once, fed by the local map's hand-overs. Eq. 11 as printed is garbled; pooling the moments
 // is exact, and because the local map hands a cell over exactly once (when it is recycled),
 // every return enters the global map exactly once.

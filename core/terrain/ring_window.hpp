@@ -1,6 +1,6 @@
 #pragma once
 // A fixed-size window over the unbounded map-frame cell grid, stored as a 2-D ring buffer
-// (Kelly & Stentz's scrolling, wrapping map; paper-notes §2).
+// (Kelly & Stentz's scrolling, wrapping map, paper §3.2; docs/terrain.md).
 //
 // A global cell g = (floor(x / res), floor(y / res)) always lives at storage slot
 // (g.x mod nx, g.y mod ny): where a cell is stored depends only on which cell it is, never

@@ -1,6 +1,6 @@
 #pragma once
 // The local, ego-centred, north-referenced, scrolling and wrapping 2.5-D terrain map of
-// weighted elevation moments (paper §3.2; paper-notes §2). Storage is allocated once in the
+// weighted elevation moments (paper §3.2; docs/terrain.md). Storage is allocated once in the
 // constructor and never resized; ingest and scroll allocate nothing and never throw.
 #include <cstddef>
 #include <cstdint>

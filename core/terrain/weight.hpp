@@ -1,8 +1,8 @@
 #pragma once
 // Per-return weight from range and attitude uncertainty (paper §3.1.1, eq. 1 and 5;
-// paper-notes §1). The paper prints w = 1/δs but its own Kalman argument (§3.2.1) needs the
-// inverse variance, so that is the default; the printed form and plain averaging stay
-// selectable as baselines (docs/paper-departures.md).
+// docs/paper-departures.md eq. 5). The paper prints w = 1/δs but its own Kalman argument
+// (§3.2.1) needs the inverse variance, so that is the default; the printed form and plain averaging
+// stay selectable as baselines (docs/paper-departures.md).
 #include <cmath>
 #include <cstdint>
 

@@ -1,5 +1,5 @@
 #pragma once
-// The global traversability map (paper §3.5; paper-notes §6): a fixed extent at the
+// The global traversability map (paper §3.5; docs/traversability.md): a fixed extent at the
 // traversability resolution, fed by the local grid's hand-overs. Each visit's obstacle
 // probability τ = P(O) is fused with the stored one by variance weighting,
 //   τ' = (σ_v² τ_u + σ_u² τ_v) / (σ_u² + σ_v²),  σ'² = σ_u² σ_v² / (σ_u² + σ_v²),

@@ -1,6 +1,6 @@
 #pragma once
 // Probability that a normally distributed step exceeds the threshold in either direction
-// (paper eq. 16–18; paper-notes §4): with X ~ N(Δz, σ²),
+// (paper eq. 16–18; docs/traversability.md): with X ~ N(Δz, σ²),
 //   P(T) = P(|X| <= Δz_max) = Φ((Δz + Δz_max)/σ) − Φ((Δz − Δz_max)/σ),  P(O) = 1 − P(T).
 // Both are returned, each computed from erf/erfc terms that do not cancel, so P(O) is
 // accurate where it is tiny (flat, well-measured ground) and P(T) where P(O) is near one.

@@ -1,5 +1,5 @@
 #pragma once
-// Path-based rollover hazard (paper §3.4.5–3.4.6, eq. 19–37; paper-notes §5). At each pose
+// Path-based rollover hazard (paper §3.4.5–3.4.6, eq. 19–37; docs/traversability.md). At each pose
 // of a candidate path the four wheel patches are projected on the terrain map; every cell
 // under them with data is a point (x, y, z̄) in the vehicle heading frame (x forward,
 // y left), and z = a·x + b·y + c is fitted by weighted least squares (LAPACK dgels on the

@@ -1,5 +1,5 @@
 #pragma once
-// The per-cell step hazard (paper §3.4.2–3.4.3, eq. 13–18; paper-notes §4), shared by the
+// The per-cell step hazard (paper §3.4.2–3.4.3, eq. 13–18; docs/traversability.md), shared by the
 // full and the incremental update so the two agree bit for bit. A cell is evaluated in two
 // stages around the batch probability kernel (step_batch.hpp): step_prepare picks the
 // neighbour(s) and fills every output but the probabilities, the kernel evaluates the
@@ -67,11 +67,11 @@ inline CoarseCell finish(const Sums& s, const TravConfig& config) noexcept {
 
 }  // namespace pool_detail
 
-// The exact moment pool of a bc × bc block of fine cells (paper-notes §3, the same shift
-// algebra as CellStats::merge, all cells taken to the first non-empty cell's reference, in a
-// fixed order), then its mean and floored variance (the floor keeps single-return cells from
-// a variance of zero, paper-notes §4). `first` is the block's lower-left fine slot and
-// `stride` the fine window's row length: a block never wraps inside the ring because the
+// The exact moment pool of a bc × bc block of fine cells (docs/paper-departures.md eq. 11;
+// the same shift algebra as CellStats::merge, all cells taken to the first non-empty cell's
+// reference, in a fixed order), then its mean and floored variance (the floor keeps single-return
+// cells from a variance of zero, docs/traversability.md). `first` is the block's lower-left fine
+// slot and `stride` the fine window's row length: a block never wraps inside the ring because the
 // window origin is block-aligned and nx is a multiple of bc. The default 2 × 2 block has an
 // unrolled path; both give the same sums in the same order.
 inline CoarseCell pool_block(const CellStats* first, std::size_t stride, std::int32_t bc,

@@ -1,5 +1,5 @@
 #pragma once
-// One traversability cell and the three interpretations of §3.4.4.2 (paper-notes §4).
+// One traversability cell and the three interpretations of §3.4.4.2 (docs/traversability.md).
 // Every analysis (the probabilistic step hazard, the GESTALT-style heuristic, the
 // Stanley-style point-pair test) writes this type, so tools compare them cell by cell.
 // A cell without enough data is kUnknown in every interpretation, never a cost of 0.

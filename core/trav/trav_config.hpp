@@ -1,5 +1,5 @@
 #pragma once
-// Parameters of the probabilistic step-hazard analysis (paper §3.4; paper-notes §4).
+// Parameters of the probabilistic step-hazard analysis (paper §3.4; docs/traversability.md).
 #include <cstdint>
 
 namespace terrastat {

@@ -1,8 +1,8 @@
 #pragma once
-// The local traversability grid (paper §3.4; paper-notes §4): one cell per terrain-map block
-// (0.4 m over 0.2 m by default), the exact moment pool of the block's fine cells, on its own
-// ring window that follows the terrain map's block_window(). update() recomputes only the
-// cells whose blocks changed and their four neighbours; recompute_all() redoes every cell
+// The local traversability grid (paper §3.4; docs/traversability.md): one cell per
+// terrain-map block (0.4 m over 0.2 m by default), the exact moment pool of the block's fine cells,
+// on its own ring window that follows the terrain map's block_window(). update() recomputes only
+// the cells whose blocks changed and their four neighbours; recompute_all() redoes every cell
 // through the same per-cell code, so the two agree bit for bit. Storage is allocated in the
 // constructor; neither update allocates, throws or blocks.
 #include <array>
