@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Quick start, command 2: build and run every test.
-#  1. format check (clang-format, the repository's .clang-format); clang-tidy after the
-#     release build
+#  1. format check (clang-format, the repository's .clang-format); clang-tidy and the docs
+#     check (tools/scripts/check-docs.sh) after the release build
 #  2. release build, all ctest tests
 #  3. ASan+UBSan build, all ctest tests
 #  4. clang libFuzzer build, each fuzz target for a short fixed time (label fuzz)
@@ -35,6 +35,8 @@ for preset in release asan; do
   if [ "$preset" = release ]; then
     step "clang-tidy (first-party sources, the repository's .clang-tidy)"
     tools/scripts/check-tidy.sh build/release
+    step "docs check (commands, options, binaries and paths the docs name)"
+    tools/scripts/check-docs.sh build/release
   fi
   step "test $preset"
   ctest --preset "$preset" -j"$jobs"
