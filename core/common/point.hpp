@@ -21,7 +21,9 @@ struct LidarPoint {
   std::uint8_t ring = 0;   // rank of the laser's elevation, 0 = lowest
   ReturnKind kind = ReturnKind::kStrongest;
   std::uint8_t reserved = 0;
-  float azimuth_rad = 0.0F;  // measured azimuth after interpolation, sensor frame
+  // Measured azimuth after interpolation, in the sensor's own convention: clockwise from
+  // forward (x) seen from above, i.e. atan2(-y, x) of an ideal return, not REP-103's yaw.
+  float azimuth_rad = 0.0F;
 };
 static_assert(std::is_trivially_copyable_v<LidarPoint>);
 static_assert(sizeof(LidarPoint) == 32, "points are streamed in bulk; keep them one half line");

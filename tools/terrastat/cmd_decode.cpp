@@ -86,7 +86,9 @@ int run_decode(std::span<const std::string_view> argv) {
         "       [--calibration FILE.xml|.yaml] [--csv OUT.csv] [--bin OUT.bin]\n"
         "       [--min-range M] [--max-range M]\n"
         "Prints model, return mode, packets, scans, points, time span and GPS status.\n"
-        "--csv: scan,t_ns,x,y,z,intensity,laser,ring,kind,azimuth_rad (sensor frame, REP-103).\n"
+        "--csv: scan,t_ns,x,y,z,intensity,laser,ring,kind,azimuth_rad; x, y, z in the sensor\n"
+        "frame (REP-103: x forward, y left, z up); azimuth_rad as the sensor reports it,\n"
+        "clockwise from forward seen from above (not REP-103's counter-clockwise yaw).\n"
         "--bin: raw 32-byte terrastat::LidarPoint records (core/common/point.hpp).\n"
         "--model overrides the factory byte (old VLP-16 firmware reports HDL-32E).");
     return a.flag("--help") ? 0 : 2;

@@ -40,8 +40,10 @@ int run_render(std::span<const std::string_view> argv) {
   if (a.flag("--help") || a.positional().size() != 1) {
     std::puts(
         "usage: terrastat render MAP.tstat --out PREFIX [--px PIXELS_PER_CELL]\n"
-        "Writes PREFIX-elevation.png (viridis, colour bar in metres, scale bar) and\n"
-        "PREFIX-sigma.png (cell standard deviation); unknown cells are grey.");
+        "A terrain map file: writes PREFIX-elevation.png (viridis, colour bar in metres,\n"
+        "scale bar) and PREFIX-sigma.png (cell standard deviation). A traversability map\n"
+        "file (e.g. replay's traversability.tstat): writes PREFIX-cost.png (P(O)).\n"
+        "Unknown cells are grey.");
     return a.flag("--help") ? 0 : 2;
   }
   const double px = a.number_or("--px", 3);
