@@ -36,6 +36,8 @@ struct GridSpec {
 // The grid of a configuration. Throws std::invalid_argument when check_config fails.
 GridSpec grid_spec(const GlobalMapConfig& c);
 
+// Thread safety: none inside. absorb() runs on the local map's thread (it is the map's
+// CellSink); saving or reading cells happens on that thread too, or after it has stopped.
 class GlobalTerrainMap final : public CellSink {
  public:
   // Throws std::invalid_argument (initialisation only) when check_config fails.

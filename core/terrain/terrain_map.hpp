@@ -55,6 +55,8 @@ struct ScrollResult {
   std::size_t cells_handed_over = 0;
 };
 
+// Thread safety: none inside. One owner (the map task) calls every member, including the
+// const readers; another thread sees the map only through a copy or hand-over.
 class TerrainMap {
  public:
   // Starts centred on a map-frame position. Throws std::invalid_argument (initialisation

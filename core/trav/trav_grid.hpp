@@ -27,6 +27,8 @@ struct TravUpdateStats {
   std::size_t cells_handed_over = 0;  // of those, known cells given to the sink
 };
 
+// Thread safety: none inside. update() and recompute_all() run on the thread that owns the
+// TerrainMap it reads (the map or trav task, never both); readers use that thread or a copy.
 class TravGrid {
  public:
   // Sized from the map's block window. Throws std::invalid_argument (initialisation only)

@@ -47,6 +47,9 @@ struct AssemblerCounters {
   std::uint64_t points_copied = 0;   // straddling returns moved to the next buffer
 };
 
+// Thread safety: one producer thread calls init(), push() and flush(); one consumer thread
+// calls scan(slot) and release(slot) for slots it received through the sink (the slot state's
+// release/acquire pair hands the buffer over); counters() belongs to the producer.
 class ScanAssembler {
  public:
   // slots >= 2, capacity >= one packet's returns; false on bad sizes or decoder not ready.
