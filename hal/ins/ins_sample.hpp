@@ -1,6 +1,6 @@
 #pragma once
 // One INS solution as any transport delivers it (NovAtel binary/ASCII, NovAtel CAN, NMEA
-// 2000), still in the INS's units and conventions; ins_ingest.hpp validates and converts it.
+// 2000), still in the INS's units and conventions; ins_gate.hpp validates and converts it.
 #include <array>
 #include <cstdint>
 

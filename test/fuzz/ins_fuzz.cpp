@@ -9,7 +9,7 @@
 #include <span>
 #include <string_view>
 
-#include "hal/ins/ins_ingest.hpp"
+#include "hal/ins/ins_gate.hpp"
 #include "hal/ins/novatel_decode.hpp"
 #include "hal/ins/novatel_framer.hpp"
 #include "hal/ins/novatel_protocol.hpp"

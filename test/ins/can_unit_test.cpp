@@ -7,7 +7,7 @@
 
 #include "hal/ins/attitude.hpp"
 #include "hal/ins/ins_can.hpp"
-#include "hal/ins/ins_ingest.hpp"
+#include "hal/ins/ins_gate.hpp"
 #include "test/support/alloc_counter.hpp"
 
 namespace ins = terrastat::hal::ins;

@@ -6,7 +6,7 @@
 #include <limits>
 #include <numbers>
 
-#include "hal/ins/ins_ingest.hpp"
+#include "hal/ins/ins_gate.hpp"
 #include "hal/ins/novatel_encode.hpp"
 #include "test/ins/census.hpp"
 #include "test/ins/sample_stream.hpp"

@@ -7,7 +7,7 @@
 #include <random>
 #include <string>
 
-#include "hal/ins/ins_ingest.hpp"
+#include "hal/ins/ins_gate.hpp"
 #include "test/ins/census.hpp"
 #include "test/ins/pcap_stream.hpp"
 #include "test/support/shared_data.hpp"

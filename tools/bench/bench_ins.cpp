@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "hal/ins/ins_ingest.hpp"
+#include "hal/ins/ins_gate.hpp"
 #include "hal/ins/novatel_decode.hpp"
 #include "hal/ins/novatel_encode.hpp"
 #include "hal/ins/novatel_framer.hpp"

@@ -1,4 +1,4 @@
-#include "hal/ins/ins_ingest.hpp"
+#include "hal/ins/ins_gate.hpp"
 
 #include <algorithm>
 #include <cmath>
