@@ -15,7 +15,7 @@ class ReturnSink {
   ReturnSink& operator=(ReturnSink&&) = default;
   virtual ~ReturnSink() = default;
   // Must not allocate or block: it runs inside ingest on the map task.
-  virtual void accept(double x, double y, double z, TimeNs t_ns) noexcept = 0;
+  virtual void absorb(double x, double y, double z, TimeNs t_ns) noexcept = 0;
 };
 
 }  // namespace terrastat

@@ -90,7 +90,7 @@ void give_accepted(ReturnSink& sink, const LidarPoint* chunk, const Located& loc
   for (std::size_t j = 0; j < n; ++j) {
     const LidarPoint& p = chunk[loc.index[j]];
     const double px = p.x, py = p.y, pz = p.z;
-    sink.accept(tf.r[0] * px + tf.r[1] * py + tf.r[2] * pz + tf.t[0],
+    sink.absorb(tf.r[0] * px + tf.r[1] * py + tf.r[2] * pz + tf.t[0],
                 tf.r[3] * px + tf.r[4] * py + tf.r[5] * pz + tf.t[1],
                 tf.t[2] + static_cast<double>(loc.dz[j]), p.t_ns);
   }

@@ -182,7 +182,7 @@ TEST_CASE("changed blocks report exactly the blocks touched", "[ingest][changes]
 TEST_CASE("the accepted-return hook sees exactly the returns the map took", "[ingest][hook]") {
   struct Recorder final : terrastat::ReturnSink {
     std::vector<std::array<double, 4>> got;
-    void accept(double x, double y, double z, terrastat::TimeNs t) noexcept override {
+    void absorb(double x, double y, double z, terrastat::TimeNs t) noexcept override {
       got.push_back({x, y, z, static_cast<double>(t)});
     }
   } rec;
