@@ -24,7 +24,7 @@ mapfile -t files < <(git ls-files -- 'core/*.cpp' 'config/*.cpp' 'sched/*.cpp' '
     grep -qF "\"file\": \"$root/$f\"" "$db" && echo "$f"
   done)
 
-tidy() { clang-tidy -p "$build" --quiet --checks="-*,$check" --warnings-as-errors='' \
+tidy() { clang-tidy -p "$build" --quiet --checks="-*,$check" --warnings-as-errors='-*' \
   --header-filter="$headers" "$@"; }
 
 for f in "${files[@]}"; do
