@@ -18,10 +18,13 @@
 
 // GCC and Clang warn that passing 32-byte vectors by value has a different ABI with and without
 // AVX. Everything here is inline and used inside terrain_ingest.cpp only: no call crosses an
-// ABI boundary.
+// ABI boundary. The warning is silenced for this header's text only (push here, pop at the
+// end), so an includer's own functions are still checked.
 #if defined(__clang__)
+#pragma clang diagnostic push
 #pragma clang diagnostic ignored "-Wpsabi"
 #elif defined(__GNUC__)
+#pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wpsabi"
 #endif
 
@@ -89,7 +92,7 @@ inline void load_oct(const LidarPoint* p, vf& x, vf& y, vf& z) {
 }
 
 inline Located8 locate_oct(const LocateParams& k, const vf& x, const vf& y, const vf& z) {
-  Located8 q;
+  Located8 q{};  // every member is assigned below; the zeroing folds away
   const vf rr = x * x + y * y + z * z;
   // NaN fails every comparison; infinities square to inf. Both are "invalid".
   const vi finite = rr < __builtin_inff();
@@ -194,3 +197,9 @@ inline std::size_t compact_oct(const Located8& q, const vi& index, std::int32_t*
 #endif
 
 }  // namespace terrastat::detail
+
+#if defined(__clang__)
+#pragma clang diagnostic pop
+#elif defined(__GNUC__)
+#pragma GCC diagnostic pop
+#endif

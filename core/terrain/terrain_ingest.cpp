@@ -11,6 +11,16 @@
 #include "core/terrain/rotation.hpp"
 #include "core/terrain/terrain_map.hpp"
 
+// This file passes locate_simd.hpp's 32-byte vectors between its own inline functions, which
+// GCC flags when AVX is off (baseline x86-64) because such a call's ABI differs with AVX. No
+// such call crosses a translation unit, so the warning is off for this file only (the
+// header scopes its own suppression with push/pop and no longer leaks it to includers).
+#if defined(__clang__)
+#pragma clang diagnostic ignored "-Wpsabi"
+#elif defined(__GNUC__)
+#pragma GCC diagnostic ignored "-Wpsabi"
+#endif
+
 namespace terrastat {
 
 namespace {
@@ -81,7 +91,7 @@ void give_accepted(ReturnSink& sink, const LidarPoint* chunk, const Located& loc
   for (std::size_t j = 0; j < n; ++j) {
     const LidarPoint& p = chunk[loc.index[j]];
     const double px = p.x, py = p.y, pz = p.z;
-    sink.accept(tf.r[0] * px + tf.r[1] * py + tf.r[2] * pz + tf.t[0],
+    sink.absorb(tf.r[0] * px + tf.r[1] * py + tf.r[2] * pz + tf.t[0],
                 tf.r[3] * px + tf.r[4] * py + tf.r[5] * pz + tf.t[1],
                 tf.t[2] + static_cast<double>(loc.dz[j]), p.t_ns);
   }

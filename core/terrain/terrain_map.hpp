@@ -1,6 +1,6 @@
 #pragma once
 // The local, ego-centred, north-referenced, scrolling and wrapping 2.5-D terrain map of
-// weighted elevation moments (paper §3.2; paper-notes §2). Storage is allocated once in the
+// weighted elevation moments (paper §3.2; docs/terrain.md). Storage is allocated once in the
 // constructor and never resized; ingest and scroll allocate nothing and never throw.
 #include <cstddef>
 #include <cstdint>
@@ -56,6 +56,8 @@ struct ScrollResult {
   std::size_t cells_handed_over = 0;
 };
 
+// Thread safety: none inside. One owner (the map task) calls every member, including the
+// const readers; another thread sees the map only through a copy or hand-over.
 class TerrainMap {
  public:
   // Starts centred on a map-frame position. Throws std::invalid_argument (initialisation

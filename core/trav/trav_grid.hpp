@@ -1,8 +1,8 @@
 #pragma once
-// The local traversability grid (paper §3.4; paper-notes §4): one cell per terrain-map block
-// (0.4 m over 0.2 m by default), the exact moment pool of the block's fine cells, on its own
-// ring window that follows the terrain map's block_window(). update() recomputes only the
-// cells whose blocks changed and their four neighbours; recompute_all() redoes every cell
+// The local traversability grid (paper §3.4; docs/traversability.md): one cell per
+// terrain-map block (0.4 m over 0.2 m by default), the exact moment pool of the block's fine cells,
+// on its own ring window that follows the terrain map's block_window(). update() recomputes only
+// the cells whose blocks changed and their four neighbours; recompute_all() redoes every cell
 // through the same per-cell code, so the two agree bit for bit. Storage is allocated in the
 // constructor; neither update allocates, throws or blocks.
 #include <array>
@@ -27,6 +27,8 @@ struct TravUpdateStats {
   std::size_t cells_handed_over = 0;  // of those, known cells given to the sink
 };
 
+// Thread safety: none inside. update() and recompute_all() run on the thread that owns the
+// TerrainMap it reads (the map or trav task, never both); readers use that thread or a copy.
 class TravGrid {
  public:
   // Sized from the map's block window. Throws std::invalid_argument (initialisation only)

@@ -3,24 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/common/civil_date.hpp"
+#include "core/common/floor_div.hpp"
+
 namespace terrastat::hal::ins {
-namespace {
-
-TimeNs floor_div(TimeNs a, TimeNs b) { return a / b - ((a % b != 0) && ((a < 0) != (b < 0))); }
-
-// Days since 1970-01-01 of a proleptic Gregorian date (H. Hinnant's days_from_civil).
-std::int64_t days_from_civil(std::int64_t y, unsigned m, unsigned d) {
-  y -= m <= 2 ? 1 : 0;
-  const std::int64_t era = (y >= 0 ? y : y - 399) / 400;
-  const auto yoe = static_cast<unsigned>(y - era * 400);
-  const unsigned doy = (153 * (m > 2 ? m - 3 : m + 9) + 2) / 5 + d - 1;
-  const unsigned doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
-  return era * 146097 + static_cast<std::int64_t>(doe) - 719468;
-}
-
-constexpr std::int64_t kGpsEpochDays = 3657;  // 1980-01-06 since 1970-01-01
-
-}  // namespace
 
 std::optional<TimeNs> gps_from_utc(int year, unsigned month, unsigned day, std::uint32_t ms_of_day,
                                    int gps_minus_utc_s) noexcept {
@@ -115,24 +101,6 @@ std::optional<TimeNs> GpsHostClock::host_from_gps(TimeNs t_gps_ns) const noexcep
     return std::nullopt;
   }
   return t_gps_ns + *off;
-}
-
-std::optional<TimeNs> resolve_top_of_hour(std::uint32_t toh_us, TimeNs reference_gps_ns,
-                                          int gps_minus_utc_s) noexcept {
-  const TimeNs toh_ns = static_cast<TimeNs>(toh_us) * kNsPerUs;
-  if (toh_ns >= kNsPerHour) {
-    return std::nullopt;
-  }
-  // UTC on the GPS time scale: the GPS epoch is a UTC midnight, so hours align.
-  const TimeNs leap = static_cast<TimeNs>(gps_minus_utc_s) * kNsPerS;
-  const TimeNs ref_utc = reference_gps_ns - leap;
-  TimeNs t_utc = floor_div(ref_utc, kNsPerHour) * kNsPerHour + toh_ns;
-  if (t_utc - ref_utc > kNsPerHour / 2) {
-    t_utc -= kNsPerHour;
-  } else if (ref_utc - t_utc > kNsPerHour / 2) {
-    t_utc += kNsPerHour;
-  }
-  return t_utc + leap;
 }
 
 }  // namespace terrastat::hal::ins

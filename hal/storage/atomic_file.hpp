@@ -27,6 +27,7 @@ class AtomicFileSink final : public ByteSink {
   explicit AtomicFileSink(std::string path, FileOps& ops = posix_file_ops(),
                           std::size_t buffer_bytes = kDefaultBufferBytes);
   ~AtomicFileSink() override;
+  // Owns the temporary file: neither copied nor moved.
   AtomicFileSink(const AtomicFileSink&) = delete;
   AtomicFileSink& operator=(const AtomicFileSink&) = delete;
   AtomicFileSink(AtomicFileSink&&) = delete;

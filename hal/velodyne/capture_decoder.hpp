@@ -56,6 +56,7 @@ struct CaptureSummary {
   std::uint64_t nmea_empty = 0;
   std::uint64_t nmea_errors = 0;
   std::uint64_t position_errors = 0;
+  std::uint64_t bad_stamps = 0;  // data packets whose ToH is not below one hour (dropped)
   std::optional<Gprmc> first_fix;
   std::uint64_t wrong_size_datagrams = 0;  // on the data port, not 1206 bytes
   ModelCheck model_check;
