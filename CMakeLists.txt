@@ -21,11 +21,14 @@ include(TerrastatWarnings)
 include(TerrastatCpuLevel)
 include(TerrastatDependencies)
 
-# Layers, lowest first; each may depend only on the ones listed before it.
+# Layers, lowest first; each may depend only on the ones listed before it (enforced by the
+# include path: toolchains/cmake/TerrastatWarnings.cmake). config reads every layer's
+# parameter structs, so it sits above the pipeline it configures.
 add_subdirectory(core)
-add_subdirectory(config)
 add_subdirectory(sched)
 add_subdirectory(hal)
+add_subdirectory(pipeline)
+add_subdirectory(config)
 add_subdirectory(firmware)
 add_subdirectory(tools)
 if(TERRASTAT_BUILD_TESTS)

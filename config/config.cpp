@@ -7,6 +7,8 @@
 #include <sstream>
 #include <string_view>
 
+#include "config/section_reader.hpp"
+
 namespace terrastat::config {
 namespace {
 
@@ -174,8 +176,10 @@ const char* check_all(const Config& c) {
 
 LoadResult from_table(const toml::table& root) {
   LoadResult out;
-  const std::set<std::string_view> sections = {"terrain_map", "weights", "global_map",
-                                               "traversability", "rollover"};
+  const std::set<std::string_view> sections = {
+      "terrain_map", "weights", "global_map", "traversability", "rollover",
+      // the firmware's (firmware_config.hpp)
+      "executive", "tasks", "lidar", "ins", "map", "clock", "replay"};
   for (const auto& [k, v] : root) {
     if (sections.count(k.str()) == 0) {
       out.error = "unknown section [" + std::string(k.str()) + "]";
@@ -187,17 +191,67 @@ LoadResult from_table(const toml::table& root) {
   read_global(root, out.config.global, out.error);
   read_trav(root, out.config.trav, out.error);
   read_rollover(root, out.config.rollover, out.error);
+  read_firmware(root, out.config.firmware, out.error);
+  complete_firmware(out.config);
   if (out.error.empty()) {
     if (const char* why = check_all(out.config)) {
       out.error = why;
     } else if (out.config.global.resolution_m != out.config.terrain.resolution_m) {
       out.error = "global_map.resolution_m must equal terrain_map.resolution_m";
+    } else if (const char* fw = check_config(out.config.firmware)) {
+      out.error = fw;
     }
   }
   return out;
 }
 
+// A Reader behind the SectionFields interface, for sections defined in other files.
+class ReaderFields final : public SectionFields {
+ public:
+  ReaderFields(const toml::table& table, std::string_view name, std::string& error)
+      : reader_(table, name, error) {}
+  void get(std::string_view key, double& out) override { reader_.get(key, out); }
+  void get(std::string_view key, bool& out) override { reader_.get(key, out); }
+  void get(std::string_view key, std::string& out) override { reader_.get(key, out); }
+  void get(std::string_view key, std::int32_t& out) override { reader_.get(key, out); }
+  void get(std::string_view key, std::uint32_t& out) override { reader_.get(key, out); }
+  // Through int64 (TOML's integer), refusing negatives: the reader's range check compares
+  // signed with unsigned for a 64-bit unsigned target.
+  void get(std::string_view key, std::uint64_t& out) override {
+    auto v = static_cast<std::int64_t>(out);
+    reader_.get(key, v);
+    if (v < 0) {
+      reader_.fail(std::string(key) + " has the wrong type or range");
+    } else {
+      out = static_cast<std::uint64_t>(v);
+    }
+  }
+  void fail(const std::string& what) override { reader_.fail(what); }
+  void done() { reader_.no_unknown_keys(); }
+
+ private:
+  Reader reader_;
+};
+
 }  // namespace
+
+void read_section(const toml::table& table, std::string_view name, std::string_view label,
+                  std::string& error, SectionFill fill, void* context) {
+  if (!error.empty() || table.get(name) == nullptr) {
+    return;
+  }
+  // The reader names the section by the key it looks up; a nested one ([tasks.map]) is
+  // re-rooted under its full label so that errors carry the whole path.
+  toml::table rooted;
+  if (const toml::table* sub = table.get(name)->as_table()) {
+    rooted.insert(label, *sub);
+  } else {
+    rooted.insert(label, false);  // not a table: the reader says so
+  }
+  ReaderFields f(rooted, label, error);
+  fill(f, context);
+  f.done();
+}
 
 // Debian's toml++ is built with exceptions, so a syntax error arrives as toml::parse_error;
 // loading runs once at start-up, never on a periodic path.

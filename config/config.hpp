@@ -4,6 +4,8 @@
 // whole configuration is refused (the executive then does not start).
 #include <string>
 
+#include "config/firmware_config.hpp"
+
 #include "core/terrain/global_terrain_map.hpp"
 #include "core/terrain/terrain_map.hpp"
 #include "core/trav/rollover.hpp"
@@ -16,6 +18,7 @@ struct Config {
   GlobalMapConfig global;
   TravConfig trav;
   RolloverConfig rollover;
+  FirmwareConfig firmware = default_firmware_config();  // firmware_config.hpp
 };
 
 struct LoadResult {

@@ -2,7 +2,7 @@
 # terrastat_tools_libs gathers every library of the layers below for the tools to link.
 add_library(terrastat_tools_libs INTERFACE)
 target_link_libraries(terrastat_tools_libs INTERFACE terrastat_core terrastat_sched terrastat_hal
-                      PkgConfig::LIBPNG)
+                      terrastat_pipeline PkgConfig::LIBPNG)
 if(TARGET terrastat_config)
   target_link_libraries(terrastat_tools_libs INTERFACE terrastat_config)
 endif()

@@ -115,7 +115,7 @@ GateResult InsGate::check(const InsSample& s) noexcept {
     ++stats_.rejected_out_of_range;
     return GateResult::kOutOfRange;
   }
-  if (history_.size() > 0 && s.t_gps_ns <= history_.newest().t_ns) {
+  if (have_accepted_ && s.t_gps_ns <= last_accepted_ns_) {
     ++stats_.rejected_time_backwards;
     return GateResult::kTimeBackwards;
   }
@@ -163,10 +163,12 @@ GateResult InsGate::on_sample(const InsSample& s) noexcept {
     ++stats_.rejected_out_of_range;
     return GateResult::kOutOfRange;
   }
-  if (history_.push(to_pose(s, sigma)) != PushResult::kOk) {
+  if (sink_.push(to_pose(s, sigma)) != PushResult::kOk) {
     ++stats_.rejected_history;
     return GateResult::kHistory;
   }
+  have_accepted_ = true;
+  last_accepted_ns_ = s.t_gps_ns;
   ++stats_.accepted;
   return GateResult::kAccepted;
 }

@@ -2,8 +2,9 @@
 // The gate between the INS and the pose history: validates each solution (finite, physically
 // plausible, INS status in the configured good set, sigmas present and sane, time moving
 // forward), converts it to a terrastat::Pose in the local ENU map frame (origin = first
-// accepted position) and pushes it into the history. Every rejection is counted by cause;
-// nothing rejected reaches the history. No allocation after construction.
+// accepted position) and pushes it into a PoseSink (a PoseHistory, or the firmware's pose
+// ring, so that the history is owned by the task that reads it). Every rejection is counted by
+// cause; nothing rejected reaches the history. No allocation after construction.
 #include <cstdint>
 #include <optional>
 
@@ -12,6 +13,7 @@
 #include "hal/ins/ins_sample.hpp"
 #include "hal/ins/novatel_messages.hpp"
 #include "hal/ins/pose_history.hpp"
+#include "hal/ins/pose_sink.hpp"
 
 namespace terrastat::hal::ins {
 
@@ -55,8 +57,7 @@ enum class GateResult : std::uint8_t {
 
 class InsGate {
  public:
-  InsGate(const InsGateConfig& config, PoseHistory& history) noexcept
-      : config_(config), history_(history) {}
+  InsGate(const InsGateConfig& config, PoseSink& sink) noexcept : config_(config), sink_(sink) {}
 
   GateResult on_message(const novatel::Message& message) noexcept;
   GateResult on_sample(const InsSample& sample) noexcept;
@@ -72,7 +73,9 @@ class InsGate {
   [[nodiscard]] Pose to_pose(const InsSample& s, const std::array<float, 9>& sigma) noexcept;
 
   InsGateConfig config_;
-  PoseHistory& history_;
+  PoseSink& sink_;
+  bool have_accepted_ = false;
+  TimeNs last_accepted_ns_ = 0;  // time of the newest pose the sink took
   InsGateStats stats_;
   std::optional<LocalEnu> frame_;
   bool have_status_ = false;

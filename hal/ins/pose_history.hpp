@@ -14,6 +14,7 @@
 #include "core/common/pose.hpp"
 #include "core/common/time.hpp"
 #include "hal/ins/attitude.hpp"
+#include "hal/ins/pose_sink.hpp"
 
 namespace terrastat::hal::ins {
 
@@ -22,7 +23,6 @@ struct PoseHistoryConfig {
   TimeNs max_gap_ns = 200 * kNsPerMs;  // longest interval interpolated across
 };
 
-enum class PushResult : std::uint8_t { kOk, kNotIncreasing, kInvalid };
 enum class LookupStatus : std::uint8_t { kOk, kEmpty, kBeforeHistory, kAfterHistory, kGap };
 
 struct PoseLookup {
@@ -38,11 +38,11 @@ struct PoseHistoryStats {
   std::uint64_t overwritten = 0;       // oldest sample dropped because the ring was full
 };
 
-class PoseHistory {
+class PoseHistory final : public PoseSink {
  public:
   explicit PoseHistory(const PoseHistoryConfig& config);
 
-  PushResult push(const Pose& pose) noexcept;
+  PushResult push(const Pose& pose) noexcept override;
   [[nodiscard]] PoseLookup at(TimeNs t_ns) const noexcept;
 
   [[nodiscard]] std::size_t size() const noexcept { return size_; }

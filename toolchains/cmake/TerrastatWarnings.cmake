@@ -8,7 +8,45 @@ target_compile_options(terrastat_warnings INTERFACE
   $<$<BOOL:${TERRASTAT_WERROR}>:-Werror>)
 
 # Apply the project's warnings and include root to a first-party target.
+#
+# Layering is enforced by the include path: a target's own include root holds only its own
+# layer (a symbolic link in build/layers/<layer>/ to the source folder), and it sees another
+# layer's headers only by linking that layer's library. So `#include "sched/..."` in core, or
+# "hal/can/..." in hal/ins without the declared dependency, fails to build
+# (test/layering proves it at configure time). Layers are the top folders, and each hal/
+# device family on its own; tests sit above everything and keep the whole tree.
+function(terrastat_layer_of dir out)
+  file(RELATIVE_PATH rel ${PROJECT_SOURCE_DIR} ${dir})
+  string(REPLACE "/" ";" parts "${rel}")
+  list(GET parts 0 top)
+  if(top STREQUAL "hal")
+    list(LENGTH parts n)
+    if(n GREATER 1)
+      list(GET parts 1 sub)
+      set(top "hal/${sub}")
+    endif()
+  endif()
+  set(${out} ${top} PARENT_SCOPE)
+endfunction()
+
+function(terrastat_layer_root layer out)
+  string(REPLACE "/" "_" flat "${layer}")
+  set(root ${CMAKE_BINARY_DIR}/layers/${flat})
+  if(NOT EXISTS ${root}/${layer})
+    get_filename_component(parent ${root}/${layer} DIRECTORY)
+    file(MAKE_DIRECTORY ${parent})
+    file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${layer} ${root}/${layer} SYMBOLIC)
+  endif()
+  set(${out} ${root} PARENT_SCOPE)
+endfunction()
+
 function(terrastat_target target)
   target_link_libraries(${target} PRIVATE terrastat_warnings)
-  target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR})
+  terrastat_layer_of(${CMAKE_CURRENT_SOURCE_DIR} layer)
+  if(layer STREQUAL "test")
+    target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR})
+  else()
+    terrastat_layer_root(${layer} root)
+    target_include_directories(${target} PUBLIC ${root})
+  endif()
 endfunction()

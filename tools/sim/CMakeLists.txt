@@ -1,5 +1,7 @@
 # The simulator: scenes with ground truth, a spinning multi-beam lidar, a drive, and the
 # point/pose sequence files that replays read.
-add_library(terrastat_sim STATIC scene.cpp lidar_sim.cpp sequence_file.cpp drive.cpp replay.cpp)
+add_library(terrastat_sim STATIC scene.cpp lidar_sim.cpp sequence_file.cpp drive.cpp replay.cpp
+            wire_writer.cpp)
 terrastat_target(terrastat_sim)
-target_link_libraries(terrastat_sim PUBLIC terrastat_core)
+target_link_libraries(terrastat_sim PUBLIC terrastat_core terrastat_pipeline terrastat_hal_replay terrastat_hal_velodyne
+                      terrastat_hal_ins)

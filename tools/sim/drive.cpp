@@ -7,8 +7,8 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// True vehicle pose at distance s along a straight path east at y = 0: level with the
-// ground's slope, wheels on the ground.
+}  // namespace
+
 Pose truth_at(const Scene& scene, double s, TimeNs t) {
   Pose p;
   p.t_ns = t;
@@ -20,8 +20,6 @@ Pose truth_at(const Scene& scene, double s, TimeNs t) {
   p.yaw = 0.0;
   return p;
 }
-
-}  // namespace
 
 Sequence simulate_drive(const Scene& scene, const LidarModel& lidar, const DriveConfig& cfg) {
   Sequence seq;

@@ -21,6 +21,10 @@ struct DriveConfig {
   std::uint64_t seed = 2013;
 };
 
+// True vehicle pose at distance s along the drive's path (east along y = 0, level with the
+// ground's slope, wheels on the ground), stamped t_ns.
+Pose truth_at(const Scene& scene, double s, TimeNs t_ns);
+
 Sequence simulate_drive(const Scene& scene, const LidarModel& lidar, const DriveConfig& cfg);
 
 }  // namespace terrastat::sim

@@ -1,5 +1,6 @@
 #include "tools/sim/lidar_sim.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/terrain/rotation.hpp"
@@ -14,10 +15,10 @@ struct Ray {
   double d[3];
 };
 
-// Distance along the ray to the surface, or a negative number for no hit.
-double hit_distance(const Scene& s, const Ray& r, const LidarModel& m) {
+// Distance along the ray to the surface within max_m, or a negative number for no hit.
+double hit_distance(const Scene& s, const Ray& r, double step_m, double max_m) {
   double prev = 0.0;
-  for (double t = m.march_step_m; t <= m.max_range_m; t += m.march_step_m) {
+  for (double t = step_m; t <= max_m; t += step_m) {
     const double x = r.o[0] + t * r.d[0], y = r.o[1] + t * r.d[1], z = r.o[2] + t * r.d[2];
     if (z <= s.height(x, y)) {
       double lo = prev, hi = t;
@@ -44,6 +45,12 @@ std::uint8_t ring_of(const LidarModel& m, std::size_t beam) {
 }
 
 }  // namespace
+
+double ray_distance(const Scene& scene, const LidarModel& model, const double (&origin)[3],
+                    const double (&direction)[3], double max_m) {
+  const Ray r{{origin[0], origin[1], origin[2]}, {direction[0], direction[1], direction[2]}};
+  return hit_distance(scene, r, model.march_step_m, std::min(max_m, model.max_range_m));
+}
 
 LidarModel LidarModel::vlp16() {
   LidarModel m;
@@ -75,7 +82,7 @@ void cast_sector(const Scene& scene, const LidarModel& model, const Pose& vehicl
       for (std::size_t i = 0; i < 3; ++i) {
         ray.d[i] = r[3 * i] * s[0] + r[3 * i + 1] * s[1] + r[3 * i + 2] * s[2];
       }
-      const double dist = hit_distance(scene, ray, model);
+      const double dist = hit_distance(scene, ray, model.march_step_m, model.max_range_m);
       if (dist <= 0.0) {
         continue;
       }

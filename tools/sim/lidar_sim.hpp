@@ -21,6 +21,12 @@ struct LidarModel {
   static LidarModel vlp16();
 };
 
+// Distance along a unit ray (map frame) from `origin` to the scene's surface, or a negative
+// number when nothing is hit within min(max_m, model.max_range_m) (the wire writer's
+// per-firing cast, which bounds rays that rise above everything in the scene).
+double ray_distance(const Scene& scene, const LidarModel& model, const double (&origin)[3],
+                    const double (&direction)[3], double max_m);
+
 // Casts the rays of azimuths [az0, az1) from the true lidar pose (map <- lidar), appending
 // sensor-frame returns stamped t_ns.
 void cast_sector(const Scene& scene, const LidarModel& model, const Pose& vehicle_truth,

@@ -1,10 +1,17 @@
 #pragma once
-// Replays a point/pose sequence through the map pipeline: local terrain map (handing its
-// cells to the global terrain map as it scrolls), the traversability grid updated
-// incrementally after each batch (handing its cells to the global traversability map), and
-// at the end the rollover hazard along the last part of the driven path.
+// Replays recorded or simulated inputs through the pipeline's step functions
+// (pipeline/stages.hpp), the same ones terrastatd runs on its tasks, so the offline maps
+// are the live ones:
+//   replay()       a point/pose sequence (.tsq): each batch is one scan with its reported
+//                  pose, through the map stage (scroll, ingest, traversability update) and
+//                  the global stage;
+//   replay_wire()  a Velodyne capture and a NovAtel stream: the whole pipeline (lidar
+//                  decode and assembly, INS framing and gate, map, global) stepped on the
+//                  data's own clock in map-period ticks, on one thread.
+// Both end with the rollover hazard along the last part of the driven path.
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "core/terrain/global_terrain_map.hpp"
@@ -13,6 +20,7 @@
 #include "core/trav/rollover.hpp"
 #include "core/trav/trav_config.hpp"
 #include "core/trav/trav_layer.hpp"
+#include "pipeline/stages.hpp"
 #include "tools/sim/sequence_file.hpp"
 
 namespace terrastat::sim {
@@ -33,9 +41,24 @@ struct ReplayResult {
   std::vector<RollResult> roll;
   PathRollResult path_roll;
   IngestCounts counts;
-  std::size_t batches = 0;
+  std::size_t batches = 0;          // scans ingested
+  std::uint64_t snapshot_hash = 0;  // wire replays: chained hash of the published snapshots
+  std::uint64_t snapshots = 0;
 };
 
 ReplayResult replay(const Sequence& seq, const ReplayOptions& options);
+
+struct WireReplayOptions {
+  pipeline::PipelineConfig pipeline;
+  RolloverConfig rollover;
+  double rollover_path_m = 25.0;
+  TimeNs tick_ns = 10 * kNsPerMs;          // map job period on the data clock
+  TimeNs watermark_lag_ns = 2 * kNsPerMs;  // as terrastatd's map task
+  std::size_t max_bytes = std::size_t{1} << 31U;
+};
+
+// Empty error on success.
+ReplayResult replay_wire(const std::string& pcap_path, const std::string& ins_path,
+                         const WireReplayOptions& options, std::string* error);
 
 }  // namespace terrastat::sim

@@ -1,5 +1,6 @@
-// terrastat replay: a point/pose sequence -> local map -> global terrain map, saved
-// atomically and rendered.
+// terrastat replay: a point/pose sequence, or a Velodyne capture with a NovAtel stream,
+// through the pipeline's step functions (the ones terrastatd runs) -> global terrain and
+// traversability maps, saved atomically and rendered.
 #include <cstdio>
 #include <filesystem>
 
@@ -41,6 +42,11 @@ void print_counts(const terrastat::sim::ReplayResult& r) {
   }
   std::printf("replay: global map %d x %d cells, %zu known, %llu hand-overs\n", r.global->nx(),
               r.global->ny(), known, static_cast<unsigned long long>(r.global->absorbed()));
+  if (r.snapshots > 0) {
+    std::printf("replay: %llu cost snapshots, hash %016llx\n",
+                static_cast<unsigned long long>(r.snapshots),
+                static_cast<unsigned long long>(r.snapshot_hash));
+  }
 }
 
 // Config file, then command-line overrides. False (after saying why) on a bad option.
@@ -99,12 +105,60 @@ int write_outputs(const terrastat::sim::ReplayResult& r, const terrastat::sim::R
   return 0;
 }
 
+// --pcap/--ins: the whole pipeline from the sensors' wire formats.
+int run_wire(terrastat::cli::Args& a, const std::string& pcap, const std::string& ins) {
+  terrastat::config::Config cfg;
+  if (const auto path = a.value("--config")) {
+    auto loaded = terrastat::config::load_file(*path);
+    if (!loaded.error.empty()) {
+      std::fprintf(stderr, "replay: %s\n", loaded.error.c_str());
+      return 2;
+    }
+    cfg = std::move(loaded.config);
+  }
+  if (a.value("--weights") || a.value("--extent")) {
+    std::fprintf(stderr,
+                 "replay: --weights and --extent apply to sequences; set them in --config\n");
+    return 2;
+  }
+  terrastat::sim::WireReplayOptions o;
+  o.pipeline = cfg.firmware.pipeline;
+  o.rollover = cfg.rollover;
+  o.tick_ns = static_cast<terrastat::TimeNs>(cfg.firmware.tasks[3].period_s * 1e9);
+  o.watermark_lag_ns = static_cast<terrastat::TimeNs>(cfg.firmware.executive.watermark_lag_s * 1e9);
+  o.max_bytes = static_cast<std::size_t>(cfg.firmware.replay_max_bytes);
+  std::string err;
+  const auto r = terrastat::sim::replay_wire(pcap, ins, o, &err);
+  if (!err.empty()) {
+    std::fprintf(stderr, "replay: %s\n", err.c_str());
+    return 1;
+  }
+  print_counts(r);
+  terrastat::sim::ReplayOptions ro;
+  ro.local = o.pipeline.map.terrain;
+  ro.global = o.pipeline.global;
+  ro.trav = o.pipeline.map.trav;
+  ro.rollover = o.rollover;
+  return write_outputs(r, ro, a.value_or("--out", "."));
+}
+
 int run_replay(std::span<const std::string_view> argv) {
-  terrastat::cli::Args a(argv, {"--out", "--weights", "--extent", "--config"}, {"--help"});
+  terrastat::cli::Args a(argv, {"--out", "--weights", "--extent", "--config", "--pcap", "--ins"},
+                         {"--help"});
+  const auto pcap = a.value("--pcap");
+  const auto ins = a.value("--ins");
+  if (a.ok() && !a.flag("--help") && (pcap || ins)) {
+    if (!pcap || !ins || !a.positional().empty()) {
+      std::fprintf(stderr, "replay: --pcap and --ins go together, without a sequence\n");
+      return 2;
+    }
+    return run_wire(a, *pcap, *ins);
+  }
   if (a.flag("--help") || a.positional().size() != 1) {
     std::puts(
         "usage: terrastat replay SEQUENCE.tsq --out DIR [--config terrastat.toml]\n"
         "       [--weights inverse_variance|paper_eq5|uniform] [--extent M]\n"
+        "       terrastat replay --pcap CAPTURE.pcap --ins INS.bin --out DIR [--config FILE]\n"
         "Builds the terrain and traversability maps from a sequence; writes DIR/terrain.tstat\n"
         "and DIR/traversability.tstat (global map files), DIR/terrain-{elevation,sigma}.png,\n"
         "DIR/trav-{trinary,cost,hybrid}.png (the local grid at the end, with the rollover\n"

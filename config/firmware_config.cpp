@@ -1,0 +1,243 @@
+#include "config/firmware_config.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "config/config.hpp"
+#include "config/section_reader.hpp"
+#include "hal/velodyne/model.hpp"
+
+namespace terrastat::config {
+namespace {
+
+TimeNs ns_of(double s) { return static_cast<TimeNs>(std::llround(s * 1e9)); }
+double s_of(TimeNs ns) { return static_cast<double>(ns) * 1e-9; }
+
+void fill_executive(SectionFields& f, void* ctx) {
+  auto& e = *static_cast<ExecutiveConfig*>(ctx);
+  f.get("top_priority", e.top_priority);
+  f.get("allow_non_rt", e.allow_non_rt);
+  f.get("audit_log", e.audit_log);
+  f.get("global_worker_cpu", e.global_worker_cpu);
+  f.get("watermark_lag_s", e.watermark_lag_s);
+}
+
+void fill_task(SectionFields& f, void* ctx) {
+  auto& t = *static_cast<TaskConfig*>(ctx);
+  f.get("period_s", t.period_s);
+  f.get("deadline_s", t.deadline_s);
+  f.get("budget_s", t.budget_s);
+  f.get("cpu", t.cpu);
+  f.get("modelled_cost_s", t.modelled_cost_s);
+}
+
+struct LidarFields {
+  FirmwareConfig* c;
+  std::string model;
+};
+
+void fill_lidar(SectionFields& f, void* ctx) {
+  auto& l = *static_cast<LidarFields*>(ctx);
+  pipeline::PipelineConfig& p = l.c->pipeline;
+  f.get("model", l.model);
+  f.get("sectors_per_revolution", p.lidar.sectors_per_revolution);
+  f.get("scan_slots", p.lidar.scan_slots);
+  std::uint64_t cap = p.lidar.scan_capacity_points;
+  f.get("scan_capacity_points", cap);
+  p.lidar.scan_capacity_points = static_cast<std::size_t>(cap);
+  f.get("min_range_m", p.lidar.min_range_m);
+  f.get("max_range_m", p.lidar.max_range_m);
+  double timeout = s_of(p.lidar_timeout_ns);
+  f.get("timeout_s", timeout);
+  p.lidar_timeout_ns = ns_of(timeout);
+  Extrinsic& m = p.map.mount;
+  f.get("mount_x_m", m.x);
+  f.get("mount_y_m", m.y);
+  f.get("mount_z_m", m.z);
+  f.get("mount_roll_rad", m.roll);
+  f.get("mount_pitch_rad", m.pitch);
+  f.get("mount_yaw_rad", m.yaw);
+  f.get("address", l.c->live.lidar_address);
+  f.get("data_port", l.c->live.lidar_data_port);
+  f.get("position_port", l.c->live.lidar_position_port);
+  const auto model = hal::velodyne::model_from_name(l.model);
+  if (!model) {
+    f.fail("model '" + l.model + "' is not a known Velodyne model");
+  } else {
+    p.lidar.model = *model;
+  }
+}
+
+void fill_ins(SectionFields& f, void* ctx) {
+  auto& c = *static_cast<FirmwareConfig*>(ctx);
+  hal::ins::InsGateConfig& g = c.pipeline.gate;
+  f.get("good_status_mask", g.good_status_mask);
+  f.get("max_speed_mps", g.max_speed_mps);
+  f.get("max_position_sigma_m", g.max_position_sigma_m);
+  f.get("max_attitude_sigma_deg", g.max_attitude_sigma_deg);
+  std::uint64_t cap = c.pipeline.map.poses.capacity;
+  f.get("history_capacity", cap);
+  c.pipeline.map.poses.capacity = static_cast<std::size_t>(cap);
+  double gap = s_of(c.pipeline.map.poses.max_gap_ns);
+  f.get("max_gap_s", gap);
+  c.pipeline.map.poses.max_gap_ns = ns_of(gap);
+  f.get("device", c.live.ins_device);
+  f.get("baud", c.live.ins_baud);
+}
+
+void fill_map(SectionFields& f, void* ctx) {
+  auto& m = *static_cast<pipeline::MapStageConfig*>(ctx);
+  std::uint64_t chunk = m.chunk_points;
+  f.get("chunk_points", chunk);
+  m.chunk_points = static_cast<std::size_t>(chunk);
+  double wait = s_of(m.pose_wait_ns);
+  f.get("pose_wait_s", wait);
+  m.pose_wait_ns = ns_of(wait);
+}
+
+void fill_clock(SectionFields& f, void* ctx) {
+  auto& c = *static_cast<FirmwareConfig*>(ctx);
+  std::int32_t leap = c.pipeline.lidar.leap_seconds;
+  f.get("leap_seconds", leap);
+  c.pipeline.lidar.leap_seconds = leap;
+}
+
+void fill_replay(SectionFields& f, void* ctx) {
+  f.get("max_bytes", *static_cast<std::uint64_t*>(ctx));
+}
+
+}  // namespace
+
+FirmwareConfig default_firmware_config() {
+  FirmwareConfig c;
+  c.pipeline.map.mount.z = 1.8;  // lidar 1.8 m above the vehicle origin (the simulator's)
+  return c;
+}
+
+void read_firmware(const toml::table& root, FirmwareConfig& c, std::string& err) {
+  read_section(root, "executive", "executive", err, fill_executive, &c.executive);
+  LidarFields lf{&c, std::string(hal::velodyne::model_info(c.pipeline.lidar.model).name)};
+  read_section(root, "lidar", "lidar", err, fill_lidar, &lf);
+  read_section(root, "ins", "ins", err, fill_ins, &c);
+  read_section(root, "map", "map", err, fill_map, &c.pipeline.map);
+  read_section(root, "clock", "clock", err, fill_clock, &c);
+  read_section(root, "replay", "replay", err, fill_replay, &c.replay_max_bytes);
+  const toml::node* tasks = root.get("tasks");
+  if (tasks == nullptr || !err.empty()) {
+    return;
+  }
+  const toml::table* t = tasks->as_table();
+  if (t == nullptr) {
+    err = "[tasks] is not a table";
+    return;
+  }
+  for (const auto& [k, v] : *t) {
+    bool known = false;
+    for (TaskConfig& task : c.tasks) {
+      if (task.name == k.str()) {
+        known = true;
+        const std::string label = "tasks." + std::string(task.name);
+        read_section(*t, task.name, label, err, fill_task, &task);
+      }
+    }
+    if (!known && err.empty()) {
+      err = "unknown task [tasks." + std::string(k.str()) + "]";
+    }
+  }
+}
+
+void complete_firmware(Config& c) {
+  c.firmware.pipeline.map.terrain = c.terrain;
+  c.firmware.pipeline.map.trav = c.trav;
+  c.firmware.pipeline.global = c.global;
+}
+
+const char* check_config(const FirmwareConfig& c) noexcept {
+  if (c.executive.top_priority < static_cast<std::int32_t>(kTaskCount) ||
+      c.executive.top_priority > 99) {
+    return "executive.top_priority must be in 5..99 (one SCHED_FIFO level per task)";
+  }
+  if (!(c.executive.watermark_lag_s >= 0.0 && c.executive.watermark_lag_s <= 1.0)) {
+    return "executive.watermark_lag_s must be in 0..1";
+  }
+  for (const TaskConfig& t : c.tasks) {
+    const double d = t.deadline_s > 0.0 ? t.deadline_s : t.period_s;
+    const double b = t.budget_s > 0.0 ? t.budget_s : d;
+    if (!(t.period_s >= 1e-4 && t.period_s <= 10.0) || !(d <= t.period_s) || !(b <= d) ||
+        t.deadline_s < 0.0 || t.budget_s < 0.0 || t.cpu < -1 || t.cpu > 1023 ||
+        !(t.modelled_cost_s >= 0.0 && t.modelled_cost_s <= b)) {
+      return "tasks.*: need 0.1 ms <= period <= 10 s, 0 < budget <= deadline <= period, "
+             "0 <= modelled_cost <= budget, cpu -1..1023";
+    }
+  }
+  if (c.replay_max_bytes < 1024) {
+    return "replay.max_bytes must be at least 1 KiB";
+  }
+  return pipeline::check_config(c.pipeline);
+}
+
+std::string describe(const FirmwareConfig& c) {
+  std::ostringstream o;
+  const auto& e = c.executive;
+  o << "executive.top_priority = " << e.top_priority << " (SCHED_FIFO)\n"
+    << "executive.allow_non_rt = " << (e.allow_non_rt ? "true" : "false") << "\n"
+    << "executive.audit_log = \"" << e.audit_log << "\"\n"
+    << "executive.global_worker_cpu = " << e.global_worker_cpu << "\n"
+    << "executive.watermark_lag_s = " << e.watermark_lag_s << " s\n";
+  for (const TaskConfig& t : c.tasks) {
+    o << "tasks." << t.name << ".period_s = " << t.period_s << " s\n"
+      << "tasks." << t.name << ".deadline_s = " << (t.deadline_s > 0 ? t.deadline_s : t.period_s)
+      << " s\n"
+      << "tasks." << t.name << ".budget_s = "
+      << (t.budget_s > 0 ? t.budget_s : (t.deadline_s > 0 ? t.deadline_s : t.period_s)) << " s\n"
+      << "tasks." << t.name << ".cpu = " << t.cpu << "\n"
+      << "tasks." << t.name << ".modelled_cost_s = " << t.modelled_cost_s << " s\n";
+  }
+  const auto& p = c.pipeline;
+  o << "lidar.model = \"" << hal::velodyne::model_info(p.lidar.model).name << "\"\n"
+    << "lidar.sectors_per_revolution = " << p.lidar.sectors_per_revolution << "\n"
+    << "lidar.scan_slots = " << p.lidar.scan_slots << "\n"
+    << "lidar.scan_capacity_points = " << p.lidar.scan_capacity_points << " returns\n"
+    << "lidar.min_range_m = " << p.lidar.min_range_m << " m\n"
+    << "lidar.max_range_m = " << p.lidar.max_range_m << " m\n"
+    << "lidar.timeout_s = " << s_of(p.lidar_timeout_ns) << " s\n"
+    << "lidar.mount_x_m = " << p.map.mount.x << " m\n"
+    << "lidar.mount_y_m = " << p.map.mount.y << " m\n"
+    << "lidar.mount_z_m = " << p.map.mount.z << " m\n"
+    << "lidar.mount_roll_rad = " << p.map.mount.roll << " rad\n"
+    << "lidar.mount_pitch_rad = " << p.map.mount.pitch << " rad\n"
+    << "lidar.mount_yaw_rad = " << p.map.mount.yaw << " rad\n"
+    << "lidar.address = \"" << c.live.lidar_address << "\"\n"
+    << "lidar.data_port = " << c.live.lidar_data_port << "\n"
+    << "lidar.position_port = " << c.live.lidar_position_port << "\n"
+    << "ins.good_status_mask = " << p.gate.good_status_mask << " (bit n: INS status n)\n"
+    << "ins.max_speed_mps = " << p.gate.max_speed_mps << " m/s\n"
+    << "ins.max_position_sigma_m = " << p.gate.max_position_sigma_m << " m\n"
+    << "ins.max_attitude_sigma_deg = " << p.gate.max_attitude_sigma_deg << " deg\n"
+    << "ins.history_capacity = " << p.map.poses.capacity << " poses\n"
+    << "ins.max_gap_s = " << s_of(p.map.poses.max_gap_ns) << " s\n"
+    << "ins.device = \"" << c.live.ins_device << "\"\n"
+    << "ins.baud = " << c.live.ins_baud << " bit/s\n"
+    << "map.chunk_points = " << p.map.chunk_points << " returns\n"
+    << "map.pose_wait_s = " << s_of(p.map.pose_wait_ns) << " s\n"
+    << "clock.leap_seconds = " << p.lidar.leap_seconds << " s\n"
+    << "replay.max_bytes = " << c.replay_max_bytes << " B\n";
+  const auto& t = p.map.terrain;
+  o << "terrain_map.cells_x = " << t.cells_x << " cells\n"
+    << "terrain_map.cells_y = " << t.cells_y << " cells\n"
+    << "terrain_map.resolution_m = " << t.resolution_m << " m\n"
+    << "terrain_map.block_cells = " << t.block_cells << " cells\n"
+    << "terrain_map.min_height_m = " << t.min_height_m << " m\n"
+    << "terrain_map.max_height_m = " << t.max_height_m << " m\n"
+    << "terrain_map.min_range_m = " << t.min_range_m << " m\n"
+    << "terrain_map.max_range_m = " << t.max_range_m << " m\n"
+    << "global_map.extent_x_m = " << p.global.extent_x_m << " m\n"
+    << "global_map.extent_y_m = " << p.global.extent_y_m << " m\n"
+    << "global_map.resolution_m = " << p.global.resolution_m << " m\n"
+    << "traversability.dz_max_m = " << p.map.trav.dz_max_m << " m\n"
+    << "traversability.confidence = " << p.map.trav.confidence << "\n"
+    << "traversability.p_max = " << p.map.trav.p_max << "\n";
+  return o.str();
+}
+
+}  // namespace terrastat::config

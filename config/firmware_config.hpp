@@ -1,0 +1,70 @@
+#pragma once
+// The firmware's sections of terrastat.toml: [executive], [tasks.<name>], [lidar], [ins],
+// [map], [clock], [replay]. Units in the key names (seconds _s, metres _m, radians _rad);
+// absent keys keep the defaults below, which are docs/architecture.md's design intent.
+// Parsed by the loader (config.cpp) through config/section_reader.hpp.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "pipeline/stages.hpp"
+
+namespace terrastat::config {
+
+struct TaskConfig {
+  std::string_view name;
+  double period_s = 0.0;
+  double deadline_s = 0.0;       // 0: = period
+  double budget_s = 0.0;         // 0: = deadline
+  std::int32_t cpu = -1;         // -1: any
+  double modelled_cost_s = 0.0;  // virtual clock: the job's modelled execution time
+};
+
+// The fixed task set, in this order (firmware/task_set.hpp binds entries to it). The
+// monitor runs at the shortest period and is added first, so rate-monotonic order (ties by
+// deadline, then by the order of adding) puts it above the data tasks it watches.
+inline constexpr std::size_t kTaskCount = 5;
+using TaskSetConfig = std::array<TaskConfig, kTaskCount>;
+inline constexpr TaskSetConfig kDefaultTaskSet = {{
+    {"monitor", 0.001, 0.0, 0.0001, -1, 2e-6},
+    {"lidar_rx", 0.001, 0.0, 0.0005, -1, 20e-6},
+    {"ins_rx", 0.005, 0.0, 0.001, -1, 10e-6},
+    {"map", 0.010, 0.0, 0.008, -1, 300e-6},
+    {"cost_tx", 0.100, 0.0, 0.005, -1, 50e-6},
+}};
+
+struct ExecutiveConfig {
+  std::int32_t top_priority = 80;                  // SCHED_FIFO priority of the highest task
+  bool allow_non_rt = false;                       // run (loudly) without SCHED_FIFO / mlockall
+  std::string audit_log = "terrastatd-audit.log";  // per boot; relative to the output folder
+  std::int32_t global_worker_cpu = -1;             // non-real-time global-map worker; -1: any
+  double watermark_lag_s = 0.002;  // map job watermark = release − lag (data time)
+};
+
+struct LiveInputConfig {
+  std::string lidar_address = "0.0.0.0";  // UDP receive address
+  std::uint32_t lidar_data_port = 2368;
+  std::uint32_t lidar_position_port = 8308;
+  std::string ins_device = "/dev/ttyS1";  // NovAtel serial port
+  std::uint32_t ins_baud = 460800;
+};
+
+struct FirmwareConfig {
+  ExecutiveConfig executive;
+  TaskSetConfig tasks = kDefaultTaskSet;
+  pipeline::PipelineConfig pipeline;  // lidar, ins gate, map stage; maps from the map sections
+  LiveInputConfig live;
+  std::uint64_t replay_max_bytes = std::uint64_t{1} << 31U;  // inputs held in memory
+};
+
+// The defaults above with the lidar mounted 1.8 m above the vehicle origin (the simulator's).
+FirmwareConfig default_firmware_config();
+
+// nullptr when usable, else what is wrong (after the map sections were copied in).
+const char* check_config(const FirmwareConfig& c) noexcept;
+
+// Every resolved value with its unit, one `section.key = value unit` per line.
+std::string describe(const FirmwareConfig& c);
+
+}  // namespace terrastat::config

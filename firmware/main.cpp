@@ -1,0 +1,229 @@
+// terrastatd: the terrain and traversability executive. See docs/firmware.md.
+//   terrastatd --replay PCAP --ins FILE [--config FILE] [--virtual-clock] [--out DIR]
+//   terrastatd --config FILE --check-config | --print-config
+//   terrastatd --version
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "config/config.hpp"
+#include "firmware/outputs.hpp"
+#include "firmware/replay_run.hpp"
+#include "firmware/signals.hpp"
+#include "firmware/task_set.hpp"
+#include "test/support/alloc_counter.hpp"  // the counting allocator linked into terrastatd
+
+#ifndef TERRASTAT_VERSION
+#define TERRASTAT_VERSION "unknown"
+#endif
+
+namespace {
+
+struct Cli {
+  std::string config;
+  std::string pcap;
+  std::string ins;
+  std::string out = "out";
+  std::string summary;
+  bool virtual_clock = false;
+  bool check = false;
+  bool print = false;
+  bool version = false;
+  bool help = false;
+  bool allow_non_rt = false;
+  bool progress = true;
+  double stop_after_s = 0.0;
+};
+
+constexpr const char* kUsage =
+    "usage: terrastatd --replay PCAP --ins FILE [--config FILE] [--virtual-clock] [--out DIR]\n"
+    "                  [--summary FILE] [--allow-non-rt] [--stop-after S] [--no-progress]\n"
+    "       terrastatd --config FILE (--check-config | --print-config)\n"
+    "       terrastatd --version\n"
+    "Runs the terrain and traversability pipeline on the executive. A replay feeds a\n"
+    "Velodyne capture and a NovAtel stream at 1x on real-time threads, or on the virtual\n"
+    "clock (deterministic, as fast as the CPU allows); at the end it writes DIR/terrain.tstat,\n"
+    "DIR/traversability.tstat, the audit log and the summary. SIGTERM/SIGINT stop it cleanly.\n";
+
+// False with a message on a bad command line.
+bool parse(int argc, char** argv, Cli& c) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view a = argv[i];
+    const auto value = [&](std::string& out) {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "terrastatd: %s needs a value\n", argv[i]);
+        return false;
+      }
+      out = argv[++i];
+      return true;
+    };
+    std::string num;
+    if (a == "--config") {
+      if (!value(c.config))
+        return false;
+    } else if (a == "--replay") {
+      if (!value(c.pcap))
+        return false;
+    } else if (a == "--ins") {
+      if (!value(c.ins))
+        return false;
+    } else if (a == "--out") {
+      if (!value(c.out))
+        return false;
+    } else if (a == "--summary") {
+      if (!value(c.summary))
+        return false;
+    } else if (a == "--stop-after") {
+      if (!value(num))
+        return false;
+      char* end = nullptr;
+      c.stop_after_s = std::strtod(num.c_str(), &end);
+      if (end == num.c_str() || *end != '\0' || !(c.stop_after_s > 0.0)) {
+        std::fprintf(stderr, "terrastatd: --stop-after needs seconds > 0\n");
+        return false;
+      }
+    } else if (a == "--virtual-clock") {
+      c.virtual_clock = true;
+    } else if (a == "--check-config") {
+      c.check = true;
+    } else if (a == "--print-config") {
+      c.print = true;
+    } else if (a == "--version") {
+      c.version = true;
+    } else if (a == "--allow-non-rt") {
+      c.allow_non_rt = true;
+    } else if (a == "--no-progress") {
+      c.progress = false;
+    } else if (a == "--help" || a == "-h") {
+      c.help = true;
+    } else {
+      std::fprintf(stderr, "terrastatd: unknown option %s\n%s", argv[i], kUsage);
+      return false;
+    }
+  }
+  return true;
+}
+
+std::uint64_t count_allocations() noexcept { return terrastat::test::allocation_count(); }
+
+// OpenBLAS starts its thread pool when it is loaded, before main(), unless told not to:
+// re-execute once with OPENBLAS_NUM_THREADS=1 so that no BLAS thread ever competes with the
+// real-time tasks (warm_up() also sets one thread for the calls themselves).
+void single_threaded_blas(char** argv) {
+  const char* n = std::getenv("OPENBLAS_NUM_THREADS");
+  if (n != nullptr && std::string_view(n) == "1") {
+    return;
+  }
+  if (setenv("OPENBLAS_NUM_THREADS", "1", 1) == 0) {
+    execv("/proc/self/exe", argv);  // returns only on failure: carry on, warm_up still limits it
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace terrastat;
+  single_threaded_blas(argv);
+  // 1. Signals blocked before any thread exists; a signalfd receives them.
+  firmware::SignalWatch signals;
+  std::string err;
+  if (!signals.block(&err)) {
+    std::fprintf(stderr, "terrastatd: %s\n", err.c_str());
+    return 1;
+  }
+  Cli cli;
+  if (!parse(argc, argv, cli)) {
+    return 2;
+  }
+  if (cli.help) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  if (cli.version) {
+    std::printf("terrastatd %s\n", TERRASTAT_VERSION);
+    return 0;
+  }
+  // 2. The whole configuration, validated.
+  config::Config cfg;
+  if (!cli.config.empty()) {
+    auto loaded = config::load_file(cli.config);
+    if (!loaded.error.empty()) {
+      std::fprintf(stderr, "terrastatd: %s\n", loaded.error.c_str());
+      return 2;
+    }
+    cfg = std::move(loaded.config);
+  } else if (cli.check || cli.print) {
+    std::fprintf(stderr, "terrastatd: --check-config and --print-config need --config FILE\n");
+    return 2;
+  }
+  if (cli.check) {
+    std::printf("terrastatd: %s: configuration valid\n", cli.config.c_str());
+    return 0;
+  }
+  if (cli.print) {
+    std::fputs(config::describe(cfg.firmware).c_str(), stdout);
+    return 0;
+  }
+  if (cli.pcap.empty() || cli.ins.empty()) {
+    std::fprintf(stderr,
+                 "terrastatd: live input (Velodyne UDP receiver, INS serial) is not wired in this "
+                 "build; use --replay PCAP --ins FILE\n");
+    return 2;
+  }
+  if (!signals.start(&err)) {
+    std::fprintf(stderr, "terrastatd: %s\n", err.c_str());
+    return 1;
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(cli.out, ec);
+  if (ec) {
+    std::fprintf(stderr, "terrastatd: cannot create %s: %s\n", cli.out.c_str(),
+                 ec.message().c_str());
+    return 1;
+  }
+  firmware::ReplayRunOptions o;
+  o.pcap_path = cli.pcap;
+  o.ins_path = cli.ins;
+  o.virtual_clock = cli.virtual_clock;
+  o.allow_non_rt = cli.allow_non_rt || cfg.firmware.executive.allow_non_rt;
+  o.top_priority = cfg.firmware.executive.top_priority;
+  o.pipeline = cfg.firmware.pipeline;
+  o.tasks = firmware::task_params(cfg.firmware.tasks);
+  o.watermark_lag_ns = static_cast<TimeNs>(cfg.firmware.executive.watermark_lag_s * 1e9);
+  o.max_replay_bytes = static_cast<std::size_t>(cfg.firmware.replay_max_bytes);
+  o.global_worker_cpu = cfg.firmware.executive.global_worker_cpu;
+  o.stop_after_ns = static_cast<TimeNs>(cli.stop_after_s * 1e9);
+  o.progress = cli.progress;
+  o.stop_request = &signals.stop_requested();
+  o.allocation_count = count_allocations;
+  if (!cli.virtual_clock && !cfg.firmware.executive.audit_log.empty()) {
+    // One log per boot: the previous run's is kept beside it, never truncated.
+    o.audit_log_path = cli.out + "/" + cfg.firmware.executive.audit_log;
+    if (std::filesystem::exists(o.audit_log_path, ec)) {
+      std::filesystem::rename(o.audit_log_path, o.audit_log_path + ".previous", ec);
+    }
+  }
+  firmware::ReplayRunReport rep = firmware::run_replay(o);
+  if (!rep.error.empty()) {
+    std::fprintf(stderr, "terrastatd: %s\n", rep.error.c_str());
+    return 1;
+  }
+  // Final checkpoint: the global maps, then the summary.
+  err = firmware::save_maps(*rep.pipeline, cli.out);
+  if (err.empty()) {
+    err = firmware::write_summary(rep, o,
+                                  cli.summary.empty() ? cli.out + "/summary.txt" : cli.summary);
+  }
+  if (!err.empty()) {
+    std::fprintf(stderr, "terrastatd: %s\n", err.c_str());
+    return 1;
+  }
+  std::printf("terrastatd: wrote %s/terrain.tstat, %s/traversability.tstat%s%s\n", cli.out.c_str(),
+              cli.out.c_str(), o.audit_log_path.empty() ? "" : ", ", o.audit_log_path.c_str());
+  return 0;
+}

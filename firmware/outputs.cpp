@@ -1,0 +1,198 @@
+#include "firmware/outputs.hpp"
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <sstream>
+#include <vector>
+
+#include "core/terrain/map_file.hpp"
+#include "core/trav/global_trav_map.hpp"
+#include "hal/storage/atomic_file.hpp"
+
+namespace terrastat::firmware {
+namespace {
+
+// Gathers small writes into 1 MiB ones (the map writers emit one record at a time).
+class BufferedSink final : public ByteSink {
+ public:
+  explicit BufferedSink(ByteSink& inner) : inner_(inner) { buf_.reserve(kSize); }
+  bool write(std::span<const std::byte> data) noexcept override {
+    if (buf_.size() + data.size() > kSize && !flush()) {
+      return false;
+    }
+    if (data.size() >= kSize) {
+      return inner_.write(data);
+    }
+    buf_.insert(buf_.end(), data.begin(), data.end());  // within the reserved capacity
+    return true;
+  }
+  bool flush() noexcept {
+    const bool ok = buf_.empty() || inner_.write(buf_);
+    buf_.clear();
+    return ok;
+  }
+
+ private:
+  static constexpr std::size_t kSize = std::size_t{1} << 20U;
+  ByteSink& inner_;
+  std::vector<std::byte> buf_;
+};
+
+template <class Save>
+std::string save_file(const std::string& path, Save save) {
+  hal::AtomicFileSink file(path);
+  BufferedSink sink(file);
+  if (!save(sink) || !sink.flush() || !file.commit()) {
+    return "saving " + path + " failed: " + file.error();
+  }
+  return {};
+}
+
+}  // namespace
+
+std::string save_maps(const pipeline::Pipeline& p, const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) {
+    return "cannot create " + dir + ": " + ec.message();
+  }
+  std::string err = save_file(dir + "/terrain.tstat", [&](ByteSink& s) {
+    return save_terrain_map(p.global().terrain(), s);
+  });
+  if (err.empty()) {
+    err = save_file(dir + "/traversability.tstat",
+                    [&](ByteSink& s) { return save_trav_map(p.global().trav(), s); });
+  }
+  return err;
+}
+
+std::string write_summary(const ReplayRunReport& r, const ReplayRunOptions& o,
+                          const std::string& path) {
+  const pipeline::Pipeline& p = *r.pipeline;
+  const auto& mc = p.map().counters();
+  const auto& lc = p.lidar().counters();
+  const auto& dc = p.lidar().decoder();
+  const auto& gate = p.ins().gate();
+  std::ostringstream s;
+  s << "terrastatd run summary\n======================\n";
+  s << "input:      " << o.pcap_path << " (Velodyne), " << o.ins_path << " (NovAtel)\n";
+  s << "clock:      "
+    << (o.virtual_clock ? "virtual (deterministic, modelled job costs)"
+                        : (r.realtime ? "threaded 1x, SCHED_FIFO, memory locked"
+                                      : "threaded 1x, NOT real-time (allowed)"))
+    << "\n";
+  char line[256];
+  std::snprintf(line, sizeof line, "data:       %.1f s replayed in %.2f s wall (%.1fx)%s\n",
+                r.data_seconds, r.wall_seconds,
+                r.wall_seconds > 0 ? r.data_seconds / r.wall_seconds : 0.0,
+                r.stopped_by_signal ? ", stopped by signal" : "");
+  s << line;
+  s << "\ntasks (priority, period, jobs, misses, overruns, skipped, WCET, p99 exec)\n";
+  std::uint64_t misses = 0;
+  for (const TaskFigures& t : r.tasks) {
+    std::snprintf(
+        line, sizeof line,
+        "  %-10s prio %2d  %6.1f ms  %8llu jobs  %4llu misses  %4llu overruns  %4llu "
+        "skipped  WCET %8.1f us  p99 %8.1f us\n",
+        t.name.c_str(), t.priority, static_cast<double>(t.period_ns) * 1e-6,
+        static_cast<unsigned long long>(t.jobs), static_cast<unsigned long long>(t.misses),
+        static_cast<unsigned long long>(t.overruns), static_cast<unsigned long long>(t.skipped),
+        static_cast<double>(t.wcet_ns) * 1e-3, static_cast<double>(t.p99_exec_ns) * 1e-3);
+    s << line;
+    misses += t.misses;
+  }
+  s << "\nrates and counts\n";
+  std::snprintf(line, sizeof line,
+                "  lidar:  %llu data packets (%.0f /s), %llu position packets, %llu bad stamps, "
+                "%llu decoded packets\n",
+                static_cast<unsigned long long>(lc.data_packets),
+                r.data_seconds > 0 ? static_cast<double>(lc.data_packets) / r.data_seconds : 0.0,
+                static_cast<unsigned long long>(lc.position_packets),
+                static_cast<unsigned long long>(lc.bad_stamp),
+                static_cast<unsigned long long>(dc.packets));
+  s << line;
+  std::snprintf(line, sizeof line,
+                "  ins:    %llu messages, %llu poses accepted, rejected: %llu status, %llu range, "
+                "%llu no sigma, %llu time, %llu ring full\n",
+                static_cast<unsigned long long>(p.ins().counters().messages),
+                static_cast<unsigned long long>(gate.accepted),
+                static_cast<unsigned long long>(gate.rejected_status),
+                static_cast<unsigned long long>(gate.rejected_out_of_range),
+                static_cast<unsigned long long>(gate.rejected_no_sigma),
+                static_cast<unsigned long long>(gate.rejected_time_backwards),
+                static_cast<unsigned long long>(gate.rejected_history));
+  s << line;
+  std::snprintf(line, sizeof line,
+                "  map:    %llu scans ingested, %llu dropped without pose, %llu returns mapped "
+                "(%llu out of range, %llu out of band, %llu outside), %llu snapshots\n",
+                static_cast<unsigned long long>(mc.scans_ingested),
+                static_cast<unsigned long long>(mc.scans_no_pose),
+                static_cast<unsigned long long>(mc.ingest.accepted),
+                static_cast<unsigned long long>(mc.ingest.out_of_range),
+                static_cast<unsigned long long>(mc.ingest.out_of_band),
+                static_cast<unsigned long long>(mc.ingest.outside_map),
+                static_cast<unsigned long long>(mc.publications));
+  s << line;
+  std::snprintf(line, sizeof line,
+                "  rings:  refused scans %llu, poses %llu, terrain hand-overs %llu, trav "
+                "hand-overs %llu\n",
+                static_cast<unsigned long long>(p.scan_ring().refused()),
+                static_cast<unsigned long long>(p.pose_ring().refused()),
+                static_cast<unsigned long long>(p.cell_ring().refused()),
+                static_cast<unsigned long long>(p.trav_ring().refused()));
+  s << line;
+  std::snprintf(line, sizeof line,
+                "  global: %llu terrain cells absorbed (%llu outside the extent), %llu trav "
+                "fusions (%llu outside)\n",
+                static_cast<unsigned long long>(p.global().terrain().absorbed()),
+                static_cast<unsigned long long>(p.global().terrain().dropped_outside()),
+                static_cast<unsigned long long>(p.global().trav().fused()),
+                static_cast<unsigned long long>(p.global().trav().dropped_outside()));
+  s << line;
+  std::snprintf(line, sizeof line,
+                "  output: %llu snapshots to the publisher: %llu valid, %llu invalid, %llu "
+                "stale; latency scan -> snapshot p50 %.1f ms, p99 %.1f ms, max %.1f ms\n",
+                static_cast<unsigned long long>(r.published.published),
+                static_cast<unsigned long long>(r.published.valid),
+                static_cast<unsigned long long>(r.published.invalid),
+                static_cast<unsigned long long>(r.published.stale),
+                static_cast<double>(r.latency_p50_ns) * 1e-6,
+                static_cast<double>(r.latency_p99_ns) * 1e-6,
+                static_cast<double>(r.latency_max_ns) * 1e-6);
+  s << line;
+  const std::uint32_t f = p.last_snapshot().flags;
+  s << "\nhealth at the end\n";
+  s << "  ins:    " << ((f & pipeline::kSnapshotNoPose) != 0U ? "stale (no pose)" : "ok")
+    << ", last INS status " << p.ins().last_status() << "\n";
+  s << "  lidar:  " << ((f & pipeline::kSnapshotNoLidar) != 0U ? "stale (no scan)" : "ok")
+    << ", PPS " << static_cast<int>(p.lidar().pps()) << " (2 = locked)\n";
+  s << "  map:    " << ((f & pipeline::kSnapshotValid) != 0U ? "valid" : "not valid") << "\n";
+  if (r.published.invalidations > 0) {
+    s << "  output invalidated at shutdown (" << r.published.invalidations << " cost-task jobs)\n";
+  }
+  std::snprintf(line, sizeof line, "  tasks:  %llu deadline misses, %llu stuck-task reports\n",
+                static_cast<unsigned long long>(misses),
+                static_cast<unsigned long long>(r.stuck_reports));
+  s << line;
+  if (r.allocations_counted) {
+    s << "  alloc:  " << r.allocations_after_init << " heap allocations after init complete\n";
+  }
+  std::snprintf(line, sizeof line, "  hash:   %016llx over %llu published snapshots\n",
+                static_cast<unsigned long long>(r.snapshot_hash),
+                static_cast<unsigned long long>(r.snapshots));
+  s << line;
+  const std::string text = s.str();
+  std::fputs(text.c_str(), stdout);
+  if (path.empty()) {
+    return {};
+  }
+  hal::AtomicFileSink file(path);
+  if (!file.write(std::as_bytes(std::span<const char>(text.data(), text.size()))) ||
+      !file.commit()) {
+    return "writing " + path + " failed: " + file.error();
+  }
+  return {};
+}
+
+}  // namespace terrastat::firmware

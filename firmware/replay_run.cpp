@@ -1,0 +1,451 @@
+#include "firmware/replay_run.hpp"
+
+#include <pthread.h>
+#include <sched.h>
+#include <sys/mman.h>
+#include <time.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <stdexcept>
+
+#include "hal/ins/novatel_decode.hpp"
+#include "hal/ins/novatel_encode.hpp"
+#include "hal/ins/novatel_framer.hpp"
+#include "hal/replay/replay_feed.hpp"
+#include "hal/velodyne/calibration.hpp"
+#include "hal/velodyne/encoder.hpp"
+#include "sched/executive.hpp"
+#include "sched/task_table.hpp"
+#include "sched/virtual_executive.hpp"
+
+extern "C" void openblas_set_num_threads(int num_threads);
+
+namespace terrastat::firmware {
+namespace {
+
+using pipeline::GpsNs;
+using pipeline::MonoNs;
+
+// Everything the tasks share. Each member has one writer: the comment says which task.
+struct Run {
+  pipeline::Pipeline* p = nullptr;
+  const hal::replay::ReplayFeed* feed = nullptr;
+  pipeline::MonoGpsMap clock;  // fixed for a replay: the data's clock is the replay's
+  int leap = pipeline::kDefaultLeapSeconds;
+  TimeNs lag_ns = 0;
+  bool virtual_clock = false;
+  TaskSetParams tasks{};
+  hal::replay::Cursor lidar;      // lidar task
+  hal::replay::Cursor ins;        // ins task
+  CountingPublisher publisher;    // cost task
+  std::vector<TimeNs> latencies;  // map task (capacity reserved at start-up)
+  std::uint64_t latency_overflow = 0;
+  std::atomic<bool> shutdown{false};  // main → cost task
+  const sched::Executive* exec = nullptr;
+  std::atomic<std::uint64_t> stuck{0};                                     // monitor
+  std::array<bool, static_cast<std::size_t>(TaskId::kCount)> stuck_now{};  // monitor
+};
+
+TimeNs capture_gps(const hal::replay::Datagram& d, int leap) noexcept {
+  return pipeline::gps_from_realtime(pipeline::RealtimeNs{d.capture_realtime_ns}, leap).ns;
+}
+
+void lidar_entry(void* ctx, const sched::JobContext& job) noexcept {
+  Run& r = *static_cast<Run*>(ctx);
+  const TimeNs now_gps = r.clock.to_gps(MonoNs{job.release_ns}).ns;
+  const int leap = r.leap;
+  r.lidar.take_until(
+      r.feed->datagrams(), now_gps,
+      [leap](const hal::replay::Datagram& d) { return capture_gps(d, leap); },
+      [&r](const hal::replay::Datagram& d) {
+        r.p->lidar_datagram(r.feed->payload(d), pipeline::RealtimeNs{d.capture_realtime_ns});
+      });
+}
+
+void ins_entry(void* ctx, const sched::JobContext& job) noexcept {
+  Run& r = *static_cast<Run*>(ctx);
+  const TimeNs now_gps = r.clock.to_gps(MonoNs{job.release_ns}).ns;
+  r.ins.take_until(
+      r.feed->ins_frames(), now_gps, [](const hal::replay::InsFrameRef& f) { return f.t_gps_ns; },
+      [&r](const hal::replay::InsFrameRef& f) { r.p->ins_bytes(r.feed->ins_bytes(f)); });
+}
+
+void map_entry(void* ctx, const sched::JobContext& job) noexcept {
+  Run& r = *static_cast<Run*>(ctx);
+  const GpsNs release_gps = r.clock.to_gps(MonoNs{job.release_ns});
+  const pipeline::MapJobResult res =
+      r.p->map_job(GpsNs{release_gps.ns - r.lag_ns}, MonoNs{job.release_ns});
+  if (res.scans == 0) {
+    return;
+  }
+  // Published when this job ends: modelled on the virtual clock, measured on threads.
+  const TimeNs published_gps =
+      r.virtual_clock
+          ? release_gps.ns + r.tasks[static_cast<std::size_t>(TaskId::kMap)].modelled_cost_ns
+          : r.clock.to_gps(MonoNs{sched::Executive::now_ns()}).ns;
+  if (r.latencies.size() < r.latencies.capacity()) {
+    r.latencies.push_back(published_gps - res.oldest_last_gps_ns);  // within capacity
+  } else {
+    ++r.latency_overflow;
+  }
+}
+
+void cost_entry(void* ctx, const sched::JobContext&) noexcept {
+  Run& r = *static_cast<Run*>(ctx);
+  if (r.shutdown.load(std::memory_order_acquire)) {
+    r.publisher.invalidate();
+    return;
+  }
+  if (r.p->snapshots().update()) {
+    r.publisher.publish(r.p->snapshots().front());
+  }
+}
+
+// Threaded only: a task whose next release lies more than a period plus its deadline in
+// the past is stuck in a job (an overrun seen while it happens, not when the job ends).
+void monitor_entry(void* ctx, const sched::JobContext& job) noexcept {
+  Run& r = *static_cast<Run*>(ctx);
+  if (r.exec == nullptr) {
+    return;
+  }
+  const auto& table = r.exec->table();
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    const sched::TaskInfo& t = table[i];
+    const bool stuck = job.release_ns - r.exec->next_release(i) > t.period_ns + t.deadline_ns;
+    if (stuck && !r.stuck_now[i]) {
+      r.stuck.store(r.stuck.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+    }
+    r.stuck_now[i] = stuck;
+  }
+}
+
+TimeNs modelled_cost(void* ctx, const sched::JobContext& job) noexcept {
+  const Run& r = *static_cast<const Run*>(ctx);
+  return r.tasks[job.task].modelled_cost_ns;
+}
+
+constexpr std::array<sched::TaskEntry, static_cast<std::size_t>(TaskId::kCount)> kEntries = {
+    monitor_entry, lidar_entry, ins_entry, map_entry, cost_entry};
+
+template <class Table>
+const char* add_tasks(Table& table, Run& run) {
+  for (std::size_t i = 0; i < run.tasks.size(); ++i) {
+    const TaskParams& t = run.tasks[i];
+    sched::TaskSpec s;
+    s.name = t.name;
+    s.period_ns = t.period_ns;
+    s.deadline_ns = t.deadline_ns;
+    s.budget_ns = t.budget_ns;
+    s.entry = kEntries[i];
+    s.context = &run;
+    s.cpu = t.cpu;
+    s.cost = run.virtual_clock ? modelled_cost : nullptr;
+    if (table.add(s) != sched::SchedError::kOk) {
+      return "a task's period, deadline or budget was refused (0 < budget <= deadline <= period)";
+    }
+  }
+  return nullptr;
+}
+
+// The global-map worker: SCHED_OTHER, named, pinned away from the real-time CPU when asked.
+struct Worker {
+  Run* run = nullptr;
+  std::atomic<bool> stop{false};
+  pthread_t thread{};
+  bool started = false;
+  int cpu = -1;
+  void* stack = nullptr;  // caller-provided, as the executive's (qemu-user needs it too)
+  static constexpr std::size_t kStackBytes = std::size_t{1} << 20U;
+  Worker() = default;
+  Worker(const Worker&) = delete;
+  Worker& operator=(const Worker&) = delete;
+  Worker(Worker&&) = delete;
+  Worker& operator=(Worker&&) = delete;
+  ~Worker() {
+    if (stack != nullptr) {
+      (void)munmap(stack, kStackBytes);
+    }
+  }
+};
+
+void* worker_main(void* arg) noexcept {
+  Worker& w = *static_cast<Worker*>(arg);
+  (void)pthread_setname_np(pthread_self(), "global_maps");
+  while (!w.stop.load(std::memory_order_acquire)) {
+    if (w.run->p->global_step(8192) == 0) {
+      const timespec pause{0, 2'000'000};
+      (void)nanosleep(&pause, nullptr);
+    }
+  }
+  return nullptr;
+}
+
+bool start_worker(Worker& w) {
+  w.stack = mmap(nullptr, Worker::kStackBytes, PROT_READ | PROT_WRITE,
+                 MAP_PRIVATE | MAP_ANONYMOUS | MAP_STACK, -1, 0);
+  if (w.stack == MAP_FAILED) {
+    w.stack = nullptr;
+    return false;
+  }
+  pthread_attr_t attr;
+  if (pthread_attr_init(&attr) != 0) {
+    return false;
+  }
+  (void)pthread_attr_setstack(&attr, w.stack, Worker::kStackBytes);
+  if (w.cpu >= 0) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(static_cast<unsigned>(w.cpu), &set);
+    (void)pthread_attr_setaffinity_np(&attr, sizeof set, &set);
+  }
+  // Worker threads must not take the signals the main thread's signalfd waits for: they
+  // inherit the caller's mask, which blocks them.
+  w.started = pthread_create(&w.thread, &attr, worker_main, &w) == 0;
+  (void)pthread_attr_destroy(&attr);
+  return w.started;
+}
+
+TimeNs percentile(std::vector<TimeNs>& v, double q) {
+  if (v.empty()) {
+    return 0;
+  }
+  const auto k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+template <class Exec>
+void collect(const Exec& exec, const sched::TaskTable& table, ReplayRunReport& rep) {
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    sched::TaskAuditCounts c;
+    exec.audit(i).snapshot(c);
+    TaskFigures f;
+    f.name = std::string(table[i].name_view());
+    f.jobs = c.jobs;
+    f.misses = c.deadline_misses;
+    f.overruns = c.budget_overruns;
+    f.skipped = c.skipped_releases;
+    f.wcet_ns = c.max_exec_ns;
+    f.p99_exec_ns = c.exec.quantile(0.99);
+    f.period_ns = table[i].period_ns;
+    f.priority = table[i].priority;
+    rep.tasks.push_back(f);
+  }
+}
+
+void progress_line(double data_s, double total_s, const Run& run) {
+  std::fprintf(stderr, "\rterrastatd: %6.1f / %.1f s of data, %llu scans, %llu snapshots", data_s,
+               total_s, static_cast<unsigned long long>(run.p->map().counters().scans_ingested),
+               static_cast<unsigned long long>(run.p->map().counters().publications));
+}
+
+}  // namespace
+
+void warm_up(const pipeline::PipelineConfig& config) {
+  // OpenBLAS: one thread (its own pool would compete with the real-time tasks), and its
+  // first call's mapping and locking of its buffers done now rather than on a job.
+  openblas_set_num_threads(1);
+  TerrainMap map(config.map.terrain, 0.0, 0.0);
+  for (int i = -10; i <= 10; ++i) {
+    for (int j = -10; j <= 10; ++j) {
+      (void)map.add_sample(0.1 * i, 0.1 * j, 0.01 * i, 1.0);
+    }
+  }
+  RolloverAnalyzer roll(RolloverConfig{}, map.resolution());
+  const PathPose pose{0.0, 0.0, 0.0};
+  RollResult out;
+  (void)roll.evaluate_path(map, std::span<const PathPose>(&pose, 1),
+                           std::span<RollResult>(&out, 1));
+  // One lidar packet through a decoder, one INS log through framer and decoder.
+  namespace hv = hal::velodyne;
+  if (const auto cal = hv::default_calibration(config.lidar.model)) {
+    hv::PacketEncoder enc;
+    hv::PacketDecoder dec;
+    hv::DecoderConfig dc;
+    dc.model = config.lidar.model;
+    if (enc.init(hv::Model::kVlp16, *cal, hv::ReturnMode::kStrongest, 10.0, 0.0, 0) &&
+        dec.init(dc, *cal)) {
+      const hv::DataPacket pkt = enc.next_packet([](std::uint8_t, double, double) {
+        return hv::SceneReturn{10.0, 50};
+      });
+      std::array<LidarPoint, hv::kMaxPointsPerPacket> pts{};
+      (void)dec.decode(pkt, 0, pts);
+    }
+  }
+  std::array<std::byte, hal::novatel::kInsPvaXFrameBytes> buf{};
+  hal::novatel::Header h;
+  h.week = 2400;
+  hal::novatel::InsPva v;
+  v.week = 2400;
+  const std::size_t n = hal::novatel::encode_inspvax(h, v, buf);
+  hal::novatel::Framer framer;
+  (void)framer.write(std::span<const std::byte>(buf.data(), n));
+  hal::novatel::Frame f;
+  hal::novatel::Message m;
+  while (framer.next(f)) {
+    (void)hal::novatel::decode(f, m);
+  }
+}
+
+ReplayRunReport run_replay(const ReplayRunOptions& o) {
+  ReplayRunReport rep;
+  // 1. Inputs, whole, into memory (the tasks never touch a file).
+  auto feed = std::make_unique<hal::replay::ReplayFeed>();
+  if (!feed->load(o.pcap_path, o.ins_path, o.max_replay_bytes, &rep.error)) {
+    return rep;
+  }
+  const auto cal = hal::velodyne::default_calibration(o.pipeline.lidar.model);
+  if (!cal) {
+    rep.error = "no built-in calibration for the configured lidar model";
+    return rep;
+  }
+  // 2. Every map, ring and buffer.
+  try {
+    rep.pipeline = std::make_unique<pipeline::Pipeline>(o.pipeline, *cal);
+  } catch (const std::invalid_argument& e) {
+    rep.error = e.what();
+    return rep;
+  }
+  auto run = std::make_unique<Run>();
+  run->p = rep.pipeline.get();
+  run->feed = feed.get();
+  run->leap = o.pipeline.lidar.leap_seconds;
+  run->lag_ns = o.watermark_lag_ns;
+  run->virtual_clock = o.virtual_clock;
+  run->tasks = o.tasks;
+  const TimeNs first_gps =
+      std::min(capture_gps(feed->datagrams().front(), run->leap), feed->first_ins_gps_ns());
+  TimeNs end_gps =
+      std::max(capture_gps(feed->datagrams().back(), run->leap), feed->last_ins_gps_ns()) +
+      200 * kNsPerMs;
+  if (o.stop_after_ns > 0) {
+    end_gps = std::min(end_gps, first_gps + o.stop_after_ns);
+  }
+  const TimeNs map_period = o.tasks[static_cast<std::size_t>(TaskId::kMap)].period_ns;
+  run->latencies.reserve(static_cast<std::size_t>((end_gps - first_gps) / map_period) + 16);
+  rep.data_seconds = to_seconds(end_gps - first_gps);
+  // 3. Warm-up.
+  warm_up(o.pipeline);
+  const TimeNs wall0 = sched::Executive::now_ns();
+  if (o.virtual_clock) {
+    sched::TaskTable table;
+    if (const char* why = add_tasks(table, *run)) {
+      rep.error = why;
+      return rep;
+    }
+    if (table.freeze(o.top_priority) != sched::SchedError::kOk) {
+      rep.error = "task table refused";
+      return rep;
+    }
+    // The simulated clock starts at 0 = the first datum, on a period boundary of every task.
+    run->clock = pipeline::MonoGpsMap(first_gps);
+    sched::VirtualExecutive vx(table, 0);
+    std::fprintf(stderr, "terrastatd: init complete (virtual clock)\n");
+    const std::uint64_t alloc0 = o.allocation_count != nullptr ? o.allocation_count() : 0;
+    TimeNs last_progress = wall0;
+    for (TimeNs t = 0; first_gps + t <= end_gps; t += 100 * kNsPerMs) {
+      vx.run_until(t);
+      while (run->p->global_step(pipeline::kCellRingCapacity) != 0) {
+      }
+      if (o.stop_request != nullptr && o.stop_request->load()) {
+        rep.stopped_by_signal = true;
+        break;
+      }
+      if (o.progress && sched::Executive::now_ns() - last_progress > kNsPerS) {
+        last_progress = sched::Executive::now_ns();
+        progress_line(to_seconds(t), rep.data_seconds, *run);
+      }
+    }
+    if (o.allocation_count != nullptr) {
+      rep.allocations_after_init = o.allocation_count() - alloc0;
+      rep.allocations_counted = true;
+    }
+    collect(vx, table, rep);
+  } else {
+    auto exec = std::make_unique<sched::Executive>();
+    if (const char* why = add_tasks(*exec, *run)) {
+      rep.error = why;
+      return rep;
+    }
+    sched::ExecutiveConfig ec;
+    ec.top_priority = o.top_priority;
+    ec.allow_non_rt = o.allow_non_rt;
+    ec.audit_log_path = o.audit_log_path.empty() ? nullptr : o.audit_log_path.c_str();
+    if (exec->init(ec) != sched::SchedError::kOk) {
+      rep.error =
+          "executive init failed (real-time privileges refused? --allow-non-rt runs without)";
+      return rep;
+    }
+    rep.realtime = exec->rt_status().fifo && exec->rt_status().memory_locked;
+    run->exec = exec.get();
+    Worker worker;
+    worker.run = run.get();
+    worker.cpu = o.global_worker_cpu;
+    if (!start_worker(worker)) {
+      rep.error = "cannot start the global-map worker";
+      return rep;
+    }
+    // Start on a boundary of the longest period, far enough ahead for the threads to park.
+    TimeNs longest = 0;
+    for (const auto& t : o.tasks) {
+      longest = std::max(longest, t.period_ns);
+    }
+    const TimeNs now = sched::Executive::now_ns() + 50 * kNsPerMs;
+    const TimeNs epoch = (now / longest + 1) * longest;
+    run->clock = pipeline::MonoGpsMap(first_gps - epoch);
+    std::fprintf(stderr, "terrastatd: init complete (threaded, %s)\n",
+                 rep.realtime ? "SCHED_FIFO, memory locked" : "NOT real-time");
+    const std::uint64_t alloc0 = o.allocation_count != nullptr ? o.allocation_count() : 0;
+    if (exec->start(epoch) != sched::SchedError::kOk) {
+      rep.error = "executive start failed";
+    }
+    TimeNs last_progress = sched::Executive::now_ns();
+    while (rep.error.empty()) {
+      const timespec pause{0, 50'000'000};
+      (void)nanosleep(&pause, nullptr);
+      const TimeNs now_gps = run->clock.to_gps(MonoNs{sched::Executive::now_ns()}).ns;
+      if (o.stop_request != nullptr && o.stop_request->load()) {
+        rep.stopped_by_signal = true;
+        break;
+      }
+      if (now_gps > end_gps) {
+        break;
+      }
+      if (o.progress && sched::Executive::now_ns() - last_progress > kNsPerS) {
+        last_progress = sched::Executive::now_ns();
+        progress_line(to_seconds(now_gps - first_gps), rep.data_seconds, *run);
+      }
+    }
+    // Output invalid first, then the tasks stop.
+    run->shutdown.store(true, std::memory_order_release);
+    const timespec grace{0, 120'000'000};  // one cost-task period and some
+    (void)nanosleep(&grace, nullptr);
+    if (o.allocation_count != nullptr) {
+      rep.allocations_after_init = o.allocation_count() - alloc0;
+      rep.allocations_counted = true;
+    }
+    exec->stop();
+    worker.stop.store(true, std::memory_order_release);
+    if (worker.started) {
+      (void)pthread_join(worker.thread, nullptr);
+    }
+    rep.stuck_reports = run->stuck.load();
+    collect(*exec, exec->table(), rep);
+  }
+  if (o.progress) {
+    std::fputc('\n', stderr);
+  }
+  rep.wall_seconds = to_seconds(sched::Executive::now_ns() - wall0);
+  // 4. The end: last hand-overs and the local maps into the global maps, single-threaded.
+  rep.pipeline->finish();
+  rep.published = run->publisher.counts();
+  rep.snapshot_hash = rep.pipeline->snapshot_hash();
+  rep.snapshots = rep.pipeline->map().counters().publications;
+  rep.latency_p50_ns = percentile(run->latencies, 0.50);
+  rep.latency_p99_ns = percentile(run->latencies, 0.99);
+  rep.latency_max_ns = percentile(run->latencies, 1.0);
+  return rep;
+}
+
+}  // namespace terrastat::firmware

@@ -1,0 +1,79 @@
+#pragma once
+// terrastatd on a replay: the pipeline's stages as executive tasks, fed from a capture and
+// an INS stream held in memory (hal/replay), on the threaded executive at 1× or on the
+// virtual clock (single thread, modelled job costs: deterministic, as fast as the CPU
+// allows). The global maps are owned by one non-real-time worker thread (threaded) or
+// drained between simulated slices (virtual). Start-up order: allocate everything, warm
+// up, init the executive, "init complete" (no allocation from here on the task paths),
+// start on a period boundary.
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "core/trav/rollover.hpp"
+#include "firmware/cost_publisher.hpp"
+#include "firmware/task_set.hpp"
+#include "pipeline/stages.hpp"
+
+namespace terrastat::firmware {
+
+struct ReplayRunOptions {
+  std::string pcap_path;
+  std::string ins_path;
+  bool virtual_clock = false;
+  bool allow_non_rt = false;  // threaded: run (loudly) without SCHED_FIFO / mlockall
+  int top_priority = 80;
+  std::string audit_log_path;  // empty: none
+  pipeline::PipelineConfig pipeline;
+  TaskSetParams tasks = task_params(config::kDefaultTaskSet);
+  TimeNs watermark_lag_ns = 2 * kNsPerMs;
+  std::size_t max_replay_bytes = std::size_t{1} << 31U;
+  TimeNs stop_after_ns = 0;  // data time after which to stop (0: the whole replay)
+  bool progress = false;     // a progress line on stderr every second of wall time
+  const std::atomic<bool>* stop_request = nullptr;         // set by the signal handler thread
+  std::uint64_t (*allocation_count)() noexcept = nullptr;  // counting allocator, if linked
+  int global_worker_cpu = -1;                              // -1: anywhere
+};
+
+struct TaskFigures {
+  std::string name;
+  std::uint64_t jobs = 0;
+  std::uint64_t misses = 0;
+  std::uint64_t overruns = 0;
+  std::uint64_t skipped = 0;
+  TimeNs wcet_ns = 0;
+  TimeNs p99_exec_ns = 0;
+  TimeNs period_ns = 0;
+  int priority = 0;
+};
+
+struct ReplayRunReport {
+  std::string error;  // empty on success
+  bool stopped_by_signal = false;
+  bool realtime = false;  // SCHED_FIFO and mlockall held
+  std::uint64_t allocations_after_init = 0;
+  bool allocations_counted = false;
+  double data_seconds = 0.0;
+  double wall_seconds = 0.0;
+  std::vector<TaskFigures> tasks;
+  PublisherCounts published;
+  std::uint64_t snapshot_hash = 0;
+  std::uint64_t snapshots = 0;
+  std::uint64_t stuck_reports = 0;
+  // Latency from a scan's last packet arriving to the snapshot that holds it (data clock),
+  // p50 / p99 / max over the scans.
+  TimeNs latency_p50_ns = 0;
+  TimeNs latency_p99_ns = 0;
+  TimeNs latency_max_ns = 0;
+  std::unique_ptr<pipeline::Pipeline> pipeline;  // finished: global maps filled
+};
+
+ReplayRunReport run_replay(const ReplayRunOptions& options);
+
+// Warm-up of every path that allocates or faults on first use: one rollover fit (OpenBLAS
+// and LAPACKE, forced single-threaded), one lidar packet through a decoder, one INS log
+// through framer and decoder. Start-up only.
+void warm_up(const pipeline::PipelineConfig& config);
+
+}  // namespace terrastat::firmware

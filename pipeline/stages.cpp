@@ -1,0 +1,124 @@
+#include "pipeline/stages.hpp"
+
+#include <stdexcept>
+
+namespace terrastat::pipeline {
+
+const char* check_config(const PipelineConfig& c) noexcept {
+  if (const char* why = check_config(c.lidar)) {
+    return why;
+  }
+  if (const char* why = check_config(c.map)) {
+    return why;
+  }
+  if (const char* why = check_config(c.global)) {
+    return why;
+  }
+  if (c.global.resolution_m != c.map.terrain.resolution_m) {
+    return "global_map.resolution_m must equal terrain_map.resolution_m";
+  }
+  if (c.lidar_timeout_ns <= 0) {
+    return "lidar.timeout_s must be > 0";
+  }
+  return nullptr;
+}
+
+namespace {
+const PipelineConfig& checked(const PipelineConfig& c) {
+  if (const char* why = check_config(c)) {
+    throw std::invalid_argument(why);
+  }
+  return c;
+}
+}  // namespace
+
+Pipeline::Pipeline(const PipelineConfig& config, const hal::velodyne::Calibration& calibration,
+                   double centre_x, double centre_y)
+    : config_(checked(config)),
+      snapshots_(std::make_unique<sched::TripleBuffer<CostSnapshot>>()),
+      ins_(config_.gate, poses_),
+      map_(config_.map, centre_x, centre_y),
+      global_(config_.global, config_.map.terrain.resolution_m * config_.map.terrain.block_cells),
+      cell_sink_(cells_),
+      trav_sink_(trav_) {
+  const char* why = nullptr;
+  if (!lidar_.init(config_.lidar, calibration, scans_, &why)) {
+    throw std::invalid_argument(why);
+  }
+}
+
+std::uint32_t Pipeline::health_flags(GpsNs watermark) const noexcept {
+  std::uint32_t f = 0;
+  const auto& h = map_.poses();
+  // Judged on data time, so a replay and a live run flag the same jobs.
+  if (h.size() == 0 || watermark.ns - h.newest().t_ns > config_.map.pose_wait_ns) {
+    f |= kSnapshotNoPose;
+  }
+  if (!any_scan_ || watermark.ns - last_scan_.ns > config_.lidar_timeout_ns) {
+    f |= kSnapshotNoLidar;
+  }
+  return f;
+}
+
+MapJobResult Pipeline::map_job(GpsNs watermark, MonoNs release) noexcept {
+  MapJobResult r;
+  Pose p;
+  // Bounded by the ring's capacity: the INS task cannot outrun one job by more.
+  for (std::size_t i = 0; i < kPoseRingCapacity && poses_.pop(p); ++i) {
+    map_.add_pose(p);
+  }
+  for (std::size_t i = 0; i < kScanRingCapacity; ++i) {
+    ScanSlot slot = 0;
+    if (pending_) {
+      slot = *pending_;
+    } else if (!scans_.pop(slot)) {
+      break;
+    }
+    const hal::velodyne::Scan& s = lidar_.scan(slot);
+    const ScanView view{s.points, GpsNs{s.t_first_ns}, GpsNs{s.t_last_ns}};
+    const ScanDecision d =
+        view.points.empty() ? ScanDecision::kNoPose : map_.decide(view, watermark);
+    if (d == ScanDecision::kWait) {
+      pending_ = slot;
+      break;
+    }
+    pending_.reset();
+    if (d == ScanDecision::kIngest) {
+      map_.ingest(view, &cell_sink_, &trav_sink_);
+      last_scan_ = view.last;
+      any_scan_ = true;
+      if (r.scans == 0) {
+        r.oldest_last_gps_ns = view.last.ns;
+      }
+      ++r.scans;
+    } else if (!view.points.empty()) {
+      map_.count_no_pose(view);
+      ++r.no_pose;
+    }
+    lidar_.release(slot);
+  }
+  CostSnapshot& out = snapshots_->back();
+  map_.publish(watermark, release, health_flags(watermark), out);
+  hash_ = pipeline::snapshot_hash(out, hash_);
+  last_ = out;
+  r.flags = out.flags;
+  snapshots_->publish();
+  return r;
+}
+
+void Pipeline::finish() noexcept {
+  lidar_.flush();
+  ins_.finish();
+  // Everything that arrived is ready now: a watermark past the last return.
+  GpsNs end{0};
+  if (map_.poses().size() > 0) {
+    end = GpsNs{map_.poses().newest().t_ns};
+  }
+  (void)map_job(end, MonoNs{0});
+  global_.drain_all(cells_, trav_);
+  // The local maps' cells straight into the global maps: every producer has stopped, so
+  // this thread is the only one left touching either side.
+  map_.handover_all(global_.terrain(), global_.trav());
+}
+
+}  // namespace terrastat::pipeline

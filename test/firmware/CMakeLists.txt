@@ -1,0 +1,21 @@
+terrastat_add_test(firmware_tests
+                   SOURCES firmware_replay_test.cpp shutdown_test.cpp wire_fixture.cpp
+                   LIBS terrastat_firmware terrastat_sim LABELS firmware TIMEOUT 300)
+target_compile_definitions(firmware_tests PRIVATE
+  TERRASTAT_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/terrastat.toml"
+  TERRASTATD_PATH="$<TARGET_FILE:terrastatd>")
+add_dependencies(firmware_tests terrastatd)
+# The reference hash holds where FMA contraction is on (optimised builds at x86-64-v3 or on
+# aarch64): GCC does not contract at -O0, so a Debug/ASan build checks run-to-run equality
+# only.
+if(CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo|MinSizeRel)$" AND
+   (TERRASTAT_CPU_LEVEL STREQUAL "x86-64-v3" OR CMAKE_SYSTEM_PROCESSOR MATCHES "aarch64|arm64"))
+  target_compile_definitions(firmware_tests PRIVATE TERRASTAT_FP_REFERENCE=1)
+endif()
+
+terrastat_add_test(firmware_rt_tests
+                   SOURCES threaded_replay_test.cpp wire_fixture.cpp
+                   LIBS terrastat_firmware terrastat_sim LABELS "firmware;rt" TIMEOUT 300)
+target_compile_definitions(firmware_rt_tests PRIVATE
+  TERRASTAT_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/terrastat.toml")
+set_tests_properties(firmware_rt_tests PROPERTIES RUN_SERIAL TRUE)

@@ -1,0 +1,114 @@
+// terrastatd's replay against its references: itself (twice, and a checked-in hash), the
+// offline `terrastat replay` path (cell for cell), a mutated input (negative control), and
+// the threaded executive at 1× (no misses, no allocations, the same maps).
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <cstring>
+#include <span>
+
+#include "config/config.hpp"
+#include "firmware/replay_run.hpp"
+#include "firmware/task_set.hpp"
+#include "test/firmware/wire_fixture.hpp"
+#include "test/support/alloc_counter.hpp"
+#include "tools/sim/replay.hpp"
+
+namespace {
+
+using terrastat::firmware::ReplayRunOptions;
+using terrastat::firmware::ReplayRunReport;
+
+// The published snapshots of the fixture drive on the virtual clock, hashed
+// (pipeline/cost_snapshot.hpp). Holds for optimised builds with FMA contraction
+// (x86-64-v3 and aarch64, -ffp-contract=fast: toolchains/cmake/TerrastatCpuLevel.cmake);
+// a change to the pipeline's arithmetic, the simulator or the task set changes it — and
+// must, so update it deliberately, saying why, in the same commit.
+constexpr std::uint64_t kReferenceHash = 0x0b59afa042ecfd77ULL;
+
+terrastat::config::Config default_config() {
+  auto loaded = terrastat::config::load_file(TERRASTAT_DEFAULT_CONFIG);
+  REQUIRE(loaded.error.empty());
+  return loaded.config;
+}
+
+ReplayRunOptions options(const std::string& pcap, bool virtual_clock) {
+  const auto cfg = default_config();
+  ReplayRunOptions o;
+  o.pcap_path = pcap;
+  o.ins_path = terrastat::test::wire_drive().ins;
+  o.virtual_clock = virtual_clock;
+  o.allow_non_rt = true;  // said loudly on stderr by the executive, and checked below
+  o.pipeline = cfg.firmware.pipeline;
+  o.tasks = terrastat::firmware::task_params(cfg.firmware.tasks);
+  o.allocation_count = terrastat::test::allocation_count;
+  return o;
+}
+
+template <class Cell>
+bool same_cells(std::span<const Cell> a, std::span<const Cell> b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size_bytes()) == 0;
+}
+
+std::size_t known(std::span<const terrastat::CellStats> cells) {
+  std::size_t n = 0;
+  for (const auto& c : cells) {
+    n += c.empty() ? 0U : 1U;
+  }
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("virtual-clock replay: same snapshots every run, equal to the reference", "[firmware]") {
+  const auto& d = terrastat::test::wire_drive();
+  const ReplayRunReport a = terrastat::firmware::run_replay(options(d.pcap, true));
+  const ReplayRunReport b = terrastat::firmware::run_replay(options(d.pcap, true));
+  REQUIRE(a.error.empty());
+  REQUIRE(b.error.empty());
+  // Not vacuous: the run mapped the drive and published valid snapshots.
+  REQUIRE(a.pipeline->map().counters().scans_ingested > 100);
+  REQUIRE(a.published.valid > 5);
+  REQUIRE(a.snapshots > 100);
+  CHECK(a.snapshot_hash == b.snapshot_hash);
+  CHECK(a.snapshots == b.snapshots);
+  std::printf("firmware_replay: snapshot hash %016llx over %llu snapshots\n",
+              static_cast<unsigned long long>(a.snapshot_hash),
+              static_cast<unsigned long long>(a.snapshots));
+#if defined(TERRASTAT_FP_REFERENCE)
+  CHECK(a.snapshot_hash == kReferenceHash);
+#endif
+  // Nothing allocated between "init complete" and the end of the tasks.
+  REQUIRE(a.allocations_counted);
+  CHECK(a.allocations_after_init == 0);
+}
+
+TEST_CASE("virtual-clock replay: one return moved by 1 cm changes the hash", "[firmware]") {
+  const auto& d = terrastat::test::wire_drive();
+  const std::string moved = terrastat::test::moved_return_copy(d);
+  const ReplayRunReport a = terrastat::firmware::run_replay(options(d.pcap, true));
+  const ReplayRunReport b = terrastat::firmware::run_replay(options(moved, true));
+  REQUIRE(a.error.empty());
+  REQUIRE(b.error.empty());
+  CHECK(a.snapshot_hash != b.snapshot_hash);
+}
+
+TEST_CASE("terrastatd's replay equals `terrastat replay` cell for cell", "[firmware]") {
+  const auto& d = terrastat::test::wire_drive();
+  const ReplayRunReport fw = terrastat::firmware::run_replay(options(d.pcap, true));
+  REQUIRE(fw.error.empty());
+  const auto cfg = default_config();
+  terrastat::sim::WireReplayOptions o;
+  o.pipeline = cfg.firmware.pipeline;
+  o.rollover = cfg.rollover;
+  o.tick_ns = static_cast<terrastat::TimeNs>(cfg.firmware.tasks[3].period_s * 1e9);
+  o.watermark_lag_ns = static_cast<terrastat::TimeNs>(cfg.firmware.executive.watermark_lag_s * 1e9);
+  std::string err;
+  const auto off = terrastat::sim::replay_wire(d.pcap, d.ins, o, &err);
+  REQUIRE(err.empty());
+  const auto& g = fw.pipeline->global();
+  REQUIRE(known(g.terrain().cells()) > 5000);  // equality of two empty maps proves nothing
+  CHECK(same_cells(g.terrain().cells(), off.global->cells()));
+  CHECK(same_cells(g.trav().cells(), off.global_trav->cells()));
+  CHECK(fw.pipeline->map().counters().ingest.accepted == off.counts.accepted);
+}

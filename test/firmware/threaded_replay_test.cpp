@@ -1,0 +1,82 @@
+// terrastatd's replay on the threaded executive at 1x: SCHED_FIFO, no deadline misses, no
+// budget overruns, no allocation after init complete, and the virtual clock's maps cell for
+// cell. Its own executable (label rt, run serially): real-time timing is the one thing
+// here that another test running beside it can disturb.
+#include <catch2/catch.hpp>
+
+#include <cstring>
+#include <span>
+
+#include "config/config.hpp"
+#include "firmware/replay_run.hpp"
+#include "firmware/task_set.hpp"
+#include "test/firmware/wire_fixture.hpp"
+#include "test/support/alloc_counter.hpp"
+
+namespace {
+
+using terrastat::firmware::ReplayRunOptions;
+using terrastat::firmware::ReplayRunReport;
+
+ReplayRunOptions options(bool virtual_clock) {
+  auto loaded = terrastat::config::load_file(TERRASTAT_DEFAULT_CONFIG);
+  REQUIRE(loaded.error.empty());
+  ReplayRunOptions o;
+  o.pcap_path = terrastat::test::wire_drive().pcap;
+  o.ins_path = terrastat::test::wire_drive().ins;
+  o.virtual_clock = virtual_clock;
+  o.allow_non_rt = true;  // said loudly on stderr by the executive, and warned below
+  o.pipeline = loaded.config.firmware.pipeline;
+  o.tasks = terrastat::firmware::task_params(loaded.config.firmware.tasks);
+  o.allocation_count = terrastat::test::allocation_count;
+  return o;
+}
+
+template <class Cell>
+bool same_cells(std::span<const Cell> a, std::span<const Cell> b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size_bytes()) == 0;
+}
+
+}  // namespace
+
+TEST_CASE("threaded 1x replay: no misses, no allocations, the virtual clock's maps",
+          "[firmware][threaded]") {
+  // Budget overruns are the firmware's own execution time and must never happen. A deadline
+  // miss with every job inside its budget is a late wake-up: this shared, non-PREEMPT_RT
+  // build VM shows release latencies of milliseconds under load (docs/sched.md), so one
+  // second run is allowed to show the firmware meets every deadline when the platform does;
+  // a cost problem fails both runs.
+  ReplayRunReport rt;
+  std::uint64_t misses = 0;
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    rt = terrastat::firmware::run_replay(options(false));
+    REQUIRE(rt.error.empty());
+    if (!rt.realtime) {
+      WARN("SCHED_FIFO or mlockall refused: this run was NOT real-time");
+    }
+    misses = 0;
+    for (const auto& t : rt.tasks) {
+      CHECK(t.jobs > 0);
+      CHECK(t.overruns == 0);
+      misses += t.misses;
+      if (t.misses > 0) {
+        WARN(t.name << ": " << t.misses << " deadline misses (WCET " << t.wcet_ns
+                    << " ns, budget held) in run " << attempt + 1);
+      }
+    }
+    if (misses == 0) {
+      break;
+    }
+  }
+  CHECK(misses == 0);
+  REQUIRE(rt.allocations_counted);
+  CHECK(rt.allocations_after_init == 0);
+  // Event time: the same scans with the same poses, so the same maps as the virtual clock.
+  const ReplayRunReport vc = terrastat::firmware::run_replay(options(true));
+  REQUIRE(vc.error.empty());
+  CHECK(rt.pipeline->map().counters().scans_ingested ==
+        vc.pipeline->map().counters().scans_ingested);
+  CHECK(
+      same_cells(rt.pipeline->global().terrain().cells(), vc.pipeline->global().terrain().cells()));
+  CHECK(same_cells(rt.pipeline->global().trav().cells(), vc.pipeline->global().trav().cells()));
+}

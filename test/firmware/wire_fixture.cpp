@@ -1,0 +1,72 @@
+#include "test/firmware/wire_fixture.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
+#include <stdexcept>
+#include <vector>
+
+#include "tools/sim/wire_writer.hpp"
+
+namespace terrastat::test {
+
+const WireDrive& wire_drive() {
+  static const WireDrive d = [] {
+    char tmpl[] = "/tmp/terrastat-fw-XXXXXX";
+    const char* dir = mkdtemp(tmpl);
+    if (dir == nullptr) {
+      throw std::runtime_error("mkdtemp failed");
+    }
+    WireDrive w{dir, std::string(dir) + "/drive.pcap", std::string(dir) + "/drive.bin"};
+    sim::WireConfig c;
+    c.drive.length_m = 3.0;
+    const auto r = sim::write_wire_drive(sim::Scene::demo(), c, w.pcap, w.ins);
+    if (!r.error.empty()) {
+      throw std::runtime_error(r.error);
+    }
+    return w;
+  }();
+  return d;
+}
+
+std::string moved_return_copy(const WireDrive& d) {
+  std::ifstream in(d.pcap, std::ios::binary);
+  std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // pcap header 24 B; each record: 16 B header + 42 B Ethernet/IPv4/UDP + payload. Data
+  // packets are 1206 B: take the 300th data packet, block 6, channel 0 (laser 0, -15°: a
+  // ground return 7 m ahead), and add 5 distance units of 2 mm.
+  std::size_t off = 24;
+  int data_seen = 0;
+  while (off + 16 <= bytes.size()) {
+    const auto u = [&](std::size_t k) { return static_cast<unsigned char>(bytes[off + k]); };
+    const std::size_t len =
+        u(8) | (u(9) << 8U) | (u(10) << 16U) | (static_cast<std::size_t>(u(11)) << 24U);
+    const std::size_t payload = off + 16 + 42;
+    if (len == 42 + 1206 && ++data_seen == 300) {
+      const std::size_t ret = payload + 6 * 100 + 4;  // block 6, first return
+      auto lo = static_cast<unsigned char>(bytes[ret]);
+      auto hi = static_cast<unsigned char>(bytes[ret + 1]);
+      unsigned raw = lo | (hi << 8U);
+      if (raw == 0) {
+        throw std::runtime_error("the chosen return is empty");
+      }
+      raw += 5;
+      bytes[ret] = static_cast<char>(raw & 0xFFU);
+      bytes[ret + 1] = static_cast<char>(raw >> 8U);
+      const std::string out = d.dir + "/moved.pcap";
+      std::ofstream o(out, std::ios::binary);
+      o.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+      if (!o) {
+        throw std::runtime_error("writing " + out + " failed");
+      }
+      return out;
+    }
+    off += 16 + len;
+  }
+  throw std::runtime_error("capture shorter than 300 data packets");
+}
+
+}  // namespace terrastat::test
