@@ -50,3 +50,6 @@ function(terrastat_target target)
     target_include_directories(${target} PUBLIC ${root})
   endif()
 endfunction()
+
+# Link flags every first-party binary gets (-z now, -z relro).
+include(TerrastatLinking)
