@@ -181,7 +181,7 @@ std::string describe(const FirmwareConfig& c) {
   const auto& e = c.executive;
   o << "executive.top_priority = " << e.top_priority << " (SCHED_FIFO)\n"
     << "executive.allow_non_rt = " << (e.allow_non_rt ? "true" : "false") << "\n"
-    << "executive.audit_log = \"" << e.audit_log << "\"\n"
+    << "executive.audit_log = " << (e.audit_log ? "true" : "false") << "\n"
     << "executive.global_worker_cpu = " << e.global_worker_cpu << "\n"
     << "executive.watermark_lag_s = " << e.watermark_lag_s << " s\n";
   for (const TaskConfig& t : c.tasks) {

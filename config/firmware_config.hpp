@@ -35,11 +35,11 @@ inline constexpr TaskSetConfig kDefaultTaskSet = {{
 }};
 
 struct ExecutiveConfig {
-  std::int32_t top_priority = 80;                  // SCHED_FIFO priority of the highest task
-  bool allow_non_rt = false;                       // run (loudly) without SCHED_FIFO / mlockall
-  std::string audit_log = "terrastatd-audit.log";  // per boot; relative to the output folder
-  std::int32_t global_worker_cpu = -1;             // non-real-time global-map worker; -1: any
-  double watermark_lag_s = 0.002;  // map job watermark = release − lag (data time)
+  std::int32_t top_priority = 80;  // SCHED_FIFO priority of the highest task
+  bool allow_non_rt = false;       // run (loudly) without SCHED_FIFO / mlockall
+  bool audit_log = true;  // threaded runs: one timing audit log per boot in the output folder
+  std::int32_t global_worker_cpu = -1;  // non-real-time global-map worker; -1: any
+  double watermark_lag_s = 0.002;       // map job watermark = release − lag (data time)
 };
 
 struct LiveInputConfig {

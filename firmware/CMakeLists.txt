@@ -15,5 +15,3 @@ terrastat_layer_root(test/support test_support_root)
 target_include_directories(terrastatd PRIVATE ${test_support_root})
 target_compile_definitions(terrastatd PRIVATE TERRASTAT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(terrastatd PRIVATE terrastat_firmware)
-# Every symbol bound at start-up: no lazy binding (and its first-call stall) on a task path.
-target_link_options(terrastatd PRIVATE -Wl,-z,now)

@@ -201,12 +201,8 @@ int main(int argc, char** argv) {
   o.progress = cli.progress;
   o.stop_request = &signals.stop_requested();
   o.allocation_count = count_allocations;
-  if (!cli.virtual_clock && !cfg.firmware.executive.audit_log.empty()) {
-    // One log per boot: the previous run's is kept beside it, never truncated.
-    o.audit_log_path = cli.out + "/" + cfg.firmware.executive.audit_log;
-    if (std::filesystem::exists(o.audit_log_path, ec)) {
-      std::filesystem::rename(o.audit_log_path, o.audit_log_path + ".previous", ec);
-    }
+  if (!cli.virtual_clock && cfg.firmware.executive.audit_log) {
+    o.audit_log_dir = cli.out;  // per boot: audit-NNNNNN.tslog, never truncating the last
   }
   firmware::ReplayRunReport rep = firmware::run_replay(o);
   if (!rep.error.empty()) {
@@ -224,6 +220,6 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::printf("terrastatd: wrote %s/terrain.tstat, %s/traversability.tstat%s%s\n", cli.out.c_str(),
-              cli.out.c_str(), o.audit_log_path.empty() ? "" : ", ", o.audit_log_path.c_str());
+              cli.out.c_str(), rep.audit_log_file.empty() ? "" : ", ", rep.audit_log_file.c_str());
   return 0;
 }

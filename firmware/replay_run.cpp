@@ -1,8 +1,5 @@
 #include "firmware/replay_run.hpp"
 
-#include <pthread.h>
-#include <sched.h>
-#include <sys/mman.h>
 #include <time.h>
 
 #include <algorithm>
@@ -15,9 +12,12 @@
 #include "hal/replay/replay_feed.hpp"
 #include "hal/velodyne/calibration.hpp"
 #include "hal/velodyne/encoder.hpp"
+#include "sched/cpu_placement.hpp"
 #include "sched/executive.hpp"
 #include "sched/task_table.hpp"
+#include "sched/task_watch.hpp"
 #include "sched/virtual_executive.hpp"
+#include "sched/worker_thread.hpp"
 
 extern "C" void openblas_set_num_threads(int num_threads);
 
@@ -43,8 +43,7 @@ struct Run {
   std::uint64_t latency_overflow = 0;
   std::atomic<bool> shutdown{false};  // main → cost task
   const sched::Executive* exec = nullptr;
-  std::atomic<std::uint64_t> stuck{0};                                     // monitor
-  std::array<bool, static_cast<std::size_t>(TaskId::kCount)> stuck_now{};  // monitor
+  sched::TaskWatch watch;  // monitor
 };
 
 TimeNs capture_gps(const hal::replay::Datagram& d, int leap) noexcept {
@@ -102,21 +101,12 @@ void cost_entry(void* ctx, const sched::JobContext&) noexcept {
   }
 }
 
-// Threaded only: a task whose next release lies more than a period plus its deadline in
-// the past is stuck in a job (an overrun seen while it happens, not when the job ends).
-void monitor_entry(void* ctx, const sched::JobContext& job) noexcept {
+// Threaded only: sched's TaskWatch sees a task that is late (running past its deadline, or
+// unable to start) within one monitor period, while it happens.
+void monitor_entry(void* ctx, const sched::JobContext&) noexcept {
   Run& r = *static_cast<Run*>(ctx);
-  if (r.exec == nullptr) {
-    return;
-  }
-  const auto& table = r.exec->table();
-  for (std::size_t i = 0; i < table.size(); ++i) {
-    const sched::TaskInfo& t = table[i];
-    const bool stuck = job.release_ns - r.exec->next_release(i) > t.period_ns + t.deadline_ns;
-    if (stuck && !r.stuck_now[i]) {
-      r.stuck.store(r.stuck.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
-    }
-    r.stuck_now[i] = stuck;
+  if (r.exec != nullptr) {
+    (void)r.watch.check(*r.exec, sched::Executive::now_ns());
   }
 }
 
@@ -141,6 +131,8 @@ const char* add_tasks(Table& table, Run& run) {
     s.context = &run;
     s.cpu = t.cpu;
     s.cost = run.virtual_clock ? modelled_cost : nullptr;
+    s.task_class = i == static_cast<std::size_t>(TaskId::kMonitor) ? sched::TaskClass::kMonitor
+                                                                   : sched::TaskClass::kData;
     if (table.add(s) != sched::SchedError::kOk) {
       return "a task's period, deadline or budget was refused (0 < budget <= deadline <= period)";
     }
@@ -148,62 +140,16 @@ const char* add_tasks(Table& table, Run& run) {
   return nullptr;
 }
 
-// The global-map worker: SCHED_OTHER, named, pinned away from the real-time CPU when asked.
-struct Worker {
-  Run* run = nullptr;
-  std::atomic<bool> stop{false};
-  pthread_t thread{};
-  bool started = false;
-  int cpu = -1;
-  void* stack = nullptr;  // caller-provided, as the executive's (qemu-user needs it too)
-  static constexpr std::size_t kStackBytes = std::size_t{1} << 20U;
-  Worker() = default;
-  Worker(const Worker&) = delete;
-  Worker& operator=(const Worker&) = delete;
-  Worker(Worker&&) = delete;
-  Worker& operator=(Worker&&) = delete;
-  ~Worker() {
-    if (stack != nullptr) {
-      (void)munmap(stack, kStackBytes);
+// The global-map worker (sched::WorkerThread: SCHED_OTHER, named, signals blocked,
+// pinned away from the real-time CPU when asked): drains the hand-over rings, then sleeps
+// until the next 2 ms or a stop.
+void worker_entry(void* ctx, sched::WorkerThread& self) noexcept {
+  Run& r = *static_cast<Run*>(ctx);
+  while (!self.stop_requested()) {
+    if (r.p->global_step(8192) == 0) {
+      (void)self.wait_until(sched::Executive::now_ns() + 2 * kNsPerMs);
     }
   }
-};
-
-void* worker_main(void* arg) noexcept {
-  Worker& w = *static_cast<Worker*>(arg);
-  (void)pthread_setname_np(pthread_self(), "global_maps");
-  while (!w.stop.load(std::memory_order_acquire)) {
-    if (w.run->p->global_step(8192) == 0) {
-      const timespec pause{0, 2'000'000};
-      (void)nanosleep(&pause, nullptr);
-    }
-  }
-  return nullptr;
-}
-
-bool start_worker(Worker& w) {
-  w.stack = mmap(nullptr, Worker::kStackBytes, PROT_READ | PROT_WRITE,
-                 MAP_PRIVATE | MAP_ANONYMOUS | MAP_STACK, -1, 0);
-  if (w.stack == MAP_FAILED) {
-    w.stack = nullptr;
-    return false;
-  }
-  pthread_attr_t attr;
-  if (pthread_attr_init(&attr) != 0) {
-    return false;
-  }
-  (void)pthread_attr_setstack(&attr, w.stack, Worker::kStackBytes);
-  if (w.cpu >= 0) {
-    cpu_set_t set;
-    CPU_ZERO(&set);
-    CPU_SET(static_cast<unsigned>(w.cpu), &set);
-    (void)pthread_attr_setaffinity_np(&attr, sizeof set, &set);
-  }
-  // Worker threads must not take the signals the main thread's signalfd waits for: they
-  // inherit the caller's mask, which blocks them.
-  w.started = pthread_create(&w.thread, &attr, worker_main, &w) == 0;
-  (void)pthread_attr_destroy(&attr);
-  return w.started;
 }
 
 TimeNs percentile(std::vector<TimeNs>& v, double q) {
@@ -371,7 +317,8 @@ ReplayRunReport run_replay(const ReplayRunOptions& o) {
     sched::ExecutiveConfig ec;
     ec.top_priority = o.top_priority;
     ec.allow_non_rt = o.allow_non_rt;
-    ec.audit_log_path = o.audit_log_path.empty() ? nullptr : o.audit_log_path.c_str();
+    // One log per boot in the output folder (audit-NNNNNN.tslog, the previous ones kept).
+    ec.audit_log_dir = o.audit_log_dir.empty() ? nullptr : o.audit_log_dir.c_str();
     if (exec->init(ec) != sched::SchedError::kOk) {
       rep.error =
           "executive init failed (real-time privileges refused? --allow-non-rt runs without)";
@@ -379,10 +326,13 @@ ReplayRunReport run_replay(const ReplayRunOptions& o) {
     }
     rep.realtime = exec->rt_status().fifo && exec->rt_status().memory_locked;
     run->exec = exec.get();
-    Worker worker;
-    worker.run = run.get();
-    worker.cpu = o.global_worker_cpu;
-    if (!start_worker(worker)) {
+    sched::WorkerThread worker;
+    sched::WorkerConfig wc;
+    wc.name = "global_maps";
+    // Away from the real-time tasks' CPUs where the machine has one to spare.
+    wc.cpu = o.global_worker_cpu >= 0 ? o.global_worker_cpu
+                                      : sched::pick_non_rt_cpu(exec->table().tasks());
+    if (worker.start(wc, worker_entry, run.get()) != sched::SchedError::kOk) {
       rep.error = "cannot start the global-map worker";
       return rep;
     }
@@ -426,11 +376,14 @@ ReplayRunReport run_replay(const ReplayRunOptions& o) {
       rep.allocations_counted = true;
     }
     exec->stop();
-    worker.stop.store(true, std::memory_order_release);
-    if (worker.started) {
-      (void)pthread_join(worker.thread, nullptr);
+    if (!worker.stop()) {
+      rep.error = "the global-map worker did not stop";
     }
-    rep.stuck_reports = run->stuck.load();
+    for (std::size_t i = 0; i < exec->table().size(); ++i) {
+      rep.stuck_reports += run->watch.late_episodes(i);
+    }
+    rep.abandoned_tasks = exec->abandoned_count();
+    rep.audit_log_file = exec->audit_log_file();
     collect(*exec, exec->table(), rep);
   }
   if (o.progress) {

@@ -24,7 +24,7 @@ struct ReplayRunOptions {
   bool virtual_clock = false;
   bool allow_non_rt = false;  // threaded: run (loudly) without SCHED_FIFO / mlockall
   int top_priority = 80;
-  std::string audit_log_path;  // empty: none
+  std::string audit_log_dir;  // threaded: one audit log per boot in it; empty: none
   pipeline::PipelineConfig pipeline;
   TaskSetParams tasks = task_params(config::kDefaultTaskSet);
   TimeNs watermark_lag_ns = 2 * kNsPerMs;
@@ -60,7 +60,9 @@ struct ReplayRunReport {
   PublisherCounts published;
   std::uint64_t snapshot_hash = 0;
   std::uint64_t snapshots = 0;
-  std::uint64_t stuck_reports = 0;
+  std::uint64_t stuck_reports = 0;    // late episodes the monitor saw (TaskWatch)
+  std::uint32_t abandoned_tasks = 0;  // threads stop() had to leave behind
+  std::string audit_log_file;
   // Latency from a scan's last packet arriving to the snapshot that holds it (data clock),
   // p50 / p99 / max over the scans.
   TimeNs latency_p50_ns = 0;

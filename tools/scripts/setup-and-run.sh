@@ -32,7 +32,8 @@ echo "setup-and-run: terrastatd replays it at 1x on the executive"
 "$cli" render "$out/traversability.tstat" --out "$out/trav-global"
 # The audit's exit status is its verdict; the report is written either way.
 audit_status=0
-"$cli" audit "$out/terrastatd-audit.log" > "$out/audit-report.txt" || audit_status=$?
+audit_log=$(ls -t "$out"/audit-*.tslog | head -1)
+"$cli" audit "$audit_log" > "$out/audit-report.txt" || audit_status=$?
 [ "$audit_status" -le 1 ] || { echo "setup-and-run: audit failed to read the log" >&2; exit 1; }
 
 echo
@@ -40,4 +41,4 @@ echo "setup-and-run: in $out:"
 echo "  summary.txt            what ran, rates, misses, health"
 echo "  terrain.tstat, traversability.tstat   the global maps (atomic, checksummed)"
 echo "  terrain-elevation.png, terrain-sigma.png, trav-global-cost.png   their images"
-echo "  terrastatd-audit.log, audit-report.txt   the timing audit (verdict: $([ "$audit_status" -eq 0 ] && echo schedulable || echo 'see report'))"
+echo "  $(basename "$audit_log"), audit-report.txt   the timing audit (verdict: $([ "$audit_status" -eq 0 ] && echo schedulable || echo 'see report'))"
