@@ -1,5 +1,7 @@
 #include "firmware/outputs.hpp"
 
+#include <sys/resource.h>
+
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -161,7 +163,7 @@ std::string write_summary(const ReplayRunReport& r, const ReplayRunOptions& o,
                 static_cast<double>(r.latency_p99_ns) * 1e-6,
                 static_cast<double>(r.latency_max_ns) * 1e-6);
   s << line;
-  const std::uint32_t f = p.last_snapshot().flags;
+  const std::uint32_t f = p.last_flags();
   s << "\nhealth at the end\n";
   s << "  ins:    " << ((f & pipeline::kSnapshotNoPose) != 0U ? "stale (no pose)" : "ok")
     << ", last INS status " << p.ins().last_status() << "\n";
@@ -174,6 +176,11 @@ std::string write_summary(const ReplayRunReport& r, const ReplayRunOptions& o,
   std::snprintf(line, sizeof line, "  tasks:  %llu deadline misses, %llu stuck-task reports\n",
                 static_cast<unsigned long long>(misses),
                 static_cast<unsigned long long>(r.stuck_reports));
+  s << line;
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  std::snprintf(line, sizeof line, "  memory: %.1f MiB peak resident\n",
+                static_cast<double>(u.ru_maxrss) / 1024.0);
   s << line;
   if (r.allocations_counted) {
     s << "  alloc:  " << r.allocations_after_init << " heap allocations after init complete\n";

@@ -1,5 +1,6 @@
 #include "pipeline/cost_snapshot.hpp"
 
+#include <cmath>
 #include <cstring>
 
 namespace terrastat::pipeline {
@@ -8,12 +9,11 @@ std::uint8_t quantise_cost(const TravCell& c) noexcept {
   if (!c.known()) {
     return kCostUnknown;
   }
-  // Float arithmetic with an explicit round-half-up: no libm call, so no result that
-  // depends on the target's libm (erf/erfc/hypot differ between x86-64 and aarch64).
+  // lround is exact by definition (nearest, halves away from zero), so unlike erf/erfc/hypot
+  // it gives the same integer on every target's libm.
   float p = c.p_obstacle;
   p = p < 0.0F ? 0.0F : (p > 1.0F ? 1.0F : p);
-  return static_cast<std::uint8_t>(
-      static_cast<std::uint32_t>(p * static_cast<float>(kCostScale) + 0.5F));
+  return static_cast<std::uint8_t>(std::lround(p * static_cast<float>(kCostScale)));
 }
 
 void fill_cells(const TravLayer& layer, CostSnapshot& out) noexcept {
@@ -66,21 +66,21 @@ std::uint64_t snapshot_hash(const CostSnapshot& s, std::uint64_t seed) noexcept 
   h = fnv_value(h, s.ny);
   h = fnv_value(h, s.flags);
   h = fnv_value(h, s.known_cells);
+  // Words, not bytes: one multiply per 8 bytes (112 kB per snapshot at 150 x 150).
+  const auto words = [&h](const void* data, std::size_t n) {
+    const auto* bytes = static_cast<const unsigned char*>(data);
+    std::size_t i = 0;
+    for (; i + 8 <= n; i += 8) {
+      std::uint64_t w = 0;
+      std::memcpy(&w, bytes + i, sizeof w);
+      h = (h ^ w) * 1099511628211ULL;
+    }
+    h = fnv(h, bytes + i, n - i);
+  };
   const auto cells = s.cells();
-  h = fnv(h, cells.data(), cells.size());
-  // Words, not bytes: 90 kB per snapshot at one multiply per 8 bytes.
+  words(cells.data(), cells.size());
   const auto p = s.probabilities();
-  std::size_t i = 0;
-  for (; i + 2 <= p.size(); i += 2) {
-    std::uint64_t word = 0;
-    std::memcpy(&word, &p[i], sizeof word);
-    h = (h ^ word) * 1099511628211ULL;
-  }
-  if (i < p.size()) {
-    std::uint32_t last = 0;
-    std::memcpy(&last, &p[i], sizeof last);
-    h = (h ^ last) * 1099511628211ULL;
-  }
+  words(p.data(), p.size_bytes());
   return h;
 }
 

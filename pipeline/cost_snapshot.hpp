@@ -56,8 +56,8 @@ struct CostSnapshot {
 };
 static_assert(std::is_trivially_copyable_v<CostSnapshot>);
 
-// Quantises one cell: P(O) in [0, 1] → 0..250 (round half up, from a float: identical on
-// every target), unknown → kCostUnknown.
+// Quantises one cell: P(O) in [0, 1] → 0..250 (nearest, from a float: identical on every
+// target), unknown → kCostUnknown.
 std::uint8_t quantise_cost(const TravCell& c) noexcept;
 
 // Fills the snapshot's geometry and cells from a layer (nx, ny ≤ kSnapshotMaxSide, checked
@@ -65,7 +65,8 @@ std::uint8_t quantise_cost(const TravCell& c) noexcept;
 void fill_cells(const TravLayer& layer, CostSnapshot& out) noexcept;
 
 // FNV-1a 64 over the fields that describe the published output (sequence, watermark,
-// geometry, flags, costs; the probabilities a 64-bit word at a time), chained from `seed`. Release
+// geometry, flags, costs, probabilities; the arrays a 64-bit word at a time), chained
+// from `seed`. Release
 // times are left out: they belong to the clock the run happened on, not to the output.
 std::uint64_t snapshot_hash(const CostSnapshot& s, std::uint64_t seed) noexcept;
 inline constexpr std::uint64_t kHashSeed = 14695981039346656037ULL;

@@ -100,7 +100,7 @@ MapJobResult Pipeline::map_job(GpsNs watermark, MonoNs release) noexcept {
   CostSnapshot& out = snapshots_->back();
   map_.publish(watermark, release, health_flags(watermark), out);
   hash_ = pipeline::snapshot_hash(out, hash_);
-  last_ = out;
+  last_flags_ = out.flags;
   r.flags = out.flags;
   snapshots_->publish();
   return r;

@@ -93,7 +93,8 @@ class Pipeline {
   [[nodiscard]] const PipelineConfig& config() const noexcept { return config_; }
   // Chained hash of every snapshot the map task published (pipeline/cost_snapshot.hpp).
   [[nodiscard]] std::uint64_t snapshot_hash() const noexcept { return hash_; }
-  [[nodiscard]] const CostSnapshot& last_snapshot() const noexcept { return last_; }
+  // Flags of the newest publication (health at the end of a run).
+  [[nodiscard]] std::uint32_t last_flags() const noexcept { return last_flags_; }
 
  private:
   [[nodiscard]] std::uint32_t health_flags(GpsNs watermark) const noexcept;
@@ -115,7 +116,7 @@ class Pipeline {
   GpsNs last_scan_;                  // last return of the newest scan ingested
   bool any_scan_ = false;
   std::uint64_t hash_ = kHashSeed;
-  CostSnapshot last_;  // a copy of the newest publication (tests, summary)
+  std::uint32_t last_flags_ = 0;
 };
 
 }  // namespace terrastat::pipeline

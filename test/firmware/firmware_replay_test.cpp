@@ -24,7 +24,7 @@ using terrastat::firmware::ReplayRunReport;
 // (x86-64-v3 and aarch64, -ffp-contract=fast: toolchains/cmake/TerrastatCpuLevel.cmake);
 // a change to the pipeline's arithmetic, the simulator or the task set changes it — and
 // must, so update it deliberately, saying why, in the same commit.
-constexpr std::uint64_t kReferenceHash = 0x0b59afa042ecfd77ULL;
+constexpr std::uint64_t kReferenceHash = 0x1221af6708180758ULL;
 
 terrastat::config::Config default_config() {
   auto loaded = terrastat::config::load_file(TERRASTAT_DEFAULT_CONFIG);

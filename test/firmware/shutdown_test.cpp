@@ -40,18 +40,36 @@ TEST_CASE("terrastatd: SIGTERM mid-run exits 0 within 1 s with a loadable checkp
   const auto& d = terrastat::test::wire_drive();
   const std::string out = d.dir + "/sigterm";
   const std::string cfg = small_config(d.dir);
+  int err_pipe[2];
+  REQUIRE(pipe(err_pipe) == 0);
   const pid_t pid = fork();
   REQUIRE(pid >= 0);
   if (pid == 0) {
     const int null = open("/dev/null", O_WRONLY);
     dup2(null, STDOUT_FILENO);
+    dup2(err_pipe[1], STDERR_FILENO);
+    close(err_pipe[0]);
     execl(TERRASTATD_PATH, "terrastatd", "--replay", d.pcap.c_str(), "--ins", d.ins.c_str(),
           "--config", cfg.c_str(), "--out", out.c_str(), "--allow-non-rt", "--no-progress",
           static_cast<char*>(nullptr));
     _exit(127);
   }
-  // The drive lasts 2.5 s of data; stop it a second in, well inside the replay.
-  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  close(err_pipe[1]);
+  // Start-up (loading, allocating, locking memory, warm-up) takes a while on a loaded
+  // machine: wait for "init complete", then stop it 0.8 s into the 2.5 s of data.
+  std::string said;
+  const auto started = std::chrono::steady_clock::now();
+  while (said.find("init complete") == std::string::npos &&
+         std::chrono::steady_clock::now() - started < std::chrono::seconds(30)) {
+    char buf[256];
+    const ssize_t n = read(err_pipe[0], buf, sizeof buf);
+    if (n <= 0) {
+      break;
+    }
+    said.append(buf, static_cast<std::size_t>(n));
+  }
+  REQUIRE(said.find("init complete") != std::string::npos);
+  std::this_thread::sleep_for(std::chrono::milliseconds(800));
   int status = 0;
   REQUIRE(waitpid(pid, &status, WNOHANG) == 0);  // still running
   const auto t0 = std::chrono::steady_clock::now();
@@ -67,6 +85,7 @@ TEST_CASE("terrastatd: SIGTERM mid-run exits 0 within 1 s with a loadable checkp
     kill(pid, SIGKILL);
     waitpid(pid, &status, 0);
   }
+  close(err_pipe[0]);
   REQUIRE(done == pid);
   REQUIRE(WIFEXITED(status));
   CHECK(WEXITSTATUS(status) == 0);

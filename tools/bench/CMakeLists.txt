@@ -8,4 +8,10 @@ if(TERRASTAT_BUILD_BENCH)
     terrastat_target(${name})
     target_link_libraries(${name} PRIVATE terrastat_tools_libs)
   endforeach()
+  # bench_firmware measures terrastatd's own code: the one tools -> firmware edge.
+  if(TARGET bench_firmware)
+    target_link_libraries(bench_firmware PRIVATE terrastat_firmware)
+    target_compile_definitions(bench_firmware PRIVATE
+      TERRASTAT_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/terrastat.toml")
+  endif()
 endif()
