@@ -176,8 +176,9 @@ const char* check_config(const FirmwareConfig& c) noexcept {
   return pipeline::check_config(c.pipeline);
 }
 
-std::string describe(const FirmwareConfig& c) {
-  std::ostringstream o;
+namespace {
+
+void describe_tasks(const FirmwareConfig& c, std::ostringstream& o) {
   const auto& e = c.executive;
   o << "executive.top_priority = " << e.top_priority << " (SCHED_FIFO)\n"
     << "executive.allow_non_rt = " << (e.allow_non_rt ? "true" : "false") << "\n"
@@ -193,6 +194,9 @@ std::string describe(const FirmwareConfig& c) {
       << "tasks." << t.name << ".cpu = " << t.cpu << "\n"
       << "tasks." << t.name << ".modelled_cost_s = " << t.modelled_cost_s << " s\n";
   }
+}
+
+void describe_inputs(const FirmwareConfig& c, std::ostringstream& o) {
   const auto& p = c.pipeline;
   o << "lidar.model = \"" << hal::velodyne::model_info(p.lidar.model).name << "\"\n"
     << "lidar.sectors_per_revolution = " << p.lidar.sectors_per_revolution << "\n"
@@ -222,6 +226,10 @@ std::string describe(const FirmwareConfig& c) {
     << "map.pose_wait_s = " << s_of(p.map.pose_wait_ns) << " s\n"
     << "clock.leap_seconds = " << p.lidar.leap_seconds << " s\n"
     << "replay.max_bytes = " << c.replay_max_bytes << " B\n";
+}
+
+void describe_maps(const FirmwareConfig& c, std::ostringstream& o) {
+  const auto& p = c.pipeline;
   const auto& t = p.map.terrain;
   o << "terrain_map.cells_x = " << t.cells_x << " cells\n"
     << "terrain_map.cells_y = " << t.cells_y << " cells\n"
@@ -237,6 +245,15 @@ std::string describe(const FirmwareConfig& c) {
     << "traversability.dz_max_m = " << p.map.trav.dz_max_m << " m\n"
     << "traversability.confidence = " << p.map.trav.confidence << "\n"
     << "traversability.p_max = " << p.map.trav.p_max << "\n";
+}
+
+}  // namespace
+
+std::string describe(const FirmwareConfig& c) {
+  std::ostringstream o;
+  describe_tasks(c, o);
+  describe_inputs(c, o);
+  describe_maps(c, o);
   return o.str();
 }
 

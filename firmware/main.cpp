@@ -124,6 +124,70 @@ void single_threaded_blas(char** argv) {
   }
 }
 
+// The replay's options from the configuration and the command line.
+terrastat::firmware::ReplayRunOptions replay_options(const Cli& cli,
+                                                     const terrastat::config::Config& cfg,
+                                                     const terrastat::firmware::SignalWatch& sig) {
+  using terrastat::TimeNs;
+  const auto& fw = cfg.firmware;
+  terrastat::firmware::ReplayRunOptions o;
+  o.pcap_path = cli.pcap;
+  o.ins_path = cli.ins;
+  o.virtual_clock = cli.virtual_clock;
+  o.allow_non_rt = cli.allow_non_rt || fw.executive.allow_non_rt;
+  o.top_priority = fw.executive.top_priority;
+  o.pipeline = fw.pipeline;
+  o.tasks = terrastat::firmware::task_params(fw.tasks);
+  o.watermark_lag_ns = static_cast<TimeNs>(fw.executive.watermark_lag_s * 1e9);
+  o.max_replay_bytes = static_cast<std::size_t>(fw.replay_max_bytes);
+  o.global_worker_cpu = fw.executive.global_worker_cpu;
+  o.stop_after_ns = static_cast<TimeNs>(cli.stop_after_s * 1e9);
+  o.progress = cli.progress;
+  o.stop_request = &sig.stop_requested();
+  o.allocation_count = count_allocations;
+  if (!cli.virtual_clock && fw.executive.audit_log) {
+    o.audit_log_dir = cli.out;  // per boot: audit-NNNNNN.tslog, never truncating the last
+  }
+  return o;
+}
+
+// The replay itself, its final checkpoint and summary. Exit status.
+int run(const Cli& cli, const terrastat::config::Config& cfg,
+        terrastat::firmware::SignalWatch& signals) {
+  namespace firmware = terrastat::firmware;
+  std::string err;
+  if (!signals.start(&err)) {
+    std::fprintf(stderr, "terrastatd: %s\n", err.c_str());
+    return 1;
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(cli.out, ec);
+  if (ec) {
+    std::fprintf(stderr, "terrastatd: cannot create %s: %s\n", cli.out.c_str(),
+                 ec.message().c_str());
+    return 1;
+  }
+  const firmware::ReplayRunOptions o = replay_options(cli, cfg, signals);
+  firmware::ReplayRunReport rep = firmware::run_replay(o);
+  if (!rep.error.empty()) {
+    std::fprintf(stderr, "terrastatd: %s\n", rep.error.c_str());
+    return 1;
+  }
+  // Final checkpoint: the global maps, then the summary.
+  err = firmware::save_maps(*rep.pipeline, cli.out);
+  if (err.empty()) {
+    err = firmware::write_summary(rep, o,
+                                  cli.summary.empty() ? cli.out + "/summary.txt" : cli.summary);
+  }
+  if (!err.empty()) {
+    std::fprintf(stderr, "terrastatd: %s\n", err.c_str());
+    return 1;
+  }
+  std::printf("terrastatd: wrote %s/terrain.tstat, %s/traversability.tstat%s%s\n", cli.out.c_str(),
+              cli.out.c_str(), rep.audit_log_file.empty() ? "" : ", ", rep.audit_log_file.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -140,12 +204,8 @@ int main(int argc, char** argv) {
   if (!parse(argc, argv, cli)) {
     return 2;
   }
-  if (cli.help) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
-  if (cli.version) {
-    std::printf("terrastatd %s\n", TERRASTAT_VERSION);
+  if (cli.help || cli.version) {
+    std::printf(cli.help ? "%s" : "terrastatd %s\n", cli.help ? kUsage : TERRASTAT_VERSION);
     return 0;
   }
   // 2. The whole configuration, validated.
@@ -175,51 +235,5 @@ int main(int argc, char** argv) {
                  "build; use --replay PCAP --ins FILE\n");
     return 2;
   }
-  if (!signals.start(&err)) {
-    std::fprintf(stderr, "terrastatd: %s\n", err.c_str());
-    return 1;
-  }
-  std::error_code ec;
-  std::filesystem::create_directories(cli.out, ec);
-  if (ec) {
-    std::fprintf(stderr, "terrastatd: cannot create %s: %s\n", cli.out.c_str(),
-                 ec.message().c_str());
-    return 1;
-  }
-  firmware::ReplayRunOptions o;
-  o.pcap_path = cli.pcap;
-  o.ins_path = cli.ins;
-  o.virtual_clock = cli.virtual_clock;
-  o.allow_non_rt = cli.allow_non_rt || cfg.firmware.executive.allow_non_rt;
-  o.top_priority = cfg.firmware.executive.top_priority;
-  o.pipeline = cfg.firmware.pipeline;
-  o.tasks = firmware::task_params(cfg.firmware.tasks);
-  o.watermark_lag_ns = static_cast<TimeNs>(cfg.firmware.executive.watermark_lag_s * 1e9);
-  o.max_replay_bytes = static_cast<std::size_t>(cfg.firmware.replay_max_bytes);
-  o.global_worker_cpu = cfg.firmware.executive.global_worker_cpu;
-  o.stop_after_ns = static_cast<TimeNs>(cli.stop_after_s * 1e9);
-  o.progress = cli.progress;
-  o.stop_request = &signals.stop_requested();
-  o.allocation_count = count_allocations;
-  if (!cli.virtual_clock && cfg.firmware.executive.audit_log) {
-    o.audit_log_dir = cli.out;  // per boot: audit-NNNNNN.tslog, never truncating the last
-  }
-  firmware::ReplayRunReport rep = firmware::run_replay(o);
-  if (!rep.error.empty()) {
-    std::fprintf(stderr, "terrastatd: %s\n", rep.error.c_str());
-    return 1;
-  }
-  // Final checkpoint: the global maps, then the summary.
-  err = firmware::save_maps(*rep.pipeline, cli.out);
-  if (err.empty()) {
-    err = firmware::write_summary(rep, o,
-                                  cli.summary.empty() ? cli.out + "/summary.txt" : cli.summary);
-  }
-  if (!err.empty()) {
-    std::fprintf(stderr, "terrastatd: %s\n", err.c_str());
-    return 1;
-  }
-  std::printf("terrastatd: wrote %s/terrain.tstat, %s/traversability.tstat%s%s\n", cli.out.c_str(),
-              cli.out.c_str(), rep.audit_log_file.empty() ? "" : ", ", rep.audit_log_file.c_str());
-  return 0;
+  return run(cli, cfg, signals);
 }

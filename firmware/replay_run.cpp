@@ -43,7 +43,10 @@ struct Run {
   std::uint64_t latency_overflow = 0;
   std::atomic<bool> shutdown{false};  // main → cost task
   const sched::Executive* exec = nullptr;
-  sched::TaskWatch watch;  // monitor
+  sched::TaskWatch watch;             // monitor
+  TimeNs map_late_detection_ns = -1;  // monitor; read after the executive stopped
+  std::uint64_t stall_job = 0;        // fault injection: this map job runs stall_ns long
+  TimeNs stall_ns = 0;
 };
 
 TimeNs capture_gps(const hal::replay::Datagram& d, int leap) noexcept {
@@ -72,6 +75,12 @@ void ins_entry(void* ctx, const sched::JobContext& job) noexcept {
 
 void map_entry(void* ctx, const sched::JobContext& job) noexcept {
   Run& r = *static_cast<Run*>(ctx);
+  if (r.stall_ns > 0 && job.job == r.stall_job) {
+    // Fault injection (tests): a job that runs long without blocking, as a stuck one does.
+    const TimeNs until = sched::Executive::now_ns() + r.stall_ns;
+    while (sched::Executive::now_ns() < until) {
+    }
+  }
   const GpsNs release_gps = r.clock.to_gps(MonoNs{job.release_ns});
   const pipeline::MapJobResult res =
       r.p->map_job(GpsNs{release_gps.ns - r.lag_ns}, MonoNs{job.release_ns});
@@ -107,6 +116,12 @@ void monitor_entry(void* ctx, const sched::JobContext&) noexcept {
   Run& r = *static_cast<Run*>(ctx);
   if (r.exec != nullptr) {
     (void)r.watch.check(*r.exec, sched::Executive::now_ns());
+    // The first map late episode: how long after its deadline the monitor saw it.
+    const auto map = static_cast<std::size_t>(TaskId::kMap);
+    if (r.map_late_detection_ns < 0 && r.watch.late(map)) {
+      r.map_late_detection_ns = r.watch.detected_ns(map) -
+                                (r.watch.late_release_ns(map) + r.exec->table()[map].deadline_ns);
+    }
   }
 }
 
@@ -260,6 +275,8 @@ ReplayRunReport run_replay(const ReplayRunOptions& o) {
   run->lag_ns = o.watermark_lag_ns;
   run->virtual_clock = o.virtual_clock;
   run->tasks = o.tasks;
+  run->stall_job = o.stall_map_job;
+  run->stall_ns = o.stall_map_ns;
   const TimeNs first_gps =
       std::min(capture_gps(feed->datagrams().front(), run->leap), feed->first_ins_gps_ns());
   TimeNs end_gps =
@@ -375,7 +392,9 @@ ReplayRunReport run_replay(const ReplayRunOptions& o) {
       rep.allocations_after_init = o.allocation_count() - alloc0;
       rep.allocations_counted = true;
     }
+    const TimeNs stop0 = sched::Executive::now_ns();
     exec->stop();
+    rep.stop_ns = sched::Executive::now_ns() - stop0;
     if (!worker.stop()) {
       rep.error = "the global-map worker did not stop";
     }
@@ -383,6 +402,7 @@ ReplayRunReport run_replay(const ReplayRunOptions& o) {
       rep.stuck_reports += run->watch.late_episodes(i);
     }
     rep.abandoned_tasks = exec->abandoned_count();
+    rep.map_late_detection_ns = run->map_late_detection_ns;
     rep.audit_log_file = exec->audit_log_file();
     collect(*exec, exec->table(), rep);
   }

@@ -34,6 +34,9 @@ struct ReplayRunOptions {
   const std::atomic<bool>* stop_request = nullptr;         // set by the signal handler thread
   std::uint64_t (*allocation_count)() noexcept = nullptr;  // counting allocator, if linked
   int global_worker_cpu = -1;                              // -1: anywhere
+  // Fault injection (tests): map job number stall_map_job busy-runs stall_map_ns first.
+  std::uint64_t stall_map_job = 0;
+  TimeNs stall_map_ns = 0;
 };
 
 struct TaskFigures {
@@ -62,6 +65,8 @@ struct ReplayRunReport {
   std::uint64_t snapshots = 0;
   std::uint64_t stuck_reports = 0;    // late episodes the monitor saw (TaskWatch)
   std::uint32_t abandoned_tasks = 0;  // threads stop() had to leave behind
+  TimeNs map_late_detection_ns = -1;  // last map late episode: detection after its deadline
+  TimeNs stop_ns = 0;                 // how long Executive::stop() took
   std::string audit_log_file;
   // Latency from a scan's last packet arriving to the snapshot that holds it (data clock),
   // p50 / p99 / max over the scans.

@@ -45,6 +45,15 @@ bool read_file(const std::string& path, std::size_t max_bytes, std::vector<std::
 
 bool ReplayFeed::load(const std::string& pcap_path, const std::string& ins_path,
                       std::size_t max_bytes, std::string* error) {
+  if (!load_capture(pcap_path, max_bytes, error) || !load_ins(ins_path, max_bytes, error)) {
+    return false;
+  }
+  counters_.bytes = payload_.size() + ins_bytes_.size();
+  return true;
+}
+
+bool ReplayFeed::load_capture(const std::string& pcap_path, std::size_t max_bytes,
+                              std::string* error) {
   velodyne::PcapReader reader;
   if (!reader.open(pcap_path, error)) {
     return false;
@@ -74,6 +83,10 @@ bool ReplayFeed::load(const std::string& pcap_path, const std::string& ins_path,
     return false;
   }
   counters_.datagrams = datagrams_.size();
+  return true;
+}
+
+bool ReplayFeed::load_ins(const std::string& ins_path, std::size_t max_bytes, std::string* error) {
   if (!read_file(ins_path, max_bytes, ins_bytes_, error)) {
     return false;
   }
@@ -124,7 +137,6 @@ bool ReplayFeed::load(const std::string& pcap_path, const std::string& ins_path,
     *error = ins_path + ": no timed NovAtel logs";
     return false;
   }
-  counters_.bytes = payload_.size() + ins_bytes_.size();
   return true;
 }
 

@@ -59,6 +59,9 @@ class ReplayFeed {
   }
 
  private:
+  bool load_capture(const std::string& pcap_path, std::size_t max_bytes, std::string* error);
+  bool load_ins(const std::string& ins_path, std::size_t max_bytes, std::string* error);
+
   std::vector<Datagram> datagrams_;
   std::vector<std::uint8_t> payload_;
   std::vector<InsFrameRef> ins_;

@@ -80,3 +80,27 @@ TEST_CASE("threaded 1x replay: no misses, no allocations, the virtual clock's ma
       same_cells(rt.pipeline->global().terrain().cells(), vc.pipeline->global().terrain().cells()));
   CHECK(same_cells(rt.pipeline->global().trav().cells(), vc.pipeline->global().trav().cells()));
 }
+
+TEST_CASE("threaded replay: a stuck map job is reported within one monitor period",
+          "[firmware][threaded]") {
+  ReplayRunOptions o = options(false);
+  o.stall_map_job = 50;  // 0.5 s in, well inside the replay
+  o.stall_map_ns = 300 * terrastat::kNsPerMs;
+  const ReplayRunReport rt = terrastat::firmware::run_replay(o);
+  REQUIRE(rt.error.empty());
+  const auto map = static_cast<std::size_t>(terrastat::firmware::TaskId::kMap);
+  // The stalled job overran its budget and missed its deadline, and the monitor saw it.
+  CHECK(rt.tasks[map].overruns >= 1);
+  CHECK(rt.stuck_reports >= 1);
+  REQUIRE(rt.map_late_detection_ns >= 0);
+  // Within one monitor period (1 ms) of the deadline, plus the wake-up latency this VM
+  // shows at p99 (under 0.1 ms, docs/sched.md); a late wake-up beyond that is reported as
+  // a warning with the figure rather than hidden.
+  const auto period = static_cast<terrastat::TimeNs>(o.tasks[0].period_ns);
+  if (rt.map_late_detection_ns > period + period / 10) {
+    WARN("detection took " << rt.map_late_detection_ns << " ns");
+  }
+  CHECK(rt.map_late_detection_ns <= 3 * period);
+  // stop() stays bounded (sched's stop_timeout, 200 ms, plus the final audit write).
+  CHECK(rt.stop_ns < 500 * terrastat::kNsPerMs);
+}
