@@ -5,5 +5,6 @@ if(TERRASTAT_CONFIG_SOURCES)
   add_library(terrastat_config STATIC ${TERRASTAT_CONFIG_SOURCES})
   terrastat_target(terrastat_config)
   # Above the pipeline: it fills the parameter structs of every layer.
-  target_link_libraries(terrastat_config PUBLIC terrastat_core terrastat_pipeline PRIVATE PkgConfig::TOMLPP)
+  target_link_libraries(terrastat_config PUBLIC terrastat_core terrastat_pipeline terrastat_cancost
+                        PRIVATE PkgConfig::TOMLPP)
 endif()

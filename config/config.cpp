@@ -177,7 +177,7 @@ const char* check_all(const Config& c) {
 LoadResult from_table(const toml::table& root) {
   LoadResult out;
   const std::set<std::string_view> sections = {
-      "terrain_map", "weights", "global_map", "traversability", "rollover",
+      "terrain_map", "weights", "global_map", "traversability", "rollover", "can_output",
       // the firmware's (firmware_config.hpp)
       "executive", "tasks", "lidar", "ins", "map", "clock", "replay"};
   for (const auto& [k, v] : root) {
@@ -193,6 +193,7 @@ LoadResult from_table(const toml::table& root) {
   read_rollover(root, out.config.rollover, out.error);
   read_firmware(root, out.config.firmware, out.error);
   complete_firmware(out.config);
+  read_can_output(root, out.config.can_output, out.error);
   if (out.error.empty()) {
     if (const char* why = check_all(out.config)) {
       out.error = why;

@@ -6,6 +6,7 @@
 
 #include "config/firmware_config.hpp"
 
+#include "config/can_config.hpp"
 #include "core/terrain/global_terrain_map.hpp"
 #include "core/terrain/terrain_map.hpp"
 #include "core/trav/rollover.hpp"
@@ -19,6 +20,7 @@ struct Config {
   TravConfig trav;
   RolloverConfig rollover;
   FirmwareConfig firmware = default_firmware_config();  // firmware_config.hpp
+  CanOutputSection can_output;                          // [can_output], config/can_config.hpp
 };
 
 struct LoadResult {

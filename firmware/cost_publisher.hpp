@@ -1,7 +1,8 @@
 #pragma once
-// The seam between the cost task and the vehicle bus: the cost task hands each new
-// snapshot to a CostPublisher. The CAN cost-cell encoder and transmitter (issue 11) plug in
-// here; until then the firmware counts what it would have sent (CountingPublisher).
+// The seam between the cost task and the vehicle bus: the cost task hands the newest
+// snapshot to its CostPublishers every job. The CAN cost-cell output (can_publisher.hpp:
+// core/cancost's encoder and hal/can's transmitter) is one; CountingPublisher counts what
+// went out, valid, invalid and stale.
 // Called on the cost task: must not allocate or block.
 #include <cstdint>
 
@@ -17,8 +18,12 @@ class CostPublisher {
   CostPublisher(CostPublisher&&) = delete;
   CostPublisher& operator=(CostPublisher&&) = delete;
   virtual ~CostPublisher() = default;
-  // A snapshot newer than the last one given. Not valid() ones must go out as "invalid".
-  virtual void publish(const pipeline::CostSnapshot& snapshot) noexcept = 0;
+  // Once per cost-task job with the newest snapshot (null before the first; the same one
+  // again when none arrived since), the executive's cumulative misses and overruns, and
+  // the job's wall-clock time (log stamps). Snapshots that are not valid() must go out as
+  // "invalid"; a publisher paces its own output over the jobs.
+  virtual void job(const pipeline::CostSnapshot* latest, std::uint32_t deadline_misses,
+                   std::uint32_t overruns, TimeNs now_realtime_ns) noexcept = 0;
   // Output invalid from now on (shutdown, stuck task): the bus must not keep old costs.
   virtual void invalidate() noexcept = 0;
 };
@@ -33,7 +38,15 @@ struct PublisherCounts {
 
 class CountingPublisher final : public CostPublisher {
  public:
-  void publish(const pipeline::CostSnapshot& s) noexcept override {
+  void job(const pipeline::CostSnapshot* s, std::uint32_t, std::uint32_t,
+           TimeNs) noexcept override {
+    if (s == nullptr || s->sequence == last_) {
+      return;
+    }
+    last_ = s->sequence;
+    publish(*s);
+  }
+  void publish(const pipeline::CostSnapshot& s) noexcept {
     ++counts_.published;
     counts_.valid += s.valid() ? 1U : 0U;
     counts_.invalid += s.valid() ? 0U : 1U;
@@ -44,6 +57,7 @@ class CountingPublisher final : public CostPublisher {
 
  private:
   PublisherCounts counts_;
+  std::uint64_t last_ = 0;
 };
 
 }  // namespace terrastat::firmware

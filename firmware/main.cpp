@@ -145,6 +145,11 @@ terrastat::firmware::ReplayRunOptions replay_options(const Cli& cli,
   o.progress = cli.progress;
   o.stop_request = &sig.stop_requested();
   o.allocation_count = count_allocations;
+  if (cfg.can_output.protocol.enabled) {
+    // The cost cells as the vehicle bus would carry them, logged in candump format.
+    o.can = cfg.can_output.protocol;
+    o.can_log_path = cli.out + "/cost.candump";
+  }
   if (!cli.virtual_clock && fw.executive.audit_log) {
     o.audit_log_dir = cli.out;  // per boot: audit-NNNNNN.tslog, never truncating the last
   }

@@ -163,6 +163,12 @@ std::string write_summary(const ReplayRunReport& r, const ReplayRunOptions& o,
                 static_cast<double>(r.latency_p99_ns) * 1e-6,
                 static_cast<double>(r.latency_max_ns) * 1e-6);
   s << line;
+  if (!o.can_log_path.empty()) {
+    std::snprintf(line, sizeof line, "  can:    %llu cost-cell frames -> %s (%llu lines lost)\n",
+                  static_cast<unsigned long long>(r.can_frames), o.can_log_path.c_str(),
+                  static_cast<unsigned long long>(r.can_lines_lost));
+    s << line;
+  }
   const std::uint32_t f = p.last_flags();
   s << "\nhealth at the end\n";
   s << "  ins:    " << ((f & pipeline::kSnapshotNoPose) != 0U ? "stale (no pose)" : "ok")

@@ -1,5 +1,8 @@
 #include "firmware/replay_run.hpp"
 
+#include "firmware/can_publisher.hpp"
+#include "hal/storage/atomic_file.hpp"
+
 #include <time.h>
 
 #include <algorithm>
@@ -36,9 +39,13 @@ struct Run {
   TimeNs lag_ns = 0;
   bool virtual_clock = false;
   TaskSetParams tasks{};
-  hal::replay::Cursor lidar;      // lidar task
-  hal::replay::Cursor ins;        // ins task
-  CountingPublisher publisher;    // cost task
+  hal::replay::Cursor lidar;        // lidar task
+  hal::replay::Cursor ins;          // ins task
+  CountingPublisher publisher;      // cost task
+  bool have_snapshot = false;       // cost task
+  CanCostPublisher* can = nullptr;  // cost task (its line ring: the worker)
+  ByteSink* can_log = nullptr;      // worker (virtual clock: the main loop)
+  std::uint64_t can_log_failures = 0;
   std::vector<TimeNs> latencies;  // map task (capacity reserved at start-up)
   std::uint64_t latency_overflow = 0;
   std::atomic<bool> shutdown{false};  // main → cost task
@@ -99,15 +106,51 @@ void map_entry(void* ctx, const sched::JobContext& job) noexcept {
   }
 }
 
-void cost_entry(void* ctx, const sched::JobContext&) noexcept {
+void cost_entry(void* ctx, const sched::JobContext& job) noexcept {
   Run& r = *static_cast<Run*>(ctx);
   if (r.shutdown.load(std::memory_order_acquire)) {
     r.publisher.invalidate();
-    return;
+    if (r.can != nullptr) {
+      r.can->invalidate();
+    }
   }
   if (r.p->snapshots().update()) {
-    r.publisher.publish(r.p->snapshots().front());
+    r.have_snapshot = true;
   }
+  const pipeline::CostSnapshot* latest = r.have_snapshot ? &r.p->snapshots().front() : nullptr;
+  std::uint64_t misses = 0;
+  std::uint64_t overruns = 0;
+  if (r.exec != nullptr) {
+    for (const auto& a : r.exec->audits()) {
+      misses += a.deadline_misses();
+      overruns += a.budget_overruns();
+    }
+  }
+  // Stamped on the data's clock, so a virtual-clock run writes the same log every time.
+  const TimeNs now_rt =
+      pipeline::realtime_from_gps(r.clock.to_gps(MonoNs{job.release_ns}), r.leap).ns;
+  r.publisher.job(latest, static_cast<std::uint32_t>(misses), static_cast<std::uint32_t>(overruns),
+                  now_rt);
+  if (r.can != nullptr) {
+    r.can->job(latest, static_cast<std::uint32_t>(misses), static_cast<std::uint32_t>(overruns),
+               now_rt);
+  }
+}
+
+// Non-real-time side of the CAN log: the cost task's lines into the file.
+std::size_t drain_can(Run& r) noexcept {
+  if (r.can == nullptr || r.can_log == nullptr) {
+    return 0;
+  }
+  std::size_t n = 0;
+  CandumpLine line;
+  while (r.can->lines().pop(line)) {  // bounded by the ring's capacity per producer burst
+    if (!r.can_log->write(std::as_bytes(std::span<const char>(line.text.data(), line.size)))) {
+      ++r.can_log_failures;
+    }
+    ++n;
+  }
+  return n;
 }
 
 // Threaded only: sched's TaskWatch sees a task that is late (running past its deadline, or
@@ -161,7 +204,7 @@ const char* add_tasks(Table& table, Run& run) {
 void worker_entry(void* ctx, sched::WorkerThread& self) noexcept {
   Run& r = *static_cast<Run*>(ctx);
   while (!self.stop_requested()) {
-    if (r.p->global_step(8192) == 0) {
+    if (r.p->global_step(8192) + drain_can(r) == 0) {
       (void)self.wait_until(sched::Executive::now_ns() + 2 * kNsPerMs);
     }
   }
@@ -288,6 +331,23 @@ ReplayRunReport run_replay(const ReplayRunOptions& o) {
   const TimeNs map_period = o.tasks[static_cast<std::size_t>(TaskId::kMap)].period_ns;
   run->latencies.reserve(static_cast<std::size_t>((end_gps - first_gps) / map_period) + 16);
   rep.data_seconds = to_seconds(end_gps - first_gps);
+  // The CAN cost output to a candump log (written atomically at the end).
+  std::unique_ptr<CanCostPublisher> can;
+  std::unique_ptr<hal::AtomicFileSink> can_log;
+  if (o.can && !o.can_log_path.empty()) {
+    can = std::make_unique<CanCostPublisher>();
+    if (const char* why = can->init(*o.can, o.can->bit_rate, o.can->data_bit_rate)) {
+      rep.error = std::string("CAN output: ") + why;
+      return rep;
+    }
+    can_log = std::make_unique<hal::AtomicFileSink>(o.can_log_path);
+    if (!can_log->is_open()) {
+      rep.error = "cannot create " + o.can_log_path + ": " + can_log->error();
+      return rep;
+    }
+    run->can = can.get();
+    run->can_log = can_log.get();
+  }
   // 3. Warm-up.
   warm_up(o.pipeline);
   const TimeNs wall0 = sched::Executive::now_ns();
@@ -311,6 +371,7 @@ ReplayRunReport run_replay(const ReplayRunOptions& o) {
       vx.run_until(t);
       while (run->p->global_step(pipeline::kCellRingCapacity) != 0) {
       }
+      (void)drain_can(*run);
       if (o.stop_request != nullptr && o.stop_request->load()) {
         rep.stopped_by_signal = true;
         break;
@@ -418,6 +479,14 @@ ReplayRunReport run_replay(const ReplayRunOptions& o) {
   rep.latency_p50_ns = percentile(run->latencies, 0.50);
   rep.latency_p99_ns = percentile(run->latencies, 0.99);
   rep.latency_max_ns = percentile(run->latencies, 1.0);
+  if (can) {
+    (void)drain_can(*run);
+    rep.can_frames = can->counts().frames;
+    rep.can_lines_lost = can->lines().refused() + run->can_log_failures;
+    if (!can_log->commit()) {
+      rep.error = "writing " + o.can_log_path + " failed: " + can_log->error();
+    }
+  }
   return rep;
 }
 

@@ -9,8 +9,10 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
+#include "core/cancost/can_output_config.hpp"
 #include "core/trav/rollover.hpp"
 #include "firmware/cost_publisher.hpp"
 #include "firmware/task_set.hpp"
@@ -34,6 +36,9 @@ struct ReplayRunOptions {
   const std::atomic<bool>* stop_request = nullptr;         // set by the signal handler thread
   std::uint64_t (*allocation_count)() noexcept = nullptr;  // counting allocator, if linked
   int global_worker_cpu = -1;                              // -1: anywhere
+  // CAN cost output to a candump log (core/cancost protocol), if set.
+  std::optional<cancost::CanOutputConfig> can;
+  std::string can_log_path;
   // Fault injection (tests): map job number stall_map_job busy-runs stall_map_ns first.
   std::uint64_t stall_map_job = 0;
   TimeNs stall_map_ns = 0;
@@ -67,6 +72,8 @@ struct ReplayRunReport {
   std::uint32_t abandoned_tasks = 0;  // threads stop() had to leave behind
   TimeNs map_late_detection_ns = -1;  // last map late episode: detection after its deadline
   TimeNs stop_ns = 0;                 // how long Executive::stop() took
+  std::uint64_t can_frames = 0;       // CAN frames the transmitter sent to the log
+  std::uint64_t can_lines_lost = 0;   // log lines the ring or the file refused
   std::string audit_log_file;
   // Latency from a scan's last packet arriving to the snapshot that holds it (data clock),
   // p50 / p99 / max over the scans.

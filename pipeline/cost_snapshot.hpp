@@ -39,6 +39,9 @@ struct CostSnapshot {
   std::uint32_t flags = 0;
   std::uint32_t known_cells = 0;
   std::uint64_t scans_ingested = 0;  // since start
+  double vehicle_x_m = 0.0;          // the vehicle at the watermark (map frame, ENU)
+  double vehicle_y_m = 0.0;
+  double vehicle_yaw_rad = 0.0;  // from east, counter-clockwise
   // Quantised P(O): round(P(O) · 250), kCostUnknown where the cell has no data.
   std::array<std::uint8_t, static_cast<std::size_t>(kSnapshotMaxSide) * kSnapshotMaxSide> cost{};
   // The P(O) each cost was rounded from (-1 where unknown), same order: for consumers that

@@ -103,6 +103,12 @@ void MapStage::publish(GpsNs watermark, MonoNs release, std::uint32_t flags,
   out.watermark_gps_ns = watermark.ns;
   out.release_mono_ns = release.ns;
   out.scans_ingested = counters_.scans_ingested;
+  if (history_.size() > 0) {
+    const Pose& v = history_.newest();
+    out.vehicle_x_m = v.x;
+    out.vehicle_y_m = v.y;
+    out.vehicle_yaw_rad = v.yaw;
+  }
   std::uint32_t f = flags & ~static_cast<std::uint32_t>(kSnapshotValid | kSnapshotStale);
   if (counters_.scans_ingested == last_published_scans_) {
     f |= kSnapshotStale;

@@ -1,0 +1,66 @@
+#include "firmware/can_publisher.hpp"
+
+#include <cstring>
+
+namespace terrastat::firmware {
+
+bool LineRingSink::write(std::span<const std::byte> data) noexcept {
+  CandumpLine line;
+  if (data.size() > line.text.size()) {
+    return false;
+  }
+  line.size = static_cast<std::uint16_t>(data.size());
+  std::memcpy(line.text.data(), data.data(), data.size());
+  return ring_.push(line);  // a refusal is counted by the ring (and by the log port)
+}
+
+const char* CanCostPublisher::init(const cancost::CanOutputConfig& config,
+                                   std::uint32_t nominal_bps, std::uint32_t data_bps) {
+  config_ = config;
+  port_ = std::make_unique<hal::CandumpLogPort>(sink_, "can0", nominal_bps, data_bps);
+  return tx_.init(config, *port_);
+}
+
+void CanCostPublisher::job(const pipeline::CostSnapshot* latest, std::uint32_t deadline_misses,
+                           std::uint32_t overruns, TimeNs now_realtime_ns) noexcept {
+  ++counts_.jobs;
+  if (latest != nullptr && latest->sequence != last_sequence_) {
+    last_sequence_ = latest->sequence;
+    ++counts_.snapshots;
+    const std::size_t n = latest->cells().size();
+    const auto p = latest->probabilities();
+    for (std::size_t k = 0; k < n; ++k) {
+      // The hybrid interpretation (trav_cell.hpp): unknown, cost below lethal_p, lethal.
+      cls_[k] = p[k] < 0.0F                                     ? cancost::CellClass::unknown
+                : static_cast<double>(p[k]) >= config_.lethal_p ? cancost::CellClass::lethal
+                                                                : cancost::CellClass::cost;
+    }
+    view_.p_obstacle = p;
+    view_.cls = std::span<const cancost::CellClass>(cls_.data(), n);
+    view_.nx = latest->nx;
+    view_.ny = latest->ny;
+    view_.origin_x = latest->origin_x;
+    view_.origin_y = latest->origin_y;
+    view_.resolution_m = static_cast<double>(latest->resolution_m);
+    view_.layout = cancost::SnapshotLayout::row_major;
+    view_.vehicle_x_m = latest->vehicle_x_m;
+    view_.vehicle_y_m = latest->vehicle_y_m;
+    view_.vehicle_yaw_rad = latest->vehicle_yaw_rad;
+    view_.stamp_vehicle_ns = latest->watermark_gps_ns;
+    have_view_ = true;
+    health_.ins = (latest->flags & pipeline::kSnapshotNoPose) != 0U ? cancost::InsHealth::stale
+                                                                    : cancost::InsHealth::ok;
+    health_.lidar_ok = (latest->flags & pipeline::kSnapshotNoLidar) == 0U;
+    health_.map_valid = latest->valid();
+    now_vehicle_ns_ = latest->watermark_gps_ns;
+  }
+  health_.time_synced = have_view_;  // a replay's clock is the data's own
+  health_.inhibit = invalid_ || !health_.map_valid;
+  health_.deadline_misses = deadline_misses;
+  health_.overruns = overruns;
+  const auto before = tx_.counters().frames_sent;
+  (void)tx_.job(have_view_ ? &view_ : nullptr, health_, now_vehicle_ns_, now_realtime_ns);
+  counts_.frames += tx_.counters().frames_sent - before;
+}
+
+}  // namespace terrastat::firmware
