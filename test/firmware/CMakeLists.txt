@@ -19,3 +19,9 @@ terrastat_add_test(firmware_rt_tests
 target_compile_definitions(firmware_rt_tests PRIVATE
   TERRASTAT_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/terrastat.toml")
 set_tests_properties(firmware_rt_tests PROPERTIES RUN_SERIAL TRUE)
+
+# The CAN cost output end to end: terrastatd's candump log decoded by the protocol's receiver.
+add_test(NAME firmware_can_log
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/can_log_test.sh $<TARGET_FILE:terrastat>
+                 $<TARGET_FILE:terrastatd> ${PROJECT_SOURCE_DIR}/config/terrastat.toml)
+set_tests_properties(firmware_can_log PROPERTIES LABELS firmware TIMEOUT 300)

@@ -3,8 +3,9 @@
 # data the repository generates itself. A simulated 40 m drive of a VLP-16-equipped vehicle
 # is written in the sensors' real wire formats (a Velodyne pcap and a NovAtel INSPVAX
 # stream); terrastatd replays them on the real-time executive at 1x through the whole
-# pipeline and writes the global maps; then their images, the timing audit report and the
-# run's one-page summary. Everything lands in out/.
+# pipeline and writes the global maps and the CAN cost output (a candump log); then their
+# images, the decoded CAN log, the timing audit report and the run's one-page summary.
+# Everything lands in out/.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 cd "$root"
@@ -28,6 +29,7 @@ echo "setup-and-run: terrastatd replays it at 1x on the executive"
 "$daemon" --replay "$out/drive.pcap" --ins "$out/drive-ins.bin" --config config/terrastat.toml \
   --out "$out" --summary "$out/summary.txt" "${rt[@]}"
 
+"$cli" can-decode "$out/cost.candump" --config config/terrastat.toml > "$out/can-decode.txt"
 "$cli" render "$out/terrain.tstat" --out "$out/terrain"
 "$cli" render "$out/traversability.tstat" --out "$out/trav-global"
 # The audit's exit status is its verdict; the report is written either way.
@@ -39,6 +41,7 @@ audit_log=$(ls -t "$out"/audit-*.tslog | head -1)
 echo
 echo "setup-and-run: in $out:"
 echo "  summary.txt            what ran, rates, misses, health"
+echo "  cost.candump, can-decode.txt   the CAN cost cells as the vehicle bus carried them, decoded"
 echo "  terrain.tstat, traversability.tstat   the global maps (atomic, checksummed)"
 echo "  terrain-elevation.png, terrain-sigma.png, trav-global-cost.png   their images"
 echo "  $(basename "$audit_log"), audit-report.txt   the timing audit (verdict: $([ "$audit_status" -eq 0 ] && echo schedulable || echo 'see report'))"
