@@ -292,6 +292,182 @@ void warm_up(const pipeline::PipelineConfig& config) {
   }
 }
 
+namespace {
+
+// The data's time span: first datum to the end of the replay (or the stop-after limit).
+struct DataSpan {
+  TimeNs first_gps = 0;
+  TimeNs end_gps = 0;
+};
+
+DataSpan data_span(const hal::replay::ReplayFeed& feed, const ReplayRunOptions& o, int leap) {
+  DataSpan d;
+  d.first_gps = std::min(capture_gps(feed.datagrams().front(), leap), feed.first_ins_gps_ns());
+  d.end_gps =
+      std::max(capture_gps(feed.datagrams().back(), leap), feed.last_ins_gps_ns()) + 200 * kNsPerMs;
+  if (o.stop_after_ns > 0) {
+    d.end_gps = std::min(d.end_gps, d.first_gps + o.stop_after_ns);
+  }
+  return d;
+}
+
+// The CAN cost output to a candump log (committed at the end). False with rep.error set.
+bool open_can(const ReplayRunOptions& o, Run& run, std::unique_ptr<CanCostPublisher>& can,
+              std::unique_ptr<hal::AtomicFileSink>& log, ReplayRunReport& rep) {
+  if (!o.can || o.can_log_path.empty()) {
+    return true;
+  }
+  can = std::make_unique<CanCostPublisher>();
+  if (const char* why = can->init(*o.can, o.can->bit_rate, o.can->data_bit_rate)) {
+    rep.error = std::string("CAN output: ") + why;
+    return false;
+  }
+  log = std::make_unique<hal::AtomicFileSink>(o.can_log_path);
+  if (!log->is_open()) {
+    rep.error = "cannot create " + o.can_log_path + ": " + log->error();
+    return false;
+  }
+  run.can = can.get();
+  run.can_log = log.get();
+  return true;
+}
+
+void note_allocations(const ReplayRunOptions& o, std::uint64_t at_init, ReplayRunReport& rep) {
+  if (o.allocation_count != nullptr) {
+    rep.allocations_after_init = o.allocation_count() - at_init;
+    rep.allocations_counted = true;
+  }
+}
+
+// Single thread, simulated time; the global maps and the CAN log drained between slices.
+void run_virtual(const ReplayRunOptions& o, Run& run, const DataSpan& span, ReplayRunReport& rep) {
+  sched::TaskTable table;
+  if (const char* why = add_tasks(table, run)) {
+    rep.error = why;
+    return;
+  }
+  if (table.freeze(o.top_priority) != sched::SchedError::kOk) {
+    rep.error = "task table refused";
+    return;
+  }
+  // The simulated clock starts at 0 = the first datum, on a period boundary of every task.
+  run.clock = pipeline::MonoGpsMap(span.first_gps);
+  sched::VirtualExecutive vx(table, 0);
+  std::fprintf(stderr, "terrastatd: init complete (virtual clock)\n");
+  const std::uint64_t alloc0 = o.allocation_count != nullptr ? o.allocation_count() : 0;
+  TimeNs last_progress = sched::Executive::now_ns();
+  for (TimeNs t = 0; span.first_gps + t <= span.end_gps; t += 100 * kNsPerMs) {
+    vx.run_until(t);
+    while (run.p->global_step(pipeline::kCellRingCapacity) != 0) {
+    }
+    (void)drain_can(run);
+    if (o.stop_request != nullptr && o.stop_request->load()) {
+      rep.stopped_by_signal = true;
+      break;
+    }
+    if (o.progress && sched::Executive::now_ns() - last_progress > kNsPerS) {
+      last_progress = sched::Executive::now_ns();
+      progress_line(to_seconds(t), rep.data_seconds, run);
+    }
+  }
+  note_allocations(o, alloc0, rep);
+  collect(vx, table, rep);
+}
+
+// Tasks added and the executive initialised (threads parked). False with rep.error set.
+bool init_executive(const ReplayRunOptions& o, Run& run, sched::Executive& exec,
+                    ReplayRunReport& rep) {
+  if (const char* why = add_tasks(exec, run)) {
+    rep.error = why;
+    return false;
+  }
+  sched::ExecutiveConfig ec;
+  ec.top_priority = o.top_priority;
+  ec.allow_non_rt = o.allow_non_rt;
+  // One log per boot in the output folder (audit-NNNNNN.tslog, the previous ones kept).
+  ec.audit_log_dir = o.audit_log_dir.empty() ? nullptr : o.audit_log_dir.c_str();
+  if (exec.init(ec) != sched::SchedError::kOk) {
+    rep.error = "executive init failed (real-time privileges refused? --allow-non-rt runs without)";
+    return false;
+  }
+  rep.realtime = exec.rt_status().fifo && exec.rt_status().memory_locked;
+  run.exec = &exec;
+  return true;
+}
+
+// The main thread while the tasks run: progress, the end of the data, a stop request.
+void wait_for_end(const ReplayRunOptions& o, const Run& run, const DataSpan& span,
+                  ReplayRunReport& rep) {
+  TimeNs last_progress = sched::Executive::now_ns();
+  while (rep.error.empty()) {
+    const timespec pause{0, 50'000'000};
+    (void)nanosleep(&pause, nullptr);
+    const TimeNs now_gps = run.clock.to_gps(MonoNs{sched::Executive::now_ns()}).ns;
+    if (o.stop_request != nullptr && o.stop_request->load()) {
+      rep.stopped_by_signal = true;
+      return;
+    }
+    if (now_gps > span.end_gps) {
+      return;
+    }
+    if (o.progress && sched::Executive::now_ns() - last_progress > kNsPerS) {
+      last_progress = sched::Executive::now_ns();
+      progress_line(to_seconds(now_gps - span.first_gps), rep.data_seconds, run);
+    }
+  }
+}
+
+void run_threaded(const ReplayRunOptions& o, Run& run, const DataSpan& span, ReplayRunReport& rep) {
+  auto exec = std::make_unique<sched::Executive>();
+  if (!init_executive(o, run, *exec, rep)) {
+    return;
+  }
+  sched::WorkerThread worker;
+  sched::WorkerConfig wc;
+  wc.name = "global_maps";
+  // Away from the real-time tasks' CPUs where the machine has one to spare.
+  wc.cpu = o.global_worker_cpu >= 0 ? o.global_worker_cpu
+                                    : sched::pick_non_rt_cpu(exec->table().tasks());
+  if (worker.start(wc, worker_entry, &run) != sched::SchedError::kOk) {
+    rep.error = "cannot start the global-map worker";
+    return;
+  }
+  // Start on a boundary of the longest period, far enough ahead for the threads to park.
+  TimeNs longest = 0;
+  for (const auto& t : o.tasks) {
+    longest = std::max(longest, t.period_ns);
+  }
+  const TimeNs epoch = ((sched::Executive::now_ns() + 50 * kNsPerMs) / longest + 1) * longest;
+  run.clock = pipeline::MonoGpsMap(span.first_gps - epoch);
+  std::fprintf(stderr, "terrastatd: init complete (threaded, %s)\n",
+               rep.realtime ? "SCHED_FIFO, memory locked" : "NOT real-time");
+  const std::uint64_t alloc0 = o.allocation_count != nullptr ? o.allocation_count() : 0;
+  if (exec->start(epoch) != sched::SchedError::kOk) {
+    rep.error = "executive start failed";
+  }
+  wait_for_end(o, run, span, rep);
+  // Output invalid first, then the tasks stop.
+  run.shutdown.store(true, std::memory_order_release);
+  const timespec grace{0, 120'000'000};  // one cost-task period and some
+  (void)nanosleep(&grace, nullptr);
+  note_allocations(o, alloc0, rep);
+  const TimeNs stop0 = sched::Executive::now_ns();
+  exec->stop();
+  rep.stop_ns = sched::Executive::now_ns() - stop0;
+  if (!worker.stop() && rep.error.empty()) {
+    rep.error = "the global-map worker did not stop";
+  }
+  for (std::size_t i = 0; i < exec->table().size(); ++i) {
+    rep.stuck_reports += run.watch.late_episodes(i);
+  }
+  rep.abandoned_tasks = exec->abandoned_count();
+  rep.map_late_detection_ns = run.map_late_detection_ns;
+  rep.audit_log_file = exec->audit_log_file();
+  collect(*exec, exec->table(), rep);
+}
+
+}  // namespace
+
 ReplayRunReport run_replay(const ReplayRunOptions& o) {
   ReplayRunReport rep;
   // 1. Inputs, whole, into memory (the tasks never touch a file).
@@ -320,152 +496,23 @@ ReplayRunReport run_replay(const ReplayRunOptions& o) {
   run->tasks = o.tasks;
   run->stall_job = o.stall_map_job;
   run->stall_ns = o.stall_map_ns;
-  const TimeNs first_gps =
-      std::min(capture_gps(feed->datagrams().front(), run->leap), feed->first_ins_gps_ns());
-  TimeNs end_gps =
-      std::max(capture_gps(feed->datagrams().back(), run->leap), feed->last_ins_gps_ns()) +
-      200 * kNsPerMs;
-  if (o.stop_after_ns > 0) {
-    end_gps = std::min(end_gps, first_gps + o.stop_after_ns);
-  }
+  const DataSpan span = data_span(*feed, o, run->leap);
   const TimeNs map_period = o.tasks[static_cast<std::size_t>(TaskId::kMap)].period_ns;
-  run->latencies.reserve(static_cast<std::size_t>((end_gps - first_gps) / map_period) + 16);
-  rep.data_seconds = to_seconds(end_gps - first_gps);
-  // The CAN cost output to a candump log (written atomically at the end).
+  run->latencies.reserve(static_cast<std::size_t>((span.end_gps - span.first_gps) / map_period) +
+                         16);
+  rep.data_seconds = to_seconds(span.end_gps - span.first_gps);
   std::unique_ptr<CanCostPublisher> can;
   std::unique_ptr<hal::AtomicFileSink> can_log;
-  if (o.can && !o.can_log_path.empty()) {
-    can = std::make_unique<CanCostPublisher>();
-    if (const char* why = can->init(*o.can, o.can->bit_rate, o.can->data_bit_rate)) {
-      rep.error = std::string("CAN output: ") + why;
-      return rep;
-    }
-    can_log = std::make_unique<hal::AtomicFileSink>(o.can_log_path);
-    if (!can_log->is_open()) {
-      rep.error = "cannot create " + o.can_log_path + ": " + can_log->error();
-      return rep;
-    }
-    run->can = can.get();
-    run->can_log = can_log.get();
+  if (!open_can(o, *run, can, can_log, rep)) {
+    return rep;
   }
-  // 3. Warm-up.
+  // 3. Warm-up, then the tasks.
   warm_up(o.pipeline);
   const TimeNs wall0 = sched::Executive::now_ns();
   if (o.virtual_clock) {
-    sched::TaskTable table;
-    if (const char* why = add_tasks(table, *run)) {
-      rep.error = why;
-      return rep;
-    }
-    if (table.freeze(o.top_priority) != sched::SchedError::kOk) {
-      rep.error = "task table refused";
-      return rep;
-    }
-    // The simulated clock starts at 0 = the first datum, on a period boundary of every task.
-    run->clock = pipeline::MonoGpsMap(first_gps);
-    sched::VirtualExecutive vx(table, 0);
-    std::fprintf(stderr, "terrastatd: init complete (virtual clock)\n");
-    const std::uint64_t alloc0 = o.allocation_count != nullptr ? o.allocation_count() : 0;
-    TimeNs last_progress = wall0;
-    for (TimeNs t = 0; first_gps + t <= end_gps; t += 100 * kNsPerMs) {
-      vx.run_until(t);
-      while (run->p->global_step(pipeline::kCellRingCapacity) != 0) {
-      }
-      (void)drain_can(*run);
-      if (o.stop_request != nullptr && o.stop_request->load()) {
-        rep.stopped_by_signal = true;
-        break;
-      }
-      if (o.progress && sched::Executive::now_ns() - last_progress > kNsPerS) {
-        last_progress = sched::Executive::now_ns();
-        progress_line(to_seconds(t), rep.data_seconds, *run);
-      }
-    }
-    if (o.allocation_count != nullptr) {
-      rep.allocations_after_init = o.allocation_count() - alloc0;
-      rep.allocations_counted = true;
-    }
-    collect(vx, table, rep);
+    run_virtual(o, *run, span, rep);
   } else {
-    auto exec = std::make_unique<sched::Executive>();
-    if (const char* why = add_tasks(*exec, *run)) {
-      rep.error = why;
-      return rep;
-    }
-    sched::ExecutiveConfig ec;
-    ec.top_priority = o.top_priority;
-    ec.allow_non_rt = o.allow_non_rt;
-    // One log per boot in the output folder (audit-NNNNNN.tslog, the previous ones kept).
-    ec.audit_log_dir = o.audit_log_dir.empty() ? nullptr : o.audit_log_dir.c_str();
-    if (exec->init(ec) != sched::SchedError::kOk) {
-      rep.error =
-          "executive init failed (real-time privileges refused? --allow-non-rt runs without)";
-      return rep;
-    }
-    rep.realtime = exec->rt_status().fifo && exec->rt_status().memory_locked;
-    run->exec = exec.get();
-    sched::WorkerThread worker;
-    sched::WorkerConfig wc;
-    wc.name = "global_maps";
-    // Away from the real-time tasks' CPUs where the machine has one to spare.
-    wc.cpu = o.global_worker_cpu >= 0 ? o.global_worker_cpu
-                                      : sched::pick_non_rt_cpu(exec->table().tasks());
-    if (worker.start(wc, worker_entry, run.get()) != sched::SchedError::kOk) {
-      rep.error = "cannot start the global-map worker";
-      return rep;
-    }
-    // Start on a boundary of the longest period, far enough ahead for the threads to park.
-    TimeNs longest = 0;
-    for (const auto& t : o.tasks) {
-      longest = std::max(longest, t.period_ns);
-    }
-    const TimeNs now = sched::Executive::now_ns() + 50 * kNsPerMs;
-    const TimeNs epoch = (now / longest + 1) * longest;
-    run->clock = pipeline::MonoGpsMap(first_gps - epoch);
-    std::fprintf(stderr, "terrastatd: init complete (threaded, %s)\n",
-                 rep.realtime ? "SCHED_FIFO, memory locked" : "NOT real-time");
-    const std::uint64_t alloc0 = o.allocation_count != nullptr ? o.allocation_count() : 0;
-    if (exec->start(epoch) != sched::SchedError::kOk) {
-      rep.error = "executive start failed";
-    }
-    TimeNs last_progress = sched::Executive::now_ns();
-    while (rep.error.empty()) {
-      const timespec pause{0, 50'000'000};
-      (void)nanosleep(&pause, nullptr);
-      const TimeNs now_gps = run->clock.to_gps(MonoNs{sched::Executive::now_ns()}).ns;
-      if (o.stop_request != nullptr && o.stop_request->load()) {
-        rep.stopped_by_signal = true;
-        break;
-      }
-      if (now_gps > end_gps) {
-        break;
-      }
-      if (o.progress && sched::Executive::now_ns() - last_progress > kNsPerS) {
-        last_progress = sched::Executive::now_ns();
-        progress_line(to_seconds(now_gps - first_gps), rep.data_seconds, *run);
-      }
-    }
-    // Output invalid first, then the tasks stop.
-    run->shutdown.store(true, std::memory_order_release);
-    const timespec grace{0, 120'000'000};  // one cost-task period and some
-    (void)nanosleep(&grace, nullptr);
-    if (o.allocation_count != nullptr) {
-      rep.allocations_after_init = o.allocation_count() - alloc0;
-      rep.allocations_counted = true;
-    }
-    const TimeNs stop0 = sched::Executive::now_ns();
-    exec->stop();
-    rep.stop_ns = sched::Executive::now_ns() - stop0;
-    if (!worker.stop()) {
-      rep.error = "the global-map worker did not stop";
-    }
-    for (std::size_t i = 0; i < exec->table().size(); ++i) {
-      rep.stuck_reports += run->watch.late_episodes(i);
-    }
-    rep.abandoned_tasks = exec->abandoned_count();
-    rep.map_late_detection_ns = run->map_late_detection_ns;
-    rep.audit_log_file = exec->audit_log_file();
-    collect(*exec, exec->table(), rep);
+    run_threaded(o, *run, span, rep);
   }
   if (o.progress) {
     std::fputc('\n', stderr);
@@ -483,7 +530,7 @@ ReplayRunReport run_replay(const ReplayRunOptions& o) {
     (void)drain_can(*run);
     rep.can_frames = can->counts().frames;
     rep.can_lines_lost = can->lines().refused() + run->can_log_failures;
-    if (!can_log->commit()) {
+    if (!can_log->commit() && rep.error.empty()) {
       rep.error = "writing " + o.can_log_path + " failed: " + can_log->error();
     }
   }

@@ -238,6 +238,119 @@ long rss_kib() {
 
 }  // namespace
 
+namespace {
+
+// Offline CPU at VLP-16 rate and at HDL-64E dual rate (best of three each).
+void offline_figures(const Input& in, const config::FirmwareConfig& fw) {
+  firmware::warm_up(fw.pipeline);
+  // Offline, VLP-16 rate: best of three (the machine is shared).
+  StageCpu vlp;
+  for (int rep = 0; rep < 3; ++rep) {
+    const StageCpu s = offline(in, fw.pipeline, false);
+    if (rep == 0 || s.total() < vlp.total()) {
+      vlp = s;
+    }
+  }
+  print_stage("vlp16", vlp);
+  // HDL-64E dual rate: compress until 2.2 M returns/s.
+  const double k = 2.2e6 / (static_cast<double>(vlp.returns) / vlp.data_s);
+  const Input fast = compressed(in, k, fw.pipeline.lidar.leap_seconds);
+  StageCpu hdl;
+  for (int rep = 0; rep < 3; ++rep) {
+    const StageCpu s = offline(fast, fw.pipeline, false);
+    if (rep == 0 || s.total() < hdl.total()) {
+      hdl = s;
+    }
+  }
+  std::printf("hdl_rate_compression: %.1f x\n", k);
+  print_stage("hdl64e_dual_rate", hdl);
+  // The same rate in whole revolutions (one scan per revolution): fewer, denser scans,
+  // closer to an HDL-64E's 10 Hz x 10 sectors than the compressed VLP-16's sectors.
+  pipeline::PipelineConfig whole = fw.pipeline;
+  whole.lidar.sectors_per_revolution = 1;
+  whole.lidar.scan_capacity_points = std::size_t{1} << 16U;
+  StageCpu hdl1;
+  for (int rep = 0; rep < 3; ++rep) {
+    const StageCpu s = offline(fast, whole, false);
+    if (rep == 0 || s.total() < hdl1.total()) {
+      hdl1 = s;
+    }
+  }
+  print_stage("hdl64e_dual_rate_whole_revolutions", hdl1);
+}
+
+// terrastatd's threaded 1x replay. False on failure.
+bool threaded_figures(const std::string& pcap, const std::string& ins,
+                      const config::FirmwareConfig& fw) {
+  // Threaded 1x on the executive.
+  firmware::ReplayRunOptions o;
+  o.pcap_path = pcap;
+  o.ins_path = ins;
+  o.allow_non_rt = true;
+  o.pipeline = fw.pipeline;
+  o.tasks = firmware::task_params(fw.tasks);
+  const auto rep = firmware::run_replay(o);
+  if (!rep.error.empty()) {
+    std::fprintf(stderr, "bench_firmware: %s\n", rep.error.c_str());
+    return false;
+  }
+  std::printf("threaded_realtime: %s\n", rep.realtime ? "yes" : "no (SCHED_FIFO refused)");
+  for (const auto& t : rep.tasks) {
+    std::printf("task_%s_wcet: %.1f us\n", t.name.c_str(), static_cast<double>(t.wcet_ns) * 1e-3);
+    std::printf("task_%s_p99: %.1f us\n", t.name.c_str(),
+                static_cast<double>(t.p99_exec_ns) * 1e-3);
+    std::printf("task_%s_misses: %llu\n", t.name.c_str(),
+                static_cast<unsigned long long>(t.misses));
+  }
+  std::printf("latency_scan_to_snapshot_p50: %.2f ms\n",
+              static_cast<double>(rep.latency_p50_ns) * 1e-6);
+  std::printf("latency_scan_to_snapshot_p99: %.2f ms\n",
+              static_cast<double>(rep.latency_p99_ns) * 1e-6);
+  std::printf("latency_scan_to_snapshot_max: %.2f ms\n",
+              static_cast<double>(rep.latency_max_ns) * 1e-6);
+  std::printf("rss_max: %.1f MiB\n", static_cast<double>(rss_kib()) / 1024.0);
+  return true;
+}
+
+// Instructions per return: this binary again under callgrind, collecting only the loop.
+void callgrind_figure(const std::string& dir) {
+  // Instructions per return, under callgrind, collection around the offline loop only.
+  if (std::system("command -v valgrind >/dev/null") == 0) {
+    char self[4096] = {};
+    const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+    if (n > 0) {
+      const std::string out = dir + "/callgrind.out";
+      const std::string cmd =
+          "valgrind --tool=callgrind --collect-atstart=no --callgrind-out-file=" + out + " " +
+          std::string(self, static_cast<std::size_t>(n)) + " --callgrind-child > " + dir +
+          "/callgrind.txt 2>/dev/null";
+      if (std::system(cmd.c_str()) == 0) {
+        std::ifstream cg(out);
+        std::ifstream txt(dir + "/callgrind.txt");
+        std::string line;
+        unsigned long long ir = 0;
+        unsigned long long returns = 0;
+        while (std::getline(cg, line)) {
+          if (line.rfind("totals:", 0) == 0 || line.rfind("summary:", 0) == 0) {
+            ir = std::strtoull(line.c_str() + line.find(':') + 1, nullptr, 10);
+          }
+        }
+        while (std::getline(txt, line)) {
+          if (line.rfind("callgrind_returns:", 0) == 0) {
+            returns = std::strtoull(line.c_str() + 18, nullptr, 10);
+          }
+        }
+        if (ir > 0 && returns > 0) {
+          std::printf("instructions_per_return: %.0f instructions (callgrind, x86-64-v3)\n",
+                      static_cast<double>(ir) / static_cast<double>(returns));
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   double seconds = 6.0;
   bool callgrind_child = false;
@@ -285,99 +398,12 @@ int main(int argc, char** argv) {
     return 0;
   }
   firmware::warm_up(fw.pipeline);
-  // Offline, VLP-16 rate: best of three (the machine is shared).
-  StageCpu vlp;
-  for (int rep = 0; rep < 3; ++rep) {
-    const StageCpu s = offline(in, fw.pipeline, false);
-    if (rep == 0 || s.total() < vlp.total()) {
-      vlp = s;
-    }
-  }
-  print_stage("vlp16", vlp);
-  // HDL-64E dual rate: compress until 2.2 M returns/s.
-  const double k = 2.2e6 / (static_cast<double>(vlp.returns) / vlp.data_s);
-  const Input fast = compressed(in, k, fw.pipeline.lidar.leap_seconds);
-  StageCpu hdl;
-  for (int rep = 0; rep < 3; ++rep) {
-    const StageCpu s = offline(fast, fw.pipeline, false);
-    if (rep == 0 || s.total() < hdl.total()) {
-      hdl = s;
-    }
-  }
-  std::printf("hdl_rate_compression: %.1f x\n", k);
-  print_stage("hdl64e_dual_rate", hdl);
-  // The same rate in whole revolutions (one scan per revolution): fewer, denser scans,
-  // closer to an HDL-64E's 10 Hz x 10 sectors than the compressed VLP-16's sectors.
-  pipeline::PipelineConfig whole = fw.pipeline;
-  whole.lidar.sectors_per_revolution = 1;
-  whole.lidar.scan_capacity_points = std::size_t{1} << 16U;
-  StageCpu hdl1;
-  for (int rep = 0; rep < 3; ++rep) {
-    const StageCpu s = offline(fast, whole, false);
-    if (rep == 0 || s.total() < hdl1.total()) {
-      hdl1 = s;
-    }
-  }
-  print_stage("hdl64e_dual_rate_whole_revolutions", hdl1);
-  // Threaded 1x on the executive.
-  firmware::ReplayRunOptions o;
-  o.pcap_path = pcap;
-  o.ins_path = ins;
-  o.allow_non_rt = true;
-  o.pipeline = fw.pipeline;
-  o.tasks = firmware::task_params(fw.tasks);
-  const auto rep = firmware::run_replay(o);
-  if (!rep.error.empty()) {
-    std::fprintf(stderr, "bench_firmware: %s\n", rep.error.c_str());
+  offline_figures(in, fw);
+  if (!threaded_figures(pcap, ins, fw)) {
     return 1;
   }
-  std::printf("threaded_realtime: %s\n", rep.realtime ? "yes" : "no (SCHED_FIFO refused)");
-  for (const auto& t : rep.tasks) {
-    std::printf("task_%s_wcet: %.1f us\n", t.name.c_str(), static_cast<double>(t.wcet_ns) * 1e-3);
-    std::printf("task_%s_p99: %.1f us\n", t.name.c_str(),
-                static_cast<double>(t.p99_exec_ns) * 1e-3);
-    std::printf("task_%s_misses: %llu\n", t.name.c_str(),
-                static_cast<unsigned long long>(t.misses));
-  }
-  std::printf("latency_scan_to_snapshot_p50: %.2f ms\n",
-              static_cast<double>(rep.latency_p50_ns) * 1e-6);
-  std::printf("latency_scan_to_snapshot_p99: %.2f ms\n",
-              static_cast<double>(rep.latency_p99_ns) * 1e-6);
-  std::printf("latency_scan_to_snapshot_max: %.2f ms\n",
-              static_cast<double>(rep.latency_max_ns) * 1e-6);
-  std::printf("rss_max: %.1f MiB\n", static_cast<double>(rss_kib()) / 1024.0);
-  // Instructions per return, under callgrind, collection around the offline loop only.
-  if (with_callgrind && std::system("command -v valgrind >/dev/null") == 0) {
-    char self[4096] = {};
-    const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
-    if (n > 0) {
-      const std::string out = dir + "/callgrind.out";
-      const std::string cmd =
-          "valgrind --tool=callgrind --collect-atstart=no --callgrind-out-file=" + out + " " +
-          std::string(self, static_cast<std::size_t>(n)) + " --callgrind-child > " + dir +
-          "/callgrind.txt 2>/dev/null";
-      if (std::system(cmd.c_str()) == 0) {
-        std::ifstream cg(out);
-        std::ifstream txt(dir + "/callgrind.txt");
-        std::string line;
-        unsigned long long ir = 0;
-        unsigned long long returns = 0;
-        while (std::getline(cg, line)) {
-          if (line.rfind("totals:", 0) == 0 || line.rfind("summary:", 0) == 0) {
-            ir = std::strtoull(line.c_str() + line.find(':') + 1, nullptr, 10);
-          }
-        }
-        while (std::getline(txt, line)) {
-          if (line.rfind("callgrind_returns:", 0) == 0) {
-            returns = std::strtoull(line.c_str() + 18, nullptr, 10);
-          }
-        }
-        if (ir > 0 && returns > 0) {
-          std::printf("instructions_per_return: %.0f instructions (callgrind, x86-64-v3)\n",
-                      static_cast<double>(ir) / static_cast<double>(returns));
-        }
-      }
-    }
+  if (with_callgrind) {
+    callgrind_figure(dir);
   }
   return 0;
 }
