@@ -466,6 +466,29 @@ void run_threaded(const ReplayRunOptions& o, Run& run, const DataSpan& span, Rep
   collect(*exec, exec->table(), rep);
 }
 
+std::unique_ptr<Run> make_run(const ReplayRunOptions& o, pipeline::Pipeline& p,
+                              const hal::replay::ReplayFeed& feed) {
+  auto run = std::make_unique<Run>();
+  run->p = &p;
+  run->feed = &feed;
+  run->leap = o.pipeline.lidar.leap_seconds;
+  run->lag_ns = o.watermark_lag_ns;
+  run->virtual_clock = o.virtual_clock;
+  run->tasks = o.tasks;
+  run->stall_job = o.stall_map_job;
+  run->stall_ns = o.stall_map_ns;
+  return run;
+}
+
+void fill_results(Run& run, ReplayRunReport& rep) {
+  rep.published = run.publisher.counts();
+  rep.snapshot_hash = rep.pipeline->snapshot_hash();
+  rep.snapshots = rep.pipeline->map().counters().publications;
+  rep.latency_p50_ns = percentile(run.latencies, 0.50);
+  rep.latency_p99_ns = percentile(run.latencies, 0.99);
+  rep.latency_max_ns = percentile(run.latencies, 1.0);
+}
+
 }  // namespace
 
 ReplayRunReport run_replay(const ReplayRunOptions& o) {
@@ -487,15 +510,7 @@ ReplayRunReport run_replay(const ReplayRunOptions& o) {
     rep.error = e.what();
     return rep;
   }
-  auto run = std::make_unique<Run>();
-  run->p = rep.pipeline.get();
-  run->feed = feed.get();
-  run->leap = o.pipeline.lidar.leap_seconds;
-  run->lag_ns = o.watermark_lag_ns;
-  run->virtual_clock = o.virtual_clock;
-  run->tasks = o.tasks;
-  run->stall_job = o.stall_map_job;
-  run->stall_ns = o.stall_map_ns;
+  auto run = make_run(o, *rep.pipeline, *feed);
   const DataSpan span = data_span(*feed, o, run->leap);
   const TimeNs map_period = o.tasks[static_cast<std::size_t>(TaskId::kMap)].period_ns;
   run->latencies.reserve(static_cast<std::size_t>((span.end_gps - span.first_gps) / map_period) +
@@ -520,12 +535,7 @@ ReplayRunReport run_replay(const ReplayRunOptions& o) {
   rep.wall_seconds = to_seconds(sched::Executive::now_ns() - wall0);
   // 4. The end: last hand-overs and the local maps into the global maps, single-threaded.
   rep.pipeline->finish();
-  rep.published = run->publisher.counts();
-  rep.snapshot_hash = rep.pipeline->snapshot_hash();
-  rep.snapshots = rep.pipeline->map().counters().publications;
-  rep.latency_p50_ns = percentile(run->latencies, 0.50);
-  rep.latency_p99_ns = percentile(run->latencies, 0.99);
-  rep.latency_max_ns = percentile(run->latencies, 1.0);
+  fill_results(*run, rep);
   if (can) {
     (void)drain_can(*run);
     rep.can_frames = can->counts().frames;
