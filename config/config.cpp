@@ -12,6 +12,7 @@
 #include <string_view>
 
 #include "config/global_map_config_toml.hpp"
+#include "config/section_reader.hpp"
 
 namespace terrastat::config {
 namespace {
@@ -230,9 +231,11 @@ const char* check_all(const Config& c) {
 
 LoadResult from_table(const toml::table& root) {
   LoadResult out;
-  const std::set<std::string_view> sections = {"terrain_map",    "weights",  "global_map",
-                                               "traversability", "rollover", "global_tiles",
-                                               "can_output"};
+  const std::set<std::string_view> sections = {
+      "terrain_map", "weights", "global_map", "traversability", "rollover", "global_tiles",
+      "can_output",
+      // the firmware's (firmware_config.hpp)
+      "executive", "tasks", "lidar", "ins", "map", "clock", "replay"};
   if (root.empty()) {
     out.error = "empty configuration (no sections); config/terrastat.toml lists every key";
     return out;
@@ -250,6 +253,8 @@ LoadResult from_table(const toml::table& root) {
   read_global(root, out.config.global, out.error);
   read_trav(root, out.config.trav, out.error);
   read_rollover(root, out.config.rollover, out.error);
+  read_firmware(root, out.config.firmware, out.error);
+  complete_firmware(out.config);
   read_can_output(root, out.config.can_output, out.error);
   if (out.error.empty()) {
     out.error = read_global_tiles(root, out.config.global_tiles);
@@ -259,12 +264,42 @@ LoadResult from_table(const toml::table& root) {
       out.error = why;
     } else if (out.config.global.resolution_m != out.config.terrain.resolution_m) {
       out.error = "[global_map] resolution_m must equal terrain_map.resolution_m";
+    } else if (const char* fw = check_config(out.config.firmware)) {
+      out.error = fw;
     } else {
       out.error = resolve_global_tiles(out.config.global_tiles, out.config.terrain);
     }
   }
   return out;
 }
+
+// A Reader behind the SectionFields interface, for sections defined in other files.
+class ReaderFields final : public SectionFields {
+ public:
+  ReaderFields(const toml::table& table, std::string_view name, std::string& error)
+      : reader_(table, name, error) {}
+  void get(std::string_view key, double& out) override { reader_.get(key, out); }
+  void get(std::string_view key, bool& out) override { reader_.get(key, out); }
+  void get(std::string_view key, std::string& out) override { reader_.get(key, out); }
+  void get(std::string_view key, std::int32_t& out) override { reader_.get(key, out); }
+  void get(std::string_view key, std::uint32_t& out) override { reader_.get(key, out); }
+  // Through int64 (TOML's integer), refusing negatives: the reader's range check compares
+  // signed with unsigned for a 64-bit unsigned target.
+  void get(std::string_view key, std::uint64_t& out) override {
+    auto v = static_cast<std::int64_t>(out);
+    reader_.get(key, v);
+    if (v < 0) {
+      reader_.fail(std::string(key) + " has the wrong type or range");
+    } else {
+      out = static_cast<std::uint64_t>(v);
+    }
+  }
+  void fail(const std::string& what) override { reader_.fail(what); }
+  void done() { reader_.no_unknown_keys(); }
+
+ private:
+  Reader reader_;
+};
 
 }  // namespace
 
@@ -279,6 +314,24 @@ std::optional<WeightMode> parse_weight_mode(std::string_view name) {
     return WeightMode::kUniform;
   }
   return std::nullopt;
+}
+
+void read_section(const toml::table& table, std::string_view name, std::string_view label,
+                  std::string& error, SectionFill fill, void* context) {
+  if (!error.empty() || table.get(name) == nullptr) {
+    return;
+  }
+  // The reader names the section by the key it looks up; a nested one ([tasks.map]) is
+  // re-rooted under its full label so that errors carry the whole path.
+  toml::table rooted;
+  if (const toml::table* sub = table.get(name)->as_table()) {
+    rooted.insert(label, *sub);
+  } else {
+    rooted.insert(label, false);  // not a table: the reader says so
+  }
+  ReaderFields f(rooted, label, error);
+  fill(f, context);
+  f.done();
 }
 
 // Debian's toml++ is built with exceptions, so a syntax error arrives as toml::parse_error;

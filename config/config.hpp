@@ -7,6 +7,8 @@
 #include <string_view>
 
 #include "config/global_map_config.hpp"
+#include "config/firmware_config.hpp"
+
 #include "config/can_config.hpp"
 #include "core/terrain/global_terrain_map.hpp"
 #include "core/terrain/terrain_map.hpp"
@@ -21,7 +23,8 @@ struct Config {
   GlobalTilesConfig global_tiles;  // the tiled global maps ([global_tiles])
   TravConfig trav;
   RolloverConfig rollover;
-  CanOutputSection can_output;  // [can_output], config/can_config.hpp
+  FirmwareConfig firmware = default_firmware_config();  // firmware_config.hpp
+  CanOutputSection can_output;                          // [can_output], config/can_config.hpp
 };
 
 struct LoadResult {

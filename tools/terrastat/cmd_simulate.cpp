@@ -6,6 +6,7 @@
 #include "core/common/byte_io.hpp"
 
 #include "tools/sim/drive.hpp"
+#include "tools/sim/wire_writer.hpp"
 #include "tools/terrastat/args.hpp"
 #include "tools/terrastat/command.hpp"
 #include "tools/terrastat/files.hpp"
@@ -37,8 +38,32 @@ constexpr const char* kHelp =
     "  --length M               drive length, 0 < M <= 1000 (default 40)\n"
     "  --attitude-sigma-deg D   INS attitude noise (1 sigma), 0..10 degrees (default 0.5)\n"
     "  --seed N                 random seed, 0..2^53 (default 2013)\n"
+    "       terrastat simulate --pcap FILE.pcap --ins FILE.bin [--length M] ...\n"
+    "writes the drive as a VLP-16 capture and a NovAtel INSPVAX stream instead (terrastatd).\n"
     "The file is written to a temporary file and renamed when complete.\n"
     "Exit 0 success, 1 failed write, 2 usage error.\n";
+
+// --pcap/--ins: the same drive in the sensors' wire formats (tools/sim/wire_writer.hpp).
+int write_wire(const terrastat::sim::DriveConfig& cfg, const std::string& pcap,
+               const std::string& ins, cli::Report& r) {
+  terrastat::sim::WireConfig w;
+  w.drive = cfg;
+  w.progress = true;
+  const auto res = terrastat::sim::write_wire_drive(terrastat::sim::Scene::demo(), w, pcap, ins);
+  if (!res.error.empty()) {
+    return r.fail(cli::kFailed, "%s", res.error.c_str());
+  }
+  r.say("simulate: %.1f s, %llu lidar packets (%llu returns), %llu position packets -> %s; "
+        "%llu INSPVAX -> %s\n",
+        res.duration_s, static_cast<unsigned long long>(res.data_packets),
+        static_cast<unsigned long long>(res.returns),
+        static_cast<unsigned long long>(res.position_packets), pcap.c_str(),
+        static_cast<unsigned long long>(res.ins_logs), ins.c_str());
+  r.field("data_packets", res.data_packets);
+  r.field("returns", res.returns);
+  r.field("ins_logs", res.ins_logs);
+  return cli::kOk;
+}
 
 int run(cli::Args& a, cli::Report& r) {
   terrastat::sim::DriveConfig cfg;
@@ -50,14 +75,22 @@ int run(cli::Args& a, cli::Report& r) {
       a.number_in("--attitude-sigma-deg", 0.5, 0.0, 10.0) * std::numbers::pi / 180.0;
   cfg.seed = static_cast<std::uint64_t>(a.integer_in("--seed", 2013, 0, 1LL << 53));
   const auto out = a.value("--out");
-  if (a.ok() && !out) {
-    a.error("option --out FILE is required");
+  const auto pcap = a.value("--pcap");
+  const auto ins = a.value("--ins");
+  const bool wire = pcap || ins;
+  if (a.ok() && wire && (!pcap || !ins || out)) {
+    a.error("options --pcap and --ins go together, without --out");
+  } else if (a.ok() && !wire && !out) {
+    a.error("option --out FILE (or --pcap FILE --ins FILE) is required");
   }
   if (!a.ok()) {
     return r.usage("%s", a.error().c_str());
   }
   if (!a.positional().empty()) {
     return r.usage("unexpected argument '%s'", a.positional()[0].c_str());
+  }
+  if (wire) {
+    return write_wire(cfg, *pcap, *ins, r);
   }
   // Opened before a possibly long simulation: an unwritable destination fails at once.
   cli::OutputFile file(*out);
@@ -89,7 +122,7 @@ int run(cli::Args& a, cli::Report& r) {
 }
 
 int run_simulate(std::span<const std::string_view> argv) {
-  cli::Args a(argv, {"--out", "--length", "--attitude-sigma-deg", "--seed"}, {});
+  cli::Args a(argv, {"--out", "--length", "--attitude-sigma-deg", "--seed", "--pcap", "--ins"}, {});
   cli::Report r("simulate", a.json(), a.quiet());
   if (a.help()) {
     std::fputs(kHelp, stdout);

@@ -1,0 +1,550 @@
+#include "firmware/replay_run.hpp"
+
+#include "firmware/can_publisher.hpp"
+#include "hal/storage/atomic_file.hpp"
+
+#include <time.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <stdexcept>
+
+#include "hal/ins/novatel_decode.hpp"
+#include "hal/ins/novatel_encode.hpp"
+#include "hal/ins/novatel_framer.hpp"
+#include "hal/replay/replay_feed.hpp"
+#include "hal/velodyne/calibration.hpp"
+#include "hal/velodyne/encoder.hpp"
+#include "sched/cpu_placement.hpp"
+#include "sched/executive.hpp"
+#include "sched/task_table.hpp"
+#include "sched/task_watch.hpp"
+#include "sched/virtual_executive.hpp"
+#include "sched/worker_thread.hpp"
+
+extern "C" void openblas_set_num_threads(int num_threads);
+
+namespace terrastat::firmware {
+namespace {
+
+using pipeline::GpsNs;
+using pipeline::MonoNs;
+
+// Everything the tasks share. Each member has one writer: the comment says which task.
+struct Run {
+  pipeline::Pipeline* p = nullptr;
+  const hal::replay::ReplayFeed* feed = nullptr;
+  pipeline::MonoGpsMap clock;  // fixed for a replay: the data's clock is the replay's
+  int leap = pipeline::kDefaultLeapSeconds;
+  TimeNs lag_ns = 0;
+  bool virtual_clock = false;
+  TaskSetParams tasks{};
+  hal::replay::Cursor lidar;        // lidar task
+  hal::replay::Cursor ins;          // ins task
+  CountingPublisher publisher;      // cost task
+  bool have_snapshot = false;       // cost task
+  CanCostPublisher* can = nullptr;  // cost task (its line ring: the worker)
+  ByteSink* can_log = nullptr;      // worker (virtual clock: the main loop)
+  std::uint64_t can_log_failures = 0;
+  std::vector<TimeNs> latencies;  // map task (capacity reserved at start-up)
+  std::uint64_t latency_overflow = 0;
+  std::atomic<bool> shutdown{false};  // main → cost task
+  const sched::Executive* exec = nullptr;
+  sched::TaskWatch watch;             // monitor
+  TimeNs map_late_detection_ns = -1;  // monitor; read after the executive stopped
+  std::uint64_t stall_job = 0;        // fault injection: this map job runs stall_ns long
+  TimeNs stall_ns = 0;
+};
+
+TimeNs capture_gps(const hal::replay::Datagram& d, int leap) noexcept {
+  return pipeline::gps_from_realtime(pipeline::RealtimeNs{d.capture_realtime_ns}, leap).ns;
+}
+
+void lidar_entry(void* ctx, const sched::JobContext& job) noexcept {
+  Run& r = *static_cast<Run*>(ctx);
+  const TimeNs now_gps = r.clock.to_gps(MonoNs{job.release_ns}).ns;
+  const int leap = r.leap;
+  r.lidar.take_until(
+      r.feed->datagrams(), now_gps,
+      [leap](const hal::replay::Datagram& d) { return capture_gps(d, leap); },
+      [&r](const hal::replay::Datagram& d) {
+        r.p->lidar_datagram(r.feed->payload(d), pipeline::RealtimeNs{d.capture_realtime_ns});
+      });
+}
+
+void ins_entry(void* ctx, const sched::JobContext& job) noexcept {
+  Run& r = *static_cast<Run*>(ctx);
+  const TimeNs now_gps = r.clock.to_gps(MonoNs{job.release_ns}).ns;
+  r.ins.take_until(
+      r.feed->ins_frames(), now_gps, [](const hal::replay::InsFrameRef& f) { return f.t_gps_ns; },
+      [&r](const hal::replay::InsFrameRef& f) { r.p->ins_bytes(r.feed->ins_bytes(f)); });
+}
+
+void map_entry(void* ctx, const sched::JobContext& job) noexcept {
+  Run& r = *static_cast<Run*>(ctx);
+  if (r.stall_ns > 0 && job.job == r.stall_job) {
+    // Fault injection (tests): a job that runs long without blocking, as a stuck one does.
+    const TimeNs until = sched::Executive::now_ns() + r.stall_ns;
+    while (sched::Executive::now_ns() < until) {
+    }
+  }
+  const GpsNs release_gps = r.clock.to_gps(MonoNs{job.release_ns});
+  const pipeline::MapJobResult res =
+      r.p->map_job(GpsNs{release_gps.ns - r.lag_ns}, MonoNs{job.release_ns});
+  if (res.scans == 0) {
+    return;
+  }
+  // Published when this job ends: modelled on the virtual clock, measured on threads.
+  const TimeNs published_gps =
+      r.virtual_clock
+          ? release_gps.ns + r.tasks[static_cast<std::size_t>(TaskId::kMap)].modelled_cost_ns
+          : r.clock.to_gps(MonoNs{sched::Executive::now_ns()}).ns;
+  if (r.latencies.size() < r.latencies.capacity()) {
+    r.latencies.push_back(published_gps - res.oldest_last_gps_ns);  // within capacity
+  } else {
+    ++r.latency_overflow;
+  }
+}
+
+void cost_entry(void* ctx, const sched::JobContext& job) noexcept {
+  Run& r = *static_cast<Run*>(ctx);
+  if (r.shutdown.load(std::memory_order_acquire)) {
+    r.publisher.invalidate();
+    if (r.can != nullptr) {
+      r.can->invalidate();
+    }
+  }
+  if (r.p->snapshots().update()) {
+    r.have_snapshot = true;
+  }
+  const pipeline::CostSnapshot* latest = r.have_snapshot ? &r.p->snapshots().front() : nullptr;
+  std::uint64_t misses = 0;
+  std::uint64_t overruns = 0;
+  if (r.exec != nullptr) {
+    for (const auto& a : r.exec->audits()) {
+      misses += a.deadline_misses();
+      overruns += a.budget_overruns();
+    }
+  }
+  // Stamped on the data's clock, so a virtual-clock run writes the same log every time.
+  const TimeNs now_rt =
+      pipeline::realtime_from_gps(r.clock.to_gps(MonoNs{job.release_ns}), r.leap).ns;
+  r.publisher.job(latest, static_cast<std::uint32_t>(misses), static_cast<std::uint32_t>(overruns),
+                  now_rt);
+  if (r.can != nullptr) {
+    r.can->job(latest, static_cast<std::uint32_t>(misses), static_cast<std::uint32_t>(overruns),
+               now_rt);
+  }
+}
+
+// Non-real-time side of the CAN log: the cost task's lines into the file.
+std::size_t drain_can(Run& r) noexcept {
+  if (r.can == nullptr || r.can_log == nullptr) {
+    return 0;
+  }
+  std::size_t n = 0;
+  CandumpLine line;
+  while (r.can->lines().pop(line)) {  // bounded by the ring's capacity per producer burst
+    if (!r.can_log->write(std::as_bytes(std::span<const char>(line.text.data(), line.size)))) {
+      ++r.can_log_failures;
+    }
+    ++n;
+  }
+  return n;
+}
+
+// Threaded only: sched's TaskWatch sees a task that is late (running past its deadline, or
+// unable to start) within one monitor period, while it happens.
+void monitor_entry(void* ctx, const sched::JobContext&) noexcept {
+  Run& r = *static_cast<Run*>(ctx);
+  if (r.exec != nullptr) {
+    (void)r.watch.check(*r.exec, sched::Executive::now_ns());
+    // The first map late episode: how long after its deadline the monitor saw it.
+    const auto map = static_cast<std::size_t>(TaskId::kMap);
+    if (r.map_late_detection_ns < 0 && r.watch.late(map)) {
+      r.map_late_detection_ns = r.watch.detected_ns(map) -
+                                (r.watch.late_release_ns(map) + r.exec->table()[map].deadline_ns);
+    }
+  }
+}
+
+TimeNs modelled_cost(void* ctx, const sched::JobContext& job) noexcept {
+  const Run& r = *static_cast<const Run*>(ctx);
+  return r.tasks[job.task].modelled_cost_ns;
+}
+
+constexpr std::array<sched::TaskEntry, static_cast<std::size_t>(TaskId::kCount)> kEntries = {
+    monitor_entry, lidar_entry, ins_entry, map_entry, cost_entry};
+
+template <class Table>
+const char* add_tasks(Table& table, Run& run) {
+  for (std::size_t i = 0; i < run.tasks.size(); ++i) {
+    const TaskParams& t = run.tasks[i];
+    sched::TaskSpec s;
+    s.name = t.name;
+    s.period_ns = t.period_ns;
+    s.deadline_ns = t.deadline_ns;
+    s.budget_ns = t.budget_ns;
+    s.entry = kEntries[i];
+    s.context = &run;
+    s.cpu = t.cpu;
+    s.cost = run.virtual_clock ? modelled_cost : nullptr;
+    s.task_class = i == static_cast<std::size_t>(TaskId::kMonitor) ? sched::TaskClass::kMonitor
+                                                                   : sched::TaskClass::kData;
+    if (table.add(s) != sched::SchedError::kOk) {
+      return "a task's period, deadline or budget was refused (0 < budget <= deadline <= period)";
+    }
+  }
+  return nullptr;
+}
+
+// The global-map worker (sched::WorkerThread: SCHED_OTHER, named, signals blocked,
+// pinned away from the real-time CPU when asked): drains the hand-over rings, then sleeps
+// until the next 2 ms or a stop.
+void worker_entry(void* ctx, sched::WorkerThread& self) noexcept {
+  Run& r = *static_cast<Run*>(ctx);
+  while (!self.stop_requested()) {
+    if (r.p->global_step(8192) + drain_can(r) == 0) {
+      (void)self.wait_until(sched::Executive::now_ns() + 2 * kNsPerMs);
+    }
+  }
+}
+
+TimeNs percentile(std::vector<TimeNs>& v, double q) {
+  if (v.empty()) {
+    return 0;
+  }
+  const auto k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+template <class Exec>
+void collect(const Exec& exec, const sched::TaskTable& table, ReplayRunReport& rep) {
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    sched::TaskAuditCounts c;
+    exec.audit(i).snapshot(c);
+    TaskFigures f;
+    f.name = std::string(table[i].name_view());
+    f.jobs = c.jobs;
+    f.misses = c.deadline_misses;
+    f.overruns = c.budget_overruns;
+    f.skipped = c.skipped_releases;
+    f.wcet_ns = c.max_exec_ns;
+    f.p99_exec_ns = c.exec.quantile(0.99);
+    f.period_ns = table[i].period_ns;
+    f.priority = table[i].priority;
+    rep.tasks.push_back(f);
+  }
+}
+
+void progress_line(double data_s, double total_s, const Run& run) {
+  std::fprintf(stderr, "\rterrastatd: %6.1f / %.1f s of data, %llu scans, %llu snapshots", data_s,
+               total_s, static_cast<unsigned long long>(run.p->map().counters().scans_ingested),
+               static_cast<unsigned long long>(run.p->map().counters().publications));
+}
+
+}  // namespace
+
+void warm_up(const pipeline::PipelineConfig& config) {
+  // OpenBLAS: one thread (its own pool would compete with the real-time tasks), and its
+  // first call's mapping and locking of its buffers done now rather than on a job.
+  openblas_set_num_threads(1);
+  TerrainMap map(config.map.terrain, 0.0, 0.0);
+  for (int i = -10; i <= 10; ++i) {
+    for (int j = -10; j <= 10; ++j) {
+      (void)map.add_sample(0.1 * i, 0.1 * j, 0.01 * i, 1.0);
+    }
+  }
+  RolloverAnalyzer roll(RolloverConfig{}, map.resolution());
+  const PathPose pose{0.0, 0.0, 0.0};
+  RollResult out;
+  (void)roll.evaluate_path(map, std::span<const PathPose>(&pose, 1),
+                           std::span<RollResult>(&out, 1));
+  // One lidar packet through a decoder, one INS log through framer and decoder.
+  namespace hv = hal::velodyne;
+  if (const auto cal = hv::default_calibration(config.lidar.model)) {
+    hv::PacketEncoder enc;
+    hv::PacketDecoder dec;
+    hv::DecoderConfig dc;
+    dc.model = config.lidar.model;
+    if (enc.init(hv::Model::kVlp16, *cal, hv::ReturnMode::kStrongest, 10.0, 0.0, 0) &&
+        dec.init(dc, *cal)) {
+      const hv::DataPacket pkt = enc.next_packet([](std::uint8_t, double, double) {
+        return hv::SceneReturn{10.0, 50};
+      });
+      std::array<LidarPoint, hv::kMaxPointsPerPacket> pts{};
+      (void)dec.decode(pkt, 0, pts);
+    }
+  }
+  std::array<std::byte, hal::novatel::kInsPvaXFrameBytes> buf{};
+  hal::novatel::Header h;
+  h.week = 2400;
+  hal::novatel::InsPva v;
+  v.week = 2400;
+  const std::size_t n = hal::novatel::encode_inspvax(h, v, buf);
+  hal::novatel::Framer framer;
+  (void)framer.write(std::span<const std::byte>(buf.data(), n));
+  hal::novatel::Frame f;
+  hal::novatel::Message m;
+  while (framer.next(f)) {
+    (void)hal::novatel::decode(f, m);
+  }
+}
+
+namespace {
+
+// The data's time span: first datum to the end of the replay (or the stop-after limit).
+struct DataSpan {
+  TimeNs first_gps = 0;
+  TimeNs end_gps = 0;
+};
+
+DataSpan data_span(const hal::replay::ReplayFeed& feed, const ReplayRunOptions& o, int leap) {
+  DataSpan d;
+  d.first_gps = std::min(capture_gps(feed.datagrams().front(), leap), feed.first_ins_gps_ns());
+  d.end_gps =
+      std::max(capture_gps(feed.datagrams().back(), leap), feed.last_ins_gps_ns()) + 200 * kNsPerMs;
+  if (o.stop_after_ns > 0) {
+    d.end_gps = std::min(d.end_gps, d.first_gps + o.stop_after_ns);
+  }
+  return d;
+}
+
+// The CAN cost output to a candump log (committed at the end). False with rep.error set.
+bool open_can(const ReplayRunOptions& o, Run& run, std::unique_ptr<CanCostPublisher>& can,
+              std::unique_ptr<hal::AtomicFileSink>& log, ReplayRunReport& rep) {
+  if (!o.can || o.can_log_path.empty()) {
+    return true;
+  }
+  can = std::make_unique<CanCostPublisher>();
+  if (const char* why = can->init(*o.can, o.can->bit_rate, o.can->data_bit_rate)) {
+    rep.error = std::string("CAN output: ") + why;
+    return false;
+  }
+  log = std::make_unique<hal::AtomicFileSink>(o.can_log_path);
+  if (!log->is_open()) {
+    rep.error = "cannot create " + o.can_log_path + ": " + log->error();
+    return false;
+  }
+  run.can = can.get();
+  run.can_log = log.get();
+  return true;
+}
+
+void note_allocations(const ReplayRunOptions& o, std::uint64_t at_init, ReplayRunReport& rep) {
+  if (o.allocation_count != nullptr) {
+    rep.allocations_after_init = o.allocation_count() - at_init;
+    rep.allocations_counted = true;
+  }
+}
+
+// Single thread, simulated time; the global maps and the CAN log drained between slices.
+void run_virtual(const ReplayRunOptions& o, Run& run, const DataSpan& span, ReplayRunReport& rep) {
+  sched::TaskTable table;
+  if (const char* why = add_tasks(table, run)) {
+    rep.error = why;
+    return;
+  }
+  if (table.freeze(o.top_priority) != sched::SchedError::kOk) {
+    rep.error = "task table refused";
+    return;
+  }
+  // The simulated clock starts at 0 = the first datum, on a period boundary of every task.
+  run.clock = pipeline::MonoGpsMap(span.first_gps);
+  sched::VirtualExecutive vx(table, 0);
+  std::fprintf(stderr, "terrastatd: init complete (virtual clock)\n");
+  const std::uint64_t alloc0 = o.allocation_count != nullptr ? o.allocation_count() : 0;
+  TimeNs last_progress = sched::Executive::now_ns();
+  for (TimeNs t = 0; span.first_gps + t <= span.end_gps; t += 100 * kNsPerMs) {
+    vx.run_until(t);
+    while (run.p->global_step(pipeline::kCellRingCapacity) != 0) {
+    }
+    (void)drain_can(run);
+    if (o.stop_request != nullptr && o.stop_request->load()) {
+      rep.stopped_by_signal = true;
+      break;
+    }
+    if (o.progress && sched::Executive::now_ns() - last_progress > kNsPerS) {
+      last_progress = sched::Executive::now_ns();
+      progress_line(to_seconds(t), rep.data_seconds, run);
+    }
+  }
+  note_allocations(o, alloc0, rep);
+  collect(vx, table, rep);
+}
+
+// Tasks added and the executive initialised (threads parked). False with rep.error set.
+bool init_executive(const ReplayRunOptions& o, Run& run, sched::Executive& exec,
+                    ReplayRunReport& rep) {
+  if (const char* why = add_tasks(exec, run)) {
+    rep.error = why;
+    return false;
+  }
+  sched::ExecutiveConfig ec;
+  ec.top_priority = o.top_priority;
+  ec.allow_non_rt = o.allow_non_rt;
+  // One log per boot in the output folder (audit-NNNNNN.tslog, the previous ones kept).
+  ec.audit_log_dir = o.audit_log_dir.empty() ? nullptr : o.audit_log_dir.c_str();
+  if (exec.init(ec) != sched::SchedError::kOk) {
+    rep.error = "executive init failed (real-time privileges refused? --allow-non-rt runs without)";
+    return false;
+  }
+  rep.realtime = exec.rt_status().fifo && exec.rt_status().memory_locked;
+  run.exec = &exec;
+  return true;
+}
+
+// The main thread while the tasks run: progress, the end of the data, a stop request.
+void wait_for_end(const ReplayRunOptions& o, const Run& run, const DataSpan& span,
+                  ReplayRunReport& rep) {
+  TimeNs last_progress = sched::Executive::now_ns();
+  while (rep.error.empty()) {
+    const timespec pause{0, 50'000'000};
+    (void)nanosleep(&pause, nullptr);
+    const TimeNs now_gps = run.clock.to_gps(MonoNs{sched::Executive::now_ns()}).ns;
+    if (o.stop_request != nullptr && o.stop_request->load()) {
+      rep.stopped_by_signal = true;
+      return;
+    }
+    if (now_gps > span.end_gps) {
+      return;
+    }
+    if (o.progress && sched::Executive::now_ns() - last_progress > kNsPerS) {
+      last_progress = sched::Executive::now_ns();
+      progress_line(to_seconds(now_gps - span.first_gps), rep.data_seconds, run);
+    }
+  }
+}
+
+void run_threaded(const ReplayRunOptions& o, Run& run, const DataSpan& span, ReplayRunReport& rep) {
+  auto exec = std::make_unique<sched::Executive>();
+  if (!init_executive(o, run, *exec, rep)) {
+    return;
+  }
+  sched::WorkerThread worker;
+  sched::WorkerConfig wc;
+  wc.name = "global_maps";
+  // Away from the real-time tasks' CPUs where the machine has one to spare.
+  wc.cpu = o.global_worker_cpu >= 0 ? o.global_worker_cpu
+                                    : sched::pick_non_rt_cpu(exec->table().tasks());
+  if (worker.start(wc, worker_entry, &run) != sched::SchedError::kOk) {
+    rep.error = "cannot start the global-map worker";
+    return;
+  }
+  // Start on a boundary of the longest period, far enough ahead for the threads to park.
+  TimeNs longest = 0;
+  for (const auto& t : o.tasks) {
+    longest = std::max(longest, t.period_ns);
+  }
+  const TimeNs epoch = ((sched::Executive::now_ns() + 50 * kNsPerMs) / longest + 1) * longest;
+  run.clock = pipeline::MonoGpsMap(span.first_gps - epoch);
+  std::fprintf(stderr, "terrastatd: init complete (threaded, %s)\n",
+               rep.realtime ? "SCHED_FIFO, memory locked" : "NOT real-time");
+  const std::uint64_t alloc0 = o.allocation_count != nullptr ? o.allocation_count() : 0;
+  if (exec->start(epoch) != sched::SchedError::kOk) {
+    rep.error = "executive start failed";
+  }
+  wait_for_end(o, run, span, rep);
+  // Output invalid first, then the tasks stop.
+  run.shutdown.store(true, std::memory_order_release);
+  const timespec grace{0, 120'000'000};  // one cost-task period and some
+  (void)nanosleep(&grace, nullptr);
+  note_allocations(o, alloc0, rep);
+  const TimeNs stop0 = sched::Executive::now_ns();
+  exec->stop();
+  rep.stop_ns = sched::Executive::now_ns() - stop0;
+  if (!worker.stop() && rep.error.empty()) {
+    rep.error = "the global-map worker did not stop";
+  }
+  for (std::size_t i = 0; i < exec->table().size(); ++i) {
+    rep.stuck_reports += run.watch.late_episodes(i);
+  }
+  rep.abandoned_tasks = exec->abandoned_count();
+  rep.map_late_detection_ns = run.map_late_detection_ns;
+  rep.audit_log_file = exec->audit_log_file();
+  collect(*exec, exec->table(), rep);
+}
+
+std::unique_ptr<Run> make_run(const ReplayRunOptions& o, pipeline::Pipeline& p,
+                              const hal::replay::ReplayFeed& feed) {
+  auto run = std::make_unique<Run>();
+  run->p = &p;
+  run->feed = &feed;
+  run->leap = o.pipeline.lidar.leap_seconds;
+  run->lag_ns = o.watermark_lag_ns;
+  run->virtual_clock = o.virtual_clock;
+  run->tasks = o.tasks;
+  run->stall_job = o.stall_map_job;
+  run->stall_ns = o.stall_map_ns;
+  return run;
+}
+
+void fill_results(Run& run, ReplayRunReport& rep) {
+  rep.published = run.publisher.counts();
+  rep.snapshot_hash = rep.pipeline->snapshot_hash();
+  rep.snapshots = rep.pipeline->map().counters().publications;
+  rep.latency_p50_ns = percentile(run.latencies, 0.50);
+  rep.latency_p99_ns = percentile(run.latencies, 0.99);
+  rep.latency_max_ns = percentile(run.latencies, 1.0);
+}
+
+}  // namespace
+
+ReplayRunReport run_replay(const ReplayRunOptions& o) {
+  ReplayRunReport rep;
+  // 1. Inputs, whole, into memory (the tasks never touch a file).
+  auto feed = std::make_unique<hal::replay::ReplayFeed>();
+  if (!feed->load(o.pcap_path, o.ins_path, o.max_replay_bytes, &rep.error)) {
+    return rep;
+  }
+  const auto cal = hal::velodyne::default_calibration(o.pipeline.lidar.model);
+  if (!cal) {
+    rep.error = "no built-in calibration for the configured lidar model";
+    return rep;
+  }
+  // 2. Every map, ring and buffer.
+  try {
+    rep.pipeline = std::make_unique<pipeline::Pipeline>(o.pipeline, *cal);
+  } catch (const std::invalid_argument& e) {
+    rep.error = e.what();
+    return rep;
+  }
+  auto run = make_run(o, *rep.pipeline, *feed);
+  const DataSpan span = data_span(*feed, o, run->leap);
+  const TimeNs map_period = o.tasks[static_cast<std::size_t>(TaskId::kMap)].period_ns;
+  run->latencies.reserve(static_cast<std::size_t>((span.end_gps - span.first_gps) / map_period) +
+                         16);
+  rep.data_seconds = to_seconds(span.end_gps - span.first_gps);
+  std::unique_ptr<CanCostPublisher> can;
+  std::unique_ptr<hal::AtomicFileSink> can_log;
+  if (!open_can(o, *run, can, can_log, rep)) {
+    return rep;
+  }
+  // 3. Warm-up, then the tasks.
+  warm_up(o.pipeline);
+  const TimeNs wall0 = sched::Executive::now_ns();
+  if (o.virtual_clock) {
+    run_virtual(o, *run, span, rep);
+  } else {
+    run_threaded(o, *run, span, rep);
+  }
+  if (o.progress) {
+    std::fputc('\n', stderr);
+  }
+  rep.wall_seconds = to_seconds(sched::Executive::now_ns() - wall0);
+  // 4. The end: last hand-overs and the local maps into the global maps, single-threaded.
+  rep.pipeline->finish();
+  fill_results(*run, rep);
+  if (can) {
+    (void)drain_can(*run);
+    rep.can_frames = can->counts().frames;
+    rep.can_lines_lost = can->lines().refused() + run->can_log_failures;
+    if (!can_log->commit() && rep.error.empty()) {
+      rep.error = "writing " + o.can_log_path + " failed: " + can_log->error();
+    }
+  }
+  return rep;
+}
+
+}  // namespace terrastat::firmware

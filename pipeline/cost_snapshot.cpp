@@ -1,0 +1,95 @@
+#include "pipeline/cost_snapshot.hpp"
+
+#include <cmath>
+#include <cstring>
+
+namespace terrastat::pipeline {
+
+std::uint8_t quantise_cost(const TravCell& c) noexcept {
+  if (!c.known()) {
+    return kCostUnknown;
+  }
+  // lround is exact by definition (nearest, halves away from zero), so unlike erf/erfc/hypot
+  // it gives the same integer on every target's libm.
+  float p = c.p_obstacle;
+  p = p < 0.0F ? 0.0F : (p > 1.0F ? 1.0F : p);
+  return static_cast<std::uint8_t>(std::lround(p * static_cast<float>(kCostScale)));
+}
+
+void fill_cells(const TravLayer& layer, CostSnapshot& out) noexcept {
+  const RingWindow& w = layer.window();
+  out.origin_x = w.origin().x;
+  out.origin_y = w.origin().y;
+  out.nx = w.nx();
+  out.ny = w.ny();
+  out.resolution_m = static_cast<float>(layer.resolution());
+  const std::span<const TravCell> slots = layer.slots();
+  std::uint32_t known = 0;
+  std::size_t k = 0;
+  for (std::int32_t ly = 0; ly < w.ny(); ++ly) {
+    for (std::int32_t lx = 0; lx < w.nx(); ++lx) {
+      const TravCell& c = slots[w.slot_local(lx, ly)];
+      known += c.known() ? 1U : 0U;
+      out.p_obstacle[k] = c.known() ? c.p_obstacle : -1.0F;
+      out.cost[k++] = quantise_cost(c);
+    }
+  }
+  out.known_cells = known;
+}
+
+namespace {
+
+std::uint64_t fnv(std::uint64_t h, const void* data, std::size_t n) noexcept {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < n; ++i) {
+    h = (h ^ p[i]) * 1099511628211ULL;
+  }
+  return h;
+}
+
+template <class T>
+std::uint64_t fnv_value(std::uint64_t h, T v) noexcept {
+  unsigned char b[sizeof(T)];
+  std::memcpy(b, &v, sizeof(T));
+  return fnv(h, b, sizeof(T));
+}
+
+}  // namespace
+
+std::uint64_t snapshot_hash(const CostSnapshot& s, std::uint64_t seed) noexcept {
+  std::uint64_t h = seed;
+  h = fnv_value(h, s.sequence);
+  h = fnv_value(h, s.watermark_gps_ns);
+  h = fnv_value(h, s.origin_x);
+  h = fnv_value(h, s.origin_y);
+  h = fnv_value(h, s.nx);
+  h = fnv_value(h, s.ny);
+  h = fnv_value(h, s.flags);
+  h = fnv_value(h, s.known_cells);
+  // Words, not bytes: one multiply per 8 bytes (112 kB per snapshot at 150 x 150).
+  const auto words = [&h](const void* data, std::size_t n) {
+    const auto* bytes = static_cast<const unsigned char*>(data);
+    std::size_t i = 0;
+    for (; i + 8 <= n; i += 8) {
+      std::uint64_t w = 0;
+      std::memcpy(&w, bytes + i, sizeof w);
+      h = (h ^ w) * 1099511628211ULL;
+    }
+    h = fnv(h, bytes + i, n - i);
+  };
+  const auto cells = s.cells();
+  words(cells.data(), cells.size());
+  const auto p = s.probabilities();
+  words(p.data(), p.size_bytes());
+  return h;
+}
+
+const char* check_snapshot_fits(std::int32_t nx, std::int32_t ny) noexcept {
+  if (nx <= 0 || ny <= 0 || nx > kSnapshotMaxSide || ny > kSnapshotMaxSide) {
+    return "the traversability window (terrain cells / block_cells) exceeds the published "
+           "snapshot's 256 x 256 cells";
+  }
+  return nullptr;
+}
+
+}  // namespace terrastat::pipeline
