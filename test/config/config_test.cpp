@@ -144,6 +144,8 @@ TEST_CASE("paths from the configuration stay inside their folder", "[config]") {
     CHECK(why.find(b.reason) != std::string::npos);
     CHECK(why.find("storage.map_file") == 0);
   }
+}
+
 TEST_CASE("weight-mode names: one spelling for [weights] mode and --weights", "[config]") {
   using terrastat::WeightMode;
   using terrastat::config::parse_weight_mode;
