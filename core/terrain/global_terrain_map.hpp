@@ -1,8 +1,11 @@
 #pragma once
-// The global terrain map (paper §3.3, eq. 11; paper-notes §3): a fixed extent, allocated
-// once, fed by the local map's hand-overs. Eq. 11 as printed is garbled; pooling the moments
-// is exact, and because the local map hands a cell over exactly once (when it is recycled),
-// every return enters the global map exactly once.
+// A dense global terrain map over a fixed extent (paper §3.3, eq. 11; paper-notes §3),
+// allocated once. Eq. 11 as printed is garbled; pooling the moments is exact, and because
+// the local map hands a cell over exactly once (when it is recycled), every return enters
+// the global map exactly once. Cells outside the extent are counted, not kept: the
+// product's unbounded map is TiledTerrainMap (global_terrain_map_tiled.hpp); this dense
+// form is a window of it (TiledTerrainMap::to_dense) for the renderers and the single-file
+// format (save_terrain_map / load_terrain_map). Thread role: one thread; no I/O.
 #include <cstddef>
 #include <cstdint>
 #include <span>

@@ -1,7 +1,8 @@
 #pragma once
-// The global traversability map (paper §3.5; paper-notes §6): a fixed extent at the
-// traversability resolution, fed by the local grid's hand-overs. Each visit's obstacle
-// probability τ = P(O) is fused with the stored one by variance weighting,
+// The global traversability map (paper §3.5; paper-notes §6), dense over a fixed extent at
+// the traversability resolution (the unbounded product map is TiledTravMap,
+// global_trav_map_tiled.hpp; this form is its window for renderers and single files).
+// Each visit's obstacle probability τ = P(O) is fused with the stored one by variance weighting,
 //   τ' = (σ_v² τ_u + σ_u² τ_v) / (σ_u² + σ_v²),  σ'² = σ_u² σ_v² / (σ_u² + σ_v²),
 // and the fused variance is kept, or the next revisit could not be fused (the paper prints
 // only τ'). The variance of a visit is the step variance σ_Δz² its P(O) was computed with.
