@@ -38,9 +38,8 @@ struct CellStats {
     sw += w;
     swd += wd;
     swd2 += wd * d;
-    // Saturate rather than wrap: n + 1 wraps to 0 only from UINT32_MAX, and is put back.
-    ++n;
-    n -= n == 0 ? 1U : 0U;
+    // Saturate rather than wrap (a compare and an add with carry, no branch).
+    n += n != UINT32_MAX ? 1U : 0U;
   }
 
   // Weighted mean elevation, metres. Precondition: !empty().

@@ -139,3 +139,19 @@ TEST_CASE("a single return has zero spread and its own elevation", "[cell]") {
   CHECK(c.mean() == Approx(-12.345).margin(1e-12));
   CHECK(c.variance() == 0.0);
 }
+
+// The count saturates instead of wrapping to 0 (which would read as an empty cell, and the
+// next return would reset the reference height under the existing sums). A wrapping `++n`
+// fails the second check.
+TEST_CASE("the return count saturates at its maximum", "[cell]") {
+  terrastat::CellStats c;
+  c.add(1.0, 1.0);
+  c.n = UINT32_MAX - 1;
+  c.add(1.1, 1.0);
+  CHECK(c.n == UINT32_MAX);
+  c.add(1.2, 1.0);
+  CHECK(c.n == UINT32_MAX);
+  CHECK_FALSE(c.empty());
+  CHECK(c.zref == 1.0F);  // the reference height stays the first return's
+  CHECK(c.sw == 3.0);
+}
