@@ -75,22 +75,26 @@ void print_summary(const std::string& path, const vel::CaptureSummary& s) {
               d.azimuth_rate_invalid, d.out_of_range, d.dual_duplicate, d.no_return);
 }
 
+void usage() {
+  std::puts(
+      "usage: terrastat decode FILE.pcap[ng] [--model "
+      "VLP-16|VLP-16-HiRes|VLP-32C|HDL-32E|HDL-64E]\n"
+      "       [--calibration FILE.xml|.yaml] [--csv OUT.csv] [--bin OUT.bin]\n"
+      "       [--min-range M] [--max-range M]\n"
+      "Prints model, return mode, packets, scans, points, time span and GPS status.\n"
+      "--csv: scan,t_ns,x,y,z,intensity,laser,ring,kind,azimuth_rad; x, y, z in the sensor\n"
+      "frame (REP-103: x forward, y left, z up); azimuth_rad as the sensor reports it,\n"
+      "clockwise from forward seen from above (not REP-103's counter-clockwise yaw).\n"
+      "--bin: raw 32-byte terrastat::LidarPoint records (core/common/point.hpp).\n"
+      "--model overrides the factory byte (old VLP-16 firmware reports HDL-32E).");
+}
+
 int run_decode(std::span<const std::string_view> argv) {
   terrastat::cli::Args a(
       argv, {"--model", "--calibration", "--csv", "--bin", "--min-range", "--max-range"},
       {"--help"});
   if (a.flag("--help") || a.positional().size() != 1) {
-    std::puts(
-        "usage: terrastat decode FILE.pcap[ng] [--model "
-        "VLP-16|VLP-16-HiRes|VLP-32C|HDL-32E|HDL-64E]\n"
-        "       [--calibration FILE.xml|.yaml] [--csv OUT.csv] [--bin OUT.bin]\n"
-        "       [--min-range M] [--max-range M]\n"
-        "Prints model, return mode, packets, scans, points, time span and GPS status.\n"
-        "--csv: scan,t_ns,x,y,z,intensity,laser,ring,kind,azimuth_rad; x, y, z in the sensor\n"
-        "frame (REP-103: x forward, y left, z up); azimuth_rad as the sensor reports it,\n"
-        "clockwise from forward seen from above (not REP-103's counter-clockwise yaw).\n"
-        "--bin: raw 32-byte terrastat::LidarPoint records (core/common/point.hpp).\n"
-        "--model overrides the factory byte (old VLP-16 firmware reports HDL-32E).");
+    usage();
     return a.flag("--help") ? 0 : 2;
   }
   vel::CaptureOptions o;
