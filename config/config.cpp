@@ -131,6 +131,8 @@ void read_global(const toml::table& root, GlobalMapConfig& g, std::string& err) 
 void read_trav(const toml::table& root, TravConfig& t, std::string& err) {
   Reader r(root, "traversability", err);
   std::string rule = "max_step";
+  std::string method = "paper";
+  r.get("method", method);
   r.get("dz_max_m", t.dz_max_m);
   r.get("min_returns", t.min_returns);
   r.get("neighbour_rule", rule);
@@ -138,7 +140,19 @@ void read_trav(const toml::table& root, TravConfig& t, std::string& err) {
   r.get("p_max", t.p_max);
   r.get("floor_from_sw", t.floor_from_sw);
   r.get("min_sigma2_m2", t.min_sigma2_m2);
+  r.get("fine_margin_cells", t.fine_margin_cells);
+  r.get("min_patch_cells", t.min_patch_cells);
+  r.get("noise_spread_factor", t.noise_spread_factor);
+  r.get("relief_sigmas", t.relief_sigmas);
+  r.get("returns_correlated", t.returns_correlated);
   r.no_unknown_keys();
+  if (method == "fine_step") {
+    t.method = TravMethod::kFineStep;
+  } else if (method == "paper") {
+    t.method = TravMethod::kPaper;
+  } else {
+    r.fail("method must be fine_step or paper");
+  }
   if (rule == "max_step") {
     t.rule = NeighbourRule::kMaxStep;
   } else if (rule == "max_probability") {
@@ -172,6 +186,25 @@ const char* check_all(const Config& c) {
   return nullptr;
 }
 
+// 1/S_w is a variance (of the cell's mean) only for inverse-variance weights: with uniform
+// or eq. 5 weights the σ² floor it gives is in the wrong units (uniform: 1/n) and wrecks the
+// maps (flat-ground median P(O) 0.19 measured), and the fine-step detector reads 1/S_w as a
+// variance throughout. Refused rather than silently changed, with what to set instead.
+const char* weight_rule(const Config& c) {
+  if (c.terrain.weight.mode == WeightMode::kInverseVariance) {
+    return nullptr;
+  }
+  if (c.trav.method == TravMethod::kFineStep) {
+    return "traversability.method = \"fine_step\" needs weights.mode = \"inverse_variance\" "
+           "(it reads 1/S_w as a variance); use method = \"paper\" for other weights";
+  }
+  if (c.trav.floor_from_sw) {
+    return "traversability.floor_from_sw = true needs weights.mode = \"inverse_variance\"; with "
+           "uniform or paper_eq5 weights set floor_from_sw = false and a min_sigma2_m2";
+  }
+  return nullptr;
+}
+
 LoadResult from_table(const toml::table& root) {
   LoadResult out;
   const std::set<std::string_view> sections = {"terrain_map", "weights", "global_map",
@@ -190,6 +223,8 @@ LoadResult from_table(const toml::table& root) {
   if (out.error.empty()) {
     if (const char* why = check_all(out.config)) {
       out.error = why;
+    } else if (const char* why2 = weight_rule(out.config)) {
+      out.error = why2;
     } else if (out.config.global.resolution_m != out.config.terrain.resolution_m) {
       out.error = "global_map.resolution_m must equal terrain_map.resolution_m";
     }

@@ -33,15 +33,20 @@ static_assert(std::is_trivially_copyable_v<TravCell>);
 // Interpretation 1: occupied / free / unknown at a confidence level.
 enum class Trinary : std::uint8_t { kUnknown = 0, kFree = 1, kObstacle = 2 };
 
-// Obstacle where P(O) >= c. For c above one half the test is made on P(T) <= 1 − c, which
-// is the same condition resolved where P(O) is close to one.
+// Three-way at a confidence level c (paper §3.4.4.2; paper-notes §4): obstacle where
+// P(O) >= c, free where P(T) >= c, unknown otherwise — where the data are too uncertain for
+// either call, and where the cell lacks data. An uncertain cell is never free. For c above
+// one half at most one of the two holds; below one half both can, and obstacle wins (the
+// safe call). Each test reads its own stored tail (P(O) or P(T)), so a 99.99 % level stays
+// resolved in float storage where the other probability is close to one.
 inline Trinary trinary(const TravCell& c, double confidence) noexcept {
   if (!c.known()) {
     return Trinary::kUnknown;
   }
-  const bool obstacle = confidence > 0.5 ? static_cast<double>(c.p_flat) <= 1.0 - confidence
-                                         : static_cast<double>(c.p_obstacle) >= confidence;
-  return obstacle ? Trinary::kObstacle : Trinary::kFree;
+  if (static_cast<double>(c.p_obstacle) >= confidence) {
+    return Trinary::kObstacle;
+  }
+  return static_cast<double>(c.p_flat) >= confidence ? Trinary::kFree : Trinary::kUnknown;
 }
 
 // Interpretation 2: traversal cost = P(O). `known` false means there is no cost to read.

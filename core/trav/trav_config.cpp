@@ -20,6 +20,18 @@ const char* check_config(const TravConfig& c) noexcept {
   if (c.rule != NeighbourRule::kMaxStep && c.rule != NeighbourRule::kMaxProbability) {
     return "traversability: unknown neighbour rule";
   }
+  if (c.method != TravMethod::kFineStep && c.method != TravMethod::kPaper) {
+    return "traversability: unknown method";
+  }
+  if (c.fine_margin_cells < 0 || c.fine_margin_cells > 8) {
+    return "traversability: fine_margin_cells must be 0 to 8 fine cells";
+  }
+  if (!(c.noise_spread_factor >= 0.0 && c.noise_spread_factor <= 10.0)) {
+    return "traversability: noise_spread_factor must be in [0, 10]";
+  }
+  if (!(c.relief_sigmas >= 0.0 && c.relief_sigmas <= 4.0)) {
+    return "traversability: relief_sigmas must be in [0, 4]";
+  }
   return nullptr;
 }
 

@@ -4,23 +4,50 @@
 
 namespace terrastat {
 
-// Which neighbour decides a cell's step hazard.
+// Which detector fills the traversability grid.
+enum class TravMethod : std::uint8_t {
+  // The default (docs/traversability.md, "Fine-grid step"): steps between the fine cells of
+  // a patch around the cell, each fine cell's height range (from its terrain spread) as step
+  // evidence, and the variance of the means (not the spread) as the step's uncertainty.
+  kFineStep,
+  // The paper's printed method (eq. 13–18): coarse-cell means, the spread as uncertainty.
+  kPaper,
+};
+
+// Which neighbour decides a cell's step hazard (kPaper only).
 enum class NeighbourRule : std::uint8_t {
   kMaxStep,         // the paper's eq. 13: the neighbour with the largest |z̄_c − z̄_i|
   kMaxProbability,  // stricter: P(O) for every neighbour, the largest wins
 };
 
 struct TravConfig {
+  TravMethod method = TravMethod::kPaper;
   double dz_max_m = 0.35;         // step height threshold Δz_max (§4.2.2: 350 mm)
   std::uint32_t min_returns = 1;  // a coarse cell with fewer returns holds no data
   NeighbourRule rule = NeighbourRule::kMaxStep;
-  double confidence = 0.95;  // trinary map: obstacle where P(O) >= confidence
-  double p_max = 0.8;        // hybrid map: cost P(O) below p_max, lethal at or above
+  // Trinary map: obstacle where P(O) >= confidence, free where P(T) >= confidence, else
+  // unknown.
+  double confidence = 0.95;
+  double p_max = 0.8;  // hybrid map: cost P(O) below p_max, lethal at or above
   // σ² floor of a cell: max(weighted spread, 1/S_w if floor_from_sw, min_sigma2_m2). 1/S_w
   // is the variance of the cell's mean when the terrain weights are inverse variances; with
-  // uniform or eq. 5 weights it is not a variance, so turn it off and set min_sigma2_m2.
+  // uniform or eq. 5 weights it is not a variance (the loader refuses the combination).
   bool floor_from_sw = true;
   double min_sigma2_m2 = 1e-6;
+  // kFineStep: fine cells around the cell's own that its steps may reach (0 .. block_cells).
+  std::int32_t fine_margin_cells = 1;
+  // kFineStep: fine cells with data needed in that patch, else the cell is unknown.
+  std::uint32_t min_patch_cells = 2;
+  // kFineStep: the part of a fine cell's spread that measurement noise explains,
+  // κ·(n − 1)/S_w (its expectation for independent inverse-variance returns), is removed
+  // before the rest is read as terrain relief; κ = 0 keeps the whole spread.
+  double noise_spread_factor = 1.0;
+  // kFineStep: a fine cell's top and bottom are its mean ± relief_sigmas·(terrain spread):
+  // √3 for a uniformly sampled face (range 2√3σ), 1 for two equal levels (range 2σ).
+  double relief_sigmas = 1.5;
+  // kFineStep: the variance of a fine cell's mean. false: 1/S_w (returns independent);
+  // true: n/S_w, the mean return variance (one pose's attitude error shared by all).
+  bool returns_correlated = false;
 };
 
 // nullptr when usable, else what is wrong.

@@ -42,7 +42,9 @@ TravGrid::TravGrid(const TerrainMap& map, const TravConfig& config)
       dirty_list_(layer_.window().cell_count()),
       changed_list_(layer_.window().cell_count()),
       work_(1),
-      row_buf_(12 * (static_cast<std::size_t>(layer_.window().nx()) + kChunk + 2), 0.0) {}
+      row_buf_(12 * (static_cast<std::size_t>(layer_.window().nx()) + kChunk + 2), 0.0),
+      fine_(config_.method == TravMethod::kFineStep ? std::make_unique<FineStepGrid>(map, config_)
+                                                    : nullptr) {}
 
 bool TravGrid::matches(const TerrainMap& map) noexcept {
   const RingWindow& b = map.block_window();
@@ -173,6 +175,10 @@ TravUpdateStats TravGrid::update(TerrainMap& map, TravSink* sink) noexcept {
   if (!matches(map)) {
     return st;
   }
+  if (fine_ != nullptr) {
+    fine_->update(map, layer_, sink, st);
+    return st;
+  }
   follow(map.block_window(), sink, st);
   const RingWindow& w = layer_.window();
   const CellIndex o = w.origin();
@@ -260,6 +266,10 @@ void TravGrid::pool_row(const TerrainMap& map, std::int32_t ly) noexcept {
 TravUpdateStats TravGrid::recompute_all(const TerrainMap& map, TravSink* sink) noexcept {
   TravUpdateStats st;
   if (!matches(map)) {
+    return st;
+  }
+  if (fine_ != nullptr) {
+    fine_->recompute_all(map, layer_, sink, st);
     return st;
   }
   follow(map.block_window(), sink, st);

@@ -4,28 +4,26 @@
 // ring window that follows the terrain map's block_window(). update() recomputes only the
 // cells whose blocks changed and their four neighbours; recompute_all() redoes every cell
 // through the same per-cell code, so the two agree bit for bit. Storage is allocated in the
-// constructor; neither update allocates, throws or blocks.
+// constructor; neither update allocates, throws or blocks. The method (TravConfig::method)
+// is fixed at construction: kPaper runs the code below, kFineStep (the default) hands both
+// updates to a FineStepGrid on the same layer and ring rule.
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "core/terrain/terrain_map.hpp"
+#include "core/trav/fine_step_grid.hpp"
 #include "core/trav/step_batch.hpp"
 #include "core/trav/step_chunk.hpp"
 #include "core/trav/step_hazard.hpp"
 #include "core/trav/trav_config.hpp"
 #include "core/trav/trav_layer.hpp"
 #include "core/trav/trav_sink.hpp"
+#include "core/trav/trav_update_stats.hpp"
 
 namespace terrastat {
-
-struct TravUpdateStats {
-  std::size_t blocks_changed = 0;     // blocks reported by the terrain map and re-pooled
-  std::size_t cells_computed = 0;     // step hazards evaluated
-  std::size_t cells_recycled = 0;     // cells that scrolled out
-  std::size_t cells_handed_over = 0;  // of those, known cells given to the sink
-};
 
 class TravGrid {
  public:
@@ -94,6 +92,7 @@ class TravGrid {
   // The full update's rows in local order, padded (CoarseRow): three rolling rows and one
   // never-valid row, each mean, sigma2 and valid of nx + kChunk + 2 elements.
   std::vector<double> row_buf_;
+  std::unique_ptr<FineStepGrid> fine_;  // kFineStep only; allocated in the constructor
 };
 
 }  // namespace terrastat

@@ -47,3 +47,27 @@ TEST_CASE("absent keys keep the documented defaults", "[config]") {
   CHECK(r.config.terrain.cells_x == 100);
   CHECK(r.config.terrain.cells_y == 300);
 }
+
+TEST_CASE("the traversability method and the sigma floor per weight mode", "[config]") {
+  const auto fine = load_string("[traversability]\nmethod = \"fine_step\"\n");
+  REQUIRE(fine.error.empty());
+  CHECK(fine.config.trav.method == terrastat::TravMethod::kFineStep);
+  const auto paper = load_string("[traversability]\nmethod = \"paper\"\n");
+  REQUIRE(paper.error.empty());
+  CHECK(paper.config.trav.method == terrastat::TravMethod::kPaper);
+  CHECK(load_string("[traversability]\nmethod = \"magic\"\n").error.find("method must be") !=
+        std::string::npos);
+  // 1/S_w is a variance only for inverse-variance weights: the default floor and the
+  // fine-step detector are refused with the others (negative control: the accepted
+  // combination below).
+  for (const char* mode : {"uniform", "paper_eq5"}) {
+    const std::string w = std::string("[weights]\nmode = \"") + mode + "\"\n";
+    INFO(mode);
+    CHECK(load_string(w + "[traversability]\nmethod = \"fine_step\"\n")
+              .error.find("needs weights.mode") != std::string::npos);
+    CHECK(load_string(w + "[traversability]\nmethod = \"paper\"\n").error.find("floor_from_sw") !=
+          std::string::npos);
+    CHECK(load_string(w + "[traversability]\nmethod = \"paper\"\nfloor_from_sw = false\n")
+              .error.empty());
+  }
+}

@@ -53,12 +53,12 @@ TEST_CASE("GESTALT ignores data quality: one noisy cell is an obstacle", "[trav]
   GestaltAnalysis g(map, GestaltConfig{});
   g.run(map);
   CHECK(trinary(at(g.layer(), 5, 5), 0.5) == Trinary::kObstacle);
-  // The probabilistic grid sees the outlier as spread, not as a step: not an obstacle at
-  // 95 % confidence.
-  TravGrid p(map, TravConfig{});
+  // The probabilistic grid (the paper's method) sees the outlier as spread, not as a step:
+  // not an obstacle at 95 % confidence — and, that uncertain, not free either.
+  TravGrid p(map, test::paper_config());
   p.update(map, nullptr);
   REQUIRE(at(p.layer(), 5, 5).known());
-  CHECK(trinary(at(p.layer(), 5, 5), 0.95) == Trinary::kFree);
+  CHECK(trinary(at(p.layer(), 5, 5), 0.95) == Trinary::kUnknown);
   CHECK(at(p.layer(), 5, 5).sigma2_m2 > 1.0F);
 }
 
@@ -102,7 +102,9 @@ TEST_CASE("Stanley: the same pair far apart in time is no longer conclusive", "[
   const TravCell now = run(kSecond / 10);
   const TravCell later = run(60 * kSecond);
   CHECK(trinary(now, 0.95) == Trinary::kObstacle);
-  CHECK(trinary(later, 0.95) == Trinary::kFree);
+  // 60 s apart the pair's variance (0.12 m²) leaves P(T) near 0.2: uncertain, so unknown
+  // (under the old two-way rule it was drawn free).
+  CHECK(trinary(later, 0.95) == Trinary::kUnknown);
   CHECK(later.p_obstacle < now.p_obstacle);
 }
 
@@ -121,7 +123,10 @@ TEST_CASE("Stanley: old returns age out, full cells keep the newest", "[trav][ba
   REQUIRE(c.known());
   CHECK(c.returns == 4);
   CHECK(c.dz_m == 0.0F);
-  CHECK(trinary(c, 0.95) == Trinary::kFree);
+  // Equal heights, but up to 5 s apart (σ² = 2σ_0² + 5q = 0.0108 m²): P(T) = 1 − 2Q(1.44)
+  // = 0.85, free at 80 % and not sure enough at 95 %.
+  CHECK(trinary(c, 0.8) == Trinary::kFree);
+  CHECK(trinary(c, 0.95) == Trinary::kUnknown);
   a.run(store, 30 * kSecond);  // all too old
   CHECK_FALSE(at(a.layer(), 3, 3).known());
   CHECK_FALSE(store.add(100.0, 0.0, 0.0, 0));

@@ -3,6 +3,7 @@
 #include <cstdint>
 
 #include "core/terrain/terrain_map.hpp"
+#include "core/trav/trav_config.hpp"
 
 namespace terrastat::test {
 
@@ -12,6 +13,14 @@ inline TerrainMapConfig small_map_config(std::int32_t cells = 40) {
   c.cells_y = cells;
   c.resolution_m = 0.2;
   c.block_cells = 2;
+  return c;
+}
+
+// The paper's printed method (eq. 13–18): the tests that check its closed forms use it
+// explicitly, since the default method is the fine-grid step.
+inline TravConfig paper_config() {
+  TravConfig c;
+  c.method = TravMethod::kPaper;
   return c;
 }
 

@@ -33,7 +33,7 @@ TEST_CASE("flat cells with known sigma", "[trav][grid]") {
   const double s = 0.1;
   fill_blocks(
       map, [](int, int) { return 5.0; }, s);
-  TravGrid grid(map, TravConfig{});
+  TravGrid grid(map, test::paper_config());
   grid.update(map, nullptr);
   const double want = 1.0 - std::erf(0.35 / (std::sqrt(2.0 * s * s) * std::sqrt(2.0)));
   for (std::int32_t by = 0; by < 20; ++by) {
@@ -56,7 +56,7 @@ TEST_CASE("a known step, and a ditch of the same depth", "[trav][grid]") {
     TerrainMap map = terrastat::test::make_map();
     fill_blocks(
         map, [&](int bx, int) { return bx >= 10 ? sign * h : 0.0; }, s);
-    TravGrid grid(map, TravConfig{});
+    TravGrid grid(map, test::paper_config());
     grid.update(map, nullptr);
     const double want = p_obstacle_ref(h, 2.0 * s * s, 0.35);
     INFO("sign " << sign);
@@ -77,7 +77,7 @@ TEST_CASE("a raised and a sunken block give the same hazard", "[trav][grid]") {
     TerrainMap map = terrastat::test::make_map();
     fill_blocks(
         map, [&](int bx, int by) { return bx == 7 && by == 7 ? dz : 0.0; }, 0.05);
-    TravGrid grid(map, TravConfig{});
+    TravGrid grid(map, test::paper_config());
     grid.update(map, nullptr);
     return grid;
   };
@@ -96,7 +96,7 @@ TEST_CASE("unknown is distinct from free in every interpretation", "[trav][grid]
   put_block(map, 3, 3, 0.0, 0.01);    // isolated: no neighbour has data
   put_block(map, 10, 10, 0.0, 0.01);  // a pair: each has one neighbour
   put_block(map, 11, 10, 0.0, 0.01);
-  TravGrid grid(map, TravConfig{});
+  TravGrid grid(map, test::paper_config());
   grid.update(map, nullptr);
   for (auto [x, y] : {std::pair{3, 3}, {0, 0}, {12, 10}}) {
     const TravCell& c = at(grid, x, y);
@@ -121,7 +121,7 @@ TEST_CASE("single-return cells are floored by 1/S_w, not zero", "[trav][grid]") 
       map.add_sample((x + 0.5) * 0.2, (y + 0.5) * 0.2, 0.0, w);
     }
   }
-  TravGrid grid(map, TravConfig{});
+  TravGrid grid(map, test::paper_config());
   grid.update(map, nullptr);
   const TravCell& c = at(grid, 5, 5);
   REQUIRE(c.known());
@@ -135,7 +135,7 @@ TEST_CASE("min_returns turns sparse cells unknown", "[trav][grid]") {
   TerrainMap map = terrastat::test::make_map();
   fill_blocks(
       map, [](int, int) { return 0.0; }, 0.02);  // 8 returns per coarse cell
-  TravConfig cfg;
+  TravConfig cfg = test::paper_config();
   cfg.min_returns = 9;
   TravGrid grid(map, cfg);
   grid.update(map, nullptr);
@@ -153,7 +153,7 @@ TEST_CASE("stricter neighbour rule takes the most probable obstacle", "[trav][gr
   put_block(map, 5, 5, 0.0, 0.01);
   put_block(map, 6, 5, 0.2, 0.3);
   put_block(map, 4, 5, 0.25, 0.01);
-  TravConfig cfg;
+  TravConfig cfg = test::paper_config();
   TravGrid paper(map, cfg);
   paper.recompute_all(map, nullptr);
   cfg.rule = NeighbourRule::kMaxProbability;
@@ -176,18 +176,43 @@ TEST_CASE("hybrid cost is lethal at and above p_max", "[trav][grid]") {
   CHECK(hybrid_cost(c, 0.8).cost == 0.5);
   CHECK(hybrid_cost(c, 0.5).kind == HybridClass::kLethal);
   CHECK(trinary(c, 0.5) == Trinary::kObstacle);
-  CHECK(trinary(c, 0.51) == Trinary::kFree);
+  // Neither P(O) nor P(T) reaches 51 %: uncertain, so unknown (it was "free" before the
+  // trinary semantics were fixed: free must mean P(T) >= c).
+  CHECK(trinary(c, 0.51) == Trinary::kUnknown);
+}
+
+TEST_CASE("trinary is three-way: obstacle at P(O) >= c, free at P(T) >= c", "[trav][grid]") {
+  TravCell c;
+  c.state = TravState::kKnown;
+  c.p_obstacle = 0.8F;  // the issue's case: free at 95 % under the old rule
+  c.p_flat = 0.2F;
+  CHECK(trinary(c, 0.95) == Trinary::kUnknown);
+  CHECK(trinary(c, 0.8) == Trinary::kObstacle);
+  c.p_obstacle = 0.03F;
+  c.p_flat = 0.97F;
+  CHECK(trinary(c, 0.95) == Trinary::kFree);
+  CHECK(trinary(c, 0.99) == Trinary::kUnknown);
+  // A wall resolved in P(T): P(O) rounds to 1 in float, P(T) holds the tail.
+  c.p_obstacle = 1.0F;
+  c.p_flat = 1e-7F;
+  CHECK(trinary(c, 0.9999) == Trinary::kObstacle);
+  // Below one half both can hold; obstacle is the safe call.
+  c.p_obstacle = 0.45F;
+  c.p_flat = 0.55F;
+  CHECK(trinary(c, 0.4) == Trinary::kObstacle);
+  c.state = TravState::kUnknown;
+  CHECK(trinary(c, 0.4) == Trinary::kUnknown);
 }
 
 TEST_CASE("bad configurations are refused at construction", "[trav][grid]") {
   TerrainMap map = terrastat::test::make_map();
-  TravConfig c;
+  TravConfig c = test::paper_config();
   c.dz_max_m = 0.0;
   CHECK_THROWS(TravGrid(map, c));
-  c = TravConfig{};
+  c = test::paper_config();
   c.confidence = 1.0;
   CHECK_THROWS(TravGrid(map, c));
-  c = TravConfig{};
+  c = test::paper_config();
   c.min_sigma2_m2 = 0.0;
   CHECK_THROWS(TravGrid(map, c));
 }

@@ -46,7 +46,7 @@ void sprinkle(TerrainMap& map, std::mt19937_64& rng, double vx, double vy, int c
 TEST_CASE("incremental update equals full recomputation, bit for bit", "[trav][incremental]") {
   for (NeighbourRule rule : {NeighbourRule::kMaxStep, NeighbourRule::kMaxProbability}) {
     TerrainMap map = test::make_map(40);  // 8 m window: the walk wraps the ring many times
-    TravConfig cfg;
+    TravConfig cfg = test::paper_config();
     cfg.rule = rule;
     cfg.min_returns = 2;
     TravGrid inc(map, cfg);
@@ -94,7 +94,7 @@ TEST_CASE("incremental equals full on the default map, across chunks and the rin
           "[trav][incremental]") {
   for (NeighbourRule rule : {NeighbourRule::kMaxStep, NeighbourRule::kMaxProbability}) {
     TerrainMap map(TerrainMapConfig{});
-    TravConfig cfg;
+    TravConfig cfg = test::paper_config();
     cfg.rule = rule;
     TravGrid inc(map, cfg);
     TravGrid full(map, cfg);
@@ -124,7 +124,7 @@ TEST_CASE("an update touches only changed blocks and their neighbours", "[trav][
   TerrainMap map = test::make_map(40);
   test::fill_blocks(
       map, [](int, int) { return 0.0; }, 0.02);
-  TravGrid grid(map, TravConfig{});
+  TravGrid grid(map, test::paper_config());
   const TravUpdateStats first = grid.update(map, nullptr);
   CHECK(first.blocks_changed == 400);
   test::put_block(map, 7, 7, 0.1, 0.02);
@@ -139,7 +139,7 @@ TEST_CASE("scrolled-out cells are handed over once, then unknown", "[trav][incre
   TerrainMap map = test::make_map(40);
   test::fill_blocks(
       map, [](int, int) { return 0.0; }, 0.02);
-  TravGrid grid(map, TravConfig{});
+  TravGrid grid(map, test::paper_config());
   grid.update(map, nullptr);
   CountingSink sink;
   map.scroll_to(4.0 + 0.9, 4.0, nullptr);  // two blocks east
@@ -159,8 +159,8 @@ TEST_CASE("scrolled-out cells are handed over once, then unknown", "[trav][incre
 
 TEST_CASE("updates allocate nothing", "[trav][incremental][realtime]") {
   TerrainMap map(TerrainMapConfig{});  // the default 300 x 300 map
-  TravGrid inc(map, TravConfig{});
-  TravGrid full(map, TravConfig{});
+  TravGrid inc(map, test::paper_config());
+  TravGrid full(map, test::paper_config());
   CountingSink sink;
   std::mt19937_64 rng(3);
   const test::AllocationScope scope;
@@ -181,7 +181,7 @@ TEST_CASE("updates allocate nothing", "[trav][incremental][realtime]") {
 TEST_CASE("a grid refuses a map of another size, and counts it", "[trav][incremental]") {
   TerrainMap a = test::make_map(40);
   TerrainMap b = test::make_map(20);
-  TravGrid grid(a, TravConfig{});
+  TravGrid grid(a, test::paper_config());
   const TravUpdateStats st = grid.update(b, nullptr);
   CHECK(st.cells_computed == 0);
   CHECK(grid.mismatched_maps() == 1);

@@ -19,7 +19,7 @@ TEST_CASE("trinary and cost images: unknown is grey, north is up", "[trav][rende
       test::put_block(map, bx, by, bx == 5 && by == 2 ? 0.6 : 0.0, 0.01);
     }
   }
-  TravGrid grid(map, TravConfig{});
+  TravGrid grid(map, test::paper_config());
   grid.update(map, nullptr);
   const int px = 3;
   const render::Image tri = render::render_trinary(grid.layer(), 0.95, px);
@@ -43,7 +43,7 @@ TEST_CASE("trinary and cost images: unknown is grey, north is up", "[trav][rende
 
 TEST_CASE("rollover poses land on their cells; unknown poses are magenta", "[trav][render]") {
   TerrainMap map = test::make_map(40);
-  TravGrid grid(map, TravConfig{});
+  TravGrid grid(map, test::paper_config());
   grid.update(map, nullptr);
   render::Image img = render::render_trinary(grid.layer(), 0.95, 4);
   const PathPose pose{2.2, 6.2, 0.0};  // block (5, 15)

@@ -1,0 +1,141 @@
+#include "core/trav/fine_step.hpp"
+
+#include <cmath>
+
+#include "core/trav/normal_tail.hpp"
+
+namespace terrastat {
+
+FineDerived derive_fine(const CellStats& c, const TravConfig& config) noexcept {
+  FineDerived d;
+  d.returns = c.n;
+  if (c.n == 0 || !(c.sw > 0.0)) {
+    return d;
+  }
+  const double inv = 1.0 / c.sw;
+  const double n = static_cast<double>(c.n);
+  const double var_mean = config.returns_correlated ? n * inv : inv;
+  // The spread independent noise alone would give: E[Σw(z − z̄)²/S_w] = (n − 1)/S_w for
+  // inverse-variance weights.
+  const double noise = config.noise_spread_factor * (n - 1.0) * inv;
+  const double relief2 = c.variance() - noise;
+  const double h = relief2 > 0.0 ? config.relief_sigmas * std::sqrt(relief2) : 0.0;
+  d.mean = c.mean();
+  d.sw = c.sw;
+  d.hi = d.mean + h;
+  d.lo = d.mean - h;
+  d.var = var_mean > config.min_sigma2_m2 ? var_mean : config.min_sigma2_m2;
+  d.valid = std::isfinite(d.hi) && std::isfinite(d.lo) && std::isfinite(d.var);
+  return d;
+}
+
+StepTail rise_probability(double e, double v, double dz_max) noexcept {
+  StepTail out;
+  if (!std::isfinite(e) || !std::isfinite(v) || !std::isfinite(dz_max)) {
+    return out;  // conservative: P(O) = 1
+  }
+  const double gap = dz_max - e;
+  if (!(v > 0.0)) {
+    out.p_obstacle = gap < 0.0 ? 1.0 : (gap > 0.0 ? 0.0 : 0.5);
+    out.p_flat = 1.0 - out.p_obstacle;
+    return out;
+  }
+  // u = (Δz_max − e)/σ; P(O) = Q(u). Each probability from the tail on its own side.
+  const double u = gap / std::sqrt(v);
+  const double q = normal_upper_tail(std::fabs(u));
+  out.p_obstacle = u >= 0.0 ? q : 1.0 - q;
+  out.p_flat = u >= 0.0 ? 1.0 - q : q;
+  return out;
+}
+
+TravCell fine_step_cell(const RingWindow& fine, const FineDerived* derived, CellIndex block,
+                        std::int32_t block_cells, const TravConfig& config) noexcept {
+  TravCell out;
+  const std::int32_t bc = block_cells;
+  const std::int32_t m = config.fine_margin_cells;
+  const CellIndex f0{block.x * bc, block.y * bc};
+  // The cell's own fine cells: pooled mean and returns.
+  double sw = 0.0;
+  double swm = 0.0;
+  std::uint64_t returns = 0;
+  std::uint32_t own = 0;
+  for (std::int32_t j = 0; j < bc; ++j) {
+    for (std::int32_t i = 0; i < bc; ++i) {
+      const CellIndex g{f0.x + i, f0.y + j};
+      if (!fine.contains(g)) {
+        continue;
+      }
+      const FineDerived& d = derived[fine.slot(g)];
+      returns += d.returns;
+      if (d.valid) {
+        sw += d.sw;
+        swm += d.sw * d.mean;
+        ++own;
+      }
+    }
+  }
+  out.returns = returns > UINT32_MAX ? UINT32_MAX : static_cast<std::uint32_t>(returns);
+  if (own == 0 || out.returns < config.min_returns) {
+    return out;
+  }
+  out.mean_z_m = static_cast<float>(swm / sw);
+  // Pairs: f among the own cells, g anywhere in the patch. The decision key is the signed
+  // square of the z-score, (e − Δz_max)·|e − Δz_max|/v, so no square root per pair; the
+  // first of equal keys in a fixed order wins.
+  const double dz_max = config.dz_max_m;
+  double best_key = -INFINITY;
+  double best_e = 0.0;
+  double best_v = 1.0;
+  double rise = 0.0;
+  std::uint32_t patch = 0;
+  for (std::int32_t j = -m; j < bc + m; ++j) {
+    for (std::int32_t i = -m; i < bc + m; ++i) {
+      const CellIndex g{f0.x + i, f0.y + j};
+      if (!fine.contains(g)) {
+        continue;
+      }
+      const FineDerived& lo = derived[fine.slot(g)];
+      if (!lo.valid) {
+        continue;
+      }
+      ++patch;
+      for (std::int32_t fj = 0; fj < bc; ++fj) {
+        for (std::int32_t fi = 0; fi < bc; ++fi) {
+          const CellIndex f{f0.x + fi, f0.y + fj};
+          if (!fine.contains(f)) {
+            continue;
+          }
+          const FineDerived& hi = derived[fine.slot(f)];
+          if (!hi.valid) {
+            continue;
+          }
+          const bool same = fi == i && fj == j;
+          const double e = hi.hi - lo.lo;
+          const double v = same ? hi.var : hi.var + lo.var;
+          const double gap = e - dz_max;
+          const double key = gap * std::fabs(gap) / v;
+          rise = e > rise ? e : rise;
+          if (key > best_key) {
+            best_key = key;
+            best_e = e;
+            best_v = v;
+          }
+        }
+      }
+    }
+  }
+  out.neighbours = static_cast<std::uint8_t>(patch > 255 ? 255 : patch);
+  if (patch < config.min_patch_cells) {
+    return out;
+  }
+  const StepTail p = rise_probability(best_e, best_v, dz_max);
+  out.p_obstacle = static_cast<float>(p.p_obstacle);
+  out.p_flat = static_cast<float>(p.p_flat);
+  out.dz_m = static_cast<float>(best_e);
+  out.sigma2_m2 = static_cast<float>(best_v);
+  out.obstacle_height_m = static_cast<float>(rise);
+  out.state = TravState::kKnown;
+  return out;
+}
+
+}  // namespace terrastat

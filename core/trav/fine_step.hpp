@@ -1,0 +1,63 @@
+#pragma once
+// The default step-hazard detector, evaluated on the fine (terrain) grid before it is
+// reported per traversability cell (docs/traversability.md, "Fine-grid step"; a departure
+// from paper eq. 13–15 listed in docs/paper-departures.md).
+//
+// The paper's method pools a cell's returns and uses their spread as the uncertainty of the
+// cell's height, so a tall face (spread h/√12) makes its own step less certain, and an edge
+// that falls inside a coarse cell is averaged away. Here the two are kept apart, per fine
+// cell f (one terrain cell, 0.2 m):
+//   m_f        the weighted mean height;
+//   v_f        the variance of that mean: 1/S_w for inverse-variance weights (or n/S_w when
+//              a cell's returns are taken to share one pose error) — measurement uncertainty;
+//   s_f²       the terrain's own spread: the weighted spread less κ·(n − 1)/S_w, the part
+//              noise alone would give;
+//   hi_f, lo_f = m_f ± k·s_f, the cell's top and bottom (k = relief_sigmas).
+// A traversability cell c (its bc × bc fine cells F_c) against the patch P_c (F_c plus
+// `fine_margin_cells` around it): the step evidence of a pair f ∈ F_c, g ∈ P_c is
+// e = hi_f − lo_g with variance v_f + v_g (f = g: the cell's own relief 2k·s_f), and
+// P(O) = P(N(e, v) ≥ Δz_max), one-sided (e is a rise from g to f; c contains the higher
+// end, so the ground beside an obstacle is not flagged for it). The pair with the largest
+// z-score decides. P(O) and P(T) each come from the project's own normal tail
+// (normal_tail.hpp), never libm erf/erfc.
+//
+// Everything here is a pure function of the fine cells, so the incremental and the full
+// update (fine_step_grid.hpp) agree bit for bit. No allocation, no exception.
+#include <cstdint>
+
+#include "core/terrain/cell_stats.hpp"
+#include "core/terrain/terrain_map.hpp"
+#include "core/trav/trav_cell.hpp"
+#include "core/trav/trav_config.hpp"
+
+namespace terrastat {
+
+// What the detector needs of one fine cell, derived once per change.
+struct FineDerived {
+  double mean = 0.0;  // weighted mean height, m (map frame)
+  double sw = 0.0;    // S_w, for the cell's pooled mean
+  double hi = 0.0;    // top, m
+  double lo = 0.0;    // bottom, m
+  double var = 0.0;   // variance of the mean, m² (floored by min_sigma2_m2)
+  std::uint32_t returns = 0;
+  bool valid = false;  // has returns and a positive weight
+};
+
+FineDerived derive_fine(const CellStats& c, const TravConfig& config) noexcept;
+
+// The probability that a normal step N(e, v) reaches dz_max: P(O) and P(T) = 1 − P(O), each
+// from its own tail so both stay resolved near 0. v <= 0 gives the limit (0, ½ or 1);
+// non-finite input gives P(O) = 1.
+struct StepTail {
+  double p_obstacle = 1.0;
+  double p_flat = 0.0;
+};
+StepTail rise_probability(double e, double v, double dz_max) noexcept;
+
+// The traversability cell `block` (global block index) from the derived fine cells
+// `derived` (on the terrain map's fine ring window `fine`). Fine cells outside the window
+// count as having no data.
+TravCell fine_step_cell(const RingWindow& fine, const FineDerived* derived, CellIndex block,
+                        std::int32_t block_cells, const TravConfig& config) noexcept;
+
+}  // namespace terrastat

@@ -1,0 +1,139 @@
+#include "core/trav/fine_step_grid.hpp"
+
+#include <stdexcept>
+
+namespace terrastat {
+namespace {
+
+std::int32_t checked_block_cells(const TerrainMap& map, const TravConfig& c) {
+  if (c.fine_margin_cells > map.config().block_cells) {
+    throw std::invalid_argument(
+        "traversability: fine_margin_cells must not exceed terrain_map.block_cells");
+  }
+  return map.config().block_cells;
+}
+
+}  // namespace
+
+FineStepGrid::FineStepGrid(const TerrainMap& map, const TravConfig& config)
+    : config_(config),
+      block_cells_(checked_block_cells(map, config)),
+      derived_(map.window().cell_count()),
+      dirty_(map.block_window().cell_count(), 0),
+      dirty_list_(map.block_window().cell_count()) {}
+
+void FineStepGrid::derive_block(const TerrainMap& map, CellIndex block) noexcept {
+  const RingWindow& fw = map.window();
+  for (std::int32_t j = 0; j < block_cells_; ++j) {
+    for (std::int32_t i = 0; i < block_cells_; ++i) {
+      const CellIndex g{block.x * block_cells_ + i, block.y * block_cells_ + j};
+      if (fw.contains(g)) {
+        const std::size_t s = fw.slot(g);
+        derived_[s] = derive_fine(map.slots()[s], config_);
+      }
+    }
+  }
+}
+
+// The block and its eight neighbours that are in the window, each at most once.
+void FineStepGrid::mark_around(const RingWindow& w, CellIndex block) noexcept {
+  for (std::int32_t dy = -1; dy <= 1; ++dy) {
+    for (std::int32_t dx = -1; dx <= 1; ++dx) {
+      const CellIndex n{block.x + dx, block.y + dy};
+      if (!w.contains(n)) {
+        continue;
+      }
+      mark_one(w, n);
+    }
+  }
+}
+
+// Cells that scroll out are handed over and cleared. The cells that stay within one block
+// of them lost part of their patch: they are on the border of the old and new windows'
+// overlap, marked here (a perimeter, not the window). The fine cells that left were recycled
+// by the terrain map, which reports their blocks as changed.
+void FineStepGrid::follow(const RingWindow& blocks, TravLayer& layer, TravSink* sink,
+                          TravUpdateStats& st) noexcept {
+  RingWindow& w = layer.mutable_window();
+  const CellIndex o = blocks.origin();
+  if (o == w.origin()) {
+    return;
+  }
+  const CellIndex a = w.origin();
+  std::span<TravCell> cells = layer.mutable_slots();
+  st.cells_recycled += w.move_to(o, [&](CellIndex g, std::size_t slot) {
+    if (sink != nullptr && cells[slot].known()) {
+      sink->absorb(g, cells[slot]);
+      ++st.cells_handed_over;
+    }
+    cells[slot] = TravCell{};
+  });
+  const std::int32_t x0 = a.x > o.x ? a.x : o.x;
+  const std::int32_t y0 = a.y > o.y ? a.y : o.y;
+  const std::int32_t x1 = (a.x < o.x ? a.x : o.x) + w.nx();  // exclusive
+  const std::int32_t y1 = (a.y < o.y ? a.y : o.y) + w.ny();
+  if (x0 >= x1 || y0 >= y1) {
+    return;  // no overlap: every cell is new and reported by the map
+  }
+  for (std::int32_t y = y0; y < y1; ++y) {
+    const bool edge_row = y == y0 || y == y1 - 1;
+    for (std::int32_t x = x0; x < x1; x = edge_row || x == x1 - 1 ? x + 1 : x1 - 1) {
+      mark_one(w, CellIndex{x, y});
+    }
+  }
+}
+
+void FineStepGrid::mark_one(const RingWindow& w, CellIndex block) noexcept {
+  const std::size_t s = w.slot(block);
+  if (dirty_[s] == 0) {
+    dirty_[s] = 1;
+    dirty_list_[dirty_count_++] = block;
+  }
+}
+
+void FineStepGrid::update(TerrainMap& map, TravLayer& layer, TravSink* sink,
+                          TravUpdateStats& st) noexcept {
+  follow(map.block_window(), layer, sink, st);
+  const RingWindow& w = layer.window();
+  std::size_t changed = 0;
+  map.drain_changed_blocks([&](CellIndex block) {
+    derive_block(map, block);
+    mark_around(w, block);
+    ++changed;
+  });
+  st.blocks_changed = changed;
+  std::span<TravCell> cells = layer.mutable_slots();
+  for (std::size_t k = 0; k < dirty_count_; ++k) {
+    const CellIndex g = dirty_list_[k];
+    const std::size_t s = w.slot(g);
+    dirty_[s] = 0;
+    cells[s] = fine_step_cell(map.window(), derived_.data(), g, block_cells_, config_);
+  }
+  st.cells_computed = dirty_count_;
+  dirty_count_ = 0;
+}
+
+void FineStepGrid::recompute_all(const TerrainMap& map, TravLayer& layer, TravSink* sink,
+                                 TravUpdateStats& st) noexcept {
+  follow(map.block_window(), layer, sink, st);
+  const std::span<const CellStats> fine = map.slots();
+  for (std::size_t s = 0; s < fine.size(); ++s) {
+    derived_[s] = derive_fine(fine[s], config_);
+  }
+  const RingWindow& w = layer.window();
+  std::span<TravCell> cells = layer.mutable_slots();
+  for (std::int32_t ly = 0; ly < w.ny(); ++ly) {
+    for (std::int32_t lx = 0; lx < w.nx(); ++lx) {
+      const CellIndex g{w.origin().x + lx, w.origin().y + ly};
+      cells[w.slot(g)] = fine_step_cell(map.window(), derived_.data(), g, block_cells_, config_);
+    }
+  }
+  for (std::size_t k = 0; k < dirty_count_; ++k) {
+    dirty_[w.slot(dirty_list_[k])] = 0;
+  }
+  dirty_count_ = 0;
+  st.blocks_changed = w.cell_count();
+  st.cells_computed = w.cell_count();
+}
+
+}  // namespace terrastat

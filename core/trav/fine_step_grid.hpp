@@ -1,0 +1,48 @@
+#pragma once
+// The fine-grid step detector (fine_step.hpp) over the whole local grid: the derived fine
+// cells on the terrain map's fine ring rule, and the traversability cells on its block
+// rule. A cell reads the fine cells of its own block and the margin around it (at most one
+// block away), so a changed block re-derives its fine cells and marks itself and its eight
+// neighbours; a cell that scrolls out marks the eight around it. update() recomputes only
+// marked cells, recompute_all() every cell, through the same fine_step_cell: the two agree
+// bit for bit. Storage is allocated in the constructor; neither update allocates, throws or
+// blocks. TravGrid owns one when its method is kFineStep.
+#include <cstdint>
+#include <vector>
+
+#include "core/terrain/terrain_map.hpp"
+#include "core/trav/fine_step.hpp"
+#include "core/trav/trav_config.hpp"
+#include "core/trav/trav_layer.hpp"
+#include "core/trav/trav_sink.hpp"
+#include "core/trav/trav_update_stats.hpp"
+
+namespace terrastat {
+
+class FineStepGrid {
+ public:
+  // Throws std::invalid_argument (initialisation only) when the margin exceeds a block.
+  FineStepGrid(const TerrainMap& map, const TravConfig& config);
+
+  // Incremental: drains the map's changed blocks (only one consumer may drain a map).
+  void update(TerrainMap& map, TravLayer& layer, TravSink* sink, TravUpdateStats& st) noexcept;
+  // Every fine cell re-derived, every cell recomputed; the map's change tracking untouched.
+  void recompute_all(const TerrainMap& map, TravLayer& layer, TravSink* sink,
+                     TravUpdateStats& st) noexcept;
+
+ private:
+  void follow(const RingWindow& blocks, TravLayer& layer, TravSink* sink,
+              TravUpdateStats& st) noexcept;
+  void derive_block(const TerrainMap& map, CellIndex block) noexcept;
+  void mark_around(const RingWindow& w, CellIndex block) noexcept;
+  void mark_one(const RingWindow& w, CellIndex block) noexcept;
+
+  TravConfig config_;
+  std::int32_t block_cells_;
+  std::vector<FineDerived> derived_;   // per fine slot (the terrain map's)
+  std::vector<std::uint8_t> dirty_;    // per cell slot: already in dirty_list_
+  std::vector<CellIndex> dirty_list_;  // global block indices; capacity: every slot once
+  std::size_t dirty_count_ = 0;
+};
+
+}  // namespace terrastat
