@@ -131,7 +131,7 @@ void read_global(const toml::table& root, GlobalMapConfig& g, std::string& err) 
 void read_trav(const toml::table& root, TravConfig& t, std::string& err) {
   Reader r(root, "traversability", err);
   std::string rule = "max_step";
-  std::string method = "paper";
+  std::string method = "fine_step";
   r.get("method", method);
   r.get("dz_max_m", t.dz_max_m);
   r.get("min_returns", t.min_returns);

@@ -21,7 +21,7 @@ enum class NeighbourRule : std::uint8_t {
 };
 
 struct TravConfig {
-  TravMethod method = TravMethod::kPaper;
+  TravMethod method = TravMethod::kFineStep;
   double dz_max_m = 0.35;         // step height threshold Δz_max (§4.2.2: 350 mm)
   std::uint32_t min_returns = 1;  // a coarse cell with fewer returns holds no data
   NeighbourRule rule = NeighbourRule::kMaxStep;
@@ -35,7 +35,7 @@ struct TravConfig {
   bool floor_from_sw = true;
   double min_sigma2_m2 = 1e-6;
   // kFineStep: fine cells around the cell's own that its steps may reach (0 .. block_cells).
-  std::int32_t fine_margin_cells = 1;
+  std::int32_t fine_margin_cells = 2;
   // kFineStep: fine cells with data needed in that patch, else the cell is unknown.
   std::uint32_t min_patch_cells = 2;
   // kFineStep: the part of a fine cell's spread that measurement noise explains,
@@ -44,7 +44,7 @@ struct TravConfig {
   double noise_spread_factor = 1.0;
   // kFineStep: a fine cell's top and bottom are its mean ± relief_sigmas·(terrain spread):
   // √3 for a uniformly sampled face (range 2√3σ), 1 for two equal levels (range 2σ).
-  double relief_sigmas = 1.5;
+  double relief_sigmas = 1.0;
   // kFineStep: the variance of a fine cell's mean. false: 1/S_w (returns independent);
   // true: n/S_w, the mean return variance (one pose's attitude error shared by all).
   bool returns_correlated = false;

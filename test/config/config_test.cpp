@@ -49,6 +49,7 @@ TEST_CASE("absent keys keep the documented defaults", "[config]") {
 }
 
 TEST_CASE("the traversability method and the sigma floor per weight mode", "[config]") {
+  CHECK(load_string("").config.trav.method == terrastat::TravMethod::kFineStep);
   const auto fine = load_string("[traversability]\nmethod = \"fine_step\"\n");
   REQUIRE(fine.error.empty());
   CHECK(fine.config.trav.method == terrastat::TravMethod::kFineStep);

@@ -120,6 +120,9 @@ TEST_CASE("traversability flags the true obstacles and not the open path", "[rep
   // Nearer the start, the rear wheels stand in the blind circle (the -15° beam first meets
   // the ground 6.7 m out) with only a cell or two of data: genuinely (nearly) unknown.
   opt.rollover_path_m = 8.0;
+  // The figures below are the paper's closed form (eq. 13-18), so this checks that method;
+  // the default fine-step detector is scored in test/sim/detector_experiment_test.cpp.
+  opt.trav.method = terrastat::TravMethod::kPaper;
   const auto r = terrastat::sim::replay(demo_sequence(), opt);
   const auto& g = *r.global_trav;
   const Scene s = Scene::demo();

@@ -1,5 +1,8 @@
 # The simulator: scenes with ground truth, a spinning multi-beam lidar, a drive, and the
-# point/pose sequence files that replays read.
-add_library(terrastat_sim STATIC scene.cpp lidar_sim.cpp sequence_file.cpp drive.cpp replay.cpp)
+# point/pose sequence files that replays read; the world simulator (worlds as TOML files,
+# real sensor geometries, INS error models, ground truth per cell).
+add_library(terrastat_sim STATIC scene.cpp lidar_sim.cpp sequence_file.cpp drive.cpp replay.cpp
+                                 world.cpp world_file.cpp world_drive.cpp sensor_model.cpp
+                                 ground_truth.cpp)
 terrastat_target(terrastat_sim)
-target_link_libraries(terrastat_sim PUBLIC terrastat_core)
+target_link_libraries(terrastat_sim PUBLIC terrastat_core PRIVATE PkgConfig::TOMLPP)
