@@ -1,6 +1,7 @@
 #include "core/trav/fine_step.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "core/trav/normal_tail.hpp"
 
@@ -48,17 +49,19 @@ StepTail rise_probability(double e, double v, double dz_max) noexcept {
   return out;
 }
 
-TravCell fine_step_cell(const RingWindow& fine, const FineDerived* derived, CellIndex block,
-                        std::int32_t block_cells, const TravConfig& config) noexcept {
-  TravCell out;
-  const std::int32_t bc = block_cells;
-  const std::int32_t m = config.fine_margin_cells;
-  const CellIndex f0{block.x * bc, block.y * bc};
-  // The cell's own fine cells: pooled mean and returns.
+namespace {
+
+// The cell's own fine cells: returns, pooled mean (Σ S_w·m / Σ S_w), how many have data.
+struct Own {
+  std::uint64_t returns = 0;
   double sw = 0.0;
   double swm = 0.0;
-  std::uint64_t returns = 0;
-  std::uint32_t own = 0;
+  std::uint32_t valid = 0;
+};
+
+Own pool_own(const RingWindow& fine, const FineDerived* derived, CellIndex f0,
+             std::int32_t bc) noexcept {
+  Own o;
   for (std::int32_t j = 0; j < bc; ++j) {
     for (std::int32_t i = 0; i < bc; ++i) {
       const CellIndex g{f0.x + i, f0.y + j};
@@ -66,28 +69,60 @@ TravCell fine_step_cell(const RingWindow& fine, const FineDerived* derived, Cell
         continue;
       }
       const FineDerived& d = derived[fine.slot(g)];
-      returns += d.returns;
+      o.returns += d.returns;
       if (d.valid) {
-        sw += d.sw;
-        swm += d.sw * d.mean;
-        ++own;
+        o.sw += d.sw;
+        o.swm += d.sw * d.mean;
+        ++o.valid;
       }
     }
   }
-  out.returns = returns > UINT32_MAX ? UINT32_MAX : static_cast<std::uint32_t>(returns);
-  if (own == 0 || out.returns < config.min_returns) {
-    return out;
+  return o;
+}
+
+struct BestRise {
+  double e = 0.0;  // rise of the deciding pair, m
+  double v = 1.0;  // its variance, m²
+  double largest = 0.0;
+  std::uint32_t patch = 0;  // fine cells with data in the patch
+};
+
+// The rises from `lo` (a patch cell at offset (i, j)) to each own fine cell, into `best`.
+void rises_to(const RingWindow& fine, const FineDerived* derived, CellIndex f0, std::int32_t bc,
+              std::int32_t i, std::int32_t j, const FineDerived& lo, double dz_max,
+              double& best_key, BestRise& best) noexcept {
+  for (std::int32_t fj = 0; fj < bc; ++fj) {
+    for (std::int32_t fi = 0; fi < bc; ++fi) {
+      const CellIndex f{f0.x + fi, f0.y + fj};
+      if (!fine.contains(f)) {
+        continue;
+      }
+      const FineDerived& hi = derived[fine.slot(f)];
+      if (!hi.valid) {
+        continue;
+      }
+      const bool same = fi == i && fj == j;
+      const double e = hi.hi - lo.lo;
+      const double v = same ? hi.var : hi.var + lo.var;
+      const double gap = e - dz_max;
+      const double key = gap * std::fabs(gap) / v;
+      best.largest = e > best.largest ? e : best.largest;
+      if (key > best_key) {
+        best_key = key;
+        best.e = e;
+        best.v = v;
+      }
+    }
   }
-  out.mean_z_m = static_cast<float>(swm / sw);
-  // Pairs: f among the own cells, g anywhere in the patch. The decision key is the signed
-  // square of the z-score, (e − Δz_max)·|e − Δz_max|/v, so no square root per pair; the
-  // first of equal keys in a fixed order wins.
-  const double dz_max = config.dz_max_m;
-  double best_key = -INFINITY;
-  double best_e = 0.0;
-  double best_v = 1.0;
-  double rise = 0.0;
-  std::uint32_t patch = 0;
+}
+
+// Pairs: f among the own cells, g anywhere in the patch. The decision key is the signed
+// square of the z-score, (e − Δz_max)·|e − Δz_max|/v, so no square root per pair; the
+// first of equal keys in a fixed order wins.
+BestRise best_rise(const RingWindow& fine, const FineDerived* derived, CellIndex f0,
+                   std::int32_t bc, std::int32_t m, double dz_max) noexcept {
+  BestRise best;
+  double best_key = -std::numeric_limits<double>::infinity();
   for (std::int32_t j = -m; j < bc + m; ++j) {
     for (std::int32_t i = -m; i < bc + m; ++i) {
       const CellIndex g{f0.x + i, f0.y + j};
@@ -98,42 +133,37 @@ TravCell fine_step_cell(const RingWindow& fine, const FineDerived* derived, Cell
       if (!lo.valid) {
         continue;
       }
-      ++patch;
-      for (std::int32_t fj = 0; fj < bc; ++fj) {
-        for (std::int32_t fi = 0; fi < bc; ++fi) {
-          const CellIndex f{f0.x + fi, f0.y + fj};
-          if (!fine.contains(f)) {
-            continue;
-          }
-          const FineDerived& hi = derived[fine.slot(f)];
-          if (!hi.valid) {
-            continue;
-          }
-          const bool same = fi == i && fj == j;
-          const double e = hi.hi - lo.lo;
-          const double v = same ? hi.var : hi.var + lo.var;
-          const double gap = e - dz_max;
-          const double key = gap * std::fabs(gap) / v;
-          rise = e > rise ? e : rise;
-          if (key > best_key) {
-            best_key = key;
-            best_e = e;
-            best_v = v;
-          }
-        }
-      }
+      ++best.patch;
+      rises_to(fine, derived, f0, bc, i, j, lo, dz_max, best_key, best);
     }
   }
-  out.neighbours = static_cast<std::uint8_t>(patch > 255 ? 255 : patch);
-  if (patch < config.min_patch_cells) {
+  return best;
+}
+
+}  // namespace
+
+TravCell fine_step_cell(const RingWindow& fine, const FineDerived* derived, CellIndex block,
+                        std::int32_t block_cells, const TravConfig& config) noexcept {
+  TravCell out;
+  const std::int32_t bc = block_cells;
+  const CellIndex f0{block.x * bc, block.y * bc};
+  const Own own = pool_own(fine, derived, f0, bc);
+  out.returns = own.returns > UINT32_MAX ? UINT32_MAX : static_cast<std::uint32_t>(own.returns);
+  if (own.valid == 0 || out.returns < config.min_returns) {
     return out;
   }
-  const StepTail p = rise_probability(best_e, best_v, dz_max);
+  out.mean_z_m = static_cast<float>(own.swm / own.sw);
+  const BestRise best = best_rise(fine, derived, f0, bc, config.fine_margin_cells, config.dz_max_m);
+  out.neighbours = static_cast<std::uint8_t>(best.patch > 255 ? 255 : best.patch);
+  if (best.patch < config.min_patch_cells) {
+    return out;
+  }
+  const StepTail p = rise_probability(best.e, best.v, config.dz_max_m);
   out.p_obstacle = static_cast<float>(p.p_obstacle);
   out.p_flat = static_cast<float>(p.p_flat);
-  out.dz_m = static_cast<float>(best_e);
-  out.sigma2_m2 = static_cast<float>(best_v);
-  out.obstacle_height_m = static_cast<float>(rise);
+  out.dz_m = static_cast<float>(best.e);
+  out.sigma2_m2 = static_cast<float>(best.v);
+  out.obstacle_height_m = static_cast<float>(best.largest);
   out.state = TravState::kKnown;
   return out;
 }

@@ -6,6 +6,7 @@
 #include "core/trav/stanley.hpp"
 #include "core/trav/stanley_feed.hpp"
 #include "core/trav/trav_grid.hpp"
+#include "tools/render/trav_render.hpp"
 
 namespace terrastat::repro {
 
@@ -45,6 +46,11 @@ RunResult run_sequence(const sim::World& world, const sim::Sequence& seq, const 
   stanley.run(store, last);
   const std::array<const TravLayer*, kMethods> layers = {&g_fine.layer(), &g_paper.layer(),
                                                          &gestalt.layer(), &stanley.layer()};
+  if (o.render_px > 0) {
+    for (std::size_t m = 0; m < kMethods; ++m) {
+      out.trinary[m] = render::render_trinary(*layers[m], 0.95, o.render_px);
+    }
+  }
   const Pose end = seq.batches.back().truth;
   const RingWindow& w = map.block_window();
   // Truth for the whole window first (the edge flag reads neighbours).

@@ -11,6 +11,7 @@
 
 #include "core/terrain/terrain_map.hpp"
 #include "core/trav/trav_config.hpp"
+#include "tools/render/image.hpp"
 #include "tools/sim/ground_truth.hpp"
 #include "tools/sim/sequence_file.hpp"
 #include "tools/sim/world.hpp"
@@ -38,10 +39,12 @@ struct RunOptions {
   TravConfig trav;       // the fine-step parameters; each method's own is set inside
   sim::TruthParams truth;
   double max_range = 30.0;  // cells scored out to this distance
+  int render_px = 0;        // > 0: keep each method's trinary map at 95 % as an image
 };
 
 struct RunResult {
   std::vector<CellEval> cells;  // observed cells (the block has returns) within max_range
+  std::array<render::Image, kMethods> trinary;  // when render_px > 0
   std::uint64_t returns = 0;
   std::size_t batches = 0;
 };

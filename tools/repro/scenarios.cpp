@@ -15,14 +15,16 @@ std::vector<Scenario> scoreboard_scenarios(bool quick) {
   single.length_m = 0.0;
   single.revolutions = 1.0;
   sim::DrivePlan drive;
-  drive.length_m = 16.0;
+  drive.length_m = 8.0;
   drive.speed_mps = 4.0;
   std::vector<Scenario> s;
   std::uint64_t seed = 101;
   for (const char* world : {"urban", "vegetated"}) {
     for (const char* sensor : {"hdl64e", "vlp16", "hdl32e"}) {
       for (const bool acc : {false, true}) {
-        if (quick && (std::string(sensor) == "hdl32e" || acc)) {
+        // quick: the VLP-16 (cheap to cast) single and drive, and the HDL-64E single.
+        if (quick &&
+            (std::string(sensor) == "hdl32e" || (std::string(sensor) == "hdl64e" && acc))) {
           continue;
         }
         Scenario c;

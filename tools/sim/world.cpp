@@ -214,11 +214,13 @@ double World::cast(const double o[3], const double d[3], double max_range,
     }
   }
   // The ground by marching with a step no longer than the height above it allows for a
-  // ground that rises at most 1 m per metre (ramp ends and ditch walls are vertical: they
-  // are found within one minimum step, then bisected), to the nearer of the object hit and
-  // the range limit.
-  constexpr double kMinStep = 0.02;
-  constexpr double kMaxStep = 2.0;
+  // ground that rises at most kSlope per metre, to the nearer of the object hit and the range
+  // limit. Steeper ground (berm flanks, ramp ends, ditch walls: vertical) is found one step
+  // late, below the surface, and the crossing is bisected; only a ridge thinner than a step
+  // (none in these worlds: the relief's wavelengths are metres) could be stepped over.
+  constexpr double kSlope = 0.3;
+  constexpr double kMinStep = 0.05;
+  constexpr double kMaxStep = 1.0;
   const double dxy = std::sqrt(d[0] * d[0] + d[1] * d[1]);
   double t = 0.0;
   double above = o[2] - ground(o[0], o[1]);
@@ -226,7 +228,8 @@ double World::cast(const double o[3], const double d[3], double max_range,
     return 0.0;  // the origin is underground: a hit at once
   }
   while (t < best) {
-    const double step = std::clamp(above / (std::max(0.0, -d[2]) + dxy), kMinStep, kMaxStep);
+    const double step =
+        std::clamp(above / (std::max(0.0, -d[2]) + kSlope * dxy), kMinStep, kMaxStep);
     const double next = std::min(t + step, best);
     above = o[2] + next * d[2] - ground(o[0] + next * d[0], o[1] + next * d[1]);
     if (above <= 0.0) {
