@@ -1,6 +1,7 @@
 #include "tools/repro/experiment.hpp"
 
 #include <cmath>
+#include <functional>
 
 #include "core/trav/gestalt.hpp"
 #include "core/trav/stanley.hpp"
@@ -10,6 +11,66 @@
 
 namespace terrastat::repro {
 
+namespace {
+
+// One scored cell: truth (and whether it is on an obstacle's edge) and every method's call.
+CellEval evaluate_cell(const sim::World& world, CellIndex g, double cell, const Pose& end,
+                       const RunOptions& o, const std::array<const TravLayer*, kMethods>& layers,
+                       const std::function<int(CellIndex)>& truth_at) {
+  CellEval e;
+  e.x = (g.x + 0.5) * cell;
+  e.y = (g.y + 0.5) * cell;
+  e.range = std::sqrt((e.x - end.x) * (e.x - end.x) + (e.y - end.y) * (e.y - end.y));
+  const sim::TruthCell t = sim::truth_cell(world, g.x * cell, g.y * cell, cell, o.truth);
+  e.truth = t.obstacle;
+  e.relief = t.relief_m;
+  if (e.truth) {
+    for (const CellIndex d :
+         {CellIndex{1, 0}, CellIndex{-1, 0}, CellIndex{0, 1}, CellIndex{0, -1}}) {
+      e.edge = e.edge || truth_at(CellIndex{g.x + d.x, g.y + d.y}) == 0;
+    }
+  }
+  for (std::size_t m = 0; m < kMethods; ++m) {
+    const TravCell* c = layers[m]->find(g);
+    e.known[m] = c != nullptr && c->known();
+    e.p_obstacle[m] = e.known[m] ? c->p_obstacle : 0.0F;
+    e.p_flat[m] = e.known[m] ? c->p_flat : 0.0F;
+  }
+  return e;
+}
+
+}  // namespace
+
+// The four analyses of one map (the Stanley store fed alongside it).
+struct Analyses {
+  Analyses(const TerrainMap& map, const ReturnStore& store, TimeNs now, const RunOptions& o)
+      : fine(map, with_method(o.trav, TravMethod::kFineStep)),
+        paper(map, with_method(o.trav, TravMethod::kPaper)),
+        gestalt(map, gestalt_config(o)),
+        stanley(store, StanleyConfig{}) {
+    fine.recompute_all(map, nullptr);
+    paper.recompute_all(map, nullptr);
+    gestalt.run(map);
+    stanley.run(store, now);
+  }
+  static TravConfig with_method(TravConfig c, TravMethod m) {
+    c.method = m;
+    return c;
+  }
+  static GestaltConfig gestalt_config(const RunOptions& o) {
+    GestaltConfig gc;
+    gc.dz_max_m = o.trav.dz_max_m;
+    return gc;
+  }
+  [[nodiscard]] std::array<const TravLayer*, kMethods> layers() const {
+    return {&fine.layer(), &paper.layer(), &gestalt.layer(), &stanley.layer()};
+  }
+  TravGrid fine;
+  TravGrid paper;
+  GestaltAnalysis gestalt;
+  StanleyAnalysis stanley;
+};
+
 RunResult run_sequence(const sim::World& world, const sim::Sequence& seq, const RunOptions& o) {
   RunResult out;
   if (seq.batches.empty()) {
@@ -18,9 +79,8 @@ RunResult run_sequence(const sim::World& world, const sim::Sequence& seq, const 
   const Pose start = seq.batches.front().reported;
   TerrainMap map(o.map, start.x, start.y);
   const double cell = o.map.resolution_m * o.map.block_cells;
-  StanleyConfig sc;
   ReturnStore store(map.block_window().nx(), map.block_window().ny(), map.block_window().origin(),
-                    cell, sc);
+                    cell, StanleyConfig{});
   StanleyFeed feed(store);
   TimeNs last = 0;
   for (const sim::Batch& b : seq.batches) {
@@ -30,22 +90,8 @@ RunResult run_sequence(const sim::World& world, const sim::Sequence& seq, const 
     last = b.truth.t_ns;
     ++out.batches;
   }
-  TravConfig fine = o.trav;
-  fine.method = TravMethod::kFineStep;
-  TravConfig paper = o.trav;
-  paper.method = TravMethod::kPaper;
-  TravGrid g_fine(map, fine);
-  TravGrid g_paper(map, paper);
-  g_fine.recompute_all(map, nullptr);
-  g_paper.recompute_all(map, nullptr);
-  GestaltConfig gc;
-  gc.dz_max_m = o.trav.dz_max_m;
-  GestaltAnalysis gestalt(map, gc);
-  gestalt.run(map);
-  StanleyAnalysis stanley(store, sc);
-  stanley.run(store, last);
-  const std::array<const TravLayer*, kMethods> layers = {&g_fine.layer(), &g_paper.layer(),
-                                                         &gestalt.layer(), &stanley.layer()};
+  const Analyses an(map, store, last, o);
+  const std::array<const TravLayer*, kMethods> layers = an.layers();
   if (o.render_px > 0) {
     for (std::size_t m = 0; m < kMethods; ++m) {
       out.trinary[m] = render::render_trinary(*layers[m], 0.95, o.render_px);
@@ -53,9 +99,9 @@ RunResult run_sequence(const sim::World& world, const sim::Sequence& seq, const 
   }
   const Pose end = seq.batches.back().truth;
   const RingWindow& w = map.block_window();
-  // Truth for the whole window first (the edge flag reads neighbours).
+  // Truth of the window's cells on demand, once each (the edge flag reads neighbours).
   std::vector<std::int8_t> truth(w.cell_count(), -1);
-  auto truth_at = [&](CellIndex g) -> int {
+  const std::function<int(CellIndex)> truth_at = [&](CellIndex g) -> int {
     if (!w.contains(g)) {
       return -1;
     }
@@ -68,33 +114,16 @@ RunResult run_sequence(const sim::World& world, const sim::Sequence& seq, const 
   for (std::int32_t ly = 0; ly < w.ny(); ++ly) {
     for (std::int32_t lx = 0; lx < w.nx(); ++lx) {
       const CellIndex g{w.origin().x + lx, w.origin().y + ly};
-      const TravCell* pc = g_paper.layer().find(g);
+      const TravCell* pc = an.paper.layer().find(g);
       if (pc == nullptr || pc->returns == 0) {
         continue;  // no data: no method can say anything
       }
-      CellEval e;
-      e.x = (g.x + 0.5) * cell;
-      e.y = (g.y + 0.5) * cell;
-      e.range = std::sqrt((e.x - end.x) * (e.x - end.x) + (e.y - end.y) * (e.y - end.y));
-      if (e.range > o.max_range) {
+      const double x = (g.x + 0.5) * cell - end.x;
+      const double y = (g.y + 0.5) * cell - end.y;
+      if (std::sqrt(x * x + y * y) > o.max_range) {
         continue;
       }
-      const sim::TruthCell t = sim::truth_cell(world, g.x * cell, g.y * cell, cell, o.truth);
-      e.truth = t.obstacle;
-      e.relief = t.relief_m;
-      if (e.truth) {
-        for (const CellIndex d :
-             {CellIndex{1, 0}, CellIndex{-1, 0}, CellIndex{0, 1}, CellIndex{0, -1}}) {
-          e.edge = e.edge || truth_at(CellIndex{g.x + d.x, g.y + d.y}) == 0;
-        }
-      }
-      for (std::size_t m = 0; m < kMethods; ++m) {
-        const TravCell* c = layers[m]->find(g);
-        e.known[m] = c != nullptr && c->known();
-        e.p_obstacle[m] = e.known[m] ? c->p_obstacle : 0.0F;
-        e.p_flat[m] = e.known[m] ? c->p_flat : 0.0F;
-      }
-      out.cells.push_back(e);
+      out.cells.push_back(evaluate_cell(world, g, cell, end, o, layers, truth_at));
     }
   }
   return out;

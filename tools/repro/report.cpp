@@ -213,12 +213,15 @@ void experiment_sigma(Ctx& c) {
 
 // ---------------------------------------------------------------- §4.2.2: counts
 
-void experiment_counts(Ctx& c) {
-  sim::World world;
-  if (!c.world("paper.toml", world)) {
-    return;
-  }
-  sim::SensorModel sensor = sim::SensorModel::sick_pair(12.0, 20.0);
+struct Err {
+  const char* label;
+  sim::InsErrorModel::Kind kind;
+  double a;
+  const char* paper;
+  const char* paper_gestalt;
+};
+
+void counts_intro(Ctx& c) {
   c.md.f("## 2. Obstacle cells vs confidence (paper §4.2.2, Tables 2–3, Fig. 28)\n\n");
   c.md.f(
       "`tools/sim/worlds/paper.toml`: flat, two 1 m blocks; the 12°/20° lasers; a 30 m drive "
@@ -228,52 +231,56 @@ void experiment_counts(Ctx& c) {
   c.md.f(
       "| roll/pitch error | method | 99 %% | 95 %% | 90 %% | 85 %% | true at 95 %% | truth "
       "obstacles seen |\n|---|---|---|---|---|---|---|---|\n");
-  struct Err {
-    const char* label;
-    sim::InsErrorModel::Kind kind;
-    double a;
-    const char* paper;
-    const char* paper_gestalt;
-  };
+}
+
+void counts_row(Ctx& c, const sim::World& world, const sim::SensorModel& sensor, const Err& e) {
+  sim::InsErrorModel ins;
+  ins.kind = e.kind;
+  ins.a_rad = e.a;
+  sim::DrivePlan plan;
+  plan.x0 = 0.0;
+  plan.length_m = 30.0;
+  plan.speed_mps = 2.0;
+  plan.seed = 77;
+  const sim::Sequence seq = sim::simulate_world_drive(world, sensor, ins, plan);
+  RunOptions ro;
+  ro.max_range = 1e9;  // the whole 60 m window
+  const RunResult r = run_sequence(world, seq, ro);
+  std::size_t truth = 0;
+  for (const CellEval& ce : r.cells) {
+    truth += ce.truth ? 1U : 0U;
+  }
+  c.md.f("| %s | paper (printed) | %s | | | | | |\n", e.label, e.paper);
+  for (const std::size_t m : {std::size_t{1}, std::size_t{0}, std::size_t{2}}) {
+    const Scores s = score(r.cells, m, kConf);
+    for (std::size_t k = 1; k < s.at.size(); ++k) {
+      c.counts_monotone = c.counts_monotone && s.at[k].obstacle_calls >= s.at[k - 1].obstacle_calls;
+    }
+    if (e.kind != sim::InsErrorModel::Kind::kNone) {
+      (m == 1 ? c.paper_95_err : m == 2 ? c.gestalt_err : c.fine_95_err) = s.at[1].obstacle_calls;
+      c.fine_95_err_true = m == 0 ? s.at[1].tp : c.fine_95_err_true;
+    }
+    c.md.f("| %s | %s | %zu | %zu | %zu | %zu | %zu | %zu |\n", e.label, kMethodNames[m],
+           s.at[0].obstacle_calls, s.at[1].obstacle_calls, s.at[2].obstacle_calls,
+           s.at[3].obstacle_calls, s.at[1].tp, truth);
+    std::printf("counts %s %s: %zu %zu %zu %zu\n", e.label, kMethodNames[m], s.at[0].obstacle_calls,
+                s.at[1].obstacle_calls, s.at[2].obstacle_calls, s.at[3].obstacle_calls);
+  }
+  c.md.f("| %s | GESTALT (paper's count) | %s | | | | | |\n", e.label, e.paper_gestalt);
+}
+
+void experiment_counts(Ctx& c) {
+  sim::World world;
+  if (!c.world("paper.toml", world)) {
+    return;
+  }
+  const sim::SensorModel sensor = sim::SensorModel::sick_pair(12.0, 20.0);
+  counts_intro(c);
   const Err errs[] = {{"none", sim::InsErrorModel::Kind::kNone, 0.0, "33 / 85 / 132 / 172", "1278"},
                       {"normal σ = 1°", sim::InsErrorModel::Kind::kNormal, 1.0 * kDeg,
                        "1178 / 2317 / 3071 / 3646", "4178"}};
   for (const Err& e : errs) {
-    sim::InsErrorModel ins;
-    ins.kind = e.kind;
-    ins.a_rad = e.a;
-    sim::DrivePlan plan;
-    plan.x0 = 0.0;
-    plan.length_m = 30.0;
-    plan.speed_mps = 2.0;
-    plan.seed = 77;
-    const sim::Sequence seq = sim::simulate_world_drive(world, sensor, ins, plan);
-    RunOptions ro;
-    ro.max_range = 1e9;  // the whole 60 m window
-    const RunResult r = run_sequence(world, seq, ro);
-    std::size_t truth = 0;
-    for (const CellEval& ce : r.cells) {
-      truth += ce.truth ? 1U : 0U;
-    }
-    c.md.f("| %s | paper (printed) | %s | | | | | |\n", e.label, e.paper);
-    for (const std::size_t m : {std::size_t{1}, std::size_t{0}, std::size_t{2}}) {
-      const Scores s = score(r.cells, m, kConf);
-      for (std::size_t k = 1; k < s.at.size(); ++k) {
-        c.counts_monotone =
-            c.counts_monotone && s.at[k].obstacle_calls >= s.at[k - 1].obstacle_calls;
-      }
-      if (e.kind != sim::InsErrorModel::Kind::kNone) {
-        (m == 1 ? c.paper_95_err : m == 2 ? c.gestalt_err : c.fine_95_err) = s.at[1].obstacle_calls;
-        c.fine_95_err_true = m == 0 ? s.at[1].tp : c.fine_95_err_true;
-      }
-      c.md.f("| %s | %s | %zu | %zu | %zu | %zu | %zu | %zu |\n", e.label, kMethodNames[m],
-             s.at[0].obstacle_calls, s.at[1].obstacle_calls, s.at[2].obstacle_calls,
-             s.at[3].obstacle_calls, s.at[1].tp, truth);
-      std::printf("counts %s %s: %zu %zu %zu %zu\n", e.label, kMethodNames[m],
-                  s.at[0].obstacle_calls, s.at[1].obstacle_calls, s.at[2].obstacle_calls,
-                  s.at[3].obstacle_calls);
-    }
-    c.md.f("| %s | GESTALT (paper's count) | %s | | | | | |\n", e.label, e.paper_gestalt);
+    counts_row(c, world, sensor, e);
   }
   c.md.f("\n");
 }
@@ -364,7 +371,7 @@ void calibration_table(Ctx& c, const std::vector<CellEval>& cells) {
   c.md.f("\n\nExpected calibration error: **%.3f** (target ≤ 0.05).\n\n", s.reliability.ece);
 }
 
-void experiment_scoreboard(Ctx& c) {
+void scoreboard_intro(Ctx& c) {
   c.md.f("## 3. Scoreboard: four detectors on the same replays\n\n");
   c.md.f(
       "Worlds `urban.toml` (kerbs of 0.15 and 0.4 m, building faces, parked vehicles, poles, a "
@@ -381,54 +388,54 @@ void experiment_scoreboard(Ctx& c) {
   c.md.f(
       "| scenario | cells / obstacles | F1 at 95 %%: fine_step / paper / GESTALT / Stanley | AP "
       "| ECE fine_step | unknown at 95 %% fine_step |\n|---|---|---|---|---|---|\n");
-  std::vector<CellEval> single;
-  std::vector<CellEval> drive;
-  int wins_f1 = 0;
-  int wins_ap = 0;
-  int scenarios = 0;
-  for (const Scenario& sc : scoreboard_scenarios(c.o.quick)) {
-    sim::World world;
-    if (!c.world(sc.world, world)) {
-      return;
-    }
-    sim::SensorModel sensor;
-    sim::SensorModel::by_name(sc.sensor, sensor);
-    const sim::Sequence seq = sim::simulate_world_drive(world, sensor, sc.ins, sc.plan);
-    RunOptions ro;
-    const bool pictures = sc.label == "urban hdl64e single";
-    ro.render_px = pictures ? 3 : 0;
-    RunResult r = run_sequence(world, seq, ro);
-    if (pictures) {
-      c.images.emplace_back("repro-urban-fine_step.png", r.trinary[0]);
-      c.images.emplace_back("repro-urban-paper.png", r.trinary[1]);
-    }
-    std::array<Scores, kMethods> s;
-    for (std::size_t m = 0; m < kMethods; ++m) {
-      s[m] = score(r.cells, m, kConf);
-    }
-    const bool f1 = s[0].at[1].f1 >= std::max(s[2].at[1].f1, s[3].at[1].f1);
-    const bool ap =
-        s[0].average_precision >= std::max(s[2].average_precision, s[3].average_precision);
-    wins_f1 += f1 ? 1 : 0;
-    wins_ap += ap ? 1 : 0;
-    ++scenarios;
-    c.md.f(
-        "| %s | %zu / %zu | %s%.2f%s / %.2f / %.2f / %.2f | %.2f / %.2f / %.2f / %.2f | %.3f "
-        "| %.2f |\n",
-        sc.label.c_str(), s[0].cells, s[0].obstacles, f1 ? "**" : "", s[0].at[1].f1, f1 ? "**" : "",
-        s[1].at[1].f1, s[2].at[1].f1, s[3].at[1].f1, s[0].average_precision, s[1].average_precision,
-        s[2].average_precision, s[3].average_precision, s[0].reliability.ece,
-        s[0].at[1].fraction_unknown);
-    std::printf("score %-26s F1@95 %.2f %.2f %.2f %.2f AP %.2f %.2f %.2f %.2f ECE %.3f\n",
-                sc.label.c_str(), s[0].at[1].f1, s[1].at[1].f1, s[2].at[1].f1, s[3].at[1].f1,
-                s[0].average_precision, s[1].average_precision, s[2].average_precision,
-                s[3].average_precision, s[0].reliability.ece);
-    auto& pool = sc.plan.length_m > 0.0 ? drive : single;
-    pool.insert(pool.end(), r.cells.begin(), r.cells.end());
+}
+
+// One scenario: its row, and its cells into the pool.
+bool scoreboard_row(Ctx& c, const Scenario& sc, std::vector<CellEval>& single,
+                    std::vector<CellEval>& drive) {
+  sim::World world;
+  if (!c.world(sc.world, world)) {
+    return false;
   }
-  c.wins_f1 = wins_f1;
-  c.wins_ap = wins_ap;
-  c.scenarios = scenarios;
+  sim::SensorModel sensor;
+  sim::SensorModel::by_name(sc.sensor, sensor);
+  const sim::Sequence seq = sim::simulate_world_drive(world, sensor, sc.ins, sc.plan);
+  RunOptions ro;
+  const bool pictures = sc.label == "urban hdl64e single";
+  ro.render_px = pictures ? 3 : 0;
+  RunResult r = run_sequence(world, seq, ro);
+  if (pictures) {
+    c.images.emplace_back("repro-urban-fine_step.png", r.trinary[0]);
+    c.images.emplace_back("repro-urban-paper.png", r.trinary[1]);
+  }
+  std::array<Scores, kMethods> s;
+  for (std::size_t m = 0; m < kMethods; ++m) {
+    s[m] = score(r.cells, m, kConf);
+  }
+  const bool f1 = s[0].at[1].f1 >= std::max(s[2].at[1].f1, s[3].at[1].f1);
+  const bool ap =
+      s[0].average_precision >= std::max(s[2].average_precision, s[3].average_precision);
+  c.wins_f1 += f1 ? 1 : 0;
+  c.wins_ap += ap ? 1 : 0;
+  ++c.scenarios;
+  c.md.f(
+      "| %s | %zu / %zu | %s%.2f%s / %.2f / %.2f / %.2f | %.2f / %.2f / %.2f / %.2f | %.3f "
+      "| %.2f |\n",
+      sc.label.c_str(), s[0].cells, s[0].obstacles, f1 ? "**" : "", s[0].at[1].f1, f1 ? "**" : "",
+      s[1].at[1].f1, s[2].at[1].f1, s[3].at[1].f1, s[0].average_precision, s[1].average_precision,
+      s[2].average_precision, s[3].average_precision, s[0].reliability.ece,
+      s[0].at[1].fraction_unknown);
+  std::printf("score %-26s F1@95 %.2f %.2f %.2f %.2f AP %.2f %.2f %.2f %.2f ECE %.3f\n",
+              sc.label.c_str(), s[0].at[1].f1, s[1].at[1].f1, s[2].at[1].f1, s[3].at[1].f1,
+              s[0].average_precision, s[1].average_precision, s[2].average_precision,
+              s[3].average_precision, s[0].reliability.ece);
+  auto& pool = sc.plan.length_m > 0.0 ? drive : single;
+  pool.insert(pool.end(), r.cells.begin(), r.cells.end());
+  return true;
+}
+
+void scoreboard_summary(Ctx& c, const std::vector<CellEval>& single,
+                        const std::vector<CellEval>& drive) {
   {
     const Scores ss = score(single, 0, kConf);
     c.ece_single = ss.reliability.ece;
@@ -444,7 +451,7 @@ void experiment_scoreboard(Ctx& c) {
   c.md.f(
       "\nThe new default has the best F1 at 95 %% (bold) against both baselines in %d of %d "
       "scenarios and the best average precision in %d of %d.\n\n",
-      wins_f1, scenarios, wins_ap, scenarios);
+      c.wins_f1, c.scenarios, c.wins_ap, c.scenarios);
   band_table(c, single, "Single scans, pooled over worlds and sensors, by range band");
   if (!drive.empty()) {
     band_table(c, drive, "Accumulated (drives), pooled, by range band");
@@ -452,6 +459,12 @@ void experiment_scoreboard(Ctx& c) {
   std::vector<CellEval> all = single;
   all.insert(all.end(), drive.begin(), drive.end());
   calibration_table(c, all);
+}
+
+void scoreboard_figures(Ctx& c, const std::vector<CellEval>& single,
+                        const std::vector<CellEval>& drive) {
+  std::vector<CellEval> all = single;
+  all.insert(all.end(), drive.begin(), drive.end());
   pr_plot(c, single, "repro-pr-single.png");
   if (!drive.empty()) {
     pr_plot(c, drive, "repro-pr-drive.png");
@@ -467,8 +480,21 @@ void experiment_scoreboard(Ctx& c) {
       "Reliability diagram (all scored cells): observed fraction of obstacles (up) against "
       "mean P(O) in 10 bins (right); 1 fine_step, 2 paper; grey: perfect calibration.\n\n"
       "![fine_step](img/repro-urban-fine_step.png) ![paper](img/repro-urban-paper.png)\n\n"
-      "Urban world, one HDL-64E revolution, trinary at 95 %% (red obstacle, green free, grey "
+      "Urban world, one HDL-64E revolution, trinary at 95 %% (red obstacle, light free, grey "
       "unknown), north up: left the new default, right the paper's method.\n\n");
+}
+
+void experiment_scoreboard(Ctx& c) {
+  scoreboard_intro(c);
+  std::vector<CellEval> single;
+  std::vector<CellEval> drive;
+  for (const Scenario& sc : scoreboard_scenarios(c.o.quick)) {
+    if (!scoreboard_row(c, sc, single, drive)) {
+      return;
+    }
+  }
+  scoreboard_summary(c, single, drive);
+  scoreboard_figures(c, single, drive);
 }
 
 // ---------------------------------------------------------------- edge alignment
@@ -519,6 +545,46 @@ void experiment_alignment(Ctx& c) {
 
 // ---------------------------------------------------------------- rollover
 
+struct RollStats {
+  std::vector<std::array<double, 2>> est;  // x, estimated roll (deg), known poses
+  std::vector<std::array<double, 2>> tru;  // x, true roll (deg)
+  std::size_t steep = 0;
+  std::size_t steep_flagged = 0;
+  std::size_t mild = 0;
+  std::size_t mild_flagged = 0;
+  std::size_t unknown = 0;
+  std::size_t known = 0;
+  double err2 = 0.0;
+};
+
+RollStats roll_along_path(const sim::World& world, const TerrainMap& map,
+                          const RolloverConfig& rc) {
+  RollStats st;
+  RolloverAnalyzer an(rc, map.resolution());
+  for (double x = 2.0; x <= 29.0; x += 0.5) {
+    const PathPose pose{x, 0.0, 0.0};
+    const RollResult r = an.evaluate(map, pose);
+    const double t = sim::true_roll(world, pose, rc.vehicle);
+    st.tru.push_back({x, t / kDeg});
+    if (r.status != RollStatus::kOk) {
+      ++st.unknown;
+      continue;
+    }
+    st.est.push_back({x, r.roll_rad / kDeg});
+    st.err2 += (r.roll_rad - t) * (r.roll_rad - t);
+    ++st.known;
+    const bool flagged = r.p_roll >= 0.95;
+    if (std::fabs(t) > rc.roll_max_rad + 2 * kDeg) {
+      ++st.steep;
+      st.steep_flagged += flagged ? 1U : 0U;
+    } else if (std::fabs(t) < rc.roll_max_rad - 2 * kDeg) {
+      ++st.mild;
+      st.mild_flagged += flagged ? 1U : 0U;
+    }
+  }
+  return st;
+}
+
 void experiment_rollover(Ctx& c) {
   sim::World world;
   if (!c.world("ramp.toml", world)) {
@@ -539,43 +605,13 @@ void experiment_rollover(Ctx& c) {
     map.scroll_to(b.reported.x, b.reported.y, nullptr);
     map.ingest(b.points, b.reported, seq.mount);
   }
-  RolloverConfig rc;
-  RolloverAnalyzer an(rc, mc.resolution_m);
-  std::vector<std::array<double, 2>> est;
-  std::vector<std::array<double, 2>> tru;
-  std::size_t steep = 0;
-  std::size_t steep_flagged = 0;
-  std::size_t mild = 0;
-  std::size_t mild_flagged = 0;
-  std::size_t unknown = 0;
-  double err2 = 0.0;
-  std::size_t known = 0;
-  for (double x = 2.0; x <= 29.0; x += 0.5) {
-    const PathPose pose{x, 0.0, 0.0};
-    const RollResult r = an.evaluate(map, pose);
-    const double t = sim::true_roll(world, pose, rc.vehicle);
-    tru.push_back({x, t / kDeg});
-    if (r.status != RollStatus::kOk) {
-      ++unknown;
-      continue;
-    }
-    est.push_back({x, r.roll_rad / kDeg});
-    err2 += (r.roll_rad - t) * (r.roll_rad - t);
-    ++known;
-    const bool flagged = r.p_roll >= 0.95;
-    if (std::fabs(t) > rc.roll_max_rad + 2 * kDeg) {
-      ++steep;
-      steep_flagged += flagged ? 1U : 0U;
-    } else if (std::fabs(t) < rc.roll_max_rad - 2 * kDeg) {
-      ++mild;
-      mild_flagged += flagged ? 1U : 0U;
-    }
-  }
+  const RolloverConfig rc;
+  const RollStats st = roll_along_path(world, map, rc);
   Plot p(420, 320, 0.0, 30.0, -5.0, 30.0, 5.0, 5.0);
   p.line({{0.0, rc.roll_max_rad / kDeg}, {30.0, rc.roll_max_rad / kDeg}}, render::Rgb{200, 0, 0},
          1);
-  p.line(tru, kPalette[2]);
-  for (const auto& e : est) {
+  p.line(st.tru, kPalette[2]);
+  for (const auto& e : st.est) {
     p.marker(e[0], e[1], kPalette[0], 3);
   }
   c.images.emplace_back("repro-rollover.png", p.image());
@@ -587,14 +623,15 @@ void experiment_rollover(Ctx& c) {
       "| poses | known | RMS roll error | true roll > 22°: flagged at 95 %% | true roll < 18°: "
       "flagged at 95 %% |\n|---|---|---|---|---|\n| %zu | %zu | %.2f° | %zu of %zu | %zu of %zu "
       "|\n\n",
-      known + unknown, known, known > 0 ? std::sqrt(err2 / static_cast<double>(known)) / kDeg : 0.0,
-      steep_flagged, steep, mild_flagged, mild);
+      st.known + st.unknown, st.known,
+      st.known > 0 ? std::sqrt(st.err2 / static_cast<double>(st.known)) / kDeg : 0.0,
+      st.steep_flagged, st.steep, st.mild_flagged, st.mild);
   c.md.f(
       "![rollover](img/repro-rollover.png)\n\nRoll in degrees (up) along the path x in metres "
       "(right): green the true roll, blue dots the estimate (known poses), red the 20° "
       "limit.\n\n");
-  std::printf("rollover: %zu known, steep %zu/%zu flagged, mild %zu/%zu flagged\n", known,
-              steep_flagged, steep, mild_flagged, mild);
+  std::printf("rollover: %zu known, steep %zu/%zu flagged, mild %zu/%zu flagged\n", st.known,
+              st.steep_flagged, st.steep, st.mild_flagged, st.mild);
 }
 
 void findings(Ctx& c) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace terrastat::sim {
 
@@ -9,8 +10,8 @@ TruthCell truth_cell(const World& world, double x0, double y0, double size, cons
   TruthCell out;
   const int n = std::max(1, static_cast<int>(std::lround(size / p.sample_m)));
   const double step = size / n;
-  double lo = INFINITY;
-  double hi = -INFINITY;
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = -std::numeric_limits<double>::infinity();
   double dev = 0.0;
   for (int j = 0; j < n; ++j) {
     for (int i = 0; i < n; ++i) {

@@ -136,70 +136,87 @@ double World::ground_max(double x, double y, double radius) const noexcept {
   return natural_ground(x, y);
 }
 
-double World::object_hit(const Object& ob, const double o[3], const double d[3], double t_max,
-                         std::mt19937_64& rng) const {
-  const std::size_t i = static_cast<std::size_t>(&ob - objects_.data());
-  const double bz = base_z_[i];
-  double t0 = 0.0;
-  double t1 = t_max;
+namespace {
+
+// The parameter interval [t0, t1] (clipped to [0, t_max] on entry) where the ray o + t·d is
+// inside the object, in its own frame; false when it misses.
+bool box_interval(const Object& ob, double bz, const double o[3], const double d[3], double& t0,
+                  double& t1) {
+  const double c = std::cos(ob.yaw);
+  const double s = std::sin(ob.yaw);
   const double px = o[0] - ob.cx;
   const double py = o[1] - ob.cy;
-  if (ob.shape == Shape::kBox) {
-    const double c = std::cos(ob.yaw);
-    const double s = std::sin(ob.yaw);
-    const double ou = c * px + s * py;
-    const double ov = -s * px + c * py;
-    const double du = c * d[0] + s * d[1];
-    const double dv = -s * d[0] + c * d[1];
-    if (!slab(ou, du, -0.5 * ob.sx, 0.5 * ob.sx, t0, t1) ||
-        !slab(ov, dv, -0.5 * ob.sy, 0.5 * ob.sy, t0, t1) ||
-        !slab(o[2], d[2], bz + ob.z0, bz + ob.z1, t0, t1)) {
-      return kNone;
-    }
-  } else if (ob.shape == Shape::kCylinder) {
-    const double a = d[0] * d[0] + d[1] * d[1];
-    const double b = px * d[0] + py * d[1];
-    const double c = px * px + py * py - ob.sx * ob.sx;
-    if (a < 1e-15) {
-      if (c > 0.0) {
-        return kNone;
-      }
-    } else {
-      const double disc = b * b - a * c;
-      if (disc < 0.0) {
-        return kNone;
-      }
-      const double r = std::sqrt(disc);
-      t0 = std::max(t0, (-b - r) / a);
-      t1 = std::min(t1, (-b + r) / a);
-    }
-    if (t0 > t1 || !slab(o[2], d[2], bz + ob.z0, bz + ob.z1, t0, t1)) {
-      return kNone;
+  return slab(c * px + s * py, c * d[0] + s * d[1], -0.5 * ob.sx, 0.5 * ob.sx, t0, t1) &&
+         slab(-s * px + c * py, -s * d[0] + c * d[1], -0.5 * ob.sy, 0.5 * ob.sy, t0, t1) &&
+         slab(o[2], d[2], bz + ob.z0, bz + ob.z1, t0, t1);
+}
+
+bool cylinder_interval(const Object& ob, double bz, const double o[3], const double d[3],
+                       double& t0, double& t1) {
+  const double px = o[0] - ob.cx;
+  const double py = o[1] - ob.cy;
+  const double a = d[0] * d[0] + d[1] * d[1];
+  const double b = px * d[0] + py * d[1];
+  const double c = px * px + py * py - ob.sx * ob.sx;
+  if (a < 1e-15) {
+    if (c > 0.0) {
+      return false;
     }
   } else {
-    const double sz = 0.5 * (ob.z1 - ob.z0);
-    const double q[3] = {px / ob.sx, py / ob.sy, (o[2] - (bz + 0.5 * (ob.z0 + ob.z1))) / sz};
-    const double e[3] = {d[0] / ob.sx, d[1] / ob.sy, d[2] / sz};
-    const double a = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
-    const double b = q[0] * e[0] + q[1] * e[1] + q[2] * e[2];
-    const double c = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] - 1.0;
     const double disc = b * b - a * c;
     if (disc < 0.0) {
-      return kNone;
+      return false;
     }
     const double r = std::sqrt(disc);
     t0 = std::max(t0, (-b - r) / a);
     t1 = std::min(t1, (-b + r) / a);
-    if (t0 > t1) {
-      return kNone;
-    }
+  }
+  return t0 <= t1 && slab(o[2], d[2], bz + ob.z0, bz + ob.z1, t0, t1);
+}
+
+bool ellipsoid_interval(const Object& ob, double bz, const double o[3], const double d[3],
+                        double& t0, double& t1) {
+  const double sz = 0.5 * (ob.z1 - ob.z0);
+  const double q[3] = {(o[0] - ob.cx) / ob.sx, (o[1] - ob.cy) / ob.sy,
+                       (o[2] - (bz + 0.5 * (ob.z0 + ob.z1))) / sz};
+  const double e[3] = {d[0] / ob.sx, d[1] / ob.sy, d[2] / sz};
+  const double a = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
+  const double b = q[0] * e[0] + q[1] * e[1] + q[2] * e[2];
+  const double c = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] - 1.0;
+  const double disc = b * b - a * c;
+  if (disc < 0.0) {
+    return false;
+  }
+  const double r = std::sqrt(disc);
+  t0 = std::max(t0, (-b - r) / a);
+  t1 = std::min(t1, (-b + r) / a);
+  return t0 <= t1;
+}
+
+}  // namespace
+
+double World::object_hit(const Object& ob, const double o[3], const double d[3], double t_max,
+                         std::mt19937_64& rng) const {
+  const auto i = static_cast<std::size_t>(&ob - objects_.data());
+  const double bz = base_z_[i];
+  double t0 = 0.0;
+  double t1 = t_max;
+  const bool inside = ob.shape == Shape::kBox        ? box_interval(ob, bz, o, d, t0, t1)
+                      : ob.shape == Shape::kCylinder ? cylinder_interval(ob, bz, o, d, t0, t1)
+                                                     : ellipsoid_interval(ob, bz, o, d, t0, t1);
+  if (!inside) {
+    return kNone;
   }
   if (ob.density <= 0.0) {
     return t0;
   }
+  // Porous: the free path inside is exponential; past the far side the ray goes on.
   std::exponential_distribution<double> free_path(ob.density);
   const double t = t0 + free_path(rng);
-  return t <= t1 ? t : kNone;
+  if (t > t1) {
+    return kNone;
+  }
+  return t;
 }
 
 double World::cast(const double o[3], const double d[3], double max_range,

@@ -73,14 +73,27 @@ void each_table(const toml::table& parent, const char* key, const std::string& p
   }
   const toml::array* a = n->as_array();
   if (a == nullptr) {
-    err = err.empty() ? path + "." + key + ": must be an array of tables" : err;
+    if (err.empty()) {
+      err = path;
+      err += '.';
+      err += key;
+      err += ": must be an array of tables";
+    }
     return;
   }
   for (std::size_t i = 0; i < a->size(); ++i) {
     const toml::table* t = (*a)[i].as_table();
-    const std::string p = path + "." + key + "[" + std::to_string(i) + "]";
+    std::string p = path;
+    p += '.';
+    p += key;
+    p += '[';
+    p += std::to_string(i);
+    p += ']';
     if (t == nullptr) {
-      err = err.empty() ? p + ": must be a table" : err;
+      if (err.empty()) {
+        err = p;
+        err += ": must be a table";
+      }
       return;
     }
     Fields fl(*t, p, err);
