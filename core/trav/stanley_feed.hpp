@@ -12,7 +12,7 @@ namespace terrastat {
 class StanleyFeed final : public ReturnSink {
  public:
   explicit StanleyFeed(ReturnStore& store) noexcept : store_(&store) {}
-  void accept(double x, double y, double z, TimeNs t_ns) noexcept override {
+  void absorb(double x, double y, double z, TimeNs t_ns) noexcept override {
     store_->add(x, y, z, t_ns);
   }
 
