@@ -7,6 +7,7 @@
 #include <sstream>
 #include <string_view>
 
+#include "config/global_map_config_toml.hpp"
 #include "config/section_reader.hpp"
 
 namespace terrastat::config {
@@ -178,6 +179,7 @@ LoadResult from_table(const toml::table& root) {
   LoadResult out;
   const std::set<std::string_view> sections = {
       "terrain_map", "weights", "global_map", "traversability", "rollover", "can_output",
+      "global_tiles",
       // the firmware's (firmware_config.hpp)
       "executive", "tasks", "lidar", "ins", "map", "clock", "replay"};
   for (const auto& [k, v] : root) {
@@ -195,12 +197,17 @@ LoadResult from_table(const toml::table& root) {
   complete_firmware(out.config);
   read_can_output(root, out.config.can_output, out.error);
   if (out.error.empty()) {
+    out.error = read_global_tiles(root, out.config.global_tiles);
+  }
+  if (out.error.empty()) {
     if (const char* why = check_all(out.config)) {
       out.error = why;
     } else if (out.config.global.resolution_m != out.config.terrain.resolution_m) {
       out.error = "global_map.resolution_m must equal terrain_map.resolution_m";
     } else if (const char* fw = check_config(out.config.firmware)) {
       out.error = fw;
+    } else {
+      out.error = resolve_global_tiles(out.config.global_tiles, out.config.terrain);
     }
   }
   return out;

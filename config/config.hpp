@@ -4,9 +4,9 @@
 // whole configuration is refused (the executive then does not start).
 #include <string>
 
-#include "config/firmware_config.hpp"
-
 #include "config/can_config.hpp"
+#include "config/firmware_config.hpp"
+#include "config/global_map_config.hpp"
 #include "core/terrain/global_terrain_map.hpp"
 #include "core/terrain/terrain_map.hpp"
 #include "core/trav/rollover.hpp"
@@ -17,6 +17,7 @@ namespace terrastat::config {
 struct Config {
   TerrainMapConfig terrain;
   GlobalMapConfig global;
+  GlobalTilesConfig global_tiles;  // the tiled global maps ([global_tiles])
   TravConfig trav;
   RolloverConfig rollover;
   FirmwareConfig firmware = default_firmware_config();  // firmware_config.hpp
