@@ -193,12 +193,12 @@ LoadResult from_table(const toml::table& root) {
   read_global(root, out.config.global, out.error);
   read_trav(root, out.config.trav, out.error);
   read_rollover(root, out.config.rollover, out.error);
-  read_firmware(root, out.config.firmware, out.error);
-  complete_firmware(out.config);
-  read_can_output(root, out.config.can_output, out.error);
   if (out.error.empty()) {
     out.error = read_global_tiles(root, out.config.global_tiles);
   }
+  read_firmware(root, out.config.firmware, out.error);
+  complete_firmware(out.config);
+  read_can_output(root, out.config.can_output, out.error);
   if (out.error.empty()) {
     if (const char* why = check_all(out.config)) {
       out.error = why;

@@ -149,7 +149,9 @@ void read_firmware(const toml::table& root, FirmwareConfig& c, std::string& err)
 void complete_firmware(Config& c) {
   c.firmware.pipeline.map.terrain = c.terrain;
   c.firmware.pipeline.map.trav = c.trav;
-  c.firmware.pipeline.global = c.global;
+  c.firmware.pipeline.global.terrain = c.global_tiles.terrain;
+  c.firmware.pipeline.global.trav = c.global_tiles.trav;
+  c.firmware.pipeline.global.checkpoint_period_ns = ns_of(c.global_tiles.checkpoint_period_s);
 }
 
 const char* check_config(const FirmwareConfig& c) noexcept {
@@ -239,9 +241,15 @@ void describe_maps(const FirmwareConfig& c, std::ostringstream& o) {
     << "terrain_map.max_height_m = " << t.max_height_m << " m\n"
     << "terrain_map.min_range_m = " << t.min_range_m << " m\n"
     << "terrain_map.max_range_m = " << t.max_range_m << " m\n"
-    << "global_map.extent_x_m = " << p.global.extent_x_m << " m\n"
-    << "global_map.extent_y_m = " << p.global.extent_y_m << " m\n"
-    << "global_map.resolution_m = " << p.global.resolution_m << " m\n"
+    << "global_tiles.terrain_tile_cells = " << p.global.terrain.tile_cells << " cells\n"
+    << "global_tiles.terrain_pool_tiles = " << p.global.terrain.pool_tiles << " tiles\n"
+    << "global_tiles.terrain_max_tiles = " << p.global.terrain.max_tiles << " tiles\n"
+    << "global_tiles.terrain_memory_budget_mib = " << p.global.terrain.memory_budget_mib << " MiB\n"
+    << "global_tiles.trav_tile_cells = " << p.global.trav.tile_cells << " cells\n"
+    << "global_tiles.trav_pool_tiles = " << p.global.trav.pool_tiles << " tiles\n"
+    << "global_tiles.trav_max_tiles = " << p.global.trav.max_tiles << " tiles\n"
+    << "global_tiles.trav_memory_budget_mib = " << p.global.trav.memory_budget_mib << " MiB\n"
+    << "global_tiles.checkpoint_period_s = " << s_of(p.global.checkpoint_period_ns) << " s\n"
     << "traversability.dz_max_m = " << p.map.trav.dz_max_m << " m\n"
     << "traversability.confidence = " << p.map.trav.confidence << "\n"
     << "traversability.p_max = " << p.map.trav.p_max << "\n";

@@ -53,7 +53,8 @@ std::string read_global_tiles(const toml::table& root, GlobalTilesConfig& out) {
   }
   static const std::set<std::string_view> keys = {
       "terrain_tile_cells", "terrain_pool_tiles", "terrain_max_tiles", "terrain_memory_budget_mib",
-      "trav_tile_cells",    "trav_pool_tiles",    "trav_max_tiles",    "trav_memory_budget_mib"};
+      "trav_tile_cells",    "trav_pool_tiles",    "trav_max_tiles",    "trav_memory_budget_mib",
+      "checkpoint_period_s"};
   for (const auto& [k, v] : *t) {
     if (keys.count(k.str()) == 0) {
       return "[global_tiles] unknown key '" + std::string(k.str()) + "'";
@@ -62,6 +63,13 @@ std::string read_global_tiles(const toml::table& root, GlobalTilesConfig& out) {
   std::string err;
   if (!read_map(*t, "terrain", out.terrain, err) || !read_map(*t, "trav", out.trav, err)) {
     return err;
+  }
+  if (const toml::node* p = t->get("checkpoint_period_s")) {
+    const auto v = p->value<double>();
+    if (!v || !(*v >= 0.0 && *v <= 86400.0)) {
+      return "[global_tiles] checkpoint_period_s must be a number of seconds in 0..86400";
+    }
+    out.checkpoint_period_s = *v;
   }
   return {};
 }

@@ -12,6 +12,7 @@
 //   trav_pool_tiles = 64
 //   trav_max_tiles = 65536
 //   trav_memory_budget_mib = 64
+//   checkpoint_period_s = 10.0        # terrastatd's worker checkpoints both maps this often
 #include <string>
 
 #include "core/terrain/terrain_map.hpp"
@@ -22,6 +23,7 @@ namespace terrastat::config {
 struct GlobalTilesConfig {
   TiledMapConfig terrain;
   TiledMapConfig trav;
+  double checkpoint_period_s = 10.0;  // s; 0: only the final checkpoint at shutdown
   GlobalTilesConfig();
 };
 

@@ -37,17 +37,21 @@ struct Cli {
   bool help = false;
   bool allow_non_rt = false;
   bool progress = true;
+  bool resume = false;
   double stop_after_s = 0.0;
 };
 
 constexpr const char* kUsage =
     "usage: terrastatd --replay PCAP --ins FILE [--config FILE] [--virtual-clock] [--out DIR]\n"
     "                  [--summary FILE] [--allow-non-rt] [--stop-after S] [--no-progress]\n"
+    "                  [--resume]\n"
     "       terrastatd --config FILE (--check-config | --print-config)\n"
     "       terrastatd --version\n"
     "Runs the terrain and traversability pipeline on the executive. A replay feeds a\n"
     "Velodyne capture and a NovAtel stream at 1x on real-time threads, or on the virtual\n"
-    "clock (deterministic, as fast as the CPU allows); at the end it writes DIR/terrain.tstat,\n"
+    "clock (deterministic, as fast as the CPU allows). The global maps are tiled, with cold\n"
+    "tiles and periodic checkpoints in DIR/maps (--resume continues its checkpoint; without\n"
+    "it a folder holding one is refused); at the end it writes DIR/terrain.tstat,\n"
     "DIR/traversability.tstat, the audit log and the summary. SIGTERM/SIGINT stop it cleanly.\n";
 
 // False with a message on a bad command line.
@@ -99,6 +103,8 @@ bool parse(int argc, char** argv, Cli& c) {
       c.allow_non_rt = true;
     } else if (a == "--no-progress") {
       c.progress = false;
+    } else if (a == "--resume") {
+      c.resume = true;
     } else if (a == "--help" || a == "-h") {
       c.help = true;
     } else {
@@ -143,6 +149,8 @@ terrastat::firmware::ReplayRunOptions replay_options(const Cli& cli,
   o.global_worker_cpu = fw.executive.global_worker_cpu;
   o.stop_after_ns = static_cast<TimeNs>(cli.stop_after_s * 1e9);
   o.progress = cli.progress;
+  o.map_dir = cli.out + "/maps";  // hal::FileTileStore: tiles, manifests, its lock
+  o.resume = cli.resume;
   o.stop_request = &sig.stop_requested();
   o.allocation_count = count_allocations;
   if (cfg.can_output.protocol.enabled) {

@@ -51,22 +51,67 @@ std::string save_file(const std::string& path, Save save) {
   return {};
 }
 
+// One map's tile figures and its drops by cause (TileDrop), so nothing is lost unsaid.
+void tile_line(const char* name, std::uint64_t kept, const TileCounters& c, std::size_t known,
+               std::size_t resident, std::ostringstream& s) {
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "  %-7s %llu cells kept in %zu tiles (%zu resident), %llu evictions, %llu tile "
+                "writes, %llu reads; dropped: %llu pool exhausted, %llu store write failed, "
+                "%llu store read failed, %llu directory full, %llu invalid\n",
+                name, static_cast<unsigned long long>(kept), known, resident,
+                static_cast<unsigned long long>(c.evictions),
+                static_cast<unsigned long long>(c.tile_writes),
+                static_cast<unsigned long long>(c.tile_reads),
+                static_cast<unsigned long long>(c.dropped_by(TileDrop::kPoolExhausted)),
+                static_cast<unsigned long long>(c.dropped_by(TileDrop::kStoreWriteFailed)),
+                static_cast<unsigned long long>(c.dropped_by(TileDrop::kStoreReadFailed)),
+                static_cast<unsigned long long>(c.dropped_by(TileDrop::kDirectoryFull)),
+                static_cast<unsigned long long>(c.dropped_by(TileDrop::kInvalid)));
+  s << line;
+}
+
+void global_lines(const pipeline::GlobalStage& g, std::ostringstream& s) {
+  tile_line("global:", g.terrain().absorbed(), g.terrain().counters(), g.terrain().known_tiles(),
+            g.terrain().resident_tiles(), s);
+  tile_line("trav:", g.trav().fused(), g.trav().counters(), g.trav().known_tiles(),
+            g.trav().resident_tiles(), s);
+  const auto& c = g.counters();
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "  checkpoints: %llu committed, %llu failed%s (terrain #%llu, trav #%llu)\n",
+                static_cast<unsigned long long>(c.checkpoints),
+                static_cast<unsigned long long>(c.checkpoint_failures),
+                g.has_store() ? "" : ", no map folder (RAM only)",
+                static_cast<unsigned long long>(g.terrain().checkpoint_sequence()),
+                static_cast<unsigned long long>(g.trav().checkpoint_sequence()));
+  s << line;
+}
+
 }  // namespace
 
-std::string save_maps(const pipeline::Pipeline& p, const std::string& dir) {
+std::string save_maps(pipeline::Pipeline& p, const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) {
     return "cannot create " + dir + ": " + ec.message();
   }
-  std::string err = save_file(dir + "/terrain.tstat", [&](ByteSink& s) {
-    return save_terrain_map(p.global().terrain(), s);
-  });
-  if (err.empty()) {
-    err = save_file(dir + "/traversability.tstat",
-                    [&](ByteSink& s) { return save_trav_map(p.global().trav(), s); });
+  std::string err;
+  const auto terrain = p.global().dense_terrain(err);
+  if (!terrain) {
+    return "terrain.tstat: " + err;
   }
-  return err;
+  err =
+      save_file(dir + "/terrain.tstat", [&](ByteSink& s) { return save_terrain_map(*terrain, s); });
+  if (!err.empty()) {
+    return err;
+  }
+  const auto trav = p.global().dense_trav(err);
+  if (!trav) {
+    return "traversability.tstat: " + err;
+  }
+  return save_file(dir + "/traversability.tstat",
+                   [&](ByteSink& s) { return save_trav_map(*trav, s); });
 }
 
 std::string write_summary(const ReplayRunReport& r, const ReplayRunOptions& o,
@@ -144,14 +189,7 @@ std::string write_summary(const ReplayRunReport& r, const ReplayRunOptions& o,
                 static_cast<unsigned long long>(p.cell_ring().refused()),
                 static_cast<unsigned long long>(p.trav_ring().refused()));
   s << line;
-  std::snprintf(line, sizeof line,
-                "  global: %llu terrain cells absorbed (%llu outside the extent), %llu trav "
-                "fusions (%llu outside)\n",
-                static_cast<unsigned long long>(p.global().terrain().absorbed()),
-                static_cast<unsigned long long>(p.global().terrain().dropped_outside()),
-                static_cast<unsigned long long>(p.global().trav().fused()),
-                static_cast<unsigned long long>(p.global().trav().dropped_outside()));
-  s << line;
+  global_lines(p.global(), s);
   std::snprintf(line, sizeof line,
                 "  output: %llu snapshots to the publisher: %llu valid, %llu invalid, %llu "
                 "stale; latency scan -> snapshot p50 %.1f ms, p99 %.1f ms, max %.1f ms\n",

@@ -2,6 +2,7 @@
 
 #include "firmware/can_publisher.hpp"
 #include "hal/storage/atomic_file.hpp"
+#include "hal/storage/file_tile_store.hpp"
 
 #include <time.h>
 
@@ -201,11 +202,19 @@ const char* add_tasks(Table& table, Run& run) {
 // The global-map worker (sched::WorkerThread: SCHED_OTHER, named, signals blocked,
 // pinned away from the real-time CPU when asked): drains the hand-over rings, then sleeps
 // until the next 2 ms or a stop.
+// Every global.checkpoint_period_ns of wall time it checkpoints both global maps (this
+// thread only; a failure is counted and the previous checkpoint stays loadable).
 void worker_entry(void* ctx, sched::WorkerThread& self) noexcept {
   Run& r = *static_cast<Run*>(ctx);
+  const TimeNs period = r.p->config().global.checkpoint_period_ns;
+  TimeNs next_checkpoint = sched::Executive::now_ns() + period;
   while (!self.stop_requested()) {
     if (r.p->global_step(8192) + drain_can(r) == 0) {
       (void)self.wait_until(sched::Executive::now_ns() + 2 * kNsPerMs);
+    }
+    if (period > 0 && r.p->global().has_store() && sched::Executive::now_ns() >= next_checkpoint) {
+      (void)r.p->global_checkpoint();
+      next_checkpoint = sched::Executive::now_ns() + period;
     }
   }
 }
@@ -356,11 +365,18 @@ void run_virtual(const ReplayRunOptions& o, Run& run, const DataSpan& span, Repl
   std::fprintf(stderr, "terrastatd: init complete (virtual clock)\n");
   const std::uint64_t alloc0 = o.allocation_count != nullptr ? o.allocation_count() : 0;
   TimeNs last_progress = sched::Executive::now_ns();
+  // Checkpoints on the simulated clock, so a virtual run writes the same ones every time.
+  const TimeNs period = run.p->config().global.checkpoint_period_ns;
+  TimeNs next_checkpoint = period;
   for (TimeNs t = 0; span.first_gps + t <= span.end_gps; t += 100 * kNsPerMs) {
     vx.run_until(t);
     while (run.p->global_step(pipeline::kCellRingCapacity) != 0) {
     }
     (void)drain_can(run);
+    if (period > 0 && run.p->global().has_store() && t >= next_checkpoint) {
+      (void)run.p->global_checkpoint();
+      next_checkpoint += period;
+    }
     if (o.stop_request != nullptr && o.stop_request->load()) {
       rep.stopped_by_signal = true;
       break;
@@ -489,6 +505,39 @@ void fill_results(Run& run, ReplayRunReport& rep) {
   rep.latency_max_ns = percentile(run.latencies, 1.0);
 }
 
+// The pipeline, with its global maps over the map folder's tile store when one is set.
+// False with rep.error set (nothing started).
+bool open_global(const ReplayRunOptions& o, ReplayRunReport& rep) {
+  const auto cal = hal::velodyne::default_calibration(o.pipeline.lidar.model);
+  if (!cal) {
+    rep.error = "no built-in calibration for the configured lidar model";
+    return false;
+  }
+  if (!o.map_dir.empty()) {
+    std::string err;
+    rep.store = hal::FileTileStore::open(o.map_dir, err);
+    if (!rep.store) {
+      rep.error = "map folder: " + err;
+      return false;
+    }
+  }
+  try {
+    rep.pipeline =
+        std::make_unique<pipeline::Pipeline>(o.pipeline, *cal, 0.0, 0.0, rep.store.get());
+  } catch (const std::invalid_argument& e) {
+    rep.error = e.what();
+    return false;
+  }
+  const std::string err = rep.pipeline->global().start(o.resume ? pipeline::GlobalStart::kResume
+                                                                : pipeline::GlobalStart::kFresh);
+  if (!err.empty()) {
+    rep.error = "map folder " + o.map_dir + ": " + err +
+                (o.resume ? "" : " (--resume continues it; or choose another --out)");
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 ReplayRunReport run_replay(const ReplayRunOptions& o) {
@@ -498,16 +547,8 @@ ReplayRunReport run_replay(const ReplayRunOptions& o) {
   if (!feed->load(o.pcap_path, o.ins_path, o.max_replay_bytes, &rep.error)) {
     return rep;
   }
-  const auto cal = hal::velodyne::default_calibration(o.pipeline.lidar.model);
-  if (!cal) {
-    rep.error = "no built-in calibration for the configured lidar model";
-    return rep;
-  }
-  // 2. Every map, ring and buffer.
-  try {
-    rep.pipeline = std::make_unique<pipeline::Pipeline>(o.pipeline, *cal);
-  } catch (const std::invalid_argument& e) {
-    rep.error = e.what();
+  // 2. Every map, ring and buffer; the global maps' folder opened (locked) and started.
+  if (!open_global(o, rep)) {
     return rep;
   }
   auto run = make_run(o, *rep.pipeline, *feed);
@@ -535,6 +576,10 @@ ReplayRunReport run_replay(const ReplayRunOptions& o) {
   rep.wall_seconds = to_seconds(sched::Executive::now_ns() - wall0);
   // 4. The end: last hand-overs and the local maps into the global maps, single-threaded.
   rep.pipeline->finish();
+  // The final checkpoint: every cell of the run is in the map folder.
+  if (rep.store && !rep.pipeline->global_checkpoint() && rep.error.empty()) {
+    rep.error = "the final checkpoint of the global maps in " + o.map_dir + " failed";
+  }
   fill_results(*run, rep);
   if (can) {
     (void)drain_can(*run);

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "core/cancost/can_output_config.hpp"
+#include "core/terrain/tile_store.hpp"
 #include "core/trav/rollover.hpp"
 #include "firmware/cost_publisher.hpp"
 #include "firmware/task_set.hpp"
@@ -36,6 +37,9 @@ struct ReplayRunOptions {
   const std::atomic<bool>* stop_request = nullptr;         // set by the signal handler thread
   std::uint64_t (*allocation_count)() noexcept = nullptr;  // counting allocator, if linked
   int global_worker_cpu = -1;                              // -1: anywhere
+  // The global maps' folder (hal::FileTileStore: cold tiles, checkpoints); empty: RAM only.
+  std::string map_dir;
+  bool resume = false;  // continue the folder's checkpoint (else refuse a folder that has one)
   // CAN cost output to a candump log (core/cancost protocol), if set.
   std::optional<cancost::CanOutputConfig> can;
   std::string can_log_path;
@@ -80,7 +84,9 @@ struct ReplayRunReport {
   TimeNs latency_p50_ns = 0;
   TimeNs latency_p99_ns = 0;
   TimeNs latency_max_ns = 0;
-  std::unique_ptr<pipeline::Pipeline> pipeline;  // finished: global maps filled
+  // Declared before the pipeline, which holds a pointer to it (destroyed after it).
+  std::unique_ptr<TileStore> store;
+  std::unique_ptr<pipeline::Pipeline> pipeline;  // finished: global maps filled, checkpointed
 };
 
 ReplayRunReport run_replay(const ReplayRunOptions& options);

@@ -14,9 +14,6 @@ const char* check_config(const PipelineConfig& c) noexcept {
   if (const char* why = check_config(c.global)) {
     return why;
   }
-  if (c.global.resolution_m != c.map.terrain.resolution_m) {
-    return "global_map.resolution_m must equal terrain_map.resolution_m";
-  }
   if (c.lidar_timeout_ns <= 0) {
     return "lidar.timeout_s must be > 0";
   }
@@ -24,21 +21,24 @@ const char* check_config(const PipelineConfig& c) noexcept {
 }
 
 namespace {
-const PipelineConfig& checked(const PipelineConfig& c) {
+// `c` checked, with the global maps' resolutions derived from the local map's.
+PipelineConfig checked(const PipelineConfig& c) {
   if (const char* why = check_config(c)) {
     throw std::invalid_argument(why);
   }
-  return c;
+  PipelineConfig out = c;
+  out.global = at_resolutions(c.global, c.map.terrain);
+  return out;
 }
 }  // namespace
 
 Pipeline::Pipeline(const PipelineConfig& config, const hal::velodyne::Calibration& calibration,
-                   double centre_x, double centre_y)
+                   double centre_x, double centre_y, TileStore* store)
     : config_(checked(config)),
       snapshots_(std::make_unique<sched::TripleBuffer<CostSnapshot>>()),
       ins_(config_.gate, poses_),
       map_(config_.map, centre_x, centre_y),
-      global_(config_.global, config_.map.terrain.resolution_m * config_.map.terrain.block_cells),
+      global_(config_.global, store),
       cell_sink_(cells_),
       trav_sink_(trav_) {
   const char* why = nullptr;

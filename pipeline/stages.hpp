@@ -11,8 +11,8 @@
 //                                                             TravHandover → TravRing,
 //                                                             CostSnapshot → TripleBuffer
 //   cost  (cost_tx)     the reader side of the snapshot       CostPublisher (CAN)
-//   global (worker,     GlobalTerrainMap, GlobalTravMap       map files (checkpoints)
-//          non-RT)
+//   global (worker,     TiledTerrainMap, TiledTravMap         tile files + manifests
+//          non-RT)     (cold tiles in the injected TileStore) (checkpoints)
 //
 // Every structure has one writer; the only shared objects are the rings and the triple
 // buffer (sched/lockfree), each single-producer single-consumer. The map task's job is
@@ -39,7 +39,7 @@ struct PipelineConfig {
   LidarStageConfig lidar;
   hal::ins::InsGateConfig gate;
   MapStageConfig map;
-  GlobalMapConfig global;
+  GlobalStageConfig global;                  // the tiled global maps and their checkpoint period
   TimeNs lidar_timeout_ns = 500 * kNsPerMs;  // no scan for this long: output not valid
 };
 
@@ -56,9 +56,11 @@ struct MapJobResult {
 class Pipeline {
  public:
   // Allocates every stage, ring and snapshot buffer. Throws std::invalid_argument on a bad
-  // configuration (start-up only); the map and global maps start centred on (x, y).
+  // configuration (start-up only); the local map starts centred on (x, y). The global
+  // maps keep cold tiles in `store` (null: RAM only, bounded by the pools); it must outlive
+  // the pipeline, and global().start() opens it before the run.
   Pipeline(const PipelineConfig& config, const hal::velodyne::Calibration& calibration,
-           double centre_x = 0.0, double centre_y = 0.0);
+           double centre_x = 0.0, double centre_y = 0.0, TileStore* store = nullptr);
 
   // lidar task
   void lidar_datagram(std::span<const std::uint8_t> payload, RealtimeNs stamp) noexcept {
@@ -74,6 +76,8 @@ class Pipeline {
   std::size_t global_step(std::size_t max_items) noexcept {
     return global_.drain(cells_, trav_, max_items);
   }
+  // global worker: both global maps checkpointed (blocks on the store's I/O).
+  bool global_checkpoint() noexcept { return global_.checkpoint(); }
   // After every producer stopped: last hand-overs, local maps handed over whole, rings
   // drained into the global maps (single-threaded end of a run).
   void finish() noexcept;

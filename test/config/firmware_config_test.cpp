@@ -17,7 +17,8 @@ TEST_CASE("firmware config: defaults are the design intent and valid", "[config]
   CHECK(fw.pipeline.lidar.leap_seconds == 18);
   // The map sections are copied into the pipeline's configuration.
   CHECK(fw.pipeline.map.terrain.cells_x == r.config.terrain.cells_x);
-  CHECK(fw.pipeline.global.extent_x_m == r.config.global.extent_x_m);
+  CHECK(fw.pipeline.global.terrain.pool_tiles == r.config.global_tiles.terrain.pool_tiles);
+  CHECK(fw.pipeline.global.checkpoint_period_ns == 10'000'000'000);
 }
 
 TEST_CASE("firmware config: values are read", "[config][firmware]") {

@@ -22,6 +22,7 @@ TEST_CASE("the shipped [global_tiles] equals the compiled defaults", "[config][t
     CHECK(c->trav.pool_tiles == 64);
     CHECK(c->trav.memory_budget_mib == 64);
     CHECK(c->trav.resolution_m == Approx(0.4).epsilon(1e-15));  // × block_cells
+    CHECK(c->checkpoint_period_s == 10.0);
   }
 }
 
@@ -38,6 +39,7 @@ TEST_CASE("bad [global_tiles] values are refused with the key or the memory need
       {"[global_tiles]\nterrain_pool_tiles = 1000\n", "needs 2"},
       {"[global_tiles]\ntrav_pool_tiles = 400\n", "[global_tiles] trav: needs 1"},
       {"[global_tiles]\npool_tiles = 4\n", "unknown key 'pool_tiles'"},
+      {"[global_tiles]\ncheckpoint_period_s = -1.0\n", "checkpoint_period_s must be"},
       {"global_tiles = 3\n", "is not a table"},
   };
   for (const auto& c : cases) {

@@ -1,5 +1,5 @@
 terrastat_add_test(firmware_tests
-                   SOURCES firmware_replay_test.cpp shutdown_test.cpp wire_fixture.cpp
+                   SOURCES firmware_replay_test.cpp shutdown_test.cpp global_stage_test.cpp wire_fixture.cpp
                    LIBS terrastat_firmware terrastat_sim LABELS firmware TIMEOUT 300)
 target_compile_definitions(firmware_tests PRIVATE
   TERRASTAT_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/terrastat.toml"

@@ -106,9 +106,19 @@ TEST_CASE("terrastatd's replay equals `terrastat replay` cell for cell", "[firmw
   std::string err;
   const auto off = terrastat::sim::replay_wire(d.pcap, d.ins, o, &err);
   REQUIRE(err.empty());
-  const auto& g = fw.pipeline->global();
-  REQUIRE(known(g.terrain().cells()) > 5000);  // equality of two empty maps proves nothing
-  CHECK(same_cells(g.terrain().cells(), off.global->cells()));
-  CHECK(same_cells(g.trav().cells(), off.global_trav->cells()));
+  // Both sides' dense windows over their known tiles (the same tiles when nothing dropped).
+  std::string e1;
+  std::string e2;
+  const auto terrain = fw.pipeline->global().dense_terrain(e1);
+  const auto trav = fw.pipeline->global().dense_trav(e2);
+  REQUIRE(terrain);
+  REQUIRE(trav);
+  REQUIRE(off.global);
+  REQUIRE(off.global_trav);
+  REQUIRE(known(terrain->cells()) > 5000);  // equality of two empty maps proves nothing
+  CHECK(off.global_dropped == 0);
+  CHECK(fw.pipeline->global().terrain().counters().dropped_total() == 0);
+  CHECK(same_cells(terrain->cells(), off.global->cells()));
+  CHECK(same_cells(trav->cells(), off.global_trav->cells()));
   CHECK(fw.pipeline->map().counters().ingest.accepted == off.counts.accepted);
 }

@@ -76,9 +76,17 @@ TEST_CASE("threaded 1x replay: no misses, no allocations, the virtual clock's ma
   REQUIRE(vc.error.empty());
   CHECK(rt.pipeline->map().counters().scans_ingested ==
         vc.pipeline->map().counters().scans_ingested);
-  CHECK(
-      same_cells(rt.pipeline->global().terrain().cells(), vc.pipeline->global().terrain().cells()));
-  CHECK(same_cells(rt.pipeline->global().trav().cells(), vc.pipeline->global().trav().cells()));
+  std::string err;
+  const auto rt_terrain = rt.pipeline->global().dense_terrain(err);
+  const auto vc_terrain = vc.pipeline->global().dense_terrain(err);
+  const auto rt_trav = rt.pipeline->global().dense_trav(err);
+  const auto vc_trav = vc.pipeline->global().dense_trav(err);
+  REQUIRE(rt_terrain);
+  REQUIRE(vc_terrain);
+  REQUIRE(rt_trav);
+  REQUIRE(vc_trav);
+  CHECK(same_cells(rt_terrain->cells(), vc_terrain->cells()));
+  CHECK(same_cells(rt_trav->cells(), vc_trav->cells()));
 }
 
 TEST_CASE("threaded replay: a stuck map job is reported within one monitor period",

@@ -51,8 +51,10 @@ double rms_error(const terrastat::GlobalTerrainMap& m, const Scene& scene, std::
 terrastat::sim::ReplayOptions options(
     terrastat::WeightMode mode = terrastat::WeightMode::kInverseVariance) {
   terrastat::sim::ReplayOptions o;
-  o.global.extent_x_m = 100.0;
-  o.global.extent_y_m = 100.0;
+  terrastat::GlobalMapConfig w;  // the dense window the checks read (the tiles hold more)
+  w.extent_x_m = 100.0;
+  w.extent_y_m = 100.0;
+  o.window = w;
   o.local.weight.mode = mode;
   return o;
 }

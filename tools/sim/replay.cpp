@@ -33,9 +33,38 @@ void evaluate_rollover(const TerrainMap& map, const RolloverConfig& cfg,
   r.path_roll = roll.evaluate_path(map, r.path, r.roll);
 }
 
+// The dense outputs and drop totals of a finished global stage; false with `error` set.
+bool take_global(pipeline::GlobalStage& g, const std::optional<GlobalMapConfig>& window,
+                 ReplayResult& r, std::string* error) {
+  std::string err;
+  if (window) {
+    GlobalMapConfig trav = *window;
+    trav.resolution_m = g.trav().config().resolution_m;
+    const std::uint64_t budget = g.config().dense_budget_mib;
+    r.global = g.terrain().to_dense(grid_spec(*window), budget, err);
+    if (r.global) {
+      r.global_trav = g.trav().to_dense(grid_spec(trav), budget, err);
+    }
+  } else {
+    r.global = g.dense_terrain(err);
+    if (r.global) {
+      r.global_trav = g.dense_trav(err);
+    }
+  }
+  r.global_dropped = g.terrain().counters().dropped_total() + g.trav().counters().dropped_total();
+  r.global_tiles = g.terrain().known_tiles();
+  if (!r.global || !r.global_trav) {
+    if (error != nullptr) {
+      *error = err;
+    }
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
-ReplayResult replay(const Sequence& seq, const ReplayOptions& o) {
+ReplayResult replay(const Sequence& seq, const ReplayOptions& o, std::string* error) {
   ReplayResult r;
   const Pose start = seq.batches.empty() ? Pose{} : seq.batches.front().reported;
   pipeline::MapStageConfig mc;
@@ -46,7 +75,7 @@ ReplayResult replay(const Sequence& seq, const ReplayOptions& o) {
   // one chunk, so each return is placed with exactly the reported pose.
   mc.chunk_points = 65536;
   pipeline::MapStage map(mc, start.x, start.y);
-  pipeline::GlobalStage global(o.global, o.local.resolution_m * o.local.block_cells);
+  pipeline::GlobalStage global(pipeline::at_resolutions(o.global, o.local), nullptr);
   std::vector<PathPose> driven;
   for (const Batch& b : seq.batches) {
     map.add_pose(b.reported);
@@ -64,8 +93,7 @@ ReplayResult replay(const Sequence& seq, const ReplayOptions& o) {
   r.final_layer = map.trav().layer();
   evaluate_rollover(map.terrain(), o.rollover, driven, o.rollover_path_m, r);
   map.handover_all(global.terrain(), global.trav());
-  r.global = global.take_terrain();
-  r.global_trav = global.take_trav();
+  (void)take_global(global, o.window, r, error);
   return r;
 }
 
@@ -121,8 +149,7 @@ ReplayResult replay_wire(const std::string& pcap_path, const std::string& ins_pa
   r.batches = p->map().counters().scans_ingested;
   r.snapshot_hash = p->snapshot_hash();
   r.snapshots = p->map().counters().publications;
-  r.global = p->global().take_terrain();
-  r.global_trav = p->global().take_trav();
+  (void)take_global(p->global(), std::nullopt, r, error);
   return r;
 }
 

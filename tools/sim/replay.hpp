@@ -27,15 +27,23 @@ namespace terrastat::sim {
 
 struct ReplayOptions {
   TerrainMapConfig local;
-  GlobalMapConfig global;  // terrain resolution; the traversability map uses block_cells x
+  // The tiled global maps, RAM only (no tile store): the pools bound what a replay keeps;
+  // cells past them are counted (ReplayResult::global_dropped). Resolutions from `local`.
+  pipeline::GlobalStageConfig global;
+  // The dense window of the outputs (ReplayResult::global, global_trav); none: the known
+  // tiles. The traversability window has the same extent at its own resolution.
+  std::optional<GlobalMapConfig> window;
   TravConfig trav;
   RolloverConfig rollover;
   double rollover_path_m = 25.0;  // evaluate the last this-many metres of the drive
 };
 
 struct ReplayResult {
+  // Dense windows over the known tiles of the tiled global maps (GlobalStage::dense_*).
   std::unique_ptr<GlobalTerrainMap> global;
   std::unique_ptr<GlobalTravMap> global_trav;
+  std::uint64_t global_dropped = 0;      // hand-overs the global maps could not keep (both maps)
+  std::size_t global_tiles = 0;          // terrain tiles known
   std::optional<TravLayer> final_layer;  // the local traversability grid at the end
   std::vector<PathPose> path;            // where rollover was evaluated
   std::vector<RollResult> roll;
@@ -46,7 +54,9 @@ struct ReplayResult {
   std::uint64_t snapshots = 0;
 };
 
-ReplayResult replay(const Sequence& seq, const ReplayOptions& options);
+// Throws std::invalid_argument on a bad configuration; `error` gets a dense output refused.
+ReplayResult replay(const Sequence& seq, const ReplayOptions& options,
+                    std::string* error = nullptr);
 
 struct WireReplayOptions {
   pipeline::PipelineConfig pipeline;
@@ -57,7 +67,8 @@ struct WireReplayOptions {
   std::size_t max_bytes = std::size_t{1} << 31U;
 };
 
-// Empty error on success.
+// Empty error on success. RAM only, like replay(): the pools of options.pipeline.global
+// bound the maps (terrastatd adds a tile store in its map folder).
 ReplayResult replay_wire(const std::string& pcap_path, const std::string& ins_path,
                          const WireReplayOptions& options, std::string* error);
 

@@ -39,7 +39,7 @@ bool read_options(terrastat::cli::Args& a, vel::CaptureOptions& o,
       return false;
     }
     opt.local = cfg.config.terrain;
-    opt.global = cfg.config.global;
+    opt.window = cfg.config.global;
     opt.trav = cfg.config.trav;
     opt.rollover = cfg.config.rollover;
   }
@@ -56,13 +56,15 @@ bool read_options(terrastat::cli::Args& a, vel::CaptureOptions& o,
   mount.pitch = a.number_or("--mount-pitch", 0.0) * kDeg;
   mount.yaw = a.number_or("--mount-yaw", 0.0) * kDeg;
   const double extent = a.number_or("--extent", 120.0);
-  opt.global.extent_x_m = opt.global.extent_y_m = extent;
-  opt.global.center_x_m = opt.global.center_y_m = 0.0;
+  terrastat::GlobalMapConfig& window =
+      opt.window ? *opt.window : opt.window.emplace();  // the images'
+  window.extent_x_m = window.extent_y_m = extent;
+  window.center_x_m = window.center_y_m = 0.0;
   if (!a.ok()) {
     std::fprintf(stderr, "map: %s\n", a.error().c_str());
     return false;
   }
-  if (const char* why = terrastat::check_config(opt.global)) {
+  if (const char* why = terrastat::check_config(window)) {
     std::fprintf(stderr, "map: %s\n", why);
     return false;
   }

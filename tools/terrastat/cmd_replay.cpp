@@ -40,8 +40,11 @@ void print_counts(const terrastat::sim::ReplayResult& r) {
   for (const auto& cell : r.global->cells()) {
     known += cell.empty() ? 0U : 1U;
   }
-  std::printf("replay: global map %d x %d cells, %zu known, %llu hand-overs\n", r.global->nx(),
-              r.global->ny(), known, static_cast<unsigned long long>(r.global->absorbed()));
+  std::printf(
+      "replay: global map %zu tiles, window %d x %d cells, %zu known, %llu hand-overs "
+      "not kept (RAM-only tile pools: [global_tiles])\n",
+      r.global_tiles, r.global->nx(), r.global->ny(), known,
+      static_cast<unsigned long long>(r.global_dropped));
   if (r.snapshots > 0) {
     std::printf("replay: %llu cost snapshots, hash %016llx\n",
                 static_cast<unsigned long long>(r.snapshots),
@@ -58,12 +61,16 @@ bool read_options(terrastat::cli::Args& a, terrastat::sim::ReplayOptions& opt) {
       return false;
     }
     opt.local = cfg.config.terrain;
-    opt.global = cfg.config.global;
+    opt.global.terrain = cfg.config.global_tiles.terrain;
+    opt.global.trav = cfg.config.global_tiles.trav;
     opt.trav = cfg.config.trav;
     opt.rollover = cfg.config.rollover;
   }
   if (a.value("--extent")) {
-    opt.global.extent_x_m = opt.global.extent_y_m = a.number_or("--extent", opt.global.extent_x_m);
+    // The outputs' dense window (centred on the first pose below); default: the known tiles.
+    terrastat::GlobalMapConfig& w = opt.window.emplace();
+    w.resolution_m = opt.local.resolution_m;
+    w.extent_x_m = w.extent_y_m = a.number_or("--extent", w.extent_x_m);
   }
   if (!a.ok() ||
       (a.value("--weights") && !parse_weights(*a.value("--weights"), opt.local.weight.mode))) {
@@ -136,7 +143,7 @@ int run_wire(terrastat::cli::Args& a, const std::string& pcap, const std::string
   print_counts(r);
   terrastat::sim::ReplayOptions ro;
   ro.local = o.pipeline.map.terrain;
-  ro.global = o.pipeline.global;
+  ro.global = o.pipeline.global;  // RAM only, as replay_wire ran it
   ro.trav = o.pipeline.map.trav;
   ro.rollover = o.rollover;
   return write_outputs(r, ro, a.value_or("--out", "."));
@@ -174,13 +181,21 @@ int run_replay(std::span<const std::string_view> argv) {
     std::fprintf(stderr, "replay: %s\n", err.c_str());
     return 1;
   }
-  opt.global.center_x_m = seq.batches.empty() ? 0.0 : seq.batches.front().reported.x;
-  opt.global.center_y_m = seq.batches.empty() ? 0.0 : seq.batches.front().reported.y;
-  if (const char* why = terrastat::check_config(opt.global)) {
-    std::fprintf(stderr, "replay: %s\n", why);
-    return 2;
+  if (opt.window) {
+    opt.window->center_x_m = seq.batches.empty() ? 0.0 : seq.batches.front().reported.x;
+    opt.window->center_y_m = seq.batches.empty() ? 0.0 : seq.batches.front().reported.y;
+    if (const char* why = terrastat::check_config(*opt.window)) {
+      std::fprintf(stderr, "replay: %s\n", why);
+      return 2;
+    }
   }
-  const auto r = terrastat::sim::replay(seq, opt);
+  // The tile pools were checked with the configuration (config/global_map_config.hpp).
+  std::string err;
+  const auto r = terrastat::sim::replay(seq, opt, &err);
+  if (!err.empty()) {
+    std::fprintf(stderr, "replay: %s\n", err.c_str());
+    return 1;
+  }
   print_counts(r);
   return write_outputs(r, opt, a.value_or("--out", "."));
 }
