@@ -186,7 +186,8 @@ int run(const Cli& cli, const terrastat::config::Config& cfg,
     std::fprintf(stderr, "terrastatd: %s\n", rep.error.c_str());
     return 1;
   }
-  // Final checkpoint: the global maps, then the summary.
+  // The final tiled checkpoint was written by run_replay; now the single-file maps (dense
+  // windows over the known tiles), then the summary.
   err = firmware::save_maps(*rep.pipeline, cli.out);
   if (err.empty()) {
     err = firmware::write_summary(rep, o,
@@ -196,8 +197,10 @@ int run(const Cli& cli, const terrastat::config::Config& cfg,
     std::fprintf(stderr, "terrastatd: %s\n", err.c_str());
     return 1;
   }
-  std::printf("terrastatd: wrote %s/terrain.tstat, %s/traversability.tstat%s%s\n", cli.out.c_str(),
-              cli.out.c_str(), rep.audit_log_file.empty() ? "" : ", ", rep.audit_log_file.c_str());
+  std::printf(
+      "terrastatd: wrote %s/maps (checkpoint), %s/terrain.tstat, %s/traversability.tstat%s%s\n",
+      cli.out.c_str(), cli.out.c_str(), cli.out.c_str(), rep.audit_log_file.empty() ? "" : ", ",
+      rep.audit_log_file.c_str());
   return 0;
 }
 

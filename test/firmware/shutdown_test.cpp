@@ -8,38 +8,26 @@
 
 #include <chrono>
 #include <csignal>
+#include <cstring>
 #include <fstream>
 #include <string>
 #include <thread>
 
+#include "config/config.hpp"
 #include "core/terrain/map_file.hpp"
 #include "core/trav/global_trav_map.hpp"
 #include "hal/storage/file_source.hpp"
+#include "hal/storage/file_tile_store.hpp"
+#include "pipeline/global_stage.hpp"
 #include "test/firmware/wire_fixture.hpp"
-
-namespace {
-
-// A 100 m global extent: today's fixed-extent map at 400 m is a 128 MiB checkpoint, whose
-// fsync alone can exceed the 1 s shutdown bound on this VM (the tiled global maps remove it).
-std::string small_config(const std::string& dir) {
-  const std::string path = dir + "/small.toml";
-  std::ifstream in(TERRASTAT_DEFAULT_CONFIG);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::string from = "extent_x_m = 400.0\nextent_y_m = 400.0";
-  const auto at = text.find(from);
-  REQUIRE(at != std::string::npos);
-  text.replace(at, from.size(), "extent_x_m = 100.0\nextent_y_m = 100.0");
-  std::ofstream(path) << text;
-  return path;
-}
-
-}  // namespace
 
 TEST_CASE("terrastatd: SIGTERM mid-run exits 0 within 1 s with a loadable checkpoint",
           "[firmware][process]") {
   const auto& d = terrastat::test::wire_drive();
   const std::string out = d.dir + "/sigterm";
-  const std::string cfg = small_config(d.dir);
+  // The shipped configuration: the tiled global maps checkpoint only changed tiles, so the
+  // final checkpoint fits the 1 s bound (a fixed 400 m map was a 128 MiB file to fsync).
+  const std::string cfg = TERRASTAT_DEFAULT_CONFIG;
   int err_pipe[2];
   REQUIRE(pipe(err_pipe) == 0);
   const pid_t pid = fork();
@@ -100,6 +88,32 @@ TEST_CASE("terrastatd: SIGTERM mid-run exits 0 within 1 s with a loadable checkp
   CHECK(known > 1000);
   terrastat::hal::FileSource trav(out + "/traversability.tstat");
   CHECK(terrastat::load_trav_map(trav).map);
+  // The tiled checkpoint in the map folder resumes, and holds every cell of the dense file.
+  auto loaded = terrastat::config::load_file(cfg);
+  REQUIRE(loaded.error.empty());
+  std::string err;
+  auto store = terrastat::hal::FileTileStore::open(out + "/maps", err);
+  REQUIRE(store);
+  terrastat::pipeline::GlobalStage resumed(
+      terrastat::pipeline::at_resolutions(loaded.config.firmware.pipeline.global,
+                                          loaded.config.terrain),
+      store.get());
+  REQUIRE(resumed.start(terrastat::pipeline::GlobalStart::kResume).empty());
+  CHECK(resumed.terrain().checkpoint_sequence() >= 1);
+  std::size_t same = 0;
+  const terrastat::GridSpec g = t.map->grid();
+  for (std::int32_t y = 0; y < g.ny; ++y) {
+    for (std::int32_t x = 0; x < g.nx; ++x) {
+      const terrastat::CellIndex at{g.origin.x + x, g.origin.y + y};
+      const terrastat::CellStats* want = t.map->find(at);
+      if (want == nullptr || want->empty()) {
+        continue;
+      }
+      const terrastat::CellStats* got = resumed.terrain().find(at);
+      same += got != nullptr && std::memcmp(got, want, sizeof(*want)) == 0 ? 1U : 0U;
+    }
+  }
+  CHECK(same == known);
   std::ifstream summary(out + "/summary.txt");
   std::string text((std::istreambuf_iterator<char>(summary)), std::istreambuf_iterator<char>());
   CHECK(text.find("stopped by signal") != std::string::npos);

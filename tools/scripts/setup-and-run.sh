@@ -26,6 +26,9 @@ echo "setup-and-run: simulating a ${length} m drive (wire formats)"
 rt=()
 [ "$(id -u)" -eq 0 ] || rt=(--allow-non-rt)
 echo "setup-and-run: terrastatd replays it at 1x on the executive"
+# A new drive: its tiled global maps start in an empty map folder (terrastatd refuses to
+# start fresh over a checkpoint; --resume would continue it).
+rm -rf "$out/maps"
 "$daemon" --replay "$out/drive.pcap" --ins "$out/drive-ins.bin" --config config/terrastat.toml \
   --out "$out" --summary "$out/summary.txt" "${rt[@]}"
 
@@ -42,6 +45,7 @@ echo
 echo "setup-and-run: in $out:"
 echo "  summary.txt            what ran, rates, misses, health"
 echo "  cost.candump, can-decode.txt   the CAN cost cells as the vehicle bus carried them, decoded"
-echo "  terrain.tstat, traversability.tstat   the global maps (atomic, checksummed)"
+echo "  maps/                  the tiled global maps: tiles and checkpoint manifests"
+echo "  terrain.tstat, traversability.tstat   the global maps' known tiles as single files"
 echo "  terrain-elevation.png, terrain-sigma.png, trav-global-cost.png   their images"
 echo "  $(basename "$audit_log"), audit-report.txt   the timing audit (verdict: $([ "$audit_status" -eq 0 ] && echo schedulable || echo 'see report'))"
