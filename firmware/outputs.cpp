@@ -88,67 +88,14 @@ void global_lines(const pipeline::GlobalStage& g, std::ostringstream& s) {
   s << line;
 }
 
-}  // namespace
-
-std::string save_maps(pipeline::Pipeline& p, const std::string& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) {
-    return "cannot create " + dir + ": " + ec.message();
-  }
-  std::string err;
-  const auto terrain = p.global().dense_terrain(err);
-  if (!terrain) {
-    return "terrain.tstat: " + err;
-  }
-  err =
-      save_file(dir + "/terrain.tstat", [&](ByteSink& s) { return save_terrain_map(*terrain, s); });
-  if (!err.empty()) {
-    return err;
-  }
-  const auto trav = p.global().dense_trav(err);
-  if (!trav) {
-    return "traversability.tstat: " + err;
-  }
-  return save_file(dir + "/traversability.tstat",
-                   [&](ByteSink& s) { return save_trav_map(*trav, s); });
-}
-
-std::string write_summary(const ReplayRunReport& r, const ReplayRunOptions& o,
-                          const std::string& path) {
+// The "rates and counts" part of the summary: every stage's counters by cause.
+void counts_lines(const ReplayRunReport& r, const ReplayRunOptions& o, std::ostringstream& s) {
   const pipeline::Pipeline& p = *r.pipeline;
   const auto& mc = p.map().counters();
   const auto& lc = p.lidar().counters();
   const auto& dc = p.lidar().decoder();
   const auto& gate = p.ins().gate();
-  std::ostringstream s;
-  s << "terrastatd run summary\n======================\n";
-  s << "input:      " << o.pcap_path << " (Velodyne), " << o.ins_path << " (NovAtel)\n";
-  s << "clock:      "
-    << (o.virtual_clock ? "virtual (deterministic, modelled job costs)"
-                        : (r.realtime ? "threaded 1x, SCHED_FIFO, memory locked"
-                                      : "threaded 1x, NOT real-time (allowed)"))
-    << "\n";
   char line[256];
-  std::snprintf(line, sizeof line, "data:       %.1f s replayed in %.2f s wall (%.1fx)%s\n",
-                r.data_seconds, r.wall_seconds,
-                r.wall_seconds > 0 ? r.data_seconds / r.wall_seconds : 0.0,
-                r.stopped_by_signal ? ", stopped by signal" : "");
-  s << line;
-  s << "\ntasks (priority, period, jobs, misses, overruns, skipped, WCET, p99 exec)\n";
-  std::uint64_t misses = 0;
-  for (const TaskFigures& t : r.tasks) {
-    std::snprintf(
-        line, sizeof line,
-        "  %-10s prio %2d  %6.1f ms  %8llu jobs  %4llu misses  %4llu overruns  %4llu "
-        "skipped  WCET %8.1f us  p99 %8.1f us\n",
-        t.name.c_str(), t.priority, static_cast<double>(t.period_ns) * 1e-6,
-        static_cast<unsigned long long>(t.jobs), static_cast<unsigned long long>(t.misses),
-        static_cast<unsigned long long>(t.overruns), static_cast<unsigned long long>(t.skipped),
-        static_cast<double>(t.wcet_ns) * 1e-3, static_cast<double>(t.p99_exec_ns) * 1e-3);
-    s << line;
-    misses += t.misses;
-  }
   s << "\nrates and counts\n";
   std::snprintf(line, sizeof line,
                 "  lidar:  %llu data packets (%.0f /s), %llu position packets, %llu bad stamps, "
@@ -207,6 +154,66 @@ std::string write_summary(const ReplayRunReport& r, const ReplayRunOptions& o,
                   static_cast<unsigned long long>(r.can_lines_lost));
     s << line;
   }
+}
+
+}  // namespace
+
+std::string save_maps(pipeline::Pipeline& p, const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) {
+    return "cannot create " + dir + ": " + ec.message();
+  }
+  std::string err;
+  const auto terrain = p.global().dense_terrain(err);
+  if (!terrain) {
+    return "terrain.tstat: " + err;
+  }
+  err =
+      save_file(dir + "/terrain.tstat", [&](ByteSink& s) { return save_terrain_map(*terrain, s); });
+  if (!err.empty()) {
+    return err;
+  }
+  const auto trav = p.global().dense_trav(err);
+  if (!trav) {
+    return "traversability.tstat: " + err;
+  }
+  return save_file(dir + "/traversability.tstat",
+                   [&](ByteSink& s) { return save_trav_map(*trav, s); });
+}
+
+std::string write_summary(const ReplayRunReport& r, const ReplayRunOptions& o,
+                          const std::string& path) {
+  const pipeline::Pipeline& p = *r.pipeline;
+  std::ostringstream s;
+  s << "terrastatd run summary\n======================\n";
+  s << "input:      " << o.pcap_path << " (Velodyne), " << o.ins_path << " (NovAtel)\n";
+  s << "clock:      "
+    << (o.virtual_clock ? "virtual (deterministic, modelled job costs)"
+                        : (r.realtime ? "threaded 1x, SCHED_FIFO, memory locked"
+                                      : "threaded 1x, NOT real-time (allowed)"))
+    << "\n";
+  char line[256];
+  std::snprintf(line, sizeof line, "data:       %.1f s replayed in %.2f s wall (%.1fx)%s\n",
+                r.data_seconds, r.wall_seconds,
+                r.wall_seconds > 0 ? r.data_seconds / r.wall_seconds : 0.0,
+                r.stopped_by_signal ? ", stopped by signal" : "");
+  s << line;
+  s << "\ntasks (priority, period, jobs, misses, overruns, skipped, WCET, p99 exec)\n";
+  std::uint64_t misses = 0;
+  for (const TaskFigures& t : r.tasks) {
+    std::snprintf(
+        line, sizeof line,
+        "  %-10s prio %2d  %6.1f ms  %8llu jobs  %4llu misses  %4llu overruns  %4llu "
+        "skipped  WCET %8.1f us  p99 %8.1f us\n",
+        t.name.c_str(), t.priority, static_cast<double>(t.period_ns) * 1e-6,
+        static_cast<unsigned long long>(t.jobs), static_cast<unsigned long long>(t.misses),
+        static_cast<unsigned long long>(t.overruns), static_cast<unsigned long long>(t.skipped),
+        static_cast<double>(t.wcet_ns) * 1e-3, static_cast<double>(t.p99_exec_ns) * 1e-3);
+    s << line;
+    misses += t.misses;
+  }
+  counts_lines(r, o, s);
   const std::uint32_t f = p.last_flags();
   s << "\nhealth at the end\n";
   s << "  ins:    " << ((f & pipeline::kSnapshotNoPose) != 0U ? "stale (no pose)" : "ok")

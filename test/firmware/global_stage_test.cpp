@@ -7,11 +7,11 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
-#include <cstring>
 #include <memory>
 #include <string>
 
 #include "core/terrain/global_terrain_map.hpp"
+#include "core/terrain/map_file.hpp"
 #include "core/trav/global_trav_map.hpp"
 #include "hal/storage/file_tile_store.hpp"
 #include "pipeline/global_stage.hpp"
@@ -99,6 +99,14 @@ void drive(GlobalStage& stage, Rings& r, std::int32_t x0, std::int32_t x1,
   stage.drain_all(*r.cells, *r.trav);
 }
 
+// Bit for bit: the map file's records hold every field exactly (padding excluded).
+bool same(const CellStats& a, const CellStats& b) {
+  return terrastat::encode_terrain_record(a) == terrastat::encode_terrain_record(b);
+}
+bool same(const terrastat::GlobalTravCell& a, const terrastat::GlobalTravCell& b) {
+  return terrastat::encode_trav_record(a) == terrastat::encode_trav_record(b);
+}
+
 terrastat::GlobalMapConfig reference_extent(double resolution) {
   terrastat::GlobalMapConfig g;
   g.extent_x_m = 640.0;
@@ -118,14 +126,14 @@ std::size_t same_as_reference(GlobalStage& stage, const terrastat::GlobalTerrain
       REQUIRE(want != nullptr);
       const CellStats* got = stage.terrain().find({x, y});
       REQUIRE(got != nullptr);
-      REQUIRE(std::memcmp(got, want, sizeof(CellStats)) == 0);
+      REQUIRE(same(*got, *want));
       ++checked;
       if (x % 2 == 0 && y % 2 == 0) {
         const auto* tw = ref_trav.find({x / 2, y / 2});
         const auto* tg = stage.trav().find({x / 2, y / 2});
         REQUIRE(tw != nullptr);
         REQUIRE(tg != nullptr);
-        REQUIRE(std::memcmp(tg, tw, sizeof(*tw)) == 0);
+        REQUIRE(same(*tg, *tw));
       }
     }
   }
@@ -172,7 +180,7 @@ TEST_CASE("global stage: a 600 m drive keeps every cell past 200 m through a sma
     CHECK(dense->nx() * static_cast<double>(kRes) >= 600.0);
     const CellStats* d = dense->find({2750, 5});
     REQUIRE(d != nullptr);
-    CHECK(std::memcmp(d, ref.find({2750, 5}), sizeof(CellStats)) == 0);
+    CHECK(same(*d, *ref.find({2750, 5})));
   }
   // A new process on the folder: a fresh start is refused (it would hide the checkpoint),
   // resume() brings the whole drive back.
