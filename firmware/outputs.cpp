@@ -89,9 +89,10 @@ void global_lines(const pipeline::GlobalStage& g, std::ostringstream& s) {
 }
 
 // The "rates and counts" part of the summary: every stage's counters by cause.
+void map_lines(const ReplayRunReport& r, const ReplayRunOptions& o, std::ostringstream& s);
+
 void counts_lines(const ReplayRunReport& r, const ReplayRunOptions& o, std::ostringstream& s) {
   const pipeline::Pipeline& p = *r.pipeline;
-  const auto& mc = p.map().counters();
   const auto& lc = p.lidar().counters();
   const auto& dc = p.lidar().decoder();
   const auto& gate = p.ins().gate();
@@ -117,6 +118,14 @@ void counts_lines(const ReplayRunReport& r, const ReplayRunOptions& o, std::ostr
                 static_cast<unsigned long long>(gate.rejected_time_backwards),
                 static_cast<unsigned long long>(gate.rejected_history));
   s << line;
+  map_lines(r, o, s);
+}
+
+// The map, rings, global maps, output and CAN counters of the summary.
+void map_lines(const ReplayRunReport& r, const ReplayRunOptions& o, std::ostringstream& s) {
+  const pipeline::Pipeline& p = *r.pipeline;
+  const auto& mc = p.map().counters();
+  char line[256];
   std::snprintf(line, sizeof line,
                 "  map:    %llu scans ingested, %llu dropped without pose, %llu returns mapped "
                 "(%llu out of range, %llu out of band, %llu outside), %llu snapshots\n",
@@ -156,6 +165,38 @@ void counts_lines(const ReplayRunReport& r, const ReplayRunOptions& o, std::ostr
   }
 }
 
+// "health at the end": sensors, map, output, tasks, memory, allocations, the hash.
+void health_lines(const ReplayRunReport& r, std::uint64_t misses, std::ostringstream& s) {
+  const pipeline::Pipeline& p = *r.pipeline;
+  char line[256];
+  const std::uint32_t f = p.last_flags();
+  s << "\nhealth at the end\n";
+  s << "  ins:    " << ((f & pipeline::kSnapshotNoPose) != 0U ? "stale (no pose)" : "ok")
+    << ", last INS status " << p.ins().last_status() << "\n";
+  s << "  lidar:  " << ((f & pipeline::kSnapshotNoLidar) != 0U ? "stale (no scan)" : "ok")
+    << ", PPS " << static_cast<int>(p.lidar().pps()) << " (2 = locked)\n";
+  s << "  map:    " << ((f & pipeline::kSnapshotValid) != 0U ? "valid" : "not valid") << "\n";
+  if (r.published.invalidations > 0) {
+    s << "  output invalidated at shutdown (" << r.published.invalidations << " cost-task jobs)\n";
+  }
+  std::snprintf(line, sizeof line, "  tasks:  %llu deadline misses, %llu stuck-task reports\n",
+                static_cast<unsigned long long>(misses),
+                static_cast<unsigned long long>(r.stuck_reports));
+  s << line;
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  std::snprintf(line, sizeof line, "  memory: %.1f MiB peak resident\n",
+                static_cast<double>(u.ru_maxrss) / 1024.0);
+  s << line;
+  if (r.allocations_counted) {
+    s << "  alloc:  " << r.allocations_after_init << " heap allocations after init complete\n";
+  }
+  std::snprintf(line, sizeof line, "  hash:   %016llx over %llu published snapshots\n",
+                static_cast<unsigned long long>(r.snapshot_hash),
+                static_cast<unsigned long long>(r.snapshots));
+  s << line;
+}
+
 }  // namespace
 
 std::string save_maps(pipeline::Pipeline& p, const std::string& dir) {
@@ -184,7 +225,6 @@ std::string save_maps(pipeline::Pipeline& p, const std::string& dir) {
 
 std::string write_summary(const ReplayRunReport& r, const ReplayRunOptions& o,
                           const std::string& path) {
-  const pipeline::Pipeline& p = *r.pipeline;
   std::ostringstream s;
   s << "terrastatd run summary\n======================\n";
   s << "input:      " << o.pcap_path << " (Velodyne), " << o.ins_path << " (NovAtel)\n";
@@ -214,32 +254,7 @@ std::string write_summary(const ReplayRunReport& r, const ReplayRunOptions& o,
     misses += t.misses;
   }
   counts_lines(r, o, s);
-  const std::uint32_t f = p.last_flags();
-  s << "\nhealth at the end\n";
-  s << "  ins:    " << ((f & pipeline::kSnapshotNoPose) != 0U ? "stale (no pose)" : "ok")
-    << ", last INS status " << p.ins().last_status() << "\n";
-  s << "  lidar:  " << ((f & pipeline::kSnapshotNoLidar) != 0U ? "stale (no scan)" : "ok")
-    << ", PPS " << static_cast<int>(p.lidar().pps()) << " (2 = locked)\n";
-  s << "  map:    " << ((f & pipeline::kSnapshotValid) != 0U ? "valid" : "not valid") << "\n";
-  if (r.published.invalidations > 0) {
-    s << "  output invalidated at shutdown (" << r.published.invalidations << " cost-task jobs)\n";
-  }
-  std::snprintf(line, sizeof line, "  tasks:  %llu deadline misses, %llu stuck-task reports\n",
-                static_cast<unsigned long long>(misses),
-                static_cast<unsigned long long>(r.stuck_reports));
-  s << line;
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  std::snprintf(line, sizeof line, "  memory: %.1f MiB peak resident\n",
-                static_cast<double>(u.ru_maxrss) / 1024.0);
-  s << line;
-  if (r.allocations_counted) {
-    s << "  alloc:  " << r.allocations_after_init << " heap allocations after init complete\n";
-  }
-  std::snprintf(line, sizeof line, "  hash:   %016llx over %llu published snapshots\n",
-                static_cast<unsigned long long>(r.snapshot_hash),
-                static_cast<unsigned long long>(r.snapshots));
-  s << line;
+  health_lines(r, misses, s);
   const std::string text = s.str();
   std::fputs(text.c_str(), stdout);
   if (path.empty()) {

@@ -8,7 +8,6 @@
 
 #include <chrono>
 #include <csignal>
-#include <cstring>
 #include <fstream>
 #include <string>
 #include <thread>
@@ -110,7 +109,11 @@ TEST_CASE("terrastatd: SIGTERM mid-run exits 0 within 1 s with a loadable checkp
         continue;
       }
       const terrastat::CellStats* got = resumed.terrain().find(at);
-      same += got != nullptr && std::memcmp(got, want, sizeof(*want)) == 0 ? 1U : 0U;
+      // Bit for bit: the records hold every field exactly (the struct has padding).
+      same += got != nullptr && terrastat::encode_terrain_record(*got) ==
+                                    terrastat::encode_terrain_record(*want)
+                  ? 1U
+                  : 0U;
     }
   }
   CHECK(same == known);
