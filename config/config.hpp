@@ -6,10 +6,9 @@
 #include <string>
 #include <string_view>
 
-#include "config/global_map_config.hpp"
-#include "config/firmware_config.hpp"
-
 #include "config/can_config.hpp"
+#include "config/firmware_config.hpp"
+#include "config/global_map_config.hpp"
 #include "core/terrain/global_terrain_map.hpp"
 #include "core/terrain/terrain_map.hpp"
 #include "core/trav/rollover.hpp"

@@ -51,31 +51,180 @@ std::string save_file(const std::string& path, Save save) {
   return {};
 }
 
+// One map's tile figures and its drops by cause (TileDrop), so nothing is lost unsaid.
+void tile_line(const char* name, std::uint64_t kept, const TileCounters& c, std::size_t known,
+               std::size_t resident, std::ostringstream& s) {
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "  %-7s %llu cells kept in %zu tiles (%zu resident), %llu evictions, %llu tile "
+                "writes, %llu reads; dropped: %llu pool exhausted, %llu store write failed, "
+                "%llu store read failed, %llu directory full, %llu invalid\n",
+                name, static_cast<unsigned long long>(kept), known, resident,
+                static_cast<unsigned long long>(c.evictions),
+                static_cast<unsigned long long>(c.tile_writes),
+                static_cast<unsigned long long>(c.tile_reads),
+                static_cast<unsigned long long>(c.dropped_by(TileDrop::kPoolExhausted)),
+                static_cast<unsigned long long>(c.dropped_by(TileDrop::kStoreWriteFailed)),
+                static_cast<unsigned long long>(c.dropped_by(TileDrop::kStoreReadFailed)),
+                static_cast<unsigned long long>(c.dropped_by(TileDrop::kDirectoryFull)),
+                static_cast<unsigned long long>(c.dropped_by(TileDrop::kInvalid)));
+  s << line;
+}
+
+void global_lines(const pipeline::GlobalStage& g, std::ostringstream& s) {
+  tile_line("global:", g.terrain().absorbed(), g.terrain().counters(), g.terrain().known_tiles(),
+            g.terrain().resident_tiles(), s);
+  tile_line("trav:", g.trav().fused(), g.trav().counters(), g.trav().known_tiles(),
+            g.trav().resident_tiles(), s);
+  const auto& c = g.counters();
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "  checkpoints: %llu committed, %llu failed%s (terrain #%llu, trav #%llu)\n",
+                static_cast<unsigned long long>(c.checkpoints),
+                static_cast<unsigned long long>(c.checkpoint_failures),
+                g.has_store() ? "" : ", no map folder (RAM only)",
+                static_cast<unsigned long long>(g.terrain().checkpoint_sequence()),
+                static_cast<unsigned long long>(g.trav().checkpoint_sequence()));
+  s << line;
+}
+
+// The "rates and counts" part of the summary: every stage's counters by cause.
+void map_lines(const ReplayRunReport& r, const ReplayRunOptions& o, std::ostringstream& s);
+
+void counts_lines(const ReplayRunReport& r, const ReplayRunOptions& o, std::ostringstream& s) {
+  const pipeline::Pipeline& p = *r.pipeline;
+  const auto& lc = p.lidar().counters();
+  const auto& dc = p.lidar().decoder();
+  const auto& gate = p.ins().gate();
+  char line[256];
+  s << "\nrates and counts\n";
+  std::snprintf(line, sizeof line,
+                "  lidar:  %llu data packets (%.0f /s), %llu position packets, %llu bad stamps, "
+                "%llu decoded packets\n",
+                static_cast<unsigned long long>(lc.data_packets),
+                r.data_seconds > 0 ? static_cast<double>(lc.data_packets) / r.data_seconds : 0.0,
+                static_cast<unsigned long long>(lc.position_packets),
+                static_cast<unsigned long long>(lc.bad_stamp),
+                static_cast<unsigned long long>(dc.packets));
+  s << line;
+  std::snprintf(line, sizeof line,
+                "  ins:    %llu messages, %llu poses accepted, rejected: %llu status, %llu range, "
+                "%llu no sigma, %llu time, %llu ring full\n",
+                static_cast<unsigned long long>(p.ins().counters().messages),
+                static_cast<unsigned long long>(gate.accepted),
+                static_cast<unsigned long long>(gate.rejected_status),
+                static_cast<unsigned long long>(gate.rejected_out_of_range),
+                static_cast<unsigned long long>(gate.rejected_no_sigma),
+                static_cast<unsigned long long>(gate.rejected_time_backwards),
+                static_cast<unsigned long long>(gate.rejected_history));
+  s << line;
+  map_lines(r, o, s);
+}
+
+// The map, rings, global maps, output and CAN counters of the summary.
+void map_lines(const ReplayRunReport& r, const ReplayRunOptions& o, std::ostringstream& s) {
+  const pipeline::Pipeline& p = *r.pipeline;
+  const auto& mc = p.map().counters();
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "  map:    %llu scans ingested, %llu dropped without pose, %llu returns mapped "
+                "(%llu out of range, %llu out of band, %llu outside), %llu snapshots\n",
+                static_cast<unsigned long long>(mc.scans_ingested),
+                static_cast<unsigned long long>(mc.scans_no_pose),
+                static_cast<unsigned long long>(mc.ingest.accepted),
+                static_cast<unsigned long long>(mc.ingest.out_of_range),
+                static_cast<unsigned long long>(mc.ingest.out_of_band),
+                static_cast<unsigned long long>(mc.ingest.outside_map),
+                static_cast<unsigned long long>(mc.publications));
+  s << line;
+  std::snprintf(line, sizeof line,
+                "  rings:  refused scans %llu, poses %llu, terrain hand-overs %llu, trav "
+                "hand-overs %llu\n",
+                static_cast<unsigned long long>(p.scan_ring().refused()),
+                static_cast<unsigned long long>(p.pose_ring().refused()),
+                static_cast<unsigned long long>(p.cell_ring().refused()),
+                static_cast<unsigned long long>(p.trav_ring().refused()));
+  s << line;
+  global_lines(p.global(), s);
+  std::snprintf(line, sizeof line,
+                "  output: %llu snapshots to the publisher: %llu valid, %llu invalid, %llu "
+                "stale; latency scan -> snapshot p50 %.1f ms, p99 %.1f ms, max %.1f ms\n",
+                static_cast<unsigned long long>(r.published.published),
+                static_cast<unsigned long long>(r.published.valid),
+                static_cast<unsigned long long>(r.published.invalid),
+                static_cast<unsigned long long>(r.published.stale),
+                static_cast<double>(r.latency_p50_ns) * 1e-6,
+                static_cast<double>(r.latency_p99_ns) * 1e-6,
+                static_cast<double>(r.latency_max_ns) * 1e-6);
+  s << line;
+  if (!o.can_log_path.empty()) {
+    std::snprintf(line, sizeof line, "  can:    %llu cost-cell frames -> %s (%llu lines lost)\n",
+                  static_cast<unsigned long long>(r.can_frames), o.can_log_path.c_str(),
+                  static_cast<unsigned long long>(r.can_lines_lost));
+    s << line;
+  }
+}
+
+// "health at the end": sensors, map, output, tasks, memory, allocations, the hash.
+void health_lines(const ReplayRunReport& r, std::uint64_t misses, std::ostringstream& s) {
+  const pipeline::Pipeline& p = *r.pipeline;
+  char line[256];
+  const std::uint32_t f = p.last_flags();
+  s << "\nhealth at the end\n";
+  s << "  ins:    " << ((f & pipeline::kSnapshotNoPose) != 0U ? "stale (no pose)" : "ok")
+    << ", last INS status " << p.ins().last_status() << "\n";
+  s << "  lidar:  " << ((f & pipeline::kSnapshotNoLidar) != 0U ? "stale (no scan)" : "ok")
+    << ", PPS " << static_cast<int>(p.lidar().pps()) << " (2 = locked)\n";
+  s << "  map:    " << ((f & pipeline::kSnapshotValid) != 0U ? "valid" : "not valid") << "\n";
+  if (r.published.invalidations > 0) {
+    s << "  output invalidated at shutdown (" << r.published.invalidations << " cost-task jobs)\n";
+  }
+  std::snprintf(line, sizeof line, "  tasks:  %llu deadline misses, %llu stuck-task reports\n",
+                static_cast<unsigned long long>(misses),
+                static_cast<unsigned long long>(r.stuck_reports));
+  s << line;
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  std::snprintf(line, sizeof line, "  memory: %.1f MiB peak resident\n",
+                static_cast<double>(u.ru_maxrss) / 1024.0);
+  s << line;
+  if (r.allocations_counted) {
+    s << "  alloc:  " << r.allocations_after_init << " heap allocations after init complete\n";
+  }
+  std::snprintf(line, sizeof line, "  hash:   %016llx over %llu published snapshots\n",
+                static_cast<unsigned long long>(r.snapshot_hash),
+                static_cast<unsigned long long>(r.snapshots));
+  s << line;
+}
+
 }  // namespace
 
-std::string save_maps(const pipeline::Pipeline& p, const std::string& dir) {
+std::string save_maps(pipeline::Pipeline& p, const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) {
     return "cannot create " + dir + ": " + ec.message();
   }
-  std::string err = save_file(dir + "/terrain.tstat", [&](ByteSink& s) {
-    return save_terrain_map(p.global().terrain(), s);
-  });
-  if (err.empty()) {
-    err = save_file(dir + "/traversability.tstat",
-                    [&](ByteSink& s) { return save_trav_map(p.global().trav(), s); });
+  std::string err;
+  const auto terrain = p.global().dense_terrain(err);
+  if (!terrain) {
+    return "terrain.tstat: " + err;
   }
-  return err;
+  err =
+      save_file(dir + "/terrain.tstat", [&](ByteSink& s) { return save_terrain_map(*terrain, s); });
+  if (!err.empty()) {
+    return err;
+  }
+  const auto trav = p.global().dense_trav(err);
+  if (!trav) {
+    return "traversability.tstat: " + err;
+  }
+  return save_file(dir + "/traversability.tstat",
+                   [&](ByteSink& s) { return save_trav_map(*trav, s); });
 }
 
 std::string write_summary(const ReplayRunReport& r, const ReplayRunOptions& o,
                           const std::string& path) {
-  const pipeline::Pipeline& p = *r.pipeline;
-  const auto& mc = p.map().counters();
-  const auto& lc = p.lidar().counters();
-  const auto& dc = p.lidar().decoder();
-  const auto& gate = p.ins().gate();
   std::ostringstream s;
   s << "terrastatd run summary\n======================\n";
   s << "input:      " << o.pcap_path << " (Velodyne), " << o.ins_path << " (NovAtel)\n";
@@ -104,97 +253,8 @@ std::string write_summary(const ReplayRunReport& r, const ReplayRunOptions& o,
     s << line;
     misses += t.misses;
   }
-  s << "\nrates and counts\n";
-  std::snprintf(line, sizeof line,
-                "  lidar:  %llu data packets (%.0f /s), %llu position packets, %llu bad stamps, "
-                "%llu decoded packets\n",
-                static_cast<unsigned long long>(lc.data_packets),
-                r.data_seconds > 0 ? static_cast<double>(lc.data_packets) / r.data_seconds : 0.0,
-                static_cast<unsigned long long>(lc.position_packets),
-                static_cast<unsigned long long>(lc.bad_stamp),
-                static_cast<unsigned long long>(dc.packets));
-  s << line;
-  std::snprintf(line, sizeof line,
-                "  ins:    %llu messages, %llu poses accepted, rejected: %llu status, %llu range, "
-                "%llu no sigma, %llu time, %llu ring full\n",
-                static_cast<unsigned long long>(p.ins().counters().messages),
-                static_cast<unsigned long long>(gate.accepted),
-                static_cast<unsigned long long>(gate.rejected_status),
-                static_cast<unsigned long long>(gate.rejected_out_of_range),
-                static_cast<unsigned long long>(gate.rejected_no_sigma),
-                static_cast<unsigned long long>(gate.rejected_time_backwards),
-                static_cast<unsigned long long>(gate.rejected_history));
-  s << line;
-  std::snprintf(line, sizeof line,
-                "  map:    %llu scans ingested, %llu dropped without pose, %llu returns mapped "
-                "(%llu out of range, %llu out of band, %llu outside), %llu snapshots\n",
-                static_cast<unsigned long long>(mc.scans_ingested),
-                static_cast<unsigned long long>(mc.scans_no_pose),
-                static_cast<unsigned long long>(mc.ingest.accepted),
-                static_cast<unsigned long long>(mc.ingest.out_of_range),
-                static_cast<unsigned long long>(mc.ingest.out_of_band),
-                static_cast<unsigned long long>(mc.ingest.outside_map),
-                static_cast<unsigned long long>(mc.publications));
-  s << line;
-  std::snprintf(line, sizeof line,
-                "  rings:  refused scans %llu, poses %llu, terrain hand-overs %llu, trav "
-                "hand-overs %llu\n",
-                static_cast<unsigned long long>(p.scan_ring().refused()),
-                static_cast<unsigned long long>(p.pose_ring().refused()),
-                static_cast<unsigned long long>(p.cell_ring().refused()),
-                static_cast<unsigned long long>(p.trav_ring().refused()));
-  s << line;
-  std::snprintf(line, sizeof line,
-                "  global: %llu terrain cells absorbed (%llu outside the extent), %llu trav "
-                "fusions (%llu outside)\n",
-                static_cast<unsigned long long>(p.global().terrain().absorbed()),
-                static_cast<unsigned long long>(p.global().terrain().dropped_outside()),
-                static_cast<unsigned long long>(p.global().trav().fused()),
-                static_cast<unsigned long long>(p.global().trav().dropped_outside()));
-  s << line;
-  std::snprintf(line, sizeof line,
-                "  output: %llu snapshots to the publisher: %llu valid, %llu invalid, %llu "
-                "stale; latency scan -> snapshot p50 %.1f ms, p99 %.1f ms, max %.1f ms\n",
-                static_cast<unsigned long long>(r.published.published),
-                static_cast<unsigned long long>(r.published.valid),
-                static_cast<unsigned long long>(r.published.invalid),
-                static_cast<unsigned long long>(r.published.stale),
-                static_cast<double>(r.latency_p50_ns) * 1e-6,
-                static_cast<double>(r.latency_p99_ns) * 1e-6,
-                static_cast<double>(r.latency_max_ns) * 1e-6);
-  s << line;
-  if (!o.can_log_path.empty()) {
-    std::snprintf(line, sizeof line, "  can:    %llu cost-cell frames -> %s (%llu lines lost)\n",
-                  static_cast<unsigned long long>(r.can_frames), o.can_log_path.c_str(),
-                  static_cast<unsigned long long>(r.can_lines_lost));
-    s << line;
-  }
-  const std::uint32_t f = p.last_flags();
-  s << "\nhealth at the end\n";
-  s << "  ins:    " << ((f & pipeline::kSnapshotNoPose) != 0U ? "stale (no pose)" : "ok")
-    << ", last INS status " << p.ins().last_status() << "\n";
-  s << "  lidar:  " << ((f & pipeline::kSnapshotNoLidar) != 0U ? "stale (no scan)" : "ok")
-    << ", PPS " << static_cast<int>(p.lidar().pps()) << " (2 = locked)\n";
-  s << "  map:    " << ((f & pipeline::kSnapshotValid) != 0U ? "valid" : "not valid") << "\n";
-  if (r.published.invalidations > 0) {
-    s << "  output invalidated at shutdown (" << r.published.invalidations << " cost-task jobs)\n";
-  }
-  std::snprintf(line, sizeof line, "  tasks:  %llu deadline misses, %llu stuck-task reports\n",
-                static_cast<unsigned long long>(misses),
-                static_cast<unsigned long long>(r.stuck_reports));
-  s << line;
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  std::snprintf(line, sizeof line, "  memory: %.1f MiB peak resident\n",
-                static_cast<double>(u.ru_maxrss) / 1024.0);
-  s << line;
-  if (r.allocations_counted) {
-    s << "  alloc:  " << r.allocations_after_init << " heap allocations after init complete\n";
-  }
-  std::snprintf(line, sizeof line, "  hash:   %016llx over %llu published snapshots\n",
-                static_cast<unsigned long long>(r.snapshot_hash),
-                static_cast<unsigned long long>(r.snapshots));
-  s << line;
+  counts_lines(r, o, s);
+  health_lines(r, misses, s);
   const std::string text = s.str();
   std::fputs(text.c_str(), stdout);
   if (path.empty()) {

@@ -65,9 +65,11 @@ int read_options(cli::Args& a, cli::Report& r, vel::CaptureOptions& o,
   if (const int rc = cli::apply_config_option(a, r, opt); rc != cli::kOk) {
     return rc;
   }
-  opt.global.extent_x_m = opt.global.extent_y_m = extent;
-  opt.global.center_x_m = opt.global.center_y_m = 0.0;
-  if (const char* why = terrastat::check_config(opt.global)) {
+  terrastat::GlobalMapConfig& window =
+      opt.window ? *opt.window : opt.window.emplace();  // the images'
+  window.extent_x_m = window.extent_y_m = extent;
+  window.center_x_m = window.center_y_m = 0.0;
+  if (const char* why = terrastat::check_config(window)) {
     return r.usage("option --extent: %s", why);
   }
   return cli::kOk;

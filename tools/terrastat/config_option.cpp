@@ -18,7 +18,8 @@ int apply_config_option(const Args& args, Report& report, sim::ReplayOptions& op
     return report.fail(kFailed, "%s", cfg.error.c_str());
   }
   options.local = cfg.config.terrain;
-  options.global = cfg.config.global;
+  options.global.terrain = cfg.config.global_tiles.terrain;
+  options.global.trav = cfg.config.global_tiles.trav;
   options.trav = cfg.config.trav;
   options.rollover = cfg.config.rollover;
   return kOk;
