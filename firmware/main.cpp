@@ -1,4 +1,5 @@
 // terrastatd: the terrain and traversability executive. See docs/firmware.md.
+//   terrastatd --config FILE                      (live: Velodyne UDP, INS serial)
 //   terrastatd --replay PCAP --ins FILE [--config FILE] [--virtual-clock] [--out DIR]
 //   terrastatd --config FILE --check-config | --print-config
 //   terrastatd --version
@@ -41,11 +42,14 @@ struct Cli {
 };
 
 constexpr const char* kUsage =
-    "usage: terrastatd --replay PCAP --ins FILE [--config FILE] [--virtual-clock] [--out DIR]\n"
+    "usage: terrastatd --config FILE [--out DIR] [--summary FILE] [--allow-non-rt]\n"
+    "       terrastatd --replay PCAP --ins FILE [--config FILE] [--virtual-clock] [--out DIR]\n"
     "                  [--summary FILE] [--allow-non-rt] [--stop-after S] [--no-progress]\n"
     "       terrastatd --config FILE (--check-config | --print-config)\n"
     "       terrastatd --version\n"
-    "Runs the terrain and traversability pipeline on the executive. A replay feeds a\n"
+    "Runs the terrain and traversability pipeline on the executive. Live (--config alone) it\n"
+    "reads the Velodyne UDP receiver ([lidar] address, data_port, position_port) and the INS\n"
+    "serial port ([ins] device, baud) until SIGTERM. A replay feeds a\n"
     "Velodyne capture and a NovAtel stream at 1x on real-time threads, or on the virtual\n"
     "clock (deterministic, as fast as the CPU allows); at the end it writes DIR/terrain.tstat,\n"
     "DIR/traversability.tstat, the audit log and the summary. SIGTERM/SIGINT stop it cleanly.\n";
@@ -134,6 +138,8 @@ terrastat::firmware::ReplayRunOptions replay_options(const Cli& cli,
   o.pcap_path = cli.pcap;
   o.ins_path = cli.ins;
   o.virtual_clock = cli.virtual_clock;
+  o.live = cli.pcap.empty();  // --config alone: the Velodyne UDP receiver and the INS serial
+  o.live_input = fw.live;
   o.allow_non_rt = cli.allow_non_rt || fw.executive.allow_non_rt;
   o.top_priority = fw.executive.top_priority;
   o.pipeline = fw.pipeline;
@@ -166,7 +172,7 @@ int run(const Cli& cli, const terrastat::config::Config& cfg,
     return 1;
   }
   std::error_code ec;
-  std::filesystem::create_directories(cli.out, ec);
+  const bool created = std::filesystem::create_directories(cli.out, ec);
   if (ec) {
     std::fprintf(stderr, "terrastatd: cannot create %s: %s\n", cli.out.c_str(),
                  ec.message().c_str());
@@ -176,6 +182,9 @@ int run(const Cli& cli, const terrastat::config::Config& cfg,
   firmware::ReplayRunReport rep = firmware::run_replay(o);
   if (!rep.error.empty()) {
     std::fprintf(stderr, "terrastatd: %s\n", rep.error.c_str());
+    if (created) {
+      std::filesystem::remove(cli.out, ec);  // only if still empty: nothing is left behind
+    }
     return 1;
   }
   // Final checkpoint: the global maps, then the summary.
@@ -234,10 +243,12 @@ int main(int argc, char** argv) {
     std::fputs(config::describe(cfg.firmware).c_str(), stdout);
     return 0;
   }
-  if (cli.pcap.empty() || cli.ins.empty()) {
-    std::fprintf(stderr,
-                 "terrastatd: live input (Velodyne UDP receiver, INS serial) is not wired in this "
-                 "build; use --replay PCAP --ins FILE\n");
+  if (cli.pcap.empty() != cli.ins.empty()) {
+    std::fprintf(stderr, "terrastatd: --replay and --ins go together\n%s", kUsage);
+    return 2;
+  }
+  if (cli.pcap.empty() && (cli.config.empty() || cli.virtual_clock)) {
+    std::fprintf(stderr, "terrastatd: live input needs --config FILE (and no --virtual-clock)\n");
     return 2;
   }
   return run(cli, cfg, signals);

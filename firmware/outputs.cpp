@@ -78,7 +78,14 @@ std::string write_summary(const ReplayRunReport& r, const ReplayRunOptions& o,
   const auto& gate = p.ins().gate();
   std::ostringstream s;
   s << "terrastatd run summary\n======================\n";
-  s << "input:      " << o.pcap_path << " (Velodyne), " << o.ins_path << " (NovAtel)\n";
+  if (o.live) {
+    s << "input:      live: Velodyne UDP " << o.live_input.lidar_address << ":"
+      << o.live_input.lidar_data_port << "/" << o.live_input.lidar_position_port
+      << ", NovAtel serial " << o.live_input.ins_device << " at " << o.live_input.ins_baud
+      << " bit/s\n";
+  } else {
+    s << "input:      " << o.pcap_path << " (Velodyne), " << o.ins_path << " (NovAtel)\n";
+  }
   s << "clock:      "
     << (o.virtual_clock ? "virtual (deterministic, modelled job costs)"
                         : (r.realtime ? "threaded 1x, SCHED_FIFO, memory locked"

@@ -1,12 +1,15 @@
 #include "firmware/replay_run.hpp"
 
 #include "firmware/can_publisher.hpp"
+#include "firmware/live_source.hpp"
+#include "firmware/replay_source.hpp"
 #include "hal/storage/atomic_file.hpp"
 
 #include <time.h>
 
 #include <algorithm>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 
 #include "hal/ins/novatel_decode.hpp"
@@ -33,14 +36,18 @@ using pipeline::MonoNs;
 // Everything the tasks share. Each member has one writer: the comment says which task.
 struct Run {
   pipeline::Pipeline* p = nullptr;
-  const hal::replay::ReplayFeed* feed = nullptr;
-  pipeline::MonoGpsMap clock;  // fixed for a replay: the data's clock is the replay's
+  LidarSource* lidar = nullptr;  // lidar task
+  InsSource* ins = nullptr;      // ins task
+  // gps − mono: fixed for a replay (the data's clock is the replay's); live, written by the
+  // INS task from its clock evidence. One word, relaxed: any recent value is a mapping.
+  std::atomic<TimeNs> gps_minus_mono{0};
+  [[nodiscard]] pipeline::MonoGpsMap clock() const noexcept {
+    return pipeline::MonoGpsMap(gps_minus_mono.load(std::memory_order_relaxed));
+  }
   int leap = pipeline::kDefaultLeapSeconds;
   TimeNs lag_ns = 0;
   bool virtual_clock = false;
   TaskSetParams tasks{};
-  hal::replay::Cursor lidar;        // lidar task
-  hal::replay::Cursor ins;          // ins task
   CountingPublisher publisher;      // cost task
   bool have_snapshot = false;       // cost task
   CanCostPublisher* can = nullptr;  // cost task (its line ring: the worker)
@@ -56,28 +63,18 @@ struct Run {
   TimeNs stall_ns = 0;
 };
 
-TimeNs capture_gps(const hal::replay::Datagram& d, int leap) noexcept {
-  return pipeline::gps_from_realtime(pipeline::RealtimeNs{d.capture_realtime_ns}, leap).ns;
-}
-
 void lidar_entry(void* ctx, const sched::JobContext& job) noexcept {
   Run& r = *static_cast<Run*>(ctx);
-  const TimeNs now_gps = r.clock.to_gps(MonoNs{job.release_ns}).ns;
-  const int leap = r.leap;
-  r.lidar.take_until(
-      r.feed->datagrams(), now_gps,
-      [leap](const hal::replay::Datagram& d) { return capture_gps(d, leap); },
-      [&r](const hal::replay::Datagram& d) {
-        r.p->lidar_datagram(r.feed->payload(d), pipeline::RealtimeNs{d.capture_realtime_ns});
-      });
+  (void)r.lidar->poll(r.clock().to_gps(MonoNs{job.release_ns}), *r.p);
 }
 
 void ins_entry(void* ctx, const sched::JobContext& job) noexcept {
   Run& r = *static_cast<Run*>(ctx);
-  const TimeNs now_gps = r.clock.to_gps(MonoNs{job.release_ns}).ns;
-  r.ins.take_until(
-      r.feed->ins_frames(), now_gps, [](const hal::replay::InsFrameRef& f) { return f.t_gps_ns; },
-      [&r](const hal::replay::InsFrameRef& f) { r.p->ins_bytes(r.feed->ins_bytes(f)); });
+  const MonoNs now{job.release_ns};
+  (void)r.ins->poll(r.clock().to_gps(now), *r.p);
+  if (const auto mapped = r.ins->gps_minus_mono(now)) {  // live: the INS clock mapping
+    r.gps_minus_mono.store(*mapped, std::memory_order_relaxed);
+  }
 }
 
 void map_entry(void* ctx, const sched::JobContext& job) noexcept {
@@ -88,7 +85,7 @@ void map_entry(void* ctx, const sched::JobContext& job) noexcept {
     while (sched::Executive::now_ns() < until) {
     }
   }
-  const GpsNs release_gps = r.clock.to_gps(MonoNs{job.release_ns});
+  const GpsNs release_gps = r.clock().to_gps(MonoNs{job.release_ns});
   const pipeline::MapJobResult res =
       r.p->map_job(GpsNs{release_gps.ns - r.lag_ns}, MonoNs{job.release_ns});
   if (res.scans == 0) {
@@ -98,7 +95,7 @@ void map_entry(void* ctx, const sched::JobContext& job) noexcept {
   const TimeNs published_gps =
       r.virtual_clock
           ? release_gps.ns + r.tasks[static_cast<std::size_t>(TaskId::kMap)].modelled_cost_ns
-          : r.clock.to_gps(MonoNs{sched::Executive::now_ns()}).ns;
+          : r.clock().to_gps(MonoNs{sched::Executive::now_ns()}).ns;
   if (r.latencies.size() < r.latencies.capacity()) {
     r.latencies.push_back(published_gps - res.oldest_last_gps_ns);  // within capacity
   } else {
@@ -128,7 +125,7 @@ void cost_entry(void* ctx, const sched::JobContext& job) noexcept {
   }
   // Stamped on the data's clock, so a virtual-clock run writes the same log every time.
   const TimeNs now_rt =
-      pipeline::realtime_from_gps(r.clock.to_gps(MonoNs{job.release_ns}), r.leap).ns;
+      pipeline::realtime_from_gps(r.clock().to_gps(MonoNs{job.release_ns}), r.leap).ns;
   r.publisher.job(latest, static_cast<std::uint32_t>(misses), static_cast<std::uint32_t>(overruns),
                   now_rt);
   if (r.can != nullptr) {
@@ -351,7 +348,7 @@ void run_virtual(const ReplayRunOptions& o, Run& run, const DataSpan& span, Repl
     return;
   }
   // The simulated clock starts at 0 = the first datum, on a period boundary of every task.
-  run.clock = pipeline::MonoGpsMap(span.first_gps);
+  run.gps_minus_mono.store(span.first_gps);
   sched::VirtualExecutive vx(table, 0);
   std::fprintf(stderr, "terrastatd: init complete (virtual clock)\n");
   const std::uint64_t alloc0 = o.allocation_count != nullptr ? o.allocation_count() : 0;
@@ -402,7 +399,7 @@ void wait_for_end(const ReplayRunOptions& o, const Run& run, const DataSpan& spa
   while (rep.error.empty()) {
     const timespec pause{0, 50'000'000};
     (void)nanosleep(&pause, nullptr);
-    const TimeNs now_gps = run.clock.to_gps(MonoNs{sched::Executive::now_ns()}).ns;
+    const TimeNs now_gps = run.clock().to_gps(MonoNs{sched::Executive::now_ns()}).ns;
     if (o.stop_request != nullptr && o.stop_request->load()) {
       rep.stopped_by_signal = true;
       return;
@@ -438,7 +435,16 @@ void run_threaded(const ReplayRunOptions& o, Run& run, const DataSpan& span, Rep
     longest = std::max(longest, t.period_ns);
   }
   const TimeNs epoch = ((sched::Executive::now_ns() + 50 * kNsPerMs) / longest + 1) * longest;
-  run.clock = pipeline::MonoGpsMap(span.first_gps - epoch);
+  if (o.live) {
+    // Until the INS clock mapping exists: the host's CLOCK_REALTIME, taken as GPS-disciplined.
+    timespec rt{};
+    (void)clock_gettime(CLOCK_REALTIME, &rt);
+    const TimeNs rt_ns = static_cast<TimeNs>(rt.tv_sec) * kNsPerS + rt.tv_nsec;
+    run.gps_minus_mono.store(pipeline::gps_from_realtime(pipeline::RealtimeNs{rt_ns}, run.leap).ns -
+                             sched::Executive::now_ns());
+  } else {
+    run.gps_minus_mono.store(span.first_gps - epoch);
+  }
   std::fprintf(stderr, "terrastatd: init complete (threaded, %s)\n",
                rep.realtime ? "SCHED_FIFO, memory locked" : "NOT real-time");
   const std::uint64_t alloc0 = o.allocation_count != nullptr ? o.allocation_count() : 0;
@@ -466,11 +472,47 @@ void run_threaded(const ReplayRunOptions& o, Run& run, const DataSpan& span, Rep
   collect(*exec, exec->table(), rep);
 }
 
+// The run's inputs behind the source interfaces: a replay's files in memory, or live the
+// UDP receiver and the serial port (opened after the pipeline's allocation, before
+// anything starts).
+struct Sources {
+  std::unique_ptr<hal::replay::ReplayFeed> feed;
+  std::unique_ptr<LidarSource> lidar;
+  std::unique_ptr<InsSource> ins;
+};
+
+// Live: no end but a stop request; latencies kept for the first hour.
+constexpr TimeNs kLiveLatencyWindowNs = 3600 * kNsPerS;
+
+bool load_replay(const ReplayRunOptions& o, Sources& s, ReplayRunReport& rep) {
+  s.feed = std::make_unique<hal::replay::ReplayFeed>();
+  if (!s.feed->load(o.pcap_path, o.ins_path, o.max_replay_bytes, &rep.error)) {
+    return false;
+  }
+  s.lidar = std::make_unique<ReplayLidarSource>(*s.feed, o.pipeline.lidar.leap_seconds);
+  s.ins = std::make_unique<ReplayInsSource>(*s.feed);
+  return true;
+}
+
+bool open_live(const ReplayRunOptions& o, Sources& s, ReplayRunReport& rep) {
+  auto lidar = std::make_unique<LiveLidarSource>();
+  auto ins = std::make_unique<LiveInsSource>();
+  if (!lidar->open(o.live_input, &rep.error) ||
+      !ins->open(o.live_input, o.tasks[static_cast<std::size_t>(TaskId::kIns)].period_ns,
+                 &rep.error)) {
+    return false;
+  }
+  s.lidar = std::move(lidar);
+  s.ins = std::move(ins);
+  return true;
+}
+
 std::unique_ptr<Run> make_run(const ReplayRunOptions& o, pipeline::Pipeline& p,
-                              const hal::replay::ReplayFeed& feed) {
+                              const Sources& sources) {
   auto run = std::make_unique<Run>();
   run->p = &p;
-  run->feed = &feed;
+  run->lidar = sources.lidar.get();
+  run->ins = sources.ins.get();
   run->leap = o.pipeline.lidar.leap_seconds;
   run->lag_ns = o.watermark_lag_ns;
   run->virtual_clock = o.virtual_clock;
@@ -493,9 +535,13 @@ void fill_results(Run& run, ReplayRunReport& rep) {
 
 ReplayRunReport run_replay(const ReplayRunOptions& o) {
   ReplayRunReport rep;
-  // 1. Inputs, whole, into memory (the tasks never touch a file).
-  auto feed = std::make_unique<hal::replay::ReplayFeed>();
-  if (!feed->load(o.pcap_path, o.ins_path, o.max_replay_bytes, &rep.error)) {
+  if (o.live && o.virtual_clock) {
+    rep.error = "live input runs on the threaded executive only (no --virtual-clock)";
+    return rep;
+  }
+  // 1. A replay's inputs, whole, into memory (the tasks never touch a file).
+  Sources sources;
+  if (!o.live && !load_replay(o, sources, rep)) {
     return rep;
   }
   const auto cal = hal::velodyne::default_calibration(o.pipeline.lidar.model);
@@ -510,12 +556,19 @@ ReplayRunReport run_replay(const ReplayRunOptions& o) {
     rep.error = e.what();
     return rep;
   }
-  auto run = make_run(o, *rep.pipeline, *feed);
-  const DataSpan span = data_span(*feed, o, run->leap);
+  // Live devices after the allocation: a missing one is an error with nothing started.
+  if (o.live && !open_live(o, sources, rep)) {
+    return rep;
+  }
+  auto run = make_run(o, *rep.pipeline, sources);
+  const DataSpan span = o.live ? DataSpan{0, std::numeric_limits<TimeNs>::max()}
+                               : data_span(*sources.feed, o, run->leap);
   const TimeNs map_period = o.tasks[static_cast<std::size_t>(TaskId::kMap)].period_ns;
-  run->latencies.reserve(static_cast<std::size_t>((span.end_gps - span.first_gps) / map_period) +
-                         16);
-  rep.data_seconds = to_seconds(span.end_gps - span.first_gps);
+  run->latencies.reserve(
+      static_cast<std::size_t>((o.live ? kLiveLatencyWindowNs : span.end_gps - span.first_gps) /
+                               map_period) +
+      16);
+  rep.data_seconds = o.live ? 0.0 : to_seconds(span.end_gps - span.first_gps);
   std::unique_ptr<CanCostPublisher> can;
   std::unique_ptr<hal::AtomicFileSink> can_log;
   if (!open_can(o, *run, can, can_log, rep)) {
@@ -533,6 +586,9 @@ ReplayRunReport run_replay(const ReplayRunOptions& o) {
     std::fputc('\n', stderr);
   }
   rep.wall_seconds = to_seconds(sched::Executive::now_ns() - wall0);
+  if (o.live) {
+    rep.data_seconds = rep.wall_seconds;  // rates in the summary: per second of the run
+  }
   // 4. The end: last hand-overs and the local maps into the global maps, single-threaded.
   rep.pipeline->finish();
   fill_results(*run, rep);

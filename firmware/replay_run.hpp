@@ -24,6 +24,10 @@ struct ReplayRunOptions {
   std::string pcap_path;
   std::string ins_path;
   bool virtual_clock = false;
+  // Live input instead of the files: the Velodyne UDP receiver and the INS serial port
+  // (live_source.hpp), threaded only; runs until a stop request.
+  bool live = false;
+  config::LiveInputConfig live_input;
   bool allow_non_rt = false;  // threaded: run (loudly) without SCHED_FIFO / mlockall
   int top_priority = 80;
   std::string audit_log_dir;  // threaded: one audit log per boot in it; empty: none

@@ -25,3 +25,14 @@ add_test(NAME firmware_can_log
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/can_log_test.sh $<TARGET_FILE:terrastat>
                  $<TARGET_FILE:terrastatd> ${PROJECT_SOURCE_DIR}/config/terrastat.toml)
 set_tests_properties(firmware_can_log PROPERTIES LABELS firmware TIMEOUT 300)
+
+# Live mode as a process: loopback UDP and a pseudo-terminal (labels udp and pty, which the
+# qemu-aarch64 stage leaves out); serial, as it binds ports and paces at 1x.
+terrastat_add_test(firmware_live_tests
+                   SOURCES live_test.cpp
+                   LIBS terrastat_firmware terrastat_sim LABELS "firmware;udp;pty" TIMEOUT 300)
+target_compile_definitions(firmware_live_tests PRIVATE
+  TERRASTAT_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/terrastat.toml"
+  TERRASTATD_PATH="$<TARGET_FILE:terrastatd>")
+add_dependencies(firmware_live_tests terrastatd)
+set_tests_properties(firmware_live_tests PROPERTIES RUN_SERIAL TRUE)

@@ -1,0 +1,133 @@
+#include "firmware/live_source.hpp"
+
+#include <arpa/inet.h>
+#include <time.h>
+
+#include <cstring>
+
+namespace terrastat::firmware {
+namespace {
+
+bool valid_port(std::uint32_t p) noexcept { return p >= 1 && p <= 65535; }
+
+TimeNs monotonic_now_ns() noexcept {
+  timespec ts{};
+  (void)clock_gettime(CLOCK_MONOTONIC, &ts);  // vDSO: no system call, never blocks
+  return static_cast<TimeNs>(ts.tv_sec) * kNsPerS + ts.tv_nsec;
+}
+
+}  // namespace
+
+bool LiveLidarSource::open(const config::LiveInputConfig& c, std::string* error) {
+  in_addr a{};
+  if (inet_pton(AF_INET, c.lidar_address.c_str(), &a) != 1) {
+    *error = "lidar.address '" + c.lidar_address + "' is not an IPv4 address";
+    return false;
+  }
+  if (!valid_port(c.lidar_data_port) || !valid_port(c.lidar_position_port) ||
+      c.lidar_data_port == c.lidar_position_port) {
+    *error = "lidar.data_port and lidar.position_port must be distinct ports in 1..65535";
+    return false;
+  }
+  hal::velodyne::ReceiverConfig rc;
+  rc.bind_ip = ntohl(a.s_addr);
+  rc.data_port = static_cast<std::uint16_t>(c.lidar_data_port);
+  rc.position_port = static_cast<std::uint16_t>(c.lidar_position_port);
+  std::string why;
+  if (!rx_.open(rc, &why)) {
+    *error = "lidar UDP receiver on " + c.lidar_address + ":" + std::to_string(c.lidar_data_port) +
+             ": " + why;
+    return false;
+  }
+  return true;
+}
+
+std::size_t LiveLidarSource::poll(pipeline::GpsNs /*now*/, pipeline::Pipeline& p) noexcept {
+  ++counters_.polls;
+  p_ = &p;
+  std::size_t total = 0;
+  int batches = 0;
+  for (; batches < kMaxBatchesPerJob; ++batches) {  // bounded: one recvmmsg batch per socket each
+    const std::size_t n = rx_.poll(*this);
+    total += n;
+    if (n == 0) {
+      break;
+    }
+  }
+  if (batches == kMaxBatchesPerJob) {
+    ++counters_.batch_limit;
+  }
+  p_ = nullptr;
+  return total;
+}
+
+// Data and position packets go to the lidar stage alike: it tells them apart by size.
+void LiveLidarSource::on_data(std::span<const std::uint8_t> payload, TimeNs kernel_ns) noexcept {
+  p_->lidar_datagram(payload, pipeline::RealtimeNs{kernel_ns});
+}
+void LiveLidarSource::on_position(std::span<const std::uint8_t> payload,
+                                  TimeNs kernel_ns) noexcept {
+  p_->lidar_datagram(payload, pipeline::RealtimeNs{kernel_ns});
+}
+
+bool LiveInsSource::open(const config::LiveInputConfig& c, TimeNs ins_period_ns,
+                         std::string* error) {
+  if (!hal::serial::baud_supported(c.ins_baud)) {
+    *error = "ins.baud " + std::to_string(c.ins_baud) + " is not a supported serial rate";
+    return false;
+  }
+  const hal::serial::SerialError e = port_.open({c.ins_device, c.ins_baud});
+  if (e != hal::serial::SerialError::kNone) {
+    *error = "INS serial device " + c.ins_device + ": " + std::string(hal::serial::describe(e));
+    if (port_.last_errno() != 0) {
+      *error += std::string(" (") + std::strerror(port_.last_errno()) + ")";
+    }
+    return false;
+  }
+  buf_.assign(hal::serial::read_size_for(c.ins_baud, ins_period_ns), std::byte{0});
+  return true;
+}
+
+std::size_t LiveInsSource::poll(pipeline::GpsNs /*now*/, pipeline::Pipeline& p) noexcept {
+  ++counters_.polls;
+  std::size_t reads = 0;
+  for (int i = 0; i < kMaxReadsPerJob; ++i) {  // bounded; a full buffer means more waits
+    const hal::serial::IoResult r = port_.read(buf_);
+    const TimeNs read_mono = monotonic_now_ns();
+    if (!r.ok()) {
+      ++(r.error == hal::serial::SerialError::kHangup ? counters_.hangups : counters_.read_errors);
+      break;
+    }
+    if (r.bytes == 0) {
+      break;
+    }
+    ++reads;
+    p.ins_bytes(std::span<const std::byte>(buf_.data(), r.bytes));
+    // Clock evidence: the newest accepted pose's GPS time, read no earlier than now.
+    const pipeline::InsCounters& ic = p.ins().counters();
+    if (ic.poses != poses_seen_) {
+      poses_seen_ = ic.poses;
+      clock_.observe_message(ic.last_pose.ns, read_mono);
+      if (const auto off = clock_.offset(read_mono)) {  // host − gps
+        gps_minus_mono_.store(-*off, std::memory_order_relaxed);
+        mapped_.store(true, std::memory_order_release);
+      }
+    }
+    if (r.bytes < buf_.size()) {
+      break;
+    }
+    if (i + 1 == kMaxReadsPerJob) {
+      ++counters_.read_limit;
+    }
+  }
+  return reads;
+}
+
+std::optional<TimeNs> LiveInsSource::gps_minus_mono(pipeline::MonoNs /*now*/) const noexcept {
+  if (!mapped_.load(std::memory_order_acquire)) {
+    return std::nullopt;
+  }
+  return gps_minus_mono_.load(std::memory_order_relaxed);
+}
+
+}  // namespace terrastat::firmware

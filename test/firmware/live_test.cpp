@@ -1,0 +1,301 @@
+// terrastatd in live mode (--config alone) as a process: the Velodyne packets of a
+// simulated drive sent over loopback UDP by the HAL replayer, the drive's NovAtel stream
+// written into a pseudo-terminal whose slave terrastatd opens as its INS serial port, both
+// paced at 1x on their own data clocks; then SIGTERM. The lidar's times come from the
+// packets' top-of-hour stamps resolved against the kernel receive stamps, the INS's from
+// the logs, and the executive's clock from the INS clock mapping, so poses cover scans only
+// if every clock conversion is right. No timing is asserted.
+#include <catch2/catch.hpp>
+
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include "hal/replay/replay_feed.hpp"
+#include "hal/velodyne/replayer.hpp"
+#include "pipeline/clock_domains.hpp"
+#include "test/ins/pty_pair.hpp"
+#include "tools/sim/wire_writer.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct LiveDrive {
+  std::string dir;
+  std::string pcap;
+  std::string ins;
+};
+
+// The drive starts at the host's present GPS time: the lidar's top-of-hour stamps resolve
+// only within 30 minutes of the receive stamp (the shared fixture's fixed date would not).
+const LiveDrive& live_drive() {
+  static const LiveDrive d = [] {
+    char tmpl[] = "/tmp/terrastat-live-XXXXXX";
+    const char* dir = mkdtemp(tmpl);
+    if (dir == nullptr) {
+      throw std::runtime_error("mkdtemp failed");
+    }
+    LiveDrive w{dir, std::string(dir) + "/drive.pcap", std::string(dir) + "/drive.bin"};
+    timespec rt{};
+    clock_gettime(CLOCK_REALTIME, &rt);
+    terrastat::sim::WireConfig c;
+    c.drive.length_m = 3.0;  // 1.5 s of lidar at 2 m/s, 2.5 s of INS
+    c.start_gps_ns = terrastat::pipeline::gps_from_realtime(
+                         terrastat::pipeline::RealtimeNs{rt.tv_sec * terrastat::kNsPerS},
+                         terrastat::pipeline::kDefaultLeapSeconds)
+                         .ns;
+    const auto r =
+        terrastat::sim::write_wire_drive(terrastat::sim::Scene::demo(), c, w.pcap, w.ins);
+    if (!r.error.empty()) {
+      throw std::runtime_error(r.error);
+    }
+    return w;
+  }();
+  return d;
+}
+
+// A UDP port free on loopback now (bound to 0, read back, released).
+std::uint16_t free_udp_port() {
+  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
+  REQUIRE(fd >= 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  REQUIRE(bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0);
+  socklen_t len = sizeof a;
+  REQUIRE(getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) == 0);
+  close(fd);
+  return ntohs(a.sin_port);
+}
+
+// The default configuration, a 100 m global extent (a fast checkpoint), and live input.
+std::string live_config(const std::string& path, std::uint16_t data_port,
+                        std::uint16_t position_port, const std::string& device) {
+  std::ifstream in(TERRASTAT_DEFAULT_CONFIG);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string from = "extent_x_m = 400.0\nextent_y_m = 400.0";
+  const auto at = text.find(from);
+  REQUIRE(at != std::string::npos);
+  text.replace(at, from.size(), "extent_x_m = 100.0\nextent_y_m = 100.0");
+  text += "\n[lidar]\naddress = \"127.0.0.1\"\ndata_port = " + std::to_string(data_port) +
+          "\nposition_port = " + std::to_string(position_port) + "\n[ins]\ndevice = \"" + device +
+          "\"\nbaud = 460800\n";
+  std::ofstream(path) << text;
+  return path;
+}
+
+struct Child {
+  pid_t pid = -1;
+  int err = -1;  // its stderr
+};
+
+Child spawn(const std::string& cfg, const std::string& out) {
+  int p[2];
+  REQUIRE(pipe(p) == 0);
+  const pid_t pid = fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    const int null = open("/dev/null", O_WRONLY);
+    dup2(null, STDOUT_FILENO);
+    dup2(p[1], STDERR_FILENO);
+    close(p[0]);
+    execl(TERRASTATD_PATH, "terrastatd", "--config", cfg.c_str(), "--out", out.c_str(),
+          "--allow-non-rt", "--no-progress", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  close(p[1]);
+  return {pid, p[0]};
+}
+
+// Reads the child's stderr until `what` appears or it closes (bounded by a wall deadline).
+std::string read_until(int fd, const std::string& what) {
+  std::string said;
+  const auto t0 = Clock::now();
+  while (said.find(what) == std::string::npos && Clock::now() - t0 < std::chrono::seconds(60)) {
+    char buf[256];
+    const ssize_t n = read(fd, buf, sizeof buf);
+    if (n <= 0) {
+      break;
+    }
+    said.append(buf, static_cast<std::size_t>(n));
+  }
+  return said;
+}
+
+int wait_exit(pid_t pid) {
+  int status = 0;
+  pid_t done = 0;
+  const auto t0 = Clock::now();
+  while ((done = waitpid(pid, &status, WNOHANG)) == 0 &&
+         Clock::now() - t0 < std::chrono::seconds(20)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  if (done == 0) {
+    kill(pid, SIGKILL);
+    waitpid(pid, &status, 0);
+    return -1;
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// The NovAtel frames into the pty at their own pace from `t0` (a full pty buffer: retry).
+void feed_ins(terrastat::test::PtyPair& pty, const terrastat::hal::replay::ReplayFeed& feed,
+              Clock::time_point t0) {
+  const auto frames = feed.ins_frames();
+  for (const auto& f : frames) {
+    std::this_thread::sleep_until(t0 + std::chrono::nanoseconds(f.t_gps_ns - frames[0].t_gps_ns));
+    auto bytes = feed.ins_bytes(f);
+    const auto give_up = Clock::now() + std::chrono::seconds(2);
+    while (!bytes.empty() && Clock::now() < give_up) {
+      const std::size_t n = pty.write_master(bytes);
+      bytes = bytes.subspan(n);
+      if (n == 0) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
+    }
+  }
+}
+
+// `first number before label` in the summary (e.g. "scans ingested"), or -1.
+long long count_before(const std::string& text, const std::string& label) {
+  const auto at = text.find(" " + label);
+  if (at == std::string::npos) {
+    return -1;
+  }
+  auto b = at;
+  while (b > 0 && text[b - 1] >= '0' && text[b - 1] <= '9') {
+    --b;
+  }
+  return b == at ? -1 : std::stoll(text.substr(b, at - b));
+}
+
+struct LiveOutcome {
+  int exit_code = -1;
+  std::string stderr_text;
+  std::string summary;
+};
+
+// terrastatd live on loopback and a pty; the INS stream is left out when !with_ins.
+LiveOutcome run_live(const std::string& name, bool with_ins) {
+  const LiveDrive& d = live_drive();
+  terrastat::hal::replay::ReplayFeed feed;
+  std::string err;
+  REQUIRE(feed.load(d.pcap, d.ins, std::size_t{1} << 30U, &err));
+  terrastat::test::PtyPair pty;
+  REQUIRE(pty.ok());
+  const std::uint16_t data_port = free_udp_port();
+  const std::uint16_t position_port = free_udp_port();
+  const std::string out = d.dir + "/" + name;
+  const std::string cfg =
+      live_config(d.dir + "/" + name + ".toml", data_port, position_port, pty.slave_path());
+  const Child c = spawn(cfg, out);
+  LiveOutcome r;
+  r.stderr_text = read_until(c.err, "init complete");
+  REQUIRE(r.stderr_text.find("init complete") != std::string::npos);
+  // The capture starts ins_lead_s after the INS stream in data time: start it that much
+  // later, so both arrive on one data clock.
+  const auto lead = std::chrono::nanoseconds(
+      terrastat::pipeline::gps_from_realtime(
+          terrastat::pipeline::RealtimeNs{feed.datagrams().front().capture_realtime_ns},
+          terrastat::pipeline::kDefaultLeapSeconds)
+          .ns -
+      feed.first_ins_gps_ns());
+  const auto t0 = Clock::now() + std::chrono::milliseconds(100);
+  std::thread ins;
+  if (with_ins) {
+    ins = std::thread([&] { feed_ins(pty, feed, t0); });
+  }
+  std::this_thread::sleep_until(t0 + lead);
+  terrastat::hal::velodyne::ReplayConfig rc;
+  rc.capture_path = d.pcap;
+  rc.data_port = data_port;
+  rc.position_port = position_port;
+  terrastat::hal::velodyne::ReplayStats rs;
+  CHECK(terrastat::hal::velodyne::replay_capture(rc, &rs, &err));
+  CHECK(rs.sent_data > 0);
+  if (ins.joinable()) {
+    ins.join();
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the last scans through
+  REQUIRE(kill(c.pid, SIGTERM) == 0);
+  r.exit_code = wait_exit(c.pid);
+  r.stderr_text += read_until(c.err, "\n\n\n");  // the rest, up to its close
+  close(c.err);
+  std::ifstream summary(out + "/summary.txt");
+  r.summary.assign(std::istreambuf_iterator<char>(summary), std::istreambuf_iterator<char>());
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("terrastatd live: loopback UDP and a pty INS line map the drive", "[firmware][live]") {
+  const LiveOutcome r = run_live("live", true);
+  INFO(r.stderr_text);
+  INFO(r.summary);
+  CHECK(r.exit_code == 0);
+  CHECK(r.summary.find("input:      live:") != std::string::npos);
+  CHECK(count_before(r.summary, "data packets") > 0);
+  CHECK(count_before(r.summary, "poses accepted") > 0);
+  CHECK(count_before(r.summary, "scans ingested") > 0);
+  CHECK(count_before(r.summary, "valid,") > 0);  // valid snapshots to the publisher
+  CHECK(count_before(r.summary, "heap allocations after init complete") == 0);
+}
+
+// Negative control: the same run without the INS stream must map nothing and never
+// publish a valid snapshot (no pose: ingest stops), so the checks above can fail.
+TEST_CASE("terrastatd live without INS: no scan ingested, no valid snapshot", "[firmware][live]") {
+  const LiveOutcome r = run_live("no-ins", false);
+  INFO(r.stderr_text);
+  INFO(r.summary);
+  CHECK(r.exit_code == 0);
+  CHECK(count_before(r.summary, "data packets") > 0);
+  CHECK(count_before(r.summary, "poses accepted") == 0);
+  CHECK(count_before(r.summary, "scans ingested") == 0);
+  CHECK(count_before(r.summary, "valid,") == 0);
+}
+
+TEST_CASE("terrastatd live: a missing INS device or a bad address refuses to start",
+          "[firmware][live]") {
+  const LiveDrive& d = live_drive();
+  const std::uint16_t data_port = free_udp_port();
+  SECTION("missing device") {
+    const std::string cfg =
+        live_config(d.dir + "/missing.toml", data_port, data_port + 1, d.dir + "/no-such-tty");
+    const std::string out = d.dir + "/missing";
+    const Child c = spawn(cfg, out);
+    const std::string said = read_until(c.err, "\n\n\n");
+    close(c.err);
+    CHECK(wait_exit(c.pid) == 1);
+    CHECK(said.find("no-such-tty") != std::string::npos);
+    CHECK(said.find("init complete") == std::string::npos);  // nothing started
+    CHECK_FALSE(std::ifstream(out + "/summary.txt").good());
+  }
+  SECTION("bad address") {
+    std::string cfg_path = d.dir + "/badaddr.toml";
+    live_config(cfg_path, data_port, data_port + 1, "/dev/null");
+    std::ifstream in(cfg_path);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    text.replace(text.find("\"127.0.0.1\""), 11, "\"127.0.0.300\"");
+    std::ofstream(cfg_path) << text;
+    const Child c = spawn(cfg_path, d.dir + "/badaddr");
+    const std::string said = read_until(c.err, "\n\n\n");
+    close(c.err);
+    CHECK(wait_exit(c.pid) != 0);
+    CHECK(said.find("127.0.0.300") != std::string::npos);
+    CHECK(said.find("init complete") == std::string::npos);
+  }
+}
