@@ -69,14 +69,12 @@ std::string save_maps(const pipeline::Pipeline& p, const std::string& dir) {
   return err;
 }
 
-std::string write_summary(const ReplayRunReport& r, const ReplayRunOptions& o,
-                          const std::string& path) {
-  const pipeline::Pipeline& p = *r.pipeline;
-  const auto& mc = p.map().counters();
-  const auto& lc = p.lidar().counters();
-  const auto& dc = p.lidar().decoder();
-  const auto& gate = p.ins().gate();
-  std::ostringstream s;
+namespace {
+
+// What ran: input, clock, data span and the task table; returns the total deadline misses.
+std::uint64_t summary_head(std::ostringstream& s, const ReplayRunReport& r,
+                           const ReplayRunOptions& o) {
+  char line[256];
   s << "terrastatd run summary\n======================\n";
   if (o.live) {
     s << "input:      live: Velodyne UDP " << o.live_input.lidar_address << ":"
@@ -91,7 +89,6 @@ std::string write_summary(const ReplayRunReport& r, const ReplayRunOptions& o,
                         : (r.realtime ? "threaded 1x, SCHED_FIFO, memory locked"
                                       : "threaded 1x, NOT real-time (allowed)"))
     << "\n";
-  char line[256];
   std::snprintf(line, sizeof line, "data:       %.1f s replayed in %.2f s wall (%.1fx)%s\n",
                 r.data_seconds, r.wall_seconds,
                 r.wall_seconds > 0 ? r.data_seconds / r.wall_seconds : 0.0,
@@ -111,7 +108,18 @@ std::string write_summary(const ReplayRunReport& r, const ReplayRunOptions& o,
     s << line;
     misses += t.misses;
   }
-  s << "\nrates and counts\n";
+  return misses;
+}
+
+// Rates and counts by cause, per stage.
+void summary_counts(std::ostringstream& s, const ReplayRunReport& r) {
+  char line[256];
+  const pipeline::Pipeline& p = *r.pipeline;
+  const auto& mc = p.map().counters();
+  const auto& lc = p.lidar().counters();
+  const auto& dc = p.lidar().decoder();
+  const auto& gate = p.ins().gate();
+  s << "\nrates and counts\n" << r.live_counts;
   std::snprintf(line, sizeof line,
                 "  lidar:  %llu data packets (%.0f /s), %llu position packets, %llu bad stamps, "
                 "%llu decoded packets\n",
@@ -143,6 +151,12 @@ std::string write_summary(const ReplayRunReport& r, const ReplayRunOptions& o,
                 static_cast<unsigned long long>(mc.ingest.outside_map),
                 static_cast<unsigned long long>(mc.publications));
   s << line;
+}
+
+// Hand-overs, the global maps and the published output.
+void summary_output(std::ostringstream& s, const ReplayRunReport& r, const ReplayRunOptions& o) {
+  char line[256];
+  const pipeline::Pipeline& p = *r.pipeline;
   std::snprintf(line, sizeof line,
                 "  rings:  refused scans %llu, poses %llu, terrain hand-overs %llu, trav "
                 "hand-overs %llu\n",
@@ -176,6 +190,12 @@ std::string write_summary(const ReplayRunReport& r, const ReplayRunOptions& o,
                   static_cast<unsigned long long>(r.can_lines_lost));
     s << line;
   }
+}
+
+// Health at the end, memory, allocations and the snapshot hash.
+void summary_health(std::ostringstream& s, const ReplayRunReport& r, std::uint64_t misses) {
+  char line[256];
+  const pipeline::Pipeline& p = *r.pipeline;
   const std::uint32_t f = p.last_flags();
   s << "\nhealth at the end\n";
   s << "  ins:    " << ((f & pipeline::kSnapshotNoPose) != 0U ? "stale (no pose)" : "ok")
@@ -202,6 +222,17 @@ std::string write_summary(const ReplayRunReport& r, const ReplayRunOptions& o,
                 static_cast<unsigned long long>(r.snapshot_hash),
                 static_cast<unsigned long long>(r.snapshots));
   s << line;
+}
+
+}  // namespace
+
+std::string write_summary(const ReplayRunReport& r, const ReplayRunOptions& o,
+                          const std::string& path) {
+  std::ostringstream s;
+  const std::uint64_t misses = summary_head(s, r, o);
+  summary_counts(s, r);
+  summary_output(s, r, o);
+  summary_health(s, r, misses);
   const std::string text = s.str();
   std::fputs(text.c_str(), stdout);
   if (path.empty()) {

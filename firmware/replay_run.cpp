@@ -479,6 +479,8 @@ struct Sources {
   std::unique_ptr<hal::replay::ReplayFeed> feed;
   std::unique_ptr<LidarSource> lidar;
   std::unique_ptr<InsSource> ins;
+  const LiveLidarSource* live_lidar = nullptr;  // the same objects, for their counters
+  const LiveInsSource* live_ins = nullptr;
 };
 
 // Live: no end but a stop request; latencies kept for the first hour.
@@ -502,9 +504,38 @@ bool open_live(const ReplayRunOptions& o, Sources& s, ReplayRunReport& rep) {
                  &rep.error)) {
     return false;
   }
+  s.live_lidar = lidar.get();
+  s.live_ins = ins.get();
   s.lidar = std::move(lidar);
   s.ins = std::move(ins);
   return true;
+}
+
+// The live sources' own counters by cause, for the summary (after the run).
+std::string live_counts(const Sources& s) {
+  const hal::velodyne::ReceiverCounters& rx = s.live_lidar->receiver().counters();
+  const hal::serial::SerialStats& ser = s.live_ins->port().stats();
+  const hal::ins::ClockMappingStats& clk = s.live_ins->clock();
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "  udp:    %llu datagrams, %llu wrong source, %llu wrong size, %llu without "
+                "kernel stamp, %llu receive errors, %llu jobs at the batch limit\n"
+                "  serial: %llu bytes in %llu reads, %llu full reads, %llu read errors, %llu "
+                "hang-ups; INS clock: %llu observations, %llu rejected\n",
+                static_cast<unsigned long long>(rx.datagrams),
+                static_cast<unsigned long long>(rx.wrong_source),
+                static_cast<unsigned long long>(rx.wrong_size),
+                static_cast<unsigned long long>(rx.missing_timestamp),
+                static_cast<unsigned long long>(rx.receive_errors),
+                static_cast<unsigned long long>(s.live_lidar->counters().batch_limit),
+                static_cast<unsigned long long>(ser.bytes_read),
+                static_cast<unsigned long long>(ser.reads),
+                static_cast<unsigned long long>(ser.full_reads),
+                static_cast<unsigned long long>(s.live_ins->counters().read_errors),
+                static_cast<unsigned long long>(s.live_ins->counters().hangups),
+                static_cast<unsigned long long>(clk.observations),
+                static_cast<unsigned long long>(clk.rejected_latency));
+  return line;
 }
 
 std::unique_ptr<Run> make_run(const ReplayRunOptions& o, pipeline::Pipeline& p,
@@ -529,6 +560,36 @@ void fill_results(Run& run, ReplayRunReport& rep) {
   rep.latency_p50_ns = percentile(run.latencies, 0.50);
   rep.latency_p99_ns = percentile(run.latencies, 0.99);
   rep.latency_max_ns = percentile(run.latencies, 1.0);
+}
+
+// The data span (live: unbounded) and the latency record's capacity, at start-up.
+DataSpan plan_span(const ReplayRunOptions& o, const Sources& sources, Run& run,
+                   ReplayRunReport& rep) {
+  const DataSpan span = o.live ? DataSpan{0, std::numeric_limits<TimeNs>::max()}
+                               : data_span(*sources.feed, o, run.leap);
+  const TimeNs map_period = o.tasks[static_cast<std::size_t>(TaskId::kMap)].period_ns;
+  run.latencies.reserve(
+      static_cast<std::size_t>((o.live ? kLiveLatencyWindowNs : span.end_gps - span.first_gps) /
+                               map_period) +
+      16);
+  rep.data_seconds = o.live ? 0.0 : to_seconds(span.end_gps - span.first_gps);
+  return span;
+}
+
+// 4. The end: last hand-overs and the local maps into the global maps, single-threaded;
+// the CAN log committed.
+void finish_run(const ReplayRunOptions& o, Run& run, CanCostPublisher* can,
+                hal::AtomicFileSink* can_log, ReplayRunReport& rep) {
+  rep.pipeline->finish();
+  fill_results(run, rep);
+  if (can != nullptr) {
+    (void)drain_can(run);
+    rep.can_frames = can->counts().frames;
+    rep.can_lines_lost = can->lines().refused() + run.can_log_failures;
+    if (!can_log->commit() && rep.error.empty()) {
+      rep.error = "writing " + o.can_log_path + " failed: " + can_log->error();
+    }
+  }
 }
 
 }  // namespace
@@ -561,14 +622,7 @@ ReplayRunReport run_replay(const ReplayRunOptions& o) {
     return rep;
   }
   auto run = make_run(o, *rep.pipeline, sources);
-  const DataSpan span = o.live ? DataSpan{0, std::numeric_limits<TimeNs>::max()}
-                               : data_span(*sources.feed, o, run->leap);
-  const TimeNs map_period = o.tasks[static_cast<std::size_t>(TaskId::kMap)].period_ns;
-  run->latencies.reserve(
-      static_cast<std::size_t>((o.live ? kLiveLatencyWindowNs : span.end_gps - span.first_gps) /
-                               map_period) +
-      16);
-  rep.data_seconds = o.live ? 0.0 : to_seconds(span.end_gps - span.first_gps);
+  const DataSpan span = plan_span(o, sources, *run, rep);
   std::unique_ptr<CanCostPublisher> can;
   std::unique_ptr<hal::AtomicFileSink> can_log;
   if (!open_can(o, *run, can, can_log, rep)) {
@@ -586,19 +640,10 @@ ReplayRunReport run_replay(const ReplayRunOptions& o) {
     std::fputc('\n', stderr);
   }
   rep.wall_seconds = to_seconds(sched::Executive::now_ns() - wall0);
+  finish_run(o, *run, can.get(), can_log.get(), rep);
   if (o.live) {
     rep.data_seconds = rep.wall_seconds;  // rates in the summary: per second of the run
-  }
-  // 4. The end: last hand-overs and the local maps into the global maps, single-threaded.
-  rep.pipeline->finish();
-  fill_results(*run, rep);
-  if (can) {
-    (void)drain_can(*run);
-    rep.can_frames = can->counts().frames;
-    rep.can_lines_lost = can->lines().refused() + run->can_log_failures;
-    if (!can_log->commit() && rep.error.empty()) {
-      rep.error = "writing " + o.can_log_path + " failed: " + can_log->error();
-    }
+    rep.live_counts = live_counts(sources);
   }
   return rep;
 }

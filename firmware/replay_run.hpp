@@ -79,6 +79,7 @@ struct ReplayRunReport {
   std::uint64_t can_frames = 0;       // CAN frames the transmitter sent to the log
   std::uint64_t can_lines_lost = 0;   // log lines the ring or the file refused
   std::string audit_log_file;
+  std::string live_counts;  // live: the receiver's and the serial port's counters, by cause
   // Latency from a scan's last packet arriving to the snapshot that holds it (data clock),
   // p50 / p99 / max over the scans.
   TimeNs latency_p50_ns = 0;
