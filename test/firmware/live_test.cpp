@@ -272,9 +272,10 @@ TEST_CASE("terrastatd live: a missing INS device or a bad address refuses to sta
           "[firmware][live]") {
   const LiveDrive& d = live_drive();
   const std::uint16_t data_port = free_udp_port();
+  const std::uint16_t position_port = free_udp_port();
   SECTION("missing device") {
     const std::string cfg =
-        live_config(d.dir + "/missing.toml", data_port, data_port + 1, d.dir + "/no-such-tty");
+        live_config(d.dir + "/missing.toml", data_port, position_port, d.dir + "/no-such-tty");
     const std::string out = d.dir + "/missing";
     const Child c = spawn(cfg, out);
     const std::string said = read_until(c.err, "\n\n\n");
@@ -286,7 +287,7 @@ TEST_CASE("terrastatd live: a missing INS device or a bad address refuses to sta
   }
   SECTION("bad address") {
     std::string cfg_path = d.dir + "/badaddr.toml";
-    live_config(cfg_path, data_port, data_port + 1, "/dev/null");
+    live_config(cfg_path, data_port, position_port, "/dev/null");
     std::ifstream in(cfg_path);
     std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     text.replace(text.find("\"127.0.0.1\""), 11, "\"127.0.0.300\"");
