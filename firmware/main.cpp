@@ -148,7 +148,7 @@ terrastat::firmware::ReplayRunOptions replay_options(const Cli& cli,
   o.max_replay_bytes = static_cast<std::size_t>(fw.replay_max_bytes);
   o.global_worker_cpu = fw.executive.global_worker_cpu;
   o.stop_after_ns = static_cast<TimeNs>(cli.stop_after_s * 1e9);
-  o.progress = cli.progress;
+  o.progress = cli.progress && !o.live;  // live has no end to count towards
   o.stop_request = &sig.stop_requested();
   o.allocation_count = count_allocations;
   if (cfg.can_output.protocol.enabled) {
