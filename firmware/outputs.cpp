@@ -97,7 +97,7 @@ void counts_lines(const ReplayRunReport& r, const ReplayRunOptions& o, std::ostr
   const auto& dc = p.lidar().decoder();
   const auto& gate = p.ins().gate();
   char line[256];
-  s << "\nrates and counts\n";
+  s << "\nrates and counts\n" << r.live_counts;
   std::snprintf(line, sizeof line,
                 "  lidar:  %llu data packets (%.0f /s), %llu position packets, %llu bad stamps, "
                 "%llu decoded packets\n",
@@ -197,6 +197,46 @@ void health_lines(const ReplayRunReport& r, std::uint64_t misses, std::ostringst
   s << line;
 }
 
+// What ran: input, clock, data span and the task table; returns the total deadline misses.
+std::uint64_t summary_head(std::ostringstream& s, const ReplayRunReport& r,
+                           const ReplayRunOptions& o) {
+  s << "terrastatd run summary\n======================\n";
+  if (o.live) {
+    s << "input:      live: Velodyne UDP " << o.live_input.lidar_address << ":"
+      << o.live_input.lidar_data_port << "/" << o.live_input.lidar_position_port
+      << ", NovAtel serial " << o.live_input.ins_device << " at " << o.live_input.ins_baud
+      << " bit/s\n";
+  } else {
+    s << "input:      " << o.pcap_path << " (Velodyne), " << o.ins_path << " (NovAtel)\n";
+  }
+  s << "clock:      "
+    << (o.virtual_clock ? "virtual (deterministic, modelled job costs)"
+                        : (r.realtime ? "threaded 1x, SCHED_FIFO, memory locked"
+                                      : "threaded 1x, NOT real-time (allowed)"))
+    << "\n";
+  char line[256];
+  std::snprintf(line, sizeof line, "data:       %.1f s replayed in %.2f s wall (%.1fx)%s\n",
+                r.data_seconds, r.wall_seconds,
+                r.wall_seconds > 0 ? r.data_seconds / r.wall_seconds : 0.0,
+                r.stopped_by_signal ? ", stopped by signal" : "");
+  s << line;
+  s << "\ntasks (priority, period, jobs, misses, overruns, skipped, WCET, p99 exec)\n";
+  std::uint64_t misses = 0;
+  for (const TaskFigures& t : r.tasks) {
+    std::snprintf(
+        line, sizeof line,
+        "  %-10s prio %2d  %6.1f ms  %8llu jobs  %4llu misses  %4llu overruns  %4llu "
+        "skipped  WCET %8.1f us  p99 %8.1f us\n",
+        t.name.c_str(), t.priority, static_cast<double>(t.period_ns) * 1e-6,
+        static_cast<unsigned long long>(t.jobs), static_cast<unsigned long long>(t.misses),
+        static_cast<unsigned long long>(t.overruns), static_cast<unsigned long long>(t.skipped),
+        static_cast<double>(t.wcet_ns) * 1e-3, static_cast<double>(t.p99_exec_ns) * 1e-3);
+    s << line;
+    misses += t.misses;
+  }
+  return misses;
+}
+
 }  // namespace
 
 std::string save_maps(pipeline::Pipeline& p, const std::string& dir) {
@@ -226,33 +266,7 @@ std::string save_maps(pipeline::Pipeline& p, const std::string& dir) {
 std::string write_summary(const ReplayRunReport& r, const ReplayRunOptions& o,
                           const std::string& path) {
   std::ostringstream s;
-  s << "terrastatd run summary\n======================\n";
-  s << "input:      " << o.pcap_path << " (Velodyne), " << o.ins_path << " (NovAtel)\n";
-  s << "clock:      "
-    << (o.virtual_clock ? "virtual (deterministic, modelled job costs)"
-                        : (r.realtime ? "threaded 1x, SCHED_FIFO, memory locked"
-                                      : "threaded 1x, NOT real-time (allowed)"))
-    << "\n";
-  char line[256];
-  std::snprintf(line, sizeof line, "data:       %.1f s replayed in %.2f s wall (%.1fx)%s\n",
-                r.data_seconds, r.wall_seconds,
-                r.wall_seconds > 0 ? r.data_seconds / r.wall_seconds : 0.0,
-                r.stopped_by_signal ? ", stopped by signal" : "");
-  s << line;
-  s << "\ntasks (priority, period, jobs, misses, overruns, skipped, WCET, p99 exec)\n";
-  std::uint64_t misses = 0;
-  for (const TaskFigures& t : r.tasks) {
-    std::snprintf(
-        line, sizeof line,
-        "  %-10s prio %2d  %6.1f ms  %8llu jobs  %4llu misses  %4llu overruns  %4llu "
-        "skipped  WCET %8.1f us  p99 %8.1f us\n",
-        t.name.c_str(), t.priority, static_cast<double>(t.period_ns) * 1e-6,
-        static_cast<unsigned long long>(t.jobs), static_cast<unsigned long long>(t.misses),
-        static_cast<unsigned long long>(t.overruns), static_cast<unsigned long long>(t.skipped),
-        static_cast<double>(t.wcet_ns) * 1e-3, static_cast<double>(t.p99_exec_ns) * 1e-3);
-    s << line;
-    misses += t.misses;
-  }
+  const std::uint64_t misses = summary_head(s, r, o);
   counts_lines(r, o, s);
   health_lines(r, misses, s);
   const std::string text = s.str();

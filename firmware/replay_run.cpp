@@ -1,6 +1,8 @@
 #include "firmware/replay_run.hpp"
 
 #include "firmware/can_publisher.hpp"
+#include "firmware/live_source.hpp"
+#include "firmware/replay_source.hpp"
 #include "hal/storage/atomic_file.hpp"
 #include "hal/storage/file_tile_store.hpp"
 
@@ -8,6 +10,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 
 #include "hal/ins/novatel_decode.hpp"
@@ -34,14 +37,18 @@ using pipeline::MonoNs;
 // Everything the tasks share. Each member has one writer: the comment says which task.
 struct Run {
   pipeline::Pipeline* p = nullptr;
-  const hal::replay::ReplayFeed* feed = nullptr;
-  pipeline::MonoGpsMap clock;  // fixed for a replay: the data's clock is the replay's
+  LidarSource* lidar = nullptr;  // lidar task
+  InsSource* ins = nullptr;      // ins task
+  // gps − mono: fixed for a replay (the data's clock is the replay's); live, written by the
+  // INS task from its clock evidence. One word, relaxed: any recent value is a mapping.
+  std::atomic<TimeNs> gps_minus_mono{0};
+  [[nodiscard]] pipeline::MonoGpsMap clock() const noexcept {
+    return pipeline::MonoGpsMap(gps_minus_mono.load(std::memory_order_relaxed));
+  }
   int leap = pipeline::kDefaultLeapSeconds;
   TimeNs lag_ns = 0;
   bool virtual_clock = false;
   TaskSetParams tasks{};
-  hal::replay::Cursor lidar;        // lidar task
-  hal::replay::Cursor ins;          // ins task
   CountingPublisher publisher;      // cost task
   bool have_snapshot = false;       // cost task
   CanCostPublisher* can = nullptr;  // cost task (its line ring: the worker)
@@ -57,28 +64,18 @@ struct Run {
   TimeNs stall_ns = 0;
 };
 
-TimeNs capture_gps(const hal::replay::Datagram& d, int leap) noexcept {
-  return pipeline::gps_from_realtime(pipeline::RealtimeNs{d.capture_realtime_ns}, leap).ns;
-}
-
 void lidar_entry(void* ctx, const sched::JobContext& job) noexcept {
   Run& r = *static_cast<Run*>(ctx);
-  const TimeNs now_gps = r.clock.to_gps(MonoNs{job.release_ns}).ns;
-  const int leap = r.leap;
-  r.lidar.take_until(
-      r.feed->datagrams(), now_gps,
-      [leap](const hal::replay::Datagram& d) { return capture_gps(d, leap); },
-      [&r](const hal::replay::Datagram& d) {
-        r.p->lidar_datagram(r.feed->payload(d), pipeline::RealtimeNs{d.capture_realtime_ns});
-      });
+  (void)r.lidar->poll(r.clock().to_gps(MonoNs{job.release_ns}), *r.p);
 }
 
 void ins_entry(void* ctx, const sched::JobContext& job) noexcept {
   Run& r = *static_cast<Run*>(ctx);
-  const TimeNs now_gps = r.clock.to_gps(MonoNs{job.release_ns}).ns;
-  r.ins.take_until(
-      r.feed->ins_frames(), now_gps, [](const hal::replay::InsFrameRef& f) { return f.t_gps_ns; },
-      [&r](const hal::replay::InsFrameRef& f) { r.p->ins_bytes(r.feed->ins_bytes(f)); });
+  const MonoNs now{job.release_ns};
+  (void)r.ins->poll(r.clock().to_gps(now), *r.p);
+  if (const auto mapped = r.ins->gps_minus_mono(now)) {  // live: the INS clock mapping
+    r.gps_minus_mono.store(*mapped, std::memory_order_relaxed);
+  }
 }
 
 void map_entry(void* ctx, const sched::JobContext& job) noexcept {
@@ -89,7 +86,7 @@ void map_entry(void* ctx, const sched::JobContext& job) noexcept {
     while (sched::Executive::now_ns() < until) {
     }
   }
-  const GpsNs release_gps = r.clock.to_gps(MonoNs{job.release_ns});
+  const GpsNs release_gps = r.clock().to_gps(MonoNs{job.release_ns});
   const pipeline::MapJobResult res =
       r.p->map_job(GpsNs{release_gps.ns - r.lag_ns}, MonoNs{job.release_ns});
   if (res.scans == 0) {
@@ -99,7 +96,7 @@ void map_entry(void* ctx, const sched::JobContext& job) noexcept {
   const TimeNs published_gps =
       r.virtual_clock
           ? release_gps.ns + r.tasks[static_cast<std::size_t>(TaskId::kMap)].modelled_cost_ns
-          : r.clock.to_gps(MonoNs{sched::Executive::now_ns()}).ns;
+          : r.clock().to_gps(MonoNs{sched::Executive::now_ns()}).ns;
   if (r.latencies.size() < r.latencies.capacity()) {
     r.latencies.push_back(published_gps - res.oldest_last_gps_ns);  // within capacity
   } else {
@@ -129,7 +126,7 @@ void cost_entry(void* ctx, const sched::JobContext& job) noexcept {
   }
   // Stamped on the data's clock, so a virtual-clock run writes the same log every time.
   const TimeNs now_rt =
-      pipeline::realtime_from_gps(r.clock.to_gps(MonoNs{job.release_ns}), r.leap).ns;
+      pipeline::realtime_from_gps(r.clock().to_gps(MonoNs{job.release_ns}), r.leap).ns;
   r.publisher.job(latest, static_cast<std::uint32_t>(misses), static_cast<std::uint32_t>(overruns),
                   now_rt);
   if (r.can != nullptr) {
@@ -209,12 +206,12 @@ void worker_entry(void* ctx, sched::WorkerThread& self) noexcept {
   const TimeNs period = r.p->config().global.checkpoint_period_ns;
   TimeNs next_checkpoint = sched::Executive::now_ns() + period;
   while (!self.stop_requested()) {
-    if (r.p->global_step(8192) + drain_can(r) == 0) {
-      (void)self.wait_until(sched::Executive::now_ns() + 2 * kNsPerMs);
-    }
     if (period > 0 && r.p->global().has_store() && sched::Executive::now_ns() >= next_checkpoint) {
       (void)r.p->global_checkpoint();
       next_checkpoint = sched::Executive::now_ns() + period;
+    }
+    if (r.p->global_step(8192) + drain_can(r) == 0) {
+      (void)self.wait_until(sched::Executive::now_ns() + 2 * kNsPerMs);
     }
   }
 }
@@ -360,7 +357,7 @@ void run_virtual(const ReplayRunOptions& o, Run& run, const DataSpan& span, Repl
     return;
   }
   // The simulated clock starts at 0 = the first datum, on a period boundary of every task.
-  run.clock = pipeline::MonoGpsMap(span.first_gps);
+  run.gps_minus_mono.store(span.first_gps);
   sched::VirtualExecutive vx(table, 0);
   std::fprintf(stderr, "terrastatd: init complete (virtual clock)\n");
   const std::uint64_t alloc0 = o.allocation_count != nullptr ? o.allocation_count() : 0;
@@ -372,11 +369,11 @@ void run_virtual(const ReplayRunOptions& o, Run& run, const DataSpan& span, Repl
     vx.run_until(t);
     while (run.p->global_step(pipeline::kCellRingCapacity) != 0) {
     }
-    (void)drain_can(run);
     if (period > 0 && run.p->global().has_store() && t >= next_checkpoint) {
       (void)run.p->global_checkpoint();
       next_checkpoint += period;
     }
+    (void)drain_can(run);
     if (o.stop_request != nullptr && o.stop_request->load()) {
       rep.stopped_by_signal = true;
       break;
@@ -418,7 +415,7 @@ void wait_for_end(const ReplayRunOptions& o, const Run& run, const DataSpan& spa
   while (rep.error.empty()) {
     const timespec pause{0, 50'000'000};
     (void)nanosleep(&pause, nullptr);
-    const TimeNs now_gps = run.clock.to_gps(MonoNs{sched::Executive::now_ns()}).ns;
+    const TimeNs now_gps = run.clock().to_gps(MonoNs{sched::Executive::now_ns()}).ns;
     if (o.stop_request != nullptr && o.stop_request->load()) {
       rep.stopped_by_signal = true;
       return;
@@ -454,7 +451,16 @@ void run_threaded(const ReplayRunOptions& o, Run& run, const DataSpan& span, Rep
     longest = std::max(longest, t.period_ns);
   }
   const TimeNs epoch = ((sched::Executive::now_ns() + 50 * kNsPerMs) / longest + 1) * longest;
-  run.clock = pipeline::MonoGpsMap(span.first_gps - epoch);
+  if (o.live) {
+    // Until the INS clock mapping exists: the host's CLOCK_REALTIME, taken as GPS-disciplined.
+    timespec rt{};
+    (void)clock_gettime(CLOCK_REALTIME, &rt);
+    const TimeNs rt_ns = static_cast<TimeNs>(rt.tv_sec) * kNsPerS + rt.tv_nsec;
+    run.gps_minus_mono.store(pipeline::gps_from_realtime(pipeline::RealtimeNs{rt_ns}, run.leap).ns -
+                             sched::Executive::now_ns());
+  } else {
+    run.gps_minus_mono.store(span.first_gps - epoch);
+  }
   std::fprintf(stderr, "terrastatd: init complete (threaded, %s)\n",
                rep.realtime ? "SCHED_FIFO, memory locked" : "NOT real-time");
   const std::uint64_t alloc0 = o.allocation_count != nullptr ? o.allocation_count() : 0;
@@ -482,11 +488,78 @@ void run_threaded(const ReplayRunOptions& o, Run& run, const DataSpan& span, Rep
   collect(*exec, exec->table(), rep);
 }
 
+// The run's inputs behind the source interfaces: a replay's files in memory, or live the
+// UDP receiver and the serial port (opened after the pipeline's allocation, before
+// anything starts).
+struct Sources {
+  std::unique_ptr<hal::replay::ReplayFeed> feed;
+  std::unique_ptr<LidarSource> lidar;
+  std::unique_ptr<InsSource> ins;
+  const LiveLidarSource* live_lidar = nullptr;  // the same objects, for their counters
+  const LiveInsSource* live_ins = nullptr;
+};
+
+// Live: no end but a stop request; latencies kept for the first hour.
+constexpr TimeNs kLiveLatencyWindowNs = 3600 * kNsPerS;
+
+bool load_replay(const ReplayRunOptions& o, Sources& s, ReplayRunReport& rep) {
+  s.feed = std::make_unique<hal::replay::ReplayFeed>();
+  if (!s.feed->load(o.pcap_path, o.ins_path, o.max_replay_bytes, &rep.error)) {
+    return false;
+  }
+  s.lidar = std::make_unique<ReplayLidarSource>(*s.feed, o.pipeline.lidar.leap_seconds);
+  s.ins = std::make_unique<ReplayInsSource>(*s.feed);
+  return true;
+}
+
+bool open_live(const ReplayRunOptions& o, Sources& s, ReplayRunReport& rep) {
+  auto lidar = std::make_unique<LiveLidarSource>();
+  auto ins = std::make_unique<LiveInsSource>();
+  if (!lidar->open(o.live_input, &rep.error) ||
+      !ins->open(o.live_input, o.tasks[static_cast<std::size_t>(TaskId::kIns)].period_ns,
+                 &rep.error)) {
+    return false;
+  }
+  s.live_lidar = lidar.get();
+  s.live_ins = ins.get();
+  s.lidar = std::move(lidar);
+  s.ins = std::move(ins);
+  return true;
+}
+
+// The live sources' own counters by cause, for the summary (after the run).
+std::string live_counts(const Sources& s) {
+  const hal::velodyne::ReceiverCounters& rx = s.live_lidar->receiver().counters();
+  const hal::serial::SerialStats& ser = s.live_ins->port().stats();
+  const hal::ins::ClockMappingStats& clk = s.live_ins->clock();
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "  udp:    %llu datagrams, %llu wrong source, %llu wrong size, %llu without "
+                "kernel stamp, %llu receive errors, %llu jobs at the batch limit\n"
+                "  serial: %llu bytes in %llu reads, %llu full reads, %llu read errors, %llu "
+                "hang-ups; INS clock: %llu observations, %llu rejected\n",
+                static_cast<unsigned long long>(rx.datagrams),
+                static_cast<unsigned long long>(rx.wrong_source),
+                static_cast<unsigned long long>(rx.wrong_size),
+                static_cast<unsigned long long>(rx.missing_timestamp),
+                static_cast<unsigned long long>(rx.receive_errors),
+                static_cast<unsigned long long>(s.live_lidar->counters().batch_limit),
+                static_cast<unsigned long long>(ser.bytes_read),
+                static_cast<unsigned long long>(ser.reads),
+                static_cast<unsigned long long>(ser.full_reads),
+                static_cast<unsigned long long>(s.live_ins->counters().read_errors),
+                static_cast<unsigned long long>(s.live_ins->counters().hangups),
+                static_cast<unsigned long long>(clk.observations),
+                static_cast<unsigned long long>(clk.rejected_latency));
+  return line;
+}
+
 std::unique_ptr<Run> make_run(const ReplayRunOptions& o, pipeline::Pipeline& p,
-                              const hal::replay::ReplayFeed& feed) {
+                              const Sources& sources) {
   auto run = std::make_unique<Run>();
   run->p = &p;
-  run->feed = &feed;
+  run->lidar = sources.lidar.get();
+  run->ins = sources.ins.get();
   run->leap = o.pipeline.lidar.leap_seconds;
   run->lag_ns = o.watermark_lag_ns;
   run->virtual_clock = o.virtual_clock;
@@ -503,6 +576,20 @@ void fill_results(Run& run, ReplayRunReport& rep) {
   rep.latency_p50_ns = percentile(run.latencies, 0.50);
   rep.latency_p99_ns = percentile(run.latencies, 0.99);
   rep.latency_max_ns = percentile(run.latencies, 1.0);
+}
+
+// The data span (live: unbounded) and the latency record's capacity, at start-up.
+DataSpan plan_span(const ReplayRunOptions& o, const Sources& sources, Run& run,
+                   ReplayRunReport& rep) {
+  const DataSpan span = o.live ? DataSpan{0, std::numeric_limits<TimeNs>::max()}
+                               : data_span(*sources.feed, o, run.leap);
+  const TimeNs map_period = o.tasks[static_cast<std::size_t>(TaskId::kMap)].period_ns;
+  run.latencies.reserve(
+      static_cast<std::size_t>((o.live ? kLiveLatencyWindowNs : span.end_gps - span.first_gps) /
+                               map_period) +
+      16);
+  rep.data_seconds = o.live ? 0.0 : to_seconds(span.end_gps - span.first_gps);
+  return span;
 }
 
 // The pipeline, with its global maps over the map folder's tile store when one is set.
@@ -538,25 +625,49 @@ bool open_global(const ReplayRunOptions& o, ReplayRunReport& rep) {
   return true;
 }
 
+// 4. The end: last hand-overs and the local maps into the global maps, single-threaded;
+// the final checkpoint; the CAN log committed.
+void finish_run(const ReplayRunOptions& o, Run& run, CanCostPublisher* can,
+                hal::AtomicFileSink* can_log, ReplayRunReport& rep) {
+  rep.pipeline->finish();
+  // The final checkpoint: every cell of the run is in the map folder.
+  if (rep.store && !rep.pipeline->global_checkpoint() && rep.error.empty()) {
+    rep.error = "the final checkpoint of the global maps in " + o.map_dir + " failed";
+  }
+  fill_results(run, rep);
+  if (can != nullptr) {
+    (void)drain_can(run);
+    rep.can_frames = can->counts().frames;
+    rep.can_lines_lost = can->lines().refused() + run.can_log_failures;
+    if (!can_log->commit() && rep.error.empty()) {
+      rep.error = "writing " + o.can_log_path + " failed: " + can_log->error();
+    }
+  }
+}
+
 }  // namespace
 
 ReplayRunReport run_replay(const ReplayRunOptions& o) {
   ReplayRunReport rep;
-  // 1. Inputs, whole, into memory (the tasks never touch a file).
-  auto feed = std::make_unique<hal::replay::ReplayFeed>();
-  if (!feed->load(o.pcap_path, o.ins_path, o.max_replay_bytes, &rep.error)) {
+  if (o.live && o.virtual_clock) {
+    rep.error = "live input runs on the threaded executive only (no --virtual-clock)";
+    return rep;
+  }
+  // 1. A replay's inputs, whole, into memory (the tasks never touch a file).
+  Sources sources;
+  if (!o.live && !load_replay(o, sources, rep)) {
     return rep;
   }
   // 2. Every map, ring and buffer; the global maps' folder opened (locked) and started.
   if (!open_global(o, rep)) {
     return rep;
   }
-  auto run = make_run(o, *rep.pipeline, *feed);
-  const DataSpan span = data_span(*feed, o, run->leap);
-  const TimeNs map_period = o.tasks[static_cast<std::size_t>(TaskId::kMap)].period_ns;
-  run->latencies.reserve(static_cast<std::size_t>((span.end_gps - span.first_gps) / map_period) +
-                         16);
-  rep.data_seconds = to_seconds(span.end_gps - span.first_gps);
+  // Live devices after the allocation: a missing one is an error with nothing started.
+  if (o.live && !open_live(o, sources, rep)) {
+    return rep;
+  }
+  auto run = make_run(o, *rep.pipeline, sources);
+  const DataSpan span = plan_span(o, sources, *run, rep);
   std::unique_ptr<CanCostPublisher> can;
   std::unique_ptr<hal::AtomicFileSink> can_log;
   if (!open_can(o, *run, can, can_log, rep)) {
@@ -574,20 +685,10 @@ ReplayRunReport run_replay(const ReplayRunOptions& o) {
     std::fputc('\n', stderr);
   }
   rep.wall_seconds = to_seconds(sched::Executive::now_ns() - wall0);
-  // 4. The end: last hand-overs and the local maps into the global maps, single-threaded.
-  rep.pipeline->finish();
-  // The final checkpoint: every cell of the run is in the map folder.
-  if (rep.store && !rep.pipeline->global_checkpoint() && rep.error.empty()) {
-    rep.error = "the final checkpoint of the global maps in " + o.map_dir + " failed";
-  }
-  fill_results(*run, rep);
-  if (can) {
-    (void)drain_can(*run);
-    rep.can_frames = can->counts().frames;
-    rep.can_lines_lost = can->lines().refused() + run->can_log_failures;
-    if (!can_log->commit() && rep.error.empty()) {
-      rep.error = "writing " + o.can_log_path + " failed: " + can_log->error();
-    }
+  finish_run(o, *run, can.get(), can_log.get(), rep);
+  if (o.live) {
+    rep.data_seconds = rep.wall_seconds;  // rates in the summary: per second of the run
+    rep.live_counts = live_counts(sources);
   }
   return rep;
 }

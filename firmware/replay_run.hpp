@@ -25,6 +25,10 @@ struct ReplayRunOptions {
   std::string pcap_path;
   std::string ins_path;
   bool virtual_clock = false;
+  // Live input instead of the files: the Velodyne UDP receiver and the INS serial port
+  // (live_source.hpp), threaded only; runs until a stop request.
+  bool live = false;
+  config::LiveInputConfig live_input;
   bool allow_non_rt = false;  // threaded: run (loudly) without SCHED_FIFO / mlockall
   int top_priority = 80;
   std::string audit_log_dir;  // threaded: one audit log per boot in it; empty: none
@@ -79,6 +83,7 @@ struct ReplayRunReport {
   std::uint64_t can_frames = 0;       // CAN frames the transmitter sent to the log
   std::uint64_t can_lines_lost = 0;   // log lines the ring or the file refused
   std::string audit_log_file;
+  std::string live_counts;  // live: the receiver's and the serial port's counters, by cause
   // Latency from a scan's last packet arriving to the snapshot that holds it (data clock),
   // p50 / p99 / max over the scans.
   TimeNs latency_p50_ns = 0;

@@ -54,11 +54,19 @@ std::uint64_t replay_memory_bytes(const sim::ReplayOptions& o) {
   const auto block = static_cast<std::uint64_t>(std::max(o.local.block_cells, 1));
   const std::uint64_t local = lx * ly * (sizeof(CellStats) + 1);
   const std::uint64_t trav = (lx / block + 1) * (ly / block + 1) * kTravBytesPerCell;
-  const std::uint64_t gx = cells(o.global.extent_x_m, o.global.resolution_m);
-  const std::uint64_t gy = cells(o.global.extent_y_m, o.global.resolution_m);
-  const std::uint64_t global = gx * gy * sizeof(CellStats);
-  const std::uint64_t global_trav = (gx / block + 1) * (gy / block + 1) * kGlobalTravBytesPerCell;
-  return local + trav + global + global_trav;
+  // The tiled global maps allocate at most their budgets (checked before they allocate).
+  const std::uint64_t tiled =
+      (o.global.terrain.memory_budget_mib + o.global.trav.memory_budget_mib) * kMiB;
+  // The dense output window, when one is set (else the known tiles, bounded by
+  // dense_budget_mib).
+  std::uint64_t window = o.global.dense_budget_mib * kMiB;
+  if (o.window) {
+    const std::uint64_t gx = cells(o.window->extent_x_m, o.window->resolution_m);
+    const std::uint64_t gy = cells(o.window->extent_y_m, o.window->resolution_m);
+    window = gx * gy * sizeof(CellStats) +
+             (gx / block + 1) * (gy / block + 1) * kGlobalTravBytesPerCell;
+  }
+  return local + trav + tiled + window;
 }
 
 std::uint64_t available_memory_bytes() {
@@ -86,11 +94,13 @@ std::string check_memory(const sim::ReplayOptions& options, std::uint64_t other_
   }
   char buf[200];
   std::snprintf(buf, sizeof buf,
-                "the configuration needs about %llu MiB (terrain map %d x %d cells, global map "
-                "%.0f x %.0f m at %.3g m), only %llu MiB are available",
+                "the configuration needs about %llu MiB (terrain map %d x %d cells, global "
+                "tile budgets %llu + %llu MiB), only %llu MiB are available",
                 static_cast<unsigned long long>((need + kMiB - 1) / kMiB), options.local.cells_x,
-                options.local.cells_y, options.global.extent_x_m, options.global.extent_y_m,
-                options.global.resolution_m, static_cast<unsigned long long>(have / kMiB));
+                options.local.cells_y,
+                static_cast<unsigned long long>(options.global.terrain.memory_budget_mib),
+                static_cast<unsigned long long>(options.global.trav.memory_budget_mib),
+                static_cast<unsigned long long>(have / kMiB));
   return buf;
 }
 
