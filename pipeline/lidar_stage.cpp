@@ -70,8 +70,8 @@ void LidarStage::on_datagram(std::span<const std::uint8_t> payload, RealtimeNs s
   counters_.last_data_stamp = stamp;
   // The receive stamp is right to well within the half hour the resolution needs.
   const GpsNs reference = gps_from_realtime(stamp, config_.leap_seconds);
-  const auto t = resolve_top_of_hour(hv::data_packet_toh_us(payload), reference.ns,
-                                    config_.leap_seconds);
+  const auto t =
+      resolve_top_of_hour(hv::data_packet_toh_us(payload), reference.ns, config_.leap_seconds);
   if (!t) {
     ++counters_.bad_stamp;
     return;

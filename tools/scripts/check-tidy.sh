@@ -37,7 +37,7 @@ if [ -n "$(probe_finding third_party/include)" ]; then
   exit 1
 fi
 
-mapfile -t files < <(git ls-files -- 'core/*.cpp' 'config/*.cpp' 'sched/*.cpp' 'hal/*.cpp' 'firmware/*.cpp' 'tools/*.cpp')
+mapfile -t files < <(git ls-files -- 'core/*.cpp' 'config/*.cpp' 'sched/*.cpp' 'hal/*.cpp' 'firmware/*.cpp' 'pipeline/*.cpp' 'tools/*.cpp')
 status=0
 printf '%s\n' "${files[@]}" | xargs -P"$(nproc)" -n4 clang-tidy -p "$build" --quiet >"$report" 2>&1 || status=1
 # A header's finding is reported once per translation unit that includes it: list it once.

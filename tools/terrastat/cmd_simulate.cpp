@@ -53,12 +53,13 @@ int write_wire(const terrastat::sim::DriveConfig& cfg, const std::string& pcap,
   if (!res.error.empty()) {
     return r.fail(cli::kFailed, "%s", res.error.c_str());
   }
-  r.say("simulate: %.1f s, %llu lidar packets (%llu returns), %llu position packets -> %s; "
-        "%llu INSPVAX -> %s\n",
-        res.duration_s, static_cast<unsigned long long>(res.data_packets),
-        static_cast<unsigned long long>(res.returns),
-        static_cast<unsigned long long>(res.position_packets), pcap.c_str(),
-        static_cast<unsigned long long>(res.ins_logs), ins.c_str());
+  r.say(
+      "simulate: %.1f s, %llu lidar packets (%llu returns), %llu position packets -> %s; "
+      "%llu INSPVAX -> %s\n",
+      res.duration_s, static_cast<unsigned long long>(res.data_packets),
+      static_cast<unsigned long long>(res.returns),
+      static_cast<unsigned long long>(res.position_packets), pcap.c_str(),
+      static_cast<unsigned long long>(res.ins_logs), ins.c_str());
   r.field("data_packets", res.data_packets);
   r.field("returns", res.returns);
   r.field("ins_logs", res.ins_logs);

@@ -63,8 +63,8 @@ std::uint64_t replay_memory_bytes(const sim::ReplayOptions& o) {
   if (o.window) {
     const std::uint64_t gx = cells(o.window->extent_x_m, o.window->resolution_m);
     const std::uint64_t gy = cells(o.window->extent_y_m, o.window->resolution_m);
-    window = gx * gy * sizeof(CellStats) +
-             (gx / block + 1) * (gy / block + 1) * kGlobalTravBytesPerCell;
+    window =
+        gx * gy * sizeof(CellStats) + (gx / block + 1) * (gy / block + 1) * kGlobalTravBytesPerCell;
   }
   return local + trav + tiled + window;
 }
