@@ -37,9 +37,9 @@ template <class Traits>
 TileGrid<Traits>::TileGrid(const TiledMapConfig& config, TileStore* store, const char* name)
     : config_(checked_tiled_config(config, name, sizeof(Cell), Traits::kRecordBytes)),
       store_(store),
-      area_(0),
+      area_(static_cast<std::size_t>(config.tile_cells) *
+            static_cast<std::size_t>(config.tile_cells)),
       dir_(config_.max_tiles) {
-  area_ = static_cast<std::size_t>(config.tile_cells) * static_cast<std::size_t>(config.tile_cells);
   cells_.resize(area_ * config.pool_tiles);
   slots_.resize(config.pool_tiles);
   free_.resize(config.pool_tiles);

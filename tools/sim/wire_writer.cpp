@@ -1,7 +1,6 @@
 #include "tools/sim/wire_writer.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -32,9 +31,8 @@ constexpr TimeNs kDefaultStartGpsNs =
 // removes an uncommitted one, so a failure leaves nothing behind.
 class TempFile {
  public:
-  explicit TempFile(std::string path) : path_(std::move(path)), tmp_(path_ + ".tmp") {
-    f_ = std::fopen(tmp_.c_str(), "wb");
-  }
+  explicit TempFile(std::string path)
+      : path_(std::move(path)), tmp_(path_ + ".tmp"), f_(std::fopen(tmp_.c_str(), "wb")) {}
   TempFile(const TempFile&) = delete;
   TempFile& operator=(const TempFile&) = delete;
   TempFile(TempFile&&) = delete;
@@ -226,6 +224,53 @@ std::string write_ins(const Scene& scene, const WireConfig& c, TimeNs t0_gps, do
   return f.commit();
 }
 
+// An upper bound of the scene's height less its x slope (Scene::ground and ::height:
+// boxes add where they overlap, so their positive heights are summed).
+double scene_top(const Scene& scene) {
+  double top_box = 0.0;
+  for (const Box& b : scene.boxes()) {
+    top_box += std::max(0.0, b.height);
+  }
+  return scene.base + std::abs(scene.undulation) + top_box;
+}
+
+// The ray caster the encoder calls for each firing of one packet, from the lidar origin `o`
+// with attitude `rv`; counts the firings that return.
+auto packet_rays(const Scene& scene, const LidarModel& model, double top, const Mat3& rv,
+                 const double (&o)[3], std::mt19937_64& rng,
+                 std::normal_distribution<double>& noise, std::uint64_t& returns) {
+  return [&scene, &model, top, rv, o, &rng, &noise, &returns](std::uint8_t, double az, double el) {
+    const double sx = std::cos(el) * std::cos(az);
+    const double sy = -std::cos(el) * std::sin(az);
+    const double sz = std::sin(el);
+    const double d[3] = {rv[0] * sx + rv[1] * sy + rv[2] * sz, rv[3] * sx + rv[4] * sy + rv[5] * sz,
+                         rv[6] * sx + rv[7] * sy + rv[8] * sz};
+    // Surface height <= top + slope_x · x: a rising ray is past every hit once above that.
+    const double rise = d[2] - scene.slope_x * d[0];
+    const double room = top + scene.slope_x * o[0] - o[2];
+    const double reach = rise > 0.0 ? room / rise : model.max_range_m;
+    if (reach <= 0.0) {
+      return hv::SceneReturn{};
+    }
+    const double hit = ray_distance(scene, model, o, d, reach + model.march_step_m);
+    if (hit <= 0.0) {
+      return hv::SceneReturn{};
+    }
+    ++returns;
+    return hv::SceneReturn{hit + noise(rng), 100};
+  };
+}
+
+// One position packet (GPRMC, PPS locked) at `t_utc`.
+void write_position(PcapWriter& pcap, const WireConfig& c, TimeNs t_utc, WireResult& r) {
+  char nmea[96];
+  const std::string_view s =
+      hv::make_gprmc(t_utc, c.origin_latitude_deg, c.origin_longitude_deg, true, nmea);
+  const hv::PositionPacketBytes pp = hv::encode_position_packet(t_utc, hv::PpsStatus::kLocked, s);
+  pcap.datagram(t_utc + 100 * kNsPerUs, 8308, pp);
+  ++r.position_packets;
+}
+
 std::string write_pcap(const Scene& scene, const WireConfig& c, TimeNs t0_gps, double duration_s,
                        const std::string& path, WireResult& r) {
   const auto cal = hv::default_calibration(hv::Model::kVlp16);
@@ -244,16 +289,9 @@ std::string write_pcap(const Scene& scene, const WireConfig& c, TimeNs t0_gps, d
   std::mt19937_64 rng(c.drive.seed ^ 0x11DA5ULL);
   std::normal_distribution<double> noise(0.0, c.range_sigma_m);
   const Extrinsic mount{0.0, 0.0, c.drive.lidar_height_m, 0.0, 0.0, 0.0};
-  // An upper bound of the scene's height less its x slope (Scene::ground and ::height:
-  // boxes add where they overlap, so their positive heights are summed).
-  double top_box = 0.0;
-  for (const Box& b : scene.boxes()) {
-    top_box += std::max(0.0, b.height);
-  }
-  const double top = scene.base + std::abs(scene.undulation) + top_box;
+  const double top = scene_top(scene);
   const TimeNs end_utc = t0_utc + static_cast<TimeNs>(std::llround(duration_s * 1e9));
   TimeNs next_position = t0_utc;
-  char nmea[96];
   while (enc.next_packet_time_ns() < end_utc) {
     const TimeNs t_utc = enc.next_packet_time_ns();
     const double t_s = static_cast<double>(t_utc - t0_utc) * 1e-9;
@@ -261,28 +299,8 @@ std::string write_pcap(const Scene& scene, const WireConfig& c, TimeNs t0_gps, d
     // The pose of the packet's middle firing: over one packet (1.3 ms) the vehicle moves
     // under 3 mm at 2 m/s, below the range noise.
     const Mat3 rv = rotation_zyx(v.roll, v.pitch, v.yaw);
-    double o[3] = {v.x + rv[2] * mount.z, v.y + rv[5] * mount.z, v.z + rv[8] * mount.z};
-    auto scene_fn = [&](std::uint8_t, double az, double el) {
-      const double sx = std::cos(el) * std::cos(az);
-      const double sy = -std::cos(el) * std::sin(az);
-      const double sz = std::sin(el);
-      const double d[3] = {rv[0] * sx + rv[1] * sy + rv[2] * sz,
-                           rv[3] * sx + rv[4] * sy + rv[5] * sz,
-                           rv[6] * sx + rv[7] * sy + rv[8] * sz};
-      // Surface height <= top + slope_x · x: a rising ray is past every hit once above that.
-      const double rise = d[2] - scene.slope_x * d[0];
-      const double room = top + scene.slope_x * o[0] - o[2];
-      const double reach = rise > 0.0 ? room / rise : model.max_range_m;
-      if (reach <= 0.0) {
-        return hv::SceneReturn{};
-      }
-      const double hit = ray_distance(scene, model, o, d, reach + model.march_step_m);
-      if (hit <= 0.0) {
-        return hv::SceneReturn{};
-      }
-      ++r.returns;
-      return hv::SceneReturn{hit + noise(rng), 100};
-    };
+    const double o[3] = {v.x + rv[2] * mount.z, v.y + rv[5] * mount.z, v.z + rv[8] * mount.z};
+    auto scene_fn = packet_rays(scene, model, top, rv, o, rng, noise, r.returns);
     const hv::DataPacket p = enc.next_packet(scene_fn);
     if (c.progress && r.data_packets % 754 == 0) {
       std::fprintf(stderr, "\rsimulate: %5.1f / %.1f s of lidar", t_s, duration_s);
@@ -291,12 +309,7 @@ std::string write_pcap(const Scene& scene, const WireConfig& c, TimeNs t0_gps, d
     pcap.datagram(t_utc + enc.packet_period_ns(), 2368, p);
     ++r.data_packets;
     if (t_utc >= next_position) {
-      const std::string_view s =
-          hv::make_gprmc(t_utc, c.origin_latitude_deg, c.origin_longitude_deg, true, nmea);
-      const hv::PositionPacketBytes pp =
-          hv::encode_position_packet(t_utc, hv::PpsStatus::kLocked, s);
-      pcap.datagram(t_utc + 100 * kNsPerUs, 8308, pp);
-      ++r.position_packets;
+      write_position(pcap, c, t_utc, r);
       next_position += kNsPerS;
     }
   }

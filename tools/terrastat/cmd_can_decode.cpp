@@ -301,6 +301,30 @@ bool parse_options(terrastat::cli::Args& a, Options& o) {
   return true;
 }
 
+// One line of the log: its bits on the wire counted, its frame given to the receiver, a
+// snapshot the receiver completed (or refused) recorded.
+void decode_line(const std::string& line, const Options& o, rx::CostReceiver& receiver,
+                 VehicleClock& clock, Summary& s, Outputs& out) {
+  ++s.lines;
+  terrastat::hal::CandumpRecord rec;
+  if (line.empty() || !terrastat::hal::parse_candump_line(line, rec) || rec.frame.rtr) {
+    s.malformed += line.empty() ? 0U : 1U;
+    return;
+  }
+  s.first_ns = s.lines == 1 || s.first_ns == 0 ? rec.realtime_ns : s.first_ns;
+  s.last_ns = rec.realtime_ns;
+  const std::uint64_t bits = frame_bits(rec.frame, o.rates);
+  s.bits_total += bits;
+  s.bits_per_window[rec.realtime_ns / (100 * terrastat::kNsPerMs)] += bits;
+  const std::uint32_t now = clock.now_ms(rec.frame, rec.realtime_ns);
+  const auto res = receiver.on_frame(rec.frame.id, rec.frame.extended, rec.frame.fd,
+                                     rec.frame.data.data(), rec.frame.len, now);
+  if (res == rx::FrameResult::committed || res == rx::FrameResult::incomplete ||
+      res == rx::FrameResult::stale) {
+    on_commit(o, receiver, res, rec.realtime_ns, now, s, out);
+  }
+}
+
 int run_can_decode(std::span<const std::string_view> argv) {
   terrastat::cli::Args a(
       argv,
@@ -326,24 +350,7 @@ int run_can_decode(std::span<const std::string_view> argv) {
   Outputs out;
   std::string line;
   while (std::getline(in, line)) {
-    ++s.lines;
-    terrastat::hal::CandumpRecord rec;
-    if (line.empty() || !terrastat::hal::parse_candump_line(line, rec) || rec.frame.rtr) {
-      s.malformed += line.empty() ? 0U : 1U;
-      continue;
-    }
-    s.first_ns = s.lines == 1 || s.first_ns == 0 ? rec.realtime_ns : s.first_ns;
-    s.last_ns = rec.realtime_ns;
-    const std::uint64_t bits = frame_bits(rec.frame, o.rates);
-    s.bits_total += bits;
-    s.bits_per_window[rec.realtime_ns / (100 * terrastat::kNsPerMs)] += bits;
-    const std::uint32_t now = clock.now_ms(rec.frame, rec.realtime_ns);
-    const auto res = receiver->on_frame(rec.frame.id, rec.frame.extended, rec.frame.fd,
-                                        rec.frame.data.data(), rec.frame.len, now);
-    if (res == rx::FrameResult::committed || res == rx::FrameResult::incomplete ||
-        res == rx::FrameResult::stale) {
-      on_commit(o, *receiver, res, rec.realtime_ns, now, s, out);
-    }
+    decode_line(line, o, *receiver, clock, s, out);
   }
   if (in.bad()) {
     std::fprintf(stderr, "can-decode: reading %s failed\n", path.c_str());
