@@ -45,8 +45,7 @@ CliFixture::CliFixture() : dir(fs::temp_directory_path() / ("cli-" + std::to_str
   write_bytes(dir / "map-flip.tstat", map_flip);
   write_bytes(dir / "afile", "a regular file where a folder is expected\n");
   write_bytes(dir / "big.toml",
-              "[terrain_map]\ncells_x = 8192\ncells_y = 8192\n[global_map]\nextent_x_m = 800.0\n"
-              "extent_y_m = 800.0\n");
+              "[global_tiles]\nterrain_pool_tiles = 2048\nterrain_memory_budget_mib = 4200\n");
   // Outputs that exist before the runs: no failed run may touch them.
   for (const char* name :
        {"old.csv", "old.bin", "old.tsq", "old-elevation.png", "old-sigma.png", "old-cost.png"}) {

@@ -162,7 +162,9 @@ TEST_CASE("weight-mode names: one spelling for [weights] mode and --weights", "[
     const auto bar = names.find('|');
     const std::string name(names.substr(0, bar));
     names = bar == std::string_view::npos ? std::string_view{} : names.substr(bar + 1);
-    const auto r = load_string("[weights]\nmode = \"" + name + "\"\n");
+    // The paper's method without the 1/S_w floor: the combination every weight mode allows.
+    const auto r = load_string("[weights]\nmode = \"" + name +
+                               "\"\n[traversability]\nmethod = \"paper\"\nfloor_from_sw = false\n");
     REQUIRE(r.error.empty());
     REQUIRE(parse_weight_mode(name));
     CHECK(r.config.terrain.weight.mode == *parse_weight_mode(name));
@@ -173,7 +175,7 @@ TEST_CASE("weight-mode names: one spelling for [weights] mode and --weights", "[
 }
 
 TEST_CASE("the traversability method and the sigma floor per weight mode", "[config]") {
-  CHECK(load_string("").config.trav.method == terrastat::TravMethod::kFineStep);
+  CHECK(load_string("[terrain_map]\n").config.trav.method == terrastat::TravMethod::kFineStep);
   const auto fine = load_string("[traversability]\nmethod = \"fine_step\"\n");
   REQUIRE(fine.error.empty());
   CHECK(fine.config.trav.method == terrastat::TravMethod::kFineStep);

@@ -24,7 +24,7 @@ using terrastat::firmware::ReplayRunReport;
 // (x86-64-v3 and aarch64, -ffp-contract=fast: toolchains/cmake/TerrastatCpuLevel.cmake);
 // a change to the pipeline's arithmetic, the simulator or the task set changes it — and
 // must, so update it deliberately, saying why, in the same commit.
-constexpr std::uint64_t kReferenceHash = 0x1221af6708180758ULL;
+constexpr std::uint64_t kReferenceHash = 0xc0cf59868231aa06ULL;
 
 terrastat::config::Config default_config() {
   auto loaded = terrastat::config::load_file(TERRASTAT_DEFAULT_CONFIG);
@@ -83,7 +83,7 @@ TEST_CASE("virtual-clock replay: same snapshots every run, equal to the referenc
   CHECK(a.allocations_after_init == 0);
 }
 
-TEST_CASE("virtual-clock replay: one return moved by 1 cm changes the hash", "[firmware]") {
+TEST_CASE("virtual-clock replay: one return moved (a 0.5 m spike) changes the hash", "[firmware]") {
   const auto& d = terrastat::test::wire_drive();
   const std::string moved = terrastat::test::moved_return_copy(d);
   const ReplayRunReport a = terrastat::firmware::run_replay(options(d.pcap, true));

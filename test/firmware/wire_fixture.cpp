@@ -37,7 +37,10 @@ std::string moved_return_copy(const WireDrive& d) {
   std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   // pcap header 24 B; each record: 16 B header + 42 B Ethernet/IPv4/UDP + payload. Data
   // packets are 1206 B: take the 300th data packet, block 6, channel 0 (laser 0, -15°: a
-  // ground return 7 m ahead), and add 5 distance units of 2 mm.
+  // ground return 7 m ahead), and shorten it by 1000 distance units of 2 mm (2 m): one return
+  // 0.5 m above the ground about 5 m ahead. (A 1 cm move of a ground return changes no
+  // published byte since the fine-step detector became the default: flat ground's P(O)
+  // quantises to 0 either way. The map-level 1 cm control is test/sched/determinism_test.)
   std::size_t off = 24;
   int data_seen = 0;
   while (off + 16 <= bytes.size()) {
@@ -50,10 +53,10 @@ std::string moved_return_copy(const WireDrive& d) {
       auto lo = static_cast<unsigned char>(bytes[ret]);
       auto hi = static_cast<unsigned char>(bytes[ret + 1]);
       unsigned raw = lo | (hi << 8U);
-      if (raw == 0) {
-        throw std::runtime_error("the chosen return is empty");
+      if (raw < 2000) {
+        throw std::runtime_error("the chosen return is empty or too short to move");
       }
-      raw += 5;
+      raw -= 1000;
       bytes[ret] = static_cast<char>(raw & 0xFFU);
       bytes[ret + 1] = static_cast<char>(raw >> 8U);
       const std::string out = d.dir + "/moved.pcap";

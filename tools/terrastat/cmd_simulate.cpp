@@ -82,7 +82,7 @@ int run(cli::Args& a, cli::Report& r) {
   if (a.ok() && wire && (!pcap || !ins || out)) {
     a.error("options --pcap and --ins go together, without --out");
   } else if (a.ok() && !wire && !out) {
-    a.error("option --out FILE (or --pcap FILE --ins FILE) is required");
+    a.error("option --out FILE is required (or --pcap FILE --ins FILE)");
   }
   if (!a.ok()) {
     return r.usage("%s", a.error().c_str());
