@@ -8,7 +8,7 @@ using terrastat::config::load_string;
 
 TEST_CASE("firmware config: defaults are the design intent and valid", "[config][firmware]") {
   const auto r = load_string("[terrain_map]\n");  // a section, no keys: every default
-      REQUIRE(r.error.empty());
+  REQUIRE(r.error.empty());
   const auto& fw = r.config.firmware;
   CHECK(fw.tasks[0].name == "monitor");
   CHECK(fw.tasks[3].name == "map");

@@ -11,7 +11,7 @@ TEST_CASE("the shipped [global_tiles] equals the compiled defaults", "[config][t
   const auto shipped = load_file(TERRASTAT_DEFAULT_CONFIG);
   REQUIRE(shipped.error.empty());
   const auto defaults = load_string("[terrain_map]\n");  // a section, no keys: every default
-      REQUIRE(defaults.error.empty());
+  REQUIRE(defaults.error.empty());
   for (const auto* c : {&shipped.config.global_tiles, &defaults.config.global_tiles}) {
     CHECK(c->terrain.tile_cells == 256);
     CHECK(c->terrain.pool_tiles == 64);
