@@ -44,15 +44,16 @@ std::string moved_return_copy(const WireDrive& d) {
   std::size_t off = 24;
   int data_seen = 0;
   while (off + 16 <= bytes.size()) {
-    const auto u = [&](std::size_t k) { return static_cast<unsigned char>(bytes[off + k]); };
-    const std::size_t len =
-        u(8) | (u(9) << 8U) | (u(10) << 16U) | (static_cast<std::size_t>(u(11)) << 24U);
+    const auto u = [&](std::size_t k) {
+      return static_cast<std::size_t>(static_cast<unsigned char>(bytes[off + k]));
+    };
+    const std::size_t len = u(8) | (u(9) << 8U) | (u(10) << 16U) | (u(11) << 24U);
     const std::size_t payload = off + 16 + 42;
     if (len == 42 + 1206 && ++data_seen == 300) {
       const std::size_t ret = payload + 6 * 100 + 4;  // block 6, first return
       auto lo = static_cast<unsigned char>(bytes[ret]);
       auto hi = static_cast<unsigned char>(bytes[ret + 1]);
-      unsigned raw = lo | (hi << 8U);
+      unsigned raw = static_cast<unsigned>(lo) | (static_cast<unsigned>(hi) << 8U);
       if (raw < 2000) {
         throw std::runtime_error("the chosen return is empty or too short to move");
       }
