@@ -22,6 +22,11 @@ terrastat_add_test(firmware_rt_tests
 target_compile_definitions(firmware_rt_tests PRIVATE
   TERRASTAT_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/terrastat.toml")
 set_tests_properties(firmware_rt_tests PROPERTIES RUN_SERIAL TRUE)
+# Under the sanitizers mlockall is refused (shadow memory) and jobs run several times slower:
+# the real-time assertions are meaningful in the optimised builds only.
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+  set_tests_properties(firmware_rt_tests PROPERTIES DISABLED TRUE)
+endif()
 
 # The CAN cost output end to end: terrastatd's candump log decoded by the protocol's receiver.
 add_test(NAME firmware_can_log
