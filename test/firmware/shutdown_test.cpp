@@ -73,6 +73,7 @@ TEST_CASE("terrastatd: SIGTERM mid-run exits 0 within 1 s with a loadable checkp
     waitpid(pid, &status, 0);
   }
   close(err_pipe[0]);
+  INFO("SIGTERM to exit: " << seconds << " s");
   REQUIRE(done == pid);
   REQUIRE(WIFEXITED(status));
   CHECK(WEXITSTATUS(status) == 0);

@@ -43,7 +43,9 @@ expect 1 'budget overruns observed' -- "$L/overrun.tslog"
 # Bad input: exit 1 with a clear message, no crash (it used to throw std::__ios_failure).
 expect 1 'is a directory, not an audit log' -- "$L"
 expect 1 'cannot open: No such file' -- "$L/missing.tslog"
-expect 1 'not a terrastat audit log \(bad magic\)' -- "$FIX"
+# The first 4 KiB of an executable (the whole binary outgrows the size bound under ASan).
+head -c 4096 "$FIX" > "$W/elf.bin"
+expect 1 'not a terrastat audit log \(bad magic\)' -- "$W/elf.bin"
 expect 1 'file too short' -- /etc/hostname
 # Usage errors: exit 2, the option named.
 expect 2 '--blocking-us expects microseconds' -- "$L/good.tslog" --blocking-us 1e308
