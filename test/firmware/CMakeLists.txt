@@ -5,14 +5,11 @@ target_compile_definitions(firmware_tests PRIVATE
   TERRASTAT_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/terrastat.toml"
   TERRASTATD_PATH="$<TARGET_FILE:terrastatd>")
 add_dependencies(firmware_tests terrastatd)
-# The reference hash holds where FMA contraction is on (optimised builds at x86-64-v3):
-# GCC does not contract at -O0, so a Debug/ASan build checks run-to-run equality only.
-# KNOWN REGRESSION (issue 10 left open for it): since the fine-step detector became the
-# default, aarch64 publishes different snapshots (hash 267f34de102bf921 against x86-64-v3's
-# c0cf59868231aa06); with the paper method the two were equal. Until the cause is found the
-# aarch64 stage checks run-to-run equality only.
-if(CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo|MinSizeRel)$" AND
-   TERRASTAT_CPU_LEVEL STREQUAL "x86-64-v3" AND NOT CMAKE_SYSTEM_PROCESSOR MATCHES "aarch64|arm64")
+# The reference hash holds in every build checked against it: x86-64-v3 and aarch64, optimised,
+# Debug and sanitizer builds alike, since FMA contraction is off
+# (toolchains/cmake/TerrastatCpuLevel.cmake). Only a baseline x86-64 build on request is left
+# out (not verified against the reference).
+if(NOT TERRASTAT_CPU_LEVEL STREQUAL "x86-64")
   target_compile_definitions(firmware_tests PRIVATE TERRASTAT_FP_REFERENCE=1)
 endif()
 

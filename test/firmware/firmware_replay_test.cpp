@@ -20,11 +20,12 @@ using terrastat::firmware::ReplayRunOptions;
 using terrastat::firmware::ReplayRunReport;
 
 // The published snapshots of the fixture drive on the virtual clock, hashed
-// (pipeline/cost_snapshot.hpp). Holds for optimised builds with FMA contraction
-// (x86-64-v3 and aarch64, -ffp-contract=fast: toolchains/cmake/TerrastatCpuLevel.cmake);
-// a change to the pipeline's arithmetic, the simulator or the task set changes it — and
-// must, so update it deliberately, saying why, in the same commit.
-constexpr std::uint64_t kReferenceHash = 0xc0cf59868231aa06ULL;
+// (pipeline/cost_snapshot.hpp). The same on x86-64-v3 and aarch64 at every optimisation
+// level, because nothing is FMA-contracted (toolchains/cmake/TerrastatCpuLevel.cmake): the
+// release, ASan and qemu-aarch64 stages all check it. A change to the pipeline's
+// arithmetic, the simulator or the task set changes it — and must, so update it
+// deliberately, saying why, in the same commit.
+constexpr std::uint64_t kReferenceHash = 0x2ffb1dfbca31c0d4ULL;
 
 terrastat::config::Config default_config() {
   auto loaded = terrastat::config::load_file(TERRASTAT_DEFAULT_CONFIG);
