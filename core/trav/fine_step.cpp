@@ -51,17 +51,21 @@ StepTail rise_probability(double e, double v, double dz_max) noexcept {
 
 namespace {
 
-// The cell's own fine cells: returns, pooled mean (Σ S_w·m / Σ S_w), how many have data.
+// The cell's own fine cells: returns, pooled mean (Σ S_w·m / Σ S_w), and the valid ones in
+// scan order (j, then i) in `tops`, gathered once so the pair loop below reads a small array
+// instead of looking every own cell up again for each patch cell (36 times per cell at the
+// default block and margin). The order is the one the pairs were always visited in, so the
+// first of equal keys is the same pair as before.
 struct Own {
   std::uint64_t returns = 0;
   double sw = 0.0;
   double swm = 0.0;
   std::uint32_t valid = 0;
+  std::span<FineTop> tops;
 };
 
-Own pool_own(const RingWindow& fine, const FineDerived* derived, CellIndex f0,
-             std::int32_t bc) noexcept {
-  Own o;
+void pool_own(const RingWindow& fine, const FineDerived* derived, CellIndex f0, std::int32_t bc,
+              Own& o) noexcept {
   for (std::int32_t j = 0; j < bc; ++j) {
     for (std::int32_t i = 0; i < bc; ++i) {
       const CellIndex g{f0.x + i, f0.y + j};
@@ -73,11 +77,11 @@ Own pool_own(const RingWindow& fine, const FineDerived* derived, CellIndex f0,
       if (d.valid) {
         o.sw += d.sw;
         o.swm += d.sw * d.mean;
+        o.tops[o.valid] = FineTop{d.hi, d.var, i, j};
         ++o.valid;
       }
     }
   }
-  return o;
 }
 
 struct BestRise {
@@ -87,31 +91,21 @@ struct BestRise {
   std::uint32_t patch = 0;  // fine cells with data in the patch
 };
 
-// The rises from `lo` (a patch cell at offset (i, j)) to each own fine cell, into `best`.
-void rises_to(const RingWindow& fine, const FineDerived* derived, CellIndex f0, std::int32_t bc,
-              std::int32_t i, std::int32_t j, const FineDerived& lo, double dz_max,
+// The rises from `lo` (a patch cell at offset (i, j)) to each valid own fine cell, into `best`.
+void rises_to(const Own& own, std::int32_t i, std::int32_t j, const FineDerived& lo, double dz_max,
               double& best_key, BestRise& best) noexcept {
-  for (std::int32_t fj = 0; fj < bc; ++fj) {
-    for (std::int32_t fi = 0; fi < bc; ++fi) {
-      const CellIndex f{f0.x + fi, f0.y + fj};
-      if (!fine.contains(f)) {
-        continue;
-      }
-      const FineDerived& hi = derived[fine.slot(f)];
-      if (!hi.valid) {
-        continue;
-      }
-      const bool same = fi == i && fj == j;
-      const double e = hi.hi - lo.lo;
-      const double v = same ? hi.var : hi.var + lo.var;
-      const double gap = e - dz_max;
-      const double key = gap * std::fabs(gap) / v;
-      best.largest = e > best.largest ? e : best.largest;
-      if (key > best_key) {
-        best_key = key;
-        best.e = e;
-        best.v = v;
-      }
+  for (std::uint32_t k = 0; k < own.valid; ++k) {
+    const FineTop& hi = own.tops[k];
+    const bool same = hi.i == i && hi.j == j;
+    const double e = hi.hi - lo.lo;
+    const double v = same ? hi.var : hi.var + lo.var;
+    const double gap = e - dz_max;
+    const double key = gap * std::fabs(gap) / v;
+    best.largest = e > best.largest ? e : best.largest;
+    if (key > best_key) {
+      best_key = key;
+      best.e = e;
+      best.v = v;
     }
   }
 }
@@ -119,7 +113,7 @@ void rises_to(const RingWindow& fine, const FineDerived* derived, CellIndex f0, 
 // Pairs: f among the own cells, g anywhere in the patch. The decision key is the signed
 // square of the z-score, (e − Δz_max)·|e − Δz_max|/v, so no square root per pair; the
 // first of equal keys in a fixed order wins.
-BestRise best_rise(const RingWindow& fine, const FineDerived* derived, CellIndex f0,
+BestRise best_rise(const RingWindow& fine, const FineDerived* derived, const Own& own, CellIndex f0,
                    std::int32_t bc, std::int32_t m, double dz_max) noexcept {
   BestRise best;
   double best_key = -std::numeric_limits<double>::infinity();
@@ -134,7 +128,7 @@ BestRise best_rise(const RingWindow& fine, const FineDerived* derived, CellIndex
         continue;
       }
       ++best.patch;
-      rises_to(fine, derived, f0, bc, i, j, lo, dz_max, best_key, best);
+      rises_to(own, i, j, lo, dz_max, best_key, best);
     }
   }
   return best;
@@ -143,17 +137,21 @@ BestRise best_rise(const RingWindow& fine, const FineDerived* derived, CellIndex
 }  // namespace
 
 TravCell fine_step_cell(const RingWindow& fine, const FineDerived* derived, CellIndex block,
-                        std::int32_t block_cells, const TravConfig& config) noexcept {
+                        std::int32_t block_cells, const TravConfig& config,
+                        std::span<FineTop> scratch) noexcept {
   TravCell out;
   const std::int32_t bc = block_cells;
   const CellIndex f0{block.x * bc, block.y * bc};
-  const Own own = pool_own(fine, derived, f0, bc);
+  Own own;
+  own.tops = scratch;
+  pool_own(fine, derived, f0, bc, own);
   out.returns = own.returns > UINT32_MAX ? UINT32_MAX : static_cast<std::uint32_t>(own.returns);
   if (own.valid == 0 || out.returns < config.min_returns) {
     return out;
   }
   out.mean_z_m = static_cast<float>(own.swm / own.sw);
-  const BestRise best = best_rise(fine, derived, f0, bc, config.fine_margin_cells, config.dz_max_m);
+  const BestRise best =
+      best_rise(fine, derived, own, f0, bc, config.fine_margin_cells, config.dz_max_m);
   out.neighbours = static_cast<std::uint8_t>(best.patch > 255 ? 255 : best.patch);
   if (best.patch < config.min_patch_cells) {
     return out;

@@ -24,6 +24,7 @@
 // Everything here is a pure function of the fine cells, so the incremental and the full
 // update (fine_step_grid.hpp) agree bit for bit. No allocation, no exception.
 #include <cstdint>
+#include <span>
 
 #include "core/terrain/cell_stats.hpp"
 #include "core/terrain/terrain_map.hpp"
@@ -54,10 +55,23 @@ struct StepTail {
 };
 StepTail rise_probability(double e, double v, double dz_max) noexcept;
 
+// A valid fine cell of the block being evaluated: its offset in the block and what a rise
+// to it needs (fine_step_cell's scratch).
+struct FineTop {
+  double hi = 0.0;
+  double var = 0.0;
+  std::int32_t i = 0;
+  std::int32_t j = 0;
+};
+
 // The traversability cell `block` (global block index) from the derived fine cells
 // `derived` (on the terrain map's fine ring window `fine`). Fine cells outside the window
-// count as having no data.
+// count as having no data. `scratch` (at least block_cells² entries, owned by the caller so
+// nothing is allocated here) receives the block's valid fine cells, gathered once so the
+// pair loop reads a small array instead of looking each own cell up again for every patch
+// cell.
 TravCell fine_step_cell(const RingWindow& fine, const FineDerived* derived, CellIndex block,
-                        std::int32_t block_cells, const TravConfig& config) noexcept;
+                        std::int32_t block_cells, const TravConfig& config,
+                        std::span<FineTop> scratch) noexcept;
 
 }  // namespace terrastat

@@ -20,7 +20,8 @@ FineStepGrid::FineStepGrid(const TerrainMap& map, const TravConfig& config)
       block_cells_(checked_block_cells(map, config)),
       derived_(map.window().cell_count()),
       dirty_(map.block_window().cell_count(), 0),
-      dirty_list_(map.block_window().cell_count()) {}
+      dirty_list_(map.block_window().cell_count()),
+      scratch_(static_cast<std::size_t>(block_cells_) * static_cast<std::size_t>(block_cells_)) {}
 
 void FineStepGrid::derive_block(const TerrainMap& map, CellIndex block) noexcept {
   const RingWindow& fw = map.window();
@@ -107,7 +108,7 @@ void FineStepGrid::update(TerrainMap& map, TravLayer& layer, TravSink* sink,
     const CellIndex g = dirty_list_[k];
     const std::size_t s = w.slot(g);
     dirty_[s] = 0;
-    cells[s] = fine_step_cell(map.window(), derived_.data(), g, block_cells_, config_);
+    cells[s] = fine_step_cell(map.window(), derived_.data(), g, block_cells_, config_, scratch_);
   }
   st.cells_computed = dirty_count_;
   dirty_count_ = 0;
@@ -125,7 +126,8 @@ void FineStepGrid::recompute_all(const TerrainMap& map, TravLayer& layer, TravSi
   for (std::int32_t ly = 0; ly < w.ny(); ++ly) {
     for (std::int32_t lx = 0; lx < w.nx(); ++lx) {
       const CellIndex g{w.origin().x + lx, w.origin().y + ly};
-      cells[w.slot(g)] = fine_step_cell(map.window(), derived_.data(), g, block_cells_, config_);
+      cells[w.slot(g)] =
+          fine_step_cell(map.window(), derived_.data(), g, block_cells_, config_, scratch_);
     }
   }
   for (std::size_t k = 0; k < dirty_count_; ++k) {

@@ -43,6 +43,7 @@ class FineStepGrid {
   std::vector<std::uint8_t> dirty_;    // per cell slot: already in dirty_list_
   std::vector<CellIndex> dirty_list_;  // global block indices; capacity: every slot once
   std::size_t dirty_count_ = 0;
+  std::vector<FineTop> scratch_;  // fine_step_cell's gather: block_cells² entries
 };
 
 }  // namespace terrastat
