@@ -10,6 +10,8 @@
 #  3. Paths: every repository path in inline code in README.md and docs/architecture.md
 #     exists (generated outputs out/…, OUT/…, DIR/…, build/… and ../shared/… excepted), and
 #     every relative Markdown link or image in README.md and docs/*.md resolves.
+#  4. No merge-conflict marker left in any tracked text file (a conflict block committed
+#     into docs/paper-departures.md once went unnoticed: it renders as plain text).
 # Prints one line per problem and exits 1 if there was any.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -135,6 +137,12 @@ for f in "${docs[@]}"; do
     [ -e "$dir/$target" ] || problem "$f:$line: link to $target, which does not exist"
   done < <(grep -noE '\]\([^) ]+\)' "$f")
 done
+
+# 4. Conflict markers: a line that is exactly a marker (<<<<<<< x, =======, >>>>>>> x) in a
+# tracked, non-binary file. Only the 7-character forms git writes, at the start of a line.
+while IFS= read -r hit; do
+  problem "$hit: merge-conflict marker"
+done < <(git grep -nIE '^(<{7} |>{7} |={7}$)' -- . ':!*.pcap' || true)
 
 if [ "$problems" -gt 0 ]; then
   echo "docs: $problems problems above" >&2
