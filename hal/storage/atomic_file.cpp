@@ -7,6 +7,8 @@
 #include <cerrno>
 #include <cstring>
 
+#include "hal/storage/destination.hpp"
+
 namespace terrastat::hal {
 namespace {
 
@@ -25,8 +27,13 @@ AtomicFileSink::AtomicFileSink(std::string path, FileOps& ops, std::size_t buffe
       tmp_path_(path_ + ".tmp." + std::to_string(::getpid())),
       ops_(ops),
       buffer_(std::make_unique<std::byte[]>(std::max<std::size_t>(buffer_bytes, 1))),
-      capacity_(std::max<std::size_t>(buffer_bytes, 1)),
-      fd_(ops_.open(tmp_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644)) {
+      capacity_(std::max<std::size_t>(buffer_bytes, 1)) {
+  // Refused before the temporary exists: nothing is written, nothing is left.
+  if (refuse_non_regular()) {
+    return;
+  }
+  // O_NOFOLLOW: a link planted at the temporary's name is not written through.
+  fd_ = ops_.open(tmp_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW, 0644);
   if (fd_ < 0) {
     fail("cannot create temporary file", errno);
   }
@@ -44,6 +51,17 @@ bool AtomicFileSink::fail(const char* what, int err) noexcept {
     error_ = std::string(what) + " (" + tmp_path_ + "): " + std::strerror(err);
   }
   return false;
+}
+
+bool AtomicFileSink::refuse_non_regular() noexcept {
+  const char* kind = non_regular_destination(path_.c_str());
+  if (kind == nullptr) {
+    return false;
+  }
+  if (error_.empty()) {
+    error_ = path_ + " exists and is " + kind + ", not a regular file: refused to replace it";
+  }
+  return true;
 }
 
 bool AtomicFileSink::flush() noexcept {
@@ -85,6 +103,10 @@ bool AtomicFileSink::commit() noexcept {
   fd_ = -1;
   if (ok && !closed) {
     ok = fail("cannot close", errno);
+  }
+  // Checked again: something may have appeared at the destination since the constructor.
+  if (ok && refuse_non_regular()) {
+    ok = false;
   }
   if (ok && ops_.rename(tmp_path_.c_str(), path_.c_str()) != 0) {
     ok = fail("cannot commit file", errno);

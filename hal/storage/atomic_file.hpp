@@ -2,8 +2,11 @@
 // A file written atomically: bytes go to a temporary file "<path>.tmp.<pid>" in the
 // destination's folder; commit() fsyncs it, renames it over the destination and fsyncs the
 // folder, so that after a crash or power loss the destination holds either the old file or
-// the whole new one. Without commit() the temporary file is removed. A killed process
-// leaves its temporary behind: FileTileStore::open removes those of the map folder; the
+// the whole new one. Without commit() the temporary file is removed. A destination that
+// exists and is not a regular file (a device node, a FIFO, a socket, a folder, or a link to
+// one: hal/storage/destination.hpp) is refused with error() before anything is written, and
+// checked again before the rename, so a save never replaces /dev/null or a pipe. A killed
+// process leaves its temporary behind: FileTileStore::open removes those of the map folder; the
 // readers ignore them (they never open a name they were not given).
 //
 // Buffered: writes are gathered in a fixed buffer (1 MiB by default, allocated by the
@@ -46,6 +49,8 @@ class AtomicFileSink final : public ByteSink {
 
  private:
   bool fail(const char* what, int err) noexcept;
+  // True (with error()) when the destination exists and is not a regular file.
+  bool refuse_non_regular() noexcept;
   bool flush() noexcept;
   std::string path_;
   std::string tmp_path_;

@@ -6,6 +6,8 @@
 #include <cerrno>
 #include <cstdio>
 
+#include "hal/storage/destination.hpp"
+
 namespace terrastat::hal {
 namespace {
 
@@ -55,7 +57,14 @@ int atomic_write(FileOps& ops, const char* path, const void* data, std::size_t n
     failed_call = "path";
     return ENAMETOOLONG;
   }
-  const int fd = ops.open(tmp, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  // Never rename over a device node, a FIFO, a socket or a folder (destination.hpp):
+  // refused before the temporary exists, and checked again before the rename.
+  const char* const kRefused = "refused to replace a non-regular file";
+  if (non_regular_destination(path) != nullptr) {
+    failed_call = kRefused;
+    return EEXIST;
+  }
+  const int fd = ops.open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW, 0644);
   if (fd < 0) {
     failed_call = "open";
     return errno;
@@ -69,6 +78,10 @@ int atomic_write(FileOps& ops, const char* path, const void* data, std::size_t n
   if (ops.close(fd) != 0 && err == 0) {
     err = errno;
     failed_call = "close";
+  }
+  if (err == 0 && non_regular_destination(path) != nullptr) {
+    err = EEXIST;
+    failed_call = kRefused;
   }
   if (err == 0 && ops.rename(tmp, path) != 0) {
     err = errno;

@@ -37,7 +37,8 @@ int write_all(FileOps& ops, int fd, const void* data, std::size_t n) noexcept;
 // every byte, fsync, close, rename over `path`, then fsync of the folder `dir_fd` when it
 // is ≥ 0. After a crash at any point `path` holds the old bytes or the new ones, never a
 // mix; on failure the temporary is removed (if the process lives to do it). Returns 0 or
-// the errno of the first failing call; `failed_call` names it.
+// the errno of the first failing call; `failed_call` names it. A destination that exists
+// and is not a regular file (destination.hpp) is refused: EEXIST, nothing written.
 int atomic_write(FileOps& ops, const char* path, const void* data, std::size_t n, int dir_fd,
                  const char*& failed_call) noexcept;
 
