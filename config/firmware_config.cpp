@@ -1,5 +1,8 @@
 #include "config/firmware_config.hpp"
 
+#include <arpa/inet.h>
+#include <net/if.h>
+
 #include <cmath>
 #include <sstream>
 
@@ -57,9 +60,22 @@ void fill_lidar(SectionFields& f, void* ctx) {
   f.get("mount_roll_rad", m.roll);
   f.get("mount_pitch_rad", m.pitch);
   f.get("mount_yaw_rad", m.yaw);
-  f.get("address", l.c->live.lidar_address);
-  f.get("data_port", l.c->live.lidar_data_port);
-  f.get("position_port", l.c->live.lidar_position_port);
+  LiveInputConfig& live = l.c->live;
+  f.get("address", live.lidar_address);
+  f.get("interface", live.lidar_interface);
+  f.get("sensor_address", live.lidar_sensor_address);
+  f.get("data_port", live.lidar_data_port);
+  f.get("position_port", live.lidar_position_port);
+  // The value in the message: an address typo is the usual mistake (check_config says why
+  // for every key, without the value).
+  std::uint32_t ip = 0;
+  for (const auto& [key, text] :
+       {std::pair<const char*, const std::string&>{"address", live.lidar_address},
+        {"sensor_address", live.lidar_sensor_address}}) {
+    if (!parse_ipv4(text, ip)) {
+      f.fail(std::string(key) + " '" + text + "' is not an IPv4 address (a.b.c.d)");
+    }
+  }
   const auto model = hal::velodyne::model_from_name(l.model);
   if (!model) {
     f.fail("model '" + l.model + "' is not a known Velodyne model");
@@ -172,10 +188,55 @@ const char* check_config(const FirmwareConfig& c) noexcept {
              "0 <= modelled_cost <= budget, cpu -1..1023";
     }
   }
+  if (const char* why = check_live_lidar(c.live)) {
+    return why;
+  }
   if (c.replay_max_bytes < 1024) {
     return "replay.max_bytes must be at least 1 KiB";
   }
   return pipeline::check_config(c.pipeline);
+}
+
+bool parse_ipv4(const std::string& text, std::uint32_t& host_order) noexcept {
+  in_addr a{};
+  if (::inet_pton(AF_INET, text.c_str(), &a) != 1) {
+    return false;
+  }
+  host_order = ntohl(a.s_addr);
+  return true;
+}
+
+const char* check_live_lidar(const LiveInputConfig& l) noexcept {
+  std::uint32_t ip = 0;
+  if (!parse_ipv4(l.lidar_address, ip)) {
+    return "lidar.address must be an IPv4 address (a.b.c.d; 0.0.0.0 = any)";
+  }
+  if (!parse_ipv4(l.lidar_sensor_address, ip)) {
+    return "lidar.sensor_address must be an IPv4 address (a.b.c.d; 0.0.0.0 = any)";
+  }
+  const auto port_ok = [](std::uint32_t p) { return p >= 1 && p <= 65535; };
+  if (!port_ok(l.lidar_data_port)) {
+    return "lidar.data_port must be in 1..65535";
+  }
+  if (!port_ok(l.lidar_position_port)) {
+    return "lidar.position_port must be in 1..65535";
+  }
+  if (l.lidar_data_port == l.lidar_position_port) {
+    return "lidar.data_port and lidar.position_port must differ (one socket each)";
+  }
+  // The kernel's rule (dev_valid_name): below IFNAMSIZ, not "." or "..", no '/', ':' or
+  // white space; control characters (a NUL would cut the name short) refused as well.
+  const std::string& n = l.lidar_interface;
+  bool bad_char = false;
+  for (const char ch : n) {
+    const auto u = static_cast<unsigned char>(ch);
+    bad_char = bad_char || u <= 0x20 || u == 0x7F || ch == '/' || ch == ':';
+  }
+  if (n.size() >= IFNAMSIZ || n == "." || n == ".." || bad_char) {
+    return "lidar.interface must be a network interface name (at most 15 bytes, no '/', ':', "
+           "white space or control characters; \"\" = any)";
+  }
+  return nullptr;
 }
 
 namespace {
@@ -214,6 +275,8 @@ void describe_inputs(const FirmwareConfig& c, std::ostringstream& o) {
     << "lidar.mount_pitch_rad = " << p.map.mount.pitch << " rad\n"
     << "lidar.mount_yaw_rad = " << p.map.mount.yaw << " rad\n"
     << "lidar.address = \"" << c.live.lidar_address << "\"\n"
+    << "lidar.interface = \"" << c.live.lidar_interface << "\"\n"
+    << "lidar.sensor_address = \"" << c.live.lidar_sensor_address << "\"\n"
     << "lidar.data_port = " << c.live.lidar_data_port << "\n"
     << "lidar.position_port = " << c.live.lidar_position_port << "\n"
     << "ins.good_status_mask = " << p.gate.good_status_mask << " (bit n: INS status n)\n"

@@ -42,11 +42,17 @@ struct ExecutiveConfig {
   double watermark_lag_s = 0.002;       // map job watermark = release − lag (data time)
 };
 
+// [lidar] address, interface, sensor_address, data_port, position_port: where the Velodyne
+// sockets listen and whom they hear (hal/velodyne ReceiverConfig; docs/hardening.md). On
+// the ECU: the ECU's address on the sensor's link, that link's interface, the sensor's
+// address (factory 192.168.1.201). A datagram from any other source is dropped and counted.
 struct LiveInputConfig {
-  std::string lidar_address = "0.0.0.0";  // UDP receive address
-  std::uint32_t lidar_data_port = 2368;
-  std::uint32_t lidar_position_port = 8308;
-  std::string ins_device = "/dev/ttyS1";  // NovAtel serial port
+  std::string lidar_address = "0.0.0.0";         // IPv4 receive (bind) address; 0.0.0.0 = any
+  std::string lidar_interface;                   // SO_BINDTODEVICE; "" = any interface
+  std::string lidar_sensor_address = "0.0.0.0";  // accepted IPv4 source; 0.0.0.0 = any
+  std::uint32_t lidar_data_port = 2368;          // 1..65535
+  std::uint32_t lidar_position_port = 8308;      // 1..65535, not the data port
+  std::string ins_device = "/dev/ttyS1";         // NovAtel serial port
   std::uint32_t ins_baud = 460800;
 };
 
@@ -63,6 +69,15 @@ FirmwareConfig default_firmware_config();
 
 // nullptr when usable, else what is wrong (after the map sections were copied in).
 const char* check_config(const FirmwareConfig& c) noexcept;
+
+// The [lidar] receive keys alone (part of check_config): both addresses dotted-quad IPv4,
+// the ports in 1..65535 and distinct, the interface a valid Linux interface name (at most
+// 15 bytes, no '/', ':' or white space; whether it exists is checked when the socket
+// opens, on the machine that runs it). nullptr when usable, else "lidar.<key> ...".
+const char* check_live_lidar(const LiveInputConfig& l) noexcept;
+
+// The IPv4 address in `text` (dotted quad, inet_pton's rules) in host byte order, or false.
+bool parse_ipv4(const std::string& text, std::uint32_t& host_order) noexcept;
 
 // Every resolved value with its unit, one `section.key = value unit` per line.
 std::string describe(const FirmwareConfig& c);

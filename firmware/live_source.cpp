@@ -1,14 +1,11 @@
 #include "firmware/live_source.hpp"
 
-#include <arpa/inet.h>
 #include <time.h>
 
 #include <cstring>
 
 namespace terrastat::firmware {
 namespace {
-
-bool valid_port(std::uint32_t p) noexcept { return p >= 1 && p <= 65535; }
 
 TimeNs monotonic_now_ns() noexcept {
   timespec ts{};
@@ -19,24 +16,23 @@ TimeNs monotonic_now_ns() noexcept {
 }  // namespace
 
 bool LiveLidarSource::open(const config::LiveInputConfig& c, std::string* error) {
-  in_addr a{};
-  if (inet_pton(AF_INET, c.lidar_address.c_str(), &a) != 1) {
-    *error = "lidar.address '" + c.lidar_address + "' is not an IPv4 address";
-    return false;
-  }
-  if (!valid_port(c.lidar_data_port) || !valid_port(c.lidar_position_port) ||
-      c.lidar_data_port == c.lidar_position_port) {
-    *error = "lidar.data_port and lidar.position_port must be distinct ports in 1..65535";
+  // The loader has checked these (config::check_live_lidar); checked again for callers
+  // that build the configuration in code.
+  if (const char* why = config::check_live_lidar(c)) {
+    *error = why;
     return false;
   }
   hal::velodyne::ReceiverConfig rc;
-  rc.bind_ip = ntohl(a.s_addr);
+  (void)config::parse_ipv4(c.lidar_address, rc.bind_ip);
+  (void)config::parse_ipv4(c.lidar_sensor_address, rc.sensor_ip);  // 0.0.0.0: any source
+  rc.bind_interface = c.lidar_interface;
   rc.data_port = static_cast<std::uint16_t>(c.lidar_data_port);
   rc.position_port = static_cast<std::uint16_t>(c.lidar_position_port);
   std::string why;
   if (!rx_.open(rc, &why)) {
     *error = "lidar UDP receiver on " + c.lidar_address + ":" + std::to_string(c.lidar_data_port) +
-             ": " + why;
+             (c.lidar_interface.empty() ? "" : " (interface " + c.lidar_interface + ")") + ": " +
+             why;
     return false;
   }
   return true;

@@ -37,7 +37,10 @@ struct LiveLidarCounters {
 class LiveLidarSource final : public LidarSource, private hal::velodyne::PacketHandler {
  public:
   static constexpr int kMaxBatchesPerJob = 8;
-  // False with the reason in *error (bad address or port, socket refused).
+  // Binds both sockets to [lidar] address (and interface, SO_BINDTODEVICE, when set) and
+  // accepts only datagrams from [lidar] sensor_address (when not 0.0.0.0); the receiver
+  // counts what it drops by cause (wrong source, wrong size). False with the reason in
+  // *error (bad address or port, missing interface, socket refused).
   bool open(const config::LiveInputConfig& c, std::string* error);
   std::size_t poll(pipeline::GpsNs now, pipeline::Pipeline& p) noexcept override;
 

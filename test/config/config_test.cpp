@@ -96,10 +96,20 @@ TEST_CASE("compiled defaults equal the shipped configuration, key by key", "[con
   CHECK(f.rollover.roll_max_rad == d.rollover.roll_max_rad);
   CHECK(f.rollover.min_returns_per_cell == d.rollover.min_returns_per_cell);
   CHECK(f.rollover.min_cells_per_patch == d.rollover.min_cells_per_patch);
+  const auto& fl = f.firmware.live;
+  const auto& dl = d.firmware.live;
+  CHECK(fl.lidar_address == dl.lidar_address);
+  CHECK(fl.lidar_interface == dl.lidar_interface);
+  CHECK(fl.lidar_sensor_address == dl.lidar_sensor_address);
+  CHECK(fl.lidar_data_port == dl.lidar_data_port);
+  CHECK(fl.lidar_position_port == dl.lidar_position_port);
   // Negative control: a file that changes one value is seen as different.
   const auto changed = load_string("[weights]\nmount_sigma_rad = 0.0\n");
   REQUIRE(changed.error.empty());
   CHECK(changed.config.terrain.weight.mount_sigma_rad != d.terrain.weight.mount_sigma_rad);
+  const auto sensor = load_string("[lidar]\nsensor_address = \"192.168.1.201\"\n");
+  REQUIRE(sensor.error.empty());
+  CHECK(sensor.config.firmware.live.lidar_sensor_address != dl.lidar_sensor_address);
 }
 
 TEST_CASE("a directory, an empty file or a bad value is refused with file, line and key",

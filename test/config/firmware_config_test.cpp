@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "config/config.hpp"
+#include "config/firmware_config.hpp"
 
 using terrastat::config::load_string;
 
@@ -49,4 +50,55 @@ TEST_CASE("firmware config: mistakes are refused with their place", "[config][fi
   CHECK(load_string("[ins]\nhistory_capacity = -1\n").error.find("[ins]") == 0);
   CHECK(load_string("[executive]\ntop_priority = 3\n").error.find("executive.top_priority") == 0);
   CHECK(load_string("[tasks]\nmap = 1\n").error.find("[tasks.map] is not a table") == 0);
+}
+
+TEST_CASE("firmware config: the lidar receive keys are read and checked", "[config][firmware]") {
+  const auto ok = load_string(
+      "[lidar]\naddress = \"192.168.1.77\"\ninterface = \"eth1\"\n"
+      "sensor_address = \"192.168.1.201\"\ndata_port = 2370\nposition_port = 8310\n");
+  REQUIRE(ok.error.empty());
+  const auto& l = ok.config.firmware.live;
+  CHECK(l.lidar_address == "192.168.1.77");
+  CHECK(l.lidar_interface == "eth1");
+  CHECK(l.lidar_sensor_address == "192.168.1.201");
+  CHECK(l.lidar_data_port == 2370);
+  CHECK(l.lidar_position_port == 8310);
+  std::uint32_t ip = 0;
+  REQUIRE(terrastat::config::parse_ipv4(l.lidar_sensor_address, ip));
+  CHECK(ip == 0xC0A801C9U);  // 192.168.1.201 by hand: C0.A8.01.C9
+  struct Bad {
+    const char* toml;
+    const char* expect;  // the start of the message (or a part naming the key and value)
+  };
+  const Bad cases[] = {
+      {"[lidar]\naddress = \"127.0.0.300\"\n", "'127.0.0.300' is not an IPv4 address"},
+      {"[lidar]\naddress = \"localhost\"\n", "'localhost' is not an IPv4 address"},
+      {"[lidar]\naddress = \"\"\n", "address '' is not an IPv4 address"},
+      {"[lidar]\nsensor_address = \"192.168.1\"\n", "sensor_address '192.168.1' is not"},
+      {"[lidar]\nsensor_address = \"::1\"\n", "sensor_address '::1' is not an IPv4"},
+      {"[lidar]\ndata_port = 0\n", "lidar.data_port must be in 1..65535"},
+      {"[lidar]\ndata_port = 65536\n", "lidar.data_port must be in 1..65535"},
+      {"[lidar]\nposition_port = 70000\n", "lidar.position_port must be in 1..65535"},
+      {"[lidar]\ndata_port = -1\n", "data_port has the wrong type or range"},
+      {"[lidar]\ndata_port = 8308\n", "lidar.data_port and lidar.position_port must differ"},
+      {"[lidar]\ninterface = \"eth0/1\"\n", "lidar.interface must be"},
+      {"[lidar]\ninterface = \"eth 1\"\n", "lidar.interface must be"},
+      {"[lidar]\ninterface = \"..\"\n", "lidar.interface must be"},
+      {"[lidar]\ninterface = \"abcdefghijklmnop\"\n", "lidar.interface must be"},  // 16 bytes
+      {"[lidar]\nsensor_port = 2368\n", "unknown key 'sensor_port'"},
+  };
+  for (const Bad& b : cases) {
+    const auto r = load_string(b.toml);
+    INFO(b.toml);
+    INFO(r.error);
+    CHECK(r.error.find(b.expect) != std::string::npos);
+  }
+  // Boundaries accepted (controls for the range checks): 1, 65535, a 15-byte name.
+  CHECK(load_string("[lidar]\ndata_port = 1\nposition_port = 65535\n").error.empty());
+  CHECK(load_string("[lidar]\ninterface = \"abcdefghijklmno\"\n").error.empty());
+  // Configurations built in code go through the same check.
+  terrastat::config::LiveInputConfig code;
+  CHECK(terrastat::config::check_live_lidar(code) == nullptr);
+  code.lidar_sensor_address = "300.1.1.1";
+  CHECK(std::string(terrastat::config::check_live_lidar(code)).find("lidar.sensor_address") == 0);
 }

@@ -44,3 +44,9 @@ target_compile_definitions(firmware_live_tests PRIVATE
   TERRASTATD_PATH="$<TARGET_FILE:terrastatd>")
 add_dependencies(firmware_live_tests terrastatd)
 set_tests_properties(firmware_live_tests PROPERTIES RUN_SERIAL TRUE)
+
+# --check-config refuses bad [lidar] addresses, ports and interface names (exit 2).
+add_test(NAME firmware_check_config
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_config_test.sh $<TARGET_FILE:terrastatd>
+                 ${PROJECT_SOURCE_DIR}/config/terrastat.toml)
+set_tests_properties(firmware_check_config PROPERTIES LABELS firmware TIMEOUT 60)

@@ -82,16 +82,30 @@ std::uint16_t free_udp_port() {
   return ntohs(a.sin_port);
 }
 
-// The default configuration, a 100 m global extent (a fast checkpoint), and live input.
+// What a live run's [lidar] section says beyond its ports.
+struct LidarKeys {
+  std::string sensor_address = "127.0.0.1";  // the replayer sends from 127.0.0.1
+  std::string interface = "lo";              // SO_BINDTODEVICE (unprivileged since Linux 5.7)
+};
+
+// The default configuration, a 100 m global extent (a fast checkpoint), and live input: the
+// shipped [lidar] section is replaced by the test's.
 std::string live_config(const std::string& path, std::uint16_t data_port,
-                        std::uint16_t position_port, const std::string& device) {
+                        std::uint16_t position_port, const std::string& device,
+                        const LidarKeys& keys = {}) {
   std::ifstream in(TERRASTAT_DEFAULT_CONFIG);
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const std::string from = "extent_x_m = 400.0\nextent_y_m = 400.0";
   const auto at = text.find(from);
   REQUIRE(at != std::string::npos);
   text.replace(at, from.size(), "extent_x_m = 100.0\nextent_y_m = 100.0");
-  text += "\n[lidar]\naddress = \"127.0.0.1\"\ndata_port = " + std::to_string(data_port) +
+  const auto lidar = text.find("\n[lidar]");
+  REQUIRE(lidar != std::string::npos);
+  const auto next = text.find("\n[", lidar + 1);
+  text.erase(lidar, next == std::string::npos ? std::string::npos : next - lidar);
+  text += "\n[lidar]\naddress = \"127.0.0.1\"\ninterface = \"" + keys.interface +
+          "\"\nsensor_address = \"" + keys.sensor_address +
+          "\"\ndata_port = " + std::to_string(data_port) +
           "\nposition_port = " + std::to_string(position_port) + "\n[ins]\ndevice = \"" + device +
           "\"\nbaud = 460800\n";
   std::ofstream(path) << text;
@@ -190,7 +204,7 @@ struct LiveOutcome {
 };
 
 // terrastatd live on loopback and a pty; the INS stream is left out when !with_ins.
-LiveOutcome run_live(const std::string& name, bool with_ins) {
+LiveOutcome run_live(const std::string& name, bool with_ins, const LidarKeys& keys = {}) {
   const LiveDrive& d = live_drive();
   terrastat::hal::replay::ReplayFeed feed;
   std::string err;
@@ -201,7 +215,7 @@ LiveOutcome run_live(const std::string& name, bool with_ins) {
   const std::uint16_t position_port = free_udp_port();
   const std::string out = d.dir + "/" + name;
   const std::string cfg =
-      live_config(d.dir + "/" + name + ".toml", data_port, position_port, pty.slave_path());
+      live_config(d.dir + "/" + name + ".toml", data_port, position_port, pty.slave_path(), keys);
   const Child c = spawn(cfg, out);
   LiveOutcome r;
   r.stderr_text = read_until(c.err, "init complete");
@@ -253,6 +267,29 @@ TEST_CASE("terrastatd live: loopback UDP and a pty INS line map the drive", "[fi
   CHECK(count_before(r.summary, "scans ingested") > 0);
   CHECK(count_before(r.summary, "valid,") > 0);  // valid snapshots to the publisher
   CHECK(count_before(r.summary, "heap allocations after init complete") == 0);
+  // Every datagram came from the configured sensor address over "lo": none dropped.
+  CHECK(count_before(r.summary, "datagrams,") > 0);
+  CHECK(count_before(r.summary, "wrong source") == 0);
+}
+
+// The source filter end to end: the same run with lidar.sensor_address = 127.0.0.2 (a
+// second loopback host that sends nothing) drops every datagram from 127.0.0.1 before the
+// decoder, counts each as wrong source, and so maps nothing although the INS is there.
+TEST_CASE("terrastatd live: datagrams not from the sensor address are dropped and counted",
+          "[firmware][live]") {
+  LidarKeys keys;
+  keys.sensor_address = "127.0.0.2";
+  const LiveOutcome r = run_live("wrong-source", true, keys);
+  INFO(r.stderr_text);
+  INFO(r.summary);
+  CHECK(r.exit_code == 0);
+  const long long datagrams = count_before(r.summary, "datagrams,");
+  CHECK(datagrams > 0);
+  CHECK(count_before(r.summary, "wrong source") == datagrams);
+  CHECK(count_before(r.summary, "wrong size") == 0);
+  CHECK(count_before(r.summary, "data packets") == 0);
+  CHECK(count_before(r.summary, "poses accepted") > 0);
+  CHECK(count_before(r.summary, "scans ingested") == 0);
 }
 
 // Negative control: the same run without the INS stream must map nothing and never
@@ -268,7 +305,7 @@ TEST_CASE("terrastatd live without INS: no scan ingested, no valid snapshot", "[
   CHECK(count_before(r.summary, "valid,") == 0);
 }
 
-TEST_CASE("terrastatd live: a missing INS device or a bad address refuses to start",
+TEST_CASE("terrastatd live: a missing INS device, interface or a bad address refuses to start",
           "[firmware][live]") {
   const LiveDrive& d = live_drive();
   const std::uint16_t data_port = free_udp_port();
@@ -283,6 +320,20 @@ TEST_CASE("terrastatd live: a missing INS device or a bad address refuses to sta
     CHECK(wait_exit(c.pid) == 1);
     CHECK(said.find("no-such-tty") != std::string::npos);
     CHECK(said.find("init complete") == std::string::npos);  // nothing started
+    CHECK_FALSE(std::ifstream(out + "/summary.txt").good());
+  }
+  SECTION("missing interface") {
+    LidarKeys keys;
+    keys.interface = "nosuch0";  // a valid name no interface has: refused when binding
+    const std::string cfg =
+        live_config(d.dir + "/noif.toml", data_port, position_port, "/dev/null", keys);
+    const std::string out = d.dir + "/noif";
+    const Child c = spawn(cfg, out);
+    const std::string said = read_until(c.err, "\n\n\n");
+    close(c.err);
+    CHECK(wait_exit(c.pid) == 1);
+    CHECK(said.find("interface nosuch0") != std::string::npos);
+    CHECK(said.find("init complete") == std::string::npos);
     CHECK_FALSE(std::ifstream(out + "/summary.txt").good());
   }
   SECTION("bad address") {

@@ -8,6 +8,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <array>
 #include <chrono>
 #include <ctime>
 #include <thread>
@@ -27,10 +28,12 @@ constexpr std::uint32_t kLoopback = 0x7F000001;
 struct Sender {
   int fd;
   std::uint16_t port;
-  Sender() : fd(::socket(AF_INET, SOCK_DGRAM, 0)), port(0) {
+  // Bound to `source_ip` (loopback holds all of 127/8: 127.0.0.2 is a second host).
+  explicit Sender(std::uint32_t source_ip = kLoopback)
+      : fd(::socket(AF_INET, SOCK_DGRAM, 0)), port(0) {
     sockaddr_in a{};
     a.sin_family = AF_INET;
-    a.sin_addr.s_addr = htonl(kLoopback);
+    a.sin_addr.s_addr = htonl(source_ip);
     REQUIRE(::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0);
     socklen_t len = sizeof a;
     ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
@@ -55,8 +58,10 @@ struct Recorder final : PacketHandler {
   std::vector<TimeNs> data_times;
   std::size_t positions = 0;
   std::uint8_t first_byte = 0;
+  std::array<std::size_t, 256> by_first_byte{};  // which sender's packets arrived
   void on_data(std::span<const std::uint8_t> p, TimeNs t) noexcept override {
     first_byte = p[0];
+    ++by_first_byte[p[0]];
     data_times.push_back(t);
   }
   void on_position(std::span<const std::uint8_t>, TimeNs) noexcept override { ++positions; }
@@ -155,4 +160,56 @@ TEST_CASE("receiver binds to the configured interface or refuses to open", "[vel
   cfg.bind_interface = std::string(40, 'x');
   CHECK_FALSE(other.open(cfg, &error));
   CHECK(error.find("too long") != std::string::npos);
+}
+
+// The source-address filter on its own: two hosts on loopback, 127.0.0.1 and 127.0.0.2,
+// each sending the same valid packets from any port. With sensor_ip = 127.0.0.1 only the
+// first passes, the second's are dropped and counted as wrong source (not wrong size);
+// with sensor_ip = 127.0.0.2 the roles swap, and with 0 (any) both pass: the control that
+// the drops come from the address, not from the second socket.
+TEST_CASE("receiver drops datagrams not from the sensor's address and counts them", "[velodyne]") {
+  constexpr std::uint32_t kSecondHost = 0x7F000002;  // 127.0.0.2
+  struct Case {
+    std::uint32_t sensor_ip;
+    std::uint64_t from_first;  // accepted data packets from 127.0.0.1
+    std::uint64_t from_second;
+  };
+  for (const Case k : {Case{kLoopback, 5, 0}, Case{kSecondHost, 0, 5}, Case{0, 5, 5}}) {
+    INFO("sensor_ip " << std::hex << k.sensor_ip);
+    ReceiverConfig cfg;
+    cfg.bind_ip = kLoopback;
+    cfg.data_port = 0;
+    cfg.position_port = 0;
+    cfg.sensor_ip = k.sensor_ip;
+    cfg.batch = 16;
+    UdpReceiver rx;
+    std::string error;
+    REQUIRE(rx.open(cfg, &error));
+    Sender first(kLoopback);
+    Sender second(kSecondHost);
+    Recorder rec;
+    rec.data_times.reserve(16);
+    std::array<std::uint8_t, kDataPacketSize> one{};
+    std::array<std::uint8_t, kDataPacketSize> two{};
+    one[0] = 1;  // tells the senders apart at the handler
+    two[0] = 2;
+    for (int i = 0; i < 5; ++i) {
+      first.send(rx.bound_data_port(), one.data(), one.size());
+      second.send(rx.bound_data_port(), two.data(), two.size());
+    }
+    test::AllocationScope scope;
+    for (int tries = 0; tries < 200 && rx.counters().datagrams < 10; ++tries) {
+      (void)rx.poll(rec);
+      if (rx.counters().datagrams < 10)
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    CHECK(scope.count() == 0);
+    const ReceiverCounters& c = rx.counters();
+    CHECK(c.datagrams == 10);
+    CHECK(c.data_accepted == k.from_first + k.from_second);
+    CHECK(rec.by_first_byte[1] == k.from_first);
+    CHECK(rec.by_first_byte[2] == k.from_second);
+    CHECK(c.wrong_source == 10 - k.from_first - k.from_second);
+    CHECK(c.wrong_size == 0);
+  }
 }
