@@ -23,6 +23,7 @@ void fill_executive(SectionFields& f, void* ctx) {
   f.get("audit_log", e.audit_log);
   f.get("global_worker_cpu", e.global_worker_cpu);
   f.get("watermark_lag_s", e.watermark_lag_s);
+  f.get("watchdog_max_misses", e.watchdog_max_misses);
 }
 
 void fill_task(SectionFields& f, void* ctx) {
@@ -247,7 +248,9 @@ void describe_tasks(const FirmwareConfig& c, std::ostringstream& o) {
     << "executive.allow_non_rt = " << (e.allow_non_rt ? "true" : "false") << "\n"
     << "executive.audit_log = " << (e.audit_log ? "true" : "false") << "\n"
     << "executive.global_worker_cpu = " << e.global_worker_cpu << "\n"
-    << "executive.watermark_lag_s = " << e.watermark_lag_s << " s\n";
+    << "executive.watermark_lag_s = " << e.watermark_lag_s << " s\n"
+    << "executive.watchdog_max_misses = " << e.watchdog_max_misses
+    << " deadline misses per watchdog interval\n";
   for (const TaskConfig& t : c.tasks) {
     o << "tasks." << t.name << ".period_s = " << t.period_s << " s\n"
       << "tasks." << t.name << ".deadline_s = " << (t.deadline_s > 0 ? t.deadline_s : t.period_s)

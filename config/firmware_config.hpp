@@ -40,6 +40,9 @@ struct ExecutiveConfig {
   bool audit_log = true;  // threaded runs: one timing audit log per boot in the output folder
   std::int32_t global_worker_cpu = -1;  // non-real-time global-map worker; -1: any
   double watermark_lag_s = 0.002;       // map job watermark = release − lag (data time)
+  // systemd watchdog (firmware/watchdog_gate.hpp): deadline misses over all tasks allowed
+  // in one ping interval (half of WatchdogSec) before the monitor withholds WATCHDOG=1.
+  std::uint32_t watchdog_max_misses = 0;
 };
 
 // [lidar] address, interface, sensor_address, data_port, position_port: where the Velodyne

@@ -15,6 +15,7 @@
 #include "config/config.hpp"
 #include "firmware/outputs.hpp"
 #include "firmware/replay_run.hpp"
+#include "firmware/sd_notify.hpp"
 #include "firmware/signals.hpp"
 #include "firmware/task_set.hpp"
 #include "test/support/alloc_counter.hpp"  // the counting allocator linked into terrastatd
@@ -159,6 +160,7 @@ terrastat::firmware::ReplayRunOptions replay_options(const Cli& cli,
   o.resume = cli.resume;
   o.stop_request = &sig.stop_requested();
   o.allocation_count = count_allocations;
+  o.watchdog_max_misses = fw.executive.watchdog_max_misses;
   if (cfg.can_output.protocol.enabled) {
     // The cost cells as the vehicle bus would carry them, logged in candump format.
     o.can = cfg.can_output.protocol;
@@ -186,7 +188,18 @@ int run(const Cli& cli, const terrastat::config::Config& cfg,
                  ec.message().c_str());
     return 1;
   }
-  const firmware::ReplayRunOptions o = replay_options(cli, cfg, signals);
+  firmware::ReplayRunOptions o = replay_options(cli, cfg, signals);
+  // systemd (Type=notify): the socket and address prepared now; off without NOTIFY_SOCKET.
+  firmware::SdNotifier notifier;
+  if (const std::string warn = notifier.open_from_environment(); !warn.empty()) {
+    std::fprintf(stderr, "terrastatd: warning: %s\n", warn.c_str());
+  }
+  if (cli.virtual_clock && notifier.watchdog_interval_ns() > 0) {
+    std::fprintf(stderr,
+                 "terrastatd: warning: WATCHDOG_USEC is set, but on the virtual clock no "
+                 "monitor runs in real time: no watchdog pings will be sent\n");
+  }
+  o.notify = &notifier;
   firmware::ReplayRunReport rep = firmware::run_replay(o);
   if (!rep.error.empty()) {
     std::fprintf(stderr, "terrastatd: %s\n", rep.error.c_str());

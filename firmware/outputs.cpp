@@ -10,6 +10,7 @@
 
 #include "core/terrain/map_file.hpp"
 #include "core/trav/global_trav_map.hpp"
+#include "firmware/sd_notify.hpp"
 #include "hal/storage/atomic_file.hpp"
 
 namespace terrastat::firmware {
@@ -85,6 +86,27 @@ void global_lines(const pipeline::GlobalStage& g, std::ostringstream& s) {
                 g.has_store() ? "" : ", no map folder (RAM only)",
                 static_cast<unsigned long long>(g.terrain().checkpoint_sequence()),
                 static_cast<unsigned long long>(g.trav().checkpoint_sequence()));
+  s << line;
+}
+
+// systemd's notifications (sd_notify.hpp) and the watchdog gate, by cause.
+void notify_line(const ReplayRunReport& r, const ReplayRunOptions& o, std::ostringstream& s) {
+  if (o.notify == nullptr || !o.notify->enabled()) {
+    s << "  systemd: off (no NOTIFY_SOCKET)\n";
+    return;
+  }
+  const NotifyCounts n = o.notify->counts();
+  char line[320];
+  std::snprintf(line, sizeof line,
+                "  systemd: %llu notifications sent, %llu queue full, %llu no listener, %llu "
+                "other errors; watchdog interval %.3f s: %llu pings, %llu withheld\n",
+                static_cast<unsigned long long>(n.sent),
+                static_cast<unsigned long long>(n.queue_full),
+                static_cast<unsigned long long>(n.no_listener),
+                static_cast<unsigned long long>(n.other_errors),
+                static_cast<double>(o.notify->watchdog_interval_ns()) * 1e-9,
+                static_cast<unsigned long long>(r.watchdog_pings),
+                static_cast<unsigned long long>(r.watchdog_withheld));
   s << line;
 }
 
@@ -269,6 +291,7 @@ std::string write_summary(const ReplayRunReport& r, const ReplayRunOptions& o,
   const std::uint64_t misses = summary_head(s, r, o);
   counts_lines(r, o, s);
   health_lines(r, misses, s);
+  notify_line(r, o, s);
   const std::string text = s.str();
   std::fputs(text.c_str(), stdout);
   if (path.empty()) {

@@ -3,15 +3,19 @@
 #include "firmware/can_publisher.hpp"
 #include "firmware/live_source.hpp"
 #include "firmware/replay_source.hpp"
+#include "firmware/sd_notify.hpp"
+#include "firmware/watchdog_gate.hpp"
 #include "hal/storage/atomic_file.hpp"
 #include "hal/storage/file_tile_store.hpp"
 
 #include <time.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <limits>
 #include <stdexcept>
+#include <string_view>
 
 #include "hal/ins/novatel_decode.hpp"
 #include "hal/ins/novatel_encode.hpp"
@@ -62,6 +66,9 @@ struct Run {
   TimeNs map_late_detection_ns = -1;  // monitor; read after the executive stopped
   std::uint64_t stall_job = 0;        // fault injection: this map job runs stall_ns long
   TimeNs stall_ns = 0;
+  SdNotifier* notify = nullptr;         // systemd: READY/STOPPING from main, WATCHDOG from monitor
+  WatchdogGate gate;                    // monitor; read after the executive stopped
+  std::array<char, 192> notify_text{};  // monitor: the WATCHDOG/STATUS datagram, reused
 };
 
 void lidar_entry(void* ctx, const sched::JobContext& job) noexcept {
@@ -151,6 +158,53 @@ std::size_t drain_can(Run& r) noexcept {
   return n;
 }
 
+// The executive's deadline misses over every task so far.
+std::uint64_t total_misses(const sched::Executive& exec) noexcept {
+  std::uint64_t misses = 0;
+  for (const auto& a : exec.audits()) {
+    misses += a.deadline_misses();
+  }
+  return misses;
+}
+
+// The monitor's systemd beat (watchdog_gate.hpp): WATCHDOG=1 with a health line when the
+// interval just ended was healthy, the health line alone (saying why) when it was not.
+// Formatted into the Run's fixed buffer, one non-blocking send; stops at shutdown, so
+// STOPPING=1 is the last word.
+void watchdog_beat(Run& r, TimeNs now_ns) noexcept {
+  if (r.notify == nullptr || r.shutdown.load(std::memory_order_acquire)) {
+    return;
+  }
+  const std::uint64_t misses = total_misses(*r.exec);
+  const std::uint32_t late = r.watch.late_now();
+  const WatchdogBeat beat = r.gate.pass(now_ns, misses, late);
+  if (beat == WatchdogBeat::kNotDue) {
+    return;
+  }
+  std::string_view first_late = "-";
+  for (std::size_t i = 0; i < r.exec->table().size(); ++i) {
+    if (r.watch.late(i)) {
+      first_late = r.exec->table()[i].name_view();
+      break;
+    }
+  }
+  const auto window = static_cast<unsigned long long>(r.gate.last_window_misses());
+  const int n =
+      beat == WatchdogBeat::kPing
+          ? std::snprintf(r.notify_text.data(), r.notify_text.size(),
+                          "WATCHDOG=1\nSTATUS=healthy: no task late, %llu deadline misses "
+                          "in the last interval, %llu since start",
+                          window, static_cast<unsigned long long>(misses))
+          : std::snprintf(r.notify_text.data(), r.notify_text.size(),
+                          "STATUS=UNHEALTHY, watchdog ping withheld: %u tasks late (first: "
+                          "%.*s), %llu deadline misses in the last interval",
+                          late, static_cast<int>(first_late.size()), first_late.data(), window);
+  if (n > 0) {
+    const auto len = std::min(static_cast<std::size_t>(n), r.notify_text.size() - 1);
+    (void)r.notify->send(std::string_view(r.notify_text.data(), len));  // failures counted
+  }
+}
+
 // Threaded only: sched's TaskWatch sees a task that is late (running past its deadline, or
 // unable to start) within one monitor period, while it happens.
 void monitor_entry(void* ctx, const sched::JobContext&) noexcept {
@@ -163,6 +217,7 @@ void monitor_entry(void* ctx, const sched::JobContext&) noexcept {
       r.map_late_detection_ns = r.watch.detected_ns(map) -
                                 (r.watch.late_release_ns(map) + r.exec->table()[map].deadline_ns);
     }
+    watchdog_beat(r, sched::Executive::now_ns());
   }
 }
 
@@ -360,6 +415,10 @@ void run_virtual(const ReplayRunOptions& o, Run& run, const DataSpan& span, Repl
   run.gps_minus_mono.store(span.first_gps);
   sched::VirtualExecutive vx(table, 0);
   std::fprintf(stderr, "terrastatd: init complete (virtual clock)\n");
+  if (run.notify != nullptr) {
+    // No monitor runs in real time here: readiness and stopping only, never pings.
+    (void)run.notify->send("READY=1\nSTATUS=running (virtual clock; no watchdog pings)");
+  }
   const std::uint64_t alloc0 = o.allocation_count != nullptr ? o.allocation_count() : 0;
   TimeNs last_progress = sched::Executive::now_ns();
   // Checkpoints on the simulated clock, so a virtual run writes the same ones every time.
@@ -382,6 +441,9 @@ void run_virtual(const ReplayRunOptions& o, Run& run, const DataSpan& span, Repl
       last_progress = sched::Executive::now_ns();
       progress_line(to_seconds(t), rep.data_seconds, run);
     }
+  }
+  if (run.notify != nullptr) {
+    (void)run.notify->send("STOPPING=1\nSTATUS=stopping: final checkpoint and summary");
   }
   note_allocations(o, alloc0, rep);
   collect(vx, table, rep);
@@ -430,6 +492,24 @@ void wait_for_end(const ReplayRunOptions& o, const Run& run, const DataSpan& spa
   }
 }
 
+// systemd: READY=1 once initialised, the watchdog gate armed so that the first ping is due
+// one interval after the tasks start (epoch); STOPPING=1 when shutdown begins (after the
+// shutdown flag, so the monitor sends nothing after it).
+void notify_ready(const ReplayRunOptions& o, Run& run, TimeNs epoch, bool realtime) {
+  if (run.notify == nullptr) {
+    return;
+  }
+  run.gate.start(run.notify->watchdog_interval_ns(), o.watchdog_max_misses, epoch, 0);
+  (void)run.notify->send(realtime ? "READY=1\nSTATUS=running: SCHED_FIFO, memory locked"
+                                  : "READY=1\nSTATUS=running: NOT real-time");
+}
+
+void notify_stopping(Run& run) {
+  if (run.notify != nullptr) {
+    (void)run.notify->send("STOPPING=1\nSTATUS=stopping: output invalidated, final checkpoint");
+  }
+}
+
 void run_threaded(const ReplayRunOptions& o, Run& run, const DataSpan& span, ReplayRunReport& rep) {
   auto exec = std::make_unique<sched::Executive>();
   if (!init_executive(o, run, *exec, rep)) {
@@ -463,13 +543,15 @@ void run_threaded(const ReplayRunOptions& o, Run& run, const DataSpan& span, Rep
   }
   std::fprintf(stderr, "terrastatd: init complete (threaded, %s)\n",
                rep.realtime ? "SCHED_FIFO, memory locked" : "NOT real-time");
+  notify_ready(o, run, epoch, rep.realtime);
   const std::uint64_t alloc0 = o.allocation_count != nullptr ? o.allocation_count() : 0;
   if (exec->start(epoch) != sched::SchedError::kOk) {
     rep.error = "executive start failed";
   }
   wait_for_end(o, run, span, rep);
-  // Output invalid first, then the tasks stop.
+  // Output invalid first, then the tasks stop; the monitor's pings end with it.
   run.shutdown.store(true, std::memory_order_release);
+  notify_stopping(run);
   const timespec grace{0, 120'000'000};  // one cost-task period and some
   (void)nanosleep(&grace, nullptr);
   note_allocations(o, alloc0, rep);
@@ -485,6 +567,8 @@ void run_threaded(const ReplayRunOptions& o, Run& run, const DataSpan& span, Rep
   rep.abandoned_tasks = exec->abandoned_count();
   rep.map_late_detection_ns = run.map_late_detection_ns;
   rep.audit_log_file = exec->audit_log_file();
+  rep.watchdog_pings = run.gate.pings();
+  rep.watchdog_withheld = run.gate.withheld();
   collect(*exec, exec->table(), rep);
 }
 
@@ -566,6 +650,7 @@ std::unique_ptr<Run> make_run(const ReplayRunOptions& o, pipeline::Pipeline& p,
   run->tasks = o.tasks;
   run->stall_job = o.stall_map_job;
   run->stall_ns = o.stall_map_ns;
+  run->notify = o.notify != nullptr && o.notify->enabled() ? o.notify : nullptr;
   return run;
 }
 

@@ -21,6 +21,8 @@
 
 namespace terrastat::firmware {
 
+class SdNotifier;
+
 struct ReplayRunOptions {
   std::string pcap_path;
   std::string ins_path;
@@ -47,6 +49,12 @@ struct ReplayRunOptions {
   // CAN cost output to a candump log (core/cancost protocol), if set.
   std::optional<cancost::CanOutputConfig> can;
   std::string can_log_path;
+  // systemd notification (sd_notify.hpp), opened by the caller; null or off: none sent.
+  // READY=1 after init complete, WATCHDOG=1 from the monitor (threaded only) while healthy
+  // with at most watchdog_max_misses deadline misses per interval (watchdog_gate.hpp),
+  // STOPPING=1 when shutdown begins.
+  SdNotifier* notify = nullptr;
+  std::uint64_t watchdog_max_misses = 0;
   // Fault injection (tests): map job number stall_map_job busy-runs stall_map_ns first.
   std::uint64_t stall_map_job = 0;
   TimeNs stall_map_ns = 0;
@@ -76,12 +84,14 @@ struct ReplayRunReport {
   PublisherCounts published;
   std::uint64_t snapshot_hash = 0;
   std::uint64_t snapshots = 0;
-  std::uint64_t stuck_reports = 0;    // late episodes the monitor saw (TaskWatch)
-  std::uint32_t abandoned_tasks = 0;  // threads stop() had to leave behind
-  TimeNs map_late_detection_ns = -1;  // last map late episode: detection after its deadline
-  TimeNs stop_ns = 0;                 // how long Executive::stop() took
-  std::uint64_t can_frames = 0;       // CAN frames the transmitter sent to the log
-  std::uint64_t can_lines_lost = 0;   // log lines the ring or the file refused
+  std::uint64_t stuck_reports = 0;      // late episodes the monitor saw (TaskWatch)
+  std::uint32_t abandoned_tasks = 0;    // threads stop() had to leave behind
+  TimeNs map_late_detection_ns = -1;    // last map late episode: detection after its deadline
+  TimeNs stop_ns = 0;                   // how long Executive::stop() took
+  std::uint64_t watchdog_pings = 0;     // WATCHDOG=1 sent by the monitor's gate
+  std::uint64_t watchdog_withheld = 0;  // intervals judged unhealthy: no ping
+  std::uint64_t can_frames = 0;         // CAN frames the transmitter sent to the log
+  std::uint64_t can_lines_lost = 0;     // log lines the ring or the file refused
   std::string audit_log_file;
   std::string live_counts;  // live: the receiver's and the serial port's counters, by cause
   // Latency from a scan's last packet arriving to the snapshot that holds it (data clock),

@@ -50,3 +50,13 @@ add_test(NAME firmware_check_config
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_config_test.sh $<TARGET_FILE:terrastatd>
                  ${PROJECT_SOURCE_DIR}/config/terrastat.toml)
 set_tests_properties(firmware_check_config PROPERTIES LABELS firmware TIMEOUT 60)
+
+# systemd readiness and watchdog (firmware/sd_notify.hpp, watchdog_gate.hpp): unit checks and
+# terrastatd under a fake systemd (a unix datagram socket named in NOTIFY_SOCKET).
+terrastat_add_test(firmware_notify_tests
+                   SOURCES notify_test.cpp wire_fixture.cpp
+                   LIBS terrastat_firmware terrastat_sim LABELS "firmware;notify" TIMEOUT 120)
+target_compile_definitions(firmware_notify_tests PRIVATE
+  TERRASTAT_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/terrastat.toml"
+  TERRASTATD_PATH="$<TARGET_FILE:terrastatd>")
+add_dependencies(firmware_notify_tests terrastatd)
