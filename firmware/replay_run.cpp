@@ -167,6 +167,37 @@ std::uint64_t total_misses(const sched::Executive& exec) noexcept {
   return misses;
 }
 
+// The health lines, into the Run's fixed buffer (truncated to it); their length.
+std::size_t format_healthy(Run& r, std::uint64_t misses) noexcept {
+  const int n = std::snprintf(r.notify_text.data(), r.notify_text.size(),
+                              "WATCHDOG=1\nSTATUS=healthy: no task late, %llu deadline misses in "
+                              "the last interval, %llu since start",
+                              static_cast<unsigned long long>(r.gate.last_window_misses()),
+                              static_cast<unsigned long long>(misses));
+  return n > 0 ? std::min(static_cast<std::size_t>(n), r.notify_text.size() - 1) : 0;
+}
+
+std::size_t format_unhealthy(Run& r, std::uint32_t late) noexcept {
+  std::size_t len = 0;
+  const auto advance = [&](int n) {
+    if (n > 0) {
+      len = std::min(len + static_cast<std::size_t>(n), r.notify_text.size() - 1);
+    }
+  };
+  advance(std::snprintf(r.notify_text.data(), r.notify_text.size(),
+                        "STATUS=UNHEALTHY, watchdog ping withheld: %llu deadline misses in the "
+                        "last interval, %u tasks late:",
+                        static_cast<unsigned long long>(r.gate.last_window_misses()), late));
+  for (std::size_t i = 0; i < r.exec->table().size(); ++i) {  // bounded: the task table
+    if (r.watch.late(i)) {
+      const std::string_view name = r.exec->table()[i].name_view();
+      advance(std::snprintf(r.notify_text.data() + len, r.notify_text.size() - len, " %.*s",
+                            static_cast<int>(name.size()), name.data()));
+    }
+  }
+  return len;
+}
+
 // The monitor's systemd beat (watchdog_gate.hpp): WATCHDOG=1 with a health line when the
 // interval just ended was healthy, the health line alone (saying why) when it was not.
 // Formatted into the Run's fixed buffer, one non-blocking send; stops at shutdown, so
@@ -181,26 +212,9 @@ void watchdog_beat(Run& r, TimeNs now_ns) noexcept {
   if (beat == WatchdogBeat::kNotDue) {
     return;
   }
-  std::string_view first_late = "-";
-  for (std::size_t i = 0; i < r.exec->table().size(); ++i) {
-    if (r.watch.late(i)) {
-      first_late = r.exec->table()[i].name_view();
-      break;
-    }
-  }
-  const auto window = static_cast<unsigned long long>(r.gate.last_window_misses());
-  const int n =
-      beat == WatchdogBeat::kPing
-          ? std::snprintf(r.notify_text.data(), r.notify_text.size(),
-                          "WATCHDOG=1\nSTATUS=healthy: no task late, %llu deadline misses "
-                          "in the last interval, %llu since start",
-                          window, static_cast<unsigned long long>(misses))
-          : std::snprintf(r.notify_text.data(), r.notify_text.size(),
-                          "STATUS=UNHEALTHY, watchdog ping withheld: %u tasks late (first: "
-                          "%.*s), %llu deadline misses in the last interval",
-                          late, static_cast<int>(first_late.size()), first_late.data(), window);
-  if (n > 0) {
-    const auto len = std::min(static_cast<std::size_t>(n), r.notify_text.size() - 1);
+  const std::size_t len =
+      beat == WatchdogBeat::kPing ? format_healthy(r, misses) : format_unhealthy(r, late);
+  if (len > 0) {
     (void)r.notify->send(std::string_view(r.notify_text.data(), len));  // failures counted
   }
 }

@@ -14,6 +14,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cstddef>
 #include <cstdlib>
@@ -21,9 +24,13 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <thread>
 #include <vector>
 
+#include "config/config.hpp"
+#include "firmware/replay_run.hpp"
 #include "firmware/sd_notify.hpp"
+#include "firmware/task_set.hpp"
 #include "firmware/watchdog_gate.hpp"
 #include "test/firmware/wire_fixture.hpp"
 #include "test/support/alloc_counter.hpp"
@@ -257,6 +264,7 @@ NotifiedRun run_notified(const std::string& name, const Listener& l, const std::
   REQUIRE(pipe(p) == 0);
   const pid_t pid = spawn_daemon(d, cfg, out, p, socket, watchdog_usec);
   close(p[1]);
+  REQUIRE(fcntl(p[0], F_SETFL, O_NONBLOCK) == 0);
   NotifiedRun r;
   bool open_err = true;
   const auto t0 = std::chrono::steady_clock::now();
@@ -265,14 +273,14 @@ NotifiedRun run_notified(const std::string& name, const Listener& l, const std::
     (void)::poll(fds, 2, 100);
     // stderr first: terrastatd writes "init complete" before it sends READY=1, so once the
     // datagram is readable the line is in the pipe and is read in this same round.
+    // All of it (the pipe is non-blocking), so no line waits for a later round.
     if ((fds[0].revents & (POLLIN | POLLHUP)) != 0) {
       char buf[512];
-      const ssize_t n = read(p[0], buf, sizeof buf);
-      if (n <= 0) {
-        open_err = false;
-      } else {
+      ssize_t n = 0;
+      while ((n = read(p[0], buf, sizeof buf)) > 0) {
         r.stderr_text.append(buf, static_cast<std::size_t>(n));
       }
+      open_err = n < 0 && errno == EAGAIN;  // 0: closed (the child exited)
     }
     for (std::string& m : l.drain()) {
       if (starts_with(m, "READY=1") && r.messages.empty()) {
@@ -353,4 +361,70 @@ TEST_CASE("terrastatd without WATCHDOG_USEC sends no ping; without NOTIFY_SOCKET
     CHECK(r.summary.find("systemd: off (no NOTIFY_SOCKET)") != std::string::npos);
     CHECK(r.summary.find(" 0 heap allocations after init complete") != std::string::npos);
   }
+}
+
+// The gate wired to the real monitor: a map job stalled for 300 ms (the fault injection of
+// the stuck-task test) is late at several 50 ms due times, so those pings are withheld and
+// the health line lists the map task among the late ones; pings come before and after. The miss
+// bound is set out of reach, so what withholds them is the late task alone.
+TEST_CASE("a stuck map job withholds the watchdog ping and names the late task",
+          "[firmware][notify][threaded]") {
+  auto loaded = terrastat::config::load_file(TERRASTAT_DEFAULT_CONFIG);
+  REQUIRE(loaded.error.empty());
+  terrastat::firmware::ReplayRunOptions o;
+  o.pcap_path = terrastat::test::wire_drive().pcap;
+  o.ins_path = terrastat::test::wire_drive().ins;
+  o.allow_non_rt = true;
+  o.pipeline = loaded.config.firmware.pipeline;
+  o.tasks = terrastat::firmware::task_params(loaded.config.firmware.tasks);
+  o.stall_map_job = 50;  // 0.5 s in
+  o.stall_map_ns = 300 * terrastat::kNsPerMs;
+  o.watchdog_max_misses = 1000000;
+  const std::string path = scratch_socket("stuck");
+  Listener l(path);
+  SdNotifier n;
+  REQUIRE(n.open(path, "100000", "").empty());
+  o.notify = &n;
+  // systemd reads as messages come: so does the test (the socket's queue is short).
+  std::vector<std::string> m;
+  std::atomic<bool> done{false};
+  std::thread reader([&] {
+    while (!done.load()) {
+      pollfd pfd{l.fd(), POLLIN, 0};
+      (void)::poll(&pfd, 1, 10);
+      for (std::string& x : l.drain()) {
+        m.push_back(std::move(x));
+      }
+    }
+  });
+  const terrastat::firmware::ReplayRunReport rep = terrastat::firmware::run_replay(o);
+  done.store(true);
+  reader.join();
+  for (std::string& x : l.drain()) {
+    m.push_back(std::move(x));
+  }
+  REQUIRE(rep.error.empty());
+  CHECK(n.counts().queue_full == 0);
+  REQUIRE(m.size() >= 3);
+  CHECK(starts_with(m.front(), "READY=1"));
+  CHECK(starts_with(m.back(), "STOPPING=1"));
+  std::size_t first_withheld = m.size();
+  std::size_t last_withheld = 0;
+  for (std::size_t i = 0; i < m.size(); ++i) {
+    if (starts_with(m[i], "STATUS=UNHEALTHY")) {
+      const auto list = m[i].find("tasks late:");
+      REQUIRE(list != std::string::npos);
+      CHECK((m[i] + " ").find(" map ", list) != std::string::npos);
+      first_withheld = std::min(first_withheld, i);
+      last_withheld = i;
+    }
+  }
+  INFO(rep.watchdog_pings << " pings, " << rep.watchdog_withheld << " withheld");
+  CHECK(rep.watchdog_withheld >= 1);
+  REQUIRE(first_withheld < m.size());
+  CHECK(count_prefix({m.begin(), m.begin() + static_cast<std::ptrdiff_t>(first_withheld)},
+                     "WATCHDOG=1") >= 1);  // healthy before the stall
+  CHECK(count_prefix({m.begin() + static_cast<std::ptrdiff_t>(last_withheld), m.end()},
+                     "WATCHDOG=1") >= 1);  // and again after it
+  CHECK(rep.watchdog_pings == count_prefix(m, "WATCHDOG=1"));
 }
