@@ -27,7 +27,7 @@ TEST_CASE("firmware config: values are read", "[config][firmware]") {
       "[tasks.map]\nperiod_s = 0.02\nbudget_s = 0.01\ncpu = 1\n"
       "[lidar]\nmodel = \"HDL-32E\"\nmount_z_m = 2.1\nsectors_per_revolution = 4\n"
       "[ins]\nhistory_capacity = 8192\nmax_gap_s = 0.1\n"
-      "[executive]\ntop_priority = 70\nallow_non_rt = true\n");
+      "[executive]\ntop_priority = 70\nallow_non_rt = true\nwatchdog_max_misses = 3\n");
   REQUIRE(r.error.empty());
   const auto& fw = r.config.firmware;
   CHECK(fw.tasks[3].period_s == 0.02);
@@ -39,6 +39,10 @@ TEST_CASE("firmware config: values are read", "[config][firmware]") {
   CHECK(fw.pipeline.map.poses.max_gap_ns == 100'000'000);
   CHECK(fw.executive.top_priority == 70);
   CHECK(fw.executive.allow_non_rt);
+  CHECK(fw.executive.watchdog_max_misses == 3);
+  CHECK(load_string("[terrain_map]\n").config.firmware.executive.watchdog_max_misses == 0);
+  CHECK(load_string("[executive]\nwatchdog_max_misses = -1\n").error.find("watchdog_max_misses") !=
+        std::string::npos);
 }
 
 TEST_CASE("firmware config: mistakes are refused with their place", "[config][firmware]") {
