@@ -60,3 +60,15 @@ target_compile_definitions(firmware_notify_tests PRIVATE
   TERRASTAT_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/terrastat.toml"
   TERRASTATD_PATH="$<TARGET_FILE:terrastatd>")
 add_dependencies(firmware_notify_tests terrastatd)
+
+# The watchdog gate against a stuck task on the threaded executive: real-time timing, so its
+# own executable, run serially and left out under the sanitizers (as firmware_rt_tests).
+terrastat_add_test(firmware_notify_rt_tests
+                   SOURCES notify_stuck_test.cpp wire_fixture.cpp
+                   LIBS terrastat_firmware terrastat_sim LABELS "firmware;notify;rt" TIMEOUT 120)
+target_compile_definitions(firmware_notify_rt_tests PRIVATE
+  TERRASTAT_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/terrastat.toml")
+set_tests_properties(firmware_notify_rt_tests PROPERTIES RUN_SERIAL TRUE)
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+  set_tests_properties(firmware_notify_rt_tests PROPERTIES DISABLED TRUE)
+endif()

@@ -4,34 +4,26 @@
 // send); and terrastatd as a process under a fake systemd: a socket the test binds, named in
 // NOTIFY_SOCKET, with WATCHDOG_USEC set — READY=1 after "init complete", WATCHDOG=1
 // repeating, STOPPING=1 last. Controls: without WATCHDOG_USEC no ping is sent, and without
-// NOTIFY_SOCKET nothing is sent and the run still succeeds.
+// NOTIFY_SOCKET nothing is sent and the run still succeeds. A stuck task withholding the
+// pings: notify_stuck_test.cpp.
 #include <catch2/catch.hpp>
 
 #include <fcntl.h>
 #include <poll.h>
-#include <sys/socket.h>
-#include <sys/un.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <algorithm>
-#include <atomic>
 #include <cerrno>
 #include <chrono>
-#include <cstddef>
 #include <cstdlib>
-#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <string>
-#include <thread>
 #include <vector>
 
-#include "config/config.hpp"
-#include "firmware/replay_run.hpp"
 #include "firmware/sd_notify.hpp"
-#include "firmware/task_set.hpp"
 #include "firmware/watchdog_gate.hpp"
+#include "test/firmware/notify_support.hpp"
 #include "test/firmware/wire_fixture.hpp"
 #include "test/support/alloc_counter.hpp"
 
@@ -39,63 +31,10 @@ using terrastat::firmware::SdNotifier;
 using terrastat::firmware::WatchdogBeat;
 using terrastat::firmware::WatchdogGate;
 
-namespace {
-
-// A bound unix datagram socket standing in for systemd; "@name" binds in the abstract
-// namespace, as NOTIFY_SOCKET would name it.
-class Listener {
- public:
-  explicit Listener(const std::string& name)
-      : name_(name), fd_(::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0)) {
-    REQUIRE(fd_ >= 0);
-    sockaddr_un a{};
-    a.sun_family = AF_UNIX;
-    REQUIRE(name.size() < sizeof a.sun_path);
-    std::memcpy(a.sun_path, name.data(), name.size());
-    const bool abstract = name[0] == '@';
-    if (abstract) {
-      a.sun_path[0] = '\0';
-    } else {
-      ::unlink(name.c_str());
-    }
-    const auto len =
-        static_cast<socklen_t>(offsetof(sockaddr_un, sun_path) + name.size() + (abstract ? 0 : 1));
-    REQUIRE(::bind(fd_, reinterpret_cast<const sockaddr*>(&a), len) == 0);
-  }
-  ~Listener() {
-    ::close(fd_);
-    if (name_[0] != '@') {
-      ::unlink(name_.c_str());
-    }
-  }
-  Listener(const Listener&) = delete;
-  Listener& operator=(const Listener&) = delete;
-  Listener(Listener&&) = delete;
-  Listener& operator=(Listener&&) = delete;
-  [[nodiscard]] int fd() const { return fd_; }
-  // Every datagram waiting now.
-  std::vector<std::string> drain() const {
-    std::vector<std::string> out;
-    char buf[4096];
-    ssize_t n = 0;
-    while ((n = ::recv(fd_, buf, sizeof buf, MSG_DONTWAIT)) >= 0) {
-      out.emplace_back(buf, static_cast<std::size_t>(n));
-    }
-    return out;
-  }
-
- private:
-  std::string name_;
-  int fd_ = -1;
-};
-
-std::string scratch_socket(const char* tag) {
-  return "/tmp/terrastat-notify-" + std::to_string(::getpid()) + "-" + tag + ".sock";
-}
-
-bool starts_with(const std::string& s, const char* p) { return s.rfind(p, 0) == 0; }
-
-}  // namespace
+using terrastat::test::count_prefix;
+using terrastat::test::Listener;
+using terrastat::test::scratch_socket;
+using terrastat::test::starts_with;
 
 TEST_CASE("watchdog gate: a ping per healthy interval, withheld for a late task or misses",
           "[firmware][notify]") {
@@ -301,14 +240,6 @@ NotifiedRun run_notified(const std::string& name, const Listener& l, const std::
   return r;
 }
 
-std::size_t count_prefix(const std::vector<std::string>& v, const char* p) {
-  std::size_t n = 0;
-  for (const std::string& m : v) {
-    n += starts_with(m, p) ? 1U : 0U;
-  }
-  return n;
-}
-
 }  // namespace
 
 TEST_CASE("terrastatd under a fake systemd: READY, repeated WATCHDOG, STOPPING last",
@@ -361,70 +292,4 @@ TEST_CASE("terrastatd without WATCHDOG_USEC sends no ping; without NOTIFY_SOCKET
     CHECK(r.summary.find("systemd: off (no NOTIFY_SOCKET)") != std::string::npos);
     CHECK(r.summary.find(" 0 heap allocations after init complete") != std::string::npos);
   }
-}
-
-// The gate wired to the real monitor: a map job stalled for 300 ms (the fault injection of
-// the stuck-task test) is late at several 50 ms due times, so those pings are withheld and
-// the health line lists the map task among the late ones; pings come before and after. The miss
-// bound is set out of reach, so what withholds them is the late task alone.
-TEST_CASE("a stuck map job withholds the watchdog ping and names the late task",
-          "[firmware][notify][threaded]") {
-  auto loaded = terrastat::config::load_file(TERRASTAT_DEFAULT_CONFIG);
-  REQUIRE(loaded.error.empty());
-  terrastat::firmware::ReplayRunOptions o;
-  o.pcap_path = terrastat::test::wire_drive().pcap;
-  o.ins_path = terrastat::test::wire_drive().ins;
-  o.allow_non_rt = true;
-  o.pipeline = loaded.config.firmware.pipeline;
-  o.tasks = terrastat::firmware::task_params(loaded.config.firmware.tasks);
-  o.stall_map_job = 50;  // 0.5 s in
-  o.stall_map_ns = 300 * terrastat::kNsPerMs;
-  o.watchdog_max_misses = 1000000;
-  const std::string path = scratch_socket("stuck");
-  Listener l(path);
-  SdNotifier n;
-  REQUIRE(n.open(path, "100000", "").empty());
-  o.notify = &n;
-  // systemd reads as messages come: so does the test (the socket's queue is short).
-  std::vector<std::string> m;
-  std::atomic<bool> done{false};
-  std::thread reader([&] {
-    while (!done.load()) {
-      pollfd pfd{l.fd(), POLLIN, 0};
-      (void)::poll(&pfd, 1, 10);
-      for (std::string& x : l.drain()) {
-        m.push_back(std::move(x));
-      }
-    }
-  });
-  const terrastat::firmware::ReplayRunReport rep = terrastat::firmware::run_replay(o);
-  done.store(true);
-  reader.join();
-  for (std::string& x : l.drain()) {
-    m.push_back(std::move(x));
-  }
-  REQUIRE(rep.error.empty());
-  CHECK(n.counts().queue_full == 0);
-  REQUIRE(m.size() >= 3);
-  CHECK(starts_with(m.front(), "READY=1"));
-  CHECK(starts_with(m.back(), "STOPPING=1"));
-  std::size_t first_withheld = m.size();
-  std::size_t last_withheld = 0;
-  for (std::size_t i = 0; i < m.size(); ++i) {
-    if (starts_with(m[i], "STATUS=UNHEALTHY")) {
-      const auto list = m[i].find("tasks late:");
-      REQUIRE(list != std::string::npos);
-      CHECK((m[i] + " ").find(" map ", list) != std::string::npos);
-      first_withheld = std::min(first_withheld, i);
-      last_withheld = i;
-    }
-  }
-  INFO(rep.watchdog_pings << " pings, " << rep.watchdog_withheld << " withheld");
-  CHECK(rep.watchdog_withheld >= 1);
-  REQUIRE(first_withheld < m.size());
-  CHECK(count_prefix({m.begin(), m.begin() + static_cast<std::ptrdiff_t>(first_withheld)},
-                     "WATCHDOG=1") >= 1);  // healthy before the stall
-  CHECK(count_prefix({m.begin() + static_cast<std::ptrdiff_t>(last_withheld), m.end()},
-                     "WATCHDOG=1") >= 1);  // and again after it
-  CHECK(rep.watchdog_pings == count_prefix(m, "WATCHDOG=1"));
 }
