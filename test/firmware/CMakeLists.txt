@@ -41,3 +41,31 @@ target_compile_definitions(firmware_live_tests PRIVATE
   TERRASTATD_PATH="$<TARGET_FILE:terrastatd>")
 add_dependencies(firmware_live_tests terrastatd)
 set_tests_properties(firmware_live_tests PROPERTIES RUN_SERIAL TRUE)
+
+# --check-config refuses bad [lidar] addresses, ports and interface names (exit 2).
+add_test(NAME firmware_check_config
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_config_test.sh $<TARGET_FILE:terrastatd>
+                 ${PROJECT_SOURCE_DIR}/config/terrastat.toml)
+set_tests_properties(firmware_check_config PROPERTIES LABELS firmware TIMEOUT 60)
+
+# systemd readiness and watchdog (firmware/sd_notify.hpp, watchdog_gate.hpp): unit checks and
+# terrastatd under a fake systemd (a unix datagram socket named in NOTIFY_SOCKET).
+terrastat_add_test(firmware_notify_tests
+                   SOURCES notify_test.cpp wire_fixture.cpp
+                   LIBS terrastat_firmware terrastat_sim LABELS "firmware;notify" TIMEOUT 120)
+target_compile_definitions(firmware_notify_tests PRIVATE
+  TERRASTAT_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/terrastat.toml"
+  TERRASTATD_PATH="$<TARGET_FILE:terrastatd>")
+add_dependencies(firmware_notify_tests terrastatd)
+
+# The watchdog gate against a stuck task on the threaded executive: real-time timing, so its
+# own executable, run serially and left out under the sanitizers (as firmware_rt_tests).
+terrastat_add_test(firmware_notify_rt_tests
+                   SOURCES notify_stuck_test.cpp wire_fixture.cpp
+                   LIBS terrastat_firmware terrastat_sim LABELS "firmware;notify;rt" TIMEOUT 120)
+target_compile_definitions(firmware_notify_rt_tests PRIVATE
+  TERRASTAT_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/terrastat.toml")
+set_tests_properties(firmware_notify_rt_tests PROPERTIES RUN_SERIAL TRUE)
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+  set_tests_properties(firmware_notify_rt_tests PROPERTIES DISABLED TRUE)
+endif()
