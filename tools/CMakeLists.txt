@@ -23,5 +23,8 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/repro/CMakeLists.txt)
   add_subdirectory(repro)
   target_link_libraries(terrastat_tools_libs INTERFACE terrastat_repro)
 endif()
+# Map exports (CSV, PCD, PLY, GeoTIFF) for terrastat export.
+add_subdirectory(export)
+target_link_libraries(terrastat_tools_libs INTERFACE terrastat_export)
 add_subdirectory(terrastat)
 add_subdirectory(bench)

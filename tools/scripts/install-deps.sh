@@ -5,7 +5,7 @@
 set -euo pipefail
 
 declare -A GROUPS_PKGS=(
-  [build]="build-essential cmake ninja-build ccache pkg-config libeigen3-dev liblapacke-dev libopenblas-dev catch2 libgpiod-dev libtomlplusplus-dev libpng-dev libpcap-dev clang-format clang-tidy python3-canmatrix"
+  [build]="build-essential cmake ninja-build ccache pkg-config libeigen3-dev liblapacke-dev libopenblas-dev catch2 libgpiod-dev libtomlplusplus-dev libpng-dev libpcap-dev libgeotiff-dev libtiff-dev clang-format clang-tidy python3-canmatrix gdal-bin"
   [bench]="rt-tests"
   [fuzz]="clang libclang-rt-14-dev python3"
   # Bench VM (tools/benchvm): QEMU, the initramfs tools and what an out-of-tree module build needs.
