@@ -49,7 +49,7 @@ class Chunked {
   [[nodiscard]] bool ok() const { return ok_; }
 
  private:
-  static constexpr std::size_t kChunk = 64 * 1024;
+  static constexpr std::size_t kChunk = std::size_t{64} * 1024;
   ByteSink& sink_;
   std::string buffer_;
   bool ok_ = true;

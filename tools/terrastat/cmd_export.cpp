@@ -159,15 +159,20 @@ LoadedMap load_map(const std::string& path) {
   return m;
 }
 
-int run(cli::Args& a, cli::Report& r) {
-  const double confidence =
-      a.number_in("--confidence", terrastat::TravConfig{}.confidence, 0.5, 0.999999);
+struct Options {
+  std::vector<Target> targets;
+  double confidence = 0.95;
+};
+
+// The command line as options; a usage or build error has been reported when it returns a
+// code other than kOk.
+int parse_options(cli::Args& a, cli::Report& r, Options& o) {
+  o.confidence = a.number_in("--confidence", terrastat::TravConfig{}.confidence, 0.5, 0.999999);
   if (!a.value("--out")) {
     a.error("option --out PREFIX is required");
   }
-  std::vector<Target> targets;
   std::string bad;
-  if (a.ok() && !parse_formats(a.value_or("--format", "csv,pcd,ply,tif"), targets, bad)) {
+  if (a.ok() && !parse_formats(a.value_or("--format", "csv,pcd,ply,tif"), o.targets, bad)) {
     a.error("option --format: unknown format " + bad + " (csv, pcd, ply, tif)");
   }
   if (!a.ok()) {
@@ -177,19 +182,38 @@ int run(cli::Args& a, cli::Report& r) {
     return r.usage("needs exactly one MAP file, got %zu arguments", a.positional().size());
   }
 #if !TERRASTAT_HAVE_GEOTIFF
-  const bool asked_tif = a.value("--format").has_value();
-  for (auto it = targets.begin(); it != targets.end(); ++it) {
+  for (auto it = o.targets.begin(); it != o.targets.end(); ++it) {
     if (it->format == Format::kTif) {
-      if (asked_tif) {
+      if (a.value("--format")) {
         return r.fail(cli::kFailed,
                       "this build has no GeoTIFF support (libgeotiff-dev, libtiff-dev)");
       }
       r.warn("no GeoTIFF written: this build has no GeoTIFF support (libgeotiff-dev)");
-      targets.erase(it);
+      o.targets.erase(it);
       break;
     }
   }
 #endif
+  return cli::kOk;
+}
+
+void report_table(cli::Report& r, const ex::MapTable& table) {
+  const std::size_t known = table.known_cells();
+  const char* kind = table.is_terrain() ? "terrain" : "traversability";
+  r.say("export: %s map, %d x %d cells of %.3g m, %zu known\n", kind, table.grid().nx,
+        table.grid().ny, table.grid().resolution_m, known);
+  r.field("kind", kind);
+  r.field("cells_x", static_cast<std::int64_t>(table.grid().nx));
+  r.field("cells_y", static_cast<std::int64_t>(table.grid().ny));
+  r.field("resolution_m", table.grid().resolution_m);
+  r.field("known_cells", static_cast<std::uint64_t>(known));
+}
+
+int run(cli::Args& a, cli::Report& r) {
+  Options o;
+  if (const int rc = parse_options(a, r, o); rc != cli::kOk) {
+    return rc;
+  }
   const std::string& path = a.positional()[0];
   const std::string prefix = *a.value("--out");
   r.field("file", path);
@@ -198,7 +222,7 @@ int run(cli::Args& a, cli::Report& r) {
   }
   // Every output is opened (its temporary created) before the map is read.
   std::vector<std::unique_ptr<cli::OutputFile>> files;
-  for (const auto& t : targets) {
+  for (const auto& t : o.targets) {
     files.push_back(std::make_unique<cli::OutputFile>(prefix + "." + t.ext));
     if (!files.back()->ok()) {
       return r.fail(cli::kFailed, "%s", files.back()->error().c_str());
@@ -209,9 +233,9 @@ int run(cli::Args& a, cli::Report& r) {
     return r.fail(cli::kFailed, "%s", m.error.c_str());
   }
   const ex::MapTable table =
-      m.terrain.map ? ex::MapTable(*m.terrain.map) : ex::MapTable(*m.trav.map, confidence);
-  for (std::size_t k = 0; k < targets.size(); ++k) {
-    if (auto err = export_one(table, targets[k].format, *files[k]); !err.empty()) {
+      m.terrain.map ? ex::MapTable(*m.terrain.map) : ex::MapTable(*m.trav.map, o.confidence);
+  for (std::size_t k = 0; k < o.targets.size(); ++k) {
+    if (auto err = export_one(table, o.targets[k].format, *files[k]); !err.empty()) {
       return r.fail(cli::kFailed, "%s", err.c_str());
     }
   }
@@ -222,15 +246,7 @@ int run(cli::Args& a, cli::Report& r) {
     }
     r.say("export: wrote %s\n", f->path().c_str());
   }
-  const std::size_t known = table.known_cells();
-  r.say("export: %s map, %d x %d cells of %.3g m, %zu known\n",
-        table.is_terrain() ? "terrain" : "traversability", table.grid().nx, table.grid().ny,
-        table.grid().resolution_m, known);
-  r.field("kind", table.is_terrain() ? "terrain" : "traversability");
-  r.field("cells_x", static_cast<std::int64_t>(table.grid().nx));
-  r.field("cells_y", static_cast<std::int64_t>(table.grid().ny));
-  r.field("resolution_m", table.grid().resolution_m);
-  r.field("known_cells", static_cast<std::uint64_t>(known));
+  report_table(r, table);
   return cli::kOk;
 }
 
