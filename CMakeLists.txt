@@ -31,6 +31,8 @@ add_subdirectory(pipeline)
 add_subdirectory(config)
 add_subdirectory(firmware)
 add_subdirectory(tools)
+# cmake --install: the core library, its headers, the CMake package and pkg-config file.
+include(TerrastatInstall)
 if(TERRASTAT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(test)

@@ -40,14 +40,18 @@ function(terrastat_layer_root layer out)
   set(${out} ${root} PARENT_SCOPE)
 endfunction()
 
+#
+# Both are build-tree only ($<BUILD_INTERFACE:...>): an installed library (core, exported by
+# TerrastatInstall.cmake) names its installed include root instead and imposes no warning
+# flags on its users.
 function(terrastat_target target)
-  target_link_libraries(${target} PRIVATE terrastat_warnings)
+  target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:terrastat_warnings>)
   terrastat_layer_of(${CMAKE_CURRENT_SOURCE_DIR} layer)
   if(layer STREQUAL "test")
-    target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR})
+    target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
   else()
     terrastat_layer_root(${layer} root)
-    target_include_directories(${target} PUBLIC ${root})
+    target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${root}>)
   endif()
 endfunction()
 
