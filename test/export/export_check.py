@@ -1,11 +1,13 @@
 #!/usr/bin/env python3
 """Round trips of `terrastat export` (docs/export.md) through independent readers.
 
-usage: export_check.py TERRASTAT EXPORT_DUMP WORKDIR PART [--mutate value|origin]
+usage: export_check.py TERRASTAT EXPORT_DUMP MAPDIR WORKDIR PART [--mutate value|origin]
 
-Makes a short simulated drive and its maps (`terrastat simulate` + `replay`), exports the
-terrain and the traversability map, and compares every exported file with the same map
-loaded through the library (EXPORT_DUMP prints it from load_terrain_map / load_trav_map):
+PART `maps` makes a short simulated drive and its maps (`terrastat simulate` + `replay`) in
+MAPDIR (the ctest fixture the other parts share). The other parts export the terrain and
+the traversability map found there into WORKDIR and compare every exported file with the
+same map loaded through the library (EXPORT_DUMP prints it from load_terrain_map /
+load_trav_map):
 
   points   CSV (Python's csv module), PCD and PLY (headers and binary records parsed here
            with struct): the same set of known cells, every value equal — exactly in CSV
@@ -21,7 +23,8 @@ loaded through the library (EXPORT_DUMP prints it from load_terrain_map / load_t
 --mutate changes the reference (one value by 1 mm / 0.001, or every cell shifted by one
 column, i.e. a wrong origin): the comparison must then fail. In that mode the exit status
 is 0 when the mismatch was caught, 1 when it was not (a negative control).
-Exit 0 pass, 1 fail, 77 skip (GeoTIFF reader absent).
+Exit 0 pass, 1 fail, 77 skip (GeoTIFF reader absent). In a cross build the environment
+variable TERRASTAT_TEST_EMULATOR (program and options separated by |) runs the binaries.
 """
 import csv
 import json
@@ -50,21 +53,31 @@ def same(a, b):
     return (math.isnan(a) and math.isnan(b)) or a == b
 
 
+EMULATOR = [a for a in os.environ.get("TERRASTAT_TEST_EMULATOR", "").split("|") if a]
+BINARIES = set()  # our own binaries, which need the emulator in a cross build
+
+
 def run(args, **kw):
+    if args[0] in BINARIES:
+        args = EMULATOR + args
     return subprocess.run(args, capture_output=True, text=True, check=False, **kw)
 
 
-def make_maps(terrastat, work):
-    if os.path.isdir(work):
-        shutil.rmtree(work)
-    os.makedirs(work)
-    seq = os.path.join(work, "drive.tsq")
+def map_paths(mapdir):
+    return [os.path.join(mapdir, "maps", n) for n in ("terrain.tstat", "traversability.tstat")]
+
+
+def make_maps(terrastat, mapdir):
+    if os.path.isdir(mapdir):
+        shutil.rmtree(mapdir)
+    os.makedirs(mapdir)
+    seq = os.path.join(mapdir, "drive.tsq")
     for args in ([terrastat, "simulate", "--length", "6", "--out", seq, "--quiet"],
-                 [terrastat, "replay", seq, "--out", os.path.join(work, "maps"), "--quiet"]):
+                 [terrastat, "replay", seq, "--out", os.path.join(mapdir, "maps"), "--quiet"]):
         p = run(args)
         if p.returncode != 0:
             sys.exit(f"export_check: {' '.join(args)} failed: {p.stderr}")
-    return [os.path.join(work, "maps", n) for n in ("terrain.tstat", "traversability.tstat")]
+    print(f"export_check: maps made in {mapdir}")
 
 
 def load_reference(dump, path, mutation):
@@ -290,6 +303,7 @@ def expect(terrastat, args, code, message, out_dir, preexec=None):
 
 
 def part_cli(terrastat, _dump, work, maps, _mutation):
+    mapdir = os.path.dirname(os.path.dirname(maps[0]))
     terrain = maps[0]
     out = os.path.join(work, "out")
     os.makedirs(out)
@@ -298,7 +312,7 @@ def part_cli(terrastat, _dump, work, maps, _mutation):
     bad = {"random.tstat": os.urandom(4096), "empty.tstat": b"",
            "truncated.tstat": good[: len(good) // 2],
            "flipped.tstat": good[:-1] + bytes([good[-1] ^ 0x10]),  # the CRC's last byte
-           "drive.tsq": open(os.path.join(work, "drive.tsq"), "rb").read()}
+           "drive.tsq": open(os.path.join(mapdir, "drive.tsq"), "rb").read()}
     for name, data in bad.items():
         with open(os.path.join(work, name), "wb") as f:
             f.write(data)
@@ -346,8 +360,17 @@ def main():
         i = args.index("--mutate")
         mutation = args[i + 1]
         del args[i:i + 2]
-    terrastat, dump, work, part = args
-    maps = make_maps(terrastat, work)
+    terrastat, dump, mapdir, work, part = args
+    BINARIES.update((terrastat, dump))
+    if part == "maps":
+        make_maps(terrastat, mapdir)
+        return 0
+    maps = map_paths(mapdir)
+    if not all(os.path.isfile(m) for m in maps):
+        sys.exit(f"export_check: no maps in {mapdir} (the export_maps fixture did not run)")
+    if os.path.isdir(work):
+        shutil.rmtree(work)
+    os.makedirs(work)
     fn = {"points": part_points, "geotiff": part_geotiff, "cli": part_cli}[part]
     try:
         fn(terrastat, dump, work, maps, mutation)

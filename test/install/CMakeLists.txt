@@ -5,6 +5,8 @@
 # empty prefix the consumer's configure must fail, so a pass cannot come from anything but
 # the installed package. Label `install`.
 set(TERRASTAT_INSTALL_TEST_DIR ${CMAKE_CURRENT_BINARY_DIR}/scratch)
+# The emulator is a ;-list (program and options); passed with | so it stays one argument.
+string(REPLACE ";" "|" TERRASTAT_INSTALL_TEST_EMULATOR "${CMAKE_CROSSCOMPILING_EMULATOR}")
 add_test(NAME install_package
          COMMAND ${CMAKE_COMMAND}
                  -DBUILD_DIR=${CMAKE_BINARY_DIR}
@@ -16,6 +18,6 @@ add_test(NAME install_package
                  "-DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
                  -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
                  "-DTOOLCHAIN=${CMAKE_TOOLCHAIN_FILE}"
-                 "-DEMULATOR=${CMAKE_CROSSCOMPILING_EMULATOR}"
+                 "-DEMULATOR=${TERRASTAT_INSTALL_TEST_EMULATOR}"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer.cmake)
 set_tests_properties(install_package PROPERTIES LABELS install TIMEOUT 300)

@@ -10,6 +10,7 @@ function(step what)
   set(step_output "${out}" PARENT_SCOPE)
 endfunction()
 
+string(REPLACE "|" ";" EMULATOR "${EMULATOR}")
 file(REMOVE_RECURSE ${SCRATCH})
 set(prefix ${SCRATCH}/prefix)
 step("install core" ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix}
