@@ -1,10 +1,11 @@
 // A terrain and traversability map from points, through the installed terrastat package
 // (docs/library.md). A lidar 1.8 m above flat ground at z = 0 sees the ground and the top
 // of a 0.6 m box; the program builds the local terrain map, hands it to a global map,
-// saves and reloads that map in the project's file format, runs the step-hazard analysis
+// saves and reloads that map in the project's file format (in memory, and with a path
+// argument also as a file through the HAL's atomic storage), runs the step-hazard analysis
 // and checks what it knows must come out: ground cells at z = 0, box cells at 0.6 m, the
 // reloaded map equal to the saved one, a low P(O) on open ground and a high one at the box.
-// Exit 0 when every check holds, 1 otherwise.
+// usage: terrastat_consumer [MAP.tstat]. Exit 0 when every check holds, 1 otherwise.
 #include <cmath>
 #include <cstddef>
 #include <cstdio>
@@ -21,6 +22,8 @@
 #include "core/trav/global_trav_map.hpp"
 #include "core/trav/trav_config.hpp"
 #include "core/trav/trav_grid.hpp"
+#include "hal/storage/atomic_file.hpp"
+#include "hal/storage/file_source.hpp"
 
 namespace {
 
@@ -82,6 +85,15 @@ class Memory final : public terrastat::ByteSink, public terrastat::ByteSource {
 
 int failures = 0;
 
+bool same_cells(const terrastat::GlobalTerrainMap& a, const terrastat::GlobalTerrainMap* b) {
+  bool same = b != nullptr && b->cells().size() == a.cells().size();
+  for (std::size_t i = 0; same && i < a.cells().size(); ++i) {
+    same = b->cells()[i].n == a.cells()[i].n && b->cells()[i].sw == a.cells()[i].sw &&
+           b->cells()[i].swd == a.cells()[i].swd && b->cells()[i].swd2 == a.cells()[i].swd2;
+  }
+  return same;
+}
+
 void check(bool ok, const char* what) {
   std::printf("%s: %s\n", ok ? "ok  " : "FAIL", what);
   failures += ok ? 0 : 1;
@@ -89,7 +101,7 @@ void check(bool ok, const char* what) {
 
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
   terrastat::TerrainMapConfig cfg;  // 300 x 300 cells of 0.2 m
   terrastat::TerrainMap local(cfg);
   terrastat::Pose pose;  // the vehicle at the map origin, level, facing east
@@ -138,12 +150,14 @@ int main() {
   Memory file;
   check(terrastat::save_terrain_map(global, file), "terrain map saved");
   const auto loaded = terrastat::load_terrain_map(file);
-  bool same = loaded.map != nullptr && loaded.map->cells().size() == global.cells().size();
-  for (std::size_t i = 0; same && i < global.cells().size(); ++i) {
-    same = loaded.map->cells()[i].n == global.cells()[i].n &&
-           loaded.map->cells()[i].sw == global.cells()[i].sw;
-  }
   std::printf("global map: %zu cells handed over, file %zu bytes\n", handed, file.size());
-  check(same, "reloaded map equals the saved one");
+  check(same_cells(global, loaded.map.get()), "reloaded map equals the saved one");
+  if (argc > 1) {  // the same through a file: written atomically, read back
+    terrastat::hal::AtomicFileSink sink(argv[1]);
+    check(terrastat::save_terrain_map(global, sink) && sink.commit(), "map file written");
+    terrastat::hal::FileSource src(argv[1]);
+    const auto from_file = terrastat::load_terrain_map(src);
+    check(same_cells(global, from_file.map.get()), "map file reads back equal");
+  }
   return failures == 0 ? 0 : 1;
 }

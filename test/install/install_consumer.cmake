@@ -16,15 +16,16 @@ set(prefix ${SCRATCH}/prefix)
 step("install core" ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix}
      --component terrastat_dev)
 
-# The installed tree holds core's headers only (the layering carries over to users).
-foreach(h core/terrain/terrain_map.hpp core/trav/trav_grid.hpp core/common/byte_io.hpp)
+# The installed tree holds core's and the HAL's headers only.
+foreach(h core/terrain/terrain_map.hpp core/trav/trav_grid.hpp core/common/byte_io.hpp
+        core/cancost/cost_encoder.hpp hal/storage/atomic_file.hpp hal/velodyne/decoder.hpp)
   if(NOT EXISTS ${prefix}/include/terrastat/${h})
     message(FATAL_ERROR "install_package: ${h} not installed")
   endif()
 endforeach()
-foreach(d hal sched pipeline tools core/cancost)
+foreach(d sched pipeline config firmware tools test core/cancost/rx)
   if(EXISTS ${prefix}/include/terrastat/${d})
-    message(FATAL_ERROR "install_package: ${d} headers installed, only core belongs")
+    message(FATAL_ERROR "install_package: ${d} headers installed, only core and hal belong")
   endif()
 endforeach()
 
@@ -47,7 +48,7 @@ endif()
 step("configure consumer" ${CMAKE_COMMAND} -S ${CONSUMER} -B ${SCRATCH}/consumer ${common}
      -DCMAKE_PREFIX_PATH=${prefix})
 step("build consumer" ${CMAKE_COMMAND} --build ${SCRATCH}/consumer)
-step("run consumer" ${EMULATOR} ${SCRATCH}/consumer/terrastat_consumer)
+step("run consumer" ${EMULATOR} ${SCRATCH}/consumer/terrastat_consumer ${SCRATCH}/map.tstat)
 message(STATUS "${step_output}")
 
 # pkg-config: the same program from the .pc file's flags alone (native builds; a cross
@@ -57,11 +58,11 @@ if(NOT TOOLCHAIN)
   foreach(d ${prefix}/lib/*/pkgconfig)
     set(ENV{PKG_CONFIG_PATH} "$ENV{PKG_CONFIG_PATH}:${d}")
   endforeach()
-  step("pkg-config" pkg-config --cflags --libs terrastat)
+  step("pkg-config" pkg-config --cflags --libs terrastat-hal)
   string(STRIP "${step_output}" pc_flags)
   separate_arguments(pc_flags UNIX_COMMAND "${pc_flags}")
   separate_arguments(cxx_flags UNIX_COMMAND "${CXX_FLAGS} ${LINKER_FLAGS}")
   step("build via pkg-config" ${CXX} ${cxx_flags} ${CONSUMER}/main.cpp ${pc_flags}
        -o ${SCRATCH}/consumer_pc)
-  step("run pkg-config build" ${SCRATCH}/consumer_pc)
+  step("run pkg-config build" ${SCRATCH}/consumer_pc ${SCRATCH}/map_pc.tstat)
 endif()

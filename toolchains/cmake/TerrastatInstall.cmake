@@ -1,31 +1,46 @@
-# `cmake --install` of the library users can link (docs/library.md): terrastat_core (the
-# OS-free statistics: weights, cell moments, terrain and traversability maps, map files) as
-# the static library libterrastat_core.a with its headers under include/terrastat/core/,
-# an exported CMake package (find_package(terrastat) -> terrastat::core) and a pkg-config
-# file (terrastat.pc). Component `terrastat_dev`, so
+# `cmake --install` of the libraries users can link (docs/library.md), component
+# `terrastat_dev`:
+#   terrastat::core    the OS-free statistics (weights, cell moments, terrain and
+#                      traversability maps, map files): libterrastat_core.a
+#   terrastat::hal_*   one per device family (storage, serial, velodyne, ins, can, gpio,
+#                      replay, ...) and terrastat::cancost (the CAN cost encoding hal_can uses)
+#   terrastat::hal     all of the HAL
+# with their headers under include/terrastat/{core,hal}/, an exported CMake package
+# (find_package(terrastat)) and pkg-config files (terrastat.pc: core; terrastat-hal.pc: the
+# HAL on top). So
 #   cmake --install build/release --prefix PREFIX --component terrastat_dev
 # installs exactly this, whatever else the tree has built.
 #
 # Headers keep their in-tree paths below the include root ("core/terrain/terrain_map.hpp"),
-# so the installed tree has the same one-layer include root as the build's
-# layers/core/ link (toolchains/cmake/TerrastatWarnings.cmake): a consumer of terrastat::core
-# sees core's headers and nothing else of ours.
+# as in the build's layer roots (toolchains/cmake/TerrastatWarnings.cmake). The installed
+# tree has one root for core and hal: a program sees the HAL's headers, but links only
+# what it names.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 set(TERRASTAT_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/terrastat)
 set(TERRASTAT_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/terrastat)
 
-set_target_properties(terrastat_core PROPERTIES EXPORT_NAME core)
-target_include_directories(terrastat_core INTERFACE
-                           $<INSTALL_INTERFACE:${TERRASTAT_INSTALL_INCLUDEDIR}>)
-install(TARGETS terrastat_core EXPORT terrastatTargets
+# The HAL's libraries, as hal/CMakeLists.txt gathered them into terrastat_hal.
+get_target_property(TERRASTAT_HAL_MEMBERS terrastat_hal INTERFACE_LINK_LIBRARIES)
+set(TERRASTAT_INSTALLED_LIBS terrastat_core terrastat_cancost ${TERRASTAT_HAL_MEMBERS})
+foreach(lib IN LISTS TERRASTAT_INSTALLED_LIBS)
+  string(REGEX REPLACE "^terrastat_" "" export_name ${lib})
+  set_target_properties(${lib} PROPERTIES EXPORT_NAME ${export_name})
+  target_include_directories(${lib} INTERFACE $<INSTALL_INTERFACE:${TERRASTAT_INSTALL_INCLUDEDIR}>)
+endforeach()
+set_target_properties(terrastat_hal PROPERTIES EXPORT_NAME hal)
+install(TARGETS ${TERRASTAT_INSTALLED_LIBS} terrastat_hal EXPORT terrastatTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT terrastat_dev)
-# core/cancost is its own set of targets (the CAN cost path), not part of the package.
+# core/cancost/rx is the freestanding receiver (its own target and include rules), not part
+# of the package.
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/core/ DESTINATION ${TERRASTAT_INSTALL_INCLUDEDIR}/core
         COMPONENT terrastat_dev
         FILES_MATCHING PATTERN "*.hpp"
-        PATTERN "cancost" EXCLUDE)
+        PATTERN "rx" EXCLUDE)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/hal/ DESTINATION ${TERRASTAT_INSTALL_INCLUDEDIR}/hal
+        COMPONENT terrastat_dev
+        FILES_MATCHING PATTERN "*.hpp")
 install(EXPORT terrastatTargets NAMESPACE terrastat:: DESTINATION ${TERRASTAT_INSTALL_CMAKEDIR}
         COMPONENT terrastat_dev)
 
@@ -46,5 +61,18 @@ file(RELATIVE_PATH TERRASTAT_PC_TO_PREFIX /prefix/${CMAKE_INSTALL_LIBDIR}/pkgcon
 string(REGEX REPLACE "/$" "" TERRASTAT_PC_TO_PREFIX "${TERRASTAT_PC_TO_PREFIX}")
 configure_file(${CMAKE_CURRENT_LIST_DIR}/terrastat.pc.in ${CMAKE_BINARY_DIR}/package/terrastat.pc
                @ONLY)
-install(FILES ${CMAKE_BINARY_DIR}/package/terrastat.pc
+# The HAL's archives, each before the ones it uses (a static link resolves left to right):
+# the reverse of the order hal/CMakeLists.txt added them is not that order, so it is
+# spelled out; a HAL library not named here is appended last.
+set(TERRASTAT_HAL_LINK_ORDER terrastat_hal_replay terrastat_hal_velodyne terrastat_hal_ins
+    terrastat_hal_can terrastat_hal_gpio terrastat_hal_serial terrastat_hal_storage)
+set(TERRASTAT_HAL_PC_LIBS "")
+foreach(lib IN LISTS TERRASTAT_HAL_LINK_ORDER TERRASTAT_HAL_MEMBERS)
+  if(lib IN_LIST TERRASTAT_HAL_MEMBERS AND NOT TERRASTAT_HAL_PC_LIBS MATCHES "-l${lib}( |$)")
+    string(APPEND TERRASTAT_HAL_PC_LIBS " -l${lib}")
+  endif()
+endforeach()
+configure_file(${CMAKE_CURRENT_LIST_DIR}/terrastat-hal.pc.in
+               ${CMAKE_BINARY_DIR}/package/terrastat-hal.pc @ONLY)
+install(FILES ${CMAKE_BINARY_DIR}/package/terrastat.pc ${CMAKE_BINARY_DIR}/package/terrastat-hal.pc
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig COMPONENT terrastat_dev)
