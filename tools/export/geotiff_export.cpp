@@ -32,8 +32,10 @@ tmsize_t mem_read(thandle_t h, void* buf, tmsize_t n) {
   const std::size_t want = static_cast<std::size_t>(n);
   const std::size_t have = f.pos < f.bytes.size() ? f.bytes.size() - f.pos : 0;
   const std::size_t k = std::min(want, have);
-  std::memcpy(buf, f.bytes.data() + f.pos, k);
-  f.pos += k;
+  if (k > 0) {
+    std::memcpy(buf, f.bytes.data() + f.pos, k);
+    f.pos += k;
+  }
   return static_cast<tmsize_t>(k);
 }
 
@@ -41,7 +43,12 @@ tmsize_t mem_write(thandle_t h, void* buf, tmsize_t n) {
   MemoryFile& f = file_of(h);
   const auto k = static_cast<std::size_t>(n);
   if (f.pos + k > f.bytes.size()) {
-    f.bytes.resize(f.pos + k);
+    // No exception may unwind through libtiff's C frames: out of memory is a failed write.
+    try {
+      f.bytes.resize(f.pos + k);
+    } catch (...) {
+      return 0;
+    }
   }
   std::memcpy(f.bytes.data() + f.pos, buf, k);
   f.pos += k;
