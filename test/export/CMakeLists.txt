@@ -37,8 +37,10 @@ foreach(part IN LISTS parts)
     endforeach()
   endif()
 endforeach()
+# OPENBLAS_NUM_THREADS=1 as in every test (threaded OpenBLAS spins under qemu-user).
 set_tests_properties(${tests} PROPERTIES LABELS "export;cli" TIMEOUT 120 SKIP_RETURN_CODE 77
-                     ENVIRONMENT "TERRASTAT_TEST_EMULATOR=${emulator}")
-set_tests_properties(export_maps PROPERTIES FIXTURES_SETUP export_maps)
+                     ENVIRONMENT "TERRASTAT_TEST_EMULATOR=${emulator};OPENBLAS_NUM_THREADS=1")
+# Simulating and replaying take ~1 s natively, about a minute each under qemu-aarch64.
+set_tests_properties(export_maps PROPERTIES FIXTURES_SETUP export_maps TIMEOUT 600)
 list(REMOVE_ITEM tests export_maps)
 set_tests_properties(${tests} PROPERTIES FIXTURES_REQUIRED export_maps)

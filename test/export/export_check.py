@@ -72,7 +72,7 @@ def make_maps(terrastat, mapdir):
         shutil.rmtree(mapdir)
     os.makedirs(mapdir)
     seq = os.path.join(mapdir, "drive.tsq")
-    for args in ([terrastat, "simulate", "--length", "6", "--out", seq, "--quiet"],
+    for args in ([terrastat, "simulate", "--length", "3", "--out", seq, "--quiet"],
                  [terrastat, "replay", seq, "--out", os.path.join(mapdir, "maps"), "--quiet"]):
         p = run(args)
         if p.returncode != 0:

@@ -20,4 +20,5 @@ add_test(NAME install_package
                  "-DTOOLCHAIN=${CMAKE_TOOLCHAIN_FILE}"
                  "-DEMULATOR=${TERRASTAT_INSTALL_TEST_EMULATOR}"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer.cmake)
-set_tests_properties(install_package PROPERTIES LABELS install TIMEOUT 300)
+set_tests_properties(install_package PROPERTIES LABELS install TIMEOUT 300
+                     ENVIRONMENT OPENBLAS_NUM_THREADS=1)
