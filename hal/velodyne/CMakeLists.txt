@@ -7,4 +7,4 @@ terrastat_target(terrastat_hal_velodyne)
 target_link_libraries(terrastat_hal_velodyne PUBLIC terrastat_core)
 target_sources(terrastat_hal_velodyne PRIVATE pcap_reader.cpp udp_receiver.cpp replayer.cpp
                                              capture_decoder.cpp)
-target_link_libraries(terrastat_hal_velodyne PRIVATE PkgConfig::LIBPCAP)
+target_link_libraries(terrastat_hal_velodyne PRIVATE PkgConfig::LIBPCAP PkgConfig::ZLIB)

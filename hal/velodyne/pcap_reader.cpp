@@ -1,8 +1,12 @@
 #include "hal/velodyne/pcap_reader.hpp"
 
 #include <pcap/pcap.h>
+#include <zlib.h>
 
 #include <array>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <optional>
 
 namespace terrastat::hal::velodyne {
@@ -46,11 +50,73 @@ std::optional<std::size_t> ipv4_offset(int link, std::span<const std::uint8_t> f
   return std::nullopt;
 }
 
+// A gzip-compressed capture (.pcap.gz, .pcapng.gz) is decompressed as libpcap reads it:
+// zlib's gzread behind a stdio stream (glibc fopencookie), handed to pcap_fopen_offline.
+// Nothing is written to disk and memory stays one zlib window. A damaged or cut gzip
+// stream is reported as such (libpcap alone would call it a truncated capture), and the
+// decompressed size is bounded so that a "gzip bomb" ends with an error, not a full disk
+// of work for its reader.
+constexpr std::uint64_t kMaxGzipOutputBytes = std::uint64_t{64} << 30U;  // 64 GiB
+
+struct GzipStream {
+  gzFile gz = nullptr;
+  std::uint64_t out_bytes = 0;
+  std::string error;  // set on a zlib error or the size bound; read after EOF
+};
+
+ssize_t gz_read(void* cookie, char* buf, size_t size) {
+  auto* g = static_cast<GzipStream*>(cookie);
+  const unsigned ask = size > (1U << 30U) ? (1U << 30U) : static_cast<unsigned>(size);
+  const int n = gzread(g->gz, buf, ask);
+  if (n < 0) {
+    int code = 0;
+    g->error = std::string("gzip: ") + gzerror(g->gz, &code);
+    errno = EIO;
+    return -1;
+  }
+  if (n == 0) {
+    // gzread returns 0 at the end of the data, and also when the compressed stream was cut
+    // (Z_BUF_ERROR "unexpected end of file"): only gzerror tells them apart.
+    int code = 0;
+    const char* msg = gzerror(g->gz, &code);
+    if (code != Z_OK && code != Z_STREAM_END) {
+      g->error = std::string("gzip: ") + msg;
+    }
+  }
+  g->out_bytes += static_cast<std::uint64_t>(n);
+  if (g->out_bytes > kMaxGzipOutputBytes) {
+    g->error = "gzip: decompresses to more than 64 GiB";
+    errno = EFBIG;
+    return -1;
+  }
+  return n;
+}
+
+int gz_close(void* cookie) {
+  auto* g = static_cast<GzipStream*>(cookie);
+  const int rc = g->gz != nullptr ? gzclose_r(g->gz) : Z_OK;
+  g->gz = nullptr;
+  return rc == Z_OK ? 0 : EOF;
+}
+
+// True when the file starts with the gzip magic (1f 8b); the name is not trusted.
+bool is_gzip(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) {
+    return false;
+  }
+  std::array<unsigned char, 2> magic{};
+  const bool gz = std::fread(magic.data(), 1, 2, f) == 2 && magic[0] == 0x1FU && magic[1] == 0x8BU;
+  (void)std::fclose(f);
+  return gz;
+}
+
 }  // namespace
 
 struct PcapReader::Impl {
   pcap_t* handle = nullptr;
   int link = 0;
+  std::unique_ptr<GzipStream> gzip;  // set for a compressed capture; outlives `handle`
   Impl() = default;
   Impl(const Impl&) = delete;
   Impl& operator=(const Impl&) = delete;
@@ -67,6 +133,9 @@ PcapReader::~PcapReader() = default;
 
 bool PcapReader::open(const std::string& path, std::string* error) {
   std::array<char, PCAP_ERRBUF_SIZE> err{};
+  if (is_gzip(path)) {
+    return open_gzip(path, error);
+  }
   // pcap_open_offline reads both pcap and pcapng.
   impl_->handle =
       pcap_open_offline_with_tstamp_precision(path.c_str(), PCAP_TSTAMP_PRECISION_NANO, err.data());
@@ -78,6 +147,34 @@ bool PcapReader::open(const std::string& path, std::string* error) {
   return true;
 }
 
+bool PcapReader::open_gzip(const std::string& path, std::string* error) {
+  auto g = std::make_unique<GzipStream>();
+  g->gz = gzopen(path.c_str(), "rb");
+  if (g->gz == nullptr) {
+    *error = "gzip: cannot open " + path + ": " + std::strerror(errno);
+    return false;
+  }
+  std::FILE* f =
+      fopencookie(g.get(), "rb", cookie_io_functions_t{gz_read, nullptr, nullptr, gz_close});
+  if (f == nullptr) {
+    (void)gzclose_r(g->gz);
+    *error = "gzip: cannot open a stream for " + path;
+    return false;
+  }
+  std::array<char, PCAP_ERRBUF_SIZE> err{};
+  impl_->handle =
+      pcap_fopen_offline_with_tstamp_precision(f, PCAP_TSTAMP_PRECISION_NANO, err.data());
+  if (impl_->handle == nullptr) {
+    *error = std::string("pcap (gzip-compressed): ") +
+             (g->error.empty() ? std::string(err.data()) : g->error);
+    (void)std::fclose(f);  // not owned by libpcap when the open failed
+    return false;
+  }
+  impl_->gzip = std::move(g);
+  impl_->link = pcap_datalink(impl_->handle);
+  return true;
+}
+
 bool PcapReader::next(UdpDatagram& out) {
   if (impl_->handle == nullptr)
     return false;
@@ -85,6 +182,12 @@ bool PcapReader::next(UdpDatagram& out) {
     pcap_pkthdr* hdr = nullptr;
     const u_char* data = nullptr;
     const int rc = pcap_next_ex(impl_->handle, &hdr, &data);
+    // A damaged or cut gzip stream looks to libpcap like a clean end or a short read:
+    // the stream's own error comes first.
+    if (rc < 0 && impl_->gzip && !impl_->gzip->error.empty()) {
+      error_ = impl_->gzip->error;
+      return false;
+    }
     if (rc == PCAP_ERROR_BREAK)
       return false;
     if (rc < 0) {

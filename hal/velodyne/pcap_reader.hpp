@@ -1,6 +1,9 @@
 #pragma once
 // Reads UDP datagrams out of pcap and pcapng captures through libpcap (replay, tools,
-// tests; not a real-time path). Ethernet (with 802.1Q tags), Linux cooked (SLL) and raw
+// tests; not a real-time path). A gzip-compressed capture (.pcap.gz, .pcapng.gz; recognised
+// by its magic bytes, not its name) is decompressed while it is read (zlib), never to disk;
+// a damaged or cut gzip stream is an error naming gzip, decompressed output is bounded
+// (64 GiB). Ethernet (with 802.1Q tags), Linux cooked (SLL) and raw
 // IPv4 link types; IPv4 fragments and non-UDP frames are skipped and counted.
 #include <cstdint>
 #include <memory>
@@ -44,6 +47,7 @@ class PcapReader {
   [[nodiscard]] const std::string& error() const noexcept { return error_; }
 
  private:
+  bool open_gzip(const std::string& path, std::string* error);
   struct Impl;
   std::unique_ptr<Impl> impl_;
   PcapCounters counters_{};

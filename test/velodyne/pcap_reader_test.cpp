@@ -1,6 +1,8 @@
 // PcapReader on hand-written captures: a pcapng file (section header, interface, enhanced
 // packet blocks) and a classic pcap, with an 802.1Q-tagged frame, a fragment and a non-UDP
-// frame that must be skipped and counted.
+// frame that must be skipped and counted. Both again gzip-compressed (the .pcap.gz path),
+// and a cut gzip stream, which must be an error rather than a shorter capture.
+#include <zlib.h>
 #include <catch2/catch.hpp>
 
 #include <array>
@@ -155,7 +157,62 @@ void check_reads(const std::string& path, TimeNs first_ns, TimeNs step_ns) {
   std::remove(path.c_str());
 }
 
+// A gzip copy of `path` (zlib's own writer: the independent side of the round trip).
+std::string gzip_copy(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string gz = path + ".gz";
+  gzFile f = gzopen(gz.c_str(), "wb");
+  REQUIRE(f != nullptr);
+  REQUIRE(gzwrite(f, bytes.data(), static_cast<unsigned>(bytes.size())) ==
+          static_cast<int>(bytes.size()));
+  REQUIRE(gzclose(f) == Z_OK);
+  std::remove(path.c_str());
+  return gz;
+}
+
 }  // namespace
+
+TEST_CASE("gzip-compressed pcap and pcapng captures read as the plain ones", "[velodyne]") {
+  check_reads(gzip_copy(pcapng_file()), 1'600'000'000'000'000'000LL, 1'000'000);
+  check_reads(gzip_copy(pcap_file()), 1'600'000'000LL * kNsPerS + 250'000, kNsPerS);
+}
+
+TEST_CASE("a cut gzip capture is an error naming gzip, not a shorter capture", "[velodyne]") {
+  const std::string gz = gzip_copy(pcap_file());
+  std::ifstream in(gz, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  in.close();
+  // Negative control first: the whole file reads all three datagrams.
+  {
+    PcapReader whole;
+    std::string error;
+    REQUIRE(whole.open(gz, &error));
+    UdpDatagram d;
+    int n = 0;
+    while (whole.next(d)) {
+      ++n;
+    }
+    CHECK(n == 3);
+    CHECK(whole.error().empty());
+  }
+  bytes.resize(bytes.size() - 12);  // the gzip trailer (CRC, length) and some data gone
+  std::ofstream(gz, std::ios::binary | std::ios::trunc)
+      .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  PcapReader r;
+  std::string error;
+  bool failed = !r.open(gz, &error);
+  if (!failed) {
+    UdpDatagram d;
+    while (r.next(d)) {
+    }
+    error = r.error();
+    failed = !error.empty();
+  }
+  CHECK(failed);
+  CHECK(error.find("gzip") != std::string::npos);
+  std::remove(gz.c_str());
+}
 
 TEST_CASE("pcapng captures are read through libpcap", "[velodyne]") {
   check_reads(pcapng_file(), 1'600'000'000'000'000'000LL, 1'000'000);

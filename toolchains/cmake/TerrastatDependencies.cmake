@@ -6,6 +6,8 @@ pkg_check_modules(OPENBLAS REQUIRED IMPORTED_TARGET openblas)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 pkg_check_modules(LIBPNG REQUIRED IMPORTED_TARGET libpng)
 pkg_check_modules(LIBPCAP REQUIRED IMPORTED_TARGET libpcap)
+# zlib: gzip-compressed captures (hal/velodyne pcap_reader).
+pkg_check_modules(ZLIB REQUIRED IMPORTED_TARGET zlib)
 pkg_check_modules(LIBGPIOD REQUIRED IMPORTED_TARGET libgpiod)
 find_package(Threads REQUIRED)
 if(TERRASTAT_BUILD_TESTS)

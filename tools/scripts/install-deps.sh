@@ -5,14 +5,14 @@
 set -euo pipefail
 
 declare -A GROUPS_PKGS=(
-  [build]="build-essential cmake ninja-build ccache pkg-config libeigen3-dev liblapacke-dev libopenblas-dev catch2 libgpiod-dev libtomlplusplus-dev libpng-dev libpcap-dev clang-format clang-tidy python3-canmatrix"
+  [build]="build-essential cmake ninja-build ccache pkg-config libeigen3-dev liblapacke-dev libopenblas-dev catch2 libgpiod-dev libtomlplusplus-dev libpng-dev libpcap-dev zlib1g-dev clang-format clang-tidy python3-canmatrix"
   [bench]="rt-tests"
   [fuzz]="clang libclang-rt-14-dev python3"
   # Bench VM (tools/benchvm): QEMU, the initramfs tools and what an out-of-tree module build needs.
   [vm]="qemu-system-x86 busybox-static lz4 cpio xz-utils kmod make gcc can-utils iproute2"
   [vm-arm64]="qemu-system-arm"
   # aarch64 cross build: the cross compiler, qemu-user for the tests, arm64 -dev packages.
-  [cross]="crossbuild-essential-arm64 qemu-user liblapacke-dev:arm64 libopenblas-dev:arm64 libgpiod-dev:arm64 libtomlplusplus-dev:arm64 libpng-dev:arm64 libpcap-dev:arm64"
+  [cross]="crossbuild-essential-arm64 qemu-user liblapacke-dev:arm64 libopenblas-dev:arm64 libgpiod-dev:arm64 libtomlplusplus-dev:arm64 libpng-dev:arm64 libpcap-dev:arm64 zlib1g-dev:arm64"
 )
 
 groups=("$@")
