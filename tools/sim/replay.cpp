@@ -65,28 +65,57 @@ bool take_global(pipeline::GlobalStage& g, const std::optional<GlobalMapConfig>&
 }  // namespace
 
 ReplayResult replay(const Sequence& seq, const ReplayOptions& o, std::string* error) {
+  std::size_t i = 0;
+  return replay_batches(
+      seq.mount,
+      [&](Batch& b) {
+        if (i == seq.batches.size()) {
+          return false;
+        }
+        b = seq.batches[i++];
+        return true;
+      },
+      o, error);
+}
+
+ReplayResult replay_batches(const Extrinsic& mount, const BatchSource& next, const ReplayOptions& o,
+                            std::string* error) {
   ReplayResult r;
-  const Pose start = seq.batches.empty() ? Pose{} : seq.batches.front().reported;
+  Batch b;
+  Batch ahead;
+  bool have = next(b);
+  const Pose start = have ? b.reported : Pose{};
   pipeline::MapStageConfig mc;
   mc.terrain = o.local;
   mc.trav = o.trav;
-  mc.mount = seq.mount;
-  // Batches carry one pose each and every return is stamped with it: the whole batch is
-  // one chunk, so each return is placed with exactly the reported pose.
-  mc.chunk_points = 65536;
+  mc.mount = mount;
+  // Without point times, batches carry one pose each and every return is stamped with it:
+  // the whole batch is one chunk, so each return is placed with exactly the reported pose.
+  mc.chunk_points = o.point_times ? o.point_chunk : 65536;
   pipeline::MapStage map(mc, start.x, start.y);
   pipeline::GlobalStage global(pipeline::at_resolutions(o.global, o.local), nullptr);
   std::vector<PathPose> driven;
-  for (const Batch& b : seq.batches) {
+  if (have) {
     map.add_pose(b.reported);
-    driven.push_back(PathPose{b.reported.x, b.reported.y, b.reported.yaw});
-    if (b.points.empty()) {
-      continue;
+  }
+  while (have) {
+    const bool have_ahead = next(ahead);
+    if (have_ahead && o.point_times) {
+      map.add_pose(ahead.reported);  // the pose after this batch, to interpolate towards
     }
-    const pipeline::ScanView v{b.points, pipeline::GpsNs{b.reported.t_ns},
-                               pipeline::GpsNs{b.reported.t_ns}};
-    // Single-threaded: the global maps are the sinks directly.
-    map.ingest(v, &global.terrain(), &global.trav());
+    driven.push_back(PathPose{b.reported.x, b.reported.y, b.reported.yaw});
+    if (!b.points.empty()) {
+      const TimeNs first = o.point_times ? b.points.front().t_ns : b.reported.t_ns;
+      const TimeNs last = o.point_times ? b.points.back().t_ns : b.reported.t_ns;
+      const pipeline::ScanView v{b.points, pipeline::GpsNs{first}, pipeline::GpsNs{last}};
+      // Single-threaded: the global maps are the sinks directly.
+      map.ingest(v, &global.terrain(), &global.trav());
+    }
+    if (have_ahead && !o.point_times) {
+      map.add_pose(ahead.reported);
+    }
+    std::swap(b, ahead);
+    have = have_ahead;
   }
   r.counts = map.counters().ingest;
   r.batches = map.counters().scans_ingested;

@@ -9,6 +9,7 @@
 //                  decode and assembly, INS framing and gate, map, global) stepped on the
 //                  data's own clock in map-period ticks, on one thread.
 // Both end with the rollover hazard along the last part of the driven path.
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -36,6 +37,13 @@ struct ReplayOptions {
   TravConfig trav;
   RolloverConfig rollover;
   double rollover_path_m = 25.0;  // evaluate the last this-many metres of the drive
+  // Per-point times (terrastat ingest, clouds with a time field; points sorted by time and
+  // stamped on the data clock): a batch's points are placed in chunks of `point_chunk`,
+  // each with the pose interpolated at its middle time, as terrastatd places a packet's.
+  // That needs the next batch's pose first, so batches are taken one ahead. Off (.tsq):
+  // every return of a batch is placed with its batch's pose.
+  bool point_times = false;
+  std::size_t point_chunk = 384;
 };
 
 struct ReplayResult {
@@ -57,6 +65,15 @@ struct ReplayResult {
 // Throws std::invalid_argument on a bad configuration; `error` gets a dense output refused.
 ReplayResult replay(const Sequence& seq, const ReplayOptions& options,
                     std::string* error = nullptr);
+
+// The same steps as replay(), one batch at a time, for inputs too large to hold in memory
+// (terrastat ingest: point clouds with a trajectory). `next` fills its argument with the
+// next batch and returns false at the end (or on an input error, which the caller keeps
+// and checks: the result is then incomplete). Batches go through the map stage in order,
+// exactly as replay() takes a sequence's.
+using BatchSource = std::function<bool(Batch&)>;
+ReplayResult replay_batches(const Extrinsic& mount, const BatchSource& next,
+                            const ReplayOptions& options, std::string* error = nullptr);
 
 struct WireReplayOptions {
   pipeline::PipelineConfig pipeline;
