@@ -139,6 +139,30 @@ TEST_CASE("each cloud format maps as the .tsq path does", "[io]") {
   }
 }
 
+TEST_CASE("per-point times place chunks with interpolated poses", "[io]") {
+  Drive& d = drive();
+  const std::string poses = (d.dir / "poses-time.tum").string();
+  write_poses(d.seq, PoseKind::kTum, poses, {});
+  // Times 0: every chunk's pose is its scan's, through the chunked, look-ahead path.
+  write_clouds(d.seq, CloudKind::kPcdTimed, d.dir / "pcd-time0", 0.0F);
+  auto r = run_terrastat(
+      ingest_args(d, (d.dir / "pcd-time0").string(), poses, (d.dir / "out-time0").string()));
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  check_same_map((d.dir / "out-time0").string());
+  // Every point 20 ms after its scan: placed with poses interpolated towards the next
+  // scan's, so the map moves with the vehicle's motion (≥ 1 m/s · 20 ms = 2 cm, 1/5 of
+  // a cell) — the times are used, not only read.
+  write_clouds(d.seq, CloudKind::kPcdTimed, d.dir / "pcd-time20", 0.02F);
+  r = run_terrastat(
+      ingest_args(d, (d.dir / "pcd-time20").string(), poses, (d.dir / "out-time20").string()));
+  REQUIRE(r.exit_code == 0);
+  const MapDiff diff =
+      compare_terrain_files(d.ref_map, (d.dir / "out-time20").string() + "/terrain.tstat", kTolM);
+  REQUIRE(diff.error.empty());
+  CHECK_FALSE(same_map(diff));
+}
+
 TEST_CASE("each pose format gives the same map", "[io]") {
   Drive& d = drive();
   const fs::path scans = d.dir / "bin-poses";

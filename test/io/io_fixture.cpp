@@ -63,9 +63,9 @@ Eigen::Isometry3d lidar_in_map(const Pose& v, const Extrinsic& m) {
 }
 
 std::vector<std::string> write_clouds(const sim::Sequence& seq, CloudKind kind,
-                                      const std::filesystem::path& dir) {
+                                      const std::filesystem::path& dir, float time_s) {
   std::filesystem::create_directories(dir);
-  const char* ext[] = {".bin", ".pcd", ".pcd", ".ply", ".ply", ".csv"};
+  const char* ext[] = {".bin", ".pcd", ".pcd", ".ply", ".ply", ".csv", ".pcd"};
   std::vector<std::string> paths;
   for (std::size_t i = 0; i < seq.batches.size(); ++i) {
     char name[32];
@@ -123,6 +123,21 @@ std::vector<std::string> write_clouds(const sim::Sequence& seq, CloudKind kind,
         }
         break;
       }
+      case CloudKind::kPcdTimed:
+        // Extra fields around the ones read, as real sensors write them (ring, padding).
+        std::fprintf(f,
+                     "VERSION 0.7\nFIELDS x y z intensity ring time\nSIZE 4 4 4 4 2 4\n"
+                     "TYPE F F F F U F\nCOUNT 1 1 1 1 1 1\nWIDTH %zu\nHEIGHT 1\nPOINTS %zu\n"
+                     "DATA binary\n",
+                     pts.size(), pts.size());
+        for (const LidarPoint& p : pts) {
+          const float v[4] = {p.x, p.y, p.z, p.intensity};
+          const std::uint16_t ring = p.ring;
+          std::fwrite(v, sizeof v, 1, f);
+          std::fwrite(&ring, 2, 1, f);
+          std::fwrite(&time_s, 4, 1, f);
+        }
+        break;
       case CloudKind::kCsv:
         std::fputs("x,y,z\n", f);
         for (const LidarPoint& p : pts) {

@@ -13,7 +13,8 @@
 
 namespace terrastat::test {
 
-enum class CloudKind { kKittiBin, kPcdAscii, kPcdBinary, kPlyAscii, kPlyBinary, kCsv };
+// kPcdTimed: binary PCD with a float `time` field of `time_s` on every point.
+enum class CloudKind { kKittiBin, kPcdAscii, kPcdBinary, kPlyAscii, kPlyBinary, kCsv, kPcdTimed };
 enum class PoseKind { kKitti, kKittiCalib, kTum, kCsvQuat, kCsvRpy };
 
 // The lidar's pose in the map frame for batch b: vehicle pose · mount.
@@ -21,7 +22,7 @@ Eigen::Isometry3d lidar_in_map(const Pose& vehicle, const Extrinsic& mount);
 
 // One file per batch, named scan_NNNNNN.ext, in `dir`; returns the paths in order.
 std::vector<std::string> write_clouds(const sim::Sequence& seq, CloudKind kind,
-                                      const std::filesystem::path& dir);
+                                      const std::filesystem::path& dir, float time_s = 0.0F);
 
 // The trajectory as a pose file (and, for kKittiCalib, `calib` with a non-trivial Tr).
 // `shift_east_m` moves pose `shift_index` (negative control).
