@@ -62,6 +62,93 @@ Eigen::Isometry3d lidar_in_map(const Pose& v, const Extrinsic& m) {
   return iso(v.x, v.y, v.z, v.roll, v.pitch, v.yaw) * iso(m.x, m.y, m.z, m.roll, m.pitch, m.yaw);
 }
 
+namespace {
+
+void write_pcd(std::FILE* f, bool bin, const std::vector<LidarPoint>& pts) {
+  std::fprintf(f,
+               "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\n"
+               "FIELDS x y z intensity\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\n"
+               "WIDTH %zu\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS %zu\nDATA %s\n",
+               pts.size(), pts.size(), bin ? "binary" : "ascii");
+  for (const LidarPoint& p : pts) {
+    const float v[4] = {p.x, p.y, p.z, p.intensity};
+    if (bin) {
+      std::fwrite(v, sizeof v, 1, f);
+    } else {
+      std::fprintf(f, "%.9g %.9g %.9g %.9g\n", v[0], v[1], v[2], v[3]);
+    }
+  }
+}
+
+// Extra fields around the ones read, as real sensors write them (ring), and a time.
+void write_pcd_timed(std::FILE* f, const std::vector<LidarPoint>& pts, float time_s) {
+  std::fprintf(f,
+               "VERSION 0.7\nFIELDS x y z intensity ring time\nSIZE 4 4 4 4 2 4\n"
+               "TYPE F F F F U F\nCOUNT 1 1 1 1 1 1\nWIDTH %zu\nHEIGHT 1\nPOINTS %zu\n"
+               "DATA binary\n",
+               pts.size(), pts.size());
+  for (const LidarPoint& p : pts) {
+    const float v[4] = {p.x, p.y, p.z, p.intensity};
+    const std::uint16_t ring = p.ring;
+    std::fwrite(v, sizeof v, 1, f);
+    std::fwrite(&ring, 2, 1, f);
+    std::fwrite(&time_s, 4, 1, f);
+  }
+}
+
+// A double z and a face element after the vertices: both must be handled.
+void write_ply(std::FILE* f, bool bin, const std::vector<LidarPoint>& pts) {
+  std::fprintf(f,
+               "ply\nformat %s 1.0\ncomment terrastat test\nelement vertex %zu\n"
+               "property float x\nproperty float y\nproperty double z\n"
+               "property uchar intensity\nelement face 0\n"
+               "property list uchar int vertex_indices\nend_header\n",
+               bin ? "binary_little_endian" : "ascii", pts.size());
+  for (const LidarPoint& p : pts) {
+    const auto in = static_cast<unsigned char>(p.intensity);
+    if (bin) {
+      const double z = p.z;
+      std::fwrite(&p.x, 4, 1, f);
+      std::fwrite(&p.y, 4, 1, f);
+      std::fwrite(&z, 8, 1, f);
+      std::fwrite(&in, 1, 1, f);
+    } else {
+      std::fprintf(f, "%.9g %.9g %.17g %u\n", p.x, p.y, static_cast<double>(p.z), in);
+    }
+  }
+}
+
+// One scan in format `kind` to an open file.
+void write_cloud(std::FILE* f, CloudKind kind, const std::vector<LidarPoint>& pts, float time_s) {
+  switch (kind) {
+    case CloudKind::kKittiBin:
+      for (const LidarPoint& p : pts) {
+        const float v[4] = {p.x, p.y, p.z, p.intensity / 255.0F};
+        std::fwrite(v, sizeof v, 1, f);
+      }
+      break;
+    case CloudKind::kPcdAscii:
+    case CloudKind::kPcdBinary:
+      write_pcd(f, kind == CloudKind::kPcdBinary, pts);
+      break;
+    case CloudKind::kPcdTimed:
+      write_pcd_timed(f, pts, time_s);
+      break;
+    case CloudKind::kPlyAscii:
+    case CloudKind::kPlyBinary:
+      write_ply(f, kind == CloudKind::kPlyBinary, pts);
+      break;
+    case CloudKind::kCsv:
+      std::fputs("x,y,z\n", f);
+      for (const LidarPoint& p : pts) {
+        std::fprintf(f, "%.9g,%.9g,%.9g\n", p.x, p.y, p.z);
+      }
+      break;
+  }
+}
+
+}  // namespace
+
 std::vector<std::string> write_clouds(const sim::Sequence& seq, CloudKind kind,
                                       const std::filesystem::path& dir, float time_s) {
   std::filesystem::create_directories(dir);
@@ -72,79 +159,8 @@ std::vector<std::string> write_clouds(const sim::Sequence& seq, CloudKind kind,
     std::snprintf(name, sizeof name, "scan_%06zu%s", i, ext[static_cast<int>(kind)]);
     const auto path = dir / name;
     paths.push_back(path.string());
-    const auto& pts = seq.batches[i].points;
     std::FILE* f = open_or_throw(path);
-    switch (kind) {
-      case CloudKind::kKittiBin:
-        for (const LidarPoint& p : pts) {
-          const float v[4] = {p.x, p.y, p.z, p.intensity / 255.0F};
-          std::fwrite(v, sizeof v, 1, f);
-        }
-        break;
-      case CloudKind::kPcdAscii:
-      case CloudKind::kPcdBinary: {
-        const bool bin = kind == CloudKind::kPcdBinary;
-        std::fprintf(f,
-                     "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\n"
-                     "FIELDS x y z intensity\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\n"
-                     "WIDTH %zu\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS %zu\nDATA %s\n",
-                     pts.size(), pts.size(), bin ? "binary" : "ascii");
-        for (const LidarPoint& p : pts) {
-          const float v[4] = {p.x, p.y, p.z, p.intensity};
-          if (bin) {
-            std::fwrite(v, sizeof v, 1, f);
-          } else {
-            std::fprintf(f, "%.9g %.9g %.9g %.9g\n", v[0], v[1], v[2], v[3]);
-          }
-        }
-        break;
-      }
-      case CloudKind::kPlyAscii:
-      case CloudKind::kPlyBinary: {
-        const bool bin = kind == CloudKind::kPlyBinary;
-        // A double z and a face element after the vertices: both must be handled.
-        std::fprintf(f,
-                     "ply\nformat %s 1.0\ncomment terrastat test\nelement vertex %zu\n"
-                     "property float x\nproperty float y\nproperty double z\n"
-                     "property uchar intensity\nelement face 0\n"
-                     "property list uchar int vertex_indices\nend_header\n",
-                     bin ? "binary_little_endian" : "ascii", pts.size());
-        for (const LidarPoint& p : pts) {
-          const auto in = static_cast<unsigned char>(p.intensity);
-          if (bin) {
-            const double z = p.z;
-            std::fwrite(&p.x, 4, 1, f);
-            std::fwrite(&p.y, 4, 1, f);
-            std::fwrite(&z, 8, 1, f);
-            std::fwrite(&in, 1, 1, f);
-          } else {
-            std::fprintf(f, "%.9g %.9g %.17g %u\n", p.x, p.y, static_cast<double>(p.z), in);
-          }
-        }
-        break;
-      }
-      case CloudKind::kPcdTimed:
-        // Extra fields around the ones read, as real sensors write them (ring, padding).
-        std::fprintf(f,
-                     "VERSION 0.7\nFIELDS x y z intensity ring time\nSIZE 4 4 4 4 2 4\n"
-                     "TYPE F F F F U F\nCOUNT 1 1 1 1 1 1\nWIDTH %zu\nHEIGHT 1\nPOINTS %zu\n"
-                     "DATA binary\n",
-                     pts.size(), pts.size());
-        for (const LidarPoint& p : pts) {
-          const float v[4] = {p.x, p.y, p.z, p.intensity};
-          const std::uint16_t ring = p.ring;
-          std::fwrite(v, sizeof v, 1, f);
-          std::fwrite(&ring, 2, 1, f);
-          std::fwrite(&time_s, 4, 1, f);
-        }
-        break;
-      case CloudKind::kCsv:
-        std::fputs("x,y,z\n", f);
-        for (const LidarPoint& p : pts) {
-          std::fprintf(f, "%.9g,%.9g,%.9g\n", p.x, p.y, p.z);
-        }
-        break;
-    }
+    write_cloud(f, kind, seq.batches[i].points, time_s);
     if (std::fclose(f) != 0) {
       throw std::runtime_error("cannot write " + path.string());
     }

@@ -4,6 +4,7 @@
 // (its records are then at the start of the data whatever follows); elements after it
 // (faces, with list properties) are ignored. A list property on the vertex is refused:
 // records would not have a fixed size.
+#include <cmath>
 #include <string_view>
 
 #include "tools/io/cloud.hpp"
@@ -43,6 +44,48 @@ struct PlyHeader {
   std::size_t data_offset = 0;
 };
 
+// "element NAME COUNT": only the vertex element, first, is read.
+std::string element_line(const std::vector<std::string_view>& f, PlyHeader& h, bool& in_vertex) {
+  double n = 0;
+  if (f.size() != 3 || !parse_double(f[2], n) || n < 0 ||
+      n > static_cast<double>(kMaxCloudPoints) || n != std::floor(n)) {
+    return "bad element line";
+  }
+  in_vertex = f[1] == "vertex";
+  if (in_vertex && h.vertices >= 0) {
+    return "a second vertex element";
+  }
+  if (!in_vertex && h.vertices < 0) {
+    return "element " + std::string(f[1]) + " before vertex is not supported";
+  }
+  if (in_vertex) {
+    h.vertices = n;
+  }
+  return {};
+}
+
+// "property TYPE NAME" of the vertex element.
+std::string property_line(const std::vector<std::string_view>& f, PlyHeader& h) {
+  Field p;
+  if (f.size() != 3 || !ply_type(f[1], p.kind, p.size)) {
+    return f.size() > 1 && f[1] == "list" ? "a list property on vertex" : "bad vertex property";
+  }
+  p.name = std::string(f[2]);
+  return h.vertex.add(p) ? std::string{} : "bad vertex property";
+}
+
+// "format KIND 1.0".
+std::string format_line(const std::vector<std::string_view>& f, PlyHeader& h) {
+  if (f.size() != 3 || f[2] != "1.0") {
+    return "unsupported format line";
+  }
+  if (f[1] == "ascii" || f[1] == "binary_little_endian") {
+    h.binary = f[1] != "ascii";
+    return {};
+  }
+  return "format " + std::string(f[1]) + " is not supported";
+}
+
 std::string parse_header(std::string_view text, PlyHeader& h) {
   std::size_t at = 0;
   bool in_vertex = false;
@@ -52,10 +95,8 @@ std::string parse_header(std::string_view text, PlyHeader& h) {
     if (nl == std::string_view::npos) {
       return "header without end_header (truncated, or not a PLY file)";
     }
-    std::string_view line = text.substr(at, nl - at);
+    const auto f = split_fields(text.substr(at, nl - at), false);
     at = nl + 1;
-    const auto f = split_fields(line, false);
-    const std::string where = "header line " + std::to_string(line_no) + ": ";
     if (line_no == 1) {
       if (f.size() != 1 || f[0] != "ply") {
         return "not a PLY file (no \"ply\" first line)";
@@ -65,48 +106,15 @@ std::string parse_header(std::string_view text, PlyHeader& h) {
     if (f.empty() || f[0] == "comment" || f[0] == "obj_info") {
       continue;
     }
+    std::string err;
     if (f[0] == "format") {
-      if (f.size() != 3 || f[2] != "1.0") {
-        return where + "unsupported format line";
-      }
-      if (f[1] == "ascii") {
-        h.binary = false;
-      } else if (f[1] == "binary_little_endian") {
-        h.binary = true;
-      } else {
-        return where + "format " + std::string(f[1]) + " is not supported";
-      }
+      err = format_line(f, h);
       seen_format = true;
     } else if (f[0] == "element") {
-      double n = 0;
-      if (f.size() != 3 || !parse_double(f[2], n) || n < 0 ||
-          n > static_cast<double>(kMaxCloudPoints) ||
-          n != static_cast<double>(static_cast<std::size_t>(n))) {
-        return where + "bad element line";
-      }
-      in_vertex = f[1] == "vertex";
-      if (in_vertex && h.vertices >= 0) {
-        return where + "a second vertex element";
-      }
-      if (!in_vertex && h.vertices < 0) {
-        return where + "element " + std::string(f[1]) + " before vertex is not supported";
-      }
-      if (in_vertex) {
-        h.vertices = n;
-      }
+      err = element_line(f, h, in_vertex);
     } else if (f[0] == "property") {
-      if (!in_vertex) {
-        continue;  // properties of the elements after vertex: their data is not read
-      }
-      Field p;
-      if (f.size() != 3 || !ply_type(f[1], p.kind, p.size)) {
-        return where + (f.size() > 1 && f[1] == "list" ? "a list property on vertex"
-                                                       : "bad vertex property");
-      }
-      p.name = std::string(f[2]);
-      if (!h.vertex.add(p)) {
-        return where + "bad vertex property";
-      }
+      // Properties of the elements after vertex: their data is not read.
+      err = in_vertex ? property_line(f, h) : std::string{};
     } else if (f[0] == "end_header") {
       if (!seen_format || h.vertices < 0) {
         return "header without a format line or a vertex element";
@@ -114,7 +122,10 @@ std::string parse_header(std::string_view text, PlyHeader& h) {
       h.data_offset = at;
       return {};
     } else {
-      return where + "unknown keyword " + std::string(f[0]);
+      err = "unknown keyword " + std::string(f[0]);
+    }
+    if (!err.empty()) {
+      return "header line " + std::to_string(line_no) + ": " + err;
     }
   }
   return "no end_header in the first " + std::to_string(kMaxHeaderLines) + " lines";

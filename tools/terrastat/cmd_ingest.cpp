@@ -239,6 +239,49 @@ int write_outputs(cli::Report& r, const terrastat::sim::ReplayResult& res,
   return err.empty() ? cli::kOk : r.fail(cli::kFailed, "%s", err.c_str());
 }
 
+// The pose and calibration files, then the first scan. kOk or the reported exit status.
+int open_feed(const cli::Args& a, cli::Report& r, io::FeedConfig& feed, io::ScanFeed& scans) {
+  if (const auto p = a.value("--poses")) {
+    if (auto err = io::read_poses(*p, feed.pose_format, feed.poses); !err.empty()) {
+      return r.fail(cli::kFailed, "%s", err.c_str());
+    }
+  }
+  if (const auto c = a.value("--calib")) {
+    if (auto err = io::read_kitti_calibration(*c, feed.velo_to_cam.emplace()); !err.empty()) {
+      return r.fail(cli::kFailed, "%s", err.c_str());
+    }
+  }
+  if (auto err = scans.open(feed); !err.empty()) {
+    return r.fail(cli::kFailed, "%s", err.c_str());
+  }
+  return cli::kOk;
+}
+
+// The counts on stdout (text) and in the JSON summary.
+void summarise(cli::Report& r, const io::FeedCounters& fc, const terrastat::IngestCounts& c,
+               std::uint64_t global_dropped) {
+  r.say(
+      "ingest: %llu scans (%llu with point times), %llu points read, %llu non-finite dropped; "
+      "%llu returns: %llu mapped, %llu out of range, %llu out of band, %llu outside map, %llu "
+      "invalid\n",
+      static_cast<unsigned long long>(fc.scans), static_cast<unsigned long long>(fc.timed_scans),
+      static_cast<unsigned long long>(fc.points), static_cast<unsigned long long>(fc.non_finite),
+      static_cast<unsigned long long>(c.total()), static_cast<unsigned long long>(c.accepted),
+      static_cast<unsigned long long>(c.out_of_range),
+      static_cast<unsigned long long>(c.out_of_band),
+      static_cast<unsigned long long>(c.outside_map), static_cast<unsigned long long>(c.invalid));
+  r.field("scans", fc.scans);
+  r.field("timed_scans", fc.timed_scans);
+  r.field("points", fc.points);
+  r.field("non_finite", fc.non_finite);
+  r.field("returns", c.total());
+  r.field("mapped", c.accepted);
+  r.field("out_of_range", c.out_of_range);
+  r.field("out_of_band", c.out_of_band);
+  r.field("outside_map", c.outside_map);
+  r.field("global_dropped", global_dropped);
+}
+
 int run(cli::Args& a, cli::Report& r) {
   io::FeedConfig feed;
   terrastat::sim::ReplayOptions opt;
@@ -259,19 +302,9 @@ int run(cli::Args& a, cli::Report& r) {
   if (const int rc = list_scans(a, r, format, feed); rc != cli::kOk) {
     return rc;
   }
-  if (const auto p = a.value("--poses")) {
-    if (auto err = io::read_poses(*p, feed.pose_format, feed.poses); !err.empty()) {
-      return r.fail(cli::kFailed, "%s", err.c_str());
-    }
-  }
-  if (const auto c = a.value("--calib")) {
-    if (auto err = io::read_kitti_calibration(*c, feed.velo_to_cam.emplace()); !err.empty()) {
-      return r.fail(cli::kFailed, "%s", err.c_str());
-    }
-  }
   io::ScanFeed scans;
-  if (auto err = scans.open(feed); !err.empty()) {
-    return r.fail(cli::kFailed, "%s", err.c_str());
+  if (const int rc = open_feed(a, r, feed, scans); rc != cli::kOk) {
+    return rc;
   }
   opt.point_times = scans.point_times();
   terrastat::sim::ReplayResult res;
@@ -307,27 +340,7 @@ int run(cli::Args& a, cli::Report& r) {
                   "the maps' window could not be made (see --extent, [global_tiles])");
   }
   const auto& c = res.counts;
-  const auto& fc = scans.counters();
-  r.say(
-      "ingest: %llu scans (%llu with point times), %llu points read, %llu non-finite dropped; "
-      "%llu returns: %llu mapped, %llu out of range, %llu out of band, %llu outside map, %llu "
-      "invalid\n",
-      static_cast<unsigned long long>(fc.scans), static_cast<unsigned long long>(fc.timed_scans),
-      static_cast<unsigned long long>(fc.points), static_cast<unsigned long long>(fc.non_finite),
-      static_cast<unsigned long long>(c.total()), static_cast<unsigned long long>(c.accepted),
-      static_cast<unsigned long long>(c.out_of_range),
-      static_cast<unsigned long long>(c.out_of_band),
-      static_cast<unsigned long long>(c.outside_map), static_cast<unsigned long long>(c.invalid));
-  r.field("scans", fc.scans);
-  r.field("timed_scans", fc.timed_scans);
-  r.field("points", fc.points);
-  r.field("non_finite", fc.non_finite);
-  r.field("returns", c.total());
-  r.field("mapped", c.accepted);
-  r.field("out_of_range", c.out_of_range);
-  r.field("out_of_band", c.out_of_band);
-  r.field("outside_map", c.outside_map);
-  r.field("global_dropped", res.global_dropped);
+  summarise(r, scans.counters(), c, res.global_dropped);
   if (c.accepted == 0 && !a.flag("--allow-empty")) {
     return r.fail(cli::kFailed,
                   "no return was mapped (all outside the range gate, height band or map, or "
