@@ -282,6 +282,32 @@ void summarise(cli::Report& r, const io::FeedCounters& fc, const terrastat::Inge
   r.field("global_dropped", global_dropped);
 }
 
+// The scans through the replay, with a progress bar over them.
+terrastat::sim::ReplayResult map_scans(const cli::Report& r, const terrastat::Extrinsic& mount,
+                                       io::ScanFeed& scans, terrastat::sim::ReplayOptions& opt,
+                                       std::string& error) {
+  cli::Progress progress(r, "ingest: scans", scans.size());
+  std::uint64_t done = 0;
+  bool have_first = false;
+  return terrastat::sim::replay_batches(
+      mount,
+      [&](terrastat::sim::Batch& b) {
+        progress.update(done++);
+        const bool ok = scans.next(b);
+        // The outputs' window is only read when the replay ends (take_global), so it can be
+        // centred on the first pose here, as `replay` centres it.
+        if (ok && !have_first) {
+          have_first = true;
+          if (opt.window) {
+            opt.window->center_x_m = b.reported.x;
+            opt.window->center_y_m = b.reported.y;
+          }
+        }
+        return ok;
+      },
+      opt, &error);
+}
+
 int run(cli::Args& a, cli::Report& r) {
   io::FeedConfig feed;
   terrastat::sim::ReplayOptions opt;
@@ -307,37 +333,13 @@ int run(cli::Args& a, cli::Report& r) {
     return rc;
   }
   opt.point_times = scans.point_times();
-  terrastat::sim::ReplayResult res;
-  {
-    cli::Progress progress(r, "ingest: scans", scans.size());
-    std::uint64_t done = 0;
-    terrastat::Pose first;
-    bool have_first = false;
-    res = terrastat::sim::replay_batches(
-        feed.mount,
-        [&](terrastat::sim::Batch& b) {
-          progress.update(done++);
-          const bool ok = scans.next(b);
-          // The outputs' window is only read when the replay ends (take_global), so it can
-          // be centred on the first pose here, as `replay` centres it.
-          if (ok && !have_first) {
-            first = b.reported;
-            have_first = true;
-            if (opt.window) {
-              opt.window->center_x_m = first.x;
-              opt.window->center_y_m = first.y;
-            }
-          }
-          return ok;
-        },
-        opt, nullptr);
-  }
+  std::string error;
+  const terrastat::sim::ReplayResult res = map_scans(r, feed.mount, scans, opt, error);
   if (!scans.error().empty()) {
     return r.fail(cli::kFailed, "%s", scans.error().c_str());
   }
   if (!res.global || !res.global_trav) {
-    return r.fail(cli::kFailed,
-                  "the maps' window could not be made (see --extent, [global_tiles])");
+    return r.fail(cli::kFailed, "the maps' window could not be made: %s", error.c_str());
   }
   const auto& c = res.counts;
   summarise(r, scans.counters(), c, res.global_dropped);
