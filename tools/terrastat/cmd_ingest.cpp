@@ -260,20 +260,24 @@ int open_feed(const cli::Args& a, cli::Report& r, io::FeedConfig& feed, io::Scan
 // The counts on stdout (text) and in the JSON summary.
 void summarise(cli::Report& r, const io::FeedCounters& fc, const terrastat::IngestCounts& c,
                std::uint64_t global_dropped) {
+  // Points the map stage never ingested: their chunk (or scan) had no pose to place it
+  // with (times past the last pose, or a gap over the pose history's 200 ms).
+  const std::uint64_t no_pose = fc.points > c.total() ? fc.points - c.total() : 0;
   r.say(
-      "ingest: %llu scans (%llu with point times), %llu points read, %llu non-finite dropped; "
-      "%llu returns: %llu mapped, %llu out of range, %llu out of band, %llu outside map, %llu "
-      "invalid\n",
+      "ingest: %llu scans (%llu with point times), %llu points read, %llu non-finite dropped, "
+      "%llu without a pose; %llu returns: %llu mapped, %llu out of range, %llu out of band, "
+      "%llu outside map, %llu invalid\n",
       static_cast<unsigned long long>(fc.scans), static_cast<unsigned long long>(fc.timed_scans),
       static_cast<unsigned long long>(fc.points), static_cast<unsigned long long>(fc.non_finite),
-      static_cast<unsigned long long>(c.total()), static_cast<unsigned long long>(c.accepted),
-      static_cast<unsigned long long>(c.out_of_range),
+      static_cast<unsigned long long>(no_pose), static_cast<unsigned long long>(c.total()),
+      static_cast<unsigned long long>(c.accepted), static_cast<unsigned long long>(c.out_of_range),
       static_cast<unsigned long long>(c.out_of_band),
       static_cast<unsigned long long>(c.outside_map), static_cast<unsigned long long>(c.invalid));
   r.field("scans", fc.scans);
   r.field("timed_scans", fc.timed_scans);
   r.field("points", fc.points);
   r.field("non_finite", fc.non_finite);
+  r.field("no_pose", no_pose);
   r.field("returns", c.total());
   r.field("mapped", c.accepted);
   r.field("out_of_range", c.out_of_range);
