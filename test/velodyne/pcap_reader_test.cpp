@@ -161,7 +161,7 @@ void check_reads(const std::string& path, TimeNs first_ns, TimeNs step_ns) {
 std::string gzip_copy(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::string gz = path + ".gz";
+  std::string gz = path + ".gz";
   gzFile f = gzopen(gz.c_str(), "wb");
   REQUIRE(f != nullptr);
   REQUIRE(gzwrite(f, bytes.data(), static_cast<unsigned>(bytes.size())) ==
