@@ -30,6 +30,9 @@ using namespace terrastat::test;
 constexpr double kTolM = 1e-6;
 constexpr double kPosSigma = 0.02;
 constexpr double kAttSigmaDeg = 0.5;
+// The maps' window (both paths): 30 m around the first pose holds the 4 m drive's near
+// returns and keeps each run short (the images are of the window), also under ASan.
+constexpr const char* kExtent = "30";
 
 struct Drive {
   fs::path dir;
@@ -40,7 +43,7 @@ struct Drive {
     fs::remove_all(dir);
     fs::create_directories(dir);
     const auto sim = run_terrastat(
-        {"simulate", "--out", (dir / "sim.tsq").string(), "--length", "8", "--quiet"});
+        {"simulate", "--out", (dir / "sim.tsq").string(), "--length", "4", "--quiet"});
     REQUIRE(sim.exit_code == 0);
     REQUIRE(sim::read_sequence((dir / "sim.tsq").string(), seq).empty());
     // The σ ingest gives every pose (--position-sigma, --attitude-sigma), computed as the
@@ -55,8 +58,8 @@ struct Drive {
       b.reported.y += 0.0413;
     }
     REQUIRE(sim::write_sequence(seq, (dir / "ref.tsq").string()).empty());
-    const auto rep =
-        run_terrastat({"replay", (dir / "ref.tsq").string(), "--out", (dir / "ref").string()});
+    const auto rep = run_terrastat({"replay", (dir / "ref.tsq").string(), "--out",
+                                    (dir / "ref").string(), "--extent", kExtent});
     REQUIRE(rep.exit_code == 0);
     ref_map = (dir / "ref" / "terrain.tstat").string();
   }
@@ -86,6 +89,8 @@ std::vector<std::string> ingest_args(const Drive& d, const std::string& scans,
           "0.02",
           "--attitude-sigma",
           "0.5",
+          "--extent",
+          kExtent,
           "--quiet"};
 }
 
@@ -205,7 +210,7 @@ TEST_CASE("a fixed pose maps as a sequence standing at that pose", "[io]") {
   }
   REQUIRE(sim::write_sequence(still, (d.dir / "still.tsq").string()).empty());
   REQUIRE(run_terrastat({"replay", (d.dir / "still.tsq").string(), "--out",
-                         (d.dir / "still-ref").string(), "--quiet"})
+                         (d.dir / "still-ref").string(), "--extent", kExtent, "--quiet"})
               .exit_code == 0);
   const auto scans = write_clouds(still, CloudKind::kCsv, d.dir / "still-csv");
   const Eigen::Isometry3d l = lidar_in_map(still.batches.front().reported, still.mount);
@@ -226,6 +231,8 @@ TEST_CASE("a fixed pose maps as a sequence standing at that pose", "[io]") {
                                    "0.02",
                                    "--attitude-sigma",
                                    "0.5",
+                                   "--extent",
+                                   kExtent,
                                    "--quiet"};
   args.insert(args.end(), scans.begin(), scans.end());
   const auto r = run_terrastat(args);
@@ -239,8 +246,10 @@ TEST_CASE("negative control: one pose moved by 1 m changes the map", "[io]") {
   const fs::path scans = d.dir / "bin-shift";
   write_clouds(d.seq, CloudKind::kKittiBin, scans);
   const fs::path poses = d.dir / "shifted.txt";
-  std::size_t most = 0;  // the batch with the most points, so the shift moves many returns
-  for (std::size_t i = 0; i < d.seq.batches.size(); ++i) {
+  // The batch with the most points, so the shift moves many returns; not the first, whose
+  // pose centres the maps' window (moving it would move the whole grid).
+  std::size_t most = 1;
+  for (std::size_t i = 1; i < d.seq.batches.size(); ++i) {
     if (d.seq.batches[i].points.size() > d.seq.batches[most].points.size()) {
       most = i;
     }
@@ -447,7 +456,7 @@ TEST_CASE("replay --pcap of a .pcap.gz builds the plain capture's maps", "[io][p
   const fs::path pcap = d.dir / "wire.pcap";
   const fs::path ins = d.dir / "wire-ins.bin";
   REQUIRE(run_terrastat({"simulate", "--pcap", pcap.string(), "--ins", ins.string(), "--length",
-                         "4", "--quiet"})
+                         "2", "--quiet"})
               .exit_code == 0);
   gzip_file(pcap, d.dir / "wire.pcap.gz");
   CHECK(fs::file_size(d.dir / "wire.pcap.gz") < fs::file_size(pcap));  // really compressed
