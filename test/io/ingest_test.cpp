@@ -421,6 +421,17 @@ TEST_CASE("bad scans and poses are refused, naming the file, writing nothing", "
   CHECK(run_terrastat({"ingest", (base / "bin").string(), "--poses", (base / "short.txt").string(),
                        "--out", (base / "ok-short").string(), "--quiet"})
             .exit_code == 0);
+  // The command rule (docs/cli.md) as test/cli checks it for the other commands.
+  const auto unknown = run_terrastat({"ingest", "--bogus", "x"});
+  CHECK(unknown.exit_code == 2);
+  CHECK(unknown.err.find("--bogus") != std::string::npos);
+  CHECK(unknown.out.empty());
+  CHECK(run_terrastat({"ingest", "--json=1", "x"}).exit_code == 2);
+  RunOptions full;
+  full.stdout_path = "/dev/full";
+  const auto help = run_terrastat({"ingest", "--help"}, full);
+  CHECK(help.exit_code == 1);
+  CHECK(help.err.find("writing standard output failed") != std::string::npos);
   // Usage errors: exit 2.
   CHECK(run_terrastat({"ingest", (base / "bin").string(), "--out", (base / "u").string()})
             .exit_code == 2);
