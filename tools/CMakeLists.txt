@@ -26,5 +26,8 @@ endif()
 # Map exports (CSV, PCD, PLY, GeoTIFF) for terrastat export.
 add_subdirectory(export)
 target_link_libraries(terrastat_tools_libs INTERFACE terrastat_export)
+# Other tools' point clouds and trajectories for terrastat ingest.
+add_subdirectory(io)
+target_link_libraries(terrastat_tools_libs INTERFACE terrastat_io)
 add_subdirectory(terrastat)
 add_subdirectory(bench)
