@@ -32,12 +32,12 @@ foreach(mode classic fd)
   file(MAKE_DIRECTORY ${dir})
   add_test(NAME cancost_dbc_${mode}
            COMMAND sh -c "$<TARGET_FILE:cancost_dbc_fixture> ${dir} ${mode} && ${TERRASTAT_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/dbc_check.py ${TERRASTAT_DBC} ${dir}")
-  set_tests_properties(cancost_dbc_${mode} PROPERTIES LABELS cancost SKIP_RETURN_CODE 77 TIMEOUT 120)
+  set_tests_properties(cancost_dbc_${mode} PROPERTIES LABELS "cancost;exec" SKIP_RETURN_CODE 77 TIMEOUT 120)
 endforeach()
 # Negative control: one corrupted expectation must make the check fail.
 add_test(NAME cancost_dbc_mutant
          COMMAND sh -c "$<TARGET_FILE:cancost_dbc_fixture> ${CMAKE_CURRENT_BINARY_DIR}/dbc_classic classic && ${TERRASTAT_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/dbc_check.py ${TERRASTAT_DBC} ${CMAKE_CURRENT_BINARY_DIR}/dbc_classic --mutate; test $? -eq 1")
-set_tests_properties(cancost_dbc_mutant PROPERTIES LABELS cancost TIMEOUT 120
+set_tests_properties(cancost_dbc_mutant PROPERTIES LABELS "cancost;exec" TIMEOUT 120
                      DEPENDS cancost_dbc_classic RESOURCE_LOCK cancost_dbc_classic_dir)
 set_tests_properties(cancost_dbc_classic PROPERTIES RESOURCE_LOCK cancost_dbc_classic_dir)
 
@@ -59,4 +59,4 @@ add_test(NAME cancost_cli
            head -5 $D/a.log > $D/b.log; echo 'not a frame' >> $D/b.log;
            if $T can-decode $D/b.log --out $D/b; then exit 1; fi; test ! -e $D/b-snapshots.csv;
            if $T can-encode --random 2 --out /nonexistent/x.log; then exit 1; fi")
-set_tests_properties(cancost_cli PROPERTIES LABELS cancost TIMEOUT 60)
+set_tests_properties(cancost_cli PROPERTIES LABELS "cancost;exec" TIMEOUT 60)

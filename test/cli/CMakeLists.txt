@@ -1,9 +1,9 @@
 # The command-line rule (docs/cli.md) on the built `terrastat` binary: a table per command
 # over the bad-input classes. cli_data_tests adds the real captures (label data).
-terrastat_add_test(cli_tests SOURCES cli_test.cpp cli_fixture.cpp cli_driver.cpp LABELS cli
+terrastat_add_test(cli_tests SOURCES cli_test.cpp cli_fixture.cpp cli_driver.cpp LABELS "cli;exec"
                    TIMEOUT 300)
 terrastat_add_test(cli_data_tests DATA SOURCES cli_data_test.cpp cli_fixture.cpp cli_driver.cpp
-                   LABELS cli TIMEOUT 300)
+                   LABELS "cli;exec" TIMEOUT 300)
 foreach(t cli_tests cli_data_tests)
   target_compile_definitions(${t} PRIVATE TERRASTAT_BINARY="$<TARGET_FILE:terrastat>")
   add_dependencies(${t} terrastat)

@@ -1,10 +1,20 @@
+# Label `exec`: the test starts the product's executables as processes. The qemu-aarch64
+# stage leaves these out: without binfmt_misc a spawned aarch64 binary cannot be exec'd
+# there, and terrastatd's threads hang under this qemu-user (test/support/test_thread.hpp).
+# What they check (exit codes, signals, files) is architecture-independent; they run in the
+# release and ASan stages, and the arm64 bench VM runs the vm tests natively.
 terrastat_add_test(firmware_tests
-                   SOURCES firmware_replay_test.cpp shutdown_test.cpp global_stage_test.cpp wire_fixture.cpp
+                   SOURCES firmware_replay_test.cpp global_stage_test.cpp wire_fixture.cpp
                    LIBS terrastat_firmware terrastat_sim LABELS firmware TIMEOUT 300)
 target_compile_definitions(firmware_tests PRIVATE
+  TERRASTAT_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/terrastat.toml")
+terrastat_add_test(firmware_process_tests
+                   SOURCES shutdown_test.cpp wire_fixture.cpp
+                   LIBS terrastat_firmware terrastat_sim LABELS "firmware;exec" TIMEOUT 300)
+target_compile_definitions(firmware_process_tests PRIVATE
   TERRASTAT_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/terrastat.toml"
   TERRASTATD_PATH="$<TARGET_FILE:terrastatd>")
-add_dependencies(firmware_tests terrastatd)
+add_dependencies(firmware_process_tests terrastatd)
 # The reference hash holds in every build checked against it: x86-64-v3 and aarch64, optimised,
 # Debug and sanitizer builds alike, since FMA contraction is off
 # (toolchains/cmake/TerrastatCpuLevel.cmake). Only a baseline x86-64 build on request is left
@@ -19,6 +29,9 @@ terrastat_add_test(firmware_rt_tests
 target_compile_definitions(firmware_rt_tests PRIVATE
   TERRASTAT_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/terrastat.toml")
 set_tests_properties(firmware_rt_tests PROPERTIES RUN_SERIAL TRUE)
+# Label `rt` (this and firmware_notify_rt_tests): real-time timing at 1x, so the qemu-aarch64
+# stage leaves them out too (emulated jobs run many times their budgets); the arm64 target's
+# timing belongs to the bench VM and the ECU.
 # Under the sanitizers mlockall is refused (shadow memory) and jobs run several times slower:
 # the real-time assertions are meaningful in the optimised builds only.
 if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
@@ -29,7 +42,7 @@ endif()
 add_test(NAME firmware_can_log
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/can_log_test.sh $<TARGET_FILE:terrastat>
                  $<TARGET_FILE:terrastatd> ${PROJECT_SOURCE_DIR}/config/terrastat.toml)
-set_tests_properties(firmware_can_log PROPERTIES LABELS firmware TIMEOUT 300)
+set_tests_properties(firmware_can_log PROPERTIES LABELS "firmware;exec" TIMEOUT 300)
 
 # Live mode as a process: loopback UDP and a pseudo-terminal (labels udp and pty, which the
 # qemu-aarch64 stage leaves out); serial, as it binds ports and paces at 1x.
@@ -46,13 +59,13 @@ set_tests_properties(firmware_live_tests PROPERTIES RUN_SERIAL TRUE)
 add_test(NAME firmware_check_config
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_config_test.sh $<TARGET_FILE:terrastatd>
                  ${PROJECT_SOURCE_DIR}/config/terrastat.toml)
-set_tests_properties(firmware_check_config PROPERTIES LABELS firmware TIMEOUT 60)
+set_tests_properties(firmware_check_config PROPERTIES LABELS "firmware;exec" TIMEOUT 60)
 
 # systemd readiness and watchdog (firmware/sd_notify.hpp, watchdog_gate.hpp): unit checks and
 # terrastatd under a fake systemd (a unix datagram socket named in NOTIFY_SOCKET).
 terrastat_add_test(firmware_notify_tests
                    SOURCES notify_test.cpp wire_fixture.cpp
-                   LIBS terrastat_firmware terrastat_sim LABELS "firmware;notify" TIMEOUT 120)
+                   LIBS terrastat_firmware terrastat_sim LABELS "firmware;notify;exec" TIMEOUT 120)
 target_compile_definitions(firmware_notify_tests PRIVATE
   TERRASTAT_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/terrastat.toml"
   TERRASTATD_PATH="$<TARGET_FILE:terrastatd>")

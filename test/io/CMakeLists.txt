@@ -3,6 +3,6 @@
 # control; and `replay --pcap` on a gzip-compressed capture against the plain one.
 terrastat_add_test(io_tests SOURCES ingest_test.cpp io_fixture.cpp ${PROJECT_SOURCE_DIR}/test/cli/cli_driver.cpp
                    LIBS terrastat_io terrastat_sim terrastat_hal_storage PkgConfig::ZLIB
-                   LABELS "cli;io" TIMEOUT 300)
+                   LABELS "cli;io;exec" TIMEOUT 300)
 target_compile_definitions(io_tests PRIVATE TERRASTAT_BINARY="$<TARGET_FILE:terrastat>")
 add_dependencies(io_tests terrastat)

@@ -43,5 +43,5 @@ if(TARGET terrastat)
   add_test(NAME audit_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/audit_cli_test.sh
            $<TARGET_FILE:terrastat> $<TARGET_FILE:audit_cli_fixtures>
            ${CMAKE_CURRENT_BINARY_DIR}/audit_cli_work)
-  set_tests_properties(audit_cli PROPERTIES LABELS "cli;audit" TIMEOUT 60)
+  set_tests_properties(audit_cli PROPERTIES LABELS "cli;audit;exec" TIMEOUT 60)
 endif()
