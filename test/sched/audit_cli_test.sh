@@ -66,6 +66,10 @@ tail -c 8 "$W/png/00-___escaped.png" | od -An -c | grep -q 'E   N   D' ||
 echo keep > "$W/file"
 expect 1 'cannot create the folder' -- "$L/good.tslog" --png "$W/file"
 [ "$(cat "$W/file")" = keep ] || { echo "FAIL: existing file harmed"; fails=$((fails + 1)); }
+# A FIFO where a PNG goes: refused (rename would replace it), the FIFO left as it was.
+mkdir -p "$W/fifo" && mkfifo "$W/fifo/00-a.png"
+expect 1 'is a FIFO, not a regular file' -- "$L/good.tslog" --png "$W/fifo"
+[ -p "$W/fifo/00-a.png" ] || { echo "FAIL: the FIFO was replaced"; fails=$((fails + 1)); }
 # An unwritable folder (not for root, who may write anywhere): exit 1, nothing left.
 if [ "$(id -u)" -ne 0 ]; then
   mkdir -p "$W/ro" && chmod 500 "$W/ro"

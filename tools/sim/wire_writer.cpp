@@ -12,6 +12,7 @@
 #include "hal/ins/geodetic.hpp"
 #include "hal/ins/novatel_encode.hpp"
 #include "hal/ins/time_base.hpp"
+#include "hal/storage/destination.hpp"
 #include "hal/velodyne/calibration.hpp"
 #include "hal/velodyne/encoder.hpp"
 #include "tools/sim/lidar_sim.hpp"
@@ -55,6 +56,10 @@ class TempFile {
   std::string commit() {
     if (f_ == nullptr) {
       return "cannot create " + tmp_;
+    }
+    // rename(2) would replace a device node, FIFO or folder at the destination (as root).
+    if (const char* kind = hal::non_regular_destination(path_.c_str())) {
+      return path_ + " exists and is " + kind + ", not a regular file: refused to replace it";
     }
     const bool closed = std::fclose(f_) == 0;
     f_ = nullptr;

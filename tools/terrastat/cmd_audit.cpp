@@ -21,6 +21,7 @@
 #include <string>
 #include <system_error>
 
+#include "hal/storage/destination.hpp"
 #include "sched/audit_analysis.hpp"
 #include "sched/audit_log.hpp"
 #include "tools/render/font.hpp"
@@ -203,6 +204,10 @@ bool png_complete(const std::string& path) {
 std::string write_png_atomic(const terrastat::render::Image& img, const std::string& dir,
                              const std::string& name) {
   const std::string path = dir + "/" + name;
+  // rename(2) would replace a device node, FIFO or folder at the destination (as root).
+  if (const char* kind = terrastat::hal::non_regular_destination(path.c_str())) {
+    return path + " exists and is " + kind + ", not a regular file: refused to replace it";
+  }
   const std::string tmp = dir + "/." + name + ".tmp." + std::to_string(::getpid());
   std::string e = terrastat::render::write_png(img, tmp);
   if (e.empty() && !png_complete(tmp)) {

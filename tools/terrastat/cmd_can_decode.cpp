@@ -17,6 +17,7 @@
 #include "core/cancost/wire/e2e.hpp"
 #include "hal/can/candump_log.hpp"
 #include "hal/storage/atomic_file.hpp"
+#include "hal/storage/destination.hpp"
 #include "tools/render/colormap.hpp"
 #include "tools/render/png_writer.hpp"
 #include "tools/terrastat/args.hpp"
@@ -77,6 +78,12 @@ terrastat::render::Image render_region(const rx::CostReceiver& r, int px) {
 
 // PNG through the render writer into a temporary name, then renamed: never a partial file.
 bool write_png_atomic(const terrastat::render::Image& img, const std::string& path) {
+  // rename(2) would replace a device node, FIFO or folder at the destination (as root).
+  if (const char* kind = terrastat::hal::non_regular_destination(path.c_str())) {
+    std::fprintf(stderr, "can-decode: %s exists and is %s, not a regular file: refused\n",
+                 path.c_str(), kind);
+    return false;
+  }
   const std::string tmp = path + ".tmp";
   const std::string err = terrastat::render::write_png(img, tmp);
   if (!err.empty() || std::rename(tmp.c_str(), path.c_str()) != 0) {
