@@ -70,17 +70,26 @@ TEST_CASE("a stuck map job withholds the watchdog ping and names the late task",
   REQUIRE(m.size() >= 3);
   CHECK(starts_with(m.front(), "READY=1"));
   CHECK(starts_with(m.back(), "STOPPING=1"));
+  // Every withheld ping says which tasks were late; the stall's name the map task, and pings
+  // come before and after those. Other
+  // intervals may be withheld too, naming other tasks, where the platform wakes a task late
+  // (a shared VM without PREEMPT_RT: the threaded replay test measures that latency).
   std::size_t first_withheld = m.size();
   std::size_t last_withheld = 0;
+  std::size_t naming_map = 0;
   for (std::size_t i = 0; i < m.size(); ++i) {
     if (starts_with(m[i], "STATUS=UNHEALTHY")) {
+      CAPTURE(m[i]);
       const auto list = m[i].find("tasks late:");
       REQUIRE(list != std::string::npos);
-      CHECK((m[i] + " ").find(" map ", list) != std::string::npos);
-      first_withheld = std::min(first_withheld, i);
-      last_withheld = i;
+      if ((m[i] + " ").find(" map ", list) != std::string::npos) {
+        ++naming_map;
+        first_withheld = std::min(first_withheld, i);
+        last_withheld = i;
+      }
     }
   }
+  CHECK(naming_map >= 1);
   INFO(rep.watchdog_pings << " pings, " << rep.watchdog_withheld << " withheld");
   CHECK(rep.watchdog_withheld >= 1);
   REQUIRE(first_withheld < m.size());
