@@ -11,8 +11,8 @@
 #include "config/global_map_config.hpp"
 #include "core/terrain/global_terrain_map.hpp"
 #include "core/terrain/terrain_map.hpp"
-#include "core/trav/rollover.hpp"
-#include "core/trav/trav_config.hpp"
+#include "core/trav/grid/trav_config.hpp"
+#include "core/trav/rollover/rollover.hpp"
 
 namespace terrastat::config {
 

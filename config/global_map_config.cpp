@@ -7,8 +7,8 @@
 
 #include "config/global_map_config_toml.hpp"
 #include "core/terrain/map_file.hpp"
-#include "core/trav/global_trav_map.hpp"
-#include "core/trav/global_trav_map_tiled.hpp"
+#include "core/trav/global/global_trav_map.hpp"
+#include "core/trav/global/global_trav_map_tiled.hpp"
 
 namespace terrastat::config {
 namespace {

@@ -11,6 +11,6 @@ add_subdirectory(cancost)
 # The traversability kernels vectorise only when the compiler may assume that nothing reads
 # floating-point exception flags or libm's errno; nothing in them does, and neither option
 # changes a result. Scoped to these files (GCC documents #pragma optimize as a debug aid).
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/trav/step_batch.cpp
-                            ${CMAKE_CURRENT_SOURCE_DIR}/trav/step_chunk.cpp
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/trav/step/step_batch.cpp
+                            ${CMAKE_CURRENT_SOURCE_DIR}/trav/step/step_chunk.cpp
                             PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-fno-math-errno")

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "core/terrain/map_file.hpp"
-#include "core/trav/global_trav_map.hpp"
+#include "core/trav/global/global_trav_map.hpp"
 #include "firmware/sd_notify.hpp"
 #include "hal/storage/atomic_file.hpp"
 

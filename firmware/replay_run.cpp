@@ -331,7 +331,7 @@ void warm_up(const pipeline::PipelineConfig& config) {
       (void)map.add_sample(0.1 * i, 0.1 * j, 0.01 * i, 1.0);
     }
   }
-  RolloverAnalyzer roll(RolloverConfig{}, map.resolution());
+  RolloverAnalysis roll(RolloverConfig{}, map.resolution());
   const PathPose pose{0.0, 0.0, 0.0};
   RollResult out;
   (void)roll.evaluate_path(map, std::span<const PathPose>(&pose, 1),

@@ -14,7 +14,7 @@
 
 #include "core/cancost/can_output_config.hpp"
 #include "core/terrain/tile_store.hpp"
-#include "core/trav/rollover.hpp"
+#include "core/trav/rollover/rollover.hpp"
 #include "firmware/cost_publisher.hpp"
 #include "firmware/task_set.hpp"
 #include "pipeline/stages.hpp"

@@ -10,7 +10,7 @@
 #include <type_traits>
 
 #include "core/common/time.hpp"
-#include "core/trav/trav_layer.hpp"
+#include "core/trav/grid/trav_layer.hpp"
 
 namespace terrastat::pipeline {
 

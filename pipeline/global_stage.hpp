@@ -5,7 +5,7 @@
 // drains it after each step on its one thread.
 //
 // The maps are the sparse tiled ones (core/terrain/global_terrain_map_tiled.hpp,
-// core/trav/global_trav_map_tiled.hpp): a drive of any length keeps every cell with RAM
+// core/trav/global/global_trav_map_tiled.hpp): a drive of any length keeps every cell with RAM
 // bounded by the configured pools; cold tiles go to the injected TileStore (the firmware's
 // is hal::FileTileStore in the map folder; this layer stays OS-free). Without a store a full
 // pool drops new tiles, counted by cause (TileDrop), never silently.
@@ -23,8 +23,8 @@
 #include "core/terrain/global_terrain_map_tiled.hpp"
 #include "core/terrain/terrain_map.hpp"
 #include "core/terrain/tile_store.hpp"
-#include "core/trav/global_trav_map.hpp"
-#include "core/trav/global_trav_map_tiled.hpp"
+#include "core/trav/global/global_trav_map.hpp"
+#include "core/trav/global/global_trav_map_tiled.hpp"
 #include "pipeline/handoff.hpp"
 
 namespace terrastat::pipeline {

@@ -8,8 +8,8 @@
 #include "core/common/pose.hpp"
 #include "core/terrain/cell_sink.hpp"
 #include "core/terrain/cell_stats.hpp"
-#include "core/trav/trav_cell.hpp"
-#include "core/trav/trav_sink.hpp"
+#include "core/trav/grid/trav_cell.hpp"
+#include "core/trav/grid/trav_sink.hpp"
 #include "hal/ins/pose_sink.hpp"
 #include "sched/lockfree/spsc_ring.hpp"
 

@@ -8,7 +8,7 @@
 #include <span>
 
 #include "core/cancost/cost_snapshot.hpp"
-#include "core/trav/trav_layer.hpp"
+#include "core/trav/grid/trav_layer.hpp"
 
 namespace terrastat::cancost {
 

@@ -1,6 +1,6 @@
 #pragma once
 // A sparse tiled grid: the storage of both tiled global maps (global_terrain_map_tiled.hpp,
-// core/trav/global_trav_map_tiled.hpp). The unbounded map-frame cell grid is cut into square
+// core/trav/global/global_trav_map_tiled.hpp). The unbounded map-frame cell grid is cut into square
 // tiles of `tile_cells` × `tile_cells` cells; a tile exists once a cell in it is written.
 // Tiles live in a fixed pool allocated at construction; when the pool is full the least
 // recently used tile is written to the TileStore (if it changed since it was last stored)

@@ -1,6 +1,6 @@
 #pragma once
 // Definitions of TileGrid (tile_grid.hpp); included only by the files that instantiate it
-// (global_terrain_map_tiled.cpp, core/trav/global_trav_map_tiled.cpp).
+// (global_terrain_map_tiled.cpp, core/trav/global/global_trav_map_tiled.cpp).
 #include <algorithm>
 #include <cmath>
 #include <limits>

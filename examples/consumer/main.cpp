@@ -19,9 +19,9 @@
 #include "core/terrain/global_terrain_map.hpp"
 #include "core/terrain/map_file.hpp"
 #include "core/terrain/terrain_map.hpp"
-#include "core/trav/global_trav_map.hpp"
-#include "core/trav/trav_config.hpp"
-#include "core/trav/trav_grid.hpp"
+#include "core/trav/global/global_trav_map.hpp"
+#include "core/trav/grid/trav_config.hpp"
+#include "core/trav/grid/trav_grid.hpp"
 #include "hal/storage/atomic_file.hpp"
 #include "hal/storage/file_source.hpp"
 

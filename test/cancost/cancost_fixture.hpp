@@ -13,7 +13,7 @@
 #include "core/cancost/trav_snapshot.hpp"
 #include "core/cancost/wire/bits.hpp"
 #include "core/cancost/wire/e2e.hpp"
-#include "core/trav/trav_layer.hpp"
+#include "core/trav/grid/trav_layer.hpp"
 
 namespace terrastat::test::cancost {
 

@@ -95,7 +95,7 @@ def load_reference(dump, path, mutation):
             v = [float(x) for x in f[3:]]
             if grid["kind"] == "traversability":
                 tau = v[0]
-                # The trinary rule (core/trav/trav_cell.hpp) on float32 P(O) and P(T) = 1 - τ.
+                # The trinary rule (core/trav/grid/trav_cell.hpp) on float32 P(O) and P(T) = 1 - τ.
                 tri = 2.0 if f32(tau) >= CONFIDENCE else (1.0 if f32(1.0 - tau) >= CONFIDENCE
                                                           else 0.0)
                 v = [tau, v[1], v[2], tau, tri]

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "core/terrain/map_file.hpp"
-#include "core/trav/global_trav_map.hpp"
+#include "core/trav/global/global_trav_map.hpp"
 #include "hal/storage/file_source.hpp"
 
 namespace {

@@ -12,7 +12,7 @@
 
 #include "core/terrain/global_terrain_map.hpp"
 #include "core/terrain/map_file.hpp"
-#include "core/trav/global_trav_map.hpp"
+#include "core/trav/global/global_trav_map.hpp"
 #include "hal/storage/file_tile_store.hpp"
 #include "pipeline/global_stage.hpp"
 #include "pipeline/handoff.hpp"

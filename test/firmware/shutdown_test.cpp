@@ -14,7 +14,7 @@
 
 #include "config/config.hpp"
 #include "core/terrain/map_file.hpp"
-#include "core/trav/global_trav_map.hpp"
+#include "core/trav/global/global_trav_map.hpp"
 #include "hal/storage/file_source.hpp"
 #include "hal/storage/file_tile_store.hpp"
 #include "pipeline/global_stage.hpp"

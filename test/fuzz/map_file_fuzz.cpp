@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "core/terrain/map_file.hpp"
-#include "core/trav/global_trav_map.hpp"
+#include "core/trav/global/global_trav_map.hpp"
 #include "test/fuzz/fuzz_support.hpp"
 
 namespace {

@@ -17,7 +17,7 @@ step("install core" ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix}
      --component terrastat_dev)
 
 # The installed tree holds core's and the HAL's headers only.
-foreach(h core/terrain/terrain_map.hpp core/trav/trav_grid.hpp core/common/byte_io.hpp
+foreach(h core/terrain/terrain_map.hpp core/trav/grid/trav_grid.hpp core/common/byte_io.hpp
         core/cancost/cost_encoder.hpp hal/storage/atomic_file.hpp hal/velodyne/decoder.hpp)
   if(NOT EXISTS ${prefix}/include/terrastat/${h})
     message(FATAL_ERROR "install_package: ${h} not installed")

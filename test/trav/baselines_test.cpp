@@ -2,9 +2,9 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "core/trav/gestalt.hpp"
-#include "core/trav/stanley.hpp"
-#include "core/trav/trav_grid.hpp"
+#include "core/trav/baselines/gestalt.hpp"
+#include "core/trav/baselines/stanley.hpp"
+#include "core/trav/grid/trav_grid.hpp"
 #include "test/trav/trav_fixture.hpp"
 
 using namespace terrastat;

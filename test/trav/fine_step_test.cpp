@@ -7,8 +7,8 @@
 #include <cstring>
 #include <random>
 
-#include "core/trav/fine_step.hpp"
-#include "core/trav/trav_grid.hpp"
+#include "core/trav/grid/trav_grid.hpp"
+#include "core/trav/step/fine_step.hpp"
 #include "test/support/alloc_counter.hpp"
 #include "test/trav/trav_fixture.hpp"
 

@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "core/terrain/map_file.hpp"
-#include "core/trav/global_trav_map.hpp"
-#include "core/trav/trav_grid.hpp"
+#include "core/trav/global/global_trav_map.hpp"
+#include "core/trav/grid/trav_grid.hpp"
 #include "test/trav/trav_fixture.hpp"
 
 using namespace terrastat;

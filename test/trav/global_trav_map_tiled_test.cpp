@@ -5,9 +5,9 @@
 #include <limits>
 #include <random>
 
-#include "core/trav/global_trav_map.hpp"
-#include "core/trav/global_trav_map_tiled.hpp"
-#include "core/trav/trav_grid.hpp"
+#include "core/trav/global/global_trav_map.hpp"
+#include "core/trav/global/global_trav_map_tiled.hpp"
+#include "core/trav/grid/trav_grid.hpp"
 #include "test/core/tile_test_support.hpp"
 #include "test/trav/trav_fixture.hpp"
 

@@ -6,9 +6,9 @@
 #include <limits>
 #include <random>
 
-#include "core/trav/normal_tail.hpp"
-#include "core/trav/obstacle_probability.hpp"
-#include "core/trav/step_batch.hpp"
+#include "core/trav/step/normal_tail.hpp"
+#include "core/trav/step/obstacle_probability.hpp"
+#include "core/trav/step/step_batch.hpp"
 
 using namespace terrastat;
 

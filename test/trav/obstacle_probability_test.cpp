@@ -5,7 +5,7 @@
 #include <limits>
 #include <random>
 
-#include "core/trav/obstacle_probability.hpp"
+#include "core/trav/step/obstacle_probability.hpp"
 
 using terrastat::step_probability;
 

@@ -4,7 +4,7 @@
 #include <random>
 #include <vector>
 
-#include "core/trav/rollover.hpp"
+#include "core/trav/rollover/rollover.hpp"
 #include "test/support/alloc_counter.hpp"
 #include "test/trav/trav_fixture.hpp"
 
@@ -42,7 +42,7 @@ TEST_CASE("exact planes: known roll and pitch, zero residual", "[trav][rollover]
       const double gy = tp * std::sin(yaw) + tr * std::cos(yaw);
       TerrainMap map = test::make_map(60);
       plane(map, 300.0, gx, gy, 0.0, nullptr);
-      RolloverAnalyzer ra(cfg, map.resolution());
+      RolloverAnalysis ra(cfg, map.resolution());
       const RollResult r = ra.evaluate(map, PathPose{6.0, 6.0, yaw});
       INFO("yaw " << yaw << " roll " << roll_deg);
       REQUIRE(r.ok());
@@ -64,7 +64,7 @@ TEST_CASE("noisy planes: sigma of roll matches Monte Carlo within 10 %", "[trav]
   std::vector<double> rolls;
   double sigma_sum = 0.0;
   const int runs = 1500;
-  RolloverAnalyzer ra(cfg, 0.2);
+  RolloverAnalysis ra(cfg, 0.2);
   for (int k = 0; k < runs; ++k) {
     TerrainMap map = test::make_map(40);
     plane(map, 0.0, 0.0, std::tan(roll), noise, &rng);
@@ -92,7 +92,7 @@ TEST_CASE("too few cells, unknown patches and patches off the map", "[trav][roll
   RolloverConfig cfg;
   SECTION("an empty map is unknown, not safe") {
     TerrainMap map = test::make_map(40);
-    RolloverAnalyzer ra(cfg, 0.2);
+    RolloverAnalysis ra(cfg, 0.2);
     const RollResult r = ra.evaluate(map, PathPose{4.0, 4.0, 0.0});
     CHECK(r.status == RollStatus::kUnknown);
     CHECK_FALSE(r.ok());
@@ -104,19 +104,19 @@ TEST_CASE("too few cells, unknown patches and patches off the map", "[trav][roll
     tiny.min_cells_per_patch = 1;
     TerrainMap map = test::make_map(40);
     plane(map, 0.0, 0.0, 0.1, 0.0, nullptr);
-    RolloverAnalyzer ra(tiny, 0.2);
+    RolloverAnalysis ra(tiny, 0.2);
     // Patch centres in the middle of cells: exactly one cell each, Q = 4 > 3 is allowed.
     const RollResult four = ra.evaluate(map, PathPose{4.0, 4.1, 0.0});
     CHECK(four.cells == 4);
     CHECK(four.ok());
     tiny.min_cells_per_patch = 2;
-    RolloverAnalyzer strict(tiny, 0.2);
+    RolloverAnalysis strict(tiny, 0.2);
     CHECK(strict.evaluate(map, PathPose{4.0, 4.1, 0.0}).status == RollStatus::kUnknown);
   }
   SECTION("a wheel patch off the map") {
     TerrainMap map = test::make_map(40);
     plane(map, 0.0, 0.0, 0.1, 0.0, nullptr);
-    RolloverAnalyzer ra(cfg, 0.2);
+    RolloverAnalysis ra(cfg, 0.2);
     CHECK(ra.evaluate(map, PathPose{0.5, 4.0, 0.0}).status == RollStatus::kOffMap);
     CHECK(ra.evaluate(map, PathPose{4.0, 7.5, 0.0}).status == RollStatus::kOffMap);
   }
@@ -128,7 +128,7 @@ TEST_CASE("too few cells, unknown patches and patches off the map", "[trav][roll
     line.min_cells_per_patch = 1;
     TerrainMap map = test::make_map(40);
     plane(map, 0.0, 0.0, 0.1, 0.0, nullptr);
-    RolloverAnalyzer ra(line, 0.2);
+    RolloverAnalysis ra(line, 0.2);
     CHECK(ra.evaluate(map, PathPose{4.1, 4.1, 0.0}).status == RollStatus::kRankDeficient);
   }
 }
@@ -137,7 +137,7 @@ TEST_CASE("a path reports unknown if any pose is unknown; no allocation", "[trav
   RolloverConfig cfg;
   TerrainMap map = test::make_map(100);  // 20 m
   plane(map, 0.0, 0.0, std::tan(0.3), 0.0, nullptr);
-  RolloverAnalyzer ra(cfg, 0.2);
+  RolloverAnalysis ra(cfg, 0.2);
   std::vector<PathPose> path(30);
   std::vector<RollResult> out(30);
   arc_path(PathPose{5.0, 10.0, 0.0}, 0.05, 0.3, path);

@@ -3,7 +3,7 @@
 #include <cstdint>
 
 #include "core/terrain/terrain_map.hpp"
-#include "core/trav/trav_config.hpp"
+#include "core/trav/grid/trav_config.hpp"
 
 namespace terrastat::test {
 

@@ -2,7 +2,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "core/trav/trav_grid.hpp"
+#include "core/trav/grid/trav_grid.hpp"
 #include "test/trav/trav_fixture.hpp"
 
 using namespace terrastat;

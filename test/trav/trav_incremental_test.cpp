@@ -5,7 +5,7 @@
 #include <cstring>
 #include <random>
 
-#include "core/trav/trav_grid.hpp"
+#include "core/trav/grid/trav_grid.hpp"
 #include "test/support/alloc_counter.hpp"
 #include "test/trav/trav_fixture.hpp"
 

@@ -1,7 +1,7 @@
 // The renderers keep unknown grey, obstacles red, and put the path where it is.
 #include <catch2/catch.hpp>
 
-#include "core/trav/trav_grid.hpp"
+#include "core/trav/grid/trav_grid.hpp"
 #include "test/trav/trav_fixture.hpp"
 #include "tools/render/trav_render.hpp"
 

@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "core/terrain/terrain_map.hpp"
-#include "core/trav/trav_grid.hpp"
+#include "core/trav/grid/trav_grid.hpp"
 #include "tools/bench/floors.hpp"
 #include "tools/sim/lidar_sim.hpp"
 #include "tools/sim/scene.hpp"

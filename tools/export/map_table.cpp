@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "core/trav/trav_cell.hpp"
+#include "core/trav/grid/trav_cell.hpp"
 
 namespace terrastat::exporter {
 
@@ -28,7 +28,7 @@ constexpr std::array<Column, 5> kTravColumns{{
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // The global map's fused τ read through the project's trinary rule: P(T) = 1 − τ, as the
-// fusion keeps only τ (core/trav/global_trav_map.hpp).
+// fusion keeps only τ (core/trav/global/global_trav_map.hpp).
 double trinary_of(const GlobalTravCell& c, double confidence) noexcept {
   TravCell t;
   t.p_obstacle = static_cast<float>(c.tau);
@@ -87,7 +87,7 @@ double MapTable::value(std::size_t column, std::size_t i) const noexcept {
   const GlobalTravCell& c = trav_->cells()[i];
   switch (column) {
     case 0:
-    case 3:  // cost = P(O) (core/trav/trav_cell.hpp traversal_cost)
+    case 3:  // cost = P(O) (core/trav/grid/trav_cell.hpp traversal_cost)
       return c.tau;
     case 1:
       return std::sqrt(c.variance);

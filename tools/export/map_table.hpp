@@ -8,7 +8,7 @@
 // A cell is unknown when it holds no return (terrain) or was never visited (traversability);
 // every column of an unknown cell is NaN. The traversability map file stores only what the
 // global map fuses (τ = P(O), its variance, the visit count), so cost and trinary are the
-// project's interpretations of that τ (core/trav/trav_cell.hpp), and no other method's
+// project's interpretations of that τ (core/trav/grid/trav_cell.hpp), and no other method's
 // result is in it (docs/export.md).
 //
 // The table borrows the map (it must outlive the table). Allocates nothing; not for
@@ -18,7 +18,7 @@
 #include <span>
 
 #include "core/terrain/global_terrain_map.hpp"
-#include "core/trav/global_trav_map.hpp"
+#include "core/trav/global/global_trav_map.hpp"
 
 namespace terrastat::exporter {
 
@@ -27,7 +27,7 @@ struct Column {
   const char* unit;  // "m", "1" (dimensionless), "count", "1/m^2"
 };
 
-// Values of the trinary column (core/trav/trav_cell.hpp Trinary): 0 = neither call holds at
+// Values of the trinary column (core/trav/grid/trav_cell.hpp Trinary): 0 = neither call holds at
 // the confidence, 1 = free, 2 = obstacle. Cells never observed are NaN, not 0.
 class MapTable {
  public:

@@ -4,9 +4,9 @@
 // grey in every rendering, never the colour of free ground or of zero cost.
 #include <span>
 
-#include "core/trav/global_trav_map.hpp"
-#include "core/trav/rollover.hpp"
-#include "core/trav/trav_layer.hpp"
+#include "core/trav/global/global_trav_map.hpp"
+#include "core/trav/grid/trav_layer.hpp"
+#include "core/trav/rollover/rollover.hpp"
 #include "tools/render/image.hpp"
 
 namespace terrastat::render {

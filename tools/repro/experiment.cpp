@@ -3,10 +3,10 @@
 #include <cmath>
 #include <functional>
 
-#include "core/trav/gestalt.hpp"
-#include "core/trav/stanley.hpp"
-#include "core/trav/stanley_feed.hpp"
-#include "core/trav/trav_grid.hpp"
+#include "core/trav/baselines/gestalt.hpp"
+#include "core/trav/baselines/stanley.hpp"
+#include "core/trav/baselines/stanley_feed.hpp"
+#include "core/trav/grid/trav_grid.hpp"
 #include "tools/render/trav_render.hpp"
 
 namespace terrastat::repro {

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "core/terrain/terrain_map.hpp"
-#include "core/trav/trav_config.hpp"
+#include "core/trav/grid/trav_config.hpp"
 #include "tools/render/image.hpp"
 #include "tools/sim/ground_truth.hpp"
 #include "tools/sim/sequence_file.hpp"

@@ -7,7 +7,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "core/trav/rollover.hpp"
+#include "core/trav/rollover/rollover.hpp"
+#include "hal/storage/destination.hpp"
 #include "tools/render/png_writer.hpp"
 #include "tools/repro/experiment.hpp"
 #include "tools/repro/metrics.hpp"
@@ -39,7 +40,18 @@ class Md {
 };
 
 // Whole file or nothing: a temporary in the same folder, then rename.
+// rename(2) would replace a device node, FIFO or folder at the destination (as root).
+std::string refuse_non_regular(const std::string& path) {
+  if (const char* kind = hal::non_regular_destination(path.c_str())) {
+    return path + " exists and is " + kind + ", not a regular file: refused to replace it";
+  }
+  return {};
+}
+
 std::string write_whole(const std::string& path, const std::string& text) {
+  if (std::string e = refuse_non_regular(path); !e.empty()) {
+    return e;
+  }
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
@@ -55,6 +67,9 @@ std::string write_whole(const std::string& path, const std::string& text) {
 }
 
 std::string png_whole(const render::Image& img, const std::string& path) {
+  if (std::string e = refuse_non_regular(path); !e.empty()) {
+    return e;
+  }
   const std::string tmp = path + ".tmp.png";
   if (std::string e = render::write_png(img, tmp); !e.empty()) {
     std::filesystem::remove(tmp);
@@ -560,7 +575,7 @@ struct RollStats {
 RollStats roll_along_path(const sim::World& world, const TerrainMap& map,
                           const RolloverConfig& rc) {
   RollStats st;
-  RolloverAnalyzer an(rc, map.resolution());
+  RolloverAnalysis an(rc, map.resolution());
   for (double x = 2.0; x <= 29.0; x += 0.5) {
     const PathPose pose{x, 0.0, 0.0};
     const RollResult r = an.evaluate(map, pose);

@@ -7,7 +7,7 @@
 // least Δz_max anywhere (an object at least that tall, a ditch at least that deep), or its
 // highest and lowest samples differ by at least Δz_max (a steep or broken ground). Objects
 // whose bottom is `clearance` or more above the ground (canopies) are not in the way.
-#include "core/trav/rollover.hpp"
+#include "core/trav/rollover/rollover.hpp"
 #include "tools/sim/world.hpp"
 
 namespace terrastat::sim {
@@ -28,7 +28,7 @@ struct TruthCell {
 TruthCell truth_cell(const World& world, double x0, double y0, double size, const TruthParams& p);
 
 // The true roll (left side up positive) at a path pose: the least-squares plane through the
-// surface under the four wheel patches (as RolloverAnalyzer places them), sampled every
+// surface under the four wheel patches (as RolloverAnalysis places them), sampled every
 // 0.05 m, in the heading frame.
 double true_roll(const World& world, const PathPose& pose, const VehicleFootprint& v);
 

@@ -27,7 +27,7 @@ std::vector<PathPose> last_metres(const std::vector<PathPose>& all_in, double le
 
 void evaluate_rollover(const TerrainMap& map, const RolloverConfig& cfg,
                        const std::vector<PathPose>& driven, double length, ReplayResult& r) {
-  RolloverAnalyzer roll(cfg, map.resolution());
+  RolloverAnalysis roll(cfg, map.resolution());
   r.path = last_metres(driven, length);
   r.roll.resize(r.path.size());
   r.path_roll = roll.evaluate_path(map, r.path, r.roll);

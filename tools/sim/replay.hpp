@@ -17,10 +17,10 @@
 
 #include "core/terrain/global_terrain_map.hpp"
 #include "core/terrain/terrain_map.hpp"
-#include "core/trav/global_trav_map.hpp"
-#include "core/trav/rollover.hpp"
-#include "core/trav/trav_config.hpp"
-#include "core/trav/trav_layer.hpp"
+#include "core/trav/global/global_trav_map.hpp"
+#include "core/trav/grid/trav_config.hpp"
+#include "core/trav/grid/trav_layer.hpp"
+#include "core/trav/rollover/rollover.hpp"
 #include "pipeline/stages.hpp"
 #include "tools/sim/sequence_file.hpp"
 

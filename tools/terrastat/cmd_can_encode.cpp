@@ -12,7 +12,7 @@
 #include "config/config.hpp"
 #include "core/cancost/cost_encoder.hpp"
 #include "core/cancost/trav_snapshot.hpp"
-#include "core/trav/global_trav_map.hpp"
+#include "core/trav/global/global_trav_map.hpp"
 #include "hal/can/candump_log.hpp"
 #include "hal/can/cost_transmitter.hpp"
 #include "hal/storage/atomic_file.hpp"

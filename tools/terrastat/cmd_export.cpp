@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "core/terrain/map_file.hpp"
-#include "core/trav/global_trav_map.hpp"
-#include "core/trav/trav_config.hpp"
+#include "core/trav/global/global_trav_map.hpp"
+#include "core/trav/grid/trav_config.hpp"
 #include "hal/storage/file_source.hpp"
 #include "tools/export/map_table.hpp"
 #include "tools/export/point_export.hpp"

@@ -3,7 +3,7 @@
 #include <cstdio>
 
 #include "core/terrain/map_file.hpp"
-#include "core/trav/global_trav_map.hpp"
+#include "core/trav/global/global_trav_map.hpp"
 #include "hal/storage/file_source.hpp"
 #include "tools/render/trav_render.hpp"
 #include "tools/terrastat/args.hpp"

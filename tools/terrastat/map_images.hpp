@@ -4,7 +4,7 @@
 #include <string>
 
 #include "core/terrain/global_terrain_map.hpp"
-#include "core/trav/trav_config.hpp"
+#include "core/trav/grid/trav_config.hpp"
 #include "tools/sim/replay.hpp"
 
 namespace terrastat::cli {

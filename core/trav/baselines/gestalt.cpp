@@ -1,4 +1,4 @@
-#include "core/trav/gestalt.hpp"
+#include "core/trav/baselines/gestalt.hpp"
 
 #include <cmath>
 #include <stdexcept>

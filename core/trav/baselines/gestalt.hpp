@@ -7,7 +7,7 @@
 #include <cstdint>
 
 #include "core/terrain/terrain_map.hpp"
-#include "core/trav/trav_layer.hpp"
+#include "core/trav/grid/trav_layer.hpp"
 
 namespace terrastat {
 

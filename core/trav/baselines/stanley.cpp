@@ -1,9 +1,9 @@
-#include "core/trav/stanley.hpp"
+#include "core/trav/baselines/stanley.hpp"
 
 #include <cmath>
 #include <stdexcept>
 
-#include "core/trav/obstacle_probability.hpp"
+#include "core/trav/step/obstacle_probability.hpp"
 
 namespace terrastat {
 

@@ -15,7 +15,7 @@
 
 #include "core/common/time.hpp"
 #include "core/terrain/ring_window.hpp"
-#include "core/trav/trav_layer.hpp"
+#include "core/trav/grid/trav_layer.hpp"
 
 namespace terrastat {
 

@@ -5,7 +5,7 @@
 // ingest on the map task: ReturnStore::add allocates nothing and never blocks. The store
 // must follow the map's block window (follow(map.block_window().origin())) after a scroll.
 #include "core/terrain/return_sink.hpp"
-#include "core/trav/stanley.hpp"
+#include "core/trav/baselines/stanley.hpp"
 
 namespace terrastat {
 

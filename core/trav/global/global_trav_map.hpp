@@ -18,7 +18,7 @@
 #include "core/common/byte_io.hpp"
 #include "core/terrain/global_terrain_map.hpp"
 #include "core/terrain/map_file.hpp"
-#include "core/trav/trav_sink.hpp"
+#include "core/trav/grid/trav_sink.hpp"
 
 namespace terrastat {
 

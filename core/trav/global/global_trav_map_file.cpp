@@ -4,7 +4,7 @@
 
 #include "core/common/le_bytes.hpp"
 #include "core/terrain/map_file.hpp"
-#include "core/trav/global_trav_map.hpp"
+#include "core/trav/global/global_trav_map.hpp"
 
 namespace terrastat {
 

@@ -1,4 +1,4 @@
-#include "core/trav/global_trav_map_tiled.hpp"
+#include "core/trav/global/global_trav_map_tiled.hpp"
 
 #include <cmath>
 #include <sstream>

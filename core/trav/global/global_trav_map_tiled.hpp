@@ -18,8 +18,8 @@
 #include <string>
 
 #include "core/terrain/tile_grid.hpp"
-#include "core/trav/global_trav_map.hpp"
-#include "core/trav/trav_sink.hpp"
+#include "core/trav/global/global_trav_map.hpp"
+#include "core/trav/grid/trav_sink.hpp"
 
 namespace terrastat {
 

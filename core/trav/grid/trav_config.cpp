@@ -1,4 +1,4 @@
-#include "core/trav/trav_config.hpp"
+#include "core/trav/grid/trav_config.hpp"
 
 #include <cmath>
 

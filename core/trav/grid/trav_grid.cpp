@@ -1,6 +1,6 @@
-#include "core/trav/trav_grid.hpp"
+#include "core/trav/grid/trav_grid.hpp"
 
-#include "core/trav/trav_grid_detail.hpp"
+#include "core/trav/grid/trav_grid_detail.hpp"
 
 #include <algorithm>
 #include <bit>

@@ -3,8 +3,8 @@
 // gathers its marked cells; the per-cell values are the same either way.
 #include <algorithm>
 
-#include "core/trav/trav_grid.hpp"
-#include "core/trav/trav_grid_detail.hpp"
+#include "core/trav/grid/trav_grid.hpp"
+#include "core/trav/grid/trav_grid_detail.hpp"
 
 namespace terrastat {
 namespace {

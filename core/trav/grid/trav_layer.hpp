@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "core/terrain/ring_window.hpp"
-#include "core/trav/trav_cell.hpp"
+#include "core/trav/grid/trav_cell.hpp"
 
 namespace terrastat {
 

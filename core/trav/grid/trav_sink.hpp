@@ -2,7 +2,7 @@
 // Where the local traversability grid hands a cell's last result before the cell scrolls
 // out (the global traversability map, or a test's recorder).
 #include "core/terrain/ring_window.hpp"
-#include "core/trav/trav_cell.hpp"
+#include "core/trav/grid/trav_cell.hpp"
 
 namespace terrastat {
 

@@ -1,11 +1,11 @@
-#include "core/trav/rollover.hpp"
+#include "core/trav/rollover/rollover.hpp"
 
 #include <lapacke.h>
 
 #include <cmath>
 #include <stdexcept>
 
-#include "core/trav/obstacle_probability.hpp"
+#include "core/trav/step/obstacle_probability.hpp"
 
 namespace terrastat {
 
@@ -61,7 +61,7 @@ std::size_t cells_per_patch_bound(const VehicleFootprint& v, double res) {
 
 }  // namespace
 
-RolloverAnalyzer::RolloverAnalyzer(const RolloverConfig& config, double resolution_m)
+RolloverAnalysis::RolloverAnalysis(const RolloverConfig& config, double resolution_m)
     : config_(checked(config, resolution_m)),
       resolution_(resolution_m),
       max_rows_(4 * cells_per_patch_bound(config.vehicle, resolution_m)),
@@ -77,7 +77,7 @@ RolloverAnalyzer::RolloverAnalyzer(const RolloverConfig& config, double resoluti
   work_.resize(static_cast<std::size_t>(query));
 }
 
-int RolloverAnalyzer::gather_patch(const TerrainMap& map, const PathPose& pose, double dx,
+int RolloverAnalysis::gather_patch(const TerrainMap& map, const PathPose& pose, double dx,
                                    double dy) noexcept {
   const double c = std::cos(pose.yaw);
   const double s = std::sin(pose.yaw);
@@ -125,7 +125,7 @@ int RolloverAnalyzer::gather_patch(const TerrainMap& map, const PathPose& pose, 
   return known;
 }
 
-RollResult RolloverAnalyzer::solve() noexcept {
+RollResult RolloverAnalysis::solve() noexcept {
   RollResult r;
   r.cells = static_cast<std::uint32_t>(rows_);
   if (rows_ < 4) {
@@ -176,7 +176,7 @@ RollResult RolloverAnalyzer::solve() noexcept {
   return r;
 }
 
-RollResult RolloverAnalyzer::evaluate(const TerrainMap& map, const PathPose& pose) noexcept {
+RollResult RolloverAnalysis::evaluate(const TerrainMap& map, const PathPose& pose) noexcept {
   RollResult r;
   if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.yaw)) {
     r.status = RollStatus::kOffMap;
@@ -201,7 +201,7 @@ RollResult RolloverAnalyzer::evaluate(const TerrainMap& map, const PathPose& pos
   return solve();
 }
 
-PathRollResult RolloverAnalyzer::evaluate_path(const TerrainMap& map,
+PathRollResult RolloverAnalysis::evaluate_path(const TerrainMap& map,
                                                std::span<const PathPose> poses,
                                                std::span<RollResult> out) noexcept {
   PathRollResult p;

@@ -74,10 +74,10 @@ struct PathRollResult {
   double max_p_roll = 0.0;
 };
 
-class RolloverAnalyzer {
+class RolloverAnalysis {
  public:
   // resolution_m: the terrain map's. Throws std::invalid_argument (initialisation only).
-  RolloverAnalyzer(const RolloverConfig& config, double resolution_m);
+  RolloverAnalysis(const RolloverConfig& config, double resolution_m);
 
   RollResult evaluate(const TerrainMap& map, const PathPose& pose) noexcept;
   // One result per pose into `out` (out.size() >= poses.size(); extra poses are skipped).

@@ -1,9 +1,9 @@
-#include "core/trav/fine_step.hpp"
+#include "core/trav/step/fine_step.hpp"
 
 #include <cmath>
 #include <limits>
 
-#include "core/trav/normal_tail.hpp"
+#include "core/trav/step/normal_tail.hpp"
 
 namespace terrastat {
 

@@ -28,8 +28,8 @@
 
 #include "core/terrain/cell_stats.hpp"
 #include "core/terrain/terrain_map.hpp"
-#include "core/trav/trav_cell.hpp"
-#include "core/trav/trav_config.hpp"
+#include "core/trav/grid/trav_cell.hpp"
+#include "core/trav/grid/trav_config.hpp"
 
 namespace terrastat {
 

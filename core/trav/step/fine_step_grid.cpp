@@ -1,4 +1,4 @@
-#include "core/trav/fine_step_grid.hpp"
+#include "core/trav/step/fine_step_grid.hpp"
 
 #include <stdexcept>
 

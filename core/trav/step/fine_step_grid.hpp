@@ -11,11 +11,11 @@
 #include <vector>
 
 #include "core/terrain/terrain_map.hpp"
-#include "core/trav/fine_step.hpp"
-#include "core/trav/trav_config.hpp"
-#include "core/trav/trav_layer.hpp"
-#include "core/trav/trav_sink.hpp"
-#include "core/trav/trav_update_stats.hpp"
+#include "core/trav/grid/trav_config.hpp"
+#include "core/trav/grid/trav_layer.hpp"
+#include "core/trav/grid/trav_sink.hpp"
+#include "core/trav/grid/trav_update_stats.hpp"
+#include "core/trav/step/fine_step.hpp"
 
 namespace terrastat {
 

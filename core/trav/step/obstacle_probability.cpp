@@ -1,4 +1,4 @@
-#include "core/trav/obstacle_probability.hpp"
+#include "core/trav/step/obstacle_probability.hpp"
 
 #include <cmath>
 

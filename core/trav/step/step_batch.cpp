@@ -2,7 +2,7 @@
 // not if-convert a select whose arm it has folded to a constant, so core/CMakeLists.txt
 // builds this file (and step_chunk.cpp) with -fno-trapping-math -fno-math-errno; nothing here
 // reads FP exception flags or errno, and neither option changes a result.
-#include "core/trav/step_batch.hpp"
+#include "core/trav/step/step_batch.hpp"
 
 #include <array>
 #include <bit>
@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <limits>
 
-#include "core/trav/normal_tail.hpp"
+#include "core/trav/step/normal_tail.hpp"
 
 namespace terrastat {
 namespace {

@@ -15,7 +15,7 @@
 #include <array>
 #include <cstddef>
 
-#include "core/trav/obstacle_probability.hpp"
+#include "core/trav/step/obstacle_probability.hpp"
 
 namespace terrastat {
 

@@ -1,5 +1,5 @@
 // Vectorised like step_batch.cpp, for the same reason (selects that feed arithmetic).
-#include "core/trav/step_chunk.hpp"
+#include "core/trav/step/step_chunk.hpp"
 
 #include <cmath>
 

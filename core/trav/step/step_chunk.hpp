@@ -9,7 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "core/trav/step_batch.hpp"
+#include "core/trav/step/step_batch.hpp"
 
 namespace terrastat {
 

@@ -1,6 +1,6 @@
-#include "core/trav/step_hazard.hpp"
+#include "core/trav/step/step_hazard.hpp"
 
-#include "core/trav/step_batch.hpp"
+#include "core/trav/step/step_batch.hpp"
 
 namespace terrastat {
 

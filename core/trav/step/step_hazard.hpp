@@ -10,8 +10,8 @@
 #include <cstdint>
 
 #include "core/terrain/cell_stats.hpp"
-#include "core/trav/trav_cell.hpp"
-#include "core/trav/trav_config.hpp"
+#include "core/trav/grid/trav_cell.hpp"
+#include "core/trav/grid/trav_config.hpp"
 
 namespace terrastat {
 
