@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <string_view>
 #include <vector>
 
 #include "core/terrain/terrain_map.hpp"
@@ -174,9 +175,23 @@ Samples static_revolution(TerrainMap& map, TravGrid& grid, const std::vector<Lid
 
 }  // namespace
 
-int main() {
+// Usage: bench_trav [fine_step|paper] — the step detector (traversability.method), the
+// default's by default; the printed names are the same for both, so runs compare line by line.
+int main(int argc, char** argv) {
+  TravConfig config;
+  if (argc > 1) {
+    const std::string_view m = argv[1];
+    if (m == "paper") {
+      config.method = TravMethod::kPaper;
+    } else if (m != "fine_step") {
+      std::fprintf(stderr, "usage: bench_trav [fine_step|paper]\n");
+      return 2;
+    }
+  }
+  std::fprintf(stderr, "bench_trav: method %s\n",
+               config.method == TravMethod::kPaper ? "paper" : "fine_step");
   TerrainMap map{TerrainMapConfig{}};
-  TravGrid grid(map, TravConfig{});
+  TravGrid grid(map, config);
   std::mt19937_64 rng(1);
   fill(map, rng);
   grid.update(map, nullptr);
