@@ -73,23 +73,29 @@ bool parse(int argc, char** argv, Cli& c) {
     };
     std::string num;
     if (a == "--config") {
-      if (!value(c.config))
+      if (!value(c.config)) {
         return false;
+      }
     } else if (a == "--replay") {
-      if (!value(c.pcap))
+      if (!value(c.pcap)) {
         return false;
+      }
     } else if (a == "--ins") {
-      if (!value(c.ins))
+      if (!value(c.ins)) {
         return false;
+      }
     } else if (a == "--out") {
-      if (!value(c.out))
+      if (!value(c.out)) {
         return false;
+      }
     } else if (a == "--summary") {
-      if (!value(c.summary))
+      if (!value(c.summary)) {
         return false;
+      }
     } else if (a == "--stop-after") {
-      if (!value(num))
+      if (!value(num)) {
         return false;
+      }
       char* end = nullptr;
       c.stop_after_s = std::strtod(num.c_str(), &end);
       if (end == num.c_str() || *end != '\0' || !(c.stop_after_s > 0.0)) {

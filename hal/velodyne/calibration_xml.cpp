@@ -93,15 +93,17 @@ void read_intensity_limits(std::string_view text, Calibration& c) {
   std::size_t pos = 0;
   if (auto list = next_element(text, "minIntensity_", pos)) {
     for_each_item(*list, [&](std::size_t i, double v) {
-      if (i < kMaxLasers && v >= 0 && v <= 255)
+      if (i < kMaxLasers && v >= 0 && v <= 255) {
         c.lasers[i].min_intensity = static_cast<std::uint8_t>(v);
+      }
     });
   }
   pos = 0;
   if (auto list = next_element(text, "maxIntensity_", pos)) {
     for_each_item(*list, [&](std::size_t i, double v) {
-      if (i < kMaxLasers && v >= 0 && v <= 255)
+      if (i < kMaxLasers && v >= 0 && v <= 255) {
         c.lasers[i].max_intensity = static_cast<std::uint8_t>(v);
+      }
     });
   }
 }

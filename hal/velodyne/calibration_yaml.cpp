@@ -42,30 +42,31 @@ bool apply_key(Entry& e, std::string_view key, std::string_view value) {
   // Range-checked before the cast (NaN and huge values too). Ids past the 64 lasers the
   // decoders handle are kept (kMaxLaserId) so that store() can say "unsupported model"
   // rather than call a valid VLS-128 file malformed.
-  if (key == "laser_id")
+  if (key == "laser_id") {
     e.id = *v >= 0.0 && *v < kMaxLaserId && *v == std::floor(*v) ? static_cast<int>(*v) : -1;
-  else if (key == "rot_correction")
+  } else if (key == "rot_correction") {
     l.rot_rad = *v;
-  else if (key == "vert_correction")
+  } else if (key == "vert_correction") {
     l.vert_rad = *v;
-  else if (key == "dist_correction")
+  } else if (key == "dist_correction") {
     l.dist_m = *v;
-  else if (key == "dist_correction_x")
+  } else if (key == "dist_correction_x") {
     l.dist_x_m = *v;
-  else if (key == "dist_correction_y")
+  } else if (key == "dist_correction_y") {
     l.dist_y_m = *v;
-  else if (key == "vert_offset_correction")
+  } else if (key == "vert_offset_correction") {
     l.vert_offset_m = *v;
-  else if (key == "horiz_offset_correction")
+  } else if (key == "horiz_offset_correction") {
     l.horiz_offset_m = *v;
-  else if (key == "focal_distance")
+  } else if (key == "focal_distance") {
     l.focal_distance_m = *v;
-  else if (key == "focal_slope")
+  } else if (key == "focal_slope") {
     l.focal_slope = *v;
-  else if (key == "min_intensity" && *v >= 0 && *v <= 255)
+  } else if (key == "min_intensity" && *v >= 0 && *v <= 255) {
     l.min_intensity = static_cast<std::uint8_t>(*v);
-  else if (key == "max_intensity" && *v >= 0 && *v <= 255)
+  } else if (key == "max_intensity" && *v >= 0 && *v <= 255) {
     l.max_intensity = static_cast<std::uint8_t>(*v);
+  }
   return true;
 }
 
@@ -107,29 +108,32 @@ std::optional<Calibration> parse_calibration_yaml(std::string_view text, std::st
     std::string_view line = trim(rest.substr(0, eol));
     rest.remove_prefix(std::min(eol + 1, rest.size()));
     if (!line.empty() && line.front() == '-') {
-      if (entry && !store(*entry, c, count, error))
+      if (entry && !store(*entry, c, count, error)) {
         return std::nullopt;
+      }
       entry = Entry{};
       line = trim(line.substr(1));
     }
     const std::size_t colon = line.find(':');
-    if (line.empty() || line.front() == '#' || colon == std::string_view::npos)
+    if (line.empty() || line.front() == '#' || colon == std::string_view::npos) {
       continue;
+    }
     const std::string_view key = trim(line.substr(0, colon));
     const std::string_view value = line.substr(colon + 1);
-    if (key == "distance_resolution")
+    if (key == "distance_resolution") {
       c.distance_resolution_m = parse_double(value).value_or(0.0);
-    else if (key == "num_lasers")
+    } else if (key == "num_lasers") {
       declared = parse_double(value);
-    else if (key == "lasers")
+    } else if (key == "lasers") {
       continue;
-    else if (entry && !apply_key(*entry, key, value)) {
+    } else if (entry && !apply_key(*entry, key, value)) {
       *error = "malformed value for " + std::string(key);
       return std::nullopt;
     }
   }
-  if (entry && !store(*entry, c, count, error))
+  if (entry && !store(*entry, c, count, error)) {
     return std::nullopt;
+  }
   const bool declared_ok =
       declared && *declared >= 0.0 && *declared <= static_cast<double>(kMaxLasers);
   if (declared && *declared > static_cast<double>(kMaxLasers) && *declared < kMaxLaserId) {

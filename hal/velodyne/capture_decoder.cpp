@@ -34,8 +34,9 @@ void note_position(std::span<const std::uint8_t> payload, CaptureSummary& s, Tim
     return;
   }
   ++s.gprmc_valid;
-  if (!s.first_fix)
+  if (!s.first_fix) {
     s.first_fix = rmc;
+  }
   reference = rmc->utc_ns;
   s.gps_time = true;
 }
@@ -121,8 +122,9 @@ bool setup(const CaptureOptions& o, Model detected, PacketDecoder& dec, CaptureS
                                        ? default_calibration(s.model)
                                        : load_calibration_file(o.calibration_path, error);
   if (!cal) {
-    if (o.calibration_path.empty())
+    if (o.calibration_path.empty()) {
       *error = "no built-in calibration for this model; give --calibration";
+    }
     return false;
   }
   DecoderConfig cfg;
@@ -152,8 +154,9 @@ bool check_model(const std::string& path, const CaptureOptions& o, CaptureSummar
 bool decode_capture(const std::string& path, const CaptureOptions& options,
                     const PointsCallback& on_points, CaptureSummary* summary, std::string* error) {
   PcapReader reader;
-  if (!reader.open(path, error))
+  if (!reader.open(path, error)) {
     return false;
+  }
   CaptureSummary& s = *summary;
   s = {};
   PacketDecoder dec;
@@ -177,8 +180,9 @@ bool decode_capture(const std::string& path, const CaptureOptions& options,
     }
     if (!ready) {
       if (!setup(options, detect_model(d.payload), dec, s, error) ||
-          !check_model(path, options, s, error))
+          !check_model(path, options, s, error)) {
         return false;
+      }
       ready = true;
       s.scans = 1;
     }
@@ -190,8 +194,9 @@ bool decode_capture(const std::string& path, const CaptureOptions& options,
       continue;
     }
     const DecodeResult r = dec.decode(d.payload, *t, buf);
-    if (!r.accepted)
+    if (!r.accepted) {
       continue;
+    }
     s.return_mode = dec.return_mode();
     s.scans += r.has_boundary ? 1U : 0U;
     for (std::size_t i = 0; i < r.count; ++i) {
@@ -200,8 +205,9 @@ bool decode_capture(const std::string& path, const CaptureOptions& options,
       s.last_point_ns = std::max(s.last_point_ns, buf[i].t_ns);
     }
     s.points += r.count;
-    if (on_points)
+    if (on_points) {
       on_points({buf.data(), r.count}, r.has_boundary, r.boundary);
+    }
   }
   s.decoder = dec.counters();
   s.pcap = reader.counters();

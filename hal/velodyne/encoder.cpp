@@ -54,8 +54,9 @@ PositionPacketBytes encode_position_packet(TimeNs t_utc_ns, PpsStatus pps,
   store_le32(p.data() + kPosStampOffset, toh_us_of(t_utc_ns));
   p[kPosPpsOffset] = static_cast<std::uint8_t>(pps);
   const std::size_t n = std::min(nmea.size(), kPosNmeaMax - 1);
-  for (std::size_t i = 0; i < n; ++i)
+  for (std::size_t i = 0; i < n; ++i) {
     p[kPosNmeaOffset + i] = static_cast<std::uint8_t>(nmea[i]);
+  }
   return p;
 }
 
@@ -88,11 +89,13 @@ std::string_view make_gprmc(TimeNs t, double lat, double lon, bool valid,
                         valid ? 'A' : 'V', lat_nmea, lat < 0 ? 'S' : 'N', lon_nmea,
                         lon < 0 ? 'W' : 'E', static_cast<long long>(d), static_cast<long long>(m),
                         static_cast<long long>(y % 100));
-  if (n < 0 || static_cast<std::size_t>(n) + 4 >= buf.size())
+  if (n < 0 || static_cast<std::size_t>(n) + 4 >= buf.size()) {
     return {};
+  }
   unsigned sum = 0;
-  for (int i = 1; i < n; ++i)
+  for (int i = 1; i < n; ++i) {
     sum ^= static_cast<unsigned char>(buf[static_cast<std::size_t>(i)]);
+  }
   n += std::snprintf(buf.data() + n, buf.size() - static_cast<std::size_t>(n), "*%02X", sum);
   return {buf.data(), static_cast<std::size_t>(n)};
 }

@@ -54,13 +54,16 @@ double offset_us(Model model, std::size_t b, std::size_t j, bool dual) {
 std::int32_t to_ns(double us) { return static_cast<std::int32_t>(std::lround(us * 1000.0)); }
 
 ReturnKind kind_of(Model model, std::size_t b, ReturnMode mode) {
-  if (mode == ReturnMode::kLast)
+  if (mode == ReturnMode::kLast) {
     return ReturnKind::kLast;
-  if (mode != ReturnMode::kDual)
+  }
+  if (mode != ReturnMode::kDual) {
     return ReturnKind::kStrongest;
+  }
   // 16/32 lasers: even block last, odd strongest; HDL-64E: blocks 0,1 strongest, 2,3 last.
-  if (model == Model::kHdl64e)
+  if (model == Model::kHdl64e) {
     return (b % 4) >= 2 ? ReturnKind::kLast : ReturnKind::kStrongest;
+  }
   return (b % 2) == 0 ? ReturnKind::kLast : ReturnKind::kStrongest;
 }
 

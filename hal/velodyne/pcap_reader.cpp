@@ -41,10 +41,12 @@ std::optional<std::size_t> ipv4_offset(int link, std::span<const std::uint8_t> f
   }
   for (int tags = 0; tags < 2 && type_at + 2 <= f.size(); ++tags) {  // up to QinQ
     const std::uint16_t type = be16(f.data() + type_at);
-    if (type == 0x0800)
+    if (type == 0x0800) {
       return type_at + 2;
-    if (type != 0x8100 && type != 0x88A8)
+    }
+    if (type != 0x8100 && type != 0x88A8) {
       return std::nullopt;
+    }
     type_at += 4;
   }
   return std::nullopt;
@@ -123,8 +125,9 @@ struct PcapReader::Impl {
   Impl(Impl&&) = delete;
   Impl& operator=(Impl&&) = delete;
   ~Impl() {
-    if (handle != nullptr)
+    if (handle != nullptr) {
       pcap_close(handle);
+    }
   }
 };
 
@@ -176,8 +179,9 @@ bool PcapReader::open_gzip(const std::string& path, std::string* error) {
 }
 
 bool PcapReader::next(UdpDatagram& out) {
-  if (impl_->handle == nullptr)
+  if (impl_->handle == nullptr) {
     return false;
+  }
   for (;;) {
     pcap_pkthdr* hdr = nullptr;
     const u_char* data = nullptr;
@@ -188,14 +192,16 @@ bool PcapReader::next(UdpDatagram& out) {
       error_ = impl_->gzip->error;
       return false;
     }
-    if (rc == PCAP_ERROR_BREAK)
+    if (rc == PCAP_ERROR_BREAK) {
       return false;
+    }
     if (rc < 0) {
       error_ = pcap_geterr(impl_->handle);
       return false;
     }
-    if (rc == 0)
+    if (rc == 0) {
       continue;
+    }
     ++counters_.records;
     const std::span<const std::uint8_t> frame(data, hdr->caplen);
     const auto ip = ipv4_offset(impl_->link, frame);

@@ -21,8 +21,9 @@ class PointScene {
         lasers_(lasers),
         table_(bins_ * lasers, SceneReturn{}) {
     for (const LidarPoint& p : points) {
-      if (p.laser >= lasers_)
+      if (p.laser >= lasers_) {
         continue;
+      }
       const double r = std::sqrt(static_cast<double>(p.x) * p.x + static_cast<double>(p.y) * p.y +
                                  static_cast<double>(p.z) * p.z);
       // Velodyne azimuth (clockwise from forward) of the point's direction.

@@ -11,27 +11,33 @@ namespace {
 constexpr std::uint32_t kHourUs = 3'600'000'000U;
 
 int hex_digit(char c) {
-  if (c >= '0' && c <= '9')
+  if (c >= '0' && c <= '9') {
     return c - '0';
-  if (c >= 'A' && c <= 'F')
+  }
+  if (c >= 'A' && c <= 'F') {
     return c - 'A' + 10;
-  if (c >= 'a' && c <= 'f')
+  }
+  if (c >= 'a' && c <= 'f') {
     return c - 'a' + 10;
+  }
   return -1;
 }
 
 bool checksum_ok(std::string_view s, std::string_view& body) {
   const std::size_t star = s.find('*');
   body = s.substr(1, star == std::string_view::npos ? std::string_view::npos : star - 1);
-  if (star == std::string_view::npos)
+  if (star == std::string_view::npos) {
     return true;
-  if (star + 3 > s.size())
+  }
+  if (star + 3 > s.size()) {
     return false;
+  }
   const int hi = hex_digit(s[star + 1]);
   const int lo = hex_digit(s[star + 2]);
   unsigned sum = 0;
-  for (char c : body)
+  for (char c : body) {
     sum ^= static_cast<unsigned char>(c);
+  }
   return hi >= 0 && lo >= 0 && sum == static_cast<unsigned>(hi * 16 + lo);
 }
 
@@ -39,8 +45,9 @@ bool checksum_ok(std::string_view s, std::string_view& body) {
 std::string_view field(std::string_view body, int n) {
   for (int i = 0; i < n; ++i) {
     const std::size_t c = body.find(',');
-    if (c == std::string_view::npos)
+    if (c == std::string_view::npos) {
       return {};
+    }
     body.remove_prefix(c + 1);
   }
   return body.substr(0, body.find(','));
@@ -62,16 +69,19 @@ bool two_digits(std::string_view s, std::size_t at, unsigned& v) {
 // ddmm.mmmm / dddmm.mmmm with hemisphere letter.
 bool angle(std::string_view value, std::string_view hemi, int deg_digits, double& out) {
   double raw = 0.0;
-  if (value.size() < static_cast<std::size_t>(deg_digits) + 2 || !to_double(value, raw))
+  if (value.size() < static_cast<std::size_t>(deg_digits) + 2 || !to_double(value, raw)) {
     return false;
+  }
   // dddmm.mmmm is at most 18000: anything else (huge, negative, NaN) is refused before the
   // integer cast, which would be undefined beyond int (found by velodyne_fuzz).
-  if (!(raw >= 0.0 && raw < 18100.0))
+  if (!(raw >= 0.0 && raw < 18100.0)) {
     return false;
+  }
   const double deg = static_cast<double>(static_cast<int>(raw / 100.0));
   out = deg + (raw - deg * 100.0) / 60.0;
-  if (hemi == "S" || hemi == "W")
+  if (hemi == "S" || hemi == "W") {
     out = -out;
+  }
   return (hemi == "N" || hemi == "S" || hemi == "E" || hemi == "W") && out >= -180.0 &&
          out <= 180.0;
 }
@@ -84,8 +94,9 @@ bool utc_time(std::string_view hms, std::string_view dmy, TimeNs& out) {
     return false;
   }
   double frac = 0.0;
-  if (hms.size() > 6 && (hms[6] != '.' || !to_double(hms.substr(6), frac)))
+  if (hms.size() > 6 && (hms[6] != '.' || !to_double(hms.substr(6), frac))) {
     return false;
+  }
   // Two-digit years: 1980-2079 (GPS era).
   const std::int64_t year = yy < 80 ? 2000 + yy : 1900 + yy;
   const std::int64_t days = days_from_civil(year, mo, dd);
@@ -146,8 +157,9 @@ std::optional<Gprmc> parse_gprmc(std::string_view s, NmeaError* error) noexcept 
     return std::nullopt;
   }
   double knots = 0.0;
-  if (to_double(field(body, 7), knots))
+  if (to_double(field(body, 7), knots)) {
     r.speed_mps = knots * 1852.0 / 3600.0;
+  }
   (void)to_double(field(body, 8), r.course_deg);
   return r;
 }

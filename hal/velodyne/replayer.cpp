@@ -35,8 +35,9 @@ struct Socket {
   Socket(Socket&&) = delete;
   Socket& operator=(Socket&&) = delete;
   ~Socket() {
-    if (fd >= 0)
+    if (fd >= 0) {
       ::close(fd);
+    }
   }
 };
 
@@ -44,8 +45,9 @@ struct Socket {
 
 bool replay_capture(const ReplayConfig& config, ReplayStats* stats, std::string* error) {
   PcapReader reader;
-  if (!reader.open(config.capture_path, error))
+  if (!reader.open(config.capture_path, error)) {
     return false;
+  }
   Socket sock;
   sock.fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
   sockaddr_in src{};
@@ -62,15 +64,17 @@ bool replay_capture(const ReplayConfig& config, ReplayStats* stats, std::string*
   const TimeNs wall_start = monotonic_ns();
   while (reader.next(d)) {
     if (config.max_datagrams != 0 &&
-        stats->sent_data + stats->sent_position >= config.max_datagrams)
+        stats->sent_data + stats->sent_position >= config.max_datagrams) {
       break;
+    }
     const bool data = d.dst_port == kDataPort;
     if (!data && d.dst_port != kPositionPort) {
       ++stats->skipped;
       continue;
     }
-    if (first_capture == 0)
+    if (first_capture == 0) {
       first_capture = d.capture_time_ns;
+    }
     last_capture = d.capture_time_ns;
     if (config.speed > 0.0) {
       const double offset = static_cast<double>(d.capture_time_ns - first_capture) / config.speed;

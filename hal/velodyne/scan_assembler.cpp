@@ -55,8 +55,9 @@ void ScanAssembler::note_times(Slot& s, std::size_t from, std::size_t to) noexce
 }
 
 void ScanAssembler::publish_current() noexcept {
-  if (current_ < 0)
+  if (current_ < 0) {
     return;
+  }
   Slot& s = slots_[static_cast<std::size_t>(current_)];
   s.scan.points = {s.storage.get(), s.size};
   s.state.store(kPublished, std::memory_order_release);

@@ -51,8 +51,9 @@ int open_socket(std::uint32_t ip, std::uint16_t port, const std::string& device,
 std::uint16_t bound_port(int fd) {
   sockaddr_in addr{};
   socklen_t len = sizeof addr;
-  if (fd < 0 || ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len) != 0)
+  if (fd < 0 || ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len) != 0) {
     return 0;
+  }
   return ntohs(addr.sin_port);
 }
 
@@ -88,8 +89,9 @@ struct UdpReceiver::Impl {
   Impl& operator=(Impl&&) = delete;
   ~Impl() {
     for (int fd : fds) {
-      if (fd >= 0)
+      if (fd >= 0) {
         ::close(fd);
+      }
     }
   }
   void reset_headers() noexcept {
@@ -123,12 +125,14 @@ bool UdpReceiver::open(const ReceiverConfig& config, std::string* error) {
   }
   impl_->fds[0] = open_socket(config.bind_ip, config.data_port, config.bind_interface,
                               config.receive_buffer_bytes, error);
-  if (impl_->fds[0] < 0)
+  if (impl_->fds[0] < 0) {
     return false;
+  }
   impl_->fds[1] = open_socket(config.bind_ip, config.position_port, config.bind_interface,
                               config.receive_buffer_bytes, error);
-  if (impl_->fds[1] < 0)
+  if (impl_->fds[1] < 0) {
     return false;
+  }
   const std::size_t n = config.batch;
   impl_->buffers.assign(n * kSlotBytes, 0);
   impl_->control.assign(n * kControlBytes, 0);
@@ -143,8 +147,9 @@ std::size_t UdpReceiver::poll(PacketHandler& handler) noexcept {
   std::size_t handed = 0;
   const ReceiverConfig& cfg = impl_->config;
   for (int s = 0; s < 2; ++s) {
-    if (impl_->fds[s] < 0)
+    if (impl_->fds[s] < 0) {
       continue;
+    }
     impl_->reset_headers();
     const int got = ::recvmmsg(impl_->fds[s], impl_->msgs.data(),
                                static_cast<unsigned>(impl_->msgs.size()), MSG_DONTWAIT, nullptr);
@@ -194,8 +199,9 @@ std::uint16_t UdpReceiver::bound_position_port() const noexcept {
 int UdpReceiver::effective_receive_buffer() const noexcept {
   int v = 0;
   socklen_t len = sizeof v;
-  if (impl_->fds[0] < 0 || ::getsockopt(impl_->fds[0], SOL_SOCKET, SO_RCVBUF, &v, &len) != 0)
+  if (impl_->fds[0] < 0 || ::getsockopt(impl_->fds[0], SOL_SOCKET, SO_RCVBUF, &v, &len) != 0) {
     return 0;
+  }
   return v;
 }
 

@@ -93,8 +93,9 @@ extern "C" void free(void* p) { __libc_free(p); }
 // Replacement operator new/delete: every form funnels into raw_alloc/raw_free.
 void* operator new(std::size_t n) {
   void* p = raw_alloc(n, alignof(std::max_align_t));
-  if (p == nullptr)
+  if (p == nullptr) {
     throw std::bad_alloc();
+  }
   return p;
 }
 void* operator new[](std::size_t n) { return operator new(n); }
@@ -106,8 +107,9 @@ void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
 }
 void* operator new(std::size_t n, std::align_val_t a) {
   void* p = raw_alloc(n, static_cast<std::size_t>(a));
-  if (p == nullptr)
+  if (p == nullptr) {
     throw std::bad_alloc();
+  }
   return p;
 }
 void* operator new[](std::size_t n, std::align_val_t a) { return operator new(n, a); }

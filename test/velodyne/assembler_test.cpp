@@ -86,8 +86,9 @@ TEST_CASE("sectors split each revolution; a full sink is counted", "[velodyne]")
   // Nobody releases: two slots get published, then the pool runs dry.
   CHECK(rig.assembler.counters().scans_published >= 2);
   CHECK(rig.assembler.counters().no_free_slot > 0);
-  for (std::uint32_t s : rig.sink.slots)
+  for (std::uint32_t s : rig.sink.slots) {
     rig.assembler.release(s);
+  }
   const std::size_t before = rig.sink.slots.size();
   rig.sink.slots.clear();
   rig.run(760);

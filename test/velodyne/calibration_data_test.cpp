@@ -87,8 +87,9 @@ TEST_CASE("every HDL-64E file loads with a ring permutation", "[velodyne][data]"
     std::array<std::uint8_t, 64> r{};
     std::copy_n(c.ring.begin(), 64, r.begin());
     std::sort(r.begin(), r.end());
-    for (std::size_t i = 0; i < 64; ++i)
+    for (std::size_t i = 0; i < 64; ++i) {
       CHECK(r[i] == i);
+    }
   }
 }
 

@@ -33,13 +33,15 @@ Frames decode_frames(const std::vector<CapturedPacket>& packets,
   f.frames.emplace_back();
   std::vector<LidarPoint> buf(PacketDecoder::max_points_per_packet());
   for (const CapturedPacket& p : packets) {
-    if (p.dst_port != kDataPort || p.payload.size() != kDataPacketSize)
+    if (p.dst_port != kDataPort || p.payload.size() != kDataPacketSize) {
       continue;
+    }
     const TimeNs t = static_cast<TimeNs>(data_packet_toh_us(p.payload)) * kNsPerUs;
     const DecodeResult r = decoder.decode(p.payload, t, buf);
     for (std::size_t i = 0; i < r.count; ++i) {
-      if (r.has_boundary && i == r.boundary && !f.frames.back().empty())
+      if (r.has_boundary && i == r.boundary && !f.frames.back().empty()) {
         f.frames.emplace_back();
+      }
       f.frames.back().push_back(buf[i]);
     }
   }

@@ -113,16 +113,18 @@ TEST_CASE("dual return pairs blocks and drops repeated returns", "[velodyne]") {
 TEST_CASE("HDL-64E lower blocks carry lasers 32-63", "[velodyne]") {
   Calibration c;
   c.num_lasers = 64;
-  for (std::size_t i = 0; i < 64; ++i)
+  for (std::size_t i = 0; i < 64; ++i) {
     c.lasers[i].vert_rad = (-24.0 + 0.4 * static_cast<double>(i)) * kDeg;
+  }
   c.compute_rings();
   DecoderConfig cfg;
   cfg.model = Model::kHdl64e;
   PacketDecoder d;
   REQUIRE(d.init(cfg, c));
   Packet p = blank_packet(0x00, ReturnMode::kUnknown, 500, 0);
-  for (std::size_t b = 1; b < kBlocksPerPacket; b += 2)
+  for (std::size_t b = 1; b < kBlocksPerPacket; b += 2) {
     store_le16(p.data() + b * kBlockSize, kFlagLower);
+  }
   set_return(p, 1, 3, 2500, 1);
   std::array<LidarPoint, kMaxPointsPerPacket> out{};
   REQUIRE(d.decode(p, 0, out).count == 1);
@@ -139,8 +141,9 @@ TEST_CASE("malformed packets are counted per cause and dropped", "[velodyne]") {
   PacketDecoder d = make_decoder(Model::kHdl32e);
   std::array<LidarPoint, kMaxPointsPerPacket> out{};
   Packet p = blank_packet(0x21, ReturnMode::kStrongest, 0, 16);
-  for (std::size_t b = 0; b < kBlocksPerPacket; ++b)
+  for (std::size_t b = 0; b < kBlocksPerPacket; ++b) {
     set_return(p, b, 0, 1000, 1);
+  }
   const std::span<const std::uint8_t> whole(p);
   CHECK_FALSE(d.decode(whole.first(1205), 0, out).accepted);
   std::array<std::uint8_t, 1207> longer{};
@@ -260,8 +263,9 @@ TEST_CASE("a block at azimuth 36000 decodes exactly as one at 0", "[velodyne]") 
   PacketDecoder a = make_decoder(Model::kHdl32e);
   PacketDecoder b = make_decoder(Model::kHdl32e);
   Packet at_zero = blank_packet(0x21, ReturnMode::kStrongest, 0, 16);
-  for (std::size_t blk = 0; blk < kBlocksPerPacket; ++blk)
+  for (std::size_t blk = 0; blk < kBlocksPerPacket; ++blk) {
     set_return(at_zero, blk, 5, 4000, 9);
+  }
   Packet at_full_turn = at_zero;
   store_le16(at_full_turn.data() + 2, 36000);
   std::array<LidarPoint, kMaxPointsPerPacket> out_a{};

@@ -38,8 +38,9 @@ void round_trip(Model model, double spin_hz) {
   std::vector<Truth> truth;
   auto scene = [&](std::uint8_t laser, double az, double el) {
     const double r = flower(az);
-    if (laser == 5)
+    if (laser == 5) {
       return SceneReturn{0.0, 0};  // a dead channel: no return
+    }
     truth.push_back({laser, az, el, r});
     return SceneReturn{r, static_cast<std::uint8_t>(laser * 3)};
   };

@@ -50,8 +50,9 @@ TEST_CASE("scans cross threads through the SPSC ring whole and in order", "[velo
     std::uint32_t slot = 0;
     for (;;) {
       if (!ring.pop(slot)) {
-        if (done.load(std::memory_order_acquire) && !ring.pop(slot))
+        if (done.load(std::memory_order_acquire) && !ring.pop(slot)) {
           break;
+        }
         std::this_thread::yield();
         continue;
       }

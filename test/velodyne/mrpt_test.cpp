@@ -57,11 +57,13 @@ Counted run(const char* pcap, Model model) {
     const TimeNs t = reference != 0
                          ? resolve_top_of_hour(data_packet_toh_us(p.payload), reference, 0).value()
                          : TimeNs{data_packet_toh_us(p.payload)} * kNsPerUs;
-    if (reference != 0)
+    if (reference != 0) {
       c.worst_stamp_gap_ns = std::max(c.worst_stamp_gap_ns, std::abs(t - reference));
+    }
     asm_.push(p.payload, t);
-    for (std::uint32_t s : sink.slots)
+    for (std::uint32_t s : sink.slots) {
       asm_.release(s);
+    }
     c.scans += sink.slots.size();
     sink.slots.clear();
   }

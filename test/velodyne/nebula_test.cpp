@@ -127,8 +127,9 @@ TEST_CASE("VLP-16 dual return matches nebula's reference cloud", "[velodyne][dat
     for (auto it = lo; it != hi; ++it) {
       Decoded& d = mine[it->second];
       if (!d.matched && std::abs(d.nebula_az - n_az) <= 1 &&
-          d.p.intensity == static_cast<float>(n.intensity))
+          d.p.intensity == static_cast<float>(n.intensity)) {
         hit = &d;
+      }
     }
     if (hit == nullptr) {
       ++unmatched;

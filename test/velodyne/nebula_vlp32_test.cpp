@@ -110,22 +110,25 @@ TEST_CASE("VLP-32C strongest matches nebula's reference cloud", "[velodyne][data
       const LidarPoint& q = buf[i];
       const auto b = static_cast<std::size_t>(q.t_ns / 55296);
       const std::size_t j = q.laser;
-      if (!in_nebula_window(az_of(pk[k].payload, b)))
+      if (!in_nebula_window(az_of(pk[k].payload, b))) {
         continue;
+      }
       const double rot_units = cal->lasers[j].rot_rad * 18000.0 / M_PI;
       mine.push_back(to_nebula(q, pk[k].payload, b, j, rot_units));
-      if (b < 11 && k < 75)
+      if (b < 11 && k < 75) {
         check_own_azimuth(q, pk[k].payload, b, j, rot_units);
+      }
     }
   }
   std::unordered_multimap<long, std::size_t> grid;
-  for (std::size_t i = 0; i < mine.size(); ++i)
+  for (std::size_t i = 0; i < mine.size(); ++i) {
     grid.insert({key(mine[i].p), i});
+  }
   std::size_t unmatched = 0;
   for (const Xyz& n : ref) {
     Predicted* hit = nullptr;
-    for (int dx = -1; dx <= 1 && hit == nullptr; ++dx)
-      for (int dy = -1; dy <= 1 && hit == nullptr; ++dy)
+    for (int dx = -1; dx <= 1 && hit == nullptr; ++dx) {
+      for (int dy = -1; dy <= 1 && hit == nullptr; ++dy) {
         for (int dz = -1; dz <= 1 && hit == nullptr; ++dz) {
           const Xyz probe{n.x + 0.05F * static_cast<float>(dx),
                           n.y + 0.05F * static_cast<float>(dy),
@@ -133,10 +136,13 @@ TEST_CASE("VLP-32C strongest matches nebula's reference cloud", "[velodyne][data
           auto [lo, hi] = grid.equal_range(key(probe));
           for (auto it = lo; it != hi && hit == nullptr; ++it) {
             Predicted& m = mine[it->second];
-            if (!m.matched && std::hypot(m.p.x - n.x, m.p.y - n.y, m.p.z - n.z) <= m.tol)
+            if (!m.matched && std::hypot(m.p.x - n.x, m.p.y - n.y, m.p.z - n.z) <= m.tol) {
               hit = &m;
+            }
           }
         }
+      }
+    }
     if (hit == nullptr) {
       ++unmatched;
     } else {
@@ -145,8 +151,9 @@ TEST_CASE("VLP-32C strongest matches nebula's reference cloud", "[velodyne][data
   }
   CHECK(unmatched == 0);
   std::size_t extra = 0;
-  for (const Predicted& m : mine)
+  for (const Predicted& m : mine) {
     extra += m.matched ? 0U : 1U;
+  }
   CHECK(extra == 0);
   CHECK(mine.size() == ref.size());
 }

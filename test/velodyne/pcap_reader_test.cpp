@@ -20,8 +20,9 @@ using namespace terrastat::hal::velodyne;
 using Bytes = std::vector<std::uint8_t>;
 
 void put32(Bytes& b, std::uint32_t v) {
-  for (int i = 0; i < 4; ++i)
+  for (int i = 0; i < 4; ++i) {
     b.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+  }
 }
 void put16(Bytes& b, std::uint16_t v) {
   b.push_back(static_cast<std::uint8_t>(v));

@@ -100,8 +100,9 @@ TEST_CASE("loopback receiver filters by source and size and stamps in the kernel
   std::array<std::uint8_t, 1300> bytes{};
   bytes[0] = 0xFF;
   const TimeNs before = realtime_ns();
-  for (int i = 0; i < 20; ++i)
+  for (int i = 0; i < 20; ++i) {
     sensor.send(rx.bound_data_port(), bytes.data(), kDataPacketSize);
+  }
   sensor.send(rx.bound_data_port(), bytes.data(), kDataPacketSize - 1);
   sensor.send(rx.bound_data_port(), bytes.data(), kDataPacketSize + 1);
   intruder.send(rx.bound_data_port(), bytes.data(), kDataPacketSize);
@@ -111,8 +112,9 @@ TEST_CASE("loopback receiver filters by source and size and stamps in the kernel
   test::AllocationScope scope;
   for (int tries = 0; tries < 200 && rx.counters().datagrams < 25; ++tries) {
     (void)rx.poll(rec);
-    if (rx.counters().datagrams < 25)
+    if (rx.counters().datagrams < 25) {
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
   }
   CHECK(scope.count() == 0);
   // Loopback delivery (and so the kernel stamp) may trail sendto(): the bound is the
@@ -200,8 +202,9 @@ TEST_CASE("receiver drops datagrams not from the sensor's address and counts the
     test::AllocationScope scope;
     for (int tries = 0; tries < 200 && rx.counters().datagrams < 10; ++tries) {
       (void)rx.poll(rec);
-      if (rx.counters().datagrams < 10)
+      if (rx.counters().datagrams < 10) {
         std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
     }
     CHECK(scope.count() == 0);
     const ReceiverCounters& c = rx.counters();

@@ -65,8 +65,9 @@ TEST_CASE("a capture replayed at 10x over loopback is received and assembled", "
   for (int idle = 0; idle < 200;) {
     const std::size_t n = rx.poll(feed);
     idle = (n == 0 && done) ? idle + 1 : 0;
-    if (n == 0)
+    if (n == 0) {
       std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
   }
   sender.join();
   REQUIRE(ok);

@@ -11,8 +11,9 @@ class VectorSink final : public hal::velodyne::ScanSink {
  public:
   explicit VectorSink(std::size_t capacity) : capacity_(capacity) { slots.reserve(capacity); }
   bool try_publish(std::uint32_t slot) noexcept override {
-    if (slots.size() >= capacity_)
+    if (slots.size() >= capacity_) {
       return false;
+    }
     slots.push_back(slot);
     return true;
   }

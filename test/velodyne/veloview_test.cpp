@@ -34,13 +34,13 @@ Expected read_test_file(const std::string& path) {
   std::string key;
   std::size_t frame = 0;
   while (in >> key) {
-    if (key == "frame_count")
+    if (key == "frame_count") {
       in >> e.frame_count;
-    else if (key == "frame")
+    } else if (key == "frame") {
       in >> frame;
-    else if (key == "point_count")
+    } else if (key == "point_count") {
       in >> e.point_counts[frame];
-    else if (key == "point_values") {
+    } else if (key == "point_values") {
       ExpectedPoint p{};
       double laser_or_flag = 0;
       in >> p.index >> p.x >> p.y >> p.z >> p.intensity >> laser_or_flag;

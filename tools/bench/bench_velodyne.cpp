@@ -35,8 +35,9 @@ std::vector<std::vector<std::uint8_t>> load(const std::string& path) {
   std::vector<std::vector<std::uint8_t>> out;
   vel::PcapReader r;
   std::string error;
-  if (!r.open(path, &error))
+  if (!r.open(path, &error)) {
     return out;
+  }
   vel::UdpDatagram d;
   while (r.next(d)) {
     if (d.dst_port == vel::kDataPort && d.payload.size() == vel::kDataPacketSize) {
@@ -72,8 +73,9 @@ double bench(const char* name, const Packets& packets, vel::Model model,
   cfg.model = model;
   cfg.override_product_id = true;
   vel::PacketDecoder dec;
-  if (!dec.init(cfg, cal))
+  if (!dec.init(cfg, cal)) {
     return 0.0;
+  }
   std::vector<terrastat::LidarPoint> out(vel::PacketDecoder::max_points_per_packet());
   std::vector<std::size_t> kept(packets.size());
   double kept_total = 0.0;
@@ -109,8 +111,9 @@ double bench(const char* name, const Packets& packets, vel::Model model,
   std::printf("%s_kept_fraction: %.3f ratio\n", name, kept_per_packet / slots);
   std::printf("%s_packet: %.0f ns/packet\n", name, best * 1e9);
   std::printf("%s_packet_vs_memory_pass: %.2f ratio\n", name, best / best_floor);
-  if (checksum == 12345.678)
+  if (checksum == 12345.678) {
     std::puts("");  // keeps the work observable
+  }
   return best * 1e9;
 }
 
@@ -158,7 +161,8 @@ int main(int argc, char** argv) {
   bench("hdl32e_mrpt", load(v + "sample_velodyne_hdl32.pcap"), Model::kHdl32e, def(Model::kHdl32e));
   std::string error;
   const auto cal64 = vel::load_calibration_file(v + "calibration/64e_s2.1-sztaki.yaml", &error);
-  if (cal64)
+  if (cal64) {
     bench("hdl64e_synthetic", synthetic_hdl64(2000), Model::kHdl64e, *cal64);
+  }
   return 0;
 }

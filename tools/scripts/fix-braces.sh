@@ -16,10 +16,10 @@ build=${1:-build/release}
 db="$build/compile_commands.json"
 [ -f "$db" ] || { echo "braces: no $db" >&2; exit 2; }
 check=readability-braces-around-statements
-headers='/(core|sched|hal|firmware|config|tools|test)/[a-z0-9_/]+\.hpp$'
+headers='/(core|sched|hal|pipeline|firmware|config|tools|test)/[a-z0-9_/]+\.hpp$'
 
 # Every first-party .cpp the build compiles (fuzz targets only in the fuzz build are skipped).
-mapfile -t files < <(git ls-files -- 'core/*.cpp' 'config/*.cpp' 'sched/*.cpp' 'hal/*.cpp' \
+mapfile -t files < <(git ls-files -- 'core/*.cpp' 'config/*.cpp' 'sched/*.cpp' 'hal/*.cpp' 'pipeline/*.cpp' \
   'firmware/*.cpp' 'tools/*.cpp' 'test/*.cpp' | while read -r f; do
     grep -qF "\"file\": \"$root/$f\"" "$db" && echo "$f"
   done)
