@@ -21,16 +21,20 @@ constexpr unsigned bit_index(std::uint16_t reason) noexcept {
 }
 
 // Nearest distance from the vehicle (vehicle-frame origin) to a cell centre of the block.
+// Squares and one sqrt, not std::hypot: the order of the blocks on the bus depends on this,
+// and libm's hypot is not guaranteed to round alike on every architecture, while IEEE
+// +, × and sqrt are (FMA contraction is off: toolchains/cmake/TerrastatCpuLevel.cmake).
 double block_distance(const RegionGeometry& g, std::uint32_t first, std::uint32_t count) {
-  double best = 1e300;
+  double best_sq = -1.0;  // none yet
   for (std::uint32_t k = first; k < first + count && k < g.cell_count(); ++k) {
     const auto i = static_cast<std::int32_t>(k % static_cast<std::uint32_t>(g.nx));
     const auto j = static_cast<std::int32_t>(k / static_cast<std::uint32_t>(g.nx));
     const double x = g.near_x_m + (i + 0.5) * g.resolution_m();
     const double y = g.right_y_m + (j + 0.5) * g.resolution_m();
-    best = std::min(best, std::hypot(x, y));
+    const double d2 = x * x + y * y;
+    best_sq = best_sq < 0.0 || d2 < best_sq ? d2 : best_sq;
   }
-  return best;
+  return best_sq < 0.0 ? 1e300 : std::sqrt(best_sq);
 }
 
 }  // namespace

@@ -54,7 +54,10 @@ RolloverConfig checked(const RolloverConfig& c, double res) {
 
 // Cells a rotated patch can touch: its bounding square over the diagonal, plus a margin.
 std::size_t cells_per_patch_bound(const VehicleFootprint& v, double res) {
-  const double diag = std::hypot(v.patch_length_m, v.patch_width_m);
+  // sqrt of squares, not libm hypot (whose rounding may differ by architecture): this sizes
+  // buffers, which must not depend on where the binary runs.
+  const double diag =
+      std::sqrt(v.patch_length_m * v.patch_length_m + v.patch_width_m * v.patch_width_m);
   const auto side = static_cast<std::size_t>(std::ceil(diag / res)) + 2;
   return side * side;
 }
