@@ -5,6 +5,8 @@
 //   terrastatd --version
 #include <unistd.h>
 
+#include <algorithm>
+#include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -59,68 +61,72 @@ constexpr const char* kUsage =
     "it a folder holding one is refused); at the end it writes DIR/terrain.tstat,\n"
     "DIR/traversability.tstat, the audit log and the summary. SIGTERM/SIGINT stop it cleanly.\n";
 
+// The options, as tables: those taking a string and where it goes, and the switches with the
+// value each sets. --stop-after, the one number, is parsed on its own.
+struct StringOption {
+  std::string_view name;
+  std::string Cli::*field;
+};
+constexpr std::array kStringOptions{
+    StringOption{"--config", &Cli::config},   StringOption{"--replay", &Cli::pcap},
+    StringOption{"--ins", &Cli::ins},         StringOption{"--out", &Cli::out},
+    StringOption{"--summary", &Cli::summary},
+};
+struct Switch {
+  std::string_view name;
+  bool Cli::*field;
+  bool value;
+};
+constexpr std::array kSwitches{
+    Switch{"--virtual-clock", &Cli::virtual_clock, true},
+    Switch{"--check-config", &Cli::check, true},
+    Switch{"--print-config", &Cli::print, true},
+    Switch{"--version", &Cli::version, true},
+    Switch{"--allow-non-rt", &Cli::allow_non_rt, true},
+    Switch{"--no-progress", &Cli::progress, false},
+    Switch{"--resume", &Cli::resume, true},
+    Switch{"--help", &Cli::help, true},
+    Switch{"-h", &Cli::help, true},
+};
+
+bool parse_stop_after(const char* text, Cli& c) {
+  char* end = nullptr;
+  c.stop_after_s = std::strtod(text, &end);
+  if (end == text || *end != '\0' || !(c.stop_after_s > 0.0)) {
+    std::fprintf(stderr, "terrastatd: --stop-after needs seconds > 0\n");
+    return false;
+  }
+  return true;
+}
+
 // False with a message on a bad command line.
 bool parse(int argc, char** argv, Cli& c) {
   for (int i = 1; i < argc; ++i) {
     const std::string_view a = argv[i];
-    const auto value = [&](std::string& out) {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "terrastatd: %s needs a value\n", argv[i]);
-        return false;
-      }
-      out = argv[++i];
-      return true;
-    };
-    std::string num;
-    if (a == "--config") {
-      if (!value(c.config)) {
-        return false;
-      }
-    } else if (a == "--replay") {
-      if (!value(c.pcap)) {
-        return false;
-      }
-    } else if (a == "--ins") {
-      if (!value(c.ins)) {
-        return false;
-      }
-    } else if (a == "--out") {
-      if (!value(c.out)) {
-        return false;
-      }
-    } else if (a == "--summary") {
-      if (!value(c.summary)) {
-        return false;
-      }
-    } else if (a == "--stop-after") {
-      if (!value(num)) {
-        return false;
-      }
-      char* end = nullptr;
-      c.stop_after_s = std::strtod(num.c_str(), &end);
-      if (end == num.c_str() || *end != '\0' || !(c.stop_after_s > 0.0)) {
-        std::fprintf(stderr, "terrastatd: --stop-after needs seconds > 0\n");
-        return false;
-      }
-    } else if (a == "--virtual-clock") {
-      c.virtual_clock = true;
-    } else if (a == "--check-config") {
-      c.check = true;
-    } else if (a == "--print-config") {
-      c.print = true;
-    } else if (a == "--version") {
-      c.version = true;
-    } else if (a == "--allow-non-rt") {
-      c.allow_non_rt = true;
-    } else if (a == "--no-progress") {
-      c.progress = false;
-    } else if (a == "--resume") {
-      c.resume = true;
-    } else if (a == "--help" || a == "-h") {
-      c.help = true;
-    } else {
+    const auto sw = std::find_if(kSwitches.begin(), kSwitches.end(),
+                                 [&](const Switch& s) { return s.name == a; });
+    if (sw != kSwitches.end()) {
+      c.*(sw->field) = sw->value;
+      continue;
+    }
+    const auto so = std::find_if(kStringOptions.begin(), kStringOptions.end(),
+                                 [&](const StringOption& s) { return s.name == a; });
+    const bool stop_after = a == "--stop-after";
+    if (so == kStringOptions.end() && !stop_after) {
       std::fprintf(stderr, "terrastatd: unknown option %s\n%s", argv[i], kUsage);
       return false;
+    }
+    if (i + 1 >= argc) {
+      std::fprintf(stderr, "terrastatd: %s needs a value\n", argv[i]);
+      return false;
+    }
+    const char* value = argv[++i];
+    if (stop_after) {
+      if (!parse_stop_after(value, c)) {
+        return false;
+      }
+    } else {
+      c.*(so->field) = value;
     }
   }
   return true;

@@ -149,6 +149,17 @@ bool check_model(const std::string& path, const CaptureOptions& o, CaptureSummar
   return false;
 }
 
+// One accepted packet's points into the summary: scans, points, first and last point time.
+void record_points(const DecodeResult& r, const std::vector<LidarPoint>& buf, CaptureSummary& s) {
+  s.scans += r.has_boundary ? 1U : 0U;
+  for (std::size_t i = 0; i < r.count; ++i) {
+    s.first_point_ns =
+        s.points == 0 && i == 0 ? buf[i].t_ns : std::min(s.first_point_ns, buf[i].t_ns);
+    s.last_point_ns = std::max(s.last_point_ns, buf[i].t_ns);
+  }
+  s.points += r.count;
+}
+
 }  // namespace
 
 bool decode_capture(const std::string& path, const CaptureOptions& options,
@@ -198,13 +209,7 @@ bool decode_capture(const std::string& path, const CaptureOptions& options,
       continue;
     }
     s.return_mode = dec.return_mode();
-    s.scans += r.has_boundary ? 1U : 0U;
-    for (std::size_t i = 0; i < r.count; ++i) {
-      s.first_point_ns =
-          s.points == 0 && i == 0 ? buf[i].t_ns : std::min(s.first_point_ns, buf[i].t_ns);
-      s.last_point_ns = std::max(s.last_point_ns, buf[i].t_ns);
-    }
-    s.points += r.count;
+    record_points(r, buf, s);
     if (on_points) {
       on_points({buf.data(), r.count}, r.has_boundary, r.boundary);
     }
