@@ -6,10 +6,12 @@
 // valid log, written once by the real writer from a short virtual-clock run, with the
 // input applied as (offset, value) byte patches and an optional cut. That reaches the task
 // records, the snapshot slots and their checksums.
+#include <fcntl.h>
 #include <sys/mman.h>
 #include <unistd.h>
 
 #include <cstdint>
+#include <cstdlib>
 #include <memory>
 #include <string>
 #include <vector>
@@ -46,19 +48,26 @@ std::vector<std::uint8_t> make_valid_log() {
                            table.add(b) == sched::SchedError::kOk &&
                            table.freeze(50) == sched::SchedError::kOk);
   auto ex = std::make_unique<sched::VirtualExecutive>(table);
-  const int fd = ::memfd_create("audit_seed", MFD_CLOEXEC);
-  terrastat::fuzz::require(fd >= 0);
+  // The writer creates its file (O_EXCL: one log per boot, never an existing file), so the
+  // seed log goes to a fresh name in a fresh folder, read back and removed.
+  char dir[] = "/tmp/terrastat_audit_fuzz_XXXXXX";
+  terrastat::fuzz::require(::mkdtemp(dir) != nullptr);
+  const std::string path = std::string(dir) + "/seed.tslog";
   sched::AuditLogWriter w;
-  terrastat::fuzz::require(w.open(fd_path(fd).c_str(), table, sched::kAuditFlagVirtualClock, 0));
+  terrastat::fuzz::require(w.open(path.c_str(), table, sched::kAuditFlagVirtualClock, 0));
   for (TimeNs k = 1; k <= 3; ++k) {
     ex->run_until(k * 100 * kNsPerMs);
     terrastat::fuzz::require(w.write_snapshot(ex->audits(), ex->now()));
   }
   w.close();
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  terrastat::fuzz::require(fd >= 0);
   std::vector<std::uint8_t> out(static_cast<std::size_t>(::lseek(fd, 0, SEEK_END)));
   terrastat::fuzz::require(::pread(fd, out.data(), out.size(), 0) ==
                            static_cast<ssize_t>(out.size()));
   ::close(fd);
+  ::unlink(path.c_str());
+  ::rmdir(dir);
   return out;
 }
 
