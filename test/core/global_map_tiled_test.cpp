@@ -283,7 +283,12 @@ TEST_CASE("tiled map: a dense window equals the reference; an oversized one is r
   const auto bounds = tiled.known_bounds();
   REQUIRE(bounds.has_value());
   std::string err;
-  const auto dense = tiled.to_dense(*bounds, 64, err);
+  // The drive's known bounds are close to 64 MiB dense: below it on x86-64, 66 MiB under
+  // qemu-aarch64 (1440 x 1488 cells: its known bounds reach one tile further). The budget is
+  // a memory cap, not a tolerance, so it is set clear of both; the refusal is checked below
+  // on 400 M cells.
+  const auto dense = tiled.to_dense(*bounds, 256, err);
+  INFO(err);
   REQUIRE(dense != nullptr);
   std::size_t bad = 0;
   for (const auto& [xy, want] : ref.cells) {

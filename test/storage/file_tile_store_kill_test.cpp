@@ -7,6 +7,7 @@
 
 #include <catch2/catch.hpp>
 #include <chrono>
+#include <filesystem>
 #include <random>
 #include <thread>
 
@@ -75,6 +76,17 @@ void leg(terrastat::TerrainMap& local, terrastat::CellSink& sink, std::uint64_t 
   _exit(0);
 }
 
+// Whether a checkpoint manifest (FileTileStore's "<kind>_manifest.tstat") is in the folder.
+bool has_manifest(const std::string& folder) {
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(folder, ec)) {
+    if (e.path().filename().string().ends_with("_manifest.tstat")) {
+      return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 TEST_CASE("kill -9 at a random moment: the newest committed checkpoint resumes bit for bit",
@@ -88,7 +100,17 @@ TEST_CASE("kill -9 at a random moment: the newest committed checkpoint resumes b
     if (pid == 0) {
       child(s.str());
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20 + rng() % 150));
+    // Trial 0 kills early (most likely before any checkpoint); the others once the first
+    // checkpoint's manifest exists, then after a random 0-150 ms, so the moment falls among
+    // the later checkpoints' writes on a fast host and under qemu-user alike (emulated, the
+    // child needs far longer than 170 ms for its first one).
+    if (trial > 0) {
+      const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+      while (!has_manifest(s.str()) && std::chrono::steady_clock::now() < give_up) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(trial == 0 ? 20 : rng() % 150));
     ::kill(pid, SIGKILL);
     int status = 0;
     ::waitpid(pid, &status, 0);
