@@ -16,7 +16,8 @@ file(GLOB TERRASTAT_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}
 if(TERRASTAT_RENDER_SOURCES)
   add_library(terrastat_render STATIC ${TERRASTAT_RENDER_SOURCES})
   terrastat_target(terrastat_render)
-  target_link_libraries(terrastat_render PUBLIC terrastat_core PRIVATE PkgConfig::LIBPNG)
+  target_link_libraries(terrastat_render PUBLIC terrastat_core PRIVATE PkgConfig::LIBPNG
+                                                terrastat_hal_storage)
   target_link_libraries(terrastat_tools_libs INTERFACE terrastat_render)
 endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/repro/CMakeLists.txt)

@@ -32,8 +32,9 @@ AtomicFileSink::AtomicFileSink(std::string path, FileOps& ops, std::size_t buffe
   if (refuse_non_regular()) {
     return;
   }
-  // O_NOFOLLOW: a link planted at the temporary's name is not written through.
-  fd_ = ops_.open(tmp_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW, 0644);
+  // Exclusive create (file_ops.hpp): nothing planted at the temporary's name (a link, a
+  // FIFO) is written through or blocks the open.
+  fd_ = open_temporary(ops_, tmp_path_.c_str());
   if (fd_ < 0) {
     fail("cannot create temporary file", errno);
   }

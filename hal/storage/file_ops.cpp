@@ -49,6 +49,15 @@ int write_all(FileOps& ops, int fd, const void* data, std::size_t n) noexcept {
   return 0;
 }
 
+int open_temporary(FileOps& ops, const char* tmp) noexcept {
+  constexpr int kFlags = O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW;
+  int fd = ops.open(tmp, kFlags, 0644);
+  if (fd < 0 && errno == EEXIST && ops.unlink(tmp) == 0) {
+    fd = ops.open(tmp, kFlags, 0644);
+  }
+  return fd;
+}
+
 int atomic_write(FileOps& ops, const char* path, const void* data, std::size_t n, int dir_fd,
                  const char*& failed_call) noexcept {
   char tmp[4096];
@@ -59,12 +68,11 @@ int atomic_write(FileOps& ops, const char* path, const void* data, std::size_t n
   }
   // Never rename over a device node, a FIFO, a socket or a folder (destination.hpp):
   // refused before the temporary exists, and checked again before the rename.
-  const char* const kRefused = "refused to replace a non-regular file";
   if (non_regular_destination(path) != nullptr) {
-    failed_call = kRefused;
+    failed_call = kRefusedNonRegular;
     return EEXIST;
   }
-  const int fd = ops.open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW, 0644);
+  const int fd = open_temporary(ops, tmp);
   if (fd < 0) {
     failed_call = "open";
     return errno;
@@ -81,7 +89,7 @@ int atomic_write(FileOps& ops, const char* path, const void* data, std::size_t n
   }
   if (err == 0 && non_regular_destination(path) != nullptr) {
     err = EEXIST;
-    failed_call = kRefused;
+    failed_call = kRefusedNonRegular;
   }
   if (err == 0 && ops.rename(tmp, path) != 0) {
     err = errno;

@@ -73,7 +73,7 @@ expect 1 'is a FIFO, not a regular file' -- "$L/good.tslog" --png "$W/fifo"
 # An unwritable folder (not for root, who may write anywhere): exit 1, nothing left.
 if [ "$(id -u)" -ne 0 ]; then
   mkdir -p "$W/ro" && chmod 500 "$W/ro"
-  expect 1 'cannot open' -- "$L/good.tslog" --png "$W/ro"
+  expect 1 'cannot write' -- "$L/good.tslog" --png "$W/ro"
   chmod 700 "$W/ro"
 fi
 # A full disk: nothing partial renamed into place (a prior good PNG is kept whole).
@@ -95,9 +95,9 @@ if [ -w /dev/full ] && command -v prlimit >/dev/null 2>&1; then
     echo "ok   [$code] audit --png under a 1000-byte file-size limit: existing PNG kept"
   fi
   # A temporary left by a killed run (a PID that cannot exist) is cleaned on the next run.
-  : > "$W/full/.00-a.png.tmp.99999999"
+  : > "$W/full/00-a.png.tmp.99999999"
   "$T" audit "$L/good.tslog" --png "$W/full" >/dev/null 2>&1
-  if [ -e "$W/full/.00-a.png.tmp.99999999" ]; then
+  if [ -e "$W/full/00-a.png.tmp.99999999" ]; then
     echo "FAIL: stale temporary not removed"; fails=$((fails + 1))
   else
     echo "ok   stale temporary from a killed run removed"

@@ -22,6 +22,7 @@
 #include "hal/storage/atomic_file.hpp"
 #include "hal/storage/destination.hpp"
 #include "hal/storage/file_ops.hpp"
+#include "hal/storage/write_file.hpp"
 #include "test/storage/storage_scratch.hpp"
 
 namespace fs = std::filesystem;
@@ -181,4 +182,93 @@ TEST_CASE("regular destinations and links to them are still replaced (control)",
   REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
   REQUIRE(std::rename(file.c_str(), fifo.c_str()) == 0);
   CHECK(S_ISREG(identity(fifo).mode));
+}
+
+// Whatever sits at the temporary's own name ("<path>.tmp.<pid>") is never opened: a FIFO
+// there used to block the open (O_WRONLY on a FIFO without a reader waits for one), a link
+// there must not be written through. The exclusive create refuses the existing entry; it is
+// unlinked (the name carries this process's PID, so no live writer owns it) and the create
+// retried. Negative control: the same FIFO opened the old way, without O_EXCL, does block
+// (shown with O_NONBLOCK, which turns the wait into ENXIO).
+TEST_CASE("an entry planted at the temporary's name neither blocks nor is written through",
+          "[storage]") {
+  terrastat::test::Scratch dir("dest-tmpname");
+  const std::string path = (dir.path() / "out.bin").string();
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  const std::string victim = (dir.path() / "victim").string();
+  std::ofstream(victim) << "keep";
+
+  REQUIRE(::mkfifo(tmp.c_str(), 0600) == 0);
+  errno = 0;
+  CHECK(::open(tmp.c_str(), O_WRONLY | O_NONBLOCK | O_CLOEXEC) < 0);
+  CHECK(errno == ENXIO);  // control: a writer without O_EXCL would wait for a reader here
+
+  for (const char* kind : {"fifo", "link", "stale file"}) {
+    INFO(kind);
+    ::unlink(tmp.c_str());
+    if (std::string(kind) == "fifo") {
+      REQUIRE(::mkfifo(tmp.c_str(), 0600) == 0);
+    } else if (std::string(kind) == "link") {
+      fs::create_symlink(victim, tmp);
+    } else {
+      std::ofstream(tmp) << "left by a killed run";
+    }
+    {
+      terrastat::hal::AtomicFileSink sink(path);
+      REQUIRE(sink.is_open());
+      REQUIRE(sink.write(std::as_bytes(std::span(kPayload.data(), kPayload.size()))));
+      REQUIRE(sink.commit());
+    }
+    std::ifstream in(path);
+    const std::string got((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    CHECK(got == kPayload);
+    std::ifstream v(victim);
+    const std::string kept((std::istreambuf_iterator<char>(v)), std::istreambuf_iterator<char>());
+    CHECK(kept == "keep");
+    CHECK_FALSE(fs::exists(fs::symlink_status(tmp)));
+
+    // atomic_write takes the same path through open_temporary.
+    if (std::string(kind) == "fifo") {
+      REQUIRE(::mkfifo(tmp.c_str(), 0600) == 0);
+    } else if (std::string(kind) == "link") {
+      fs::create_symlink(victim, tmp);
+    } else {
+      std::ofstream(tmp) << "left by a killed run";
+    }
+    const char* call = nullptr;
+    CHECK(terrastat::hal::atomic_write(terrastat::hal::posix_file_ops(), path.c_str(),
+                                       kPayload.data(), kPayload.size(), -1, call) == 0);
+    CHECK_FALSE(fs::exists(fs::symlink_status(tmp)));
+  }
+  // A folder at the temporary's name cannot be unlinked: a clear failure, the folder stays.
+  fs::create_directory(tmp);
+  terrastat::hal::AtomicFileSink sink(path);
+  CHECK_FALSE(sink.is_open());
+  CHECK(sink.error().find("cannot create temporary file") != std::string::npos);
+  CHECK(fs::is_directory(tmp));
+}
+
+// write_file_atomic, the tools' whole-file writer over atomic_write: writes, replaces a
+// regular file whole, names the kind it refuses, and fails cleanly for a missing folder.
+TEST_CASE("write_file_atomic writes whole files and refuses what is not one", "[storage]") {
+  terrastat::test::Scratch dir("write-file");
+  const std::string path = (dir.path() / "report.md").string();
+  const std::span bytes(reinterpret_cast<const std::uint8_t*>(kPayload.data()), kPayload.size());
+  std::ofstream(path) << "old contents, longer than the payload that replaces them";
+  CHECK(terrastat::hal::write_file_atomic(path, bytes).empty());
+  std::ifstream in(path);
+  const std::string got((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CHECK(got == kPayload);
+  CHECK(names_in(dir.path()) == std::vector<std::string>{"report.md"});
+
+  const std::string fifo = (dir.path() / "pipe").string();
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  CHECK(terrastat::hal::write_file_atomic(fifo, bytes) ==
+        fifo + " exists and is a FIFO, not a regular file: refused to replace it");
+  CHECK(S_ISFIFO(identity(fifo).mode));
+
+  const std::string nowhere = (dir.path() / "absent" / "x.png").string();
+  const std::string e = terrastat::hal::write_file_atomic(nowhere, bytes);
+  CHECK(e.find("its folder") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir.path() / "absent"));
 }

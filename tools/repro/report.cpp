@@ -8,7 +8,7 @@
 #include <fstream>
 
 #include "core/trav/rollover/rollover.hpp"
-#include "hal/storage/destination.hpp"
+#include "hal/storage/write_file.hpp"
 #include "tools/render/png_writer.hpp"
 #include "tools/repro/experiment.hpp"
 #include "tools/repro/metrics.hpp"
@@ -39,45 +39,15 @@ class Md {
   std::string s_;
 };
 
-// Whole file or nothing: a temporary in the same folder, then rename.
-// rename(2) would replace a device node, FIFO or folder at the destination (as root).
-std::string refuse_non_regular(const std::string& path) {
-  if (const char* kind = hal::non_regular_destination(path.c_str())) {
-    return path + " exists and is " + kind + ", not a regular file: refused to replace it";
-  }
-  return {};
-}
-
+// Both atomic through hal::write_file_atomic (temporary, checked writes, rename only whole):
+// a report or figure is replaced whole or not at all; a FIFO or device there is refused.
 std::string write_whole(const std::string& path, const std::string& text) {
-  if (std::string e = refuse_non_regular(path); !e.empty()) {
-    return e;
-  }
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    if (!out.flush()) {
-      std::filesystem::remove(tmp);
-      return "cannot write " + path;
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  return ec ? "cannot rename to " + path + ": " + ec.message() : std::string{};
+  return hal::write_file_atomic(
+      path, std::span(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
 }
 
 std::string png_whole(const render::Image& img, const std::string& path) {
-  if (std::string e = refuse_non_regular(path); !e.empty()) {
-    return e;
-  }
-  const std::string tmp = path + ".tmp.png";
-  if (std::string e = render::write_png(img, tmp); !e.empty()) {
-    std::filesystem::remove(tmp);
-    return e;
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  return ec ? "cannot rename to " + path : std::string{};
+  return render::write_png(img, path);
 }
 
 struct Ctx {

@@ -12,7 +12,7 @@
 #include "hal/ins/geodetic.hpp"
 #include "hal/ins/novatel_encode.hpp"
 #include "hal/ins/time_base.hpp"
-#include "hal/storage/destination.hpp"
+#include "hal/storage/atomic_file.hpp"
 #include "hal/velodyne/calibration.hpp"
 #include "hal/velodyne/encoder.hpp"
 #include "tools/sim/lidar_sim.hpp"
@@ -28,59 +28,29 @@ constexpr TimeNs kUnixToGpsNs = 315'964'800 * kNsPerS;
 constexpr TimeNs kDefaultStartGpsNs =
     2400LL * 604'800 * kNsPerS + 86'400LL * kNsPerS + 43'200LL * kNsPerS;
 
-// A file written through a temporary: commit() renames it into place, the destructor
-// removes an uncommitted one, so a failure leaves nothing behind.
+// A file written through hal::AtomicFileSink (buffered; a temporary in the same folder,
+// renamed into place by commit() only when every write succeeded; the destructor removes an
+// uncommitted one), so a failure leaves nothing behind and an existing file is kept whole.
 class TempFile {
  public:
-  explicit TempFile(std::string path)
-      : path_(std::move(path)), tmp_(path_ + ".tmp"), f_(std::fopen(tmp_.c_str(), "wb")) {}
-  TempFile(const TempFile&) = delete;
-  TempFile& operator=(const TempFile&) = delete;
-  TempFile(TempFile&&) = delete;
-  TempFile& operator=(TempFile&&) = delete;
-  ~TempFile() {
-    if (f_ != nullptr) {
-      (void)std::fclose(f_);
-    }
-    if (!committed_) {
-      std::error_code ec;
-      std::filesystem::remove(tmp_, ec);
-    }
-  }
-  [[nodiscard]] bool ok() const { return f_ != nullptr && ok_; }
+  explicit TempFile(std::string path) : path_(std::move(path)), sink_(path_) {}
+  [[nodiscard]] bool ok() const { return sink_.is_open() && ok_; }
   void write(const void* data, std::size_t n) {
-    if (f_ != nullptr && ok_ && std::fwrite(data, 1, n, f_) != n) {
+    if (ok_ && !sink_.write(std::span(static_cast<const std::byte*>(data), n))) {
       ok_ = false;
     }
   }
   std::string commit() {
-    if (f_ == nullptr) {
-      return "cannot create " + tmp_;
+    if (ok_ && sink_.commit()) {
+      return {};
     }
-    // rename(2) would replace a device node, FIFO or folder at the destination (as root).
-    if (const char* kind = hal::non_regular_destination(path_.c_str())) {
-      return path_ + " exists and is " + kind + ", not a regular file: refused to replace it";
-    }
-    const bool closed = std::fclose(f_) == 0;
-    f_ = nullptr;
-    if (!ok_ || !closed) {
-      return "writing " + tmp_ + " failed";
-    }
-    std::error_code ec;
-    std::filesystem::rename(tmp_, path_, ec);
-    if (ec) {
-      return "renaming " + tmp_ + ": " + ec.message();
-    }
-    committed_ = true;
-    return {};
+    return sink_.error().empty() ? "writing " + path_ + " failed" : sink_.error();
   }
 
  private:
   std::string path_;
-  std::string tmp_;
-  std::FILE* f_ = nullptr;
+  hal::AtomicFileSink sink_;
   bool ok_ = true;
-  bool committed_ = false;
 };
 
 void put_le16(std::uint8_t* p, std::uint32_t v) {

@@ -4,14 +4,9 @@
 // verdict with every reason it fails, and optionally writes histogram PNGs.
 // Exit status (docs/cli.md): 0 the verdict passes; 1 it fails, or the log cannot be read,
 // or an output cannot be written; 2 bad usage (the option is named on stderr).
-#include <fcntl.h>
-#include <signal.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <array>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -21,7 +16,7 @@
 #include <string>
 #include <system_error>
 
-#include "hal/storage/destination.hpp"
+#include "hal/storage/stale_temporaries.hpp"
 #include "sched/audit_analysis.hpp"
 #include "sched/audit_log.hpp"
 #include "tools/render/font.hpp"
@@ -180,68 +175,6 @@ std::string png_name(std::size_t rank, const std::string& task) {
   return out + ".png";
 }
 
-// A complete PNG ends with its IEND chunk; a write cut short by a full disk (whose error
-// the C library may only report at fclose) does not.
-bool png_complete(const std::string& path) {
-  static constexpr std::array<unsigned char, 12> kIend = {0,   0,   0,    0,    'I',  'E',
-                                                          'N', 'D', 0xAE, 0x42, 0x60, 0x82};
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) {
-    return false;
-  }
-  struct stat st {};
-  std::array<unsigned char, 12> tail{};
-  const bool ok = ::fstat(fd, &st) == 0 && st.st_size >= 12 &&
-                  ::pread(fd, tail.data(), tail.size(), st.st_size - 12) == 12 && tail == kIend &&
-                  ::fsync(fd) == 0;
-  ::close(fd);
-  return ok;
-}
-
-// Writes `img` as dir/name through a temporary in the same folder, renamed only when the
-// file is complete and synced: an existing file of that name is replaced whole or not at
-// all, and nothing partial is left behind.
-std::string write_png_atomic(const terrastat::render::Image& img, const std::string& dir,
-                             const std::string& name) {
-  const std::string path = dir + "/" + name;
-  // rename(2) would replace a device node, FIFO or folder at the destination (as root).
-  if (const char* kind = terrastat::hal::non_regular_destination(path.c_str())) {
-    return path + " exists and is " + kind + ", not a regular file: refused to replace it";
-  }
-  const std::string tmp = dir + "/." + name + ".tmp." + std::to_string(::getpid());
-  std::string e = terrastat::render::write_png(img, tmp);
-  if (e.empty() && !png_complete(tmp)) {
-    e = "incomplete write (disk full?)";
-  }
-  if (e.empty() && std::rename(tmp.c_str(), path.c_str()) != 0) {
-    e = std::string("rename: ") + std::strerror(errno);
-  }
-  if (!e.empty()) {
-    std::remove(tmp.c_str());
-  }
-  return e;
-}
-
-// Temporaries a killed earlier run left for `name` (".NAME.tmp.PID" whose PID no longer
-// runs) are removed, so they do not pile up; a live run's are left alone.
-void remove_stale_temporaries(const std::string& dir, const std::string& name) {
-  const std::string prefix = "." + name + ".tmp.";
-  std::error_code ec;
-  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
-    const std::string f = e.path().filename().string();
-    if (f.rfind(prefix, 0) != 0) {
-      continue;
-    }
-    int pid = 0;
-    const char* first = f.data() + prefix.size();
-    const char* last = f.data() + f.size();
-    const auto [ptr, err] = std::from_chars(first, last, pid);
-    if (err == std::errc() && ptr == last && pid > 0 && ::kill(pid, 0) != 0 && errno == ESRCH) {
-      std::filesystem::remove(e.path(), ec);
-    }
-  }
-}
-
 // Returns the exit status: 0, or 1 when the folder or a file cannot be written.
 int write_pngs(const AuditLog& log, const std::string& dir) {
   std::error_code ec;
@@ -259,9 +192,13 @@ int write_pngs(const AuditLog& log, const std::string& dir) {
     draw_panel(img, 2 * kPanel, kPanel, log.counts[i].jitter, {40, 160, 60});
     const std::string name =
         png_name(static_cast<std::size_t>(log.tasks[i].rank), std::string(log.tasks[i].name));
-    remove_stale_temporaries(dir, name);
-    if (const std::string e = write_png_atomic(img, dir, name); !e.empty()) {
-      std::fprintf(stderr, "terrastat audit: %s/%s: %s\n", dir.c_str(), name.c_str(), e.c_str());
+    // Temporaries a killed earlier run left for this name ("NAME.tmp.PID", PID gone) are
+    // removed so they do not pile up; a live run's are left alone.
+    (void)terrastat::hal::remove_dead_temporaries(dir, {name});
+    // Atomic (render::write_png → hal::write_file_atomic): an existing image is replaced
+    // whole or not at all, nothing partial is left, a FIFO or device there is refused.
+    if (const std::string e = terrastat::render::write_png(img, dir + "/" + name); !e.empty()) {
+      std::fprintf(stderr, "terrastat audit: %s\n", e.c_str());
       return 1;
     }
     std::printf("wrote %s/%s (panels: execution, response, jitter; x in us, log counts)\n",

@@ -17,7 +17,6 @@
 #include "core/cancost/wire/e2e.hpp"
 #include "hal/can/candump_log.hpp"
 #include "hal/storage/atomic_file.hpp"
-#include "hal/storage/destination.hpp"
 #include "tools/render/colormap.hpp"
 #include "tools/render/png_writer.hpp"
 #include "tools/terrastat/args.hpp"
@@ -78,18 +77,10 @@ terrastat::render::Image render_region(const rx::CostReceiver& r, int px) {
 
 // PNG through the render writer into a temporary name, then renamed: never a partial file.
 bool write_png_atomic(const terrastat::render::Image& img, const std::string& path) {
-  // rename(2) would replace a device node, FIFO or folder at the destination (as root).
-  if (const char* kind = terrastat::hal::non_regular_destination(path.c_str())) {
-    std::fprintf(stderr, "can-decode: %s exists and is %s, not a regular file: refused\n",
-                 path.c_str(), kind);
-    return false;
-  }
-  const std::string tmp = path + ".tmp";
-  const std::string err = terrastat::render::write_png(img, tmp);
-  if (!err.empty() || std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    std::fprintf(stderr, "can-decode: %s: %s\n", path.c_str(),
-                 err.empty() ? "rename" : err.c_str());
+  // render::write_png is atomic (hal::write_file_atomic): never a partial file, and a
+  // destination that is not a regular file is refused.
+  if (const std::string err = terrastat::render::write_png(img, path); !err.empty()) {
+    std::fprintf(stderr, "can-decode: %s\n", err.c_str());
     return false;
   }
   return true;

@@ -244,37 +244,9 @@ std::string prepare_output_dir(const std::string& dir) {
 }
 
 std::string write_png_atomic(const render::Image& image, const std::string& path) {
-  struct stat st {};
-  if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
-    return path + " exists and is not a regular file";
-  }
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  std::string err = render::write_png(image, tmp);
-  // libpng's stdio writer does not check the final fclose; an image is complete only if
-  // it ends with the IEND chunk (length 0, "IEND", CRC AE 42 60 82).
-  static constexpr std::array<std::uint8_t, 12> kIend = {0,   0,   0,    0,    'I',  'E',
-                                                         'N', 'D', 0xAE, 0x42, 0x60, 0x82};
-  const int fd = err.empty() ? ::open(tmp.c_str(), O_RDWR | O_CLOEXEC) : -1;
-  if (err.empty()) {
-    std::array<std::uint8_t, 12> tail{};
-    const off_t size = fd >= 0 ? ::lseek(fd, 0, SEEK_END) : -1;
-    if (fd < 0 || size < 12 || ::pread(fd, tail.data(), tail.size(), size - 12) != 12 ||
-        tail != kIend) {
-      err = "writing " + path + " failed: the image is incomplete (disk full?)";
-    } else if (::fsync(fd) != 0) {
-      err = "writing " + path + " failed: " + errno_text();
-    }
-  }
-  if (fd >= 0) {
-    ::close(fd);
-  }
-  if (err.empty() && std::rename(tmp.c_str(), path.c_str()) != 0) {
-    err = "cannot replace " + path + ": " + errno_text();
-  }
-  if (!err.empty()) {
-    ::unlink(tmp.c_str());
-  }
-  return err;
+  // Encoded in memory, written and checked call by call, renamed into place only whole
+  // (render::write_png → hal::write_file_atomic): no IEND probe needed afterwards.
+  return render::write_png(image, path);
 }
 
 }  // namespace terrastat::cli
