@@ -112,6 +112,7 @@ bool Framer::next(Frame& frame) noexcept {
   }
   begin_ = 0;
   end_ = 0;
+  ascii_checked_ = 0;
   return false;
 }
 
@@ -170,7 +171,9 @@ Framer::Step Framer::try_ascii(Frame& frame) noexcept {
   const std::byte* p = buffer_.data() + begin_;
   const std::size_t avail = end_ - begin_;
   const std::size_t limit = std::min(avail, config_.max_ascii_chars);
-  std::size_t star = 1;
+  // Resume where the last call for this candidate stopped (those characters were checked).
+  std::size_t star = std::max<std::size_t>(1, ascii_checked_);
+  ascii_checked_ = 0;  // set again below only if this candidate needs more bytes
   while (star < limit) {
     const auto c = u8(p[star]);
     if (c == '*') {
@@ -188,6 +191,7 @@ Framer::Step Framer::try_ascii(Frame& frame) noexcept {
       ++stats_.length_errors;
       return Step::kReject;
     }
+    ascii_checked_ = star;
     return Step::kNeedMore;
   }
   const std::size_t total = star + 1 + 8;
@@ -218,6 +222,7 @@ void Framer::finish() noexcept {
   stats_.truncated_bytes += end_ - begin_;
   begin_ = 0;
   end_ = 0;
+  ascii_checked_ = 0;
 }
 
 }  // namespace terrastat::hal::novatel

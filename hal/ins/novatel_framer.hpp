@@ -4,7 +4,8 @@
 // (#...*xxxxxxxx / %...*xxxxxxxx) frames, checks the length against fixed bounds before
 // trusting it, verifies the CRC and hands out complete frames. After garbage or a bad frame
 // it moves one byte on and searches again, so a good frame right behind a bad one is kept.
-// Fixed buffer, no allocation, every loop bounded by the bytes held.
+// Fixed buffer, no allocation, every loop bounded by the bytes held; a frame that arrives
+// in many small reads is scanned once (the scan resumes where the last read stopped).
 //
 //   while (!chunk.empty()) {
 //     chunk = chunk.subspan(framer.write(chunk));
@@ -82,6 +83,12 @@ class Framer {
   FramerStats stats_;
   std::size_t begin_ = 0;  // first unconsumed byte
   std::size_t end_ = 0;    // one past the last byte held
+  // An ASCII candidate at begin_ that needed more bytes: how many of its characters (from
+  // begin_) were already checked printable with no '*', so the next call resumes there
+  // instead of rescanning. A frame that arrives in reads of a few bytes (a serial port) is
+  // then scanned once, not once per read (quadratic: up to 2048²/2 checks per frame). 0
+  // when there is no such candidate; reset whenever begin_ moves or the buffer empties.
+  std::size_t ascii_checked_ = 0;
   std::array<std::byte, kCapacity> buffer_{};
 };
 

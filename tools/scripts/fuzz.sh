@@ -34,7 +34,9 @@ mkdir -p "$corpus/made" "$build/findings"
 tool=build/release/tools/terrastat/terrastat
 if [ -x "$tool" ] && [ ! -e "$corpus/made/seed.tsq" ]; then
   "$tool" simulate --length 0.1 --out "$corpus/made/seed.tsq" --quiet >/dev/null || true
-  "$tool" replay "$corpus/made/seed.tsq" --extent 8 --out "$corpus/made" --quiet >/dev/null || true
+  # A 3 m map (7 KiB, 628 returns mapped) rather than 8 m (51 KiB): every input costs its
+  # length in each execution, and the loaders see the same structure either way.
+  "$tool" replay "$corpus/made/seed.tsq" --extent 3 --out "$corpus/made" --quiet >/dev/null || true
 fi
 python3 tools/scripts/fuzz-seeds.py "$data" . "$corpus"
 declare -A max_len=([velodyne_fuzz]=1300 [ins_fuzz]=8192 [calibration_fuzz]=65536
