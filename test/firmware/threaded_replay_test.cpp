@@ -90,17 +90,16 @@ TEST_CASE("threaded 1x replay: no misses, no allocations, the virtual clock's ma
   // failing on the hypervisor's behaviour; everything else is still checked. Where the
   // platform holds, the firmware must meet every deadline; one second run is allowed for
   // a spike the probe did not catch, and a cost problem fails both.
-  const auto tasks = terrastat::firmware::task_params(
-      terrastat::config::load_file(TERRASTAT_DEFAULT_CONFIG).config.firmware.tasks);
+  const ReplayRunOptions threaded = options(false);  // the task set of every run below
   terrastat::TimeNs tightest = INT64_MAX;
-  for (const auto& t : tasks) {
+  for (const auto& t : threaded.tasks) {
     tightest = std::min(tightest, t.deadline_ns > 0 ? t.deadline_ns : t.period_ns);
   }
   ReplayRunReport rt;
   std::uint64_t misses = 0;
   bool decidable = true;
   for (int attempt = 0; attempt < 2; ++attempt) {
-    rt = terrastat::firmware::run_replay(options(false));
+    rt = terrastat::firmware::run_replay(threaded);
     REQUIRE(rt.error.empty());
     int top_priority = 1;
     for (const auto& t : rt.tasks) {
