@@ -8,8 +8,14 @@
 #include <sched.h>
 #include <time.h>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <array>
+#include <atomic>
 #include <cstring>
+#include <functional>
+#include <optional>
 #include <span>
 
 #include "config/config.hpp"
@@ -43,20 +49,53 @@ bool same_cells(std::span<const Cell> a, std::span<const Cell> b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size_bytes()) == 0;
 }
 
-// The platform's own wake-up latency, measured as cyclictest does: a SCHED_FIFO thread at the
-// monitor's priority sleeps to absolute 1 ms releases on CLOCK_MONOTONIC; the worst lateness
-// over `wakeups`. Nothing of terrastat runs meanwhile, so what it shows is the kernel and the
-// hypervisor, the part of a deadline miss the firmware cannot cause or cure. -1: no
-// SCHED_FIFO here.
-terrastat::TimeNs platform_max_wakeup_latency_ns(int priority, int wakeups) {
-  terrastat::TimeNs worst = -1;
-  terrastat::test::TestThread probe([&] {
+// The platform's own wake-up latency, measured as cyclictest does and *while the run
+// runs*: one SCHED_FIFO thread pinned to each CPU, one priority above every task, sleeping
+// to absolute releases every kProbePeriod on CLOCK_MONOTONIC and keeping its worst
+// lateness. Above the tasks, nothing of terrastat can delay it: what it sees is the kernel
+// and the hypervisor (a stalled vCPU stalls the probe pinned there too). A stall of s shows
+// as a lateness of at least s − kProbePeriod, so a stall long enough to make a 1 ms task
+// miss (≥ its deadline less its few-µs WCET) shows as more than half the deadline, and a
+// probe below that proves the platform could not have caused a miss. Cost: one wake-up of
+// a few µs per 200 µs per CPU (about 2 %), part of the interference the tasks see.
+// -1 where SCHED_FIFO or the pinning is refused.
+constexpr terrastat::TimeNs kProbePeriod = 200 * terrastat::kNsPerUs;
+
+class PlatformProbe {
+ public:
+  explicit PlatformProbe(int priority) {
+    const auto cpus =
+        static_cast<std::size_t>(std::clamp(sysconf(_SC_NPROCESSORS_ONLN), 1L, long{kMaxCpus}));
+    for (std::size_t cpu = 0; cpu < cpus; ++cpu) {
+      worst_[cpu].store(-1);
+      threads_[cpu].emplace([this, cpu, priority] { probe(cpu, priority); });
+    }
+  }
+  // Stops the probes and returns the worst lateness over every CPU (-1: none could run).
+  terrastat::TimeNs finish() {
+    stop_.store(true);
+    terrastat::TimeNs worst = -1;
+    for (std::size_t cpu = 0; cpu < kMaxCpus; ++cpu) {
+      if (threads_[cpu]) {
+        threads_[cpu]->join();
+        worst = std::max(worst, worst_[cpu].load());
+      }
+    }
+    return worst;
+  }
+
+ private:
+  static constexpr std::size_t kMaxCpus = 8;
+  void probe(std::size_t cpu, int priority) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(cpu, &set);
     sched_param sp{};
     sp.sched_priority = priority;
-    if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) != 0) {
+    if (pthread_setaffinity_np(pthread_self(), sizeof set, &set) != 0 ||
+        pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) != 0) {
       return;
     }
-    constexpr terrastat::TimeNs kPeriod = terrastat::kNsPerMs;
     constexpr terrastat::TimeNs kNsPerS = 1'000'000'000;
     const auto mono_ns = [] {
       timespec now{};
@@ -64,18 +103,21 @@ terrastat::TimeNs platform_max_wakeup_latency_ns(int priority, int wakeups) {
       return static_cast<terrastat::TimeNs>(now.tv_sec) * kNsPerS +
              static_cast<terrastat::TimeNs>(now.tv_nsec);
     };
-    terrastat::TimeNs next = mono_ns() + kPeriod;
-    worst = 0;
-    for (int i = 0; i < wakeups; ++i) {
+    terrastat::TimeNs worst = 0;
+    terrastat::TimeNs next = mono_ns() + kProbePeriod;
+    while (!stop_.load(std::memory_order_relaxed)) {
       const timespec at{static_cast<time_t>(next / kNsPerS), static_cast<long>(next % kNsPerS)};
       clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &at, nullptr);
       worst = std::max(worst, mono_ns() - next);
-      next += kPeriod;
+      next += kProbePeriod;
     }
-  });
-  probe.join();
-  return worst;
-}
+    worst_[cpu].store(worst);
+  }
+  using Probe = terrastat::test::TestThread<std::function<void()>>;
+  std::atomic<bool> stop_{false};
+  std::array<std::atomic<terrastat::TimeNs>, kMaxCpus> worst_{};
+  std::array<std::optional<Probe>, kMaxCpus> threads_;
+};
 
 }  // namespace
 
@@ -83,13 +125,14 @@ TEST_CASE("threaded 1x replay: no misses, no allocations, the virtual clock's ma
           "[firmware][threaded]") {
   // Budget overruns are the firmware's own execution time and must never happen. A deadline
   // miss with every job inside its budget is a late wake-up. Whether "no misses" can be
-  // shown at all depends on the platform: the probe below measures its wake-up latency
-  // (2 s of 1 ms releases at the top task priority, after each run). Where the platform alone is
-  // later than the tightest deadline, a miss proves nothing about the firmware, so the zero-miss
-  // check is reported as not decidable on this host (with both figures) instead of passing or
-  // failing on the hypervisor's behaviour; everything else is still checked. Where the
-  // platform holds, the firmware must meet every deadline; one second run is allowed for
-  // a spike the probe did not catch, and a cost problem fails both.
+  // shown at all depends on the platform: PlatformProbe measures its wake-up latency during
+  // each run, above every task on every CPU. Where the platform alone stalled for more than
+  // half the tightest deadline, a miss proves nothing about the firmware, so the zero-miss
+  // check is reported as not decidable on this host (with both figures) instead of passing
+  // or failing on the hypervisor's behaviour; everything else is still checked. Where the
+  // platform held, the firmware must meet every deadline; a second run is allowed, and a
+  // cost problem fails both. (The probe used to run after the run, for 2 s: on a loaded VM
+  // it saw < 1 ms while the run beside it had stalls of 1.3-2.3 ms and misses.)
   const ReplayRunOptions threaded = options(false);  // the task set of every run below
   terrastat::TimeNs tightest = INT64_MAX;
   for (const auto& t : threaded.tasks) {
@@ -99,14 +142,13 @@ TEST_CASE("threaded 1x replay: no misses, no allocations, the virtual clock's ma
   std::uint64_t misses = 0;
   bool decidable = true;
   for (int attempt = 0; attempt < 2; ++attempt) {
+    PlatformProbe probe(threaded.top_priority + 1);  // started before init: no allocation after
     rt = terrastat::firmware::run_replay(threaded);
+    const terrastat::TimeNs platform = probe.finish();
     REQUIRE(rt.error.empty());
-    int top_priority = 1;
-    for (const auto& t : rt.tasks) {
-      top_priority = std::max(top_priority, t.priority);
-    }
-    const terrastat::TimeNs platform = platform_max_wakeup_latency_ns(top_priority, 2000);
-    decidable = platform >= 0 && platform < tightest;
+    decidable = platform >= 0 && platform < tightest / 2;
+    INFO("run " << attempt + 1 << ": platform wake-up latency during the run " << platform
+                << " ns (probe above every task, each CPU)");
     if (!rt.realtime) {
       WARN("SCHED_FIFO or mlockall refused: this run was NOT real-time");
     }
@@ -122,8 +164,9 @@ TEST_CASE("threaded 1x replay: no misses, no allocations, the virtual clock's ma
     }
     if (!decidable) {
       WARN("run " << attempt + 1 << ": platform wake-up latency " << platform
-                  << " ns (probe, no terrastat code running) against the tightest deadline "
-                  << tightest << " ns: \"no deadline misses\" is not decidable on this host");
+                  << " ns during the run (probe above every task) against half the tightest "
+                  << "deadline " << tightest / 2
+                  << " ns: \"no deadline misses\" is not decidable on this host");
     }
     if (misses == 0) {
       break;
