@@ -71,7 +71,8 @@ bool PacketDecoder::init(const DecoderConfig& config, const Calibration& calibra
 }
 
 void PacketDecoder::fill_lanes() noexcept {
-  // The pattern -> laser map and the in-group firing times do not depend on the return mode.
+  // The pattern -> laser map does not depend on the return mode (the HDL-64E's in-group
+  // firing times do: decode_block_fast takes them from the packet's table).
   const FiringTable& t = tables_[0];
   for (std::size_t k = 0; k < t.pattern_count; ++k) {
     const std::uint8_t l = t.pattern_laser[k];
@@ -86,7 +87,6 @@ void PacketDecoder::fill_lanes() noexcept {
     lanes_.two_point[k] = lc.two_point ? 1.0F : 0.0F;
     lanes_.dist_x[k] = static_cast<float>(lc.dist_x_m);
     lanes_.dist_y[k] = static_cast<float>(lc.dist_y_m);
-    lanes_.dt_ns[k] = t.pattern_dt_ns[k];
     lanes_.laser[k] = l;
     lanes_.ring[k] = x.ring;
   }

@@ -62,7 +62,6 @@ struct DecoderLanes {
   alignas(64) std::array<float, 64> pcos, psin, pdaz;
   // Two-point correction (HDL-64E): per lane 1/0, and the near-x / near-y corrections.
   alignas(64) std::array<float, 64> two_point, dist_x, dist_y;
-  std::array<std::int32_t, 64> dt_ns;
   std::array<std::uint8_t, 64> laser, ring;
 };
 }  // namespace detail

@@ -130,6 +130,9 @@ std::size_t PacketDecoder::decode_block_fast(const std::uint8_t* p, std::size_t 
   const std::size_t n = compact(w);
   const detail::DecoderLanes& L = lanes_;
   const TimeNs tb = t0 + table_->group_start_ns[b];
+  // In-group firing times from the packet's own mode: the HDL-64E's differ between single
+  // (48 us columns) and dual return (57.6 us), by up to 9.6 us.
+  const std::int32_t* dt_ns = table_->pattern_dt_ns.data();
   const ReturnKind kind = table_->slots[b][0].kind;
   // 16/32-laser dual: the odd block holds the strongest echo, or the second strongest when
   // the last echo (even block) is also the strongest, i.e. when it is the brighter one.
@@ -145,7 +148,7 @@ std::size_t PacketDecoder::decode_block_fast(const std::uint8_t* p, std::size_t 
          w.y[j],
          w.z[j],
          static_cast<float>(block[6 + 3 * j]),
-         tb + L.dt_ns[k],
+         tb + dt_ns[k],
          L.laser[k],
          L.ring[k],
          may_be_second && partner[6 + 3 * j] > block[6 + 3 * j] ? ReturnKind::kSecondStrongest

@@ -16,10 +16,17 @@ std::uint32_t toh_us_of(TimeNs t) {
 
 bool PacketEncoder::init(Model model, const Calibration& calibration, ReturnMode mode,
                          double spin_hz, double start_azimuth_deg, TimeNs start_ns) noexcept {
+  const bool hdl64 = model == Model::kHdl64e;
   const bool supported =
-      model == Model::kVlp16 || model == Model::kVlp16HiRes || model == Model::kHdl32e;
-  if (!supported || calibration.num_lasers != model_info(model).num_lasers ||
-      (mode != ReturnMode::kStrongest && mode != ReturnMode::kLast) || !(spin_hz > 0.0) ||
+      model == Model::kVlp16 || model == Model::kVlp16HiRes || model == Model::kHdl32e || hdl64;
+  const bool mode_ok = mode == ReturnMode::kStrongest || mode == ReturnMode::kLast ||
+                       (hdl64 && mode == ReturnMode::kDual);
+  bool two_point = false;
+  for (std::size_t i = 0; i < calibration.num_lasers && i < kMaxLasers; ++i) {
+    two_point = two_point || calibration.lasers[i].two_point;
+  }
+  if (!supported || !mode_ok || two_point ||
+      calibration.num_lasers != model_info(model).num_lasers || !(spin_hz > 0.0) ||
       spin_hz > 20.0) {
     return false;
   }
@@ -31,9 +38,15 @@ bool PacketEncoder::init(Model model, const Calibration& calibration, ReturnMode
   start_units_ = start_azimuth_deg * 100.0;
   start_ns_ = start_ns;
   t_ns_ = start_ns;
-  // The packet period is 12 block periods: the first block time of the next packet.
-  const double block_ns = model == Model::kHdl32e ? 46080.0 : 110592.0;
-  period_ns_ = static_cast<TimeNs>(std::lround(block_ns * 12.0));
+  // The packet period: the first firing of the next packet follows the last of this one.
+  // 16/32 lasers: 12 firing groups (VLP-16: a block, HDL-32E: 46.08 us); HDL-64E: its 6
+  // columns of 48 us, or 3 of 57.6 us in dual return.
+  double period_ns = (model == Model::kHdl32e ? 46080.0 : 110592.0) * 12.0;
+  if (hdl64) {
+    period_ns = mode == ReturnMode::kDual ? 3.0 * 57600.0 : 6.0 * 48000.0;
+  }
+  period_ns_ = static_cast<TimeNs>(std::lround(period_ns));
+  column_ = {};
   return true;
 }
 
@@ -44,8 +57,24 @@ double PacketEncoder::azimuth_units_at(TimeNs t) const noexcept {
 
 void PacketEncoder::write_header(DataPacket& p, TimeNs t) const noexcept {
   store_le32(p.data() + kStampOffset, toh_us_of(t));
-  p[kReturnModeOffset] = static_cast<std::uint8_t>(mode_);
-  p[kProductIdOffset] = model_info(model_).product_id;
+  // HDL-64E: status type / value bytes (rolling status, not simulated): left 0.
+  if (model_ != Model::kHdl64e) {
+    p[kReturnModeOffset] = static_cast<std::uint8_t>(mode_);
+    p[kProductIdOffset] = model_info(model_).product_id;
+  }
+}
+
+Calibration simulated_hdl64e_calibration() noexcept {
+  constexpr double kDeg = std::numbers::pi / 180.0;
+  Calibration c;
+  c.num_lasers = 64;
+  c.distance_resolution_m = model_info(Model::kHdl64e).distance_resolution_m;
+  for (std::size_t k = 0; k < 32; ++k) {
+    c.lasers[k].vert_rad = (2.0 - static_cast<double>(k) / 3.0) * kDeg;
+    c.lasers[32 + k].vert_rad = (-8.83 - 0.5 * static_cast<double>(k)) * kDeg;
+  }
+  c.compute_rings();
+  return c;
 }
 
 PositionPacketBytes encode_position_packet(TimeNs t_utc_ns, PpsStatus pps,

@@ -10,7 +10,7 @@ terrastat_add_test(velodyne_data_test DATA
   LIBS terrastat_hal_velodyne Threads::Threads
   LABELS velodyne)
 terrastat_add_test(velodyne_test
-  SOURCES decoder_test.cpp encoder_roundtrip_test.cpp position_test.cpp assembler_test.cpp
+  SOURCES decoder_test.cpp encoder_roundtrip_test.cpp encoder_hdl64e_test.cpp position_test.cpp assembler_test.cpp
           handoff_test.cpp pcap_reader_test.cpp calibration_test.cpp
   LIBS terrastat_hal_velodyne Threads::Threads PkgConfig::ZLIB
   LABELS velodyne)
