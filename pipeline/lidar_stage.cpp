@@ -40,6 +40,7 @@ bool LidarStage::init(const LidarStageConfig& config, const hv::Calibration& cal
   dc.min_range_m = config.min_range_m;
   dc.max_range_m = config.max_range_m;
   dc.sectors_per_revolution = config.sectors_per_revolution;
+  dc.hdl64e_return_mode = config.hdl64e_return_mode;
   if (!decoder_.init(dc, calibration)) {
     *why = "lidar: the calibration does not match the model or fails validation";
     return false;

@@ -25,6 +25,9 @@ struct LidarStageConfig {
   double min_range_m = 0.0;
   double max_range_m = 500.0;
   int leap_seconds = kDefaultLeapSeconds;
+  // HDL-64E only: its return mode (the packets carry it in status bytes not parsed; see
+  // hal::velodyne::DecoderConfig::hdl64e_return_mode).
+  hal::velodyne::ReturnMode hdl64e_return_mode = hal::velodyne::ReturnMode::kStrongest;
 };
 
 const char* check_config(const LidarStageConfig& c) noexcept;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <random>
 #include <span>
 #include <vector>
@@ -239,30 +240,52 @@ double scene_top(const Scene& scene) {
   return scene.base + std::abs(scene.undulation) + top_box;
 }
 
+struct RayCast {
+  const Scene* scene;
+  const LidarModel* model;
+  double top;
+  double divergence_rad;  // second echo: <= 0 none
+  double separation_m;
+};
+
+// Distance along the beam at elevation `el`, azimuth `az` (Velodyne: clockwise from forward)
+// from the lidar origin `o` with attitude `rv`; <= 0 nothing within range.
+double cast(const RayCast& c, const Mat3& rv, const double (&o)[3], double az, double el) {
+  const double sx = std::cos(el) * std::cos(az);
+  const double sy = -std::cos(el) * std::sin(az);
+  const double sz = std::sin(el);
+  const double d[3] = {rv[0] * sx + rv[1] * sy + rv[2] * sz, rv[3] * sx + rv[4] * sy + rv[5] * sz,
+                       rv[6] * sx + rv[7] * sy + rv[8] * sz};
+  // Surface height <= top + slope_x · x: a rising ray is past every hit once above that.
+  const double rise = d[2] - c.scene->slope_x * d[0];
+  const double room = c.top + c.scene->slope_x * o[0] - o[2];
+  const double reach = rise > 0.0 ? room / rise : c.model->max_range_m;
+  if (reach <= 0.0) {
+    return -1.0;
+  }
+  return ray_distance(*c.scene, *c.model, o, d, reach + c.model->march_step_m);
+}
+
 // The ray caster the encoder calls for each firing of one packet, from the lidar origin `o`
-// with attitude `rv`; counts the firings that return.
-auto packet_rays(const Scene& scene, const LidarModel& model, double top, const Mat3& rv,
-                 const double (&o)[3], std::mt19937_64& rng,
-                 std::normal_distribution<double>& noise, std::uint64_t& returns) {
-  return [&scene, &model, top, rv, o, &rng, &noise, &returns](std::uint8_t, double az, double el) {
-    const double sx = std::cos(el) * std::cos(az);
-    const double sy = -std::cos(el) * std::sin(az);
-    const double sz = std::sin(el);
-    const double d[3] = {rv[0] * sx + rv[1] * sy + rv[2] * sz, rv[3] * sx + rv[4] * sy + rv[5] * sz,
-                         rv[6] * sx + rv[7] * sy + rv[8] * sz};
-    // Surface height <= top + slope_x · x: a rising ray is past every hit once above that.
-    const double rise = d[2] - scene.slope_x * d[0];
-    const double room = top + scene.slope_x * o[0] - o[2];
-    const double reach = rise > 0.0 ? room / rise : model.max_range_m;
-    if (reach <= 0.0) {
-      return hv::SceneReturn{};
-    }
-    const double hit = ray_distance(scene, model, o, d, reach + model.march_step_m);
+// with attitude `rv`; counts the firings that return and those with a second echo.
+auto packet_rays(const RayCast& c, const Mat3& rv, const double (&o)[3], std::mt19937_64& rng,
+                 std::normal_distribution<double>& noise, WireResult& r) {
+  return [&c, rv, o, &rng, &noise, &r](std::uint8_t, double az, double el) {
+    const double hit = cast(c, rv, o, az, el);
     if (hit <= 0.0) {
       return hv::SceneReturn{};
     }
-    ++returns;
-    return hv::SceneReturn{hit + noise(rng), 100};
+    ++r.returns;
+    hv::SceneReturn ret{hit + noise(rng), 100};
+    if (c.divergence_rad > 0.0) {
+      const double far = cast(c, rv, o, az, el + c.divergence_rad);
+      if (far > hit + c.separation_m) {
+        ret.last_range_m = far + noise(rng);
+        ret.last_intensity = 40;  // a partial footprint: dimmer than the strongest
+        ++r.second_echoes;
+      }
+    }
+    return ret;
   };
 }
 
@@ -278,23 +301,31 @@ void write_position(PcapWriter& pcap, const WireConfig& c, TimeNs t_utc, WireRes
 
 std::string write_pcap(const Scene& scene, const WireConfig& c, TimeNs t0_gps, double duration_s,
                        const std::string& path, WireResult& r) {
-  const auto cal = hv::default_calibration(hv::Model::kVlp16);
+  const bool hdl64 = c.lidar_model == hv::Model::kHdl64e;
+  if (!hdl64 && c.lidar_model != hv::Model::kVlp16) {
+    return "wire drive: the lidar must be a VLP-16 or an HDL-64E";
+  }
+  const auto cal = hdl64 ? std::optional<hv::Calibration>(hv::simulated_hdl64e_calibration())
+                         : hv::default_calibration(hv::Model::kVlp16);
   if (!cal) {
     return "no built-in VLP-16 calibration";
   }
   const TimeNs t0_utc = t0_gps + kUnixToGpsNs - static_cast<TimeNs>(c.leap_seconds) * kNsPerS;
   hv::PacketEncoder enc;
-  if (!enc.init(hv::Model::kVlp16, *cal, hv::ReturnMode::kStrongest, c.lidar_spin_hz, 0.0,
-                t0_utc)) {
-    return "the VLP-16 encoder refused its configuration";
+  if (!enc.init(c.lidar_model, *cal, c.lidar_return, c.lidar_spin_hz, 0.0, t0_utc)) {
+    return std::string("the ") + std::string(hv::model_info(c.lidar_model).name) +
+           " encoder refused its configuration (return mode, spin rate)";
   }
+  // One echo per firing unless the packets carry last echoes.
+  const bool two_echoes = hdl64 && c.lidar_return != hv::ReturnMode::kStrongest;
   TempFile f(path);
   PcapWriter pcap(f);
   LidarModel model = LidarModel::vlp16();
   std::mt19937_64 rng(c.drive.seed ^ 0x11DA5ULL);
   std::normal_distribution<double> noise(0.0, c.range_sigma_m);
   const Extrinsic mount{0.0, 0.0, c.drive.lidar_height_m, 0.0, 0.0, 0.0};
-  const double top = scene_top(scene);
+  const RayCast caster{&scene, &model, scene_top(scene), two_echoes ? c.beam_divergence_rad : 0.0,
+                       c.echo_separation_m};
   const TimeNs end_utc = t0_utc + static_cast<TimeNs>(std::llround(duration_s * 1e9));
   TimeNs next_position = t0_utc;
   while (enc.next_packet_time_ns() < end_utc) {
@@ -305,9 +336,9 @@ std::string write_pcap(const Scene& scene, const WireConfig& c, TimeNs t0_gps, d
     // under 3 mm at 2 m/s, below the range noise.
     const Mat3 rv = rotation_zyx(v.roll, v.pitch, v.yaw);
     const double o[3] = {v.x + rv[2] * mount.z, v.y + rv[5] * mount.z, v.z + rv[8] * mount.z};
-    auto scene_fn = packet_rays(scene, model, top, rv, o, rng, noise, r.returns);
+    auto scene_fn = packet_rays(caster, rv, o, rng, noise, r);
     const hv::DataPacket p = enc.next_packet(scene_fn);
-    if (c.progress && r.data_packets % 754 == 0) {
+    if (c.progress && r.data_packets % (hdl64 ? 5787 : 754) == 0) {
       std::fprintf(stderr, "\rsimulate: %5.1f / %.1f s of lidar", t_s, duration_s);
     }
     // Captured when its last firing is on the wire.
@@ -331,8 +362,12 @@ WireResult write_wire_drive(const Scene& scene, const WireConfig& config,
   WireResult r;
   if (!(config.drive.length_m > 0.0) || !(config.drive.speed_mps > 0.0) ||
       !(config.ins_rate_hz >= 1.0 && config.ins_rate_hz <= 1000.0) ||
-      !(config.lidar_spin_hz >= 5.0 && config.lidar_spin_hz <= 20.0)) {
-    r.error = "wire drive: need length > 0, speed > 0, INS 1..1000 Hz, lidar 5..20 Hz";
+      !(config.lidar_spin_hz >= 5.0 && config.lidar_spin_hz <= 20.0) ||
+      !(config.beam_divergence_rad >= 0.0 && config.beam_divergence_rad <= 0.1) ||
+      !(config.echo_separation_m >= 0.0)) {
+    r.error =
+        "wire drive: need length > 0, speed > 0, INS 1..1000 Hz, lidar 5..20 Hz, beam "
+        "divergence 0..0.1 rad, echo separation >= 0";
     return r;
   }
   const TimeNs t0 = config.start_gps_ns != 0 ? config.start_gps_ns : kDefaultStartGpsNs;

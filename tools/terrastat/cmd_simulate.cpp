@@ -40,13 +40,17 @@ constexpr const char* kHelp =
     "  --seed N                 random seed, 0..2^53 (default 2013)\n"
     "       terrastat simulate --pcap FILE.pcap --ins FILE.bin [--length M] ...\n"
     "writes the drive as a VLP-16 capture and a NovAtel INSPVAX stream instead (terrastatd).\n"
+    "  --sensor vlp16|hdl64e    the lidar of the capture (default vlp16); hdl64e: the\n"
+    "                           simulated unit's calibration (hal/velodyne/encoder.hpp)\n"
+    "  --return strongest|last|dual   HDL-64E return mode (default strongest; dual: 2.2 M\n"
+    "                           returns/s, a second echo past edges)\n"
     "The file is written to a temporary file and renamed when complete.\n"
     "Exit 0 success, 1 failed write, 2 usage error.\n";
 
 // --pcap/--ins: the same drive in the sensors' wire formats (tools/sim/wire_writer.hpp).
-int write_wire(const terrastat::sim::DriveConfig& cfg, const std::string& pcap,
-               const std::string& ins, cli::Report& r) {
-  terrastat::sim::WireConfig w;
+int write_wire(const terrastat::sim::DriveConfig& cfg, const terrastat::sim::WireConfig& lidar,
+               const std::string& pcap, const std::string& ins, cli::Report& r) {
+  terrastat::sim::WireConfig w = lidar;
   w.drive = cfg;
   w.progress = true;
   const auto res = terrastat::sim::write_wire_drive(terrastat::sim::Scene::demo(), w, pcap, ins);
@@ -54,16 +58,42 @@ int write_wire(const terrastat::sim::DriveConfig& cfg, const std::string& pcap,
     return r.fail(cli::kFailed, "%s", res.error.c_str());
   }
   r.say(
-      "simulate: %.1f s, %llu lidar packets (%llu returns), %llu position packets -> %s; "
+      "simulate: %.1f s, %llu lidar packets (%llu returns, %llu second echoes), %llu position "
+      "packets -> %s; "
       "%llu INSPVAX -> %s\n",
       res.duration_s, static_cast<unsigned long long>(res.data_packets),
       static_cast<unsigned long long>(res.returns),
+      static_cast<unsigned long long>(res.second_echoes),
       static_cast<unsigned long long>(res.position_packets), pcap.c_str(),
       static_cast<unsigned long long>(res.ins_logs), ins.c_str());
   r.field("data_packets", res.data_packets);
   r.field("returns", res.returns);
+  r.field("second_echoes", res.second_echoes);
   r.field("ins_logs", res.ins_logs);
   return cli::kOk;
+}
+
+// --sensor / --return: the lidar of a wire drive.
+terrastat::sim::WireConfig lidar_options(cli::Args& a) {
+  namespace hv = terrastat::hal::velodyne;
+  terrastat::sim::WireConfig lidar;
+  const std::string sensor = a.value_or("--sensor", "vlp16");
+  const std::string ret = a.value_or("--return", "strongest");
+  if (sensor == "hdl64e") {
+    lidar.lidar_model = hv::Model::kHdl64e;
+  } else if (a.ok() && sensor != "vlp16") {
+    a.error("option --sensor must be vlp16 or hdl64e, got " + sensor);
+  }
+  if (ret == "last" || ret == "dual") {
+    lidar.lidar_return = ret == "last" ? hv::ReturnMode::kLast : hv::ReturnMode::kDual;
+  } else if (a.ok() && ret != "strongest") {
+    a.error("option --return must be strongest, last or dual, got " + ret);
+  }
+  if (a.ok() && lidar.lidar_model == hv::Model::kVlp16 &&
+      lidar.lidar_return != hv::ReturnMode::kStrongest) {
+    a.error("option --return last|dual needs --sensor hdl64e");
+  }
+  return lidar;
 }
 
 int run(cli::Args& a, cli::Report& r) {
@@ -79,6 +109,10 @@ int run(cli::Args& a, cli::Report& r) {
   const auto pcap = a.value("--pcap");
   const auto ins = a.value("--ins");
   const bool wire = pcap || ins;
+  const terrastat::sim::WireConfig lidar = lidar_options(a);
+  if (a.ok() && !wire && (a.value("--sensor") || a.value("--return"))) {
+    a.error("options --sensor and --return go with --pcap/--ins");
+  }
   if (a.ok() && wire && (!pcap || !ins || out)) {
     a.error("options --pcap and --ins go together, without --out");
   } else if (a.ok() && !wire && !out) {
@@ -91,7 +125,7 @@ int run(cli::Args& a, cli::Report& r) {
     return r.usage("unexpected argument '%s'", a.positional()[0].c_str());
   }
   if (wire) {
-    return write_wire(cfg, *pcap, *ins, r);
+    return write_wire(cfg, lidar, *pcap, *ins, r);
   }
   // Opened before a possibly long simulation: an unwritable destination fails at once.
   cli::OutputFile file(*out);
@@ -123,7 +157,10 @@ int run(cli::Args& a, cli::Report& r) {
 }
 
 int run_simulate(std::span<const std::string_view> argv) {
-  cli::Args a(argv, {"--out", "--length", "--attitude-sigma-deg", "--seed", "--pcap", "--ins"}, {});
+  cli::Args a(argv,
+              {"--out", "--length", "--attitude-sigma-deg", "--seed", "--pcap", "--ins", "--sensor",
+               "--return"},
+              {});
   cli::Report r("simulate", a.json(), a.quiet());
   if (a.help()) {
     std::fputs(kHelp, stdout);
