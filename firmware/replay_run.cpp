@@ -694,7 +694,8 @@ DataSpan plan_span(const ReplayRunOptions& o, const Sources& sources, Run& run,
 // The pipeline, with its global maps over the map folder's tile store when one is set.
 // False with rep.error set (nothing started).
 bool open_global(const ReplayRunOptions& o, ReplayRunReport& rep) {
-  const auto cal = hal::velodyne::default_calibration(o.pipeline.lidar.model);
+  const auto cal = o.lidar_calibration ? o.lidar_calibration
+                                       : hal::velodyne::default_calibration(o.pipeline.lidar.model);
   if (!cal) {
     rep.error = "no built-in calibration for the configured lidar model";
     return false;

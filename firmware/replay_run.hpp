@@ -17,6 +17,7 @@
 #include "core/trav/rollover/rollover.hpp"
 #include "firmware/cost_publisher.hpp"
 #include "firmware/task_set.hpp"
+#include "hal/velodyne/calibration.hpp"
 #include "pipeline/stages.hpp"
 
 namespace terrastat::firmware {
@@ -58,6 +59,9 @@ struct ReplayRunOptions {
   // Fault injection (tests): map job number stall_map_job busy-runs stall_map_ns first.
   std::uint64_t stall_map_job = 0;
   TimeNs stall_map_ns = 0;
+  // The lidar's calibration; none: the model's built-in table (there is none for the
+  // HDL-64E: bench_firmware passes the simulated unit's, hal/velodyne/encoder.hpp).
+  std::optional<hal::velodyne::Calibration> lidar_calibration;
 };
 
 struct TaskFigures {

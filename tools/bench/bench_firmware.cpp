@@ -1,23 +1,26 @@
-// The whole pipeline's cost (issue 10): CPU per second of VLP-16 input and of HDL-64E-rate
-// input (2.2 M points/s), per-task WCET and p99 on the threaded executive, RSS, the
-// scan -> published-snapshot latency, and instructions per lidar return (callgrind).
-// Targets: HDL-64E dual rate at <= 10 % of one core; latency p99 <= 15 ms.
+// The whole pipeline's cost (issue 10): CPU per second of VLP-16 input and of a real
+// (simulated) HDL-64E S3 dual-return stream (2.2 M returns/s on the wire), per-task WCET and
+// p99 on the threaded executive, RSS, the scan -> published-snapshot latency, and
+// instructions per lidar return (callgrind). Targets: HDL-64E dual at <= 10 % of one core;
+// latency p99 <= 15 ms.
 //
-// Input: a simulated drive in wire formats (tools/sim/wire_writer), generated here.
+// Input: simulated drives in wire formats (tools/sim/wire_writer), generated here: a VLP-16
+// one, and two HDL-64E dual-return ones (hal/velodyne's encoder: upper/lower blocks, 5787
+// packets/s, the simulated unit's calibration, KITTI-like mount 1.73 m): "edges", where a
+// firing has a second echo only when its footprint reaches a surface over 1 m farther (past
+// an edge: few), and "every echo", where any farther second echo counts (on the ground
+// nearly every firing: the most points the stream can carry, the worst case for the map).
 //   offline     the pipeline's step functions on one thread, as `terrastat replay --pcap`
-//               runs them (10 ms map ticks on the data clock), thread CPU time per stage.
-//   hdl-rate    the same capture with its clock compressed K-fold (capture times, ToH stamps
-//               and INS times divided by K, so the lidar spins and the vehicle drives K times
-//               faster) until the returns reach 2.2 M/s: every stage sees HDL-64E-dual
-//               rates; the map task runs K times as many scans per job (each a step with
-//               its own traversability update), an upper bound on what a real HDL-64E's
-//               fewer, denser scans cost.
+//               runs them (10 ms map ticks on the data clock), thread CPU time per stage,
+//               best of three; HDL-64E as 10 sectors per revolution (the shipped
+//               configuration) and as whole revolutions.
 //   threaded    terrastatd's replay at 1x on the executive: per-task WCET, p99, misses,
 //               latency (the data clock: last return of a scan -> end of the map job
-//               that published it, which includes waiting for the INS pose after it).
+//               that published it, which includes waiting for the INS pose after it), for
+//               the VLP-16 and the HDL-64E "every echo" drive.
 //   callgrind   re-runs itself under valgrind's callgrind with collection on only around
 //               the offline loop: instructions per return (stable on a noisy machine and
-//               what carries over to the ECU's cores, modulo ISA).
+//               what carries over to the ECU's cores, modulo ISA), both sensors.
 #include <sys/resource.h>
 #include <time.h>
 #include <unistd.h>
@@ -41,6 +44,7 @@
 #include "hal/ins/novatel_framer.hpp"
 #include "hal/ins/time_base.hpp"
 #include "hal/velodyne/calibration.hpp"
+#include "hal/velodyne/encoder.hpp"
 #include "hal/velodyne/packet_format.hpp"
 #include "hal/velodyne/pcap_reader.hpp"
 #include "pipeline/stages.hpp"
@@ -106,64 +110,9 @@ bool load(const std::string& pcap, const std::string& ins_path, Input& in) {
   return !in.lidar.empty() && !in.ins.empty();
 }
 
-// The same input with its clock compressed k-fold about its first datum (see the header).
-Input compressed(const Input& in, double k, int leap) {
-  Input out;
-  const TimeNs gps0 = in.ins.front().t_gps_ns;
-  const TimeNs utc0 = gps0 + pipeline::kUnixToGpsEpochNs - static_cast<TimeNs>(leap) * kNsPerS;
-  const auto squeeze = [k](TimeNs t, TimeNs t0) {
-    return t0 + static_cast<TimeNs>(std::llround(static_cast<double>(t - t0) / k));
-  };
-  for (const Datagram& d : in.lidar) {
-    if (d.bytes.size() != hal::velodyne::kDataPacketSize) {
-      continue;  // position packets: the PPS state does not cost anything worth measuring
-    }
-    Datagram c = d;
-    // The packet's own time from its ToH stamp, resolved against its capture time.
-    const std::uint32_t toh = hal::velodyne::data_packet_toh_us(d.bytes);
-    const TimeNs hour = (d.capture_utc_ns / terrastat::kNsPerHour) * terrastat::kNsPerHour;
-    TimeNs t = hour + static_cast<TimeNs>(toh) * kNsPerUs;
-    if (t > d.capture_utc_ns + terrastat::kNsPerHour / 2) {
-      t -= terrastat::kNsPerHour;
-    }
-    const TimeNs ts = squeeze(t, utc0);
-    hal::velodyne::store_le32(c.bytes.data() + hal::velodyne::kStampOffset,
-                              static_cast<std::uint32_t>((ts % terrastat::kNsPerHour) / kNsPerUs));
-    c.capture_utc_ns = squeeze(d.capture_utc_ns, utc0);
-    out.lidar.push_back(std::move(c));
-  }
-  hal::novatel::Framer framer;
-  for (const InsFrame& f : in.ins) {
-    (void)framer.write(f.bytes);
-    hal::novatel::Frame fr;
-    hal::novatel::Message m;
-    while (framer.next(fr)) {
-      if (hal::novatel::decode(fr, m) != hal::novatel::DecodeResult::kOk) {
-        continue;
-      }
-      auto* pva = std::get_if<hal::novatel::InsPva>(&m.body);
-      if (pva == nullptr) {
-        continue;
-      }
-      const TimeNs t = squeeze(f.t_gps_ns, gps0);
-      hal::novatel::Header h = m.header;
-      h.week = static_cast<std::uint16_t>(t / hal::ins::kNsPerWeek);
-      h.ms_of_week = static_cast<std::uint32_t>((t % hal::ins::kNsPerWeek) / kNsPerMs);
-      pva->week = h.week;
-      pva->seconds = static_cast<double>(t % hal::ins::kNsPerWeek) * 1e-9;
-      pva->east_mps *= k;
-      std::array<std::byte, hal::novatel::kInsPvaXFrameBytes> buf{};
-      const std::size_t n = hal::novatel::encode_inspvax(h, *pva, buf);
-      out.ins.push_back({t, {buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(n)}});
-    }
-  }
-  out.returns = in.returns;
-  out.seconds = in.seconds / k;
-  return out;
-}
-
 struct StageCpu {
   double lidar = 0, ins = 0, map = 0, global = 0;
+  std::uint64_t wire_returns = 0;  // return slots in the data packets (384 per packet)
   std::uint64_t returns = 0;
   std::uint64_t scans = 0;
   double data_s = 0;
@@ -172,9 +121,9 @@ struct StageCpu {
 
 // The offline loop: terrastat replay's order (lidar and INS up to the tick, one map job,
 // one global drain), thread CPU per stage.
-StageCpu offline(const Input& in, const pipeline::PipelineConfig& cfg, bool callgrind) {
-  const auto cal = hal::velodyne::default_calibration(cfg.lidar.model);
-  auto p = std::make_unique<pipeline::Pipeline>(cfg, *cal);
+StageCpu offline(const Input& in, const pipeline::PipelineConfig& cfg,
+                 const hal::velodyne::Calibration& cal, bool callgrind) {
+  auto p = std::make_unique<pipeline::Pipeline>(cfg, cal);
   const int leap = cfg.lidar.leap_seconds;
   const auto gps_of = [leap](TimeNs utc) {
     return pipeline::gps_from_realtime(pipeline::RealtimeNs{utc}, leap).ns;
@@ -210,6 +159,7 @@ StageCpu offline(const Input& in, const pipeline::PipelineConfig& cfg, bool call
     CALLGRIND_TOGGLE_COLLECT;
   }
   s.returns = p->map().counters().ingest.total();
+  s.wire_returns = p->lidar().counters().data_packets * hal::velodyne::kMaxPointsPerPacket;
   s.scans = p->map().counters().scans_ingested;
   // Rates per second of lidar data (the INS runs half a second longer on each side).
   s.data_s = static_cast<double>(gps_of(in.lidar.back().capture_utc_ns) -
@@ -220,6 +170,8 @@ StageCpu offline(const Input& in, const pipeline::PipelineConfig& cfg, bool call
 
 void print_stage(const char* tag, const StageCpu& s) {
   const double rate = static_cast<double>(s.returns) / s.data_s;
+  std::printf("%s_wire_returns_per_s: %.0f returns/s\n", tag,
+              static_cast<double>(s.wire_returns) / s.data_s);
   std::printf("%s_returns_per_s: %.0f points/s\n", tag, rate);
   std::printf("%s_scans_per_s: %.0f scans/s\n", tag, static_cast<double>(s.scans) / s.data_s);
   std::printf("%s_cpu_total: %.2f %% of one core\n", tag, 100.0 * s.total() / s.data_s);
@@ -240,144 +192,217 @@ long rss_kib() {
 
 namespace {
 
-// Offline CPU at VLP-16 rate and at HDL-64E dual rate (best of three each).
-void offline_figures(const Input& in, const config::FirmwareConfig& fw) {
+constexpr double kHdl64eMountM = 1.73;  // tools/sim's HDL-64E (KITTI-like mount)
+
+StageCpu best_of_three(const Input& in, const pipeline::PipelineConfig& cfg,
+                       const hal::velodyne::Calibration& cal) {
+  StageCpu best;
+  for (int rep = 0; rep < 3; ++rep) {  // the machine is shared: the least disturbed run
+    const StageCpu s = offline(in, cfg, cal, false);
+    if (rep == 0 || s.total() < best.total()) {
+      best = s;
+    }
+  }
+  return best;
+}
+
+// The shipped configuration for an HDL-64E S3 in dual return: the simulated unit's
+// calibration, its mount, scan buffers for its returns (a 10th of a revolution holds up
+// to 22 k; a whole one 222 k).
+pipeline::PipelineConfig hdl64e_config(const pipeline::PipelineConfig& base,
+                                       std::uint32_t sectors) {
+  pipeline::PipelineConfig c = base;
+  c.lidar.model = hal::velodyne::Model::kHdl64e;
+  c.lidar.hdl64e_return_mode = hal::velodyne::ReturnMode::kDual;
+  c.lidar.sectors_per_revolution = sectors;
+  c.lidar.scan_capacity_points = sectors == 1 ? std::size_t{1} << 18U : std::size_t{1} << 15U;
+  c.lidar.scan_slots = sectors == 1 ? 6 : 16;
+  c.map.mount.z = kHdl64eMountM;
+  return c;
+}
+
+// Offline CPU: VLP-16, then the HDL-64E drives in sectors and whole revolutions.
+void offline_figures(const Input& vlp_in, const Input& edges, const Input& every,
+                     const config::FirmwareConfig& fw) {
   firmware::warm_up(fw.pipeline);
-  // Offline, VLP-16 rate: best of three (the machine is shared).
-  StageCpu vlp;
-  for (int rep = 0; rep < 3; ++rep) {
-    const StageCpu s = offline(in, fw.pipeline, false);
-    if (rep == 0 || s.total() < vlp.total()) {
-      vlp = s;
-    }
-  }
-  print_stage("vlp16", vlp);
-  // HDL-64E dual rate: compress until 2.2 M returns/s.
-  const double k = 2.2e6 / (static_cast<double>(vlp.returns) / vlp.data_s);
-  const Input fast = compressed(in, k, fw.pipeline.lidar.leap_seconds);
-  StageCpu hdl;
-  for (int rep = 0; rep < 3; ++rep) {
-    const StageCpu s = offline(fast, fw.pipeline, false);
-    if (rep == 0 || s.total() < hdl.total()) {
-      hdl = s;
-    }
-  }
-  std::printf("hdl_rate_compression: %.1f x\n", k);
-  print_stage("hdl64e_dual_rate", hdl);
-  // The same rate in whole revolutions (one scan per revolution): fewer, denser scans,
-  // closer to an HDL-64E's 10 Hz x 10 sectors than the compressed VLP-16's sectors.
-  pipeline::PipelineConfig whole = fw.pipeline;
-  whole.lidar.sectors_per_revolution = 1;
-  whole.lidar.scan_capacity_points = std::size_t{1} << 16U;
-  StageCpu hdl1;
-  for (int rep = 0; rep < 3; ++rep) {
-    const StageCpu s = offline(fast, whole, false);
-    if (rep == 0 || s.total() < hdl1.total()) {
-      hdl1 = s;
-    }
-  }
-  print_stage("hdl64e_dual_rate_whole_revolutions", hdl1);
+  const auto vlp_cal = hal::velodyne::default_calibration(fw.pipeline.lidar.model);
+  print_stage("vlp16", best_of_three(vlp_in, fw.pipeline, *vlp_cal));
+  const hal::velodyne::Calibration cal = hal::velodyne::simulated_hdl64e_calibration();
+  print_stage("hdl64e_dual_edges", best_of_three(edges, hdl64e_config(fw.pipeline, 10), cal));
+  print_stage("hdl64e_dual_every_echo", best_of_three(every, hdl64e_config(fw.pipeline, 10), cal));
+  print_stage("hdl64e_dual_every_echo_whole_revolutions",
+              best_of_three(every, hdl64e_config(fw.pipeline, 1), cal));
 }
 
 // terrastatd's threaded 1x replay. False on failure.
-bool threaded_figures(const std::string& pcap, const std::string& ins,
-                      const config::FirmwareConfig& fw) {
+bool threaded_figures(const char* tag, const std::string& pcap, const std::string& ins,
+                      const config::FirmwareConfig& fw, const pipeline::PipelineConfig& cfg,
+                      const std::optional<hal::velodyne::Calibration>& cal) {
   // Threaded 1x on the executive.
   firmware::ReplayRunOptions o;
   o.pcap_path = pcap;
   o.ins_path = ins;
   o.allow_non_rt = true;
-  o.pipeline = fw.pipeline;
+  o.pipeline = cfg;
+  o.lidar_calibration = cal;
   o.tasks = firmware::task_params(fw.tasks);
   const auto rep = firmware::run_replay(o);
   if (!rep.error.empty()) {
     std::fprintf(stderr, "bench_firmware: %s\n", rep.error.c_str());
     return false;
   }
-  std::printf("threaded_realtime: %s\n", rep.realtime ? "yes" : "no (SCHED_FIFO refused)");
+  std::printf("%s_threaded_realtime: %s\n", tag, rep.realtime ? "yes" : "no (SCHED_FIFO refused)");
   for (const auto& t : rep.tasks) {
-    std::printf("task_%s_wcet: %.1f us\n", t.name.c_str(), static_cast<double>(t.wcet_ns) * 1e-3);
-    std::printf("task_%s_p99: %.1f us\n", t.name.c_str(),
+    std::printf("%s_task_%s_wcet: %.1f us\n", tag, t.name.c_str(),
+                static_cast<double>(t.wcet_ns) * 1e-3);
+    std::printf("%s_task_%s_p99: %.1f us\n", tag, t.name.c_str(),
                 static_cast<double>(t.p99_exec_ns) * 1e-3);
-    std::printf("task_%s_misses: %llu\n", t.name.c_str(),
+    std::printf("%s_task_%s_misses: %llu\n", tag, t.name.c_str(),
                 static_cast<unsigned long long>(t.misses));
   }
-  std::printf("latency_scan_to_snapshot_p50: %.2f ms\n",
+  std::printf("%s_latency_scan_to_snapshot_p50: %.2f ms\n", tag,
               static_cast<double>(rep.latency_p50_ns) * 1e-6);
-  std::printf("latency_scan_to_snapshot_p99: %.2f ms\n",
+  std::printf("%s_latency_scan_to_snapshot_p99: %.2f ms\n", tag,
               static_cast<double>(rep.latency_p99_ns) * 1e-6);
-  std::printf("latency_scan_to_snapshot_max: %.2f ms\n",
+  std::printf("%s_latency_scan_to_snapshot_max: %.2f ms\n", tag,
               static_cast<double>(rep.latency_max_ns) * 1e-6);
-  std::printf("rss_max: %.1f MiB\n", static_cast<double>(rss_kib()) / 1024.0);
+  std::printf("%s_rss_max: %.1f MiB\n", tag, static_cast<double>(rss_kib()) / 1024.0);
   return true;
 }
 
-// Instructions per return: this binary again under callgrind, collecting only the loop.
-void callgrind_figure(const std::string& dir) {
-  // Instructions per return, under callgrind, collection around the offline loop only.
-  if (std::system("command -v valgrind >/dev/null") == 0) {
-    char self[4096] = {};
-    const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
-    if (n > 0) {
-      const std::string out = dir + "/callgrind.out";
-      const std::string cmd =
-          "valgrind --tool=callgrind --collect-atstart=no --callgrind-out-file=" + out + " " +
-          std::string(self, static_cast<std::size_t>(n)) + " --callgrind-child > " + dir +
-          "/callgrind.txt 2>/dev/null";
-      if (std::system(cmd.c_str()) == 0) {
-        std::ifstream cg(out);
-        std::ifstream txt(dir + "/callgrind.txt");
-        std::string line;
-        unsigned long long ir = 0;
-        unsigned long long returns = 0;
-        while (std::getline(cg, line)) {
-          if (line.rfind("totals:", 0) == 0 || line.rfind("summary:", 0) == 0) {
-            ir = std::strtoull(line.c_str() + line.find(':') + 1, nullptr, 10);
-          }
-        }
-        while (std::getline(txt, line)) {
-          if (line.rfind("callgrind_returns:", 0) == 0) {
-            returns = std::strtoull(line.c_str() + 18, nullptr, 10);
-          }
-        }
-        if (ir > 0 && returns > 0) {
-          std::printf("instructions_per_return: %.0f instructions (callgrind, x86-64-v3)\n",
-                      static_cast<double>(ir) / static_cast<double>(returns));
-        }
-      }
+// Instructions per return: this binary again under callgrind, collecting only the loop of
+// the input `which` (vlp16, hdl64e).
+void callgrind_figure(const std::string& dir, const char* which, const char* tag) {
+  if (std::system("command -v valgrind >/dev/null") != 0) {
+    return;
+  }
+  char self[4096] = {};
+  const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+  if (n <= 0) {
+    return;
+  }
+  const std::string out = dir + "/callgrind." + which + ".out";
+  const std::string txt_path = dir + "/callgrind." + which + ".txt";
+  const std::string cmd =
+      "valgrind --tool=callgrind --collect-atstart=no --callgrind-out-file=" + out + " " +
+      std::string(self, static_cast<std::size_t>(n)) + " --callgrind-child " + which + " > " +
+      txt_path + " 2>/dev/null";
+  if (std::system(cmd.c_str()) != 0) {
+    return;
+  }
+  std::ifstream cg(out);
+  std::ifstream txt(txt_path);
+  std::string line;
+  unsigned long long ir = 0;
+  unsigned long long returns = 0;
+  while (std::getline(cg, line)) {
+    if (line.rfind("totals:", 0) == 0 || line.rfind("summary:", 0) == 0) {
+      ir = std::strtoull(line.c_str() + line.find(':') + 1, nullptr, 10);
     }
   }
+  while (std::getline(txt, line)) {
+    if (line.rfind("callgrind_returns:", 0) == 0) {
+      returns = std::strtoull(line.c_str() + 18, nullptr, 10);
+    }
+  }
+  if (ir > 0 && returns > 0) {
+    std::printf("%s_instructions_per_return: %.0f instructions (callgrind, x86-64-v3)\n", tag,
+                static_cast<double>(ir) / static_cast<double>(returns));
+  }
+}
+
+struct Paths {
+  std::string pcap, ins;
+};
+
+// A drive in wire formats into dir/<name>.pcap and .bin. False on failure (said).
+bool generate(const sim::WireConfig& w, const Paths& p) {
+  const auto r = sim::write_wire_drive(sim::Scene::demo(), w, p.pcap, p.ins);
+  if (!r.error.empty()) {
+    std::fprintf(stderr, "bench_firmware: %s\n", r.error.c_str());
+    return false;
+  }
+  return true;
+}
+
+sim::WireConfig vlp16_drive(double seconds) {
+  sim::WireConfig w;
+  w.drive.length_m = 2.0 * seconds;  // at the drive's 2 m/s
+  return w;
+}
+
+sim::WireConfig hdl64e_drive(double seconds, double echo_separation_m) {
+  sim::WireConfig w;
+  w.drive.length_m = 2.0 * seconds;  // at the drive's 2 m/s
+  w.drive.lidar_height_m = kHdl64eMountM;
+  w.lidar_model = hal::velodyne::Model::kHdl64e;
+  w.lidar_return = hal::velodyne::ReturnMode::kDual;
+  w.echo_separation_m = echo_separation_m;
+  return w;
+}
+
+bool load_or_say(const Paths& p, Input& in) {
+  if (!load(p.pcap, p.ins, in)) {
+    std::fprintf(stderr, "bench_firmware: cannot read the generated input %s\n", p.pcap.c_str());
+    return false;
+  }
+  return true;
+}
+
+struct BenchArgs {
+  double seconds = 6.0;
+  double hdl_seconds = 2.0;
+  std::string callgrind_child;
+  bool with_callgrind = true;
+  bool with_threaded = true;
+};
+
+// False on a bad command line (said).
+bool parse_args(int argc, char** argv, BenchArgs& b) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--seconds" && i + 1 < argc) {
+      b.seconds = std::atof(argv[++i]);
+    } else if (a == "--hdl-seconds" && i + 1 < argc) {
+      b.hdl_seconds = std::atof(argv[++i]);
+    } else if (a == "--callgrind-child" && i + 1 < argc) {
+      b.callgrind_child = argv[++i];
+    } else if (a == "--no-callgrind") {
+      b.with_callgrind = false;
+    } else if (a == "--no-threaded") {
+      b.with_threaded = false;
+    } else {
+      std::fprintf(stderr,
+                   "usage: bench_firmware [--seconds S] [--hdl-seconds S] [--no-callgrind] "
+                   "[--no-threaded]\n");
+      return false;
+    }
+  }
+  if (!(b.seconds > 0.0 && b.seconds <= 60.0) || !(b.hdl_seconds > 0.0 && b.hdl_seconds <= 30.0)) {
+    std::fprintf(stderr, "bench_firmware: --seconds in (0, 60], --hdl-seconds in (0, 30]\n");
+    return false;
+  }
+  return true;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  double seconds = 6.0;
-  bool callgrind_child = false;
-  bool with_callgrind = true;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--seconds" && i + 1 < argc) {
-      seconds = std::atof(argv[++i]);
-    } else if (a == "--callgrind-child") {
-      callgrind_child = true;
-    } else if (a == "--no-callgrind") {
-      with_callgrind = false;
-    } else {
-      std::fprintf(stderr, "usage: bench_firmware [--seconds S] [--no-callgrind]\n");
-      return 2;
-    }
+  BenchArgs args;
+  if (!parse_args(argc, argv, args)) {
+    return 2;
   }
+  const std::string& callgrind_child = args.callgrind_child;
   const std::string dir = "/tmp/terrastat_bench_firmware";
-  const std::string pcap = dir + "/drive.pcap";
-  const std::string ins = dir + "/drive.bin";
-  if (!callgrind_child) {
+  const Paths vlp{dir + "/drive.pcap", dir + "/drive.bin"};
+  const Paths edges{dir + "/hdl64e-edges.pcap", dir + "/hdl64e-edges.bin"};
+  const Paths every{dir + "/hdl64e-every.pcap", dir + "/hdl64e-every.bin"};
+  if (callgrind_child.empty()) {
     (void)std::system(("mkdir -p " + dir).c_str());
-    sim::WireConfig w;
-    w.drive.length_m = 2.0 * seconds;
-    const auto r = sim::write_wire_drive(sim::Scene::demo(), w, pcap, ins);
-    if (!r.error.empty()) {
-      std::fprintf(stderr, "bench_firmware: %s\n", r.error.c_str());
+    // The HDL-64E casts ~13 s per second of drive (2 rays per firing) on this machine.
+    if (!generate(vlp16_drive(args.seconds), vlp) ||
+        !generate(hdl64e_drive(args.hdl_seconds, 1.0), edges) ||
+        !generate(hdl64e_drive(args.hdl_seconds, 0.0), every)) {
       return 1;
     }
   }
@@ -387,23 +412,37 @@ int main(int argc, char** argv) {
     return 1;
   }
   const auto& fw = loaded.config.firmware;
-  Input in;
-  if (!load(pcap, ins, in)) {
-    std::fprintf(stderr, "bench_firmware: cannot read the generated input\n");
-    return 1;
-  }
-  if (callgrind_child) {
-    const StageCpu s = offline(in, fw.pipeline, true);
+  const hal::velodyne::Calibration hdl_cal = hal::velodyne::simulated_hdl64e_calibration();
+  if (!callgrind_child.empty()) {
+    const bool hdl = callgrind_child == "hdl64e";
+    Input in;
+    if (!load_or_say(hdl ? every : vlp, in)) {
+      return 1;
+    }
+    const StageCpu s =
+        hdl ? offline(in, hdl64e_config(fw.pipeline, 10), hdl_cal, true)
+            : offline(in, fw.pipeline, *hal::velodyne::default_calibration(fw.pipeline.lidar.model),
+                      true);
     std::printf("callgrind_returns: %llu\n", static_cast<unsigned long long>(s.returns));
     return 0;
   }
-  firmware::warm_up(fw.pipeline);
-  offline_figures(in, fw);
-  if (!threaded_figures(pcap, ins, fw)) {
+  Input vlp_in;
+  Input edges_in;
+  Input every_in;
+  if (!load_or_say(vlp, vlp_in) || !load_or_say(edges, edges_in) || !load_or_say(every, every_in)) {
     return 1;
   }
-  if (with_callgrind) {
-    callgrind_figure(dir);
+  firmware::warm_up(fw.pipeline);
+  offline_figures(vlp_in, edges_in, every_in, fw);
+  if (args.with_threaded &&
+      (!threaded_figures("vlp16", vlp.pcap, vlp.ins, fw, fw.pipeline, std::nullopt) ||
+       !threaded_figures("hdl64e_dual_every_echo", every.pcap, every.ins, fw,
+                         hdl64e_config(fw.pipeline, 10), hdl_cal))) {
+    return 1;
+  }
+  if (args.with_callgrind) {
+    callgrind_figure(dir, "vlp16", "vlp16");
+    callgrind_figure(dir, "hdl64e", "hdl64e_dual_every_echo");
   }
   return 0;
 }
