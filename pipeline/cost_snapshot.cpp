@@ -5,15 +5,36 @@
 
 namespace terrastat::pipeline {
 
-std::uint8_t quantise_cost(const TravCell& c) noexcept {
-  if (!c.known()) {
-    return kCostUnknown;
+namespace {
+
+// round(p * 250) for p clamped to [0, 1] (NaN to 0), halves away from zero, as lround: for
+// 0 <= x < 2^23 the truncation q is exact and so is x - q (x's own fraction bits), so
+// "q + (x - q >= 0.5)" is lround(x) bit for bit, without libm's call (which took a third of
+// the snapshot's cost) and in a form the compiler vectorises.
+inline std::uint8_t quantise_p(float p) noexcept {
+  p = p > 0.0F ? p : 0.0F;  // NaN too: lround(NaN) gave 0 as well
+  p = p < 1.0F ? p : 1.0F;
+  const float x = p * static_cast<float>(kCostScale);
+  const auto q = static_cast<std::int32_t>(x);
+  return static_cast<std::uint8_t>(q + (x - static_cast<float>(q) >= 0.5F ? 1 : 0));
+}
+
+// One run of contiguous slots into the snapshot's row-major arrays; the known count.
+std::uint32_t fill_run(const TravCell* src, std::size_t n, float* p, std::uint8_t* cost) noexcept {
+  std::uint32_t known = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool k = src[i].known();
+    known += k ? 1U : 0U;
+    p[i] = k ? src[i].p_obstacle : -1.0F;
+    cost[i] = k ? quantise_p(src[i].p_obstacle) : kCostUnknown;
   }
-  // lround is exact by definition (nearest, halves away from zero), so unlike erf/erfc/hypot
-  // it gives the same integer on every target's libm.
-  float p = c.p_obstacle;
-  p = p < 0.0F ? 0.0F : (p > 1.0F ? 1.0F : p);
-  return static_cast<std::uint8_t>(std::lround(p * static_cast<float>(kCostScale)));
+  return known;
+}
+
+}  // namespace
+
+std::uint8_t quantise_cost(const TravCell& c) noexcept {
+  return c.known() ? quantise_p(c.p_obstacle) : kCostUnknown;
 }
 
 void fill_cells(const TravLayer& layer, CostSnapshot& out) noexcept {
@@ -24,15 +45,19 @@ void fill_cells(const TravLayer& layer, CostSnapshot& out) noexcept {
   out.ny = w.ny();
   out.resolution_m = static_cast<float>(layer.resolution());
   const std::span<const TravCell> slots = layer.slots();
+  const auto nx = static_cast<std::size_t>(w.nx());
   std::uint32_t known = 0;
   std::size_t k = 0;
   for (std::int32_t ly = 0; ly < w.ny(); ++ly) {
-    for (std::int32_t lx = 0; lx < w.nx(); ++lx) {
-      const TravCell& c = slots[w.slot_local(lx, ly)];
-      known += c.known() ? 1U : 0U;
-      out.p_obstacle[k] = c.known() ? c.p_obstacle : -1.0F;
-      out.cost[k++] = quantise_cost(c);
-    }
+    // A window row is two runs of storage slots: from the origin's column to the end of
+    // the storage row, then from its start (the ring's wrap).
+    const std::size_t first = w.slot_local(0, ly);
+    const std::size_t row = first - first % nx;
+    const std::size_t head = row + nx - first;
+    known += fill_run(slots.data() + first, head, &out.p_obstacle[k], &out.cost[k]);
+    known +=
+        fill_run(slots.data() + row, nx - head, &out.p_obstacle[k + head], &out.cost[k + head]);
+    k += nx;
   }
   out.known_cells = known;
 }
