@@ -13,7 +13,8 @@
 //   offline     the pipeline's step functions on one thread, as `terrastat replay --pcap`
 //               runs them (10 ms map ticks on the data clock), thread CPU time per stage,
 //               best of three; HDL-64E as 10 sectors per revolution (the shipped
-//               configuration) and as whole revolutions.
+//               configuration) and as whole revolutions, and with the paper's detector
+//               instead of the default fine-step one (what the latter costs).
 //   threaded    terrastatd's replay at 1x on the executive: per-task WCET, p99, misses,
 //               latency (the data clock: last return of a scan -> end of the map job
 //               that published it, which includes waiting for the INS pose after it), for
@@ -232,6 +233,10 @@ void offline_figures(const Input& vlp_in, const Input& edges, const Input& every
   print_stage("hdl64e_dual_every_echo", best_of_three(every, hdl64e_config(fw.pipeline, 10), cal));
   print_stage("hdl64e_dual_every_echo_whole_revolutions",
               best_of_three(every, hdl64e_config(fw.pipeline, 1), cal));
+  // What the fine-step detector costs: the same run with the paper's (eqs. 13-18).
+  pipeline::PipelineConfig paper = hdl64e_config(fw.pipeline, 10);
+  paper.map.trav.method = TravMethod::kPaper;
+  print_stage("hdl64e_dual_every_echo_paper_detector", best_of_three(every, paper, cal));
 }
 
 // terrastatd's threaded 1x replay. False on failure.
