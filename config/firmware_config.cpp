@@ -100,6 +100,8 @@ void fill_ins(SectionFields& f, void* ctx) {
   c.pipeline.map.poses.max_gap_ns = ns_of(gap);
   f.get("device", c.live.ins_device);
   f.get("baud", c.live.ins_baud);
+  f.get("source", c.live.ins_source);
+  f.get("can_interface", c.live.ins_can_interface);
 }
 
 void fill_map(SectionFields& f, void* ctx) {
@@ -192,6 +194,9 @@ const char* check_config(const FirmwareConfig& c) noexcept {
   if (const char* why = check_live_lidar(c.live)) {
     return why;
   }
+  if (const char* why = check_live_ins(c.live)) {
+    return why;
+  }
   if (c.replay_max_bytes < 1024) {
     return "replay.max_bytes must be at least 1 KiB";
   }
@@ -205,6 +210,32 @@ bool parse_ipv4(const std::string& text, std::uint32_t& host_order) noexcept {
   }
   host_order = ntohl(a.s_addr);
   return true;
+}
+
+namespace {
+
+// The kernel's rule (dev_valid_name): below IFNAMSIZ, not "." or "..", no '/', ':' or
+// white space; control characters (a NUL would cut the name short) refused as well.
+bool interface_name_ok(const std::string& n) noexcept {
+  bool bad_char = false;
+  for (const char ch : n) {
+    const auto u = static_cast<unsigned char>(ch);
+    bad_char = bad_char || u <= 0x20 || u == 0x7F || ch == '/' || ch == ':';
+  }
+  return n.size() < IFNAMSIZ && n != "." && n != ".." && !bad_char;
+}
+
+}  // namespace
+
+const char* check_live_ins(const LiveInputConfig& l) noexcept {
+  if (l.ins_source != "serial" && l.ins_source != "can") {
+    return "ins.source must be \"serial\" or \"can\"";
+  }
+  if (l.ins_can_interface.empty() || !interface_name_ok(l.ins_can_interface)) {
+    return "ins.can_interface must be a network interface name (1 to 15 bytes, no '/', ':', "
+           "white space or control characters), e.g. \"can0\"";
+  }
+  return nullptr;
 }
 
 const char* check_live_lidar(const LiveInputConfig& l) noexcept {
@@ -225,15 +256,7 @@ const char* check_live_lidar(const LiveInputConfig& l) noexcept {
   if (l.lidar_data_port == l.lidar_position_port) {
     return "lidar.data_port and lidar.position_port must differ (one socket each)";
   }
-  // The kernel's rule (dev_valid_name): below IFNAMSIZ, not "." or "..", no '/', ':' or
-  // white space; control characters (a NUL would cut the name short) refused as well.
-  const std::string& n = l.lidar_interface;
-  bool bad_char = false;
-  for (const char ch : n) {
-    const auto u = static_cast<unsigned char>(ch);
-    bad_char = bad_char || u <= 0x20 || u == 0x7F || ch == '/' || ch == ':';
-  }
-  if (n.size() >= IFNAMSIZ || n == "." || n == ".." || bad_char) {
+  if (!interface_name_ok(l.lidar_interface)) {
     return "lidar.interface must be a network interface name (at most 15 bytes, no '/', ':', "
            "white space or control characters; \"\" = any)";
   }
@@ -290,6 +313,8 @@ void describe_inputs(const FirmwareConfig& c, std::ostringstream& o) {
     << "ins.max_gap_s = " << s_of(p.map.poses.max_gap_ns) << " s\n"
     << "ins.device = \"" << c.live.ins_device << "\"\n"
     << "ins.baud = " << c.live.ins_baud << " bit/s\n"
+    << "ins.source = \"" << c.live.ins_source << "\"\n"
+    << "ins.can_interface = \"" << c.live.ins_can_interface << "\"\n"
     << "map.chunk_points = " << p.map.chunk_points << " returns\n"
     << "map.pose_wait_s = " << s_of(p.map.pose_wait_ns) << " s\n"
     << "clock.leap_seconds = " << p.lidar.leap_seconds << " s\n"

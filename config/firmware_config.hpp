@@ -57,6 +57,11 @@ struct LiveInputConfig {
   std::uint32_t lidar_position_port = 8308;      // 1..65535, not the data port
   std::string ins_device = "/dev/ttyS1";         // NovAtel serial port
   std::uint32_t ins_baud = 460800;
+  // [ins] transport: "serial" (ins_device at ins_baud) or "can" (NovAtel INSPVACMP +
+  // INSPVASDCMP or NMEA 2000 127257 + 129025/129029 on a SocketCAN interface, hal/ins
+  // ins_can.hpp), and that interface.
+  std::string ins_source = "serial";
+  std::string ins_can_interface = "can0";
 };
 
 struct FirmwareConfig {
@@ -78,6 +83,10 @@ const char* check_config(const FirmwareConfig& c) noexcept;
 // 15 bytes, no '/', ':' or white space; whether it exists is checked when the socket
 // opens, on the machine that runs it). nullptr when usable, else "lidar.<key> ...".
 const char* check_live_lidar(const LiveInputConfig& l) noexcept;
+// The [ins] transport keys (part of check_config): source "serial" or "can", can_interface
+// a valid Linux interface name (not empty; whether it exists is checked when the socket
+// opens). nullptr when usable, else "ins.<key> ...".
+const char* check_live_ins(const LiveInputConfig& l) noexcept;
 
 // The IPv4 address in `text` (dotted quad, inet_pton's rules) in host byte order, or false.
 bool parse_ipv4(const std::string& text, std::uint32_t& host_order) noexcept;

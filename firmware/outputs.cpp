@@ -225,9 +225,13 @@ std::uint64_t summary_head(std::ostringstream& s, const ReplayRunReport& r,
   s << "terrastatd run summary\n======================\n";
   if (o.live) {
     s << "input:      live: Velodyne UDP " << o.live_input.lidar_address << ":"
-      << o.live_input.lidar_data_port << "/" << o.live_input.lidar_position_port
-      << ", NovAtel serial " << o.live_input.ins_device << " at " << o.live_input.ins_baud
-      << " bit/s\n";
+      << o.live_input.lidar_data_port << "/" << o.live_input.lidar_position_port;
+    if (o.live_input.ins_source == "can") {
+      s << ", INS over CAN on " << o.live_input.ins_can_interface << "\n";
+    } else {
+      s << ", NovAtel serial " << o.live_input.ins_device << " at " << o.live_input.ins_baud
+        << " bit/s\n";
+    }
   } else {
     s << "input:      " << o.pcap_path << " (Velodyne), " << o.ins_path << " (NovAtel)\n";
   }

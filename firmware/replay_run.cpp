@@ -1,6 +1,7 @@
 #include "firmware/replay_run.hpp"
 
 #include "firmware/can_publisher.hpp"
+#include "firmware/live_can_ins.hpp"
 #include "firmware/live_source.hpp"
 #include "firmware/replay_source.hpp"
 #include "firmware/sd_notify.hpp"
@@ -595,6 +596,7 @@ struct Sources {
   std::unique_ptr<InsSource> ins;
   const LiveLidarSource* live_lidar = nullptr;  // the same objects, for their counters
   const LiveInsSource* live_ins = nullptr;
+  const LiveCanInsSource* live_can_ins = nullptr;  // [ins] source = "can" instead
 };
 
 // Live: no end but a stop request; latencies kept for the first hour.
@@ -612,44 +614,96 @@ bool load_replay(const ReplayRunOptions& o, Sources& s, ReplayRunReport& rep) {
 
 bool open_live(const ReplayRunOptions& o, Sources& s, ReplayRunReport& rep) {
   auto lidar = std::make_unique<LiveLidarSource>();
-  auto ins = std::make_unique<LiveInsSource>();
-  if (!lidar->open(o.live_input, &rep.error) ||
-      !ins->open(o.live_input, o.tasks[static_cast<std::size_t>(TaskId::kIns)].period_ns,
-                 &rep.error)) {
+  if (!lidar->open(o.live_input, &rep.error)) {
     return false;
   }
+  if (o.live_input.ins_source == "can") {
+    auto can = std::make_unique<LiveCanInsSource>();
+    if (!can->open(o.live_input, o.pipeline.lidar.leap_seconds, &rep.error)) {
+      return false;
+    }
+    s.live_can_ins = can.get();
+    s.ins = std::move(can);
+  } else {
+    auto ins = std::make_unique<LiveInsSource>();
+    if (!ins->open(o.live_input, o.tasks[static_cast<std::size_t>(TaskId::kIns)].period_ns,
+                   &rep.error)) {
+      return false;
+    }
+    s.live_ins = ins.get();
+    s.ins = std::move(ins);
+  }
   s.live_lidar = lidar.get();
-  s.live_ins = ins.get();
   s.lidar = std::move(lidar);
-  s.ins = std::move(ins);
   return true;
 }
 
+// The CAN INS source's counters by cause, for the summary.
+std::string can_ins_counts(const LiveCanInsSource& c) {
+  const LiveCanInsCounters& k = c.counters();
+  const hal::ins::InsCanStats& d = c.decoder();
+  const hal::n2k::FastPacketStats& f = c.fast_packets();
+  const hal::ins::ClockMappingStats& clk = c.clock();
+  char line[640];
+  std::snprintf(
+      line, sizeof line,
+      "  can:    %llu frames, %llu INS samples, %llu error frames, %llu link down, "
+      "%llu receive errors, %llu without kernel stamp, %llu jobs at the frame limit; "
+      "decoder: %llu messages, %llu ignored PGN, %llu bad payload, %llu waiting for "
+      "the week, %llu unpaired; fast packets: %llu completed, %llu sequence errors, "
+      "%llu orphans, %llu stale, %llu no slot; INS clock: %llu observations, %llu "
+      "rejected\n",
+      static_cast<unsigned long long>(k.frames), static_cast<unsigned long long>(k.samples),
+      static_cast<unsigned long long>(k.error_frames), static_cast<unsigned long long>(k.link_down),
+      static_cast<unsigned long long>(k.receive_errors),
+      static_cast<unsigned long long>(k.no_stamp), static_cast<unsigned long long>(k.frame_limit),
+      static_cast<unsigned long long>(d.messages), static_cast<unsigned long long>(d.ignored_pgn),
+      static_cast<unsigned long long>(d.bad_payload),
+      static_cast<unsigned long long>(d.waiting_for_week),
+      static_cast<unsigned long long>(d.unpaired), static_cast<unsigned long long>(f.completed),
+      static_cast<unsigned long long>(f.sequence_errors), static_cast<unsigned long long>(f.orphan),
+      static_cast<unsigned long long>(f.stale), static_cast<unsigned long long>(f.no_slot),
+      static_cast<unsigned long long>(clk.observations),
+      static_cast<unsigned long long>(clk.rejected_latency));
+  return line;
+}
+
 // The live sources' own counters by cause, for the summary (after the run).
-std::string live_counts(const Sources& s) {
-  const hal::velodyne::ReceiverCounters& rx = s.live_lidar->receiver().counters();
-  const hal::serial::SerialStats& ser = s.live_ins->port().stats();
-  const hal::ins::ClockMappingStats& clk = s.live_ins->clock();
-  char line[512];
+std::string udp_counts(const LiveLidarSource& l) {
+  const hal::velodyne::ReceiverCounters& rx = l.receiver().counters();
+  char line[256];
   std::snprintf(line, sizeof line,
                 "  udp:    %llu datagrams, %llu wrong source, %llu wrong size, %llu without "
-                "kernel stamp, %llu receive errors, %llu jobs at the batch limit\n"
-                "  serial: %llu bytes in %llu reads, %llu full reads, %llu read errors, %llu "
-                "hang-ups; INS clock: %llu observations, %llu rejected\n",
+                "kernel stamp, %llu receive errors, %llu jobs at the batch limit\n",
                 static_cast<unsigned long long>(rx.datagrams),
                 static_cast<unsigned long long>(rx.wrong_source),
                 static_cast<unsigned long long>(rx.wrong_size),
                 static_cast<unsigned long long>(rx.missing_timestamp),
                 static_cast<unsigned long long>(rx.receive_errors),
-                static_cast<unsigned long long>(s.live_lidar->counters().batch_limit),
+                static_cast<unsigned long long>(l.counters().batch_limit));
+  return line;
+}
+
+std::string serial_counts(const LiveInsSource& ins) {
+  const hal::serial::SerialStats& ser = ins.port().stats();
+  const hal::ins::ClockMappingStats& clk = ins.clock();
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "  serial: %llu bytes in %llu reads, %llu full reads, %llu read errors, %llu "
+                "hang-ups; INS clock: %llu observations, %llu rejected\n",
                 static_cast<unsigned long long>(ser.bytes_read),
                 static_cast<unsigned long long>(ser.reads),
                 static_cast<unsigned long long>(ser.full_reads),
-                static_cast<unsigned long long>(s.live_ins->counters().read_errors),
-                static_cast<unsigned long long>(s.live_ins->counters().hangups),
+                static_cast<unsigned long long>(ins.counters().read_errors),
+                static_cast<unsigned long long>(ins.counters().hangups),
                 static_cast<unsigned long long>(clk.observations),
                 static_cast<unsigned long long>(clk.rejected_latency));
   return line;
+}
+
+std::string live_counts(const Sources& s) {
+  return udp_counts(*s.live_lidar) +
+         (s.live_can_ins != nullptr ? can_ins_counts(*s.live_can_ins) : serial_counts(*s.live_ins));
 }
 
 std::unique_ptr<Run> make_run(const ReplayRunOptions& o, pipeline::Pipeline& p,

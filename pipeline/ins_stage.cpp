@@ -26,6 +26,14 @@ void InsStage::drain_frames() noexcept {
   }
 }
 
+void InsStage::on_sample(const hal::ins::InsSample& sample) noexcept {
+  ++counters_.messages;
+  if (gate_.on_sample(sample) == hal::ins::GateResult::kAccepted) {
+    ++counters_.poses;
+    counters_.last_pose = GpsNs{sample.t_gps_ns};
+  }
+}
+
 void InsStage::on_bytes(std::span<const std::byte> bytes) noexcept {
   // Each pass takes bytes and drains the frames they complete, which frees room; a pass
   // that takes nothing ends the loop (the framer counts what it could not take).

@@ -8,6 +8,7 @@
 #include <span>
 
 #include "hal/ins/ins_gate.hpp"
+#include "hal/ins/ins_sample.hpp"
 #include "hal/ins/novatel_decode.hpp"
 #include "hal/ins/novatel_framer.hpp"
 #include "pipeline/clock_domains.hpp"
@@ -28,6 +29,9 @@ class InsStage {
 
   // Feeds every byte of `bytes` (in pieces as the framer takes them).
   void on_bytes(std::span<const std::byte> bytes) noexcept;
+  // One solution decoded by another transport (NovAtel or NMEA 2000 over CAN, hal/ins
+  // ins_can.hpp) through the same gate and ring.
+  void on_sample(const hal::ins::InsSample& sample) noexcept;
   // End of a stream: the framer counts what is left as truncated.
   void finish() noexcept { framer_.finish(); }
 

@@ -69,6 +69,7 @@ class Pipeline {
   void lidar_flush() noexcept { lidar_.flush(); }
   // ins task
   void ins_bytes(std::span<const std::byte> bytes) noexcept { ins_.on_bytes(bytes); }
+  void ins_sample(const hal::ins::InsSample& sample) noexcept { ins_.on_sample(sample); }
   // map task: poses into the history, every ready scan ingested in order, one snapshot
   // published with the health flags of this watermark.
   MapJobResult map_job(GpsNs watermark, MonoNs release) noexcept;

@@ -103,6 +103,8 @@ TEST_CASE("compiled defaults equal the shipped configuration, key by key", "[con
   CHECK(fl.lidar_sensor_address == dl.lidar_sensor_address);
   CHECK(fl.lidar_data_port == dl.lidar_data_port);
   CHECK(fl.lidar_position_port == dl.lidar_position_port);
+  CHECK(fl.ins_source == dl.ins_source);
+  CHECK(fl.ins_can_interface == dl.ins_can_interface);
   // Negative control: a file that changes one value is seen as different.
   const auto changed = load_string("[weights]\nmount_sigma_rad = 0.0\n");
   REQUIRE(changed.error.empty());

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# terrastatd --check-config on the [lidar] receive keys: every bad address, port or
-# interface name is refused with exit 2 and the key's name on stderr, before anything
-# runs; the shipped file and a valid ECU-style section pass (the controls: a checker that
+# terrastatd --check-config on the [lidar] receive keys and the [ins] transport keys: every
+# bad address, port, interface name or INS source is refused with exit 2 and the key's name
+# on stderr, before anything runs; the shipped file and a valid ECU-style section pass (the controls: a checker that
 # refused everything would fail them).
 # Usage: check_config_test.sh TERRASTATD CONFIG
 set -euo pipefail
@@ -10,10 +10,11 @@ dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 fail=0
 
-# The shipped file with its [lidar] section replaced by the lines given.
+# The shipped file with its [$section] section (lidar unless set) replaced by the lines given.
+section=lidar
 with_lidar() {
-  sed '/^\[lidar\]/,/^\[/{/^\[lidar\]/d;/^\[/!d}' "$shipped" > "$dir/c.toml"
-  printf '\n[lidar]\n' >> "$dir/c.toml"
+  sed "/^\\[$section\\]/,/^\\[/{/^\\[$section\\]/d;/^\\[/!d}" "$shipped" > "$dir/c.toml"
+  printf '\n[%s]\n' "$section" >> "$dir/c.toml"
   printf '%s\n' "$@" >> "$dir/c.toml"
 }
 
@@ -43,4 +44,11 @@ expect 2 "sensor_address 'sensor' is not an IPv4 address" 'sensor_address = "sen
 expect 2 "lidar.interface must be" 'interface = "eth0:1"'
 expect 2 "lidar.interface must be" 'interface = "a-name-of-16-byt"'
 expect 2 "unknown key 'bind_ip'" 'bind_ip = "10.0.0.1"'
+section=ins
+expect 0 "configuration valid" 'source = "can"' 'can_interface = "vcan0"'
+expect 0 "configuration valid" 'source = "serial"' 'device = "/dev/ttyUSB0"'
+expect 2 "ins.source must be" 'source = "usb"'
+expect 2 "ins.can_interface must be" 'source = "can"' 'can_interface = ""'
+expect 2 "ins.can_interface must be" 'can_interface = "can0:1"'
+expect 2 "ins.can_interface must be" 'can_interface = "a-name-of-16-byt"'
 exit $fail
