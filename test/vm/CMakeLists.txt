@@ -41,3 +41,6 @@ if(TERRASTAT_BENCHVM_ARCH STREQUAL "amd64")
 endif()
 terrastat_add_vm_test(vm_cancost_tests SOURCES vm_cancost_test.cpp
                       LIBS terrastat_hal_can terrastat_cancost terrastat_cancost_rx terrastat_core)
+# terrastatd's INS-over-CAN source on vcan0 (firmware/live_can_ins.hpp).
+terrastat_add_vm_test(vm_firmware_can_ins_tests SOURCES vm_firmware_can_ins_test.cpp
+                      LIBS terrastat_firmware)
