@@ -99,10 +99,18 @@ std::string live_config(const std::string& path, std::uint16_t data_port,
   const auto at = text.find(from);
   REQUIRE(at != std::string::npos);
   text.replace(at, from.size(), "extent_x_m = 100.0\nextent_y_m = 100.0");
-  const auto lidar = text.find("\n[lidar]");
-  REQUIRE(lidar != std::string::npos);
-  const auto next = text.find("\n[", lidar + 1);
-  text.erase(lidar, next == std::string::npos ? std::string::npos : next - lidar);
+  // The shipped [lidar] and [ins] sections give way to the test's own.
+  const auto drop_section = [&text](const char* header) {
+    const auto at_header = text.find(header);
+    if (at_header == std::string::npos) {
+      return false;
+    }
+    const auto next = text.find("\n[", at_header + 1);
+    text.erase(at_header, next == std::string::npos ? std::string::npos : next - at_header);
+    return true;
+  };
+  REQUIRE(drop_section("\n[lidar]"));
+  (void)drop_section("\n[ins]");
   text += "\n[lidar]\naddress = \"127.0.0.1\"\ninterface = \"" + keys.interface +
           "\"\nsensor_address = \"" + keys.sensor_address +
           "\"\ndata_port = " + std::to_string(data_port) +
