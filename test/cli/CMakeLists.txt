@@ -1,6 +1,6 @@
 # The command-line rule (docs/cli.md) on the built `terrastat` binary: a table per command
 # over the bad-input classes. cli_data_tests adds the real captures (label data).
-terrastat_add_test(cli_tests SOURCES cli_test.cpp cli_fixture.cpp cli_driver.cpp LABELS "cli;exec"
+terrastat_add_test(cli_tests SOURCES cli_test.cpp render_options_test.cpp cli_fixture.cpp cli_driver.cpp LABELS "cli;exec"
                    TIMEOUT 300)
 terrastat_add_test(cli_data_tests DATA SOURCES cli_data_test.cpp cli_fixture.cpp cli_driver.cpp
                    LABELS "cli;exec" TIMEOUT 300)

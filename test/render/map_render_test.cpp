@@ -37,11 +37,12 @@ TEST_CASE("unknown cells are the neutral grey, known ones follow the colour map"
   const auto f = terrastat::render::elevation_field(m, all);
   CHECK(std::isnan(f.v[1]));
   CHECK(f.v[0] == 10.0);
-  const auto img = terrastat::render::render_field(f, &terrastat::render::viridis, 1);
-  // Map pixels start at the 10-pixel margin; row 0 of the image is the northern row.
-  const auto sw = img.at(10, 10 + 3);
-  const auto ne = img.at(10 + 3, 10);
-  const auto unknown = img.at(10 + 1, 10 + 3);
+  const auto [lo, hi] = terrastat::render::robust_range(f);
+  const auto img = terrastat::render::field_raster(f, &terrastat::render::viridis, 1, lo, hi);
+  // Row 0 of the image is the northern row.
+  const auto sw = img.at(0, 3);
+  const auto ne = img.at(3, 0);
+  const auto unknown = img.at(1, 3);
   CHECK(same(unknown, terrastat::render::kUnknown));
   CHECK(same(sw, terrastat::render::viridis(0.0)));
   CHECK(same(ne, terrastat::render::viridis(1.0)));
@@ -55,7 +56,7 @@ TEST_CASE("a written PNG decodes to the rendered pixels", "[render]") {
   const auto m = small_map();
   const auto img = terrastat::render::render_field(
       terrastat::render::elevation_field(m, terrastat::render::known_extent(m, 0)),
-      &terrastat::render::inferno, 2);
+      &terrastat::render::inferno, 2, {"Terrain elevation", "input: test"}, "elevation", "m");
   const auto path =
       std::filesystem::temp_directory_path() / ("render-" + std::to_string(::getpid()) + ".png");
   REQUIRE(terrastat::render::write_png(img, path.string()).empty());

@@ -33,7 +33,7 @@ TEST_CASE("trinary and cost images: unknown is grey, north is up", "[trav][rende
   CHECK(same(pixel(tri, 12, 2), render::kFree));
   CHECK(same(pixel(tri, 12, 15), render::kUnknown));
   const render::Image cost = render::render_cost(grid.layer(), px);
-  CHECK(cost.height > 20 * px);  // the colour bar
+  CHECK(cost.height == 20 * px);  // the raster alone: the figure adds the colour bar
   CHECK(same(pixel(cost, 12, 15), render::kUnknown));
   CHECK_FALSE(same(pixel(cost, 12, 2), render::kUnknown));
   const render::Image hyb = render::render_hybrid(grid.layer(), 0.8, px);

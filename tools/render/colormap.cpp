@@ -38,4 +38,46 @@ Rgb lookup(const Stops& s, double t) {
 Rgb viridis(double t) { return lookup(kViridis, t); }
 Rgb inferno(double t) { return lookup(kInferno, t); }
 
+namespace {
+
+struct Lab {
+  double l, a, b;
+};
+
+double linear(std::uint8_t v) {
+  const double c = v / 255.0;
+  return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+}
+
+double lab_f(double t) {
+  constexpr double kD = 6.0 / 29.0;
+  return t > kD * kD * kD ? std::cbrt(t) : t / (3.0 * kD * kD) + 4.0 / 29.0;
+}
+
+Lab to_lab(Rgb c) {
+  const double r = linear(c.r), g = linear(c.g), b = linear(c.b);
+  // sRGB (D65) to XYZ, normalised by the D65 white point.
+  const double x = (0.4124 * r + 0.3576 * g + 0.1805 * b) / 0.95047;
+  const double y = 0.2126 * r + 0.7152 * g + 0.0722 * b;
+  const double z = (0.0193 * r + 0.1192 * g + 0.9505 * b) / 1.08883;
+  const double fx = lab_f(x), fy = lab_f(y), fz = lab_f(z);
+  return Lab{116.0 * fy - 16.0, 500.0 * (fx - fy), 200.0 * (fy - fz)};
+}
+
+}  // namespace
+
+double delta_e76(Rgb a, Rgb b) {
+  const Lab p = to_lab(a), q = to_lab(b);
+  return std::sqrt((p.l - q.l) * (p.l - q.l) + (p.a - q.a) * (p.a - q.a) +
+                   (p.b - q.b) * (p.b - q.b));
+}
+
+double min_delta_e76(Rgb c, ColourMap cmap, int samples) {
+  double best = 1e9;
+  for (int i = 0; i <= samples; ++i) {
+    best = std::min(best, delta_e76(c, cmap(static_cast<double>(i) / samples)));
+  }
+  return best;
+}
+
 }  // namespace terrastat::render

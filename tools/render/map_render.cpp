@@ -6,17 +6,8 @@
 #include <limits>
 #include <string>
 
-#include "tools/render/font.hpp"
-
 namespace terrastat::render {
 namespace {
-
-constexpr Rgb kWhite{255, 255, 255};
-constexpr Rgb kBlack{0, 0, 0};
-constexpr int kBarW = 24;
-constexpr int kMargin = 10;
-constexpr int kLabelW = 80;
-constexpr int kFooter = 40;
 
 template <class F>
 Field field_of(const GlobalTerrainMap& map, const Crop& c, F value) {
@@ -34,59 +25,6 @@ Field field_of(const GlobalTerrainMap& map, const Crop& c, F value) {
     }
   }
   return f;
-}
-
-std::pair<double, double> robust_range(const Field& f) {
-  std::vector<double> known;
-  for (const double v : f.v) {
-    if (std::isfinite(v)) {
-      known.push_back(v);
-    }
-  }
-  if (known.empty()) {
-    return {0.0, 1.0};
-  }
-  std::sort(known.begin(), known.end());
-  const double lo = known[known.size() * 2 / 100];
-  const double hi = known[std::min(known.size() - 1, known.size() * 98 / 100)];
-  return {lo, hi > lo ? hi : lo + 1e-3};
-}
-
-std::string label(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3f m", v);
-  return buf;
-}
-
-void fill(Image& img, int x0, int y0, int w, int h, Rgb c) {
-  for (int y = std::max(0, y0); y < std::min(img.height, y0 + h); ++y) {
-    for (int x = std::max(0, x0); x < std::min(img.width, x0 + w); ++x) {
-      img.at(x, y) = c;
-    }
-  }
-}
-
-void colour_bar(Image& img, int x0, int y0, int h, ColourMap cmap, double lo, double hi) {
-  for (int y = 0; y < h; ++y) {
-    fill(img, x0, y0 + y, kBarW, 1, cmap(1.0 - static_cast<double>(y) / std::max(1, h - 1)));
-  }
-  draw_text(img, x0 + kBarW + 4, y0, label(hi), kBlack);
-  draw_text(img, x0 + kBarW + 4, y0 + h / 2 - 3, label(0.5 * (lo + hi)), kBlack);
-  draw_text(img, x0 + kBarW + 4, y0 + h - 7, label(lo), kBlack);
-}
-
-// A bar of a round length near a fifth of the map's width.
-void scale_bar(Image& img, int x0, int y0, int map_w_px, double m_per_px) {
-  const double want = 0.2 * map_w_px * m_per_px;
-  double len = 1.0;
-  for (const double c : {1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0}) {
-    len = c <= want ? c : len;
-  }
-  const int w = static_cast<int>(len / m_per_px);
-  fill(img, x0, y0, w, 4, kBlack);
-  char buf[16];
-  std::snprintf(buf, sizeof buf, "%.0f m", len);
-  draw_text(img, x0 + w + 6, y0 - 2, buf, kBlack);
 }
 
 }  // namespace
@@ -119,21 +57,73 @@ Field sigma_field(const GlobalTerrainMap& map, const Crop& crop) {
   return field_of(map, crop, [](const CellStats& s) { return std::sqrt(s.variance()); });
 }
 
-Image render_field(const Field& f, ColourMap cmap, int px) {
-  const auto [lo, hi] = robust_range(f);
-  const int mw = f.nx * px, mh = f.ny * px;
-  Image img(kMargin + mw + kMargin + kBarW + kLabelW, kMargin + mh + kFooter, kWhite);
-  for (int y = 0; y < f.ny; ++y) {
-    for (int x = 0; x < f.nx; ++x) {
-      const double v = f.v[static_cast<std::size_t>(y) * static_cast<std::size_t>(f.nx) +
-                           static_cast<std::size_t>(x)];
-      const Rgb c = std::isfinite(v) ? cmap((v - lo) / (hi - lo)) : kUnknown;
-      fill(img, kMargin + x * px, kMargin + (f.ny - 1 - y) * px, px, px, c);  // north up
+std::optional<Crop> region_crop(const GridSpec& grid, const Region& r) {
+  if (!(r.x1 > r.x0) || !(r.y1 > r.y0) || grid.resolution_m <= 0.0) {
+    return std::nullopt;
+  }
+  // Cell i covers [i, i + 1) × resolution; its centre is inside when x0 <= (i + 0.5) res <= x1.
+  const auto lo = [&](double m) {
+    return static_cast<int>(std::ceil(m / grid.resolution_m - 0.5));
+  };
+  const auto hi = [&](double m) {
+    return static_cast<int>(std::floor(m / grid.resolution_m - 0.5));
+  };
+  const int x0 = std::max(lo(r.x0), grid.origin.x),
+            x1 = std::min(hi(r.x1), grid.origin.x + grid.nx - 1);
+  const int y0 = std::max(lo(r.y0), grid.origin.y),
+            y1 = std::min(hi(r.y1), grid.origin.y + grid.ny - 1);
+  if (x1 < x0 || y1 < y0) {
+    return std::nullopt;
+  }
+  return Crop{x0 - grid.origin.x, y0 - grid.origin.y, x1 - x0 + 1, y1 - y0 + 1};
+}
+
+int raster_size(int cells, double px_per_cell) {
+  return std::max(1, static_cast<int>(std::lround(cells * px_per_cell)));
+}
+
+std::pair<double, double> robust_range(const Field& f) {
+  std::vector<double> known;
+  for (const double v : f.v) {
+    if (std::isfinite(v)) {
+      known.push_back(v);
     }
   }
-  colour_bar(img, kMargin + mw + kMargin, kMargin, std::max(mh, 60), cmap, lo, hi);
-  scale_bar(img, kMargin, kMargin + mh + 16, mw, f.cell_m / px);
+  if (known.empty()) {
+    return {0.0, 1.0};
+  }
+  std::sort(known.begin(), known.end());
+  const double lo = known[known.size() * 2 / 100];
+  const double hi = known[std::min(known.size() - 1, known.size() * 98 / 100)];
+  return {lo, hi > lo ? hi : lo + 1e-3};
+}
+
+Image field_raster(const Field& f, ColourMap cmap, double px_per_cell, double lo, double hi) {
+  const int w = raster_size(f.nx, px_per_cell), h = raster_size(f.ny, px_per_cell);
+  Image img(w, h, kUnknown);
+  for (int py = 0; py < h; ++py) {
+    // Row 0 of the image is the northern-most row of the field.
+    const int y = f.ny - 1 - std::min(f.ny - 1, static_cast<int>(py / px_per_cell));
+    for (int px = 0; px < w; ++px) {
+      const int x = std::min(f.nx - 1, static_cast<int>(px / px_per_cell));
+      const double v = f.v[static_cast<std::size_t>(y) * static_cast<std::size_t>(f.nx) +
+                           static_cast<std::size_t>(x)];
+      img.at(px, py) = std::isfinite(v) ? cmap((v - lo) / (hi - lo)) : kUnknown;
+    }
+  }
   return img;
+}
+
+Image render_field(const Field& f, ColourMap cmap, double px_per_cell,
+                   const std::vector<std::string>& title, const std::string& label,
+                   const std::string& units) {
+  const auto [lo, hi] = robust_range(f);
+  FigureSpec spec;
+  spec.title = title;
+  spec.scale = ColourScale{cmap, lo, hi, label, units};
+  spec.legend = {Swatch{kUnknown, "unknown (no data)"}};
+  spec.m_per_px = f.cell_m / px_per_cell;
+  return compose_figure(field_raster(f, cmap, px_per_cell, lo, hi), spec);
 }
 
 }  // namespace terrastat::render

@@ -2,13 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string>
 
 #include "tools/render/colormap.hpp"
 
 namespace terrastat::render {
 namespace {
-
-constexpr int kBarRows = 12;
 
 void fill_cell(Image& img, int cx, int cy, int px, Rgb c) {
   for (int y = 0; y < px; ++y) {
@@ -34,14 +35,6 @@ Image layer_image(const TravLayer& layer, int px, int extra_rows) {
   return Image(layer.window().nx() * px, layer.window().ny() * px + extra_rows, kUnknown);
 }
 
-void colour_bar(Image& img, int top, Rgb (*cmap)(double)) {
-  for (int y = top + 2; y < img.height; ++y) {
-    for (int x = 0; x < img.width; ++x) {
-      img.at(x, y) = cmap(img.width > 1 ? static_cast<double>(x) / (img.width - 1) : 0.0);
-    }
-  }
-}
-
 Rgb roll_colour(double p) {
   p = std::clamp(p, 0.0, 1.0);
   const auto r = static_cast<std::uint8_t>(std::lround(255.0 * std::min(1.0, 2.0 * p)));
@@ -64,14 +57,13 @@ Image render_trinary(const TravLayer& layer, double confidence, int px) {
 }
 
 Image render_cost(const TravLayer& layer, int px) {
-  Image img = layer_image(layer, px, kBarRows);
+  Image img = layer_image(layer, px, 0);
   px = std::max(px, 1);
   const int ny = layer.window().ny();
   each_cell(layer, [&](int lx, int ly, const TravCell& c) {
     const Cost k = traversal_cost(c);
     fill_cell(img, lx, ny - 1 - ly, px, k.known ? inferno(k.cost) : kUnknown);
   });
-  colour_bar(img, ny * px, inferno);
   return img;
 }
 
@@ -92,50 +84,98 @@ Image render_hybrid(const TravLayer& layer, double p_max, int px) {
   return img;
 }
 
-namespace {
-
-// Bounding box of the known cells, grown by a margin, within the grid (all of it if none).
-struct Box {
-  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // inclusive
-};
-
-Box known_box(const GlobalTravMap& map, int margin) {
+Crop known_extent(const GlobalTravMap& map, int margin) {
   const GridSpec& g = map.grid();
-  Box b{g.nx, g.ny, -1, -1};
+  int x0 = g.nx, y0 = g.ny, x1 = -1, y1 = -1;
   for (int y = 0; y < g.ny; ++y) {
     for (int x = 0; x < g.nx; ++x) {
       if (map.cells()[static_cast<std::size_t>(y) * static_cast<std::size_t>(g.nx) +
                       static_cast<std::size_t>(x)]
               .known()) {
-        b = Box{std::min(b.x0, x), std::min(b.y0, y), std::max(b.x1, x), std::max(b.y1, y)};
+        x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x), y1 = std::max(y1, y);
       }
     }
   }
-  if (b.x1 < 0) {
-    return Box{0, 0, g.nx - 1, g.ny - 1};
+  if (x1 < 0) {
+    return Crop{0, 0, g.nx, g.ny};
   }
-  return Box{std::max(0, b.x0 - margin), std::max(0, b.y0 - margin),
-             std::min(g.nx - 1, b.x1 + margin), std::min(g.ny - 1, b.y1 + margin)};
+  x0 = std::max(0, x0 - margin), y0 = std::max(0, y0 - margin);
+  x1 = std::min(g.nx - 1, x1 + margin), y1 = std::min(g.ny - 1, y1 + margin);
+  return Crop{x0, y0, x1 - x0 + 1, y1 - y0 + 1};
+}
+
+Image render_global_cost(const GlobalTravMap& map, double px_per_cell,
+                         const std::optional<Crop>& crop) {
+  const GridSpec& g = map.grid();
+  const Crop c = crop ? *crop : known_extent(map, 4);
+  Field f{c.nx, c.ny, g.resolution_m,
+          std::vector<double>(static_cast<std::size_t>(c.nx) * static_cast<std::size_t>(c.ny),
+                              std::numeric_limits<double>::quiet_NaN())};
+  for (int y = 0; y < c.ny; ++y) {
+    for (int x = 0; x < c.nx; ++x) {
+      const GlobalTravCell& cell =
+          map.cells()[static_cast<std::size_t>(y + c.y0) * static_cast<std::size_t>(g.nx) +
+                      static_cast<std::size_t>(x + c.x0)];
+      if (cell.known()) {
+        f.v[static_cast<std::size_t>(y) * static_cast<std::size_t>(c.nx) +
+            static_cast<std::size_t>(x)] = cell.tau;
+      }
+    }
+  }
+  return field_raster(f, inferno, px_per_cell, 0.0, 1.0);
+}
+
+namespace {
+
+std::string percent(double p) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "%.0f %%", 100.0 * p);
+  return buf;
+}
+
+std::string fixed2(double v) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "%.2f", v);
+  return buf;
 }
 
 }  // namespace
 
-Image render_global_cost(const GlobalTravMap& map, int px) {
-  px = std::max(px, 1);
-  const GridSpec& g = map.grid();
-  const Box b = known_box(map, 4);
-  const int w = b.x1 - b.x0 + 1, h = b.y1 - b.y0 + 1;
-  Image img(w * px, h * px + kBarRows, kUnknown);
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      const GlobalTravCell& c =
-          map.cells()[static_cast<std::size_t>(y + b.y0) * static_cast<std::size_t>(g.nx) +
-                      static_cast<std::size_t>(x + b.x0)];
-      fill_cell(img, x, h - 1 - y, px, c.known() ? inferno(c.tau) : kUnknown);
-    }
+FigureSpec trinary_spec(std::vector<std::string> title, double confidence, double m_per_px,
+                        bool with_path) {
+  FigureSpec s;
+  s.title = std::move(title);
+  const std::string at = " at " + percent(confidence);
+  s.legend = {Swatch{kObstacle, "obstacle: P(O) >= " + fixed2(confidence)},
+              Swatch{kFree, "free: P(T) >= " + fixed2(confidence)},
+              Swatch{kUnknown, "unknown (no data or neither call" + at + ")"}};
+  if (with_path) {
+    s.legend.push_back(Swatch{roll_colour(0.0), "path, P(roll) = 0"});
+    s.legend.push_back(Swatch{roll_colour(0.5), "path, P(roll) = 0.5"});
+    s.legend.push_back(Swatch{roll_colour(1.0), "path, P(roll) = 1"});
+    s.legend.push_back(Swatch{kRollUnknown, "path, roll not known (not safe)"});
   }
-  colour_bar(img, h * px, inferno);
-  return img;
+  s.m_per_px = m_per_px;
+  return s;
+}
+
+FigureSpec cost_spec(std::vector<std::string> title, double m_per_px) {
+  FigureSpec s;
+  s.title = std::move(title);
+  s.scale = ColourScale{inferno, 0.0, 1.0, "cost = P(O)", "probability"};
+  s.legend = {Swatch{kUnknown, "unknown (no data)"}};
+  s.m_per_px = m_per_px;
+  return s;
+}
+
+FigureSpec hybrid_spec(std::vector<std::string> title, double p_max, double m_per_px) {
+  FigureSpec s;
+  s.title = std::move(title);
+  s.scale = ColourScale{viridis, 0.0, p_max, "cost = P(O)", "probability"};
+  s.legend = {Swatch{kLethal, "lethal: P(O) >= P_max = " + fixed2(p_max)},
+              Swatch{kUnknown, "unknown (no data)"}};
+  s.m_per_px = m_per_px;
+  return s;
 }
 
 void draw_rollover(Image& image, const TravLayer& layer, int px, std::span<const PathPose> poses,
@@ -153,7 +193,7 @@ void draw_rollover(Image& image, const TravLayer& layer, int px, std::span<const
     }
     const auto cx = static_cast<int>(std::floor(fx));
     const auto cy = static_cast<int>(std::floor(fy));
-    const Rgb col = results[k].ok() ? roll_colour(results[k].p_roll) : Rgb{255, 0, 255};
+    const Rgb col = results[k].ok() ? roll_colour(results[k].p_roll) : kRollUnknown;
     for (int y = cy - r; y <= cy + r; ++y) {
       for (int x = cx - r; x <= cx + r; ++x) {
         if (x >= 0 && y >= 0 && x < image.width && y < w.ny() * px && y < image.height) {

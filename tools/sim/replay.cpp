@@ -120,6 +120,7 @@ ReplayResult replay_batches(const Extrinsic& mount, const BatchSource& next, con
   r.counts = map.counters().ingest;
   r.batches = map.counters().scans_ingested;
   r.final_layer = map.trav().layer();
+  r.final_terrain = std::make_shared<const TerrainMap>(map.terrain());
   evaluate_rollover(map.terrain(), o.rollover, driven, o.rollover_path_m, r);
   map.handover_all(global.terrain(), global.trav());
   (void)take_global(global, o.window, r, error);
@@ -172,6 +173,7 @@ ReplayResult replay_wire(const std::string& pcap_path, const std::string& ins_pa
   // Rollover on the local map before its cells are handed over at the end.
   p->lidar_flush();
   r.final_layer = p->map().trav().layer();
+  r.final_terrain = std::make_shared<const TerrainMap>(p->map().terrain());
   evaluate_rollover(p->map().terrain(), o.rollover, driven, o.rollover_path_m, r);
   p->finish();
   r.counts = p->map().counters().ingest;

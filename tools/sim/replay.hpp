@@ -53,7 +53,10 @@ struct ReplayResult {
   std::uint64_t global_dropped = 0;      // hand-overs the global maps could not keep (both maps)
   std::size_t global_tiles = 0;          // terrain tiles known
   std::optional<TravLayer> final_layer;  // the local traversability grid at the end
-  std::vector<PathPose> path;            // where rollover was evaluated
+  // The local terrain map at the end, for images that compare detectors on the same terrain
+  // (terrastat replay's trav-compare.png).
+  std::shared_ptr<const TerrainMap> final_terrain;
+  std::vector<PathPose> path;  // where rollover was evaluated
   std::vector<RollResult> roll;
   PathRollResult path_roll;
   IngestCounts counts;

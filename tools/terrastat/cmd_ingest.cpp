@@ -221,7 +221,8 @@ std::string save_file(const std::string& path, Save save) {
 }
 
 int write_outputs(cli::Report& r, const terrastat::sim::ReplayResult& res,
-                  const terrastat::sim::ReplayOptions& opt, const std::string& out) {
+                  const terrastat::sim::ReplayOptions& opt, const std::string& out,
+                  const cli::Caption& caption) {
   std::string err = save_file(out + "/terrain.tstat", [&](auto& sink) {
     return terrastat::save_terrain_map(*res.global, sink);
   });
@@ -231,10 +232,12 @@ int write_outputs(cli::Report& r, const terrastat::sim::ReplayResult& res,
   }
   if (err.empty()) {
     r.say("ingest: wrote %s/terrain.tstat, %s/traversability.tstat\n", out.c_str(), out.c_str());
-    err = cli::write_terrain_images(*res.global, out + "/terrain", 3, &r);
+    cli::ImageOptions images;
+    images.caption = caption;
+    err = cli::write_terrain_images(*res.global, out + "/terrain", images, &r);
   }
   if (err.empty()) {
-    err = cli::write_trav_images(res, opt.trav, out + "/trav", 4, &r);
+    err = cli::write_trav_images(res, opt.trav, out + "/trav", 4, caption, &r);
   }
   return err.empty() ? cli::kOk : r.fail(cli::kFailed, "%s", err.c_str());
 }
@@ -354,7 +357,10 @@ int run(cli::Args& a, cli::Report& r) {
                   "empty maps)");
   }
   r.field("out", out);
-  return write_outputs(r, res, opt, out);
+  return write_outputs(
+      r, res, opt, out,
+      cli::make_caption(a.positional().empty() ? "" : a.positional()[0], a.value("--config"),
+                        std::to_string(res.batches) + " scans"));
 }
 
 int run_ingest(std::span<const std::string_view> argv) {

@@ -152,9 +152,13 @@ int run(cli::Args& a, cli::Report& r) {
                   "no return was mapped (all outside the range gate, height band or map): check "
                   "--mount-height and the configuration (--allow-empty writes empty maps)");
   }
-  std::string err = cli::write_terrain_images(*res.global, out + "/terrain", 3, &r);
+  cli::ImageOptions images;
+  images.caption =
+      cli::make_caption(a.positional()[0], a.value("--config"),
+                        std::to_string(seq.batches.size()) + " revolutions, fixed pose");
+  std::string err = cli::write_terrain_images(*res.global, out + "/terrain", images, &r);
   if (err.empty()) {
-    err = cli::write_trav_images(res, opt.trav, out + "/trav", 4, &r);
+    err = cli::write_trav_images(res, opt.trav, out + "/trav", 4, images.caption, &r);
   }
   if (!err.empty()) {
     return r.fail(cli::kFailed, "%s", err.c_str());

@@ -10,11 +10,26 @@
 #include "tools/sim/replay.hpp"
 #include "tools/terrastat/args.hpp"
 #include "tools/terrastat/command.hpp"
+#include "tools/terrastat/config_option.hpp"
 #include "tools/terrastat/files.hpp"
 #include "tools/terrastat/map_images.hpp"
 #include "tools/terrastat/memory_check.hpp"
+#include "tools/terrastat/report.hpp"
 
 namespace {
+
+namespace cli = terrastat::cli;
+
+constexpr const char* kHelp =
+    "usage: terrastat replay SEQUENCE.tsq --out DIR [--config terrastat.toml]\n"
+    "       [--weights inverse_variance|paper_eq5|uniform] [--extent M] [--json] [--quiet]\n"
+    "       terrastat replay --pcap CAPTURE.pcap --ins INS.bin --out DIR [--config FILE]\n"
+    "Builds the terrain and traversability maps from a sequence; writes DIR/terrain.tstat\n"
+    "and DIR/traversability.tstat (global map files), DIR/terrain-{elevation,sigma}.png,\n"
+    "DIR/trav-{trinary,cost,hybrid}.png (the local grid at the end, with the rollover\n"
+    "hazard along the last part of the path), DIR/trav-global.png and DIR/trav-compare.png\n"
+    "(the detectors side by side on the final terrain).\n"
+    "Exit 0 success, 1 bad input or failed write, 2 usage error.\n";
 
 bool parse_weights(const std::string& s, terrastat::WeightMode& m) {
   if (s == "inverse_variance") {
@@ -29,9 +44,9 @@ bool parse_weights(const std::string& s, terrastat::WeightMode& m) {
   return true;
 }
 
-void print_counts(const terrastat::sim::ReplayResult& r) {
+void print_counts(cli::Report& rep, const terrastat::sim::ReplayResult& r) {
   const auto& c = r.counts;
-  std::printf(
+  rep.say(
       "replay: %zu batches, %llu returns: %llu mapped, %llu out of range, %llu out of "
       "band, %llu outside map, %llu invalid\n",
       r.batches, static_cast<unsigned long long>(c.total()),
@@ -42,31 +57,36 @@ void print_counts(const terrastat::sim::ReplayResult& r) {
   for (const auto& cell : r.global->cells()) {
     known += cell.empty() ? 0U : 1U;
   }
-  std::printf(
+  rep.say(
       "replay: global map %zu tiles, window %d x %d cells, %zu known, %llu hand-overs "
       "not kept (RAM-only tile pools: [global_tiles])\n",
       r.global_tiles, r.global->nx(), r.global->ny(), known,
       static_cast<unsigned long long>(r.global_dropped));
+  rep.field("batches", static_cast<std::uint64_t>(r.batches));
+  rep.field("returns", c.total());
+  rep.field("mapped", c.accepted);
+  rep.field("out_of_range", c.out_of_range);
+  rep.field("out_of_band", c.out_of_band);
+  rep.field("outside_map", c.outside_map);
+  rep.field("invalid", c.invalid);
+  rep.field("global_tiles", static_cast<std::uint64_t>(r.global_tiles));
+  rep.field("global_known_cells", static_cast<std::uint64_t>(known));
+  rep.field("global_dropped", r.global_dropped);
   if (r.snapshots > 0) {
-    std::printf("replay: %llu cost snapshots, hash %016llx\n",
-                static_cast<unsigned long long>(r.snapshots),
-                static_cast<unsigned long long>(r.snapshot_hash));
+    rep.say("replay: %llu cost snapshots, hash %016llx\n",
+            static_cast<unsigned long long>(r.snapshots),
+            static_cast<unsigned long long>(r.snapshot_hash));
+    rep.field("snapshots", r.snapshots);
+    char hash[20];
+    std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(r.snapshot_hash));
+    rep.field("snapshot_hash", hash);
   }
 }
 
-// Config file, then command-line overrides. False (after saying why) on a bad option.
-bool read_options(terrastat::cli::Args& a, terrastat::sim::ReplayOptions& opt) {
-  if (const auto path = a.value("--config")) {
-    const auto cfg = terrastat::config::load_file(*path);
-    if (!cfg.error.empty()) {
-      std::fprintf(stderr, "replay: %s\n", cfg.error.c_str());
-      return false;
-    }
-    opt.local = cfg.config.terrain;
-    opt.global.terrain = cfg.config.global_tiles.terrain;
-    opt.global.trav = cfg.config.global_tiles.trav;
-    opt.trav = cfg.config.trav;
-    opt.rollover = cfg.config.rollover;
+// Config file, then command-line overrides. kOk, or the reported exit status.
+int read_options(cli::Args& a, cli::Report& r, terrastat::sim::ReplayOptions& opt) {
+  if (const int rc = cli::apply_config_option(a, r, opt); rc != cli::kOk) {
+    return rc;
   }
   if (a.value("--extent")) {
     // The outputs' dense window (centred on the first pose below); default: the known tiles.
@@ -74,61 +94,66 @@ bool read_options(terrastat::cli::Args& a, terrastat::sim::ReplayOptions& opt) {
     w.resolution_m = opt.local.resolution_m;
     w.extent_x_m = w.extent_y_m = a.number_or("--extent", w.extent_x_m);
   }
-  if (!a.ok() ||
-      (a.value("--weights") && !parse_weights(*a.value("--weights"), opt.local.weight.mode))) {
-    std::fprintf(stderr, "replay: %s\n", a.ok() ? "unknown --weights" : a.error().c_str());
-    return false;
+  if (a.ok() && a.value("--weights") &&
+      !parse_weights(*a.value("--weights"), opt.local.weight.mode)) {
+    a.error("option --weights expects inverse_variance, paper_eq5 or uniform, got '" +
+            *a.value("--weights") + "'");
   }
-  return true;
+  return a.ok() ? cli::kOk : r.usage("%s", a.error().c_str());
 }
 
-// One map file, written atomically by `save(sink)`.
+// One map file, written atomically by `save(sink)`. Empty, or the reason.
 template <class Save>
-bool save_file(const std::string& path, Save save) {
+std::string save_file(cli::Report& r, const std::string& path, Save save) {
   terrastat::hal::AtomicFileSink sink(path);
   if (!save(sink) || !sink.commit()) {
-    std::fprintf(stderr, "replay: saving %s failed: %s\n", path.c_str(), sink.error().c_str());
-    return false;
+    return "saving " + path + " failed: " + sink.error();
   }
-  std::printf("replay: wrote %s\n", path.c_str());
-  return true;
+  r.say("replay: wrote %s\n", path.c_str());
+  return {};
 }
 
-int write_outputs(const terrastat::sim::ReplayResult& r, const terrastat::sim::ReplayOptions& opt,
-                  const std::string& out) {
+int write_outputs(cli::Report& rep, const terrastat::sim::ReplayResult& r,
+                  const terrastat::sim::ReplayOptions& opt, const std::string& out,
+                  const cli::Caption& caption) {
   std::filesystem::create_directories(out);
-  if (!save_file(out + "/terrain.tstat",
-                 [&](auto& sink) { return terrastat::save_terrain_map(*r.global, sink); }) ||
-      !save_file(out + "/traversability.tstat",
-                 [&](auto& sink) { return terrastat::save_trav_map(*r.global_trav, sink); })) {
-    return 1;
-  }
-  std::string err = terrastat::cli::write_terrain_images(*r.global, out + "/terrain", 3);
+  std::string err = save_file(rep, out + "/terrain.tstat", [&](auto& sink) {
+    return terrastat::save_terrain_map(*r.global, sink);
+  });
   if (err.empty()) {
-    err = terrastat::cli::write_trav_images(r, opt.trav, out + "/trav", 4);
+    err = save_file(rep, out + "/traversability.tstat",
+                    [&](auto& sink) { return terrastat::save_trav_map(*r.global_trav, sink); });
+  }
+  cli::ImageOptions images;
+  images.caption = caption;
+  if (err.empty()) {
+    err = cli::write_terrain_images(*r.global, out + "/terrain", images, &rep);
+  }
+  if (err.empty()) {
+    err = cli::write_trav_images(r, opt.trav, out + "/trav", 4, caption, &rep);
   }
   if (!err.empty()) {
-    std::fprintf(stderr, "replay: %s\n", err.c_str());
-    return 1;
+    return rep.fail(cli::kFailed, "%s", err.c_str());
   }
-  return 0;
+  rep.field("out", out);
+  return cli::kOk;
 }
 
 // --pcap/--ins: the whole pipeline from the sensors' wire formats.
-int run_wire(terrastat::cli::Args& a, const std::string& pcap, const std::string& ins) {
+int run_wire(cli::Args& a, cli::Report& rep, const std::string& pcap, const std::string& ins) {
   terrastat::config::Config cfg;
   if (const auto path = a.value("--config")) {
+    if (auto err = cli::check_input(*path, cli::kMiB, false); !err.empty()) {
+      return rep.fail(cli::kFailed, "--config: %s", err.c_str());
+    }
     auto loaded = terrastat::config::load_file(*path);
     if (!loaded.error.empty()) {
-      std::fprintf(stderr, "replay: %s\n", loaded.error.c_str());
-      return 2;
+      return rep.fail(cli::kFailed, "%s", loaded.error.c_str());
     }
     cfg = std::move(loaded.config);
   }
   if (a.value("--weights") || a.value("--extent")) {
-    std::fprintf(stderr,
-                 "replay: --weights and --extent apply to sequences; set them in --config\n");
-    return 2;
+    return rep.usage("--weights and --extent apply to sequences; set them in --config");
   }
   terrastat::sim::WireReplayOptions o;
   o.pipeline = cfg.firmware.pipeline;
@@ -137,79 +162,88 @@ int run_wire(terrastat::cli::Args& a, const std::string& pcap, const std::string
   o.watermark_lag_ns = static_cast<terrastat::TimeNs>(cfg.firmware.executive.watermark_lag_s * 1e9);
   o.max_bytes = static_cast<std::size_t>(cfg.firmware.replay_max_bytes);
   std::string err;
-  const auto r = terrastat::sim::replay_wire(pcap, ins, o, &err);
-  if (!err.empty()) {
-    std::fprintf(stderr, "replay: %s\n", err.c_str());
-    return 1;
+  terrastat::sim::ReplayResult r;
+  {
+    const cli::Activity busy(rep, "replay: running the pipeline");
+    r = terrastat::sim::replay_wire(pcap, ins, o, &err);
   }
-  print_counts(r);
+  if (!err.empty()) {
+    return rep.fail(cli::kFailed, "%s", err.c_str());
+  }
+  print_counts(rep, r);
   terrastat::sim::ReplayOptions ro;
   ro.local = o.pipeline.map.terrain;
   ro.global = o.pipeline.global;  // RAM only, as replay_wire ran it
   ro.trav = o.pipeline.map.trav;
   ro.rollover = o.rollover;
-  return write_outputs(r, ro, a.value_or("--out", "."));
+  return write_outputs(
+      rep, r, ro, a.value_or("--out", "."),
+      cli::make_caption(pcap, a.value("--config"), std::to_string(r.batches) + " scans"));
 }
 
-int run_replay(std::span<const std::string_view> argv) {
-  terrastat::cli::Args a(argv, {"--out", "--weights", "--extent", "--config", "--pcap", "--ins"},
-                         {"--help"});
+int run(cli::Args& a, cli::Report& rep) {
+  if (!a.ok()) {
+    return rep.usage("%s", a.error().c_str());
+  }
   const auto pcap = a.value("--pcap");
   const auto ins = a.value("--ins");
-  if (a.ok() && !a.flag("--help") && (pcap || ins)) {
+  if (pcap || ins) {
     if (!pcap || !ins || !a.positional().empty()) {
-      std::fprintf(stderr, "replay: --pcap and --ins go together, without a sequence\n");
-      return 2;
+      return rep.usage("--pcap and --ins go together, without a sequence");
     }
-    return run_wire(a, *pcap, *ins);
+    return run_wire(a, rep, *pcap, *ins);
   }
-  if (a.flag("--help") || a.positional().size() != 1) {
-    std::puts(
-        "usage: terrastat replay SEQUENCE.tsq --out DIR [--config terrastat.toml]\n"
-        "       [--weights inverse_variance|paper_eq5|uniform] [--extent M]\n"
-        "       terrastat replay --pcap CAPTURE.pcap --ins INS.bin --out DIR [--config FILE]\n"
-        "Builds the terrain and traversability maps from a sequence; writes DIR/terrain.tstat\n"
-        "and DIR/traversability.tstat (global map files), DIR/terrain-{elevation,sigma}.png,\n"
-        "DIR/trav-{trinary,cost,hybrid}.png (the local grid at the end, with the rollover\n"
-        "hazard along the last part of the path) and DIR/trav-global.png.");
-    return a.flag("--help") ? 0 : 2;
+  if (a.positional().size() != 1) {
+    return rep.usage("needs exactly one SEQUENCE file, got %zu arguments", a.positional().size());
   }
   terrastat::sim::ReplayOptions opt;
-  if (!read_options(a, opt)) {
-    return 2;
+  if (const int rc = read_options(a, rep, opt); rc != cli::kOk) {
+    return rc;
   }
-  // Hook (helper robust, issue 17): the output folder and the memory are checked before any
-  // work, so an uncreatable --out or an unallocatable configuration fails at once, clearly.
-  if (const auto err = terrastat::cli::prepare_output_dir(a.value_or("--out", ".")); !err.empty()) {
-    std::fprintf(stderr, "replay: --out: %s\n", err.c_str());
-    return 1;
+  // The output folder and the memory are checked before any work, so an uncreatable --out
+  // or an unallocatable configuration fails at once, clearly.
+  const std::string out = a.value_or("--out", ".");
+  if (const auto err = cli::prepare_output_dir(out); !err.empty()) {
+    return rep.fail(cli::kFailed, "--out: %s", err.c_str());
   }
-  if (const auto err = terrastat::cli::check_memory(opt, 0); !err.empty()) {
-    std::fprintf(stderr, "replay: %s\n", err.c_str());
-    return 1;
+  if (const auto err = cli::check_memory(opt, 0); !err.empty()) {
+    return rep.fail(cli::kFailed, "%s", err.c_str());
   }
   terrastat::sim::Sequence seq;
   if (const auto err = terrastat::sim::read_sequence(a.positional()[0], seq); !err.empty()) {
-    std::fprintf(stderr, "replay: %s\n", err.c_str());
-    return 1;
+    return rep.fail(cli::kFailed, "%s", err.c_str());
   }
   if (opt.window) {
     opt.window->center_x_m = seq.batches.empty() ? 0.0 : seq.batches.front().reported.x;
     opt.window->center_y_m = seq.batches.empty() ? 0.0 : seq.batches.front().reported.y;
     if (const char* why = terrastat::check_config(*opt.window)) {
-      std::fprintf(stderr, "replay: %s\n", why);
-      return 2;
+      return rep.usage("--extent: %s", why);
     }
   }
   // The tile pools were checked with the configuration (config/global_map_config.hpp).
   std::string err;
-  const auto r = terrastat::sim::replay(seq, opt, &err);
-  if (!err.empty()) {
-    std::fprintf(stderr, "replay: %s\n", err.c_str());
-    return 1;
+  terrastat::sim::ReplayResult r;
+  {
+    const cli::Activity busy(rep, "replay: building the maps");
+    r = terrastat::sim::replay(seq, opt, &err);
   }
-  print_counts(r);
-  return write_outputs(r, opt, a.value_or("--out", "."));
+  if (!err.empty()) {
+    return rep.fail(cli::kFailed, "%s", err.c_str());
+  }
+  print_counts(rep, r);
+  return write_outputs(rep, r, opt, out,
+                       cli::make_caption(a.positional()[0], a.value("--config"),
+                                         std::to_string(r.batches) + " scans"));
+}
+
+int run_replay(std::span<const std::string_view> argv) {
+  cli::Args a(argv, {"--out", "--weights", "--extent", "--config", "--pcap", "--ins"}, {});
+  cli::Report rep("replay", a.json(), a.quiet());
+  if (a.help()) {
+    std::fputs(kHelp, stdout);
+    return cli::kOk;
+  }
+  return rep.finish(run(a, rep));
 }
 
 }  // namespace

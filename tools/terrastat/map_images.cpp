@@ -1,9 +1,13 @@
 #include "tools/terrastat/map_images.hpp"
 
 #include <cstdio>
+#include <utility>
+#include <vector>
 
+#include "core/trav/baselines/gestalt.hpp"
+#include "core/trav/grid/trav_grid.hpp"
 #include "tools/render/colormap.hpp"
-#include "tools/render/map_render.hpp"
+#include "tools/render/figure.hpp"
 #include "tools/render/trav_render.hpp"
 #include "tools/terrastat/files.hpp"
 #include "tools/terrastat/report.hpp"
@@ -11,12 +15,6 @@
 namespace terrastat::cli {
 
 namespace {
-
-struct Layer {
-  const char* name = "";
-  render::Field field;
-  render::ColourMap cmap = nullptr;
-};
 
 void wrote(Report* report, const std::string& what) {
   if (report != nullptr) {
@@ -26,45 +24,215 @@ void wrote(Report* report, const std::string& what) {
   }
 }
 
+// Title lines: what, then the input and configuration, then the grid and the detail.
+std::vector<std::string> title(const std::string& what, const Caption& c, const std::string& grid) {
+  std::vector<std::string> t{what};
+  std::string src;
+  if (!c.input.empty()) {
+    src = "input: " + c.input;
+  }
+  if (!c.config.empty()) {
+    src += (src.empty() ? "" : "   ") + std::string("config: ") + c.config;
+  }
+  if (!src.empty()) {
+    t.push_back(src);
+  }
+  std::string last = grid;
+  if (!c.detail.empty()) {
+    last += (last.empty() ? "" : "; ") + c.detail;
+  }
+  if (!last.empty()) {
+    t.push_back(last);
+  }
+  return t;
+}
+
+std::string grid_text(const render::Crop& c, const GridSpec& g) {
+  const double x0 = (g.origin.x + c.x0) * g.resolution_m;
+  const double y0 = (g.origin.y + c.y0) * g.resolution_m;
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "%d x %d cells of %.2f m, x %.1f..%.1f m, y %.1f..%.1f m", c.nx,
+                c.ny, g.resolution_m, x0, x0 + c.nx * g.resolution_m, y0,
+                y0 + c.ny * g.resolution_m);
+  return buf;
+}
+
+double px_per_cell(const ImageOptions& o, int nx, double resolution_m) {
+  if (o.width_px) {
+    return static_cast<double>(*o.width_px) / nx;
+  }
+  if (o.px_per_m) {
+    return *o.px_per_m * resolution_m;
+  }
+  return o.px_per_cell;
+}
+
+std::string write_one(const render::Image& img, const std::string& path, Report* report,
+                      const std::string& note) {
+  if (auto err = write_png_atomic(img, path); !err.empty()) {
+    return err;
+  }
+  wrote(report, note.empty() ? path : path + " (" + note + ")");
+  return {};
+}
+
+std::string local_grid_text(const TravLayer& layer) {
+  const RingWindow& w = layer.window();
+  const render::Crop c{0, 0, w.nx(), w.ny()};
+  return grid_text(c, GridSpec{w.origin(), w.nx(), w.ny(), layer.resolution()});
+}
+
 }  // namespace
 
-std::string write_terrain_images(const GlobalTerrainMap& map, const std::string& prefix, int px,
-                                 Report* report) {
-  const auto crop = render::known_extent(map, 5);
-  const Layer layers[] = {{"elevation", render::elevation_field(map, crop), &render::viridis},
-                          {"sigma", render::sigma_field(map, crop), &render::inferno}};
+Caption make_caption(const std::string& input, const std::optional<std::string>& config,
+                     std::string detail) {
+  const auto name = [](const std::string& path) {
+    const auto slash = path.find_last_of('/');
+    return slash == std::string::npos ? path : path.substr(slash + 1);
+  };
+  return Caption{name(input), config ? name(*config) : "built-in defaults", std::move(detail)};
+}
+
+const char* method_name(TravMethod m) { return m == TravMethod::kPaper ? "paper" : "fine_step"; }
+
+std::string write_terrain_images(const GlobalTerrainMap& map, const std::string& prefix,
+                                 const ImageOptions& o, Report* report) {
+  render::Crop crop = render::known_extent(map, 5);
+  if (o.region) {
+    const auto c = render::region_crop(map.grid(), *o.region);
+    if (!c) {
+      return "the region lies outside the map";
+    }
+    crop = *c;
+  }
+  const double ppc = px_per_cell(o, crop.nx, map.resolution());
+  const std::string grid = grid_text(crop, map.grid());
+  struct Layer {
+    const char* name = "";
+    const char* what = "";
+    const char* label = "";
+    render::Field field;
+    render::ColourMap cmap = nullptr;
+  };
+  const Layer layers[] = {{"elevation", "Terrain elevation (cell mean height)", "elevation",
+                           render::elevation_field(map, crop), &render::viridis},
+                          {"sigma", "Terrain roughness (cell height std. dev. sigma)", "sigma",
+                           render::sigma_field(map, crop), &render::inferno}};
   for (const Layer& l : layers) {
     const std::string path = prefix + "-" + l.name + ".png";
-    if (auto err = write_png_atomic(render::render_field(l.field, l.cmap, px), path);
+    const auto img =
+        render::render_field(l.field, l.cmap, ppc, title(l.what, o.caption, grid), l.label, "m");
+    if (auto err = write_one(img, path, report,
+                             std::to_string(crop.nx) + " x " + std::to_string(crop.ny) + " cells");
         !err.empty()) {
       return err;
     }
-    wrote(report,
-          path + " (" + std::to_string(crop.nx) + " x " + std::to_string(crop.ny) + " cells)");
   }
   return {};
 }
 
+std::string write_global_trav_image(const GlobalTravMap& map, const std::string& path,
+                                    const ImageOptions& o, Report* report) {
+  render::Crop crop = render::known_extent(map, 4);
+  if (o.region) {
+    const auto c = render::region_crop(map.grid(), *o.region);
+    if (!c) {
+      return "the region lies outside the map";
+    }
+    crop = *c;
+  }
+  const double ppc = px_per_cell(o, crop.nx, map.grid().resolution_m);
+  const auto spec = render::cost_spec(
+      title("Global traversability: fused cost P(O)", o.caption, grid_text(crop, map.grid())),
+      map.grid().resolution_m / ppc);
+  return write_one(render::compose_figure(render::render_global_cost(map, ppc, crop), spec), path,
+                   report, {});
+}
+
+namespace {
+
+// The configured detector, the other probabilistic one and GESTALT, each as a trinary map
+// of the same final terrain, side by side. Stanley needs per-return times that a replay's
+// terrain map does not keep (core/trav/baselines/stanley.hpp), so it is not among them.
+render::Image compare_image(const TerrainMap& terrain, const TravConfig& trav, int px,
+                            const Caption& caption) {
+  std::vector<render::Image> panels;
+  for (const TravMethod m : {trav.method, trav.method == TravMethod::kPaper ? TravMethod::kFineStep
+                                                                            : TravMethod::kPaper}) {
+    TravConfig c = trav;
+    c.method = m;
+    TravGrid grid(terrain, c);
+    grid.recompute_all(terrain, nullptr);
+    const TravLayer& layer = grid.layer();
+    auto spec = render::trinary_spec(title(std::string("Probabilistic (") + method_name(m) + ")",
+                                           caption, local_grid_text(layer)),
+                                     trav.confidence, layer.resolution() / px, false);
+    panels.push_back(
+        render::compose_figure(render::render_trinary(layer, trav.confidence, px), spec));
+  }
+  GestaltConfig g;
+  g.dz_max_m = trav.dz_max_m;
+  GestaltAnalysis gestalt(terrain, g);
+  gestalt.run(terrain);
+  auto spec = render::trinary_spec(
+      title("GESTALT (step > dz_max, no data quality)", caption, local_grid_text(gestalt.layer())),
+      trav.confidence, gestalt.layer().resolution() / px, false);
+  panels.push_back(
+      render::compose_figure(render::render_trinary(gestalt.layer(), trav.confidence, px), spec));
+  return render::side_by_side(panels);
+}
+
+}  // namespace
+
 std::string write_trav_images(const sim::ReplayResult& r, const TravConfig& trav,
-                              const std::string& prefix, int px, Report* report) {
+                              const std::string& prefix, int px, const Caption& caption,
+                              Report* report) {
   if (!r.final_layer) {
     return "no traversability layer to render";
   }
   const TravLayer& layer = *r.final_layer;
+  const double m_per_px = layer.resolution() / px;
+  const std::string grid = local_grid_text(layer);
+  const std::string method = std::string(", ") + method_name(trav.method);
   render::Image trinary = render::render_trinary(layer, trav.confidence, px);
   render::draw_rollover(trinary, layer, px, r.path, r.roll);
-  const std::pair<const char*, render::Image> images[] = {
-      {"trinary", std::move(trinary)},
-      {"cost", render::render_cost(layer, px)},
-      {"hybrid", render::render_hybrid(layer, trav.p_max, px)},
-      {"global", render::render_global_cost(*r.global_trav, 2)},
-  };
+  char what[96];
+  std::snprintf(what, sizeof what, "Traversability: trinary at %.0f %%%s", 100.0 * trav.confidence,
+                method.c_str());
+  std::vector<std::pair<const char*, render::Image>> images;
+  images.emplace_back("trinary",
+                      render::compose_figure(
+                          trinary, render::trinary_spec(title(what, caption, grid), trav.confidence,
+                                                        m_per_px, !r.path.empty())));
+  images.emplace_back(
+      "cost",
+      render::compose_figure(
+          render::render_cost(layer, px),
+          render::cost_spec(title("Traversability: cost P(O)" + method, caption, grid), m_per_px)));
+  images.emplace_back(
+      "hybrid", render::compose_figure(
+                    render::render_hybrid(layer, trav.p_max, px),
+                    render::hybrid_spec(
+                        title("Traversability: hybrid cost and lethal" + method, caption, grid),
+                        trav.p_max, m_per_px)));
   for (const auto& [name, img] : images) {
-    const std::string path = prefix + "-" + name + ".png";
-    if (auto err = write_png_atomic(img, path); !err.empty()) {
+    if (auto err = write_one(img, prefix + "-" + name + ".png", report, {}); !err.empty()) {
       return err;
     }
-    wrote(report, path);
+  }
+  ImageOptions global;
+  global.px_per_cell = 2.0;
+  global.caption = caption;
+  if (auto err = write_global_trav_image(*r.global_trav, prefix + "-global.png", global, report);
+      !err.empty()) {
+    return err;
+  }
+  if (r.final_terrain) {
+    if (auto err = write_one(compare_image(*r.final_terrain, trav, px, caption),
+                             prefix + "-compare.png", report, {});
+        !err.empty()) {
+      return err;
+    }
   }
   return {};
 }
