@@ -144,7 +144,7 @@ FigureLayout layout_figure(int map_w, int map_h, const FigureSpec& spec) {
   int bottom = std::max(py, l.map.y + map_h);
   int right = std::max(l.title.x + title_w, l.map.x + map_w);
   if (spec.m_per_px > 0.0) {
-    l.north = Box{px, py + 4, kArrowW, kArrowH + kGlyphH + 3};
+    l.north = Box{px, py + 4, std::max(kArrowW, text_width(spec.up)), kArrowH + kGlyphH + 3};
     bottom = std::max(bottom, l.north.y + l.north.h);
     const double len = scale_length_m(map_w, spec.m_per_px);
     const int w = std::max(1, static_cast<int>(std::lround(len / spec.m_per_px)));
@@ -153,7 +153,7 @@ FigureLayout layout_figure(int map_w, int map_h, const FigureSpec& spec) {
         Box{l.map.x, l.map.y + map_h + 10, w + text_width(label) / 2 + 1, kScaleH + 4 + kGlyphH};
     bottom = std::max(bottom, l.scale_bar.y + l.scale_bar.h);
     right = std::max(right, l.scale_bar.x + l.scale_bar.w);
-    panel_w = std::max(panel_w, kArrowW);
+    panel_w = std::max(panel_w, l.north.w);
   }
   if (panel_w > 0) {
     right = std::max(right, px + panel_w);
@@ -180,11 +180,11 @@ void draw_bar(Image& img, const FigureLayout& l, const ColourScale& s) {
   }
 }
 
-// North arrow: an N over an upward arrow (north is up in every map image).
-void draw_north(Image& img, const Box& n) {
-  draw_text(img, n.x + (kArrowW - kGlyphW) / 2, n.y, "N", kInk);
+// North arrow: an N (or the spec's label) over an upward arrow.
+void draw_north(Image& img, const Box& n, const std::string& up) {
+  draw_text(img, n.x + (n.w - text_width(up) + 1) / 2, n.y, up, kInk);
   const int top = n.y + kGlyphH + 3;
-  const int cx = n.x + kArrowW / 2;
+  const int cx = n.x + n.w / 2;
   for (int r = 0; r < kArrowH; ++r) {
     if (r < kArrowH / 2) {
       // The head widens from one pixel to the full width over the top half.
@@ -235,7 +235,7 @@ Image compose_figure(const Image& map, const FigureSpec& spec) {
     draw_text(img, b.x + kSwatchW + 6, b.y + (kSwatchH - kGlyphH) / 2, spec.legend[i].label, kInk);
   }
   if (spec.m_per_px > 0.0) {
-    draw_north(img, l.north);
+    draw_north(img, l.north, spec.up);
     draw_scale(img, l, spec.m_per_px);
   }
   return img;

@@ -36,6 +36,7 @@ struct FigureSpec {
   std::optional<ColourScale> scale;
   std::vector<Swatch> legend;
   double m_per_px = 0.0;  // of the raster; > 0 draws the scale bar and the north arrow
+  std::string up = "N";   // the arrow's label: what is up in the raster (north; "FWD")
 };
 
 struct Box {

@@ -243,7 +243,7 @@ void remove_stale_temporaries(const std::string& dir, const std::string& name) {
 }
 
 // Returns the exit status: 0, or 1 when the folder or a file cannot be written.
-int write_pngs(const AuditLog& log, const std::string& dir) {
+int write_pngs(const AuditLog& log, const std::string& log_name, const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec || !std::filesystem::is_directory(dir, ec)) {
@@ -253,10 +253,24 @@ int write_pngs(const AuditLog& log, const std::string& dir) {
   }
   for (std::size_t i = 0; i < log.tasks.size(); ++i) {
     constexpr int kPanel = 120;
-    terrastat::render::Image img(480, 3 * kPanel, {255, 255, 255});
-    draw_panel(img, 0, kPanel, log.counts[i].exec, {40, 90, 200});
-    draw_panel(img, kPanel, kPanel, log.counts[i].response, {200, 90, 40});
-    draw_panel(img, 2 * kPanel, kPanel, log.counts[i].jitter, {40, 160, 60});
+    constexpr int kTitle = 40;
+    using terrastat::render::draw_text;
+    const terrastat::render::Rgb ink{0, 0, 0};
+    terrastat::render::Image img(480, kTitle + 3 * kPanel, {255, 255, 255});
+    // The title: which task of which log; then how to read the panels.
+    const std::string task(log.tasks[i].name);
+    draw_text(img, 10, 6, "Task " + task + ": timing histograms", ink, 2);
+    draw_text(img, 10, 26, "log " + log_name + "; x: time [us], log2 bins; y: log10(count + 1)",
+              ink);
+    const char* panels[] = {"execution time", "response time", "release jitter"};
+    const HistogramCounts* counts[] = {&log.counts[i].exec, &log.counts[i].response,
+                                       &log.counts[i].jitter};
+    const terrastat::render::Rgb colours[] = {{40, 90, 200}, {200, 90, 40}, {40, 160, 60}};
+    for (int p = 0; p < 3; ++p) {
+      const int y0 = kTitle + p * kPanel;
+      draw_panel(img, y0, kPanel, *counts[p], colours[p]);
+      draw_text(img, 10, y0 + 1, panels[p], ink);
+    }
     const std::string name =
         png_name(static_cast<std::size_t>(log.tasks[i].rank), std::string(log.tasks[i].name));
     remove_stale_temporaries(dir, name);
@@ -336,7 +350,8 @@ int run_audit(std::span<const std::string_view> args) {
   print_table(an);
   print_rta(an);
   print_verdict(an);
-  if (const auto dir = a.value("--png"); dir && write_pngs(log, *dir) != 0) {
+  if (const auto dir = a.value("--png");
+      dir && write_pngs(log, path.substr(path.find_last_of('/') + 1), *dir) != 0) {
     return 1;
   }
   return an.pass() ? 0 : 1;

@@ -19,7 +19,9 @@
 #include "hal/storage/atomic_file.hpp"
 #include "hal/storage/destination.hpp"
 #include "tools/render/colormap.hpp"
+#include "tools/render/figure.hpp"
 #include "tools/render/png_writer.hpp"
+#include "tools/render/trav_render.hpp"
 #include "tools/terrastat/args.hpp"
 #include "tools/terrastat/command.hpp"
 
@@ -33,6 +35,7 @@ struct Options {
   rx::ReceiverConfig rc;
   cc::BusRates rates;
   std::string prefix;  // empty: no files
+  std::string input;   // the log's file name, for the images' titles
   bool png = false;
   bool strip = false;
   int px = 4;
@@ -51,7 +54,9 @@ struct Summary {
   std::map<TimeNs, std::uint64_t> bits_per_window;  // 100 ms windows of log time
 };
 
-// Vehicle forward up, the vehicle's left on the left.
+// Vehicle forward up, the vehicle's left on the left. Costs on the hybrid image's scale
+// (viridis up to lethal_p), lethal and unknown in its colours (trav_render.hpp), so a CAN
+// snapshot reads like trav-hybrid.png.
 terrastat::render::Image render_region(const rx::CostReceiver& r, int px) {
   const auto& h = r.header();
   terrastat::render::Image img(h.ny * px, h.nx * px, terrastat::render::kUnknown);
@@ -60,9 +65,9 @@ terrastat::render::Image render_region(const rx::CostReceiver& r, int px) {
       const std::uint8_t code = r.code(i, j);
       terrastat::render::Rgb c = terrastat::render::kUnknown;
       if (code == cc::kCodeLethal) {
-        c = terrastat::render::Rgb{220, 30, 30};
+        c = terrastat::render::kLethal;
       } else if (code < h.scale.levels) {
-        c = terrastat::render::inferno(0.15 + 0.7 * r.cost(i, j) / h.scale.lethal_p());
+        c = terrastat::render::viridis(r.cost(i, j) / h.scale.lethal_p());
       }
       const int x0 = static_cast<int>(h.ny - 1 - j) * px;
       const int y0 = static_cast<int>(h.nx - 1 - i) * px;
@@ -74,6 +79,28 @@ terrastat::render::Image render_region(const rx::CostReceiver& r, int px) {
     }
   }
   return img;
+}
+
+// The figure around a region raster (or a strip of them): title, the cost bar up to
+// lethal_p, lethal and unknown in the legend, a scale bar, and an arrow for forward.
+terrastat::render::Image region_figure(const terrastat::render::Image& raster,
+                                       const rx::RegionHeader& h, int px, std::string what,
+                                       const std::string& input) {
+  namespace render = terrastat::render;
+  char grid[128];
+  std::snprintf(grid, sizeof grid, "%u x %u cells of %.2f m, vehicle frame: forward up", h.nx, h.ny,
+                h.resolution_mm * 1e-3);
+  render::FigureSpec spec;
+  spec.title = {std::move(what), "input: " + input, grid};
+  spec.scale =
+      render::ColourScale{&render::viridis, 0.0, h.scale.lethal_p(), "cost = P(O)", "probability"};
+  char lethal[64];
+  std::snprintf(lethal, sizeof lethal, "lethal: P(O) >= %.2f", h.scale.lethal_p());
+  spec.legend = {render::Swatch{render::kLethal, lethal},
+                 render::Swatch{render::kUnknown, "unknown (no data)"}};
+  spec.m_per_px = h.resolution_mm * 1e-3 / px;
+  spec.up = "FWD";
+  return render::compose_figure(raster, spec);
 }
 
 // PNG through the render writer into a temporary name, then renamed: never a partial file.
@@ -154,6 +181,7 @@ const char* result_name(rx::FrameResult r) {
 struct Outputs {
   std::string snapshots_csv = "index,log_time_s,seq,timestamp_ms,result,pending_blocks,truncated\n";
   std::vector<terrastat::render::Image> strip;
+  rx::RegionHeader strip_header;  // of the strip's last snapshot
   std::string cells_csv;
   int pngs = 0;
   bool ok = true;
@@ -177,11 +205,17 @@ void on_commit(const Options& o, const rx::CostReceiver& r, rx::FrameResult res,
   if (o.png && out.pngs < o.max_png) {
     char name[64];
     std::snprintf(name, sizeof name, "-snap%05" PRIu64 ".png", s.committed);
-    out.ok = out.ok && write_png_atomic(render_region(r, o.px), o.prefix + name);
+    char what[96];
+    std::snprintf(what, sizeof what, "CAN cost snapshot %" PRIu64 " (seq %u, t %.3f s)",
+                  s.committed, h.seq, h.timestamp_ms * 1e-3);
+    out.ok =
+        out.ok && write_png_atomic(region_figure(render_region(r, o.px), h, o.px, what, o.input),
+                                   o.prefix + name);
     ++out.pngs;
   }
   if (o.strip && s.committed % 5 == 1 && out.strip.size() < 24) {
     out.strip.push_back(render_region(r, 2));
+    out.strip_header = h;
   }
   // The last complete snapshot's cells, map frame.
   out.cells_csv = "i,j,x_m,y_m,code,cost,age_ms\n";
@@ -212,7 +246,8 @@ bool write_text(const std::string& path, const std::string& text) {
   return true;
 }
 
-bool write_strip(const std::vector<terrastat::render::Image>& imgs, const std::string& path) {
+bool write_strip(const std::vector<terrastat::render::Image>& imgs, const rx::RegionHeader& header,
+                 const std::string& input, const std::string& path) {
   if (imgs.empty()) {
     return true;
   }
@@ -233,7 +268,10 @@ bool write_strip(const std::vector<terrastat::render::Image>& imgs, const std::s
     }
     x0 += i.width + gap;
   }
-  return write_png_atomic(strip, path);
+  return write_png_atomic(
+      region_figure(strip, header, 2, "CAN cost snapshots: every 5th, left to right in time",
+                    input),
+      path);
 }
 
 void print_summary(const std::string& path, const Summary& s, const rx::RxCounters& c,
@@ -345,6 +383,8 @@ int run_can_decode(std::span<const std::string_view> argv) {
     return 2;
   }
   const std::string& path = a.positional()[0];
+  o.input =
+      path.substr(path.find_last_of('/') == std::string::npos ? 0 : path.find_last_of('/') + 1);
   std::ifstream in(path);
   if (!in) {
     std::fprintf(stderr, "can-decode: cannot open %s\n", path.c_str());
@@ -374,7 +414,8 @@ int run_can_decode(std::span<const std::string_view> argv) {
     out.ok = out.ok && write_text(o.prefix + "-snapshots.csv", out.snapshots_csv);
     out.ok =
         out.ok && (out.cells_csv.empty() || write_text(o.prefix + "-cells.csv", out.cells_csv));
-    out.ok = out.ok && (!o.strip || write_strip(out.strip, o.prefix + "-strip.png"));
+    out.ok = out.ok && (!o.strip ||
+                        write_strip(out.strip, out.strip_header, o.input, o.prefix + "-strip.png"));
   }
   return out.ok ? 0 : 1;
 }
