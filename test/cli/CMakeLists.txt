@@ -8,3 +8,9 @@ foreach(t cli_tests cli_data_tests)
   target_compile_definitions(${t} PRIVATE TERRASTAT_BINARY="$<TARGET_FILE:terrastat>")
   add_dependencies(${t} terrastat)
 endforeach()
+# Bash completion: every command and every option its --help names is completed, from the
+# script the build generated (and installs).
+add_test(NAME cli_completion
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/completion_test.sh $<TARGET_FILE:terrastat>
+                 $<TARGET_FILE_DIR:terrastat>/terrastat.bash-completion)
+set_tests_properties(cli_completion PROPERTIES LABELS "cli;exec" TIMEOUT 60)

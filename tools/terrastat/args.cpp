@@ -6,11 +6,23 @@
 
 namespace terrastat::cli {
 
+namespace {
+bool g_describe = false;  // single-threaded: set only by `terrastat --completion`
+}  // namespace
+
+void set_describe_mode(bool on) { g_describe = on; }
+
 Args::Args(std::span<const std::string_view> args, std::initializer_list<std::string_view> valued,
            std::initializer_list<std::string_view> flags) {
   const std::set<std::string_view> valued_set(valued);
   std::set<std::string_view> flag_set(flags);
   flag_set.insert({"--help", "--json", "--quiet"});
+  if (g_describe) {
+    DeclaredOptions d;
+    d.valued.assign(valued_set.begin(), valued_set.end());
+    d.flags.assign(flag_set.begin(), flag_set.end());
+    throw d;  // caught by describe_command (completion.cpp), never by a command
+  }
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string_view a = args[i];
     if (a == "-h") {

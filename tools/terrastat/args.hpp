@@ -14,6 +14,17 @@
 
 namespace terrastat::cli {
 
+// The options a command declares, as its Args constructor received them (plus --help,
+// --json and --quiet). For shell completion (completion.hpp): while describe mode is on,
+// every Args constructor throws its DeclaredOptions instead of parsing. Each command builds
+// its Args before it does anything else, so describing a command runs none of its work, and
+// the completion is generated from the very tables the parser uses.
+struct DeclaredOptions {
+  std::vector<std::string> valued;
+  std::vector<std::string> flags;
+};
+void set_describe_mode(bool on);
+
 class Args {
  public:
   Args(std::span<const std::string_view> args, std::initializer_list<std::string_view> valued,

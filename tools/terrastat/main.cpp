@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "tools/terrastat/command.hpp"
+#include "tools/terrastat/completion.hpp"
 #include "tools/terrastat/report.hpp"
 
 #ifndef TERRASTAT_VERSION
@@ -27,6 +28,7 @@ void usage(std::FILE* out) {
   std::fputs(
       "usage: terrastat <command> [options]   (terrastat <command> --help)\n"
       "       every command also takes --json (one JSON summary on stdout) and --quiet\n"
+      "       terrastat --version | terrastat --completion bash (the bash completion script)\n"
       "\ncommands:\n",
       out);
   for (const auto& c : terrastat::cli::commands()) {
@@ -42,6 +44,14 @@ int dispatch(const std::vector<std::string_view>& args) {
   }
   if (args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
     usage(stdout);
+    return 0;
+  }
+  if (args[0] == "--completion") {
+    if (args.size() != 2 || args[1] != "bash") {
+      std::fputs("terrastat: --completion takes one shell: bash\n", stderr);
+      return kUsage;
+    }
+    std::fputs(terrastat::cli::bash_completion().c_str(), stdout);
     return 0;
   }
   if (args[0] == "--version") {
