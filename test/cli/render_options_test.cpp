@@ -1,5 +1,6 @@
 // terrastat render's region and scale options size the image as asked, --compare puts map
-// files side by side, and replay --quiet / --json keep stdout as the rule says (docs/cli.md).
+// files side by side, and --quiet / --json keep stdout as the rule says (docs/cli.md) for
+// replay and the commands that print with stdio directly (can-encode, can-decode).
 // Sizes are read back from the PNG header, not from the tool's own report.
 #include <catch2/catch.hpp>
 #include <cstdint>
@@ -144,4 +145,26 @@ TEST_CASE("replay: --quiet prints nothing, --json one object", "[cli]") {
   const auto t =
       run_terrastat(fx.expand({"replay", "{W}/seq.tsq", "--extent", "10", "--out", "{W}/rt"}));
   CHECK(t.out.find("replay: wrote") != std::string::npos);
+}
+
+TEST_CASE("stdio commands: --quiet prints nothing, --json only the object", "[cli]") {
+  CliFixture fx;
+  const auto enc = run_terrastat(
+      fx.expand({"can-encode", "--random", "3", "--cycles", "6", "--out", "{W}/c.log", "--quiet"}));
+  REQUIRE(enc.exit_code == 0);
+  CHECK(enc.out.empty());
+  CHECK_FALSE(read_text(fx.dir / "c.log").empty());
+  const auto j = run_terrastat(fx.expand({"can-decode", "{W}/c.log", "--json"}));
+  REQUIRE(j.exit_code == 0);
+  CHECK(j.out.rfind("{\"command\":\"can-decode\",\"exit\":0,\"ok\":true", 0) == 0);
+  CHECK(j.out.find('\n') == j.out.size() - 1);
+  CHECK(json_field(j.out, "snapshots_complete") == "6");
+  // A failure under --json: the object says so, the message is on stderr.
+  const auto bad = run_terrastat(fx.expand({"can-decode", "{W}/random.bin", "--json"}));
+  CHECK(bad.exit_code == 1);
+  CHECK(bad.out.find("\"ok\":false") != std::string::npos);
+  CHECK_FALSE(bad.err.empty());
+  // Negative control: without the options the report is printed.
+  const auto t = run_terrastat(fx.expand({"can-decode", "{W}/c.log"}));
+  CHECK(t.out.find("snapshots:") != std::string::npos);
 }

@@ -28,6 +28,7 @@
 #include "tools/render/png_writer.hpp"
 #include "tools/terrastat/args.hpp"
 #include "tools/terrastat/command.hpp"
+#include "tools/terrastat/report.hpp"
 
 namespace {
 
@@ -317,7 +318,7 @@ void print_verdict(const AuditAnalysis& an) {
   }
 }
 
-int run_audit(std::span<const std::string_view> args) {
+int audit_body(std::span<const std::string_view> args, terrastat::cli::Report& report) {
   terrastat::cli::Args a(args, {"--blocking-us", "--png"}, {"--help"});
   if (a.flag("--help")) {
     std::fputs(kHelp, stdout);
@@ -354,7 +355,13 @@ int run_audit(std::span<const std::string_view> args) {
       dir && write_pngs(log, path.substr(path.find_last_of('/') + 1), *dir) != 0) {
     return 1;
   }
+  report.field("tasks", static_cast<std::uint64_t>(log.tasks.size()));
+  report.field("pass", an.pass());
   return an.pass() ? 0 : 1;
+}
+
+int run_audit(std::span<const std::string_view> args) {
+  return terrastat::cli::run_with_stdout_gate("audit", args, &audit_body);
 }
 
 }  // namespace

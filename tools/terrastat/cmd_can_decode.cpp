@@ -24,6 +24,7 @@
 #include "tools/render/trav_render.hpp"
 #include "tools/terrastat/args.hpp"
 #include "tools/terrastat/command.hpp"
+#include "tools/terrastat/report.hpp"
 
 namespace {
 
@@ -370,7 +371,7 @@ void decode_line(const std::string& line, const Options& o, rx::CostReceiver& re
   }
 }
 
-int run_can_decode(std::span<const std::string_view> argv) {
+int can_decode_body(std::span<const std::string_view> argv, terrastat::cli::Report& report) {
   terrastat::cli::Args a(
       argv,
       {"--config", "--base-id", "--max-age-ms", "--bit-rate", "--data-bit-rate", "--out", "--px"},
@@ -404,6 +405,11 @@ int run_can_decode(std::span<const std::string_view> argv) {
     return 1;
   }
   print_summary(path, s, receiver->counters(), o);
+  report.field("lines", s.lines);
+  report.field("malformed", s.malformed);
+  report.field("snapshots_complete", s.committed);
+  report.field("snapshots_partial", s.incomplete);
+  report.field("snapshots_stale", s.stale);
   if (s.malformed > 0) {
     std::fprintf(stderr,
                  "can-decode: %s: %" PRIu64 " lines are no candump -L frame; nothing written\n",
@@ -427,5 +433,7 @@ int run_can_decode(std::span<const std::string_view> argv) {
 namespace {
 [[maybe_unused]] const bool kRegisteredCanDecode = terrastat::cli::register_command(
     {"can-decode", "decode a candump log of the CAN cost output as the controller would",
-     run_can_decode});
+     [](std::span<const std::string_view> argv) {
+       return terrastat::cli::run_with_stdout_gate("can-decode", argv, &can_decode_body);
+     }});
 }  // namespace

@@ -19,6 +19,7 @@
 #include "hal/storage/file_source.hpp"
 #include "tools/terrastat/args.hpp"
 #include "tools/terrastat/command.hpp"
+#include "tools/terrastat/report.hpp"
 
 namespace {
 
@@ -197,7 +198,7 @@ int run(cc::CanOutputConfig cfg, SourceCells& src, const Drive& d, const std::st
   return 0;
 }
 
-int run_can_encode(std::span<const std::string_view> argv) {
+int can_encode_body(std::span<const std::string_view> argv, terrastat::cli::Report& report) {
   terrastat::cli::Args a(argv,
                          {"--out", "--config", "--random", "--cycles", "--x", "--y", "--yaw",
                           "--speed", "--turn", "--interface"},
@@ -234,6 +235,8 @@ int run_can_encode(std::span<const std::string_view> argv) {
     std::fprintf(stderr, "can-encode: %s\n", err.c_str());
     return 1;
   }
+  report.field("cycles", d.cycles);
+  report.field("out", *a.value("--out"));
   return run(cfg, src, d, *a.value("--out"), a.value_or("--interface", conf.can_output.interface));
 }
 
@@ -243,5 +246,8 @@ int run_can_encode(std::span<const std::string_view> argv) {
 // pasting cannot take.
 namespace {
 [[maybe_unused]] const bool kRegisteredCanEncode = terrastat::cli::register_command(
-    {"can-encode", "write the CAN cost frames for a map as a candump log", run_can_encode});
+    {"can-encode", "write the CAN cost frames for a map as a candump log",
+     [](std::span<const std::string_view> argv) {
+       return terrastat::cli::run_with_stdout_gate("can-encode", argv, &can_encode_body);
+     }});
 }  // namespace

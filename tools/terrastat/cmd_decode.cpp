@@ -201,7 +201,13 @@ int run(cli::Args& a, cli::Report& r) {
   };
   vel::CaptureSummary s;
   std::string error;
-  if (!vel::decode_capture(path, o, on_points, &s, &error)) {
+  bool decoded = false;
+  {
+    // A capture of many GiB decodes for minutes in one call: an elapsed-time line on a tty.
+    const cli::Activity busy(r, "decode: decoding");
+    decoded = vel::decode_capture(path, o, on_points, &s, &error);
+  }
+  if (!decoded) {
     return r.fail(cli::kFailed, "%s: %s", path.c_str(), error.c_str());
   }
   if (!s.model_check.fits) {

@@ -5,10 +5,11 @@
 #include "tools/repro/report.hpp"
 #include "tools/terrastat/args.hpp"
 #include "tools/terrastat/command.hpp"
+#include "tools/terrastat/report.hpp"
 
 namespace {
 
-int run_reproduce(std::span<const std::string_view> argv) {
+int reproduce_body(std::span<const std::string_view> argv, terrastat::cli::Report& report) {
   terrastat::cli::Args a(argv, {"--out", "--worlds"}, {"--help", "--quick"});
   if (a.flag("--help")) {
     std::puts(
@@ -29,12 +30,22 @@ int run_reproduce(std::span<const std::string_view> argv) {
   o.docs_dir = std::string(a.value_or("--out", "docs"));
   o.worlds_dir = std::string(a.value_or("--worlds", TERRASTAT_WORLDS_DIR));
   o.quick = a.flag("--quick");
-  const std::string err = terrastat::repro::reproduce(o);
+  std::string err;
+  {
+    // Minutes of simulation in one library call: an elapsed-time line on a terminal.
+    const terrastat::cli::Activity busy(report, "reproduce: running the experiments");
+    err = terrastat::repro::reproduce(o);
+  }
+  report.field("docs_dir", o.docs_dir);
   if (!err.empty()) {
     std::fprintf(stderr, "reproduce: %s\n", err.c_str());
     return 1;
   }
   return 0;
+}
+
+int run_reproduce(std::span<const std::string_view> argv) {
+  return terrastat::cli::run_with_stdout_gate("reproduce", argv, &reproduce_body);
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "tools/terrastat/report.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -221,6 +222,67 @@ Activity::~Activity() {
     state_->wake.notify_all();
     state_->thread.join();
   }
+}
+
+namespace {
+
+// Sends file descriptor 1 to /dev/null while alive (stdio's buffer flushed at both ends), so
+// that no printf of a gated command reaches standard output.
+class StdoutToNull {
+ public:
+  StdoutToNull() {
+    std::fflush(stdout);
+    saved_ = ::dup(STDOUT_FILENO);
+    const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+    ok_ = saved_ >= 0 && null >= 0 && ::dup2(null, STDOUT_FILENO) >= 0;
+    if (null >= 0) {
+      ::close(null);
+    }
+  }
+  ~StdoutToNull() {
+    std::fflush(stdout);
+    if (saved_ >= 0) {
+      (void)::dup2(saved_, STDOUT_FILENO);
+      ::close(saved_);
+    }
+  }
+  StdoutToNull(const StdoutToNull&) = delete;
+  StdoutToNull& operator=(const StdoutToNull&) = delete;
+  StdoutToNull(StdoutToNull&&) = delete;
+  StdoutToNull& operator=(StdoutToNull&&) = delete;
+  [[nodiscard]] bool ok() const { return ok_; }
+
+ private:
+  int saved_ = -1;
+  bool ok_ = false;
+};
+
+bool has_flag(std::span<const std::string_view> args, std::string_view flag) {
+  for (const auto a : args) {
+    if (a == flag) {
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+int run_with_stdout_gate(std::string_view command, std::span<const std::string_view> args,
+                         CommandBody body) {
+  Report report(command, has_flag(args, "--json"), has_flag(args, "--quiet"));
+  if (report.text()) {
+    return report.finish(body(args, report));
+  }
+  int rc = kFailed;
+  {
+    const StdoutToNull gate;
+    if (!gate.ok()) {
+      return report.fail(kFailed, "cannot redirect standard output for --quiet/--json");
+    }
+    rc = body(args, report);
+  }
+  return report.finish(rc);
 }
 
 }  // namespace terrastat::cli

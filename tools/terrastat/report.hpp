@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <memory>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -116,5 +117,15 @@ class Activity {
   struct State;
   std::unique_ptr<State> state_;
 };
+
+// For commands that print their text with stdio directly (audit, can-decode, can-encode):
+// runs `body` with standard output sent to /dev/null when the arguments hold --quiet or
+// --json, so those options hold for them too; then ends through a Report (so --json prints
+// the summary object: command, exit, ok). `body` parses and validates its own arguments.
+// Errors still go to stderr. Returns body's exit status (kFailed if stdout could not be
+// redirected).
+using CommandBody = int (*)(std::span<const std::string_view> args, Report& report);
+int run_with_stdout_gate(std::string_view command, std::span<const std::string_view> args,
+                         CommandBody body);
 
 }  // namespace terrastat::cli
