@@ -14,3 +14,8 @@ add_test(NAME cli_completion
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/completion_test.sh $<TARGET_FILE:terrastat>
                  $<TARGET_FILE_DIR:terrastat>/terrastat.bash-completion)
 set_tests_properties(cli_completion PROPERTIES LABELS "cli;exec" TIMEOUT 60)
+# decode --live on localhost UDP sockets (no sensor, no VM).
+terrastat_add_test(live_decode_tests SOURCES live_decode_test.cpp LIBS terrastat_hal
+                   LABELS "cli;exec" TIMEOUT 60)
+target_compile_definitions(live_decode_tests PRIVATE TERRASTAT_BINARY="$<TARGET_FILE:terrastat>")
+add_dependencies(live_decode_tests terrastat)

@@ -6,6 +6,7 @@
 #include "tools/terrastat/args.hpp"
 #include "tools/terrastat/command.hpp"
 #include "tools/terrastat/files.hpp"
+#include "tools/terrastat/live_lidar.hpp"
 #include "tools/terrastat/report.hpp"
 
 namespace {
@@ -30,6 +31,12 @@ constexpr const char* kHelp =
     "timing is checked against the model; a mismatch is refused unless\n"
     "--accept-model-mismatch. A capture without any decoded point fails unless --allow-empty.\n"
     "Outputs are written to a temporary file and renamed when complete.\n"
+    "       terrastat decode --live [--iface IF] [--port 2368] [--position-port 8308]\n"
+    "       [--seconds N] [--allow-empty] [--json] [--quiet]\n"
+    "watches a sensor on its UDP ports (bench bring-up): once a second the data and position\n"
+    "packet rates, drops by cause, the model the factory byte names, time sync (PPS, GPRMC,\n"
+    "the data stamp) and the last GPS fix; redrawn in place on a terminal, one line a second\n"
+    "otherwise. Until Ctrl-C or --seconds N; fails when no data packet arrived.\n"
     "Exit 0 success, 1 bad input or failed write, 2 usage error.\n";
 
 const char* mode_name(vel::ReturnMode m) {
@@ -232,13 +239,49 @@ int run(cli::Args& a, cli::Report& r) {
   return cli::kOk;
 }
 
+int run_live(cli::Args& a, cli::Report& r) {
+  cli::LiveLidarOptions o;
+  o.receiver.bind_interface = a.value_or("--iface", "");
+  o.receiver.data_port = static_cast<std::uint16_t>(a.integer_in("--port", 2368, 1, 65535));
+  o.receiver.position_port =
+      static_cast<std::uint16_t>(a.integer_in("--position-port", 8308, 1, 65535));
+  o.seconds = a.number_in("--seconds", 0.0, 0.0, 1e7);
+  o.allow_empty = a.flag("--allow-empty");
+  for (const char* file_only :
+       {"--model", "--calibration", "--csv", "--bin", "--min-range", "--max-range"}) {
+    if (a.ok() && a.value(file_only)) {
+      a.error(std::string("option ") + file_only + " applies to a capture file, not --live");
+    }
+  }
+  if (a.ok() && !a.positional().empty()) {
+    a.error("--live takes no FILE");
+  }
+  if (a.ok() && o.receiver.data_port == o.receiver.position_port) {
+    a.error("option --port and --position-port must differ");
+  }
+  if (!a.ok()) {
+    return r.usage("%s", a.error().c_str());
+  }
+  return cli::run_live_lidar(o, r);
+}
+
 int run_decode(std::span<const std::string_view> argv) {
-  cli::Args a(argv, {"--model", "--calibration", "--csv", "--bin", "--min-range", "--max-range"},
-              {"--accept-model-mismatch", "--allow-empty"});
+  cli::Args a(argv,
+              {"--model", "--calibration", "--csv", "--bin", "--min-range", "--max-range",
+               "--iface", "--port", "--position-port", "--seconds"},
+              {"--accept-model-mismatch", "--allow-empty", "--live"});
   cli::Report r("decode", a.json(), a.quiet());
   if (a.help()) {
     std::fputs(kHelp, stdout);
     return cli::kOk;
+  }
+  if (a.flag("--live")) {
+    return r.finish(run_live(a, r));
+  }
+  for (const char* live_only : {"--iface", "--port", "--position-port", "--seconds"}) {
+    if (a.ok() && a.value(live_only)) {
+      a.error(std::string("option ") + live_only + " applies to --live only");
+    }
   }
   return r.finish(run(a, r));
 }
