@@ -19,3 +19,8 @@ terrastat_add_test(live_decode_tests SOURCES live_decode_test.cpp LIBS terrastat
                    LABELS "cli;exec" TIMEOUT 60)
 target_compile_definitions(live_decode_tests PRIVATE TERRASTAT_BINARY="$<TARGET_FILE:terrastat>")
 add_dependencies(live_decode_tests terrastat)
+# ins --serial on a pseudo-terminal (label pty: real termios rates, left out under qemu-user).
+terrastat_add_test(live_ins_tests SOURCES live_ins_test.cpp LIBS terrastat_hal_ins
+                   LABELS "cli;exec;pty" TIMEOUT 60)
+target_compile_definitions(live_ins_tests PRIVATE TERRASTAT_BINARY="$<TARGET_FILE:terrastat>")
+add_dependencies(live_ins_tests terrastat)

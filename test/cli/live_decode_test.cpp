@@ -61,6 +61,7 @@ Run start(const std::vector<std::string>& args, const std::string& tag) {
   std::vector<std::string> all = {TERRASTAT_BINARY, "decode", "--live"};
   all.insert(all.end(), args.begin(), args.end());
   std::vector<char*> argv;
+  argv.reserve(all.size() + 1);
   for (auto& a : all) {
     argv.push_back(a.data());
   }

@@ -15,9 +15,11 @@
 #include "hal/ins/novatel_decode.hpp"
 #include "hal/ins/novatel_framer.hpp"
 #include "hal/ins/novatel_protocol.hpp"
+#include "hal/serial/serial_port.hpp"
 #include "tools/terrastat/args.hpp"
 #include "tools/terrastat/command.hpp"
 #include "tools/terrastat/files.hpp"
+#include "tools/terrastat/live_ins.hpp"
 #include "tools/terrastat/report.hpp"
 
 namespace {
@@ -45,6 +47,11 @@ constexpr const char* kHelp =
     "  --device            FILE may be a character device or FIFO (read up to --max-bytes,\n"
     "                      default 64 MiB); otherwise only regular files are read\n"
     "  --allow-empty       succeed even when no frame (or, with --csv, no pose) was found\n"
+    "       terrastat ins --serial DEV [--baud N] [--seconds N] [--allow-empty] [--json]\n"
+    "  watches a receiver on a serial port (bench bring-up): once a second the bytes and\n"
+    "  frames per second, the logs seen, framing drops, the GPS time and time status and\n"
+    "  the last INS fix; redrawn in place on a terminal, one line a second otherwise.\n"
+    "  --baud N (default 115200), until Ctrl-C or --seconds N; fails when no frame arrived.\n"
     "  Exit 0 success, 1 bad input or failed write, 2 usage error.\n";
 
 struct Range {
@@ -351,13 +358,48 @@ int run(cli::Args& a, cli::Report& r) {
   return cli::kOk;
 }
 
+int run_serial(cli::Args& a, cli::Report& r) {
+  cli::LiveInsOptions o;
+  o.device = *a.value("--serial");
+  o.baud = static_cast<std::uint32_t>(a.integer_in("--baud", 115200, 1, 4000000));
+  o.seconds = a.number_in("--seconds", 0.0, 0.0, 1e7);
+  o.allow_empty = a.flag("--allow-empty");
+  if (a.ok() && !terrastat::hal::serial::baud_supported(o.baud)) {
+    a.error("option --baud: " + std::to_string(o.baud) +
+            " is not a rate this system's termios "
+            "supports (e.g. 9600, 115200, 230400, 460800, 921600)");
+  }
+  for (const char* file_only : {"--csv", "--good-status", "--max-bad-percent", "--max-bytes"}) {
+    if (a.ok() && a.value(file_only)) {
+      a.error(std::string("option ") + file_only + " applies to a FILE, not --serial");
+    }
+  }
+  if (a.ok() && (!a.positional().empty() || a.flag("--device"))) {
+    a.error("--serial takes no FILE and no --device");
+  }
+  if (!a.ok()) {
+    return r.usage("%s", a.error().c_str());
+  }
+  return cli::run_live_ins(o, r);
+}
+
 int run_ins(std::span<const std::string_view> args) {
-  cli::Args a(args, {"--csv", "--good-status", "--max-bad-percent", "--max-bytes"},
+  cli::Args a(args,
+              {"--csv", "--good-status", "--max-bad-percent", "--max-bytes", "--serial", "--baud",
+               "--seconds"},
               {"--device", "--allow-empty"});
   cli::Report r("ins", a.json(), a.quiet());
   if (a.help()) {
     std::fputs(kHelp, stdout);
     return cli::kOk;
+  }
+  if (a.value("--serial")) {
+    return r.finish(run_serial(a, r));
+  }
+  for (const char* live_only : {"--baud", "--seconds"}) {
+    if (a.ok() && a.value(live_only)) {
+      a.error(std::string("option ") + live_only + " applies to --serial only");
+    }
   }
   return r.finish(run(a, r));
 }

@@ -2,9 +2,7 @@
 
 #include <unistd.h>
 
-#include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <optional>
 #include <thread>
@@ -12,15 +10,13 @@
 #include "hal/velodyne/model.hpp"
 #include "hal/velodyne/packet_format.hpp"
 #include "hal/velodyne/position_packet.hpp"
+#include "tools/terrastat/live_view.hpp"
 
 namespace terrastat::cli {
 
 namespace vel = hal::velodyne;
 
 namespace {
-
-std::atomic<bool> g_stop{false};
-extern "C" void on_stop_signal(int /*signal*/) { g_stop.store(true); }
 
 const char* pps_name(vel::PpsStatus p) {
   switch (p) {
@@ -143,9 +139,7 @@ int run_live_lidar(const LiveLidarOptions& o, Report& r) {
         rx.bound_position_port(), o.receiver.bind_interface.empty() ? "" : ", interface ",
         o.receiver.bind_interface.c_str());
   std::fflush(stdout);
-  g_stop.store(false);
-  std::signal(SIGINT, on_stop_signal);
-  std::signal(SIGTERM, on_stop_signal);
+  const StopOnSignal stop;
   const bool tty = r.text() && ::isatty(STDOUT_FILENO) == 1;
   Seen seen;
   vel::ReceiverCounters prev_c{};
@@ -155,7 +149,7 @@ int run_live_lidar(const LiveLidarOptions& o, Report& r) {
   bool drawn = false;
   double elapsed = 0.0;
   // Bounded by --seconds or a signal; each pass drains what arrived, then sleeps 2 ms.
-  while (!g_stop.load()) {
+  while (!stop.requested()) {
     while (rx.poll(seen) > 0) {
     }
     const auto now = std::chrono::steady_clock::now();
@@ -163,14 +157,7 @@ int run_live_lidar(const LiveLidarOptions& o, Report& r) {
     if (now >= next_report) {
       const std::string text =
           status_text(seen, rx.counters(), prev_c, prev_data, prev_pos, elapsed, tty);
-      if (tty) {
-        // Redraw the five-line block in place: cursor up over the previous one, clear below.
-        r.say("%s\033[J%s\n", drawn ? "\033[5A\r" : "", text.c_str());
-        drawn = true;
-      } else {
-        r.say("%s\n", text.c_str());
-      }
-      std::fflush(stdout);
+      draw_status(r, text, 5, tty, drawn);
       prev_c = rx.counters();
       prev_data = seen.data;
       prev_pos = seen.position;
@@ -181,8 +168,6 @@ int run_live_lidar(const LiveLidarOptions& o, Report& r) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
   report_totals(r, seen, rx.counters(), elapsed);
   r.say("decode --live: %llu data packets, %llu position packets in %.1f s\n",
         static_cast<unsigned long long>(seen.data), static_cast<unsigned long long>(seen.position),

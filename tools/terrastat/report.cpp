@@ -228,11 +228,14 @@ namespace {
 
 // Sends file descriptor 1 to /dev/null while alive (stdio's buffer flushed at both ends), so
 // that no printf of a gated command reaches standard output.
+int flush_and_dup_stdout() {
+  std::fflush(stdout);
+  return ::dup(STDOUT_FILENO);
+}
+
 class StdoutToNull {
  public:
-  StdoutToNull() {
-    std::fflush(stdout);
-    saved_ = ::dup(STDOUT_FILENO);
+  StdoutToNull() : saved_(flush_and_dup_stdout()) {
     const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
     ok_ = saved_ >= 0 && null >= 0 && ::dup2(null, STDOUT_FILENO) >= 0;
     if (null >= 0) {
