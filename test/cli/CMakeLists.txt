@@ -2,7 +2,8 @@
 # over the bad-input classes. cli_data_tests adds the real captures (label data).
 terrastat_add_test(cli_tests SOURCES cli_test.cpp render_options_test.cpp cli_fixture.cpp cli_driver.cpp LABELS "cli;exec"
                    TIMEOUT 300)
-terrastat_add_test(cli_data_tests DATA SOURCES cli_data_test.cpp cli_fixture.cpp cli_driver.cpp
+terrastat_add_test(cli_data_tests DATA SOURCES cli_data_test.cpp ins_capture_data_test.cpp cli_fixture.cpp
+                   cli_driver.cpp LIBS PkgConfig::ZLIB
                    LABELS "cli;exec" TIMEOUT 300)
 foreach(t cli_tests cli_data_tests)
   target_compile_definitions(${t} PRIVATE TERRASTAT_BINARY="$<TARGET_FILE:terrastat>")

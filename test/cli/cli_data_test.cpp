@@ -99,10 +99,10 @@ TEST_CASE("ins on real streams: pcaps, corrupted frames, full outputs", "[cli][d
   write_bytes(fx.dir / "ppp-truncated.bin", stream.substr(0, stream.size() / 3 + 5));
   terrastat::test::check_cases(
       fx, {
-              {"a pcap, not a stream",
-               {"ins", data("novatel/corrimudata.pcap")},
+              {"a NovAtel capture from another port",
+               {"ins", data("novatel/corrimudata.pcap"), "--port", "3002"},
                1,
-               "is a packet capture"},
+               "no TCP or UDP payload to or from port 3002"},
               {"most frames fail their CRC",
                {"ins", "{W}/ppp-damaged.bin"},
                1,
@@ -110,7 +110,7 @@ TEST_CASE("ins on real streams: pcaps, corrupted frames, full outputs", "[cli][d
               {"a Velodyne capture",
                {"ins", data("velodyne/sample_velodyne_hdl32.pcap")},
                1,
-               "is a packet capture"},
+               "no TCP or UDP payload to or from port 3001"},
               {"CSV to a full disk, existing kept",
                {"ins", data("novatel/propak6-ins-ppp_stream.bin"), "--csv", "{W}/out/old.csv"},
                1,

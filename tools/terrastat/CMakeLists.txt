@@ -2,12 +2,12 @@
 # registers itself (command.hpp), so areas add commands without touching a shared list.
 file(GLOB TERRASTAT_CLI_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
 add_executable(terrastat main.cpp command.cpp args.cpp report.cpp files.cpp memory_check.cpp
-               config_option.cpp completion.cpp live_lidar.cpp live_ins.cpp live_view.cpp
+               config_option.cpp completion.cpp live_lidar.cpp live_ins.cpp live_view.cpp novatel_capture.cpp
                map_images.cpp
                ${TERRASTAT_CLI_COMMANDS})
 target_compile_definitions(terrastat PRIVATE TERRASTAT_VERSION="${PROJECT_VERSION}")
 terrastat_target(terrastat)
-target_link_libraries(terrastat PRIVATE terrastat_tools_libs)
+target_link_libraries(terrastat PRIVATE terrastat_tools_libs PkgConfig::LIBPCAP PkgConfig::ZLIB)
 
 # The bash completion script, generated from the built binary's own option tables
 # (completion.hpp), and the binary itself, for `cmake --install`. Not when cross-compiling:

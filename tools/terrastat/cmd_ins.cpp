@@ -20,6 +20,7 @@
 #include "tools/terrastat/command.hpp"
 #include "tools/terrastat/files.hpp"
 #include "tools/terrastat/live_ins.hpp"
+#include "tools/terrastat/novatel_capture.hpp"
 #include "tools/terrastat/report.hpp"
 
 namespace {
@@ -47,6 +48,9 @@ constexpr const char* kHelp =
     "  --device            FILE may be a character device or FIFO (read up to --max-bytes,\n"
     "                      default 64 MiB); otherwise only regular files are read\n"
     "  --allow-empty       succeed even when no frame (or, with --csv, no pose) was found\n"
+    "  FILE may also be a packet capture (pcap, pcapng, either gzip-compressed) of the\n"
+    "  receiver's Ethernet output: the TCP payload from --port (default 3001, ICOM1) in\n"
+    "  sequence order, or UDP payload to or from it, is read as the stream.\n"
     "       terrastat ins --serial DEV [--baud N] [--seconds N] [--allow-empty] [--json]\n"
     "  watches a receiver on a serial port (bench bring-up): once a second the bytes and\n"
     "  frames per second, the logs seen, framing drops, the GPS time and time status and\n"
@@ -230,17 +234,6 @@ Summary summarise(const std::vector<std::byte>& bytes, const ins::InsGateConfig&
   return s;
 }
 
-// pcap (either byte order, µs or ns) and pcapng section header magics.
-bool looks_like_pcap(const std::vector<std::byte>& b) {
-  if (b.size() < 4) {
-    return false;
-  }
-  const auto m = static_cast<std::uint32_t>(b[0]) | static_cast<std::uint32_t>(b[1]) << 8U |
-                 static_cast<std::uint32_t>(b[2]) << 16U | static_cast<std::uint32_t>(b[3]) << 24U;
-  return m == 0xA1B2C3D4U || m == 0xD4C3B2A1U || m == 0xA1B23C4DU || m == 0x4D3CB2A1U ||
-         m == 0x0A0D0D0AU;
-}
-
 // Exit status from what was decoded: nothing at all, or mostly damaged frames, is a failure.
 int judge(cli::Report& r, const cli::Args& a, const std::string& path, const Summary& s,
           const nv::FramerStats& f, double max_bad_percent, bool want_poses) {
@@ -276,6 +269,7 @@ struct Options {
   double max_bad_percent = 1.0;
   bool device = false;
   std::uint64_t max_bytes = kMaxLogBytes;
+  std::uint16_t port = 3001;  // a capture's receiver port (NovAtel ICOM1)
 };
 
 // The options, or a usage error recorded in `a`.
@@ -287,6 +281,7 @@ Options parse_options(cli::Args& a) {
             "'");
   }
   o.max_bad_percent = a.number_in("--max-bad-percent", 1.0, 0.0, 100.0);
+  o.port = static_cast<std::uint16_t>(a.integer_in("--port", 3001, 1, 65535));
   o.device = a.flag("--device");
   o.max_bytes = static_cast<std::uint64_t>(a.integer_in(
       "--max-bytes", static_cast<long long>(o.device ? kDefaultDeviceBytes : kMaxLogBytes), 1,
@@ -300,17 +295,34 @@ Options parse_options(cli::Args& a) {
   return o;
 }
 
-// Reads the input (bounded) and refuses captures; kOk or the reported exit status.
+// Reads the input (bounded); a packet capture (pcap, pcapng, gzip-compressed or not) is
+// replaced by the receiver's byte stream in it. kOk or the reported exit status.
 int read_stream(cli::Report& r, const std::string& path, const Options& o,
                 std::vector<std::byte>& bytes, bool& truncated) {
   if (auto err = cli::read_input(path, o.max_bytes, o.device, bytes, &truncated); !err.empty()) {
     return r.fail(cli::kFailed, "%s", err.c_str());
   }
-  if (looks_like_pcap(bytes)) {
-    return r.fail(cli::kFailed,
-                  "%s is a packet capture (pcap/pcapng), not a NovAtel byte stream: extract the "
-                  "TCP or serial payload first",
-                  path.c_str());
+  if (cli::looks_like_pcap(bytes) || cli::looks_like_gzip(bytes)) {
+    cli::CaptureStream cap;
+    if (auto err = cli::capture_payload(std::move(bytes), o.port, kMaxLogBytes, cap);
+        !err.empty()) {
+      return r.fail(cli::kFailed, "%s: %s", path.c_str(), err.c_str());
+    }
+    r.say(
+        "capture: %llu records, %llu with payload to or from port %u, %llu bytes (%llu "
+        "retransmitted dropped, %llu gaps)\n",
+        static_cast<ull>(cap.packets), static_cast<ull>(cap.payload_packets), o.port,
+        static_cast<ull>(cap.bytes.size()), static_cast<ull>(cap.retransmitted_bytes),
+        static_cast<ull>(cap.gaps));
+    if (cap.bytes.empty()) {
+      return r.fail(cli::kFailed,
+                    "%s is a packet capture with no TCP or UDP payload to or from port %u (the "
+                    "receiver's port: --port)",
+                    path.c_str(), o.port);
+    }
+    r.field("capture_records", cap.packets);
+    r.field("capture_gaps", cap.gaps);
+    bytes = std::move(cap.bytes);
   }
   if (truncated) {
     r.warn("%s: stopped after %llu bytes (--max-bytes)", path.c_str(),
@@ -369,7 +381,8 @@ int run_serial(cli::Args& a, cli::Report& r) {
             " is not a rate this system's termios "
             "supports (e.g. 9600, 115200, 230400, 460800, 921600)");
   }
-  for (const char* file_only : {"--csv", "--good-status", "--max-bad-percent", "--max-bytes"}) {
+  for (const char* file_only :
+       {"--csv", "--good-status", "--max-bad-percent", "--max-bytes", "--port"}) {
     if (a.ok() && a.value(file_only)) {
       a.error(std::string("option ") + file_only + " applies to a FILE, not --serial");
     }
@@ -386,7 +399,7 @@ int run_serial(cli::Args& a, cli::Report& r) {
 int run_ins(std::span<const std::string_view> args) {
   cli::Args a(args,
               {"--csv", "--good-status", "--max-bad-percent", "--max-bytes", "--serial", "--baud",
-               "--seconds"},
+               "--seconds", "--port"},
               {"--device", "--allow-empty"});
   cli::Report r("ins", a.json(), a.quiet());
   if (a.help()) {
