@@ -104,6 +104,8 @@ void read_can_output(const Table& root, CanOutputSection& out, std::string& err)
   r.get("lethal_p", c.lethal_p);
   r.get("stale_after_s", c.stale_after_s);
   r.get("txqueuelen", c.txqueuelen);
+  r.get("live_socket", out.live_socket);
+  r.get("check_txqueuelen", out.check_txqueuelen);
   r.no_unknown_keys();
   if (!err.empty()) {
     return;

@@ -10,6 +10,10 @@ namespace terrastat::config {
 struct CanOutputSection {
   cancost::CanOutputConfig protocol;
   std::string interface = "can0";  // SocketCAN interface name
+
+  // terrastatd's live output on SocketCAN (firmware/can_socket_output.hpp, docs/hil.md).
+  bool live_socket = true;       // live runs send on `interface`; false: OUT/cost.candump only
+  bool check_txqueuelen = true;  // refuse a device queue shorter than one slice (0: vcan, none)
 };
 
 // Reads [can_output] of a parsed document if present (absent keys keep their defaults),

@@ -3,6 +3,7 @@
 #include <arpa/inet.h>
 #include <net/if.h>
 
+#include <array>
 #include <cmath>
 #include <sstream>
 
@@ -123,6 +124,20 @@ void fill_replay(SectionFields& f, void* ctx) {
   f.get("max_bytes", *static_cast<std::uint64_t*>(ctx));
 }
 
+void fill_gpio(SectionFields& f, void* ctx) {
+  auto& g = *static_cast<GpioRolesConfig*>(ctx);
+  f.get("heartbeat_chip", g.heartbeat.chip);
+  f.get("heartbeat_line", g.heartbeat.line);
+  f.get("heartbeat_toggle_s", g.heartbeat_toggle_s);
+  f.get("map_valid_chip", g.map_valid.chip);
+  f.get("map_valid_line", g.map_valid.line);
+  f.get("inhibit_chip", g.inhibit.chip);
+  f.get("inhibit_line", g.inhibit.line);
+  f.get("inhibit_active_low", g.inhibit_active_low);
+  f.get("pps_chip", g.pps.chip);
+  f.get("pps_line", g.pps.line);
+}
+
 }  // namespace
 
 FirmwareConfig default_firmware_config() {
@@ -139,6 +154,7 @@ void read_firmware(const toml::table& root, FirmwareConfig& c, std::string& err)
   read_section(root, "map", "map", err, fill_map, &c.pipeline.map);
   read_section(root, "clock", "clock", err, fill_clock, &c);
   read_section(root, "replay", "replay", err, fill_replay, &c.replay_max_bytes);
+  read_section(root, "gpio", "gpio", err, fill_gpio, &c.gpio);
   const toml::node* tasks = root.get("tasks");
   if (tasks == nullptr || !err.empty()) {
     return;
@@ -195,7 +211,44 @@ const char* check_config(const FirmwareConfig& c) noexcept {
   if (c.replay_max_bytes < 1024) {
     return "replay.max_bytes must be at least 1 KiB";
   }
+  if (const char* why = check_gpio(c.gpio)) {
+    return why;
+  }
   return pipeline::check_config(c.pipeline);
+}
+
+const char* check_gpio(const GpioRolesConfig& g) noexcept {
+  struct Role {
+    const GpioRoleRef& ref;
+    const char* why;
+  };
+  const std::array<Role, 4> roles{{
+      {g.heartbeat, "gpio.heartbeat_chip and gpio.heartbeat_line: both set or both \"\", the "
+                    "line name at most 31 bytes"},
+      {g.map_valid, "gpio.map_valid_chip and gpio.map_valid_line: both set or both \"\", the "
+                    "line name at most 31 bytes"},
+      {g.inhibit, "gpio.inhibit_chip and gpio.inhibit_line: both set or both \"\", the line "
+                  "name at most 31 bytes"},
+      {g.pps, "gpio.pps_chip and gpio.pps_line: both set or both \"\", the line name at most "
+              "31 bytes"},
+  }};
+  for (const Role& r : roles) {
+    if (r.ref.chip.empty() != r.ref.line.empty() || r.ref.line.size() > 31) {
+      return r.why;
+    }
+  }
+  for (std::size_t i = 0; i < roles.size(); ++i) {
+    for (std::size_t j = i + 1; j < roles.size(); ++j) {
+      if (roles[i].ref.used() && roles[i].ref.chip == roles[j].ref.chip &&
+          roles[i].ref.line == roles[j].ref.line) {
+        return "gpio.*_line: one line cannot serve two roles";
+      }
+    }
+  }
+  if (!(g.heartbeat_toggle_s >= 0.001 && g.heartbeat_toggle_s <= 10.0)) {
+    return "gpio.heartbeat_toggle_s must be in 0.001..10 s";
+  }
+  return nullptr;
 }
 
 bool parse_ipv4(const std::string& text, std::uint32_t& host_order) noexcept {
@@ -294,6 +347,17 @@ void describe_inputs(const FirmwareConfig& c, std::ostringstream& o) {
     << "map.pose_wait_s = " << s_of(p.map.pose_wait_ns) << " s\n"
     << "clock.leap_seconds = " << p.lidar.leap_seconds << " s\n"
     << "replay.max_bytes = " << c.replay_max_bytes << " B\n";
+  const auto role = [&o](const char* name, const GpioRoleRef& r) {
+    o << "gpio." << name << "_chip = \"" << r.chip << "\"\n"
+      << "gpio." << name << "_line = \"" << r.line << "\"" << (r.used() ? "" : " (not used)")
+      << "\n";
+  };
+  role("heartbeat", c.gpio.heartbeat);
+  o << "gpio.heartbeat_toggle_s = " << c.gpio.heartbeat_toggle_s << " s\n";
+  role("map_valid", c.gpio.map_valid);
+  role("inhibit", c.gpio.inhibit);
+  o << "gpio.inhibit_active_low = " << (c.gpio.inhibit_active_low ? "true" : "false") << "\n";
+  role("pps", c.gpio.pps);
 }
 
 void describe_maps(const FirmwareConfig& c, std::ostringstream& o) {

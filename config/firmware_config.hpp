@@ -59,12 +59,32 @@ struct LiveInputConfig {
   std::uint32_t ins_baud = 460800;
 };
 
+// [gpio]: the GPIO roles (firmware/gpio_roles.hpp), each a chip (name, path, label or
+// number, as hal::GpioChip::open takes it) and a line *name* on it; a role whose chip and
+// line are both "" is not used (the default for every role).
+struct GpioRoleRef {
+  std::string chip;
+  std::string line;
+  [[nodiscard]] bool used() const noexcept { return !chip.empty() || !line.empty(); }
+};
+
+struct GpioRolesConfig {
+  GpioRoleRef heartbeat;  // output: toggled by the monitor while every task meets its deadlines
+  GpioRoleRef map_valid;  // output: active while the cost output's state is valid
+  GpioRoleRef inhibit;    // input, edge events: active = operator stop (output inhibited)
+  GpioRoleRef pps;        // input, rising edges: PPS into the GPS <-> host time base
+  double heartbeat_toggle_s = 0.05;  // the heartbeat's half period (10 Hz square wave)
+  bool inhibit_active_low = false;   // true: the inhibit line is active low
+};
+
 struct FirmwareConfig {
   ExecutiveConfig executive;
   TaskSetConfig tasks = kDefaultTaskSet;
   pipeline::PipelineConfig pipeline;  // lidar, ins gate, map stage; maps from the map sections
   LiveInputConfig live;
   std::uint64_t replay_max_bytes = std::uint64_t{1} << 31U;  // inputs held in memory
+
+  GpioRolesConfig gpio;  // [gpio]
 };
 
 // The defaults above with the lidar mounted 1.8 m above the vehicle origin (the simulator's).
@@ -78,6 +98,11 @@ const char* check_config(const FirmwareConfig& c) noexcept;
 // 15 bytes, no '/', ':' or white space; whether it exists is checked when the socket
 // opens, on the machine that runs it). nullptr when usable, else "lidar.<key> ...".
 const char* check_live_lidar(const LiveInputConfig& l) noexcept;
+
+// The [gpio] keys alone (part of check_config): each role's chip and line both set or both
+// "", line names at most 31 bytes, no line used by two roles, the heartbeat's toggle in
+// 1 ms .. 10 s. nullptr when usable, else "gpio.<key> ...".
+const char* check_gpio(const GpioRolesConfig& g) noexcept;
 
 // The IPv4 address in `text` (dotted quad, inet_pton's rules) in host byte order, or false.
 bool parse_ipv4(const std::string& text, std::uint32_t& host_order) noexcept;

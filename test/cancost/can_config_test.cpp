@@ -17,6 +17,8 @@ TEST_CASE("the shipped terrastat.toml carries the default CAN output", "[cancost
   REQUIRE(r.error.empty());
   const auto& c = r.config.can_output.protocol;
   CHECK(r.config.can_output.interface == "can0");
+  CHECK(r.config.can_output.live_socket);
+  CHECK(r.config.can_output.check_txqueuelen);
   CHECK(c.base_id == 0x600);
   CHECK_FALSE(c.fd);
   CHECK(c.bit_rate == 500000);
@@ -35,6 +37,12 @@ TEST_CASE("[can_output] values are read and bad ones refused", "[cancost][config
   CHECK(r.config.can_output.protocol.fd);
   CHECK(r.config.can_output.protocol.base_id == 0x18DA0000U);
   CHECK(r.config.can_output.interface == "vcan0");
+  const auto live = load_string(with("live_socket = false\ncheck_txqueuelen = false"));
+  REQUIRE(live.error.empty());
+  CHECK_FALSE(live.config.can_output.live_socket);
+  CHECK_FALSE(live.config.can_output.check_txqueuelen);
+  CHECK(load_string(with("live_socket = 1")).error.find("live_socket has the wrong type") !=
+        std::string::npos);
   CHECK(load_string(with("bogus = 1")).error.find("unknown key 'bogus'") != std::string::npos);
   CHECK(load_string(with("fd = 1")).error.find("fd has the wrong type") != std::string::npos);
   CHECK(load_string(with("base_id = 0x7FA")).error.find("base_id") != std::string::npos);

@@ -103,6 +103,17 @@ TEST_CASE("compiled defaults equal the shipped configuration, key by key", "[con
   CHECK(fl.lidar_sensor_address == dl.lidar_sensor_address);
   CHECK(fl.lidar_data_port == dl.lidar_data_port);
   CHECK(fl.lidar_position_port == dl.lidar_position_port);
+  const auto& fg = f.firmware.gpio;
+  const auto& dg = d.firmware.gpio;
+  for (const auto& [a, b] : {std::pair{&fg.heartbeat, &dg.heartbeat}, {&fg.map_valid, &dg.map_valid},
+                             {&fg.inhibit, &dg.inhibit}, {&fg.pps, &dg.pps}}) {
+    CHECK(a->chip == b->chip);
+    CHECK(a->line == b->line);
+  }
+  CHECK(fg.heartbeat_toggle_s == dg.heartbeat_toggle_s);
+  CHECK(fg.inhibit_active_low == dg.inhibit_active_low);
+  CHECK(f.can_output.live_socket == d.can_output.live_socket);
+  CHECK(f.can_output.check_txqueuelen == d.can_output.check_txqueuelen);
   // Negative control: a file that changes one value is seen as different.
   const auto changed = load_string("[weights]\nmount_sigma_rad = 0.0\n");
   REQUIRE(changed.error.empty());

@@ -106,3 +106,48 @@ TEST_CASE("firmware config: the lidar receive keys are read and checked", "[conf
   code.lidar_sensor_address = "300.1.1.1";
   CHECK(std::string(terrastat::config::check_live_lidar(code)).find("lidar.sensor_address") == 0);
 }
+
+TEST_CASE("firmware config: the GPIO roles are read by chip and line name and checked",
+          "[config][firmware][gpio]") {
+  const auto ok = load_string(
+      "[gpio]\nheartbeat_chip = \"terrastat-sim\"\nheartbeat_line = \"heartbeat_out\"\n"
+      "heartbeat_toggle_s = 0.1\ninhibit_chip = \"gpiochip3\"\ninhibit_line = \"estop_in\"\n"
+      "inhibit_active_low = true\n");
+  REQUIRE(ok.error.empty());
+  const auto& g = ok.config.firmware.gpio;
+  CHECK(g.heartbeat.chip == "terrastat-sim");
+  CHECK(g.heartbeat.line == "heartbeat_out");
+  CHECK(g.heartbeat.used());
+  CHECK(g.heartbeat_toggle_s == 0.1);
+  CHECK(g.inhibit.line == "estop_in");
+  CHECK(g.inhibit_active_low);
+  CHECK_FALSE(g.map_valid.used());  // unset: not used
+  CHECK_FALSE(g.pps.used());
+  struct Bad {
+    const char* toml;
+    const char* expect;
+  };
+  const Bad cases[] = {
+      {"[gpio]\nheartbeat_chip = \"c\"\n", "gpio.heartbeat_chip and gpio.heartbeat_line"},
+      {"[gpio]\npps_line = \"pps_in\"\n", "gpio.pps_chip and gpio.pps_line"},
+      {"[gpio]\nmap_valid_chip = \"c\"\nmap_valid_line = \"abcdefghijklmnopqrstuvwxyz0123456\"\n",
+       "gpio.map_valid_chip"},
+      {"[gpio]\ninhibit_chip = \"c\"\ninhibit_line = \"x\"\npps_chip = \"c\"\npps_line = \"x\"\n",
+       "one line cannot serve two roles"},
+      {"[gpio]\nheartbeat_toggle_s = 0.0\n", "gpio.heartbeat_toggle_s"},
+      {"[gpio]\nheartbeat_toggle_s = 11.0\n", "gpio.heartbeat_toggle_s"},
+      {"[gpio]\nheartbeat_line = 3\n", "heartbeat_line has the wrong type"},
+      {"[gpio]\nwatchdog_line = \"x\"\n", "unknown key 'watchdog_line'"},
+  };
+  for (const Bad& b : cases) {
+    const auto r = load_string(b.toml);
+    INFO(b.toml);
+    INFO(r.error);
+    CHECK(r.error.find(b.expect) != std::string::npos);
+  }
+  // Controls: the same line on two chips is two lines; the toggle's bounds are accepted.
+  CHECK(load_string("[gpio]\ninhibit_chip = \"a\"\ninhibit_line = \"x\"\npps_chip = \"b\"\n"
+                    "pps_line = \"x\"\nheartbeat_toggle_s = 0.001\n")
+            .error.empty());
+  CHECK(load_string("[gpio]\nheartbeat_toggle_s = 10.0\n").error.empty());
+}
