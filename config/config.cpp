@@ -268,8 +268,7 @@ LoadResult from_table(const toml::table& root) {
       "terrain_map", "weights", "global_map", "traversability", "rollover", "global_tiles",
       "can_output",
       // the firmware's (firmware_config.hpp)
-      "executive", "tasks", "lidar", "ins", "map", "clock", "replay",
-      "gpio"};
+      "executive", "tasks", "lidar", "ins", "map", "clock", "replay", "gpio"};
   if (root.empty()) {
     out.error = "empty configuration (no sections); config/terrastat.toml lists every key";
     return out;

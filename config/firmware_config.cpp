@@ -223,14 +223,18 @@ const char* check_gpio(const GpioRolesConfig& g) noexcept {
     const char* why;
   };
   const std::array<Role, 4> roles{{
-      {g.heartbeat, "gpio.heartbeat_chip and gpio.heartbeat_line: both set or both \"\", the "
-                    "line name at most 31 bytes"},
-      {g.map_valid, "gpio.map_valid_chip and gpio.map_valid_line: both set or both \"\", the "
-                    "line name at most 31 bytes"},
-      {g.inhibit, "gpio.inhibit_chip and gpio.inhibit_line: both set or both \"\", the line "
-                  "name at most 31 bytes"},
-      {g.pps, "gpio.pps_chip and gpio.pps_line: both set or both \"\", the line name at most "
-              "31 bytes"},
+      {g.heartbeat,
+       "gpio.heartbeat_chip and gpio.heartbeat_line: both set or both \"\", the "
+       "line name at most 31 bytes"},
+      {g.map_valid,
+       "gpio.map_valid_chip and gpio.map_valid_line: both set or both \"\", the "
+       "line name at most 31 bytes"},
+      {g.inhibit,
+       "gpio.inhibit_chip and gpio.inhibit_line: both set or both \"\", the line "
+       "name at most 31 bytes"},
+      {g.pps,
+       "gpio.pps_chip and gpio.pps_line: both set or both \"\", the line name at most "
+       "31 bytes"},
   }};
   for (const Role& r : roles) {
     if (r.ref.chip.empty() != r.ref.line.empty() || r.ref.line.size() > 31) {

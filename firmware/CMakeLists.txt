@@ -8,7 +8,7 @@ add_library(terrastat_firmware STATIC ${TERRASTAT_FIRMWARE_SOURCES})
 terrastat_target(terrastat_firmware)
 target_link_libraries(terrastat_firmware PUBLIC terrastat_pipeline terrastat_config
                       terrastat_sched terrastat_hal_replay terrastat_hal_storage terrastat_cancost
-                      terrastat_hal_can terrastat_hal_velodyne terrastat_hal_serial
+                      terrastat_hal_can terrastat_hal_gpio terrastat_hal_velodyne terrastat_hal_serial
                       terrastat_hal_ins Threads::Threads)
 
 add_executable(terrastatd main.cpp ${PROJECT_SOURCE_DIR}/test/support/alloc_counter.cpp)

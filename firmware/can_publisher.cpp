@@ -15,8 +15,12 @@ bool LineRingSink::write(std::span<const std::byte> data) noexcept {
 }
 
 const char* CanCostPublisher::init(const cancost::CanOutputConfig& config,
-                                   std::uint32_t nominal_bps, std::uint32_t data_bps) {
+                                   std::uint32_t nominal_bps, std::uint32_t data_bps,
+                                   hal::CanTxPort* live) {
   config_ = config;
+  if (live != nullptr) {
+    return tx_.init(config, *live);
+  }
   port_ = std::make_unique<hal::CandumpLogPort>(sink_, "can0", nominal_bps, data_bps);
   return tx_.init(config, *port_);
 }
@@ -52,14 +56,21 @@ void CanCostPublisher::job(const pipeline::CostSnapshot* latest, std::uint32_t d
                                                                     : cancost::InsHealth::ok;
     health_.lidar_ok = (latest->flags & pipeline::kSnapshotNoLidar) == 0U;
     health_.map_valid = latest->valid();
-    now_vehicle_ns_ = latest->watermark_gps_ns;
   }
-  health_.time_synced = have_view_;  // a replay's clock is the data's own
-  health_.inhibit = invalid_ || !health_.map_valid;
+  health_.time_synced = have_view_ && time_synced_;
+  // Inhibit: shutdown (invalidate) or the operator's line. A map that is not valid is
+  // `invalid` (MapInvalid), not inhibited: the status says why.
+  health_.inhibit = invalid_ || gpio_inhibit_;
   health_.deadline_misses = deadline_misses;
   health_.overruns = overruns;
+  inhibited_jobs_ += health_.inhibit ? 1U : 0U;
+  // The snapshot's age is judged against now on its own clock: a map task that stops
+  // publishing leaves the last cells going out as stale, never as fresh.
+  const TimeNs now_vehicle = now_gps_ns_ != 0 ? now_gps_ns_ : view_.stamp_vehicle_ns;
   const auto before = tx_.counters().frames_sent;
-  (void)tx_.job(have_view_ ? &view_ : nullptr, health_, now_vehicle_ns_, now_realtime_ns);
+  // Inhibited: the status frame alone (no cells) until released.
+  (void)tx_.job(have_view_ && !health_.inhibit ? &view_ : nullptr, health_, now_vehicle,
+                now_realtime_ns);
   counts_.frames += tx_.counters().frames_sent - before;
 }
 

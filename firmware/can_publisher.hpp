@@ -4,8 +4,14 @@
 // CostTransmitter) once per job. In a replay the frames go to a candump log: the
 // transmitter writes each line into a ring (no file I/O on the cost task) and the
 // non-real-time worker appends the lines to OUT/cost.candump, which `terrastat can-decode`
-// reads as the vehicle controller would. Live (SocketCAN) wiring is the same transmitter on
-// a SocketTxPort.
+// reads as the vehicle controller would. Live, the same transmitter sends on the SocketCAN
+// port the caller opened (can_socket_output.hpp).
+//
+// Health (docs/can-protocol.md, Status frame): the snapshot's flags give INS, lidar and map;
+// set_conditions() gives, per job, the clock's state, an operator inhibit (GPIO) and the
+// time now on the snapshots' (GPS) clock, so a snapshot that stops being replaced ages into
+// `stale` (stale_after_s) instead of going on as valid. Inhibited (GPIO or shutdown), no
+// cells are sent: the cycles carry the status frame alone, state inhibited.
 //
 // Allocation: init() only. job() allocates nothing and never blocks.
 #include <array>
@@ -50,9 +56,23 @@ struct CanPublisherCounts {
 
 class CanCostPublisher final : public CostPublisher {
  public:
-  // Sizes the encoder (start-up). nullptr on success, else the reason.
+  // Sizes the encoder (start-up). live: the port to send on (owned by the caller, outliving
+  // this); null: the candump log ring. nullptr on success, else the reason.
   const char* init(const cancost::CanOutputConfig& config, std::uint32_t nominal_bps,
-                   std::uint32_t data_bps);
+                   std::uint32_t data_bps, hal::CanTxPort* live = nullptr);
+
+  // Before each job (cost task): the GPS <-> host mapping holds; the operator inhibit is
+  // asserted; now on the snapshots' clock (GPS ns).
+  void set_conditions(bool time_synced, bool inhibit, TimeNs now_gps_ns) noexcept {
+    time_synced_ = time_synced;
+    gpio_inhibit_ = inhibit;
+    now_gps_ns_ = now_gps_ns;
+  }
+  // The state the last status frame carried was `valid` (the map-valid GPIO follows it).
+  [[nodiscard]] bool output_valid() const noexcept {
+    return tx_.last_plan().state == cancost::OutputState::valid;
+  }
+  [[nodiscard]] const hal::CostTransmitter& transmitter_state() const noexcept { return tx_; }
 
   void job(const pipeline::CostSnapshot* latest, std::uint32_t deadline_misses,
            std::uint32_t overruns, TimeNs now_realtime_ns) noexcept override;
@@ -79,7 +99,13 @@ class CanCostPublisher final : public CostPublisher {
   cancost::CostSnapshot view_{};
   bool have_view_ = false;
   cancost::OutputHealth health_{};
-  TimeNs now_vehicle_ns_ = 0;
+  bool time_synced_ = true;
+  bool gpio_inhibit_ = false;
+  TimeNs now_gps_ns_ = 0;
+  std::uint64_t inhibited_jobs_ = 0;
+
+ public:
+  [[nodiscard]] std::uint64_t inhibited_jobs() const noexcept { return inhibited_jobs_; }
 };
 
 }  // namespace terrastat::firmware

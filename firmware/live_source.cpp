@@ -86,6 +86,22 @@ bool LiveInsSource::open(const config::LiveInputConfig& c, TimeNs ins_period_ns,
 
 std::size_t LiveInsSource::poll(pipeline::GpsNs /*now*/, pipeline::Pipeline& p) noexcept {
   ++counters_.polls;
+  if (pps_ != nullptr) {
+    // PPS edges (kernel CLOCK_MONOTONIC stamps) pin the mapping to the whole GPS second;
+    // the clock counts the edges it takes and the ones it rejects (no mapping yet, or not
+    // near a whole second).
+    hal::GpioEdgeEvent ev;
+    bool took = false;
+    for (int i = 0; i < kMaxPpsEdgesPerJob && pps_->read_event(ev) == hal::GpioStatus::ok; ++i) {
+      took = (ev.rising && clock_.observe_pps(ev.monotonic_ns)) || took;
+    }
+    if (took) {
+      if (const auto off = clock_.offset(monotonic_now_ns())) {  // host − gps
+        gps_minus_mono_.store(-*off, std::memory_order_relaxed);
+        mapped_.store(true, std::memory_order_release);
+      }
+    }
+  }
   std::size_t reads = 0;
   for (int i = 0; i < kMaxReadsPerJob; ++i) {  // bounded; a full buffer means more waits
     const hal::serial::IoResult r = port_.read(buf_);

@@ -7,10 +7,10 @@
 // Clock: the INS source turns each accepted pose (its GPS time, and the host monotonic
 // time of the read that delivered it) into an observation of hal/ins GpsHostClock, whose
 // estimate (the smallest host − GPS offset over a recent window: the transport delay
-// bounds it from above) is the run's monotonic ↔ GPS mapping. No PPS input is wired: until
-// the first pose the mapping is the host's CLOCK_REALTIME (assumed GPS-disciplined, e.g.
-// chrony), and the lidar's top-of-hour stamps are resolved against the kernel receive
-// stamp, which needs the host's UTC within 30 minutes.
+// bounds it from above) is the run's monotonic ↔ GPS mapping; PPS edges, when a line is
+// set (set_pps), pin it while fresh. Until the first pose the mapping is the host's CLOCK_REALTIME
+// (assumed GPS-disciplined, e.g. chrony), and the lidar's top-of-hour stamps are resolved against
+// the kernel receive stamp, which needs the host's UTC within 30 minutes.
 //
 // open() is start-up (allocates the read buffer, opens sockets and the device, validates
 // the configuration; nullptr-free error strings). poll() never allocates or blocks and is
@@ -23,6 +23,7 @@
 
 #include "config/firmware_config.hpp"
 #include "firmware/input_source.hpp"
+#include "hal/gpio/gpio_line.hpp"
 #include "hal/ins/time_base.hpp"
 #include "hal/serial/serial_port.hpp"
 #include "hal/velodyne/udp_receiver.hpp"
@@ -75,6 +76,11 @@ class LiveInsSource final : public InsSource {
   // is a valid mapping).
   [[nodiscard]] std::optional<TimeNs> gps_minus_mono(pipeline::MonoNs now) const noexcept override;
 
+  // Start-up: a PPS line (rising edges, gpio_roles.hpp) whose edges poll() reads, at most
+  // kMaxPpsEdgesPerJob per job, into the clock (GpsHostClock::observe_pps). Null: none.
+  static constexpr int kMaxPpsEdgesPerJob = 4;
+  void set_pps(hal::GpioInput* pps) noexcept { pps_ = pps; }
+
   [[nodiscard]] const hal::serial::SerialPort& port() const noexcept { return port_; }
   [[nodiscard]] const hal::ins::ClockMappingStats& clock() const noexcept { return clock_.stats(); }
   [[nodiscard]] const LiveInsCounters& counters() const noexcept { return counters_; }
@@ -83,6 +89,7 @@ class LiveInsSource final : public InsSource {
   hal::serial::SerialPort port_;
   std::vector<std::byte> buf_;
   hal::ins::GpsHostClock clock_;
+  hal::GpioInput* pps_ = nullptr;
   std::uint64_t poses_seen_ = 0;
   std::atomic<TimeNs> gps_minus_mono_{0};
   std::atomic<bool> mapped_{false};

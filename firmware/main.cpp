@@ -43,13 +43,16 @@ struct Cli {
   bool progress = true;
   bool resume = false;
   double stop_after_s = 0.0;
+  // Fault injection for the bench (docs/hil.md): map job number JOB busy-runs S seconds.
+  std::uint64_t stall_map_job = 0;
+  double stall_map_s = 0.0;
 };
 
 constexpr const char* kUsage =
     "usage: terrastatd --config FILE [--out DIR] [--summary FILE] [--allow-non-rt]\n"
     "       terrastatd --replay PCAP --ins FILE [--config FILE] [--virtual-clock] [--out DIR]\n"
     "                  [--summary FILE] [--allow-non-rt] [--stop-after S] [--no-progress]\n"
-    "                  [--resume]\n"
+    "                  [--resume] [--inject-map-stall JOB:S]\n"
     "       terrastatd --config FILE (--check-config | --print-config)\n"
     "       terrastatd --version\n"
     "Runs the terrain and traversability pipeline on the executive. Live (--config alone) it\n"
@@ -89,6 +92,24 @@ constexpr std::array kSwitches{
     Switch{"-h", &Cli::help, true},
 };
 
+// --inject-map-stall JOB:S (fault injection on the bench: map job JOB runs S seconds).
+bool parse_stall(const char* text, Cli& c) {
+  char* end = nullptr;
+  const unsigned long long job = std::strtoull(text, &end, 10);
+  if (end == text || *end != ':') {
+    std::fprintf(stderr, "terrastatd: --inject-map-stall needs JOB:SECONDS\n");
+    return false;
+  }
+  const char* s = end + 1;
+  c.stall_map_s = std::strtod(s, &end);
+  if (end == s || *end != '\0' || job == 0 || !(c.stall_map_s > 0.0 && c.stall_map_s <= 60.0)) {
+    std::fprintf(stderr, "terrastatd: --inject-map-stall needs JOB >= 1 and 0 < S <= 60\n");
+    return false;
+  }
+  c.stall_map_job = job;
+  return true;
+}
+
 bool parse_stop_after(const char* text, Cli& c) {
   char* end = nullptr;
   c.stop_after_s = std::strtod(text, &end);
@@ -112,7 +133,8 @@ bool parse(int argc, char** argv, Cli& c) {
     const auto so = std::find_if(kStringOptions.begin(), kStringOptions.end(),
                                  [&](const StringOption& s) { return s.name == a; });
     const bool stop_after = a == "--stop-after";
-    if (so == kStringOptions.end() && !stop_after) {
+    const bool stall = a == "--inject-map-stall";
+    if (so == kStringOptions.end() && !stop_after && !stall) {
       std::fprintf(stderr, "terrastatd: unknown option %s\n%s", argv[i], kUsage);
       return false;
     }
@@ -121,8 +143,8 @@ bool parse(int argc, char** argv, Cli& c) {
       return false;
     }
     const char* value = argv[++i];
-    if (stop_after) {
-      if (!parse_stop_after(value, c)) {
+    if (stop_after || stall) {
+      if (!(stop_after ? parse_stop_after(value, c) : parse_stall(value, c))) {
         return false;
       }
     } else {
@@ -174,10 +196,19 @@ terrastat::firmware::ReplayRunOptions replay_options(const Cli& cli,
   o.allocation_count = count_allocations;
   o.watchdog_max_misses = fw.executive.watchdog_max_misses;
   if (cfg.can_output.protocol.enabled) {
-    // The cost cells as the vehicle bus would carry them, logged in candump format.
     o.can = cfg.can_output.protocol;
-    o.can_log_path = cli.out + "/cost.candump";
+    if (o.live && cfg.can_output.live_socket) {
+      // Live: the cost cells on the vehicle bus (SocketCAN [can_output] interface).
+      o.can_socket = true;
+      o.can_section = cfg.can_output;
+    } else {
+      // A replay: the cost cells as the bus would carry them, logged in candump format.
+      o.can_log_path = cli.out + "/cost.candump";
+    }
   }
+  o.gpio = fw.gpio;
+  o.stall_map_job = cli.stall_map_job;
+  o.stall_map_ns = static_cast<TimeNs>(cli.stall_map_s * 1e9);
   if (!cli.virtual_clock && fw.executive.audit_log) {
     o.audit_log_dir = cli.out;  // per boot: audit-NNNNNN.tslog, never truncating the last
   }

@@ -184,7 +184,12 @@ void map_lines(const ReplayRunReport& r, const ReplayRunOptions& o, std::ostring
                   static_cast<unsigned long long>(r.can_frames), o.can_log_path.c_str(),
                   static_cast<unsigned long long>(r.can_lines_lost));
     s << line;
+  } else if (o.can_socket) {
+    std::snprintf(line, sizeof line, "  can:    %llu cost-cell frames -> SocketCAN %s\n",
+                  static_cast<unsigned long long>(r.can_frames), o.can_section.interface.c_str());
+    s << line;
   }
+  s << r.can_counts << r.gpio_counts;
 }
 
 // "health at the end": sensors, map, output, tasks, memory, allocations, the hash.

@@ -1,6 +1,8 @@
 #include "firmware/replay_run.hpp"
 
 #include "firmware/can_publisher.hpp"
+#include "firmware/can_socket_output.hpp"
+#include "firmware/gpio_roles.hpp"
 #include "firmware/live_source.hpp"
 #include "firmware/replay_source.hpp"
 #include "firmware/sd_notify.hpp"
@@ -56,6 +58,8 @@ struct Run {
   CountingPublisher publisher;      // cost task
   bool have_snapshot = false;       // cost task
   CanCostPublisher* can = nullptr;  // cost task (its line ring: the worker)
+  bool live = false;                // live input: the clock is the INS mapping, not the data's
+  GpioRoles* gpio = nullptr;        // monitor (inhibit, heartbeat), cost task (map-valid)
   ByteSink* can_log = nullptr;      // worker (virtual clock: the main loop)
   std::uint64_t can_log_failures = 0;
   std::vector<TimeNs> latencies;  // map task (capacity reserved at start-up)
@@ -132,13 +136,23 @@ void cost_entry(void* ctx, const sched::JobContext& job) noexcept {
     }
   }
   // Stamped on the data's clock, so a virtual-clock run writes the same log every time.
-  const TimeNs now_rt =
-      pipeline::realtime_from_gps(r.clock().to_gps(MonoNs{job.release_ns}), r.leap).ns;
+  const GpsNs now_gps = r.clock().to_gps(MonoNs{job.release_ns});
+  const TimeNs now_rt = pipeline::realtime_from_gps(now_gps, r.leap).ns;
   r.publisher.job(latest, static_cast<std::uint32_t>(misses), static_cast<std::uint32_t>(overruns),
                   now_rt);
+  const bool inhibit = r.gpio != nullptr && r.gpio->inhibited();
   if (r.can != nullptr) {
+    // Live, the time is synchronised once the INS clock mapping exists (before it the host's
+    // CLOCK_REALTIME is only assumed to be GPS-disciplined); a replay's clock is the data's.
+    const bool synced = !r.live || r.ins->gps_minus_mono(MonoNs{job.release_ns}).has_value();
+    r.can->set_conditions(synced, inhibit, now_gps.ns);
     r.can->job(latest, static_cast<std::uint32_t>(misses), static_cast<std::uint32_t>(overruns),
                now_rt);
+  }
+  if (r.gpio != nullptr) {
+    const bool valid =
+        r.can != nullptr ? r.can->output_valid() : latest != nullptr && latest->valid() && !inhibit;
+    r.gpio->set_map_valid(valid && !r.shutdown.load(std::memory_order_acquire));
   }
 }
 
@@ -225,6 +239,10 @@ void monitor_entry(void* ctx, const sched::JobContext&) noexcept {
   Run& r = *static_cast<Run*>(ctx);
   if (r.exec != nullptr) {
     (void)r.watch.check(*r.exec, sched::Executive::now_ns());
+    if (r.gpio != nullptr) {
+      // Inhibit edges in; the heartbeat only while no task is late and none missed.
+      r.gpio->monitor_tick(sched::Executive::now_ns(), r.watch.late_now(), total_misses(*r.exec));
+    }
     // The first map late episode: how long after its deadline the monitor saw it.
     const auto map = static_cast<std::size_t>(TaskId::kMap);
     if (r.map_late_detection_ns < 0 && r.watch.late(map)) {
@@ -386,9 +404,41 @@ DataSpan data_span(const hal::replay::ReplayFeed& feed, const ReplayRunOptions& 
   return d;
 }
 
-// The CAN cost output to a candump log (committed at the end). False with rep.error set.
+// The CAN cost output live on SocketCAN: the socket, the transmitter on it, the device
+// queue checked. False with rep.error set.
+bool open_can_socket(const ReplayRunOptions& o, Run& run, std::unique_ptr<CanCostPublisher>& can,
+                     std::unique_ptr<CanSocketOutput>& sock, ReplayRunReport& rep) {
+  sock = std::make_unique<CanSocketOutput>();
+  config::CanOutputSection section = o.can_section;
+  section.protocol = *o.can;
+  if (!sock->open(section, &rep.error)) {
+    return false;
+  }
+  can = std::make_unique<CanCostPublisher>();
+  if (const char* why = can->init(*o.can, o.can->bit_rate, o.can->data_bit_rate, &sock->port())) {
+    rep.error = std::string("CAN output: ") + why;
+    return false;
+  }
+  std::string warning;
+  if (!sock->check_queue(section, can->transmitter_state().frames_per_slice(), &rep.error,
+                         &warning)) {
+    return false;
+  }
+  if (!warning.empty()) {
+    std::fprintf(stderr, "terrastatd: warning: %s\n", warning.c_str());
+  }
+  run.can = can.get();
+  return true;
+}
+
+// The CAN cost output to a candump log (committed at the end), or live on SocketCAN.
+// False with rep.error set.
 bool open_can(const ReplayRunOptions& o, Run& run, std::unique_ptr<CanCostPublisher>& can,
-              std::unique_ptr<hal::AtomicFileSink>& log, ReplayRunReport& rep) {
+              std::unique_ptr<hal::AtomicFileSink>& log, std::unique_ptr<CanSocketOutput>& sock,
+              ReplayRunReport& rep) {
+  if (o.can && o.can_socket) {
+    return open_can_socket(o, run, can, sock, rep);
+  }
   if (!o.can || o.can_log_path.empty()) {
     return true;
   }
@@ -595,6 +645,7 @@ struct Sources {
   std::unique_ptr<InsSource> ins;
   const LiveLidarSource* live_lidar = nullptr;  // the same objects, for their counters
   const LiveInsSource* live_ins = nullptr;
+  LiveInsSource* live_ins_mut = nullptr;  // the same, for the PPS line
 };
 
 // Live: no end but a stop request; latencies kept for the first hour.
@@ -620,6 +671,7 @@ bool open_live(const ReplayRunOptions& o, Sources& s, ReplayRunReport& rep) {
   }
   s.live_lidar = lidar.get();
   s.live_ins = ins.get();
+  s.live_ins_mut = ins.get();
   s.lidar = std::move(lidar);
   s.ins = std::move(ins);
   return true;
@@ -661,6 +713,7 @@ std::unique_ptr<Run> make_run(const ReplayRunOptions& o, pipeline::Pipeline& p,
   run->leap = o.pipeline.lidar.leap_seconds;
   run->lag_ns = o.watermark_lag_ns;
   run->virtual_clock = o.virtual_clock;
+  run->live = o.live;
   run->tasks = o.tasks;
   run->stall_job = o.stall_map_job;
   run->stall_ns = o.stall_map_ns;
@@ -724,10 +777,37 @@ bool open_global(const ReplayRunOptions& o, ReplayRunReport& rep) {
   return true;
 }
 
+// The transmitter's counters by cause, for the summary.
+std::string can_counts(const CanCostPublisher& can) {
+  const hal::CostTxCounters& c = can.transmitter();
+  const cancost::LinkReport& l = can.transmitter_state().link();
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "  can tx: %llu frames, %llu cycles planned, %llu completed, %llu deferred, %llu "
+                "abandoned; refused: %llu no buffer (ENOBUFS), %llu would block, %llu bus-off, "
+                "%llu link down, %llu errors; %u bus-off and %u link-down events; %llu jobs "
+                "inhibited\n",
+                static_cast<unsigned long long>(c.frames_sent),
+                static_cast<unsigned long long>(c.cycles_planned),
+                static_cast<unsigned long long>(c.cycles_completed),
+                static_cast<unsigned long long>(c.cycles_deferred),
+                static_cast<unsigned long long>(c.cycles_abandoned),
+                static_cast<unsigned long long>(c.tx_no_buffer),
+                static_cast<unsigned long long>(c.tx_would_block),
+                static_cast<unsigned long long>(c.tx_bus_off),
+                static_cast<unsigned long long>(c.tx_link_down),
+                static_cast<unsigned long long>(c.tx_errors), l.bus_off_events, l.link_down_events,
+                static_cast<unsigned long long>(can.inhibited_jobs()));
+  return line;
+}
+
 // 4. The end: last hand-overs and the local maps into the global maps, single-threaded;
 // the final checkpoint; the CAN log committed.
 void finish_run(const ReplayRunOptions& o, Run& run, CanCostPublisher* can,
                 hal::AtomicFileSink* can_log, ReplayRunReport& rep) {
+  if (run.gpio != nullptr) {
+    run.gpio->safe_state();  // before the final checkpoint: nothing claims a valid map now
+  }
   rep.pipeline->finish();
   // The final checkpoint: every cell of the run is in the map folder.
   if (rep.store && !rep.pipeline->global_checkpoint() && rep.error.empty()) {
@@ -737,10 +817,16 @@ void finish_run(const ReplayRunOptions& o, Run& run, CanCostPublisher* can,
   if (can != nullptr) {
     (void)drain_can(run);
     rep.can_frames = can->counts().frames;
-    rep.can_lines_lost = can->lines().refused() + run.can_log_failures;
-    if (!can_log->commit() && rep.error.empty()) {
-      rep.error = "writing " + o.can_log_path + " failed: " + can_log->error();
+    rep.can_counts = can_counts(*can);
+    if (can_log != nullptr) {
+      rep.can_lines_lost = can->lines().refused() + run.can_log_failures;
+      if (!can_log->commit() && rep.error.empty()) {
+        rep.error = "writing " + o.can_log_path + " failed: " + can_log->error();
+      }
     }
+  }
+  if (run.gpio != nullptr) {
+    rep.gpio_counts = run.gpio->describe();
   }
 }
 
@@ -769,8 +855,20 @@ ReplayRunReport run_replay(const ReplayRunOptions& o) {
   const DataSpan span = plan_span(o, sources, *run, rep);
   std::unique_ptr<CanCostPublisher> can;
   std::unique_ptr<hal::AtomicFileSink> can_log;
-  if (!open_can(o, *run, can, can_log, rep)) {
+  std::unique_ptr<CanSocketOutput> can_socket;
+  if (!open_can(o, *run, can, can_log, can_socket, rep)) {
     return rep;
+  }
+  // GPIO roles: outputs requested in their safe state; the PPS line to the INS source.
+  GpioRoles gpio;
+  if (!gpio.open(o.gpio, &rep.error)) {
+    return rep;
+  }
+  if (gpio.any()) {
+    run->gpio = &gpio;
+    if (sources.live_ins != nullptr && gpio.pps() != nullptr) {
+      sources.live_ins_mut->set_pps(gpio.pps());
+    }
   }
   // 3. Warm-up, then the tasks.
   warm_up(o.pipeline);

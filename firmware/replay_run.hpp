@@ -12,6 +12,7 @@
 #include <optional>
 #include <string>
 
+#include "config/can_config.hpp"
 #include "core/cancost/can_output_config.hpp"
 #include "core/terrain/tile_store.hpp"
 #include "core/trav/rollover/rollover.hpp"
@@ -46,9 +47,14 @@ struct ReplayRunOptions {
   // The global maps' folder (hal::FileTileStore: cold tiles, checkpoints); empty: RAM only.
   std::string map_dir;
   bool resume = false;  // continue the folder's checkpoint (else refuse a folder that has one)
-  // CAN cost output to a candump log (core/cancost protocol), if set.
+  // CAN cost output (core/cancost protocol), if set: to a candump log (can_log_path), or
+  // with can_socket on the SocketCAN interface can_section.interface (live).
   std::optional<cancost::CanOutputConfig> can;
   std::string can_log_path;
+  bool can_socket = false;
+  config::CanOutputSection can_section;  // interface and queue check for can_socket
+  // GPIO roles (gpio_roles.hpp); every role unset: none opened.
+  config::GpioRolesConfig gpio;
   // systemd notification (sd_notify.hpp), opened by the caller; null or off: none sent.
   // READY=1 after init complete, WATCHDOG=1 from the monitor (threaded only) while healthy
   // with at most watchdog_max_misses deadline misses per interval (watchdog_gate.hpp),
@@ -92,6 +98,8 @@ struct ReplayRunReport {
   std::uint64_t watchdog_withheld = 0;  // intervals judged unhealthy: no ping
   std::uint64_t can_frames = 0;         // CAN frames the transmitter sent to the log
   std::uint64_t can_lines_lost = 0;     // log lines the ring or the file refused
+  std::string can_counts;               // the transmitter's and the socket's counters by cause
+  std::string gpio_counts;              // the GPIO roles' counters (empty: none used)
   std::string audit_log_file;
   std::string live_counts;  // live: the receiver's and the serial port's counters, by cause
   // Latency from a scan's last packet arriving to the snapshot that holds it (data clock),

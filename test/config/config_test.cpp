@@ -105,8 +105,10 @@ TEST_CASE("compiled defaults equal the shipped configuration, key by key", "[con
   CHECK(fl.lidar_position_port == dl.lidar_position_port);
   const auto& fg = f.firmware.gpio;
   const auto& dg = d.firmware.gpio;
-  for (const auto& [a, b] : {std::pair{&fg.heartbeat, &dg.heartbeat}, {&fg.map_valid, &dg.map_valid},
-                             {&fg.inhibit, &dg.inhibit}, {&fg.pps, &dg.pps}}) {
+  for (const auto& [a, b] : {std::pair{&fg.heartbeat, &dg.heartbeat},
+                             {&fg.map_valid, &dg.map_valid},
+                             {&fg.inhibit, &dg.inhibit},
+                             {&fg.pps, &dg.pps}}) {
     CHECK(a->chip == b->chip);
     CHECK(a->line == b->line);
   }

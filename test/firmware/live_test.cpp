@@ -99,6 +99,11 @@ std::string live_config(const std::string& path, std::uint16_t data_port,
   const auto at = text.find(from);
   REQUIRE(at != std::string::npos);
   text.replace(at, from.size(), "extent_x_m = 100.0\nextent_y_m = 100.0");
+  // No SocketCAN on the host: the cost cells go to OUT/cost.candump (the bench VM's HIL
+  // test runs the live socket, docs/hil.md).
+  const auto sock = text.find("live_socket = true");
+  REQUIRE(sock != std::string::npos);
+  text.replace(sock, 18, "live_socket = false");
   const auto lidar = text.find("\n[lidar]");
   REQUIRE(lidar != std::string::npos);
   const auto next = text.find("\n[", lidar + 1);
