@@ -23,8 +23,11 @@ constexpr off_t kMaxConfigBytes = 1 << 20;
 class Reader {
  public:
   Reader(const toml::table& root, std::string_view section, std::string& error)
-      : error_(error), section_(section) {
-    const toml::node* n = root.get(section);
+      : Reader(root, section, section, error) {}
+  // The table root[key], named `label` in messages ([tasks.map] is key "map" of [tasks]).
+  Reader(const toml::table& root, std::string_view key, std::string_view label, std::string& error)
+      : error_(error), section_(label) {
+    const toml::node* n = root.get(key);
     table_ = n != nullptr ? n->as_table() : nullptr;
     if (n != nullptr && table_ == nullptr) {
       fail("is not a table");
@@ -311,8 +314,9 @@ LoadResult from_table(const toml::table& root) {
 // A Reader behind the SectionFields interface, for sections defined in other files.
 class ReaderFields final : public SectionFields {
  public:
-  ReaderFields(const toml::table& table, std::string_view name, std::string& error)
-      : reader_(table, name, error) {}
+  ReaderFields(const toml::table& table, std::string_view name, std::string_view label,
+               std::string& error)
+      : reader_(table, name, label, error) {}
   void get(std::string_view key, double& out) override { reader_.get(key, out); }
   void get(std::string_view key, bool& out) override { reader_.get(key, out); }
   void get(std::string_view key, std::string& out) override { reader_.get(key, out); }
@@ -356,15 +360,9 @@ void read_section(const toml::table& table, std::string_view name, std::string_v
   if (!error.empty() || table.get(name) == nullptr) {
     return;
   }
-  // The reader names the section by the key it looks up; a nested one ([tasks.map]) is
-  // re-rooted under its full label so that errors carry the whole path.
-  toml::table rooted;
-  if (const toml::table* sub = table.get(name)->as_table()) {
-    rooted.insert(label, *sub);
-  } else {
-    rooted.insert(label, false);  // not a table: the reader says so
-  }
-  ReaderFields f(rooted, label, error);
+  // Read in place (a copied toml++ node drops its source position, and with it the line
+  // the error must name); a nested one ([tasks.map]) is named by its full label.
+  ReaderFields f(table, name, label, error);
   fill(f, context);
   f.done();
 }

@@ -221,3 +221,19 @@ TEST_CASE("the traversability method and the sigma floor per weight mode", "[con
               .error.empty());
   }
 }
+
+TEST_CASE("the firmware sections' errors name the line too (file:line for every section)",
+          "[config]") {
+  namespace fs = std::filesystem;
+  const fs::path bad =
+      fs::temp_directory_path() / ("cfg-fw-" + std::to_string(::getpid()) + ".toml");
+  std::ofstream(bad) << "# comment\n[gpio]\nheartbeat_chip = \"c\"\nheartbeat_period_s = 1.0\n";
+  const auto e = load_file(bad.string()).error;
+  INFO(e);
+  CHECK(e.find(bad.string() + ": line 4: [gpio] unknown key 'heartbeat_period_s'") == 0);
+  std::ofstream(bad) << "[tasks.map]\n\nperiod_s = \"fast\"\n";
+  const auto t = load_file(bad.string()).error;
+  INFO(t);
+  CHECK(t.find(bad.string() + ": line 3: [tasks.map] period_s has the wrong type") == 0);
+  fs::remove(bad);
+}

@@ -47,11 +47,12 @@ TEST_CASE("firmware config: values are read", "[config][firmware]") {
 
 TEST_CASE("firmware config: mistakes are refused with their place", "[config][firmware]") {
   CHECK(load_string("[tasks.mapp]\nperiod_s = 0.01\n").error == "unknown task [tasks.mapp]");
-  CHECK(load_string("[tasks.map]\nperiod = 0.01\n").error.find("[tasks.map] unknown key") == 0);
+  CHECK(load_string("[tasks.map]\nperiod = 0.01\n").error.find("line 2: [tasks.map] unknown key") ==
+        0);
   CHECK(load_string("[tasks.map]\nbudget_s = 0.5\n").error.find("tasks.*") == 0);
-  CHECK(load_string("[lidar]\nmodel = \"VLP-99\"\n").error.find("[lidar] model") == 0);
+  CHECK(load_string("[lidar]\nmodel = \"VLP-99\"\n").error.find("line 1: [lidar] model") == 0);
   CHECK(load_string("[lidar]\nscan_slots = 64\n").error.find("lidar.scan_slots") == 0);
-  CHECK(load_string("[ins]\nhistory_capacity = -1\n").error.find("[ins]") == 0);
+  CHECK(load_string("[ins]\nhistory_capacity = -1\n").error.find("line 1: [ins]") == 0);
   CHECK(load_string("[executive]\ntop_priority = 3\n").error.find("executive.top_priority") == 0);
   CHECK(load_string("[tasks]\nmap = 1\n").error.find("[tasks.map] is not a table") == 0);
 }
