@@ -582,6 +582,8 @@ void run_threaded(const ReplayRunOptions& o, Run& run, const DataSpan& span, Rep
   sched::WorkerThread worker;
   sched::WorkerConfig wc;
   wc.name = "global_maps";
+  // Shutdown may find it mid-checkpoint: its bound is the shutdown's second, not 200 ms.
+  wc.stop_timeout_ns = kNsPerS;
   // Away from the real-time tasks' CPUs where the machine has one to spare.
   wc.cpu = o.global_worker_cpu >= 0 ? o.global_worker_cpu
                                     : sched::pick_non_rt_cpu(exec->table().tasks());
@@ -687,7 +689,8 @@ std::string live_counts(const Sources& s) {
                 "  udp:    %llu datagrams, %llu wrong source, %llu wrong size, %llu without "
                 "kernel stamp, %llu receive errors, %llu jobs at the batch limit\n"
                 "  serial: %llu bytes in %llu reads, %llu full reads, %llu read errors, %llu "
-                "hang-ups; INS clock: %llu observations, %llu rejected\n",
+                "hang-ups; INS clock: %llu observations, %llu rejected, %llu PPS edges, %llu "
+                "PPS rejected\n",
                 static_cast<unsigned long long>(rx.datagrams),
                 static_cast<unsigned long long>(rx.wrong_source),
                 static_cast<unsigned long long>(rx.wrong_size),
@@ -700,7 +703,9 @@ std::string live_counts(const Sources& s) {
                 static_cast<unsigned long long>(s.live_ins->counters().read_errors),
                 static_cast<unsigned long long>(s.live_ins->counters().hangups),
                 static_cast<unsigned long long>(clk.observations),
-                static_cast<unsigned long long>(clk.rejected_latency));
+                static_cast<unsigned long long>(clk.rejected_latency),
+                static_cast<unsigned long long>(clk.pps_edges),
+                static_cast<unsigned long long>(clk.pps_rejected));
   return line;
 }
 

@@ -5,7 +5,9 @@
 # release and ASan stages, and the arm64 bench VM runs the vm tests natively.
 terrastat_add_test(firmware_tests
                    SOURCES firmware_replay_test.cpp global_stage_test.cpp wire_fixture.cpp
-                   LIBS terrastat_firmware terrastat_sim LABELS firmware TIMEOUT 300)
+                           can_publisher_test.cpp
+                   LIBS terrastat_firmware terrastat_sim terrastat_cancost_rx LABELS firmware
+                   TIMEOUT 300)
 target_compile_definitions(firmware_tests PRIVATE
   TERRASTAT_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/terrastat.toml")
 terrastat_add_test(firmware_process_tests

@@ -41,3 +41,27 @@ if(TERRASTAT_BENCHVM_ARCH STREQUAL "amd64")
 endif()
 terrastat_add_vm_test(vm_cancost_tests SOURCES vm_cancost_test.cpp
                       LIBS terrastat_hal_can terrastat_cancost terrastat_cancost_rx terrastat_core)
+
+# The HIL bench (docs/hil.md): terrastatd live in the VM on vcan0, the UART, loopback UDP and
+# gpio-sim, against its own offline replay. hil_drive writes the drive on the host first
+# (hil_run.sh), then one boot runs every scenario of vm_hil_tests.
+add_executable(hil_drive hil_drive.cpp)
+terrastat_target(hil_drive)
+target_link_libraries(hil_drive PRIVATE terrastat_sim)
+add_executable(vm_hil_tests vm_hil_test.cpp hil_rig.cpp
+                            ${PROJECT_SOURCE_DIR}/test/support/alloc_counter.cpp)
+terrastat_target(vm_hil_tests)
+target_link_libraries(vm_hil_tests PRIVATE terrastat_catch_main terrastat_test_support
+                      terrastat_vm_support terrastat_hal_can terrastat_hal_gpio terrastat_hal_serial
+                      terrastat_hal_velodyne terrastat_hal_replay terrastat_cancost_rx
+                      terrastat_cancost terrastat_pipeline)
+target_compile_definitions(vm_hil_tests PRIVATE
+  TERRASTAT_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/terrastat.toml"
+  TERRASTATD_PATH="$<TARGET_FILE:terrastatd>")
+add_dependencies(vm_hil_tests terrastatd hil_drive)
+add_test(NAME vm_hil_tests
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_run.sh $<TARGET_FILE:hil_drive>
+                 $<TARGET_FILE:vm_hil_tests> ${TERRASTAT_BENCHVM_DIR})
+set_tests_properties(vm_hil_tests PROPERTIES
+  LABELS vm FIXTURES_REQUIRED benchvm TIMEOUT 480 RUN_SERIAL TRUE
+  ENVIRONMENT "TERRASTAT_BENCHVM_ARCH=${TERRASTAT_BENCHVM_ARCH}")

@@ -5,7 +5,9 @@
 # verdict line `VM-RESULT rc=N`, and exits with N (124: no verdict before the timeout).
 # Usage: tools/benchvm/run.sh [--timeout SECONDS] [--] COMMAND [ARG...]
 # Env: TERRASTAT_BENCHVM_TIMEOUT (default 120), TERRASTAT_BENCHVM_UART (QEMU chardev for the
-# second UART; default: UDP to itself on 127.0.0.1, so the guest reads back what it sends).
+# second UART; default: UDP to itself on 127.0.0.1, so the guest reads back what it sends),
+# TERRASTAT_BENCHVM_SMP (guest CPUs, default 1; the HIL test takes 2: one for the firmware's
+# real-time tasks, one for the harness that stands for the sensors).
 source "$(dirname "$0")/common.sh"
 
 timeout_s=${TERRASTAT_BENCHVM_TIMEOUT:-120}
@@ -40,7 +42,7 @@ boot_once() {
   local port=$1 uart
   uart=${TERRASTAT_BENCHVM_UART:-udp:127.0.0.1:$port@127.0.0.1:$port}
   local append="console=$BENCHVM_CONSOLE panic=-1 quiet tsvm.cmd=$work/cmd.sh"
-  local common=(-m 512 -smp 1 -nographic -no-reboot -nodefaults -no-user-config
+  local common=(-m 512 -smp "${TERRASTAT_BENCHVM_SMP:-1}" -nographic -no-reboot -nodefaults -no-user-config
     -initrd "$img/initrd.cpio.lz4" -append "$append"
     -virtfs local,path=/,mount_tag=hostroot,security_model=none,readonly=on,multidevs=remap)
   local qemu

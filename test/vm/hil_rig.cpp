@@ -1,0 +1,454 @@
+#include "test/vm/hil_rig.hpp"
+
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <pthread.h>
+#include <sched.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <thread>
+
+#include "core/cancost/bus_time.hpp"
+#include "hal/can/socketcan.hpp"
+#include "hal/replay/replay_feed.hpp"
+#include "hal/serial/serial_port.hpp"
+#include "hal/velodyne/replayer.hpp"
+#include "pipeline/clock_domains.hpp"
+#include "test/vm/vm_support.hpp"
+
+namespace terrastat::test::hil {
+namespace {
+
+using vm::monotonic_now_ns;
+using vm::read_text;
+using vm::write_text;
+
+std::string self_dir() {
+  return std::filesystem::read_symlink("/proc/self/exe").parent_path().string();
+}
+
+const hal::replay::ReplayFeed& feed() {
+  static const hal::replay::ReplayFeed f = [] {
+    hal::replay::ReplayFeed r;
+    std::string err;
+    if (!r.load(drive().pcap, drive().ins, std::size_t{1} << 30U, &err)) {
+      FAIL("cannot load the drive: " << err);
+    }
+    return r;
+  }();
+  return f;
+}
+
+void sleep_until_mono(TimeNs t) {
+  const timespec at{static_cast<time_t>(t / kNsPerS), static_cast<long>(t % kNsPerS)};
+  clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &at, nullptr);
+}
+
+}  // namespace
+
+const Drive& drive() {
+  static const Drive d{self_dir() + "/hil-drive/drive.pcap",
+                       self_dir() + "/hil-drive/drive-ins.bin"};
+  return d;
+}
+
+std::string scratch(const std::string& name) {
+  const char* tmp = std::getenv("TMPDIR");
+  const std::string dir = std::string(tmp != nullptr ? tmp : "/tmp") + "/hil-" + name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+std::string sim_line(unsigned offset) {
+  // Looked up once (the first call is on the test's main thread): the sampler thread then
+  // only reads sysfs, with no assertion off the main thread.
+  static const std::string base = [] {
+    const std::string cfg = "/sys/kernel/config/gpio-sim/terrastat";
+    const std::string dev = read_text(cfg + "/dev_name");
+    const std::string chip = read_text(cfg + "/bank0/chip_name");
+    REQUIRE_FALSE(dev.empty());
+    return "/sys/devices/platform/" + dev + "/" + chip + "/sim_gpio";
+  }();
+  return base + std::to_string(offset);
+}
+
+bool drive_input(unsigned offset, bool high) {
+  return write_text(sim_line(offset) + "/pull", high ? "pull-up" : "pull-down");
+}
+
+bool read_output(unsigned offset) { return read_text(sim_line(offset) + "/value") == "1"; }
+
+std::string write_config(const std::string& path, std::uint16_t data_port,
+                         std::uint16_t position_port, const std::string& extra, bool light) {
+  std::ifstream in(TERRASTAT_DEFAULT_CONFIG);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto swap = [&text](const std::string& from, const std::string& to) {
+    const auto at = text.find(from);
+    REQUIRE(at != std::string::npos);
+    text.replace(at, from.size(), to);
+  };
+  swap("extent_x_m = 400.0\nextent_y_m = 400.0", "extent_x_m = 100.0\nextent_y_m = 100.0");
+  swap("terrain_pool_tiles = 64", "terrain_pool_tiles = 8");
+  swap("trav_pool_tiles = 64", "trav_pool_tiles = 8");
+  swap("interface = \"can0\"", "interface = \"vcan0\"");
+  if (light) {
+    swap("method = \"fine_step\"", "method = \"paper\"");
+  }
+  // The [lidar] and [gpio] sections replaced by the rig's.
+  for (const char* section : {"\n[lidar]", "\n[gpio]"}) {
+    const auto at = text.find(section);
+    REQUIRE(at != std::string::npos);
+    const auto next = text.find("\n[", at + 1);
+    text.erase(at, next == std::string::npos ? std::string::npos : next - at);
+  }
+  text +=
+      "\n[lidar]\naddress = \"127.0.0.1\"\ninterface = \"lo\"\nsensor_address = "
+      "\"127.0.0.1\"\ndata_port = " +
+      std::to_string(data_port) + "\nposition_port = " + std::to_string(position_port) +
+      "\nsectors_per_revolution = 1\n[ins]\ndevice = \"" + uart_device() +
+      "\"\nbaud = 115200\n"
+      "[gpio]\nheartbeat_chip = \"terrastat-sim\"\nheartbeat_line = \"heartbeat_out\"\n"
+      "heartbeat_toggle_s = 0.05\nmap_valid_chip = \"terrastat-sim\"\n"
+      "map_valid_line = \"ready_out\"\ninhibit_chip = \"terrastat-sim\"\n"
+      "inhibit_line = \"estop_in\"\npps_chip = \"terrastat-sim\"\npps_line = \"pps_in\"\n" +
+      extra;
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::uint16_t free_udp_port() {
+  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
+  REQUIRE(fd >= 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  REQUIRE(bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0);
+  socklen_t len = sizeof a;
+  REQUIRE(getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) == 0);
+  close(fd);
+  return ntohs(a.sin_port);
+}
+
+std::string uart_device() {
+  const char* env = std::getenv("TERRASTAT_BENCHVM_UART_DEV");
+  return env != nullptr ? env : "/dev/ttyS1";
+}
+
+Child spawn(const std::vector<std::string>& argv, const std::string& stdout_path) {
+  int p[2];
+  REQUIRE(pipe(p) == 0);
+  const pid_t pid = fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    // The child starts at SCHED_OTHER whatever the harness runs at (terrastatd sets its
+    // own tasks' priorities; its main thread and worker are not real-time).
+    sched_param sp{};
+    (void)sched_setscheduler(0, SCHED_OTHER, &sp);
+    cpu_set_t all;
+    CPU_ZERO(&all);
+    for (int c = 0; c < CPU_SETSIZE; ++c) {
+      CPU_SET(static_cast<std::size_t>(c), &all);
+    }
+    (void)sched_setaffinity(0, sizeof all, &all);  // terrastatd places its own threads
+    const int out = open(stdout_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(out, STDOUT_FILENO);
+    dup2(p[1], STDERR_FILENO);
+    close(p[0]);
+    std::vector<char*> args;
+    for (const auto& a : argv) {
+      args.push_back(const_cast<char*>(a.c_str()));
+    }
+    args.push_back(nullptr);
+    execv(args[0], args.data());
+    _exit(127);
+  }
+  close(p[1]);
+  return {pid, p[0]};
+}
+
+std::string read_until(int fd, const std::string& what, double timeout_s, std::string& said) {
+  const TimeNs end = monotonic_now_ns() + static_cast<TimeNs>(timeout_s * 1e9);
+  while (said.find(what) == std::string::npos && monotonic_now_ns() < end) {
+    pollfd p{fd, POLLIN, 0};
+    if (poll(&p, 1, 100) <= 0) {
+      continue;
+    }
+    char buf[512];
+    const ssize_t n = read(fd, buf, sizeof buf);
+    if (n <= 0) {
+      break;
+    }
+    said.append(buf, static_cast<std::size_t>(n));
+  }
+  return said;
+}
+
+int wait_exit(pid_t pid, double timeout_s) {
+  int status = 0;
+  pid_t done = 0;
+  const TimeNs end = monotonic_now_ns() + static_cast<TimeNs>(timeout_s * 1e9);
+  while ((done = waitpid(pid, &status, WNOHANG)) == 0 && monotonic_now_ns() < end) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  if (done == 0) {
+    kill(pid, SIGKILL);
+    waitpid(pid, &status, 0);
+    return -1;
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TimeNs realtime_ns() { return vm::realtime_now_ns(); }
+
+FeedTimes feed_times() {
+  const auto& f = feed();
+  FeedTimes t;
+  const auto gps = [](TimeNs rt) {
+    return pipeline::gps_from_realtime(pipeline::RealtimeNs{rt}, pipeline::kDefaultLeapSeconds).ns;
+  };
+  t.first_pcap_gps = gps(f.datagrams().front().capture_realtime_ns);
+  t.last_pcap_gps = gps(f.datagrams().back().capture_realtime_ns);
+  t.first_ins_gps = f.ins_frames().front().t_gps_ns;
+  t.last_ins_gps = f.ins_frames().back().t_gps_ns;
+  return t;
+}
+
+void feed_ins(const std::string& device, TimeNs t0_mono, std::atomic<bool>& stop) {
+  hal::serial::SerialPort port;
+  // 115200 baud: the guest's 8250 (1.8432 MHz clock) goes no faster; 50 INSPVAX/s of
+  // 158 bytes take 69 % of it.
+  if (port.open({device, 115200}) != hal::serial::SerialError::kNone) {
+    return;  // the run's checks then fail on the missing poses
+  }
+  const auto frames = feed().ins_frames();
+  for (const auto& f : frames) {
+    if (stop.load()) {
+      break;
+    }
+    sleep_until_mono(t0_mono + (f.t_gps_ns - frames[0].t_gps_ns));
+    auto bytes = feed().ins_bytes(f);
+    const TimeNs give_up = monotonic_now_ns() + kNsPerS;
+    while (!bytes.empty() && monotonic_now_ns() < give_up) {
+      const hal::serial::IoResult r = port.write(bytes);
+      bytes = bytes.subspan(r.bytes);
+      if (r.bytes == 0) {
+        std::this_thread::sleep_for(std::chrono::microseconds(500));
+      }
+    }
+  }
+  // Let the UART drain before the port closes.
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+}
+
+void feed_lidar(std::uint16_t data_port, std::uint16_t position_port, TimeNs t0_mono,
+                FeedTimes& times, std::uint64_t max_datagrams) {
+  sleep_until_mono(t0_mono + (times.first_pcap_gps - times.first_ins_gps));
+  hal::velodyne::ReplayConfig rc;
+  rc.capture_path = drive().pcap;
+  rc.data_port = data_port;
+  rc.position_port = position_port;
+  rc.speed = 1.0;
+  rc.max_datagrams = max_datagrams;
+  hal::velodyne::ReplayStats st;
+  std::string err;
+  times.lidar_start_realtime = realtime_ns();
+  if (!hal::velodyne::replay_capture(rc, &st, &err)) {
+    std::fprintf(stderr, "hil: replayer: %s\n", err.c_str());  // off the main thread: no CHECK
+  }
+}
+
+bool Candump::start(const std::string& file) {
+  if (access("/usr/bin/candump", X_OK) != 0) {
+    return false;
+  }
+  path = file;
+  const pid_t p = fork();
+  REQUIRE(p >= 0);
+  if (p == 0) {
+    // The recorder stands for another node on the bus (its own hardware): real time on the
+    // harness's CPU, or it drops frames behind terrastatd's load and commits go incomplete.
+    sched_param sp{};
+    sp.sched_priority = 85;
+    (void)sched_setscheduler(0, SCHED_FIFO, &sp);
+    const int out = open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(out, STDOUT_FILENO);
+    // A large receive buffer: a refresh cycle is ~150 frames in one burst.
+    execl("/usr/bin/candump", "candump", "-L", "-r", "2000000", "vcan0",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  pid = p;
+  // Until a marker frame shows in the file, candump may not have bound its socket.
+  hal::CanSocket s;
+  hal::CanSocketOptions o;
+  o.fd = false;
+  REQUIRE(s.open("vcan0", o) == hal::CanOpenStatus::ok);
+  hal::CanFrame marker;
+  marker.id = 0x7FF;
+  for (int i = 0; i < 200; ++i) {
+    (void)s.send(marker);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (!read_text(file).empty()) {
+      return true;
+    }
+  }
+  return false;
+}
+
+void Candump::stop() {
+  if (pid > 0) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));  // the last frames written
+    kill(pid, SIGTERM);
+    waitpid(pid, nullptr, 0);
+    pid = -1;
+  }
+}
+
+BusLog read_bus_log(const std::vector<std::string>& paths, std::uint32_t base_id) {
+  BusLog log;
+  cancost::rx::CostReceiver rx;
+  // The header's clock is the data's (GPS, from the INS), seconds behind the guest's wall
+  // clock: the receiver's clock follows the stamps on the GPS scale with a wide age limit,
+  // so every complete snapshot is published (freshness is the status frame's business here).
+  rx.init({.base_id = base_id, .extended_ids = false, .fd = false, .max_age_ms = 3'600'000});
+  std::string line;
+  std::int64_t cycle_ns = 0;
+  const cancost::BusRates rates{500000, 2000000};
+  std::string all;
+  for (const std::string& p : paths) {
+    all += read_text(p) + "\n";
+  }
+  std::istringstream in(all);
+  while (std::getline(in, line)) {
+    hal::CandumpRecord rec;
+    if (!hal::parse_candump_line(line, rec) || rec.frame.id < base_id ||
+        rec.frame.id > base_id + 3 || rec.frame.extended) {
+      continue;  // markers, other nodes
+    }
+    log.frames.push_back(rec);
+    const std::uint32_t kind = rec.frame.id - base_id;
+    const std::int64_t t = cancost::bus_time_ns(
+        cancost::WireBits{cancost::classic_worst_bits(rec.frame.len, false), 0}, rates);
+    log.worst_ns_total += t;
+    cycle_ns = kind == 0 ? t : cycle_ns + t;
+    const TimeNs gps_ms = pipeline::gps_from_realtime(pipeline::RealtimeNs{rec.realtime_ns},
+                                                      pipeline::kDefaultLeapSeconds)
+                              .ns /
+                          kNsPerMs;
+    const auto now_ms = static_cast<std::uint32_t>(static_cast<std::uint64_t>(gps_ms));
+    const cancost::rx::FrameResult r =
+        rx.on_frame(rec.frame.id, false, false, rec.frame.data.data(), rec.frame.len, now_ms);
+    if (kind == 0) {
+      log.status.push_back({rec.realtime_ns, rx.status()});
+    } else if (kind == 2) {
+      log.cell_frames.push_back(rec.realtime_ns);
+    } else if (kind == 3 && r == cancost::rx::FrameResult::committed) {
+      CommitSeen c;
+      c.realtime_ns = rec.realtime_ns;
+      c.header = rx.header();
+      c.cycle_worst_ns = cycle_ns;
+      for (std::uint32_t j = 0; j < c.header.ny; ++j) {
+        for (std::uint32_t i = 0; i < c.header.nx; ++i) {
+          c.codes.push_back(rx.code(i, j));
+        }
+      }
+      log.commits.push_back(std::move(c));
+    }
+  }
+  log.counters = rx.counters();
+  return log;
+}
+
+}  // namespace terrastat::test::hil
+
+namespace terrastat::test::hil {
+ChildGuard::~ChildGuard() {
+  if (pid > 0 && waitpid(pid, nullptr, WNOHANG) == 0) {
+    kill(pid, SIGKILL);
+    waitpid(pid, nullptr, 0);
+  }
+}
+}  // namespace terrastat::test::hil
+
+namespace terrastat::test::hil {
+TimeNs platform_wakeup_latency_ns(int wakeups) {
+  TimeNs worst = -1;
+  std::thread probe([&] {
+    sched_param sp{};
+    sp.sched_priority = 80;
+    if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) != 0) {
+      return;
+    }
+    TimeNs next = monotonic_now_ns() + kNsPerMs;
+    worst = 0;
+    for (int i = 0; i < wakeups; ++i) {
+      sleep_until_mono(next);
+      worst = std::max(worst, monotonic_now_ns() - next);
+      next += kNsPerMs;
+    }
+  });
+  probe.join();
+  return worst;
+}
+}  // namespace terrastat::test::hil
+
+namespace terrastat::test::hil {
+bool harness_realtime() {
+  sched_param sp{};
+  sp.sched_priority = 90;
+  return pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0;
+}
+void harness_normal() {
+  sched_param sp{};
+  (void)pthread_setschedparam(pthread_self(), SCHED_OTHER, &sp);
+}
+}  // namespace terrastat::test::hil
+
+namespace terrastat::test::hil {
+bool harness_on_last_cpu() {
+  const long n = sysconf(_SC_NPROCESSORS_ONLN);
+  if (n < 2) {
+    return false;
+  }
+  cpu_set_t one;
+  CPU_ZERO(&one);
+  CPU_SET(static_cast<std::size_t>(n - 1), &one);
+  return sched_setaffinity(0, sizeof one, &one) == 0;
+}
+}  // namespace terrastat::test::hil
+
+namespace terrastat::test::hil {
+int raise_gpio_irq_threads(int priority) {
+  int raised = 0;
+  for (const auto& e : std::filesystem::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.empty() || name[0] < '0' || name[0] > '9') {
+      continue;
+    }
+    const std::string comm = read_text(e.path().string() + "/comm");
+    if (comm.rfind("irq/", 0) == 0 &&
+        (comm.find("terra") != std::string::npos || comm.find("gpio") != std::string::npos)) {
+      sched_param sp{};
+      sp.sched_priority = priority;
+      raised += sched_setscheduler(std::stoi(name), SCHED_FIFO, &sp) == 0 ? 1 : 0;
+    }
+  }
+  return raised;
+}
+}  // namespace terrastat::test::hil
