@@ -574,21 +574,30 @@ void notify_stopping(Run& run) {
   }
 }
 
+// The global-map worker (SCHED_OTHER). False with rep.error set.
+bool start_worker(const ReplayRunOptions& o, const sched::Executive& exec, Run& run,
+                  sched::WorkerThread& worker, ReplayRunReport& rep) {
+  sched::WorkerConfig wc;
+  wc.name = "global_maps";
+  // Shutdown may find it mid-checkpoint: its bound is the shutdown's second, not 200 ms.
+  wc.stop_timeout_ns = kNsPerS;
+  // Away from the real-time tasks' CPUs where the machine has one to spare.
+  wc.cpu =
+      o.global_worker_cpu >= 0 ? o.global_worker_cpu : sched::pick_non_rt_cpu(exec.table().tasks());
+  if (worker.start(wc, worker_entry, &run) != sched::SchedError::kOk) {
+    rep.error = "cannot start the global-map worker";
+    return false;
+  }
+  return true;
+}
+
 void run_threaded(const ReplayRunOptions& o, Run& run, const DataSpan& span, ReplayRunReport& rep) {
   auto exec = std::make_unique<sched::Executive>();
   if (!init_executive(o, run, *exec, rep)) {
     return;
   }
   sched::WorkerThread worker;
-  sched::WorkerConfig wc;
-  wc.name = "global_maps";
-  // Shutdown may find it mid-checkpoint: its bound is the shutdown's second, not 200 ms.
-  wc.stop_timeout_ns = kNsPerS;
-  // Away from the real-time tasks' CPUs where the machine has one to spare.
-  wc.cpu = o.global_worker_cpu >= 0 ? o.global_worker_cpu
-                                    : sched::pick_non_rt_cpu(exec->table().tasks());
-  if (worker.start(wc, worker_entry, &run) != sched::SchedError::kOk) {
-    rep.error = "cannot start the global-map worker";
+  if (!start_worker(o, *exec, run, worker, rep)) {
     return;
   }
   // Start on a boundary of the longest period, far enough ahead for the threads to park.

@@ -69,7 +69,7 @@ const Drive& drive() {
 
 std::string scratch(const std::string& name) {
   const char* tmp = std::getenv("TMPDIR");
-  const std::string dir = std::string(tmp != nullptr ? tmp : "/tmp") + "/hil-" + name;
+  std::string dir = std::string(tmp != nullptr ? tmp : "/tmp") + "/hil-" + name;
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
@@ -170,9 +170,11 @@ Child spawn(const std::vector<std::string>& argv, const std::string& stdout_path
     dup2(out, STDOUT_FILENO);
     dup2(p[1], STDERR_FILENO);
     close(p[0]);
+    std::vector<std::string> own = argv;  // writable copies: execv takes char*
     std::vector<char*> args;
-    for (const auto& a : argv) {
-      args.push_back(const_cast<char*>(a.c_str()));
+    args.reserve(own.size() + 1);
+    for (auto& a : own) {
+      args.push_back(a.data());
     }
     args.push_back(nullptr);
     execv(args[0], args.data());

@@ -119,6 +119,16 @@ struct BusLog {
 // children to SCHED_OTHER. False: SCHED_FIFO refused.
 bool harness_realtime();
 void harness_normal();
+// harness_normal() when the scope ends (an early REQUIRE included).
+class NormalAtExit {
+ public:
+  NormalAtExit() = default;
+  NormalAtExit(const NormalAtExit&) = delete;
+  NormalAtExit& operator=(const NormalAtExit&) = delete;
+  NormalAtExit(NormalAtExit&&) = delete;
+  NormalAtExit& operator=(NormalAtExit&&) = delete;
+  ~NormalAtExit() { harness_normal(); }
+};
 // With two guest CPUs (hil_run.sh): the calling thread, and what it starts afterwards, on
 // the last CPU; terrastatd's real-time tasks are pinned to CPU 0 (kVmTaskSet). False: one CPU.
 bool harness_on_last_cpu();

@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <atomic>
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -88,6 +89,8 @@ struct Sampler {
   Sampler() = default;
   Sampler(const Sampler&) = delete;
   Sampler& operator=(const Sampler&) = delete;
+  Sampler(Sampler&&) = delete;
+  Sampler& operator=(Sampler&&) = delete;
   ~Sampler() {
     if (thread.joinable()) {
       join();
@@ -145,7 +148,7 @@ TimeNs percentile(std::vector<TimeNs> v, double q) {
     return -1;
   }
   std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5)];
+  return v[static_cast<std::size_t>(std::lround(q * static_cast<double>(v.size() - 1)))];
 }
 
 // What a terrastatd run wrote: exit code, stderr, summary.
@@ -274,9 +277,7 @@ TEST_CASE("HIL: live terrastatd on vcan0, UART, UDP and gpio-sim equals the offl
   // The feeders stay SCHED_OTHER: given the CPU terrastatd leaves, they stretch, which a
   // slow platform must survive.
   REQUIRE(harness_realtime());
-  struct Normal {
-    ~Normal() { harness_normal(); }
-  } normal_at_exit;
+  const NormalAtExit normal_at_exit;
   const auto at = [&](TimeNs since_lidar_ns) {
     return t0 + (times.first_pcap_gps - times.first_ins_gps) + since_lidar_ns;
   };
