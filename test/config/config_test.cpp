@@ -105,6 +105,19 @@ TEST_CASE("compiled defaults equal the shipped configuration, key by key", "[con
   CHECK(fl.lidar_position_port == dl.lidar_position_port);
   CHECK(fl.ins_source == dl.ins_source);
   CHECK(fl.ins_can_interface == dl.ins_can_interface);
+  const auto& fg = f.firmware.gpio;
+  const auto& dg = d.firmware.gpio;
+  for (const auto& [a, b] : {std::pair{&fg.heartbeat, &dg.heartbeat},
+                             {&fg.map_valid, &dg.map_valid},
+                             {&fg.inhibit, &dg.inhibit},
+                             {&fg.pps, &dg.pps}}) {
+    CHECK(a->chip == b->chip);
+    CHECK(a->line == b->line);
+  }
+  CHECK(fg.heartbeat_toggle_s == dg.heartbeat_toggle_s);
+  CHECK(fg.inhibit_active_low == dg.inhibit_active_low);
+  CHECK(f.can_output.live_socket == d.can_output.live_socket);
+  CHECK(f.can_output.check_txqueuelen == d.can_output.check_txqueuelen);
   // Negative control: a file that changes one value is seen as different.
   const auto changed = load_string("[weights]\nmount_sigma_rad = 0.0\n");
   REQUIRE(changed.error.empty());
@@ -209,4 +222,20 @@ TEST_CASE("the traversability method and the sigma floor per weight mode", "[con
     CHECK(load_string(w + "[traversability]\nmethod = \"paper\"\nfloor_from_sw = false\n")
               .error.empty());
   }
+}
+
+TEST_CASE("the firmware sections' errors name the line too (file:line for every section)",
+          "[config]") {
+  namespace fs = std::filesystem;
+  const fs::path bad =
+      fs::temp_directory_path() / ("cfg-fw-" + std::to_string(::getpid()) + ".toml");
+  std::ofstream(bad) << "# comment\n[gpio]\nheartbeat_chip = \"c\"\nheartbeat_period_s = 1.0\n";
+  const auto e = load_file(bad.string()).error;
+  INFO(e);
+  CHECK(e.find(bad.string() + ": line 4: [gpio] unknown key 'heartbeat_period_s'") == 0);
+  std::ofstream(bad) << "[tasks.map]\n\nperiod_s = \"fast\"\n";
+  const auto t = load_file(bad.string()).error;
+  INFO(t);
+  CHECK(t.find(bad.string() + ": line 3: [tasks.map] period_s has the wrong type") == 0);
+  fs::remove(bad);
 }
