@@ -243,11 +243,18 @@ int run(const Cli& cli, const terrastat::config::Config& cfg,
                  "monitor runs in real time: no watchdog pings will be sent\n");
   }
   o.notify = &notifier;
+  // A failed start (a device missing, a config the hardware refuses) leaves nothing behind:
+  // a folder this run created holds only what this run put there (the map folder's lock,
+  // perhaps a first checkpoint), so it goes whole; an existing one keeps its contents.
+  const bool maps_created = !std::filesystem::exists(o.map_dir, ec);
   firmware::ReplayRunReport rep = firmware::run_replay(o);
   if (!rep.error.empty()) {
     std::fprintf(stderr, "terrastatd: %s\n", rep.error.c_str());
+    rep = {};  // the map folder's store (its lock and descriptors) closed first
     if (created) {
-      std::filesystem::remove(cli.out, ec);  // only if still empty: nothing is left behind
+      std::filesystem::remove_all(cli.out, ec);
+    } else if (maps_created) {
+      std::filesystem::remove_all(o.map_dir, ec);
     }
     return 1;
   }

@@ -18,6 +18,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <stdexcept>
@@ -334,6 +335,22 @@ TEST_CASE("terrastatd live: a missing INS device, interface or a bad address ref
     CHECK(said.find("no-such-tty") != std::string::npos);
     CHECK(said.find("init complete") == std::string::npos);  // nothing started
     CHECK_FALSE(std::ifstream(out + "/summary.txt").good());
+    // Nothing left behind: the folder this run created (with its maps/ and the map
+    // folder's lock, made before the devices are opened) is gone.
+    CHECK_FALSE(std::filesystem::exists(out));
+  }
+  SECTION("missing device, existing output folder: its contents kept, no maps/ left") {
+    const std::string cfg =
+        live_config(d.dir + "/missing2.toml", data_port, position_port, d.dir + "/no-such-tty");
+    const std::string out = d.dir + "/existing-out";
+    std::filesystem::create_directories(out);
+    std::ofstream(out + "/keep.txt") << "an earlier run's file";
+    const Child c = spawn(cfg, out);
+    (void)read_until(c.err, "\n\n\n");
+    close(c.err);
+    CHECK(wait_exit(c.pid) == 1);
+    CHECK(std::ifstream(out + "/keep.txt").good());
+    CHECK_FALSE(std::filesystem::exists(out + "/maps"));
   }
   SECTION("missing interface") {
     LidarKeys keys;
