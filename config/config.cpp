@@ -195,8 +195,18 @@ void read_trav(const toml::table& root, TravConfig& t, std::string& err) {
   r.get("min_patch_cells", t.min_patch_cells);
   r.get("noise_spread_factor", t.noise_spread_factor);
   r.get("relief_sigmas", t.relief_sigmas);
-  r.get("returns_correlated", t.returns_correlated);
+  std::string mean_variance = "per_pose";
+  r.get("mean_variance", mean_variance);
   r.no_unknown_keys();
+  if (mean_variance == "per_pose") {
+    t.mean_variance = MeanVariance::kPerPose;
+  } else if (mean_variance == "independent") {
+    t.mean_variance = MeanVariance::kIndependent;
+  } else if (mean_variance == "shared") {
+    t.mean_variance = MeanVariance::kShared;
+  } else {
+    r.fail("mean_variance must be per_pose, independent or shared");
+  }
   if (method == "fine_step") {
     t.method = TravMethod::kFineStep;
   } else if (method == "paper") {

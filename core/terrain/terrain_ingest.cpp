@@ -109,7 +109,8 @@ struct LaneCounts {
 // Locating pass over one chunk of at most kChunk returns: the accepted ones, compacted into
 // `loc` with their cells prefetched; returns how many were accepted.
 std::size_t locate_chunk(const detail::LocateParams& k, const LidarPoint* p, std::size_t chunk,
-                         const CellStats* cells, Located& loc, LaneCounts& counts) noexcept {
+                         const CellStats* cells, const PassStats* passes, Located& loc,
+                         LaneCounts& counts) noexcept {
   const vi lane_ids = {0, 1, 2, 3, 4, 5, 6, 7};
   std::size_t n = 0;
   for (std::size_t i = 0; i < chunk; i += kLanes) {
@@ -133,6 +134,7 @@ std::size_t locate_chunk(const detail::LocateParams& k, const LidarPoint* p, std
     for (int lane = 0; lane < kLanes; ++lane) {
       // Every lane names a valid cell (rejected ones the origin's), so all are prefetched.
       __builtin_prefetch(cells + q.slot[lane], 1);
+      __builtin_prefetch(passes + q.slot[lane], 1);
     }
     n += detail::compact_oct(q, lane_ids + static_cast<std::int32_t>(i), loc.index + n,
                              loc.slot + n, loc.block + n, loc.dz + n, loc.w + n);
@@ -154,13 +156,30 @@ IngestCounts TerrainMap::ingest_with(std::span<const LidarPoint> points, const R
   // Left uninitialised on purpose: the accumulating pass reads only entries [0, n) that the
   // locating pass of the same chunk wrote, and zeroing 1 KiB per batch is wasted work.
   Located loc;  // NOLINT(cppcoreguidelines-pro-type-member-init)
+  PassStats* const passes = passes_.data();
+  // One pose per call (pass_stats.hpp). Ids start at 1 (0: none) and wrap past 0 after
+  // 2³² − 1 poses (16 months at 100 poses a second, 64 days at 780): a wrapped id could pair
+  // two poses that far apart, which no cell of a moving vehicle's window holds.
+  pose_id_ = pose_id_ == UINT32_MAX ? 1U : pose_id_ + 1U;
+  const auto rho = static_cast<float>(wt.shared_ratio);
+  const auto kw = static_cast<float>(wt.shared_ratio * wt.floor_var - wt.position_var);
+  const double range_var = range_var_;
   for (std::size_t begin = 0; begin < points.size(); begin += kChunk) {
     const LidarPoint* p = points.data() + begin;
-    const std::size_t n =
-        locate_chunk(k, p, std::min(points.size() - begin, kChunk), cells, loc, lanes_count);
+    const std::size_t n = locate_chunk(k, p, std::min(points.size() - begin, kChunk), cells, passes,
+                                       loc, lanes_count);
     for (std::size_t j = 0; j < n; ++j) {
-      cells[loc.slot[j]].add(tz + static_cast<double>(loc.dz[j]), static_cast<double>(loc.w[j]));
+      const std::int32_t s = loc.slot[j];
+      CellStats& cell = cells[s];
+      PassStats& ps = passes[s];
+      if (cell.n == 0) {
+        ps = PassStats{};  // a recycled or new cell: its previous statistics are stale
+      }
+      const double z = tz + static_cast<double>(loc.dz[j]);
+      cell.add(z, static_cast<double>(loc.w[j]));
       changed[loc.block[j]] = 1;
+      add_return(ps, pose_id_, loc.w[j], static_cast<float>(z - static_cast<double>(cell.zref)),
+                 rho, kw, range_var);
     }
     if (accepted != nullptr) {
       give_accepted(*accepted, p, loc, n, tf);
@@ -244,7 +263,12 @@ bool TerrainMap::add_sample(double x, double y, double z, double w) noexcept {
     return false;
   }
   const CellIndex sxy = window_.slot_xy(g.x - window_.origin().x, g.y - window_.origin().y);
-  cells_[window_.slot_of_xy(sxy)].add(z, w);
+  const std::size_t slot = window_.slot_of_xy(sxy);
+  if (cells_[slot].n == 0) {
+    passes_[slot] = PassStats{};
+  }
+  cells_[slot].add(z, w);
+  add_independent(passes_[slot], range_var_, w);
   changed_[block_slot(sxy)] = 1;
   ++totals_.accepted;
   return true;

@@ -80,7 +80,9 @@ TerrainMap::TerrainMap(const TerrainMapConfig& config, double centre_x, double c
                         window_.origin().y / config.block_cells}),
       block_shift_(log2i(config.block_cells)),
       cells_(window_.cell_count()),
-      changed_(blocks_.cell_count(), 0) {}
+      changed_(blocks_.cell_count(), 0),
+      passes_(window_.cell_count()),
+      range_var_(config.weight.range_sigma_m * config.weight.range_sigma_m) {}
 
 CellIndex TerrainMap::cell_of(double x, double y) const noexcept {
   return CellIndex{static_cast<std::int32_t>(std::floor(x / config_.resolution_m)),
@@ -172,6 +174,7 @@ ScrollResult TerrainMap::scroll_to(double x, double y, CellSink* sink) noexcept 
   const auto stride = static_cast<std::size_t>(window_.nx());
   r.cells_recycled = window_.move_to_rects(
       want, [&](CellIndex g, CellIndex slot_xy, std::int32_t cols, std::int32_t rows) {
+        // The per-pose statistics are left: a slot's are reset on its next first return.
         r.cells_handed_over +=
             recycle_rect(cells_.data() + window_.slot_of_xy(slot_xy), stride, g, cols, rows, sink);
         mark_rect_changed(slot_xy, cols, rows);

@@ -13,6 +13,7 @@
 #include "core/terrain/cache_aligned.hpp"
 #include "core/terrain/cell_sink.hpp"
 #include "core/terrain/cell_stats.hpp"
+#include "core/terrain/pass_stats.hpp"
 #include "core/terrain/return_sink.hpp"
 #include "core/terrain/ring_window.hpp"
 #include "core/terrain/rotation.hpp"
@@ -77,7 +78,8 @@ class TerrainMap {
   std::size_t handover_all(CellSink& sink) noexcept;
 
   // Sensor-frame returns taken with one pose (mount extrinsic: lidar -> vehicle). Each
-  // accepted return is also given to `accepted`, if not null.
+  // accepted return is also given to `accepted`, if not null. The call is one pose for the
+  // per-pose statistics (pass_slots): its returns share the pose's error.
   IngestCounts ingest(std::span<const LidarPoint> points, const Pose& pose,
                       const Extrinsic& extrinsic, ReturnSink* accepted = nullptr) noexcept;
   // One pose per return (poses.size() == points.size(); extra returns count as invalid).
@@ -90,6 +92,17 @@ class TerrainMap {
     return window_.contains(g) ? &cells_[window_.slot(g)] : nullptr;
   }
   [[nodiscard]] std::span<const CellStats> slots() const noexcept { return cells_; }
+  // Per-pose statistics of each slot's returns (pass_stats.hpp), same slots as slots(), with
+  // the open pose folded in; meaningful only where the cell has returns (a slot's statistics
+  // are reset on its first return, not when it is recycled). Each ingest call is one pose;
+  // add_sample's samples are independent. Not handed over (the global maps keep the paper's
+  // moments).
+  [[nodiscard]] PassStats pass_stats(std::size_t slot) const noexcept {
+    return settled(passes_[slot], range_var_);
+  }
+  [[nodiscard]] std::span<const PassStats> pass_slots() const noexcept { return passes_; }
+  // Poses ingested so far (the id of the last one; 0 before the first).
+  [[nodiscard]] std::uint32_t poses() const noexcept { return pose_id_; }
   [[nodiscard]] const IngestCounts& totals() const noexcept { return totals_; }
 
   // Change tracking: calls f(CellIndex block) for each block (block_cells² cells, in block
@@ -121,6 +134,10 @@ class TerrainMap {
   std::vector<CellStats, CacheAlignedAllocator<CellStats>> cells_;
   // One per block slot; rows are scanned 8 flags per load.
   std::vector<std::uint8_t, CacheAlignedAllocator<std::uint8_t>> changed_;
+  // Companion of cells_ (same slot): per-pose statistics, one cache line each.
+  std::vector<PassStats, CacheAlignedAllocator<PassStats>> passes_;
+  double range_var_ = 0.0;  // σ_range², m² (the per-pose statistics' independent part)
+  std::uint32_t pose_id_ = 0;
   IngestCounts totals_;
 };
 

@@ -30,6 +30,16 @@ struct WeightTerms {
   WeightMode mode = WeightMode::kInverseVariance;
   double angular_var = 0.0;  // dθ² + dφ², rad²
   double floor_var = 0.0;    // σ_range² + σ_pos², m²
+  // The split of a return's elevation error that the per-pose statistics need
+  // (core/terrain/pass_stats.hpp): the part every return of one pose shares, attitude × range
+  // lever arm and vertical position, and the part each return has alone, range noise.
+  // A return at azimuth α sees r(−cos α·δpitch + sin α·δroll): its variance is at most
+  // r²·max(dθ², dφ²) (plus the per-axis mount and timing terms), half of eq. 1's sum when
+  // the two axes are alike. shared_ratio = that bound / angular_var, so the shared variance
+  // of a return of weight w is shared_ratio·(1/w − floor_var) + position_var.
+  double shared_ratio = 1.0;
+  double position_var = 0.0;  // σ_pos², m²
+  double range_var = 0.0;     // σ_range², m²
 };
 
 // dθ, dφ: the INS's reported pitch and roll standard deviations (radians).
@@ -37,9 +47,14 @@ inline WeightTerms weight_terms(const WeightParams& p, double sigma_pitch_rad,
                                 double sigma_roll_rad) noexcept {
   const double extra =
       p.mount_sigma_rad * p.mount_sigma_rad + p.timing_sigma_rad * p.timing_sigma_rad;
-  return WeightTerms{
-      p.mode, sigma_pitch_rad * sigma_pitch_rad + sigma_roll_rad * sigma_roll_rad + 2.0 * extra,
-      p.range_sigma_m * p.range_sigma_m + p.position_sigma_m * p.position_sigma_m};
+  const double pitch2 = sigma_pitch_rad * sigma_pitch_rad;
+  const double roll2 = sigma_roll_rad * sigma_roll_rad;
+  const double angular = pitch2 + roll2 + 2.0 * extra;
+  const double one_axis = (pitch2 > roll2 ? pitch2 : roll2) + extra;
+  const double range2 = p.range_sigma_m * p.range_sigma_m;
+  const double pos2 = p.position_sigma_m * p.position_sigma_m;
+  return WeightTerms{p.mode, angular, range2 + pos2, angular > 0.0 ? one_axis / angular : 1.0,
+                     pos2,   range2};
 }
 
 // The elevation variance of a return at squared range r2 (m²): what the weight inverts.

@@ -2,6 +2,7 @@
 // with fixed seeds, asserting shapes, not exact counts: weighted ≤ simple in σ; obstacle
 // counts monotone in confidence; the new default calibrated on a single scan and at least as
 // good as both baselines in F1 at its default confidence.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 
@@ -114,4 +115,41 @@ TEST_CASE("new default: calibrated on a single scan and ahead of both baselines"
   CHECK(fine.at[1].free_precision >= 0.95);
   // The negative control: the paper's method on the same replay is far behind in F1.
   CHECK(paper.at[1].f1 < 0.5 * fine.at[1].f1);
+}
+
+TEST_CASE("new default: obstacle calls on an accumulated map are as sure as they say",
+          "[sim][repro]") {
+  // A drive pools many poses per cell; each pose's returns share its attitude error. The
+  // per-pose mean variance (core/terrain/pass_stats.hpp) keeps the 95 % calls true; treating
+  // the returns as independent (the previous default) is the negative control.
+  const sim::World world = load("urban.toml");
+  const std::vector<Scenario> all = scoreboard_scenarios(true);
+  const auto it = std::find_if(all.begin(), all.end(),
+                               [](const Scenario& s) { return s.label == "urban vlp16 drive"; });
+  REQUIRE(it != all.end());
+  const auto seq = sim::simulate_world_drive(world, sim::SensorModel::vlp16(), it->ins, it->plan);
+  const RunResult r = run_sequence(world, seq, RunOptions{});
+  RunOptions independent;
+  independent.trav.mean_variance = MeanVariance::kIndependent;
+  const RunResult ri = run_sequence(world, seq, independent);
+  const Scores fine = score(r.cells, 0, kConf);
+  const Scores old = score(ri.cells, 0, kConf);
+  const Scores gestalt = score(r.cells, 2, kConf);
+  const Scores stanley = score(r.cells, 3, kConf);
+  INFO("precision at 95 %: per pose "
+       << fine.at[1].precision << " independent " << old.at[1].precision << "; F1 " << fine.at[1].f1
+       << " GESTALT " << gestalt.at[1].f1 << " Stanley " << stanley.at[1].f1 << "; ECE "
+       << fine.reliability.ece);
+  REQUIRE(fine.at[1].obstacle_calls > 50);
+  // The target is 95 %; the remaining false calls are cells a face's returns spill into
+  // (docs/reproduction.md §6). 0.92 is two such cells under the 0.929 seen (197 calls);
+  // the independent rule gives 0.868.
+  CHECK(fine.at[1].precision >= 0.92);
+  CHECK(fine.at[1].precision > old.at[1].precision);
+  CHECK(fine.at[1].free_precision >= 0.95);
+  CHECK(fine.at[1].f1 >= gestalt.at[1].f1);
+  CHECK(fine.at[1].f1 >= stanley.at[1].f1);
+  // Bounded, not met: the ECE's remainder is underconfidence (far flat cells seen by
+  // different poses, P(O) 0.1–0.9, almost none obstacles), measured 0.061 here.
+  CHECK(fine.reliability.ece <= 0.12);
 }

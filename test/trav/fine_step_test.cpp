@@ -49,18 +49,46 @@ TEST_CASE("fine step: a fine cell's relief and mean variance by hand", "[trav][f
   CellStats c;
   c.add(1.0, 100.0);  // σ_i = 0.1 m each
   c.add(1.6, 100.0);
-  const FineDerived d = derive_fine(c, cfg);
+  // No per-pose statistics (cells built by CellStats::add): the independent rule.
+  const PassStats none;
+  const FineDerived d = derive_fine(c, none, cfg);
   // Mean 1.3, spread 0.09, 1/S_w = 0.005, noise part κ(n−1)/S_w = 0.005: relief
   // sqrt(0.085) = 0.29155, top and bottom ± relief_sigmas (1) of it.
   CHECK(d.mean == Approx(1.3));
   CHECK(d.var == Approx(0.005));
   CHECK(d.hi == Approx(1.3 + std::sqrt(0.085)));
   CHECK(d.lo == Approx(1.3 - std::sqrt(0.085)));
-  cfg.returns_correlated = true;
-  CHECK(derive_fine(c, cfg).var == Approx(0.01));  // n/S_w
+  cfg.mean_variance = MeanVariance::kShared;
+  CHECK(derive_fine(c, none, cfg).var == Approx(0.01));  // n/S_w
   cfg.noise_spread_factor = 0.0;
-  CHECK(derive_fine(c, cfg).hi == Approx(1.6));  // the whole spread: two levels ± 0.3
-  CHECK_FALSE(derive_fine(CellStats{}, cfg).valid);
+  CHECK(derive_fine(c, none, cfg).hi == Approx(1.6));  // the whole spread: two levels ± 0.3
+  CHECK_FALSE(derive_fine(CellStats{}, none, cfg).valid);
+}
+
+TEST_CASE("fine step: a pose both cells saw has its error removed from their step",
+          "[trav][fine]") {
+  // Means with errors D_p·ε_p from the poses they share (ε_p unit normal, one per pose) plus
+  // their own parts: Var(m_f − m_g) = Σ_p (D_f,p − D_g,p)² + own parts, by hand.
+  FineDerived f;
+  f.var = 0.02;
+  f.shared = {0.10F, 0.05F, 0.0F};
+  f.pose = {9, 4, 0};
+  FineDerived g;
+  g.var = 0.015;
+  g.shared = {0.08F, 0.04F, 0.0F};
+  g.pose = {9, 3, 0};
+  const double d9 = static_cast<double>(0.10F) * static_cast<double>(0.08F);
+  CHECK(pair_variance(f, g, 1e-6) == Approx(0.035 - 2.0 * d9));
+  // Negative control: no pose in common, nothing removed; id 0 (none) never matches.
+  g.pose = {8, 3, 0};
+  CHECK(pair_variance(f, g, 1e-6) == Approx(0.035));
+  f.pose = {0, 0, 0};
+  g.pose = {0, 0, 0};
+  CHECK(pair_variance(f, g, 1e-6) == Approx(0.035));
+  // The floor holds when rounding would take it below.
+  f.var = 0.0;
+  g.var = 0.0;
+  CHECK(pair_variance(f, g, 1e-6) == 1e-6);
 }
 
 TEST_CASE("fine step: the rise probability against erfc", "[trav][fine]") {

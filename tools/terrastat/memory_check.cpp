@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "core/terrain/cell_stats.hpp"
+#include "core/terrain/pass_stats.hpp"
 
 namespace terrastat::cli {
 namespace {
@@ -52,7 +53,9 @@ std::uint64_t replay_memory_bytes(const sim::ReplayOptions& o) {
   const auto lx = static_cast<std::uint64_t>(std::max(o.local.cells_x, 0));
   const auto ly = static_cast<std::uint64_t>(std::max(o.local.cells_y, 0));
   const auto block = static_cast<std::uint64_t>(std::max(o.local.block_cells, 1));
-  const std::uint64_t local = lx * ly * (sizeof(CellStats) + 1);
+  // Per fine cell: the moments, the change flag and the per-pose statistics
+  // (core/terrain/pass_stats.hpp).
+  const std::uint64_t local = lx * ly * (sizeof(CellStats) + 1 + sizeof(PassStats));
   const std::uint64_t trav = (lx / block + 1) * (ly / block + 1) * kTravBytesPerCell;
   // The tiled global maps allocate at most their budgets (checked before they allocate).
   const std::uint64_t tiled =

@@ -14,6 +14,16 @@ enum class TravMethod : std::uint8_t {
   kPaper,
 };
 
+// kFineStep: the variance of a fine cell's mean (docs/traversability.md).
+enum class MeanVariance : std::uint8_t {
+  // From the per-pose statistics (core/terrain/pass_stats.hpp): each pose's returns share
+  // its attitude and position error, poses are independent; a step between two cells whose
+  // heaviest pose is the same one has that pose's common error removed.
+  kPerPose,
+  kIndependent,  // 1/S_w: every return independent (the variance of the mean as printed)
+  kShared,       // n/S_w: the mean return variance, all returns sharing one error
+};
+
 // Which neighbour decides a cell's step hazard (kPaper only).
 enum class NeighbourRule : std::uint8_t {
   kMaxStep,         // the paper's eq. 13: the neighbour with the largest |z̄_c − z̄_i|
@@ -45,9 +55,8 @@ struct TravConfig {
   // kFineStep: a fine cell's top and bottom are its mean ± relief_sigmas·(terrain spread):
   // √3 for a uniformly sampled face (range 2√3σ), 1 for two equal levels (range 2σ).
   double relief_sigmas = 1.0;
-  // kFineStep: the variance of a fine cell's mean. false: 1/S_w (returns independent);
-  // true: n/S_w, the mean return variance (one pose's attitude error shared by all).
-  bool returns_correlated = false;
+  // kFineStep: the variance of a fine cell's mean and the noise part of its spread.
+  MeanVariance mean_variance = MeanVariance::kPerPose;
 };
 
 // nullptr when usable, else what is wrong.

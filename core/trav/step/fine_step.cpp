@@ -7,7 +7,7 @@
 
 namespace terrastat {
 
-FineDerived derive_fine(const CellStats& c, const TravConfig& config) noexcept {
+FineDerived derive_fine(const CellStats& c, const PassStats& p, const TravConfig& config) noexcept {
   FineDerived d;
   d.returns = c.n;
   if (c.n == 0 || !(c.sw > 0.0)) {
@@ -15,11 +15,23 @@ FineDerived derive_fine(const CellStats& c, const TravConfig& config) noexcept {
   }
   const double inv = 1.0 / c.sw;
   const double n = static_cast<double>(c.n);
-  const double var_mean = config.returns_correlated ? n * inv : inv;
-  // The spread independent noise alone would give: E[Σw(z − z̄)²/S_w] = (n − 1)/S_w for
-  // inverse-variance weights.
-  const double noise = config.noise_spread_factor * (n - 1.0) * inv;
-  const double relief2 = c.variance() - noise;
+  double var_mean = inv;
+  // The terrain relief: the pooled spread less the part independent noise alone would give,
+  // E[Σw(z − z̄)²/S_w] = (n − 1)/S_w for inverse-variance weights; per pose, the spread within
+  // each pose less its range noise (pass_stats.hpp), where the poses' errors cancel.
+  double relief2 = c.variance() - config.noise_spread_factor * (n - 1.0) * inv;
+  if (config.mean_variance == MeanVariance::kShared) {
+    var_mean = n * inv;
+  } else if (config.mean_variance == MeanVariance::kPerPose && p.has_poses()) {
+    var_mean = static_cast<double>(p.mean_var_num) * inv * inv;
+    for (std::size_t k = 0; k < kPoseSlots; ++k) {
+      d.shared[k] = static_cast<float>(static_cast<double>(p.shared[k]) * inv);
+      d.pose[k] = p.pose[k];
+    }
+    relief2 = p.within_w > 0.0F
+                  ? static_cast<double>(p.within_relief_num) / static_cast<double>(p.within_w)
+                  : 0.0;
+  }
   const double h = relief2 > 0.0 ? config.relief_sigmas * std::sqrt(relief2) : 0.0;
   d.mean = c.mean();
   d.sw = c.sw;
@@ -77,7 +89,7 @@ void pool_own(const RingWindow& fine, const FineDerived* derived, CellIndex f0, 
       if (d.valid) {
         o.sw += d.sw;
         o.swm += d.sw * d.mean;
-        o.tops[o.valid] = FineTop{d.hi, d.var, i, j};
+        o.tops[o.valid] = FineTop{d.hi, d.var, i, j, &d};
         ++o.valid;
       }
     }
@@ -93,12 +105,12 @@ struct BestRise {
 
 // The rises from `lo` (a patch cell at offset (i, j)) to each valid own fine cell, into `best`.
 void rises_to(const Own& own, std::int32_t i, std::int32_t j, const FineDerived& lo, double dz_max,
-              double& best_key, BestRise& best) noexcept {
+              double floor, double& best_key, BestRise& best) noexcept {
   for (std::uint32_t k = 0; k < own.valid; ++k) {
     const FineTop& hi = own.tops[k];
     const bool same = hi.i == i && hi.j == j;
     const double e = hi.hi - lo.lo;
-    const double v = same ? hi.var : hi.var + lo.var;
+    const double v = same ? hi.var : pair_variance(*hi.d, lo, floor);
     const double gap = e - dz_max;
     const double key = gap * std::fabs(gap) / v;
     best.largest = e > best.largest ? e : best.largest;
@@ -114,7 +126,7 @@ void rises_to(const Own& own, std::int32_t i, std::int32_t j, const FineDerived&
 // square of the z-score, (e − Δz_max)·|e − Δz_max|/v, so no square root per pair; the
 // first of equal keys in a fixed order wins.
 BestRise best_rise(const RingWindow& fine, const FineDerived* derived, const Own& own, CellIndex f0,
-                   std::int32_t bc, std::int32_t m, double dz_max) noexcept {
+                   std::int32_t bc, std::int32_t m, double dz_max, double floor) noexcept {
   BestRise best;
   double best_key = -std::numeric_limits<double>::infinity();
   for (std::int32_t j = -m; j < bc + m; ++j) {
@@ -128,7 +140,7 @@ BestRise best_rise(const RingWindow& fine, const FineDerived* derived, const Own
         continue;
       }
       ++best.patch;
-      rises_to(own, i, j, lo, dz_max, best_key, best);
+      rises_to(own, i, j, lo, dz_max, floor, best_key, best);
     }
   }
   return best;
@@ -150,8 +162,8 @@ TravCell fine_step_cell(const RingWindow& fine, const FineDerived* derived, Cell
     return out;
   }
   out.mean_z_m = static_cast<float>(own.swm / own.sw);
-  const BestRise best =
-      best_rise(fine, derived, own, f0, bc, config.fine_margin_cells, config.dz_max_m);
+  const BestRise best = best_rise(fine, derived, own, f0, bc, config.fine_margin_cells,
+                                  config.dz_max_m, config.min_sigma2_m2);
   out.neighbours = static_cast<std::uint8_t>(best.patch > 255 ? 255 : best.patch);
   if (best.patch < config.min_patch_cells) {
     return out;

@@ -30,7 +30,7 @@ void FineStepGrid::derive_block(const TerrainMap& map, CellIndex block) noexcept
       const CellIndex g{block.x * block_cells_ + i, block.y * block_cells_ + j};
       if (fw.contains(g)) {
         const std::size_t s = fw.slot(g);
-        derived_[s] = derive_fine(map.slots()[s], config_);
+        derived_[s] = derive_fine(map.slots()[s], map.pass_stats(s), config_);
       }
     }
   }
@@ -119,7 +119,7 @@ void FineStepGrid::recompute_all(const TerrainMap& map, TravLayer& layer, TravSi
   follow(map.block_window(), layer, sink, st);
   const std::span<const CellStats> fine = map.slots();
   for (std::size_t s = 0; s < fine.size(); ++s) {
-    derived_[s] = derive_fine(fine[s], config_);
+    derived_[s] = derive_fine(fine[s], map.pass_stats(s), config_);
   }
   const RingWindow& w = layer.window();
   std::span<TravCell> cells = layer.mutable_slots();

@@ -1,0 +1,136 @@
+#pragma once
+// What the variance of a cell's mean needs beyond the paper's moments, when the returns of
+// one pose share its error (docs/traversability.md, "Variance of a fine cell's mean";
+// docs/paper-departures.md, detector section).
+//
+// A return i taken with pose p has elevation error e_i = s_i + u_i: s_i shared by every
+// return of that pose (attitude error × range lever arm, vertical position error), variance
+// a_i; u_i its own (range noise), variance b. Returns of different poses are independent
+// (the INS error model of the simulator: one draw per batch). With weights w_i the cell's
+// mean has error Σ w_i e_i / S_w, so
+//   S_w² Var(mean) = Σ_p (Σ_{i∈p} w_i √a_i)² + b Σ_i w_i²,
+// which 1/S_w (independent returns) understates by up to the number of returns a pose put
+// in the cell. Per pose p and cell, with W_p = Σ_{i∈p} w_i, n_p returns and
+// A_p = Σ_{i∈p} w_i a_i (for inverse-variance weights a_i = ρ(1/w_i − f) + σ_pos², so
+// A_p = ρ n_p − (ρ f − σ_pos²) W_p: no per-return term beyond W_p and n_p):
+//   C_p² = (Σ w_i √a_i)² ≤ W_p A_p              (Cauchy–Schwarz; equal when the a_i are,
+//                                                 as they nearly are in one 0.2 m cell)
+//   b Σ_{i∈p} w_i² ≈ b W_p² / n_p               (equal weights within the pose)
+//   mean_var_num += W_p A_p + b W_p² / n_p       (S_w² Var(mean))
+// Two cells that both saw pose p share its error: the covariance of their means is at least
+// Σ over such poses of (C_p,f/S_w,f)(C_p,g/S_w,g) (every other common pose adds a positive
+// term for neighbouring cells, whose lever arms point the same way). The cell keeps C_p of
+// its kPoseSlots latest poses: neighbouring cells were last seen by the same poses (the same
+// sector of the same revolutions), which the heaviest pose is not when weights are close.
+//
+// The terrain's own relief is read from the spread *within* each pose, where the shared
+// error cancels: the pooled spread of several poses also holds their disagreement, an
+// estimate with as many degrees of freedom as poses, which read as relief made phantom
+// steps on accumulated maps. Per pose with n_p ≥ 2 returns in the cell:
+//   within_p = Σ_{i∈p} w_i (z_i − z̄_p)², whose range-noise part is b W_p (1 − 1/n_p),
+//   within_relief_num += within_p − b W_p (1 − 1/n_p),   within_w += W_p,
+// and the relief variance is within_relief_num / within_w (clamped at 0).
+//
+// Kept per cell of the local terrain map only (TerrainMap::pass_slots, a companion of the
+// cells, same slot): the global maps and map files hold the paper's moments.
+//
+// Per return the map adds W_p += w, A_p += ρ − (ρf − σ_pos²)·w (the pose's constants),
+// n_p += 1 and the within-pose sums; per pose and cell, fold_open applies the formulas above.
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <type_traits>
+
+namespace terrastat {
+
+inline constexpr std::size_t kPoseSlots = 3;
+
+// One cache line per cell: the statistics of the poses folded so far and the open pose's
+// sums (the latest pose that put a return in the cell; folded lazily when the next pose
+// does, so ingest needs no pass over the touched cells). Readers call settled(). Valid only
+// while the cell has returns: the map resets it on a cell's first return instead of clearing
+// it on every scroll.
+struct alignas(64) PassStats {
+  float mean_var_num = 0.0F;       // S_w² Var(mean), 1/m² (= S_w for independent returns)
+  float within_relief_num = 0.0F;  // Σ_p (within_p − range-noise part), dimensionless
+  float within_w = 0.0F;           // Σ W_p over poses with two or more returns, 1/m²
+  // The latest folded poses, newest first: C_p = √(W_p A_p), 1/m, and the pose's id (1, 2,
+  // ...; 0: none, never common).
+  std::array<float, kPoseSlots> shared{};
+  std::array<std::uint32_t, kPoseSlots> pose{};
+  // The open pose: its id, and per cell W_p, A_p, n_p and Σ w d, Σ w d² (d = z − the cell's
+  // CellStats::zref).
+  std::uint32_t open_pose = 0;
+  std::uint32_t open_n = 0;
+  float open_w = 0.0F;
+  float open_a = 0.0F;
+  float open_swd = 0.0F;
+  float open_swd2 = 0.0F;
+
+  [[nodiscard]] bool has_poses() const noexcept { return mean_var_num > 0.0F || open_n > 0; }
+};
+static_assert(sizeof(PassStats) == 64);
+static_assert(std::is_trivially_copyable_v<PassStats>);
+
+// A return of pose `pose` (weight w, d = z − zref) into a cell's statistics; rho and k are
+// the pose's constants, A_p += ρ − k·w with k = ρ·floor_var − σ_pos² (w·a_i for
+// inverse-variance weights). range_var (b) is the map's, the same for every pose.
+inline void fold_open(PassStats& s, double range_var) noexcept {
+  if (s.open_n == 0) {
+    return;
+  }
+  const double w = s.open_w;
+  const double n = s.open_n;
+  const double a = s.open_a;
+  const double shared = a > 0.0 ? a : 0.0;
+  const double c2 = w * shared;
+  s.mean_var_num += static_cast<float>(c2 + range_var * w * w / n);
+  if (s.open_n >= 2) {
+    const double m = static_cast<double>(s.open_swd) / w;
+    const double within = static_cast<double>(s.open_swd2) - m * static_cast<double>(s.open_swd);
+    s.within_relief_num += static_cast<float>(within - range_var * w * (1.0 - 1.0 / n));
+    s.within_w += static_cast<float>(w);
+  }
+  for (std::size_t k = kPoseSlots - 1; k > 0; --k) {
+    s.shared[k] = s.shared[k - 1];
+    s.pose[k] = s.pose[k - 1];
+  }
+  s.shared[0] = static_cast<float>(std::sqrt(c2));
+  s.pose[0] = s.open_pose;
+  s.open_n = 0;
+  s.open_w = 0.0F;
+  s.open_a = 0.0F;
+  s.open_swd = 0.0F;
+  s.open_swd2 = 0.0F;
+}
+
+inline void add_return(PassStats& s, std::uint32_t pose, float w, float d, float rho, float k,
+                       double range_var) noexcept {
+  if (s.open_pose != pose) {
+    fold_open(s, range_var);
+    s.open_pose = pose;
+  }
+  const float wd = w * d;
+  s.open_w += w;
+  s.open_a += rho - k * w;
+  s.open_swd += wd;
+  s.open_swd2 += wd * d;
+  ++s.open_n;
+}
+
+// The statistics with the open pose folded in (what a reader uses).
+[[nodiscard]] inline PassStats settled(const PassStats& s, double range_var) noexcept {
+  PassStats out = s;
+  fold_open(out, range_var);
+  return out;
+}
+
+// An independent sample of variance 1/w (TerrainMap::add_sample): folded at once, no pose.
+inline void add_independent(PassStats& s, double range_var, double w) noexcept {
+  fold_open(s, range_var);
+  s.open_pose = 0;
+  s.mean_var_num += static_cast<float>(w);
+}
+
+}  // namespace terrastat
