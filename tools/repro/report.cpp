@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include "core/trav/rollover/rollover.hpp"
 #include "hal/storage/destination.hpp"
@@ -514,48 +515,91 @@ void experiment_scoreboard(Ctx& c) {
 
 // ---------------------------------------------------------------- edge alignment
 
+// Edge cells of the box shifted by `shift`: [0] all with returns, [1] observed (a free
+// 4-neighbour with returns); found at 95 %: [0..1] of all (fine_step, paper), [2..3] of the
+// observed ones.
+struct EdgeCounts {
+  std::array<std::size_t, 2> edge{};
+  std::array<std::size_t, 4> hit{};
+};
+
+EdgeCounts alignment_counts(double shift) {
+  const Scenario base = scoreboard_scenarios(true).front();
+  sim::Object box;
+  box.kind = "box";
+  box.cx = 6.0 + 1.5 + shift;
+  box.cy = -1.6 + 1.5 + shift;
+  box.sx = 3.0;
+  box.sy = 3.0;
+  box.z1 = 0.5;
+  const sim::World world(sim::Ground{}, {box});
+  sim::DrivePlan plan = base.plan;
+  plan.length_m = 0.0;
+  plan.revolutions = 1.0;
+  plan.seed = 555;
+  const sim::Sequence seq =
+      sim::simulate_world_drive(world, sim::SensorModel::hdl64e(), base.ins, plan);
+  const RunResult r = run_sequence(world, seq, RunOptions{});
+  // Scored cells by position (0.4 m cells: centres on a 0.2 + 0.4 k lattice).
+  auto key = [](double x, double y) {
+    return std::make_pair(std::lround(x / 0.4 - 0.5), std::lround(y / 0.4 - 0.5));
+  };
+  std::map<std::pair<long, long>, const CellEval*> at;
+  for (const CellEval& e : r.cells) {
+    at[key(e.x, e.y)] = &e;
+  }
+  EdgeCounts n;
+  for (const CellEval& e : r.cells) {
+    if (!e.edge) {
+      continue;
+    }
+    bool observed = false;
+    const auto k = key(e.x, e.y);
+    for (const auto& d : {std::make_pair(1L, 0L), std::make_pair(-1L, 0L), std::make_pair(0L, 1L),
+                          std::make_pair(0L, -1L)}) {
+      const auto it = at.find({k.first + d.first, k.second + d.second});
+      observed = observed || (it != at.end() && !it->second->truth);
+    }
+    ++n.edge[0];
+    n.edge[1] += observed ? 1U : 0U;
+    for (std::size_t m = 0; m < 2; ++m) {
+      const bool found = e.known[m] && e.p_obstacle[m] >= 0.95F;
+      n.hit[m] += found ? 1U : 0U;
+      n.hit[2 + m] += found && observed ? 1U : 0U;
+    }
+  }
+  return n;
+}
+
 void experiment_alignment(Ctx& c) {
   c.md.f("## 4. Where an edge falls on the grid\n\n");
   c.md.f(
       "A 0.5 m high, 3 m × 3 m box 6 m ahead of a standing HDL-64E (one revolution, the "
       "scoreboard's INS), its corner on the 0.4 m grid and shifted by 0.1 and 0.2 m. Edge "
-      "cells: truth obstacle cells with a free 4-neighbour, seen by the lidar; found: "
-      "obstacle at 95 %%.\n\n| shift | edge cells | fine_step found | paper found |\n"
-      "|---|---|---|---|\n");
-  const Scenario base = scoreboard_scenarios(true).front();
+      "cells: truth obstacle cells with a free 4-neighbour, seen by the lidar (they have "
+      "returns); *observed*: those whose free neighbour has returns too, so that the step "
+      "itself was seen; found: obstacle at 95 %%.\n\n| shift | edge cells | fine_step found "
+      "| paper found | observed edges | fine_step found | paper found |\n"
+      "|---|---|---|---|---|---|---|\n");
   for (const double shift : {0.0, 0.1, 0.2}) {
-    sim::Object box;
-    box.kind = "box";
-    box.cx = 6.0 + 1.5 + shift;
-    box.cy = -1.6 + 1.5 + shift;
-    box.sx = 3.0;
-    box.sy = 3.0;
-    box.z1 = 0.5;
-    const sim::World world(sim::Ground{}, {box});
-    sim::SensorModel sensor = sim::SensorModel::hdl64e();
-    sim::DrivePlan plan = base.plan;
-    plan.length_m = 0.0;
-    plan.revolutions = 1.0;
-    plan.seed = 555;
-    const sim::Sequence seq = sim::simulate_world_drive(world, sensor, base.ins, plan);
-    const RunResult r = run_sequence(world, seq, RunOptions{});
-    std::size_t edge = 0;
-    std::array<std::size_t, 2> hit{};
-    for (const CellEval& e : r.cells) {
-      if (!e.edge) {
-        continue;
-      }
-      ++edge;
-      for (std::size_t m = 0; m < 2; ++m) {
-        hit[m] += e.known[m] && e.p_obstacle[m] >= 0.95F ? 1U : 0U;
-      }
-    }
-    const double n = edge > 0 ? static_cast<double>(edge) : 1.0;
-    c.md.f("| %.1f m | %zu | %zu (%.0f %%) | %zu (%.0f %%) |\n", shift, edge, hit[0],
-           100.0 * static_cast<double>(hit[0]) / n, hit[1],
-           100.0 * static_cast<double>(hit[1]) / n);
+    const EdgeCounts k = alignment_counts(shift);
+    const double n = k.edge[0] > 0 ? static_cast<double>(k.edge[0]) : 1.0;
+    const double no = k.edge[1] > 0 ? static_cast<double>(k.edge[1]) : 1.0;
+    c.md.f(
+        "| %.1f m | %zu | %zu (%.0f %%) | %zu (%.0f %%) | %zu | %zu (%.0f %%) | %zu (%.0f %%) |\n",
+        shift, k.edge[0], k.hit[0], 100.0 * static_cast<double>(k.hit[0]) / n, k.hit[1],
+        100.0 * static_cast<double>(k.hit[1]) / n, k.edge[1], k.hit[2],
+        100.0 * static_cast<double>(k.hit[2]) / no, k.hit[3],
+        100.0 * static_cast<double>(k.hit[3]) / no);
   }
-  c.md.f("\n");
+  c.md.f(
+      "\nThe edge cells that are not observed are on the box's far side and the far part of "
+      "its north or south side, where the ground beyond the top lies in the box's shadow "
+      "(3.7 m long at 9 m): there the lidar sees a flat top and nothing beyond, so no step "
+      "test can find the edge. Which of them have returns at all depends on the shift (the "
+      "top is sampled in rings: unshifted, the top's last 0.2 m strip in the cell at "
+      "8.8–9.2 m holds none and the cell is not scored; shifted 0.2 m, the top fills that "
+      "cell and it is), which is what moved the first measure.\n\n");
 }
 
 // ---------------------------------------------------------------- rollover
@@ -649,6 +693,36 @@ void experiment_rollover(Ctx& c) {
               st.steep_flagged, st.steep, st.mild_flagged, st.mild);
 }
 
+// The new default's calibration and edge alignment (section 6).
+void findings_detector(Ctx& c) {
+  c.md.f(
+      "- **Calibration (target ECE ≤ 0.05): single scans %.3f (%s), accumulated scans %.3f "
+      "(%s).** Obstacle calls at 95 %% are %.1f %% / %.1f %% true obstacles (single / "
+      "accumulated; target ≥ 95 %%); free calls at 95 %% are %.2f %% / %.2f %% truly free "
+      "(target ≥ 95 %%). The variance of a cell's mean comes from per-pose statistics "
+      "(core/terrain/pass_stats.hpp): the returns of one pose share its attitude and position "
+      "error, which does not average away within the pose; the relief is read from the "
+      "spread within each pose, where that error cancels; and a step between two cells that "
+      "saw the same pose loses that pose's common error. What is left on accumulated maps "
+      "is mostly underconfidence: far flat cells whose neighbours were seen by different "
+      "poses (the rings sweep different cells each revolution) differ by ±0.15–0.2 m, a step "
+      "the data cannot decide against Δz_max = 0.35 m; P(O) 0.1–0.9 there is that step's "
+      "posterior, and almost none of those cells are obstacles (the reliability bins above). "
+      "The false obstacle calls at 95 %% are mostly cells next to a vertical face that the "
+      "face's returns spill into (range noise and attitude × height move them by 2–5 cm, and "
+      "many faces in the worlds lie on grid lines): holding no position within a fine cell, "
+      "the detector cannot tell them from the face's own cell.\n",
+      c.ece_single, c.ece_single <= 0.05 ? "met" : "missed", c.ece_drive,
+      c.ece_drive <= 0.05 ? "met" : "missed", 100.0 * c.prec95_single, 100.0 * c.prec95_drive,
+      100.0 * c.free95_single, 100.0 * c.free95_drive);
+  c.md.f(
+      "- **Edge alignment (target: found edge cells change by < 5 %%):** see section 4. "
+      "Counting every edge cell with returns, the shift changes which cells on the box's "
+      "shadowed far side are scored at all (there the lidar sees the top and nothing "
+      "beyond, so no step test can find the edge); counting the edges whose both sides were "
+      "seen is the measure of the detector.\n");
+}
+
 void findings(Ctx& c) {
   c.md.f("## 6. Where the results match the paper's shape, where not, and why\n\n");
   c.md.f(
@@ -684,23 +758,14 @@ void findings(Ctx& c) {
       "edges that fall inside a 0.4 m cell (section 4).\n");
   c.md.f(
       "- **New default vs the baselines:** best F1 at 95 %% in %d of %d scenarios and best "
-      "average precision in %d of %d. Where it loses (the scenario rows above), the cause is "
-      "recall on thin or porous objects seen by few returns, or interiors of objects whose "
-      "top looks flat: the detector finds a rise within two fine cells (0.4 m) of the cell, "
-      "not an object's interior.\n",
-      c.wins_f1, c.scenarios, c.wins_ap, c.scenarios);
-  c.md.f(
-      "- **Calibration (target ECE ≤ 0.05): single scans %.3f (%s), accumulated scans %.3f "
-      "(%s).** Obstacle calls at 95 %% are %.1f %% / %.1f %% true obstacles (single / "
-      "accumulated; target ≥ 95 %%); free calls at 95 %% are %.2f %% / %.2f %% truly free "
-      "(target ≥ 95 %%). Accumulated maps are overconfident: the returns of one lidar sector "
-      "share its attitude error, so a cell's 1/S_w (the variance of the mean for independent "
-      "returns) understates the uncertainty of the mean once several passes are pooled, and "
-      "the moments cannot tell how many independent poses a cell has seen. Carrying that "
-      "count per cell (a field in the terrain cell) is the fix not made here.\n",
-      c.ece_single, c.ece_single <= 0.05 ? "met" : "missed", c.ece_drive,
-      c.ece_drive <= 0.05 ? "met" : "missed", 100.0 * c.prec95_single, 100.0 * c.prec95_drive,
-      100.0 * c.free95_single, 100.0 * c.free95_drive);
+      "average precision in %d of %d. %s Its recall is limited by thin or porous objects "
+      "seen by few returns and by interiors of objects whose top looks flat: the detector "
+      "finds a rise within two fine cells (0.4 m) of the cell, not an object's interior.\n",
+      c.wins_f1, c.scenarios, c.wins_ap, c.scenarios,
+      c.wins_f1 == c.scenarios && c.wins_ap == c.scenarios
+          ? "It is ahead everywhere."
+          : "Where it is not (the scenario rows above), the cause is below.");
+  findings_detector(c);
   c.md.f(
       "- **Stanley and GESTALT on accumulated maps collapse** (F1 0.05–0.5): both read raw "
       "height differences, and pooled passes with independent attitude errors per sector "
