@@ -212,7 +212,10 @@ int write_pngs(const AuditLog& log, const std::string& log_name, const std::stri
     (void)terrastat::hal::remove_dead_temporaries(dir, {name});
     // Atomic (render::write_png → hal::write_file_atomic): an existing image is replaced
     // whole or not at all, nothing partial is left, a FIFO or device there is refused.
-    if (const std::string e = terrastat::render::write_png(img, dir + "/" + name); !e.empty()) {
+    std::string path = dir;
+    path += '/';
+    path += name;
+    if (const std::string e = terrastat::render::write_png(img, path); !e.empty()) {
       std::fprintf(stderr, "terrastat audit: %s\n", e.c_str());
       return 1;
     }
