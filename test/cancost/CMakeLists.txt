@@ -58,5 +58,13 @@ add_test(NAME cancost_cli
            grep -q 'cells/s' $D/enc.txt; test -s $D/a-cells.csv;
            head -5 $D/a.log > $D/b.log; echo 'not a frame' >> $D/b.log;
            if $T can-decode $D/b.log --out $D/b; then exit 1; fi; test ! -e $D/b-snapshots.csv;
-           if $T can-encode --random 2 --out /nonexistent/x.log; then exit 1; fi")
-set_tests_properties(cancost_cli PROPERTIES LABELS "cancost;exec" TIMEOUT 60)
+           if $T can-encode --random 2 --out /nonexistent/x.log; then exit 1; fi;
+           $T simulate --length 4 --out $D/s.tsq --quiet; $T replay $D/s.tsq --out $D/r --quiet;
+           $T can-encode $D/r/traversability.tstat --cycles 20 --out $D/m.log > /dev/null;
+           $T can-decode $D/m.log --out $D/m > /dev/null;
+           known=$(awk -F, 'NR > 1 && $5 != 15' $D/m-cells.csv | wc -l); echo known $known;
+           test $known -gt 100")
+# The last case: a replay's map file, encoded and decoded, carries known cells (a defect
+# sent every cell of a map file as unknown: the snapshot's cell spans were never set; only
+# --random filled them). A count, not a cell-for-cell comparison.
+set_tests_properties(cancost_cli PROPERTIES LABELS "cancost;exec" TIMEOUT 120)

@@ -60,6 +60,10 @@ bool from_map_file(const std::string& path, double lethal_p, SourceCells& out, s
   out.snap.origin_y = g.origin.y;
   out.snap.resolution_m = g.resolution_m;
   out.snap.layout = cc::SnapshotLayout::row_major;
+  // The cells themselves: without these spans the encoder saw an empty snapshot and sent
+  // every cell of a map file as unknown (only --random, through snapshot_from_layer, set them).
+  out.snap.p_obstacle = out.p;
+  out.snap.cls = out.cls;
   return true;
 }
 
