@@ -51,7 +51,7 @@ set_tests_properties(cancost_rx_freestanding PROPERTIES LABELS cancost)
 set(cli_dir ${CMAKE_CURRENT_BINARY_DIR}/cli)
 file(MAKE_DIRECTORY ${cli_dir})
 add_test(NAME cancost_cli
-         COMMAND sh -c "set -e; T=$<TARGET_FILE:terrastat>; D=${cli_dir}; rm -f $D/*;
+         COMMAND sh -c "set -e; T=$<TARGET_FILE:terrastat>; D=${cli_dir}; rm -rf $D/*;
            $T can-encode --random 2 --cycles 20 --out $D/a.log > $D/enc.txt;
            $T can-decode $D/a.log --out $D/a > $D/dec.txt;
            grep -q 'snapshots:        20 complete, 0 partial' $D/dec.txt;
