@@ -203,16 +203,19 @@ TEST_CASE("an entry planted at the temporary's name neither blocks nor is writte
   CHECK(::open(tmp.c_str(), O_WRONLY | O_NONBLOCK | O_CLOEXEC) < 0);
   CHECK(errno == ENXIO);  // control: a writer without O_EXCL would wait for a reader here
 
-  for (const char* kind : {"fifo", "link", "stale file"}) {
-    INFO(kind);
-    ::unlink(tmp.c_str());
-    if (std::string(kind) == "fifo") {
+  const auto plant = [&](const std::string& kind) {
+    if (kind == "fifo") {
       REQUIRE(::mkfifo(tmp.c_str(), 0600) == 0);
-    } else if (std::string(kind) == "link") {
+    } else if (kind == "link") {
       fs::create_symlink(victim, tmp);
     } else {
       std::ofstream(tmp) << "left by a killed run";
     }
+  };
+  for (const char* kind : {"fifo", "link", "stale file"}) {
+    INFO(kind);
+    ::unlink(tmp.c_str());
+    plant(kind);
     {
       terrastat::hal::AtomicFileSink sink(path);
       REQUIRE(sink.is_open());
@@ -228,13 +231,7 @@ TEST_CASE("an entry planted at the temporary's name neither blocks nor is writte
     CHECK_FALSE(fs::exists(fs::symlink_status(tmp)));
 
     // atomic_write takes the same path through open_temporary.
-    if (std::string(kind) == "fifo") {
-      REQUIRE(::mkfifo(tmp.c_str(), 0600) == 0);
-    } else if (std::string(kind) == "link") {
-      fs::create_symlink(victim, tmp);
-    } else {
-      std::ofstream(tmp) << "left by a killed run";
-    }
+    plant(kind);
     const char* call = nullptr;
     CHECK(terrastat::hal::atomic_write(terrastat::hal::posix_file_ops(), path.c_str(),
                                        kPayload.data(), kPayload.size(), -1, call) == 0);
