@@ -1,11 +1,16 @@
 #include <unistd.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <span>
+#include <vector>
 
+#include "core/common/byte_io.hpp"
+#include "core/common/le_bytes.hpp"
 #include "tools/sim/drive.hpp"
 #include "tools/sim/sequence_file.hpp"
 
@@ -83,4 +88,57 @@ TEST_CASE("a sequence cut at a batch boundary or with a damaged header is refuse
   CHECK_FALSE(terrastat::sim::write_sequence(seq, "/dev/null").empty());
   CHECK_FALSE(terrastat::sim::write_sequence(seq, fs::temp_directory_path().string()).empty());
   fs::remove(path);
+}
+
+namespace {
+
+// Serves bytes from memory and records the largest read() request, i.e. the largest buffer
+// the reader had to hold before knowing whether the data is there.
+class MeasuringSource final : public terrastat::ByteSource {
+ public:
+  explicit MeasuringSource(std::span<const std::byte> data) : data_(data) {}
+  std::size_t read(std::span<std::byte> out) noexcept override {
+    largest = std::max(largest, out.size());
+    const std::size_t n = std::min(out.size(), data_.size() - at_);
+    std::memcpy(out.data(), data_.data() + at_, n);
+    at_ += n;
+    return n;
+  }
+  std::size_t largest = 0;
+
+ private:
+  std::span<const std::byte> data_;
+  std::size_t at_ = 0;
+};
+
+class VectorSink final : public terrastat::ByteSink {
+ public:
+  bool write(std::span<const std::byte> data) noexcept override {
+    bytes.insert(bytes.end(), data.begin(), data.end());
+    return true;
+  }
+  std::vector<std::byte> bytes;
+};
+
+}  // namespace
+
+TEST_CASE("a corrupt point count costs the file's size, not the count's", "[sequence]") {
+  terrastat::sim::DriveConfig cfg;
+  cfg.length_m = 0.1;
+  const auto seq = terrastat::sim::simulate_drive(terrastat::sim::Scene::demo(),
+                                                  terrastat::sim::LidarModel::vlp16(), cfg);
+  VectorSink file;
+  REQUIRE(terrastat::sim::encode_sequence(seq, file));
+  // The first batch's point count sits after the 68-byte header and the 4-byte batch tag;
+  // the largest count the format allows (2^22 points) asks for 128 MiB of body.
+  constexpr std::size_t kCountAt = 64 + 4 + 4;
+  const auto count = static_cast<std::uint32_t>(terrastat::sim::kMaxPointsPerBatch);
+  REQUIRE(file.bytes.size() < (std::size_t{1} << 20));
+  terrastat::le::put<std::uint32_t>(file.bytes, kCountAt, count);
+  MeasuringSource src(file.bytes);
+  terrastat::sim::Sequence out;
+  CHECK(terrastat::sim::decode_sequence(src, out) == "batch 0: truncated batch");
+  // The body is read in 1 MiB steps; before, one read asked for the whole 128 MiB (the
+  // negative control: with kMaxPointsPerBatch points the request was 2^22 × 32 bytes).
+  CHECK(src.largest <= std::size_t{1} << 20);
 }

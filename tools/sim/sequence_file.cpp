@@ -2,6 +2,7 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstring>
@@ -84,9 +85,21 @@ std::vector<std::byte> encode_batch(const Batch& b) {
   return out;
 }
 
+// Reads exactly n bytes. The count comes from the file (a batch header allows up to 2^22
+// points, 128 MiB), so the buffer grows in 1 MiB steps as the bytes arrive: a corrupt count
+// costs at most the file's size plus one step, never the count's.
 bool read_exact(ByteSource& src, std::vector<std::byte>& buf, std::size_t n) {
-  buf.resize(n);
-  return src.read(buf) == n;
+  constexpr std::size_t kStep = std::size_t{1} << 20;
+  buf.clear();
+  while (buf.size() < n) {
+    const std::size_t at = buf.size();
+    const std::size_t want = std::min(kStep, n - at);
+    buf.resize(at + want);
+    if (src.read(std::span<std::byte>(buf).subspan(at, want)) != want) {
+      return false;
+    }
+  }
+  return true;
 }
 
 bool crc_ok(std::span<const std::byte> with_crc) {
