@@ -17,26 +17,24 @@ inline void require(bool ok) {
   }
 }
 
-// Serves the fuzzer's bytes; each read() hands out at most `chunk` bytes so readers that
-// assume one read fills the buffer are caught.
+// Serves the fuzzer's bytes under ByteSource's contract: each read() fills as much of `out`
+// as the data allows (fewer bytes only at the end). A source that returned short reads
+// before the end would break that contract, and what it found would be false positives;
+// the file-backed source (hal/storage/file_source.cpp) gets whole reads from fread(3).
 class SpanSource final : public ByteSource {
  public:
-  explicit SpanSource(std::span<const std::uint8_t> data, std::size_t chunk = SIZE_MAX)
-      : data_(data), chunk_(chunk == 0 ? 1 : chunk) {}
+  explicit SpanSource(std::span<const std::uint8_t> data) : data_(data) {}
   std::size_t read(std::span<std::byte> out) noexcept override {
-    std::size_t done = 0;
-    while (done < out.size() && at_ < data_.size()) {
-      const std::size_t n = std::min({out.size() - done, data_.size() - at_, chunk_});
-      std::memcpy(out.data() + done, data_.data() + at_, n);
-      at_ += n;
-      done += n;
+    const std::size_t n = std::min(out.size(), data_.size() - at_);
+    if (n > 0) {
+      std::memcpy(out.data(), data_.data() + at_, n);
     }
-    return done;
+    at_ += n;
+    return n;
   }
 
  private:
   std::span<const std::uint8_t> data_;
-  std::size_t chunk_;
   std::size_t at_ = 0;
 };
 

@@ -1,6 +1,6 @@
-// libFuzzer target for the map file readers (terrain and traversability): arbitrary bytes,
-// delivered in arbitrary read sizes, give a map or an error; a map that loads must save
-// again (what was accepted is representable).
+// libFuzzer target for the map file readers (terrain and traversability): arbitrary bytes
+// give a map or an error; a map that loads must save again (what was accepted is
+// representable).
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -23,13 +23,9 @@ class NullSink final : public terrastat::ByteSink {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  if (size < 1) {
-    return 0;
-  }
-  const std::size_t chunk = 1U + data[0] % 61U;
-  const std::span<const std::uint8_t> in(data + 1, size - 1);
+  const std::span<const std::uint8_t> in(data, size);
   {
-    terrastat::fuzz::SpanSource src(in, chunk);
+    terrastat::fuzz::SpanSource src(in);
     const auto t = terrastat::load_terrain_map(src);
     terrastat::fuzz::require(t.map != nullptr || !t.error.empty());
     if (t.map) {
@@ -37,7 +33,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       terrastat::fuzz::require(terrastat::save_terrain_map(*t.map, sink));
     }
   }
-  terrastat::fuzz::SpanSource src(in, chunk);
+  terrastat::fuzz::SpanSource src(in);
   const auto g = terrastat::load_trav_map(src);
   terrastat::fuzz::require(g.map != nullptr || !g.error.empty());
   if (g.map) {

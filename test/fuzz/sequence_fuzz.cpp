@@ -1,6 +1,6 @@
-// libFuzzer target for the .tsq sequence reader: arbitrary bytes in arbitrary read sizes
-// give a sequence or an error; a sequence that loads has a finite mount and poses, and
-// encodes back to exactly the bytes read (nothing accepted is lost or invented).
+// libFuzzer target for the .tsq sequence reader: arbitrary bytes give a sequence or an
+// error; a sequence that loads has a finite mount and poses, and encodes back to exactly the
+// bytes read (nothing accepted is lost or invented).
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -24,11 +24,8 @@ class VectorSink final : public terrastat::ByteSink {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  if (size < 1) {
-    return 0;
-  }
-  const std::span<const std::uint8_t> in(data + 1, size - 1);
-  terrastat::fuzz::SpanSource src(in, 1U + data[0] % 113U);
+  const std::span<const std::uint8_t> in(data, size);
+  terrastat::fuzz::SpanSource src(in);
   terrastat::sim::Sequence seq;
   if (!terrastat::sim::decode_sequence(src, seq).empty()) {
     return 0;

@@ -2,10 +2,10 @@
 """Builds the libFuzzer seed corpora from the real captures (../shared/data) at run time,
 so no capture is ever committed: tools/scripts/fuzz-seeds.py DATA_DIR REPO_DIR OUT_DIR.
 
-One folder per fuzz target. Targets whose first input byte selects a read/chunk size
-(ins, map_file, sequence) get that byte prepended. Velodyne seeds are single UDP payloads
-cut out of the pcaps (data and position packets); NovAtel seeds are 4 KiB slices of the
-byte streams; calibration and config seeds are whole files. Missing inputs are skipped."""
+One folder per fuzz target. ins_fuzz's first input byte selects its write size, so its
+seeds get that byte prepended; the file-format targets take the file as it is. Velodyne
+seeds are single UDP payloads cut out of the pcaps (data and position packets); NovAtel
+seeds are 4 KiB slices of the byte streams; calibration and config seeds are whole files. Missing inputs are skipped."""
 import glob
 import os
 import struct
@@ -67,7 +67,7 @@ def main():
         f = os.path.join(out, 'made', name)
         if os.path.exists(f):
             with open(f, 'rb') as h:
-                write(os.path.join(out, target), name, b'\x00' + h.read())
+                write(os.path.join(out, target), name, h.read())
     for t in ('can_ins_fuzz', 'audit_log_fuzz', 'map_file_fuzz', 'sequence_fuzz'):
         os.makedirs(os.path.join(out, t), exist_ok=True)
 

@@ -3,6 +3,8 @@
 # ../shared/data at run time (tools/scripts/fuzz-seeds.py), for a time or a number of
 # executions each, niced, one after another. Findings go to build/fuzz/findings/<target>/;
 # each target's last lines of libFuzzer statistics go to build/fuzz/findings/summary.txt.
+# Inputs a run adds are kept in build/fuzz/campaign/<target>/, so the next run continues
+# the campaign from them (delete that folder to start over, e.g. after a format change).
 #
 #   tools/scripts/fuzz.sh --time 60            # 60 s per target
 #   tools/scripts/fuzz.sh --runs 10000000      # the long run of docs/fuzzing.md
@@ -29,6 +31,12 @@ if [ ${#targets[@]} -eq 0 ]; then
   mapfile -t targets < <(cd test/fuzz && ls ./*_fuzz.cpp | sed 's|^\./||; s|\.cpp$||')
 fi
 corpus=$build/corpus
+# The binaries run from a copy, so a rebuild of the preset (the CI stage) during a long run
+# neither replaces a running executable nor changes the code under test half-way.
+bin=$build/run-bin/$$
+mkdir -p "$bin"
+trap 'rm -rf "$bin"' EXIT
+for t in "${targets[@]}"; do cp "$build/test/fuzz/$t" "$bin/"; done
 mkdir -p "$corpus/made" "$build/findings"
 # A small sequence and map files for the file-format targets, from the release tool.
 tool=build/release/tools/terrastat/terrastat
@@ -46,12 +54,12 @@ summary=${FUZZ_SUMMARY:-$build/findings/summary.txt}
 : >"$summary"
 
 run_target() {
-  local t=$1 out=$build/findings/$1 work rc
-  mkdir -p "$out" "$corpus/$t"
-  work=$(mktemp -d)  # new inputs found in this run; the seed folder stays as built
+  local t=$1 out=$build/findings/$1 work=$build/campaign/$1 rc before
+  mkdir -p "$out" "$corpus/$t" "$work"  # the seed folder stays as built
+  before=$(find "$work" -type f | wc -l)
   set +e
   LSAN_OPTIONS=suppressions=$PWD/test/fuzz/lsan.supp:print_suppressions=0 OPENBLAS_NUM_THREADS=1 \
-    nice -n 19 "$build/test/fuzz/$t" "${limit[@]}" -max_len="${max_len[$t]:-4096}" \
+    nice -n 19 "$bin/$t" "${limit[@]}" -max_len="${max_len[$t]:-4096}" \
     -print_final_stats=1 -artifact_prefix="$out/" -rss_limit_mb=2048 "$work" "$corpus/$t" \
     >"$out/log.txt" 2>&1
   rc=$?
@@ -60,9 +68,8 @@ run_target() {
     echo "== $t"
     grep -E "^(stat::number_of_executed_units|stat::peak_rss_mb|Done|==[0-9]+==ERROR|SUMMARY)" \
       "$out/log.txt" || true
-    echo "exit $rc, $(find "$work" -type f | wc -l) new inputs"
+    echo "exit $rc, campaign corpus $before -> $(find "$work" -type f | wc -l) inputs"
   } >"$out/summary.txt"
-  rm -rf "$work"
   return $rc
 }
 
