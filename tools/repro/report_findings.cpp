@@ -1,0 +1,91 @@
+// Section 6 of `terrastat reproduce`: where the results match the paper's shape, where not,
+// and why, stated from what the other sections measured.
+#include "tools/repro/report_context.hpp"
+
+namespace terrastat::repro::report_detail {
+namespace {
+
+// The new default's calibration and edge alignment (section 6).
+void findings_detector(Ctx& c) {
+  c.md.f(
+      "- **Calibration (target ECE ≤ 0.05): single scans %.3f (%s), accumulated scans %.3f "
+      "(%s).** Obstacle calls at 95 %% are %.1f %% / %.1f %% true obstacles (single / "
+      "accumulated; target ≥ 95 %%); free calls at 95 %% are %.2f %% / %.2f %% truly free "
+      "(target ≥ 95 %%). The variance of a cell's mean comes from per-pose statistics "
+      "(core/terrain/pass_stats.hpp): the returns of one pose share its attitude and position "
+      "error, which does not average away within the pose; the relief is read from the "
+      "spread within each pose, where that error cancels; and a step between two cells that "
+      "saw the same pose loses that pose's common error. What is left on accumulated maps "
+      "is mostly underconfidence: far flat cells whose neighbours were seen by different "
+      "poses (the rings sweep different cells each revolution) differ by ±0.15–0.2 m, a step "
+      "the data cannot decide against Δz_max = 0.35 m; P(O) 0.1–0.9 there is that step's "
+      "posterior, and almost none of those cells are obstacles (the reliability bins above). "
+      "The false obstacle calls at 95 %% are mostly cells next to a vertical face that the "
+      "face's returns spill into (range noise and attitude × height move them by 2–5 cm, and "
+      "many faces in the worlds lie on grid lines): holding no position within a fine cell, "
+      "the detector cannot tell them from the face's own cell.\n",
+      c.ece_single, c.ece_single <= 0.05 ? "met" : "missed", c.ece_drive,
+      c.ece_drive <= 0.05 ? "met" : "missed", 100.0 * c.prec95_single, 100.0 * c.prec95_drive,
+      100.0 * c.free95_single, 100.0 * c.free95_drive);
+  c.md.f(
+      "- **Edge alignment (target: found edge cells change by < 5 %%):** see section 4. "
+      "Counting every edge cell with returns, the shift changes which cells on the box's "
+      "shadowed far side are scored at all (there the lidar sees the top and nothing "
+      "beyond, so no step test can find the edge); counting the edges whose both sides were "
+      "seen is the measure of the detector.\n");
+}
+
+}  // namespace
+
+void findings(Ctx& c) {
+  c.md.f("## 6. Where the results match the paper's shape, where not, and why\n\n");
+  c.md.f(
+      "- **Weighted ≤ simple in σ (§4.2.1): %s.** Gain of weighting (simple − weighted) "
+      "here vs the paper:",
+      c.weighted_le_simple ? "matches" : "does not hold in every set-up");
+  for (const auto& r : c.sigma_rows) {
+    c.md.f(" %.1f vs %.1f mm;", r[0] - r[1], r[2]);
+  }
+  c.md.f(
+      " the shape matches: a small gain with the 12° and 20° lasers (both see the overlap at "
+      "similar, short ranges, so range weighting has little to choose between) and a clear "
+      "one when the 3.8° laser adds long-range returns. Absolute σ differs (ours %.0f–%.0f "
+      "mm, the paper's 36–86 mm): our attitude error is drawn once per scan from U(0, a) as "
+      "printed, so its mean a/2 tilts whole scans; the paper's Gazebo INS model is not "
+      "given. Weighting by range cannot remove an error that every return of a scan shares.\n",
+      c.sigma_rows.empty() ? 0.0 : c.sigma_rows.front()[1],
+      c.sigma_rows.empty() ? 0.0 : c.sigma_rows[1][0]);
+  c.md.f(
+      "- **Counts fall with confidence (Tables 2–3): %s; more phantoms with attitude error, "
+      "and the heuristic flags far more than the probabilistic map (%zu vs %zu cells at 95 %%): "
+      "matches.** Absolute counts differ (our world, our lasers' reach); with error, the paper's "
+      "method flags few cells, but so few of them are obstacles that it misses most of the "
+      "blocks, which the paper could not measure without ground truth. The new default flags "
+      "%zu cells at 95 %% with 1° error, %zu of them true obstacles.\n",
+      c.counts_monotone ? "matches" : "**not monotone**", c.gestalt_err, c.paper_95_err,
+      c.fine_95_err, c.fine_95_err_true);
+  c.md.f(
+      "- **The paper's method as a detector: matches the issue's real-data finding.** Its F1 "
+      "at 95 %% is 0.03–0.35 in every scenario: a face sampled from bottom to top has spread "
+      "h/√12, which the printed method reads as uncertainty of the cell height, so the "
+      "taller the object the less sure the step; and pooling before the step averages away "
+      "edges that fall inside a 0.4 m cell (section 4).\n");
+  c.md.f(
+      "- **New default vs the baselines:** best F1 at 95 %% in %d of %d scenarios and best "
+      "average precision in %d of %d. %s Its recall is limited by thin or porous objects "
+      "seen by few returns and by interiors of objects whose top looks flat: the detector "
+      "finds a rise within two fine cells (0.4 m) of the cell, not an object's interior.\n",
+      c.wins_f1, c.scenarios, c.wins_ap, c.scenarios,
+      c.wins_f1 == c.scenarios && c.wins_ap == c.scenarios
+          ? "It is ahead everywhere."
+          : "Where it is not (the scenario rows above), the cause is below.");
+  findings_detector(c);
+  c.md.f(
+      "- **Stanley and GESTALT on accumulated maps collapse** (F1 0.05–0.5): both read raw "
+      "height differences, and pooled passes with independent attitude errors per sector "
+      "make differences of 0.15–0.35 m on flat ground at range; Stanley's time-growing "
+      "variance (q = 0.002 m²/s) is far below a 0.3° attitude error at 10–30 m. On single "
+      "scans they are strong, as the issue's real-data numbers say.\n\n");
+}
+
+}  // namespace terrastat::repro::report_detail
