@@ -65,14 +65,22 @@ struct StepTail {
 };
 StepTail rise_probability(double e, double v, double dz_max) noexcept;
 
-// A valid fine cell of the block being evaluated: its offset in the block and what a rise
-// to it needs (fine_step_cell's scratch).
-struct FineTop {
-  double hi = 0.0;
-  double var = 0.0;
-  std::int32_t i = 0;
-  std::int32_t j = 0;
-  const FineDerived* d = nullptr;
+// fine_step_cell's working storage, owned by the caller so nothing is allocated per cell:
+// the block's valid fine cells (at least block_cells² entries), the patch's valid fine cells
+// ((block_cells + 2·margin)² entries) and one bound per pair (the product of the two).
+// Structure of arrays, so the bound pass runs over contiguous doubles.
+struct FineScratch {
+  // Own cells: top hi_f, variance v_f, offset in the block, the derived cell.
+  std::span<double> own_hi;
+  std::span<double> own_var;
+  std::span<std::int32_t> own_at;  // offset i + j·(block_cells + 2·margin) in the patch
+  std::span<const FineDerived*> own_d;
+  // Patch cells: bottom lo_g, variance v_g, offset, the derived cell.
+  std::span<double> patch_lo;
+  std::span<double> patch_var;
+  std::span<std::int32_t> patch_at;
+  std::span<const FineDerived*> patch_d;
+  std::span<double> bound;  // per pair (patch-major): an upper bound of its decision key
 };
 
 // The variance of the step between two different fine cells' means: the sum of the two,
@@ -92,12 +100,10 @@ inline double pair_variance(const FineDerived& hi, const FineDerived& lo, double
 
 // The traversability cell `block` (global block index) from the derived fine cells
 // `derived` (on the terrain map's fine ring window `fine`). Fine cells outside the window
-// count as having no data. `scratch` (at least block_cells² entries, owned by the caller so
-// nothing is allocated here) receives the block's valid fine cells, gathered once so the
-// pair loop reads a small array instead of looking each own cell up again for every patch
-// cell.
+// count as having no data. `scratch` (sized as FineScratch says) receives the block's and
+// the patch's valid fine cells, gathered once, and the pairs' bounds.
 TravCell fine_step_cell(const RingWindow& fine, const FineDerived* derived, CellIndex block,
                         std::int32_t block_cells, const TravConfig& config,
-                        std::span<FineTop> scratch) noexcept;
+                        const FineScratch& scratch) noexcept;
 
 }  // namespace terrastat

@@ -20,8 +20,25 @@ FineStepGrid::FineStepGrid(const TerrainMap& map, const TravConfig& config)
       block_cells_(checked_block_cells(map, config)),
       derived_(map.window().cell_count()),
       dirty_(map.block_window().cell_count(), 0),
-      dirty_list_(map.block_window().cell_count()),
-      scratch_(static_cast<std::size_t>(block_cells_) * static_cast<std::size_t>(block_cells_)) {}
+      dirty_list_(map.block_window().cell_count()) {
+  const auto own = static_cast<std::size_t>(block_cells_) * static_cast<std::size_t>(block_cells_);
+  const auto side = static_cast<std::size_t>(block_cells_ + 2 * config_.fine_margin_cells);
+  const std::size_t patch = side * side;
+  own_hi_.resize(own);
+  own_var_.resize(own);
+  own_at_.resize(own);
+  own_d_.resize(own);
+  patch_lo_.resize(patch);
+  patch_var_.resize(patch);
+  patch_at_.resize(patch);
+  patch_d_.resize(patch);
+  bound_.resize(own * patch);
+}
+
+FineScratch FineStepGrid::scratch() noexcept {
+  return FineScratch{own_hi_, own_var_, own_at_, own_d_, patch_lo_, patch_var_, patch_at_,
+                     patch_d_, bound_};
+}
 
 void FineStepGrid::derive_block(const TerrainMap& map, CellIndex block) noexcept {
   const RingWindow& fw = map.window();
@@ -104,11 +121,12 @@ void FineStepGrid::update(TerrainMap& map, TravLayer& layer, TravSink* sink,
   });
   st.blocks_changed = changed;
   std::span<TravCell> cells = layer.mutable_slots();
+  const FineScratch scratch = this->scratch();
   for (std::size_t k = 0; k < dirty_count_; ++k) {
     const CellIndex g = dirty_list_[k];
     const std::size_t s = w.slot(g);
     dirty_[s] = 0;
-    cells[s] = fine_step_cell(map.window(), derived_.data(), g, block_cells_, config_, scratch_);
+    cells[s] = fine_step_cell(map.window(), derived_.data(), g, block_cells_, config_, scratch);
   }
   st.cells_computed = dirty_count_;
   dirty_count_ = 0;
@@ -123,11 +141,12 @@ void FineStepGrid::recompute_all(const TerrainMap& map, TravLayer& layer, TravSi
   }
   const RingWindow& w = layer.window();
   std::span<TravCell> cells = layer.mutable_slots();
+  const FineScratch scratch = this->scratch();
   for (std::int32_t ly = 0; ly < w.ny(); ++ly) {
     for (std::int32_t lx = 0; lx < w.nx(); ++lx) {
       const CellIndex g{w.origin().x + lx, w.origin().y + ly};
       cells[w.slot(g)] =
-          fine_step_cell(map.window(), derived_.data(), g, block_cells_, config_, scratch_);
+          fine_step_cell(map.window(), derived_.data(), g, block_cells_, config_, scratch);
     }
   }
   for (std::size_t k = 0; k < dirty_count_; ++k) {

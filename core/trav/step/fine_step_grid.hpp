@@ -43,7 +43,12 @@ class FineStepGrid {
   std::vector<std::uint8_t> dirty_;    // per cell slot: already in dirty_list_
   std::vector<CellIndex> dirty_list_;  // global block indices; capacity: every slot once
   std::size_t dirty_count_ = 0;
-  std::vector<FineTop> scratch_;  // fine_step_cell's gather: block_cells² entries
+  // fine_step_cell's working storage, viewed through scratch() (spans made per update, so a
+  // moved or copied grid never points into another's vectors).
+  [[nodiscard]] FineScratch scratch() noexcept;
+  std::vector<double> own_hi_, own_var_, patch_lo_, patch_var_, bound_;
+  std::vector<std::int32_t> own_at_, patch_at_;
+  std::vector<const FineDerived*> own_d_, patch_d_;
 };
 
 }  // namespace terrastat

@@ -1,0 +1,175 @@
+// fine_step_cell skips the pairs that cannot decide (a bound of their key below a key some
+// pair reaches) and takes the largest rise from the extreme top and bottom: both must give
+// bit for bit what visiting every pair gives. The reference below is the plain loop over
+// every pair (the detector as it was before the skip), on terrain maps ingested with
+// several poses (so the common-pose term is exercised), boxes of several heights (positive
+// gaps, where the bound must use the variance floor) and noisy ground (negative gaps).
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "core/trav/grid/trav_grid.hpp"
+#include "core/trav/step/fine_step.hpp"
+
+using namespace terrastat;
+
+namespace {
+
+// Every pair (f own, g patch) in scan order, the first of equal keys winning.
+TravCell reference_cell(const RingWindow& fine, const std::vector<FineDerived>& derived,
+                        CellIndex block, std::int32_t bc, const TravConfig& cfg,
+                        std::size_t& common) {
+  TravCell out;
+  const CellIndex f0{block.x * bc, block.y * bc};
+  const std::int32_t m = cfg.fine_margin_cells;
+  std::uint64_t returns = 0;
+  double sw = 0.0;
+  double swm = 0.0;
+  std::vector<std::pair<CellIndex, const FineDerived*>> own;
+  for (std::int32_t j = 0; j < bc; ++j) {
+    for (std::int32_t i = 0; i < bc; ++i) {
+      const CellIndex g{f0.x + i, f0.y + j};
+      if (!fine.contains(g)) {
+        continue;
+      }
+      const FineDerived& d = derived[fine.slot(g)];
+      returns += d.returns;
+      if (d.valid) {
+        sw += d.sw;
+        swm += d.sw * d.mean;
+        own.emplace_back(g, &d);
+      }
+    }
+  }
+  out.returns = static_cast<std::uint32_t>(returns);
+  if (own.empty() || out.returns < cfg.min_returns) {
+    return out;
+  }
+  out.mean_z_m = static_cast<float>(swm / sw);
+  double best_key = -std::numeric_limits<double>::infinity();
+  double best_e = 0.0;
+  double best_v = 1.0;
+  double largest = 0.0;
+  std::uint32_t patch = 0;
+  for (std::int32_t j = -m; j < bc + m; ++j) {
+    for (std::int32_t i = -m; i < bc + m; ++i) {
+      const CellIndex g{f0.x + i, f0.y + j};
+      if (!fine.contains(g) || !derived[fine.slot(g)].valid) {
+        continue;
+      }
+      const FineDerived& lo = derived[fine.slot(g)];
+      ++patch;
+      for (const auto& [fg, hi] : own) {
+        const double e = hi->hi - lo.lo;
+        const double v = fg == g ? hi->var : pair_variance(*hi, lo, cfg.min_sigma2_m2);
+        common += fg != g && v < hi->var + lo.var ? 1U : 0U;
+        const double gap = e - cfg.dz_max_m;
+        const double key = gap * std::fabs(gap) / v;
+        largest = e > largest ? e : largest;
+        if (key > best_key) {
+          best_key = key;
+          best_e = e;
+          best_v = v;
+        }
+      }
+    }
+  }
+  out.neighbours = static_cast<std::uint8_t>(patch > 255 ? 255 : patch);
+  if (patch < cfg.min_patch_cells) {
+    return out;
+  }
+  const StepTail p = rise_probability(best_e, best_v, cfg.dz_max_m);
+  out.p_obstacle = static_cast<float>(p.p_obstacle);
+  out.p_flat = static_cast<float>(p.p_flat);
+  out.dz_m = static_cast<float>(best_e);
+  out.sigma2_m2 = static_cast<float>(best_v);
+  out.obstacle_height_m = static_cast<float>(largest);
+  out.state = TravState::kKnown;
+  return out;
+}
+
+// Ground with noise and boxes, in sensor-frame returns of `poses` ingest calls, each pose
+// with its own vertical offset (the disagreement the per-pose statistics model).
+void scan_scene(TerrainMap& map, std::mt19937_64& rng, int poses, double extent) {
+  std::uniform_real_distribution<double> u(0.0, extent);
+  std::normal_distribution<double> noise(0.0, 0.02);
+  std::normal_distribution<double> bias(0.0, 0.03);
+  Extrinsic mount;
+  mount.z = 1.8;
+  std::vector<LidarPoint> pts(600);
+  for (int k = 0; k < poses; ++k) {
+    Pose pose;
+    pose.sigma.roll = 0.002;
+    pose.sigma.pitch = 0.002;
+    pose.sigma.up = 0.02;
+    const double b = bias(rng);
+    for (LidarPoint& p : pts) {
+      const double x = u(rng);
+      const double y = u(rng);
+      // Boxes 0.2 m (below Δz_max), 0.4 m (near it) and 1 m high.
+      double h = 0.0;
+      h = x > 1.0 && x < 2.0 && y > 1.0 && y < 2.0 ? 0.2 : h;
+      h = x > 3.1 && x < 4.3 && y > 2.5 && y < 3.3 ? 0.4 : h;
+      h = x > 5.0 && x < 5.9 && y > 5.0 && y < 7.0 ? 1.0 : h;
+      p.x = static_cast<float>(x);
+      p.y = static_cast<float>(y);
+      p.z = static_cast<float>(h + noise(rng) + b - 1.8);
+    }
+    map.ingest(pts, pose, mount);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("fine step: skipping pairs gives what visiting every pair gives, bit for bit",
+          "[trav][fine]") {
+  std::mt19937_64 rng(7);
+  std::size_t cells = 0;
+  std::size_t known = 0;
+  std::size_t rises = 0;      // deciding pair above Δz_max (positive gap)
+  std::size_t not_top = 0;    // deciding pair is not the one with the largest rise
+  std::size_t common = 0;     // pairs whose variance had a common pose removed
+  for (const std::int32_t margin : {2, 1, 0}) {
+    for (const int poses : {1, 3, 12}) {
+      TerrainMapConfig mc;
+      mc.cells_x = 40;
+      mc.cells_y = 40;
+      TerrainMap map(mc, 4.0, 4.0);
+      scan_scene(map, rng, poses, 8.0);
+      TravConfig cfg;
+      cfg.fine_margin_cells = margin;
+      cfg.min_returns = 2;
+      TravGrid grid(map, cfg);
+      grid.recompute_all(map, nullptr);
+      const RingWindow& fw = map.window();
+      std::vector<FineDerived> derived(fw.cell_count());
+      for (std::size_t s = 0; s < derived.size(); ++s) {
+        derived[s] = derive_fine(map.slots()[s], map.pass_stats(s), cfg);
+      }
+      const RingWindow& bw = grid.layer().window();
+      for (std::int32_t ly = 0; ly < bw.ny(); ++ly) {
+        for (std::int32_t lx = 0; lx < bw.nx(); ++lx) {
+          const CellIndex b{bw.origin().x + lx, bw.origin().y + ly};
+          const TravCell ref = reference_cell(fw, derived, b, mc.block_cells, cfg, common);
+          const TravCell& got = *grid.layer().find(b);
+          ++cells;
+          CHECK(std::memcmp(&ref, &got, sizeof(TravCell)) == 0);
+          if (ref.known()) {
+            ++known;
+            rises += ref.dz_m > cfg.dz_max_m ? 1U : 0U;
+            not_top += ref.dz_m < ref.obstacle_height_m ? 1U : 0U;
+          }
+        }
+      }
+    }
+  }
+  // Coverage: the maps hold the cases the skip must get right.
+  CHECK(cells == 9U * 20U * 20U);
+  CHECK(known > cells / 2);
+  CHECK(rises > 20);
+  CHECK(not_top > known / 4);
+  CHECK(common > cells);
+}
