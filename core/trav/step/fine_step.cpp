@@ -1,5 +1,6 @@
 #include "core/trav/step/fine_step.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -74,39 +75,53 @@ struct Gathered {
   std::uint32_t patch = 0;
 };
 
+// Row by row: a row outside the window is skipped whole, the columns are clipped to it once,
+// and the storage column steps with one conditional wrap, so no cell is tested or located
+// on its own. Each valid cell is written to the patch arrays unconditionally and the count
+// advanced by its validity (no branch on the data).
 Gathered gather(const RingWindow& fine, const FineDerived* derived, CellIndex f0, std::int32_t bc,
                 std::int32_t m, const FineScratch& s) noexcept {
   Gathered g;
   const std::int32_t side = bc + 2 * m;
+  const CellIndex o = fine.origin();
+  const std::int32_t nx = fine.nx();
+  // Columns of the patch inside the window, as offsets i from f0.x.
+  const std::int32_t i0 = std::max(-m, o.x - f0.x);
+  const std::int32_t i1 = std::min(bc + m, o.x + nx - f0.x);  // exclusive
+  if (i0 >= i1) {
+    return g;
+  }
   for (std::int32_t j = -m; j < bc + m; ++j) {
-    for (std::int32_t i = -m; i < bc + m; ++i) {
-      const CellIndex c{f0.x + i, f0.y + j};
-      if (!fine.contains(c)) {
-        continue;
-      }
-      const FineDerived& d = derived[fine.slot(c)];
-      const bool own = i >= 0 && i < bc && j >= 0 && j < bc;
-      if (own) {
-        g.returns += d.returns;
-      }
-      if (!d.valid) {
-        continue;
-      }
+    const std::int32_t ly = f0.y + j - o.y;
+    if (ly < 0 || ly >= fine.ny()) {
+      continue;
+    }
+    const CellIndex start = fine.slot_xy(f0.x + i0 - o.x, ly);
+    const FineDerived* row = derived + fine.slot_of_xy(CellIndex{0, start.y});
+    std::int32_t sx = start.x;
+    const bool own_row = j >= 0 && j < bc;
+    for (std::int32_t i = i0; i < i1; ++i) {
+      const FineDerived& d = row[sx];
+      sx = sx + 1 == nx ? 0 : sx + 1;
+      const bool own = own_row && i >= 0 && i < bc;
       const std::int32_t at = (i + m) + (j + m) * side;
       if (own) {
-        g.sw += d.sw;
-        g.swm += d.sw * d.mean;
-        s.own_hi[g.own] = d.hi;
-        s.own_var[g.own] = d.var;
-        s.own_at[g.own] = at;
-        s.own_d[g.own] = &d;
-        ++g.own;
+        g.returns += d.returns;
+        if (d.valid) {
+          g.sw += d.sw;
+          g.swm += d.sw * d.mean;
+          s.own_hi[g.own] = d.hi;
+          s.own_var[g.own] = d.var;
+          s.own_at[g.own] = at;
+          s.own_d[g.own] = &d;
+          ++g.own;
+        }
       }
       s.patch_lo[g.patch] = d.lo;
       s.patch_var[g.patch] = d.var;
       s.patch_at[g.patch] = at;
       s.patch_d[g.patch] = &d;
-      ++g.patch;
+      g.patch += d.valid ? 1U : 0U;
     }
   }
   return g;
@@ -124,60 +139,80 @@ double pair_v(const FineScratch& s, std::uint32_t k, std::uint32_t g, double flo
                                       : pair_variance(*s.own_d[k], *s.patch_d[g], floor);
 }
 
-// Pass 1: per pair an upper bound of its key κ = gap·|gap|/v (gap = e − Δz_max) without the
-// common-pose term. v lies in [floor, max(v_f + v_g, floor)] (the covariance removed is
-// ≥ 0: D_p ≥ 0), and a correctly rounded division is monotone, so for gap ≥ 0 the key is at
-// most gap·|gap|/floor, for gap < 0 at most gap·|gap|/max(v_f + v_g, floor), each rounded
-// as the key is; a cell with itself is exact (v = v_f). Returns the pair with the largest
-// bound (the first of equal ones), the seed of the second pass.
-std::uint32_t bound_pairs(const FineScratch& s, const Gathered& n, double dz_max,
-                          double floor) noexcept {
-  for (std::uint32_t g = 0; g < n.patch; ++g) {
-    const double lo = s.patch_lo[g];
-    const double vg = s.patch_var[g];
-    const std::int32_t at = s.patch_at[g];
-    double* b = s.bound.data() + static_cast<std::size_t>(g) * n.own;
-    for (std::uint32_t k = 0; k < n.own; ++k) {
-      const double gap = (s.own_hi[k] - lo) - dz_max;
-      const double g2 = gap * std::fabs(gap);
-      const double sum = s.own_var[k] + vg;
-      const double vmax = sum > floor ? sum : floor;
-      const double v = s.own_at[k] == at ? s.own_var[k] : (g2 >= 0.0 ? floor : vmax);
-      b[k] = g2 / v;
-    }
+// Upper bounds of a pair's decision key κ = gap·|gap|/v (gap = (hi_f − lo_g) − Δz_max)
+// without its common-pose term. v lies in [floor, max(v_f + v_g, floor)] (the covariance
+// removed is ≥ 0: every D_p ≥ 0), and rounded subtraction, multiplication and division are
+// monotone, so each bound below is ≥ the key as the key is rounded:
+//  - one pair: gap ≥ 0: gap·|gap|/floor; gap < 0: gap·|gap|/max(v_f + v_g, floor); a cell
+//    with itself is exact (v = v_f);
+//  - every pair of a patch cell g at once, when even the highest own top gives a negative
+//    gap G = (max hi_f − lo_g) − Δz_max: G·|G|/max(max v_f + v_g, floor) (each pair's gap is
+//    ≤ G < 0, its v ≤ that maximum); otherwise +∞ (no bound).
+struct OwnMax {
+  double hi = 0.0;
+  double var = 0.0;
+};
+
+double patch_bound(const OwnMax& own, double lo, double vg, double dz_max, double floor) noexcept {
+  const double gap = (own.hi - lo) - dz_max;
+  if (!(gap < 0.0)) {
+    return std::numeric_limits<double>::infinity();
   }
-  const std::size_t pairs = static_cast<std::size_t>(n.patch) * n.own;
-  std::size_t top = 0;
-  for (std::size_t p = 1; p < pairs; ++p) {
-    top = s.bound[p] > s.bound[top] ? p : top;
+  const double sum = own.var + vg;
+  return gap * std::fabs(gap) / (sum > floor ? sum : floor);
+}
+
+double pair_bound(double gap, double own_var, bool same, double vg, double floor) noexcept {
+  const double g2 = gap * std::fabs(gap);
+  if (same) {
+    return g2 / own_var;
   }
-  return static_cast<std::uint32_t>(top);
+  const double sum = own_var + vg;
+  return g2 / (g2 >= 0.0 ? floor : (sum > floor ? sum : floor));
 }
 
 // Pairs: f among the own cells, g anywhere in the patch; the pair with the largest key
-// decides, the first of equal keys in the fixed order. The decision key is the signed
-// square of the z-score, so no square root per pair. The seed pair's exact key L is a key
-// some pair reaches, so the winner's key is ≥ L and a pair whose bound is < L cannot be it
-// (nor change which pair is first to reach the largest key): its common-pose term, the
-// nine pose comparisons, is never computed. NaN never skips. Bit for bit the result of
-// visiting every pair.
+// decides, the first of equal keys in the fixed order (patch cell, then own cell). The key is
+// the signed square of the z-score, so no square root per pair. First a key some pair
+// reaches, L: the best exact key among the pairs of the patch cell with the largest bound.
+// The winner's key is ≥ L, so a patch cell or a pair whose bound is < L cannot be it, and
+// one whose bound is ≤ the best key so far cannot displace it (the first of equal keys
+// stays): neither has its common-pose term (nine pose comparisons) or its key computed. A
+// NaN bound never skips. Bit for bit the result of visiting every pair (test/trav
+// fine_step_pairs_test.cpp).
 BestRise best_rise(const FineScratch& s, const Gathered& n, double dz_max, double floor) noexcept {
-  const std::uint32_t seed = bound_pairs(s, n, dz_max, floor);
-  const std::uint32_t sg = seed / n.own;
-  const std::uint32_t sk = seed % n.own;
-  const double seed_gap = (s.own_hi[sk] - s.patch_lo[sg]) - dz_max;
-  const double floor_key = seed_gap * std::fabs(seed_gap) / pair_v(s, sk, sg, floor);
+  OwnMax own{s.own_hi[0], s.own_var[0]};
+  for (std::uint32_t k = 1; k < n.own; ++k) {
+    own.hi = s.own_hi[k] > own.hi ? s.own_hi[k] : own.hi;
+    own.var = s.own_var[k] > own.var ? s.own_var[k] : own.var;
+  }
+  std::uint32_t seed = 0;
+  for (std::uint32_t g = 0; g < n.patch; ++g) {
+    s.bound[g] = patch_bound(own, s.patch_lo[g], s.patch_var[g], dz_max, floor);
+    seed = s.bound[g] > s.bound[seed] ? g : seed;
+  }
+  double reached = -std::numeric_limits<double>::infinity();
+  for (std::uint32_t k = 0; k < n.own; ++k) {
+    const double gap = (s.own_hi[k] - s.patch_lo[seed]) - dz_max;
+    const double key = gap * std::fabs(gap) / pair_v(s, k, seed, floor);
+    reached = key > reached ? key : reached;
+  }
   BestRise best;
   double best_key = -std::numeric_limits<double>::infinity();
   for (std::uint32_t g = 0; g < n.patch; ++g) {
-    const double* b = s.bound.data() + static_cast<std::size_t>(g) * n.own;
+    if (s.bound[g] < reached) {
+      continue;
+    }
+    const double lo = s.patch_lo[g];
+    const double vg = s.patch_var[g];
     for (std::uint32_t k = 0; k < n.own; ++k) {
-      if (b[k] < floor_key) {
+      const double e = s.own_hi[k] - lo;
+      const double gap = e - dz_max;
+      const double b = pair_bound(gap, s.own_var[k], s.own_at[k] == s.patch_at[g], vg, floor);
+      if (b < reached || b <= best_key) {
         continue;
       }
-      const double e = s.own_hi[k] - s.patch_lo[g];
       const double v = pair_v(s, k, g, floor);
-      const double gap = e - dz_max;
       const double key = gap * std::fabs(gap) / v;
       if (key > best_key) {
         best_key = key;

@@ -67,8 +67,8 @@ StepTail rise_probability(double e, double v, double dz_max) noexcept;
 
 // fine_step_cell's working storage, owned by the caller so nothing is allocated per cell:
 // the block's valid fine cells (at least block_cells² entries), the patch's valid fine cells
-// ((block_cells + 2·margin)² entries) and one bound per pair (the product of the two).
-// Structure of arrays, so the bound pass runs over contiguous doubles.
+// ((block_cells + 2·margin)² entries each) and one bound per patch cell. Structure of
+// arrays: the passes over the patch read contiguous doubles.
 struct FineScratch {
   // Own cells: top hi_f, variance v_f, offset in the block, the derived cell.
   std::span<double> own_hi;
@@ -80,7 +80,7 @@ struct FineScratch {
   std::span<double> patch_var;
   std::span<std::int32_t> patch_at;
   std::span<const FineDerived*> patch_d;
-  std::span<double> bound;  // per pair (patch-major): an upper bound of its decision key
+  std::span<double> bound;  // per patch cell: an upper bound of its pairs' decision keys
 };
 
 // The variance of the step between two different fine cells' means: the sum of the two,

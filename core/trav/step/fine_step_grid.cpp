@@ -32,7 +32,7 @@ FineStepGrid::FineStepGrid(const TerrainMap& map, const TravConfig& config)
   patch_var_.resize(patch);
   patch_at_.resize(patch);
   patch_d_.resize(patch);
-  bound_.resize(own * patch);
+  bound_.resize(patch);
 }
 
 FineScratch FineStepGrid::scratch() noexcept {
