@@ -75,55 +75,67 @@ struct Gathered {
   std::uint32_t patch = 0;
 };
 
-// Row by row: a row outside the window is skipped whole, the columns are clipped to it once,
-// and the storage column steps with one conditional wrap, so no cell is tested or located
-// on its own. Each valid cell is written to the patch arrays unconditionally and the count
-// advanced by its validity (no branch on the data).
+// The own cells first (bc² lookups, in scan order: the sums add in the order they always
+// did), then the patch row by row: a row outside the window is skipped whole, the columns
+// are clipped to it once and walked as at most two runs of consecutive storage slots (the
+// ring's wrap), so no patch cell is tested or located on its own. Each cell is written to
+// the patch arrays unconditionally and the count advanced by its validity (no branch on the
+// data).
 Gathered gather(const RingWindow& fine, const FineDerived* derived, CellIndex f0, std::int32_t bc,
                 std::int32_t m, const FineScratch& s) noexcept {
   Gathered g;
   const std::int32_t side = bc + 2 * m;
+  for (std::int32_t j = 0; j < bc; ++j) {
+    for (std::int32_t i = 0; i < bc; ++i) {
+      const CellIndex c{f0.x + i, f0.y + j};
+      if (!fine.contains(c)) {
+        continue;
+      }
+      const FineDerived& d = derived[fine.slot(c)];
+      g.returns += d.returns;
+      if (d.valid) {
+        g.sw += d.sw;
+        g.swm += d.sw * d.mean;
+        s.own_hi[g.own] = d.hi;
+        s.own_var[g.own] = d.var;
+        s.own_at[g.own] = (i + m) + (j + m) * side;
+        s.own_d[g.own] = &d;
+        ++g.own;
+      }
+    }
+  }
   const CellIndex o = fine.origin();
   const std::int32_t nx = fine.nx();
-  // Columns of the patch inside the window, as offsets i from f0.x.
-  const std::int32_t i0 = std::max(-m, o.x - f0.x);
-  const std::int32_t i1 = std::min(bc + m, o.x + nx - f0.x);  // exclusive
-  if (i0 >= i1) {
-    return g;
-  }
-  for (std::int32_t j = -m; j < bc + m; ++j) {
+  const std::int32_t i0 = std::max(-m, o.x - f0.x);           // columns in the window,
+  const std::int32_t i1 = std::min(bc + m, o.x + nx - f0.x);  // as offsets from f0.x
+  double* lo_out = s.patch_lo.data();
+  double* var_out = s.patch_var.data();
+  std::int32_t* at_out = s.patch_at.data();
+  const FineDerived** d_out = s.patch_d.data();
+  std::uint32_t n = 0;
+  for (std::int32_t j = -m; j < bc + m && i0 < i1; ++j) {
     const std::int32_t ly = f0.y + j - o.y;
     if (ly < 0 || ly >= fine.ny()) {
       continue;
     }
     const CellIndex start = fine.slot_xy(f0.x + i0 - o.x, ly);
     const FineDerived* row = derived + fine.slot_of_xy(CellIndex{0, start.y});
+    std::int32_t at = (i0 + m) + (j + m) * side;
     std::int32_t sx = start.x;
-    const bool own_row = j >= 0 && j < bc;
-    for (std::int32_t i = i0; i < i1; ++i) {
-      const FineDerived& d = row[sx];
-      sx = sx + 1 == nx ? 0 : sx + 1;
-      const bool own = own_row && i >= 0 && i < bc;
-      const std::int32_t at = (i + m) + (j + m) * side;
-      if (own) {
-        g.returns += d.returns;
-        if (d.valid) {
-          g.sw += d.sw;
-          g.swm += d.sw * d.mean;
-          s.own_hi[g.own] = d.hi;
-          s.own_var[g.own] = d.var;
-          s.own_at[g.own] = at;
-          s.own_d[g.own] = &d;
-          ++g.own;
-        }
+    for (std::int32_t left = i1 - i0; left > 0; sx = 0) {
+      const std::int32_t run = std::min(left, nx - sx);
+      const FineDerived* d = row + sx;
+      for (std::int32_t r = 0; r < run; ++r, ++d, ++at) {
+        lo_out[n] = d->lo;
+        var_out[n] = d->var;
+        at_out[n] = at;
+        d_out[n] = d;
+        n += d->valid ? 1U : 0U;
       }
-      s.patch_lo[g.patch] = d.lo;
-      s.patch_var[g.patch] = d.var;
-      s.patch_at[g.patch] = at;
-      s.patch_d[g.patch] = &d;
-      g.patch += d.valid ? 1U : 0U;
+      left -= run;
     }
   }
+  g.patch = n;
   return g;
 }
 
