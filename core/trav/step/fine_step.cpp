@@ -1,5 +1,6 @@
 #include "core/trav/step/fine_step.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -63,117 +64,218 @@ StepTail rise_probability(double e, double v, double dz_max) noexcept {
 
 namespace {
 
-// The cell's own fine cells: returns, pooled mean (Σ S_w·m / Σ S_w), and the valid ones in
-// scan order (j, then i) in `tops`, gathered once so the pair loop below reads a small array
-// instead of looking every own cell up again for each patch cell (36 times per cell at the
-// default block and margin). The order is the one the pairs were always visited in, so the
-// first of equal keys is the same pair as before.
-struct Own {
-  std::uint64_t returns = 0;
-  double sw = 0.0;
-  double swm = 0.0;
-  std::uint32_t valid = 0;
-  std::span<FineTop> tops;
+// The valid fine cells of the patch and, among them, of the cell's own block, in scan order
+// (j, then i, from (−m, −m)): the order the pairs were always visited in, so the first of
+// equal keys is the same pair, and the own sums below add in the same order as before.
+struct Gathered {
+  std::uint64_t returns = 0;  // returns in the own fine cells (valid or not)
+  double sw = 0.0;            // Σ S_w over the valid own cells
+  double swm = 0.0;           // Σ S_w·m
+  std::uint32_t own = 0;
+  std::uint32_t patch = 0;
 };
 
-void pool_own(const RingWindow& fine, const FineDerived* derived, CellIndex f0, std::int32_t bc,
-              Own& o) noexcept {
+// The own cells first (bc² lookups, in scan order: the sums add in the order they always
+// did), then the patch row by row: a row outside the window is skipped whole, the columns
+// are clipped to it once and walked as at most two runs of consecutive storage slots (the
+// ring's wrap), so no patch cell is tested or located on its own. Each cell is written to
+// the patch arrays unconditionally and the count advanced by its validity (no branch on the
+// data).
+Gathered gather(const RingWindow& fine, const FineDerived* derived, CellIndex f0, std::int32_t bc,
+                std::int32_t m, const FineScratch& s) noexcept {
+  Gathered g;
+  const std::int32_t side = bc + 2 * m;
   for (std::int32_t j = 0; j < bc; ++j) {
     for (std::int32_t i = 0; i < bc; ++i) {
-      const CellIndex g{f0.x + i, f0.y + j};
-      if (!fine.contains(g)) {
+      const CellIndex c{f0.x + i, f0.y + j};
+      if (!fine.contains(c)) {
         continue;
       }
-      const FineDerived& d = derived[fine.slot(g)];
-      o.returns += d.returns;
+      const FineDerived& d = derived[fine.slot(c)];
+      g.returns += d.returns;
       if (d.valid) {
-        o.sw += d.sw;
-        o.swm += d.sw * d.mean;
-        o.tops[o.valid] = FineTop{d.hi, d.var, i, j, &d};
-        ++o.valid;
+        g.sw += d.sw;
+        g.swm += d.sw * d.mean;
+        s.own_hi[g.own] = d.hi;
+        s.own_var[g.own] = d.var;
+        s.own_at[g.own] = (i + m) + (j + m) * side;
+        s.own_d[g.own] = &d;
+        ++g.own;
       }
     }
   }
+  const CellIndex o = fine.origin();
+  const std::int32_t nx = fine.nx();
+  const std::int32_t i0 = std::max(-m, o.x - f0.x);           // columns in the window,
+  const std::int32_t i1 = std::min(bc + m, o.x + nx - f0.x);  // as offsets from f0.x
+  double* lo_out = s.patch_lo.data();
+  double* var_out = s.patch_var.data();
+  std::int32_t* at_out = s.patch_at.data();
+  const FineDerived** d_out = s.patch_d.data();
+  std::uint32_t n = 0;
+  for (std::int32_t j = -m; j < bc + m && i0 < i1; ++j) {
+    const std::int32_t ly = f0.y + j - o.y;
+    if (ly < 0 || ly >= fine.ny()) {
+      continue;
+    }
+    const CellIndex start = fine.slot_xy(f0.x + i0 - o.x, ly);
+    const FineDerived* row = derived + fine.slot_of_xy(CellIndex{0, start.y});
+    std::int32_t at = (i0 + m) + (j + m) * side;
+    std::int32_t sx = start.x;
+    for (std::int32_t left = i1 - i0; left > 0; sx = 0) {
+      const std::int32_t run = std::min(left, nx - sx);
+      const FineDerived* d = row + sx;
+      for (std::int32_t r = 0; r < run; ++r, ++d, ++at) {
+        lo_out[n] = d->lo;
+        var_out[n] = d->var;
+        at_out[n] = at;
+        d_out[n] = d;
+        n += d->valid ? 1U : 0U;
+      }
+      left -= run;
+    }
+  }
+  g.patch = n;
+  return g;
 }
 
 struct BestRise {
   double e = 0.0;  // rise of the deciding pair, m
   double v = 1.0;  // its variance, m²
-  double largest = 0.0;
-  std::uint32_t patch = 0;  // fine cells with data in the patch
 };
 
-// The rises from `lo` (a patch cell at offset (i, j)) to each valid own fine cell, into `best`.
-void rises_to(const Own& own, std::int32_t i, std::int32_t j, const FineDerived& lo, double dz_max,
-              double floor, double& best_key, BestRise& best) noexcept {
-  for (std::uint32_t k = 0; k < own.valid; ++k) {
-    const FineTop& hi = own.tops[k];
-    const bool same = hi.i == i && hi.j == j;
-    const double e = hi.hi - lo.lo;
-    const double v = same ? hi.var : pair_variance(*hi.d, lo, floor);
-    const double gap = e - dz_max;
-    const double key = gap * std::fabs(gap) / v;
-    best.largest = e > best.largest ? e : best.largest;
-    if (key > best_key) {
-      best_key = key;
-      best.e = e;
-      best.v = v;
-    }
-  }
+// A pair's variance exactly as the decision uses it: the own cell's relief variance when
+// the two are the same cell, else pair_variance.
+double pair_v(const FineScratch& s, std::uint32_t k, std::uint32_t g, double floor) noexcept {
+  return s.own_at[k] == s.patch_at[g] ? s.own_var[k]
+                                      : pair_variance(*s.own_d[k], *s.patch_d[g], floor);
 }
 
-// Pairs: f among the own cells, g anywhere in the patch. The decision key is the signed
-// square of the z-score, (e − Δz_max)·|e − Δz_max|/v, so no square root per pair; the
-// first of equal keys in a fixed order wins.
-BestRise best_rise(const RingWindow& fine, const FineDerived* derived, const Own& own, CellIndex f0,
-                   std::int32_t bc, std::int32_t m, double dz_max, double floor) noexcept {
+// Upper bounds of a pair's decision key κ = gap·|gap|/v (gap = (hi_f − lo_g) − Δz_max)
+// without its common-pose term. v lies in [floor, max(v_f + v_g, floor)] (the covariance
+// removed is ≥ 0: every D_p ≥ 0), and rounded subtraction, multiplication and division are
+// monotone, so each bound below is ≥ the key as the key is rounded:
+//  - one pair: gap ≥ 0: gap·|gap|/floor; gap < 0: gap·|gap|/max(v_f + v_g, floor); a cell
+//    with itself is exact (v = v_f);
+//  - every pair of a patch cell g at once, when even the highest own top gives a negative
+//    gap G = (max hi_f − lo_g) − Δz_max: G·|G|/max(max v_f + v_g, floor) (each pair's gap is
+//    ≤ G < 0, its v ≤ that maximum); otherwise +∞ (no bound).
+struct OwnMax {
+  double hi = 0.0;
+  double var = 0.0;
+};
+
+double patch_bound(const OwnMax& own, double lo, double vg, double dz_max, double floor) noexcept {
+  const double gap = (own.hi - lo) - dz_max;
+  if (!(gap < 0.0)) {
+    return std::numeric_limits<double>::infinity();
+  }
+  const double sum = own.var + vg;
+  return gap * std::fabs(gap) / (sum > floor ? sum : floor);
+}
+
+double pair_bound(double gap, double own_var, bool same, double vg, double floor) noexcept {
+  const double g2 = gap * std::fabs(gap);
+  if (same) {
+    return g2 / own_var;
+  }
+  const double sum = own_var + vg;
+  return g2 / (g2 >= 0.0 ? floor : (sum > floor ? sum : floor));
+}
+
+// Pairs: f among the own cells, g anywhere in the patch; the pair with the largest key
+// decides, the first of equal keys in the fixed order (patch cell, then own cell). The key is
+// the signed square of the z-score, so no square root per pair. First a key some pair
+// reaches, L: the best exact key among the pairs of the patch cell with the largest bound.
+// The winner's key is ≥ L, so a patch cell or a pair whose bound is < L cannot be it, and
+// one whose bound is ≤ the best key so far cannot displace it (the first of equal keys
+// stays): neither has its common-pose term (nine pose comparisons) or its key computed. A
+// NaN bound never skips. Bit for bit the result of visiting every pair (test/trav
+// fine_step_pairs_test.cpp).
+BestRise best_rise(const FineScratch& s, const Gathered& n, double dz_max, double floor) noexcept {
+  OwnMax own{s.own_hi[0], s.own_var[0]};
+  for (std::uint32_t k = 1; k < n.own; ++k) {
+    own.hi = s.own_hi[k] > own.hi ? s.own_hi[k] : own.hi;
+    own.var = s.own_var[k] > own.var ? s.own_var[k] : own.var;
+  }
+  std::uint32_t seed = 0;
+  for (std::uint32_t g = 0; g < n.patch; ++g) {
+    s.bound[g] = patch_bound(own, s.patch_lo[g], s.patch_var[g], dz_max, floor);
+    seed = s.bound[g] > s.bound[seed] ? g : seed;
+  }
+  double reached = -std::numeric_limits<double>::infinity();
+  for (std::uint32_t k = 0; k < n.own; ++k) {
+    const double gap = (s.own_hi[k] - s.patch_lo[seed]) - dz_max;
+    const double key = gap * std::fabs(gap) / pair_v(s, k, seed, floor);
+    reached = key > reached ? key : reached;
+  }
   BestRise best;
   double best_key = -std::numeric_limits<double>::infinity();
-  for (std::int32_t j = -m; j < bc + m; ++j) {
-    for (std::int32_t i = -m; i < bc + m; ++i) {
-      const CellIndex g{f0.x + i, f0.y + j};
-      if (!fine.contains(g)) {
+  for (std::uint32_t g = 0; g < n.patch; ++g) {
+    if (s.bound[g] < reached) {
+      continue;
+    }
+    const double lo = s.patch_lo[g];
+    const double vg = s.patch_var[g];
+    for (std::uint32_t k = 0; k < n.own; ++k) {
+      const double e = s.own_hi[k] - lo;
+      const double gap = e - dz_max;
+      const double b = pair_bound(gap, s.own_var[k], s.own_at[k] == s.patch_at[g], vg, floor);
+      if (b < reached || b <= best_key) {
         continue;
       }
-      const FineDerived& lo = derived[fine.slot(g)];
-      if (!lo.valid) {
-        continue;
+      const double v = pair_v(s, k, g, floor);
+      const double key = gap * std::fabs(gap) / v;
+      if (key > best_key) {
+        best_key = key;
+        best.e = e;
+        best.v = v;
       }
-      ++best.patch;
-      rises_to(own, i, j, lo, dz_max, floor, best_key, best);
     }
   }
   return best;
+}
+
+// The largest rise in the patch, max(0, max over pairs of hi_f − lo_g): a rounded
+// subtraction is monotone in each operand, so it is (max hi_f) − (min lo_g), rounded once.
+double largest_rise(const FineScratch& s, const Gathered& n) noexcept {
+  double hi = s.own_hi[0];
+  for (std::uint32_t k = 1; k < n.own; ++k) {
+    hi = s.own_hi[k] > hi ? s.own_hi[k] : hi;
+  }
+  double lo = s.patch_lo[0];
+  for (std::uint32_t g = 1; g < n.patch; ++g) {
+    lo = s.patch_lo[g] < lo ? s.patch_lo[g] : lo;
+  }
+  const double e = hi - lo;
+  return e > 0.0 ? e : 0.0;
 }
 
 }  // namespace
 
 TravCell fine_step_cell(const RingWindow& fine, const FineDerived* derived, CellIndex block,
                         std::int32_t block_cells, const TravConfig& config,
-                        std::span<FineTop> scratch) noexcept {
+                        const FineScratch& scratch) noexcept {
   TravCell out;
   const std::int32_t bc = block_cells;
   const CellIndex f0{block.x * bc, block.y * bc};
-  Own own;
-  own.tops = scratch;
-  pool_own(fine, derived, f0, bc, own);
-  out.returns = own.returns > UINT32_MAX ? UINT32_MAX : static_cast<std::uint32_t>(own.returns);
-  if (own.valid == 0 || out.returns < config.min_returns) {
+  const Gathered n = gather(fine, derived, f0, bc, config.fine_margin_cells, scratch);
+  out.returns = n.returns > UINT32_MAX ? UINT32_MAX : static_cast<std::uint32_t>(n.returns);
+  if (n.own == 0 || out.returns < config.min_returns) {
     return out;
   }
-  out.mean_z_m = static_cast<float>(own.swm / own.sw);
-  const BestRise best = best_rise(fine, derived, own, f0, bc, config.fine_margin_cells,
-                                  config.dz_max_m, config.min_sigma2_m2);
-  out.neighbours = static_cast<std::uint8_t>(best.patch > 255 ? 255 : best.patch);
-  if (best.patch < config.min_patch_cells) {
+  out.mean_z_m = static_cast<float>(n.swm / n.sw);
+  out.neighbours = static_cast<std::uint8_t>(n.patch > 255 ? 255 : n.patch);
+  if (n.patch < config.min_patch_cells) {
     return out;
   }
+  const BestRise best = best_rise(scratch, n, config.dz_max_m, config.min_sigma2_m2);
   const StepTail p = rise_probability(best.e, best.v, config.dz_max_m);
   out.p_obstacle = static_cast<float>(p.p_obstacle);
   out.p_flat = static_cast<float>(p.p_flat);
   out.dz_m = static_cast<float>(best.e);
   out.sigma2_m2 = static_cast<float>(best.v);
-  out.obstacle_height_m = static_cast<float>(best.largest);
+  out.obstacle_height_m = static_cast<float>(largest_rise(scratch, n));
   out.state = TravState::kKnown;
   return out;
 }
