@@ -25,3 +25,8 @@ terrastat_add_test(live_ins_tests SOURCES live_ins_test.cpp LIBS terrastat_hal_i
                    LABELS "cli;exec;pty" TIMEOUT 60)
 target_compile_definitions(live_ins_tests PRIVATE TERRASTAT_BINARY="$<TARGET_FILE:terrastat>")
 add_dependencies(live_ins_tests terrastat)
+# ins --can without a socket: the summary of frames from the repository's INS CAN encoder.
+terrastat_add_test(can_ins_watch_tests SOURCES can_ins_watch_test.cpp
+                   ${PROJECT_SOURCE_DIR}/tools/terrastat/can_ins_watch.cpp
+                   LIBS terrastat_hal_ins terrastat_pipeline terrastat_hal_velodyne
+                   LABELS "cli;can" TIMEOUT 60)

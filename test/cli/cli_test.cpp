@@ -166,6 +166,15 @@ TEST_CASE("ins and decode: garbage, folders, devices and wrong kinds fail", "[cl
            {"ins", "{W}/random.bin", "--csv", "{W}/afile/x.csv"},
            1,
            "ins: "},
+          // ins --can: the interface is checked before any CAN socket (the host has no CAN;
+          // the bench VM test vm_cli_ins_can_tests reads vcan0).
+          {"ins --can no such interface",
+           {"ins", "--can", "nosuch0"},
+           1,
+           "--can nosuch0: no such network interface"},
+          {"ins --can not CAN", {"ins", "--can", "lo"}, 1, "--can lo: not a CAN interface"},
+          {"ins --can with --baud", {"ins", "--can", "lo", "--baud", "9600"}, 2, "--baud"},
+          {"ins --can with a FILE", {"ins", "--can", "lo", "{W}/empty"}, 2, "takes no FILE"},
           {"decode empty", {"decode", "{W}/empty"}, 1, "decode: "},
           {"decode random",
            {"decode", "{W}/random.bin", "--csv", "{W}/out/old.csv"},

@@ -19,6 +19,7 @@
 #include "tools/terrastat/args.hpp"
 #include "tools/terrastat/command.hpp"
 #include "tools/terrastat/files.hpp"
+#include "tools/terrastat/live_can_ins.hpp"
 #include "tools/terrastat/live_ins.hpp"
 #include "tools/terrastat/novatel_capture.hpp"
 #include "tools/terrastat/report.hpp"
@@ -56,6 +57,12 @@ constexpr const char* kHelp =
     "  frames per second, the logs seen, framing drops, the GPS time and time status and\n"
     "  the last INS fix; redrawn in place on a terminal, one line a second otherwise.\n"
     "  --baud N (default 115200), until Ctrl-C or --seconds N; fails when no frame arrived.\n"
+    "       terrastat ins --can IF [--seconds N] [--allow-empty] [--json]\n"
+    "  watches an INS on a SocketCAN interface (NovAtel INSPVACMP/INSPVASDCMP or NMEA 2000\n"
+    "  127257 + 129025/129029, fast packets reassembled as terrastatd does): once a second\n"
+    "  the frames per second by PGN, INS solutions, error frames and drops by cause, the GPS\n"
+    "  time and latency, the last fix and its sigmas; fails when IF does not exist or is\n"
+    "  not CAN, or no solution arrived.\n"
     "  Exit 0 success, 1 bad input or failed write, 2 usage error.\n";
 
 struct Range {
@@ -396,22 +403,45 @@ int run_serial(cli::Args& a, cli::Report& r) {
   return cli::run_live_ins(o, r);
 }
 
+int run_can(cli::Args& a, cli::Report& r) {
+  cli::LiveCanInsOptions o;
+  o.interface = *a.value("--can");
+  o.seconds = a.number_in("--seconds", 0.0, 0.0, 1e7);
+  o.allow_empty = a.flag("--allow-empty");
+  for (const char* other : {"--csv", "--good-status", "--max-bad-percent", "--max-bytes", "--port",
+                            "--serial", "--baud"}) {
+    if (a.ok() && a.value(other)) {
+      a.error(std::string("option ") + other + " does not apply to --can");
+    }
+  }
+  if (a.ok() && (!a.positional().empty() || a.flag("--device"))) {
+    a.error("--can takes no FILE and no --device");
+  }
+  if (!a.ok()) {
+    return r.usage("%s", a.error().c_str());
+  }
+  return cli::run_live_can_ins(o, r);
+}
+
 int run_ins(std::span<const std::string_view> args) {
   cli::Args a(args,
               {"--csv", "--good-status", "--max-bad-percent", "--max-bytes", "--serial", "--baud",
-               "--seconds", "--port"},
+               "--seconds", "--port", "--can"},
               {"--device", "--allow-empty"});
   cli::Report r("ins", a.json(), a.quiet());
   if (a.help()) {
     std::fputs(kHelp, stdout);
     return cli::kOk;
   }
+  if (a.value("--can")) {
+    return r.finish(run_can(a, r));
+  }
   if (a.value("--serial")) {
     return r.finish(run_serial(a, r));
   }
   for (const char* live_only : {"--baud", "--seconds"}) {
     if (a.ok() && a.value(live_only)) {
-      a.error(std::string("option ") + live_only + " applies to --serial only");
+      a.error(std::string("option ") + live_only + " applies to --serial or --can only");
     }
   }
   return r.finish(run(a, r));
