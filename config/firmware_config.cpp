@@ -25,6 +25,7 @@ void fill_executive(SectionFields& f, void* ctx) {
   f.get("global_worker_cpu", e.global_worker_cpu);
   f.get("watermark_lag_s", e.watermark_lag_s);
   f.get("watchdog_max_misses", e.watchdog_max_misses);
+  f.get("stop_timeout_s", e.stop_timeout_s);
 }
 
 void fill_task(SectionFields& f, void* ctx) {
@@ -197,6 +198,9 @@ const char* check_config(const FirmwareConfig& c) noexcept {
   if (!(c.executive.watermark_lag_s >= 0.0 && c.executive.watermark_lag_s <= 1.0)) {
     return "executive.watermark_lag_s must be in 0..1";
   }
+  if (!(c.executive.stop_timeout_s >= 0.01 && c.executive.stop_timeout_s <= 60.0)) {
+    return "executive.stop_timeout_s must be in 0.01..60";
+  }
   for (const TaskConfig& t : c.tasks) {
     const double d = t.deadline_s > 0.0 ? t.deadline_s : t.period_s;
     const double b = t.budget_s > 0.0 ? t.budget_s : d;
@@ -337,7 +341,8 @@ void describe_tasks(const FirmwareConfig& c, std::ostringstream& o) {
     << "executive.global_worker_cpu = " << e.global_worker_cpu << "\n"
     << "executive.watermark_lag_s = " << e.watermark_lag_s << " s\n"
     << "executive.watchdog_max_misses = " << e.watchdog_max_misses
-    << " deadline misses per watchdog interval\n";
+    << " deadline misses per watchdog interval\n"
+    << "executive.stop_timeout_s = " << e.stop_timeout_s << " s\n";
   for (const TaskConfig& t : c.tasks) {
     o << "tasks." << t.name << ".period_s = " << t.period_s << " s\n"
       << "tasks." << t.name << ".deadline_s = " << (t.deadline_s > 0 ? t.deadline_s : t.period_s)

@@ -52,11 +52,14 @@ void CanCostPublisher::job(const pipeline::CostSnapshot* latest, std::uint32_t d
     view_.vehicle_yaw_rad = latest->vehicle_yaw_rad;
     view_.stamp_vehicle_ns = latest->watermark_gps_ns;
     have_view_ = true;
-    health_.ins = (latest->flags & pipeline::kSnapshotNoPose) != 0U ? cancost::InsHealth::stale
-                                                                    : cancost::InsHealth::ok;
+    snapshot_ins_ = (latest->flags & pipeline::kSnapshotNoPose) != 0U ? cancost::InsHealth::stale
+                                                                      : cancost::InsHealth::ok;
     health_.lidar_ok = (latest->flags & pipeline::kSnapshotNoLidar) == 0U;
     health_.map_valid = latest->valid();
   }
+  // A bad INS status outranks the snapshot's view: the poses stop at once, but the map's
+  // flag says NoPose only after pose_wait_s, and then only `stale`.
+  health_.ins = ins_bad_ ? cancost::InsHealth::bad : snapshot_ins_;
   health_.time_synced = have_view_ && time_synced_;
   // Inhibit: shutdown (invalidate) or the operator's line. A map that is not valid is
   // `invalid` (MapInvalid), not inhibited: the status says why.

@@ -62,11 +62,14 @@ class CanCostPublisher final : public CostPublisher {
                    std::uint32_t data_bps, hal::CanTxPort* live = nullptr);
 
   // Before each job (cost task): the GPS <-> host mapping holds; the operator inhibit is
-  // asserted; now on the snapshots' clock (GPS ns).
-  void set_conditions(bool time_synced, bool inhibit, TimeNs now_gps_ns) noexcept {
+  // asserted; now on the snapshots' clock (GPS ns); the INS reports a status outside the
+  // gate's good set (InsBad: the output is `invalid` until a good solution comes back).
+  void set_conditions(bool time_synced, bool inhibit, TimeNs now_gps_ns,
+                      bool ins_bad = false) noexcept {
     time_synced_ = time_synced;
     gpio_inhibit_ = inhibit;
     now_gps_ns_ = now_gps_ns;
+    ins_bad_ = ins_bad;
   }
   // The state the last status frame carried was `valid` (the map-valid GPIO follows it).
   [[nodiscard]] bool output_valid() const noexcept {
@@ -101,6 +104,8 @@ class CanCostPublisher final : public CostPublisher {
   cancost::OutputHealth health_{};
   bool time_synced_ = true;
   bool gpio_inhibit_ = false;
+  bool ins_bad_ = false;
+  cancost::InsHealth snapshot_ins_ = cancost::InsHealth::bad;  // the newest snapshot's view
   TimeNs now_gps_ns_ = 0;
   std::uint64_t inhibited_jobs_ = 0;
 

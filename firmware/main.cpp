@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -183,6 +184,7 @@ terrastat::firmware::ReplayRunOptions replay_options(const Cli& cli,
   o.live_input = fw.live;
   o.allow_non_rt = cli.allow_non_rt || fw.executive.allow_non_rt;
   o.top_priority = fw.executive.top_priority;
+  o.stop_timeout_ns = static_cast<TimeNs>(std::llround(fw.executive.stop_timeout_s * 1e9));
   o.pipeline = fw.pipeline;
   o.tasks = terrastat::firmware::task_params(fw.tasks);
   o.watermark_lag_ns = static_cast<TimeNs>(fw.executive.watermark_lag_s * 1e9);

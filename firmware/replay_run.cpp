@@ -66,6 +66,9 @@ struct Run {
   std::vector<TimeNs> latencies;  // map task (capacity reserved at start-up)
   std::uint64_t latency_overflow = 0;
   std::atomic<bool> shutdown{false};  // main → cost task
+  // INS task → cost task: the newest solution's INS status is outside the gate's good set
+  // (the status frame then says InsBad, not just InsStale once the poses run out).
+  std::atomic<bool> ins_status_bad{false};
   const sched::Executive* exec = nullptr;
   sched::TaskWatch watch;             // monitor
   TimeNs map_late_detection_ns = -1;  // monitor; read after the executive stopped
@@ -85,6 +88,12 @@ void ins_entry(void* ctx, const sched::JobContext& job) noexcept {
   Run& r = *static_cast<Run*>(ctx);
   const MonoNs now{job.release_ns};
   (void)r.ins->poll(r.clock().to_gps(now), *r.p);
+  const hal::ins::InsGateStats& g = r.p->ins().gate();
+  if (g.accepted + g.rejected_status != 0) {  // a status was judged (the gate's own test)
+    const std::uint32_t st = r.p->ins().last_status();
+    const bool good = st < 32U && ((r.p->config().gate.good_status_mask >> st) & 1U) != 0U;
+    r.ins_status_bad.store(!good, std::memory_order_relaxed);
+  }
   if (const auto mapped = r.ins->gps_minus_mono(now)) {  // live: the INS clock mapping
     r.gps_minus_mono.store(*mapped, std::memory_order_relaxed);
   }
@@ -142,18 +151,28 @@ void cost_entry(void* ctx, const sched::JobContext& job) noexcept {
   r.publisher.job(latest, static_cast<std::uint32_t>(misses), static_cast<std::uint32_t>(overruns),
                   now_rt);
   const bool inhibit = r.gpio != nullptr && r.gpio->inhibited();
+  const bool stopping = r.shutdown.load(std::memory_order_acquire);
+  // The map-valid line drops before the status frame that says why goes out, so a
+  // controller that sees `inhibited` (or a snapshot that is not valid) on the bus never
+  // reads the line still high. It used to follow the frame (set after the job): on a busy
+  // CPU the cost task was preempted between the two and the line stayed high while the bus
+  // said inhibited (a HIL failure). It rises only after a `valid` frame has gone out.
+  if (r.gpio != nullptr && (inhibit || stopping || latest == nullptr || !latest->valid())) {
+    r.gpio->set_map_valid(false);
+  }
   if (r.can != nullptr) {
     // Live, the time is synchronised once the INS clock mapping exists (before it the host's
     // CLOCK_REALTIME is only assumed to be GPS-disciplined); a replay's clock is the data's.
     const bool synced = !r.live || r.ins->gps_minus_mono(MonoNs{job.release_ns}).has_value();
-    r.can->set_conditions(synced, inhibit, now_gps.ns);
+    r.can->set_conditions(synced, inhibit, now_gps.ns,
+                          r.ins_status_bad.load(std::memory_order_relaxed));
     r.can->job(latest, static_cast<std::uint32_t>(misses), static_cast<std::uint32_t>(overruns),
                now_rt);
   }
   if (r.gpio != nullptr) {
     const bool valid =
         r.can != nullptr ? r.can->output_valid() : latest != nullptr && latest->valid() && !inhibit;
-    r.gpio->set_map_valid(valid && !r.shutdown.load(std::memory_order_acquire));
+    r.gpio->set_map_valid(valid && !inhibit && !stopping);
   }
 }
 
@@ -523,6 +542,7 @@ bool init_executive(const ReplayRunOptions& o, Run& run, sched::Executive& exec,
   }
   sched::ExecutiveConfig ec;
   ec.top_priority = o.top_priority;
+  ec.stop_timeout_ns = o.stop_timeout_ns;
   ec.allow_non_rt = o.allow_non_rt;
   // One log per boot in the output folder (audit-NNNNNN.tslog, the previous ones kept).
   ec.audit_log_dir = o.audit_log_dir.empty() ? nullptr : o.audit_log_dir.c_str();

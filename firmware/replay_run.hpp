@@ -35,7 +35,8 @@ struct ReplayRunOptions {
   config::LiveInputConfig live_input;
   bool allow_non_rt = false;  // threaded: run (loudly) without SCHED_FIFO / mlockall
   int top_priority = 80;
-  std::string audit_log_dir;  // threaded: one audit log per boot in it; empty: none
+  TimeNs stop_timeout_ns = 200 * kNsPerMs;  // [executive] stop_timeout_s
+  std::string audit_log_dir;                // threaded: one audit log per boot in it; empty: none
   pipeline::PipelineConfig pipeline;
   TaskSetParams tasks = task_params(config::kDefaultTaskSet);
   TimeNs watermark_lag_ns = 2 * kNsPerMs;

@@ -45,6 +45,18 @@ TEST_CASE("firmware config: values are read", "[config][firmware]") {
         std::string::npos);
 }
 
+TEST_CASE("firmware config: executive.stop_timeout_s (the HIL bench's slower guest)",
+          "[config][firmware]") {
+  CHECK(load_string("[terrain_map]\n").config.firmware.executive.stop_timeout_s == 0.2);
+  CHECK(load_string("[executive]\nstop_timeout_s = 10.0\n")
+            .config.firmware.executive.stop_timeout_s == 10.0);
+  // Outside 0.01 .. 60 s: refused by name (0 would abandon every task at once).
+  for (const char* bad : {"0.0", "0.005", "61.0", "-1.0"}) {
+    CHECK(load_string(std::string("[executive]\nstop_timeout_s = ") + bad + "\n")
+              .error.find("stop_timeout_s") != std::string::npos);
+  }
+}
+
 TEST_CASE("firmware config: mistakes are refused with their place", "[config][firmware]") {
   CHECK(load_string("[tasks.mapp]\nperiod_s = 0.01\n").error == "unknown task [tasks.mapp]");
   CHECK(load_string("[tasks.map]\nperiod = 0.01\n").error.find("line 2: [tasks.map] unknown key") ==

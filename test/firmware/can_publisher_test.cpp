@@ -57,13 +57,14 @@ struct Rig {
     }
   }
   // One cost job at data time t_ms with the snapshot (republished when `fresh`).
-  void job(std::int64_t t_ms, bool fresh, bool inhibit = false, bool synced = true) {
+  void job(std::int64_t t_ms, bool fresh, bool inhibit = false, bool synced = true,
+           bool ins_bad = false) {
     if (fresh) {
       ++snap->sequence;
       snap->watermark_gps_ns = t_ms * kNsPerMs;
       snap->flags = pipeline::kSnapshotValid;
     }
-    pub.set_conditions(synced, inhibit, t_ms * kNsPerMs);
+    pub.set_conditions(synced, inhibit, t_ms * kNsPerMs, ins_bad);
     pub.job(snap.get(), 0, 0, t_ms * kNsPerMs);
     for (; fed < port.frames.size(); ++fed) {
       const hal::CanFrame& f = port.frames[fed];
@@ -142,6 +143,26 @@ TEST_CASE("CAN publisher: an unsynchronised clock and an invalid map are invalid
   r.pub.invalidate();
   r.job(1200, true);
   CHECK(r.rx.status().state == OutputState::inhibited);
+}
+
+TEST_CASE("CAN publisher: a bad INS status is invalid with InsBad at once, valid after it",
+          "[firmware][can]") {
+  // Issue 12 fault 2: the INS reports a status outside the gate's good set. The poses stop,
+  // but the snapshot still says fresh (its NoPose flag waits for pose_wait_s): the status
+  // frame must say why from the first job, not go on as valid.
+  Rig r;
+  for (int c = 0; c < 3; ++c) {
+    r.job(1000 + 100 * c, true);
+  }
+  REQUIRE(r.rx.status().state == OutputState::valid);
+  r.job(1300, true, false, true, /*ins_bad=*/true);
+  CHECK(r.rx.status().state == OutputState::invalid);
+  CHECK((r.rx.status().reasons & cancost::kReasonInsBad) != 0);
+  CHECK_FALSE(r.pub.output_valid());
+  // Control: a good status again, the same snapshot stream: valid, no InsBad.
+  r.job(1400, true);
+  CHECK(r.rx.status().state == OutputState::valid);
+  CHECK((r.rx.status().reasons & cancost::kReasonInsBad) == 0);
 }
 
 TEST_CASE("CAN publisher: no allocation per job", "[firmware][can]") {
