@@ -23,6 +23,7 @@
 
 #include "hal/velodyne/calibration.hpp"
 #include "hal/velodyne/encoder.hpp"
+#include "test/cli/live_ready.hpp"
 
 extern char** environ;  // NOLINT(readability-redundant-declaration): POSIX, for posix_spawn
 
@@ -101,9 +102,8 @@ TEST_CASE("decode --live reports rates, drops, model, sync and the fix", "[cli][
   const Run run = start({"--port", std::to_string(data_port), "--position-port",
                          std::to_string(pos_port), "--seconds", "2.5", "--json"},
                         "ok");
-  // Give the command time to bind (it prints nothing under --json; 300 ms is generous for
-  // an exec and two binds, and a late bind shows as fewer packets, not a wrong report).
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  REQUIRE(terrastat::test::wait_udp_bound(data_port, std::chrono::seconds(30)));
+  REQUIRE(terrastat::test::wait_udp_bound(pos_port, std::chrono::seconds(30)));
   const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
   vel::PacketEncoder enc;
   REQUIRE(enc.init(vel::Model::kVlp16, *vel::default_calibration(vel::Model::kVlp16),
@@ -151,7 +151,8 @@ TEST_CASE("decode --live: plain lines once a second, with the fix", "[cli][live]
   const Run run = start({"--port", std::to_string(data_port), "--position-port",
                          std::to_string(pos_port), "--seconds", "2.2"},
                         "text");
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  REQUIRE(terrastat::test::wait_udp_bound(data_port, std::chrono::seconds(30)));
+  REQUIRE(terrastat::test::wait_udp_bound(pos_port, std::chrono::seconds(30)));
   const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
   char nmea[96];
   const terrastat::TimeNs utc = 1577882096LL * 1'000'000'000LL;

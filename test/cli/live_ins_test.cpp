@@ -20,6 +20,7 @@
 
 #include "hal/ins/novatel_encode.hpp"
 #include "hal/ins/novatel_protocol.hpp"
+#include "test/cli/live_ready.hpp"
 #include "test/ins/pty_pair.hpp"
 
 extern char** environ;  // NOLINT(readability-redundant-declaration): POSIX, for posix_spawn
@@ -92,9 +93,8 @@ TEST_CASE("ins --serial reports frames, drops, time and the fix", "[cli][pty]") 
   REQUIRE(pty.ok());
   const Run run =
       start({"--serial", pty.slave_path(), "--baud", "115200", "--seconds", "2", "--json"}, "ok");
-  // Give the command time to open and configure the port (a late open loses bytes the test
-  // then does not find counted: the check fails, it cannot pass wrongly).
-  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  REQUIRE(
+      terrastat::test::wait_tty_configured(pty.slave_path(), B115200, std::chrono::seconds(30)));
   nv::Header h;
   h.week = 2100;
   h.time_status = 180;  // FINESTEERING
@@ -140,7 +140,8 @@ TEST_CASE("ins --serial: plain lines once a second with the GPS time", "[cli][pt
   terrastat::test::PtyPair pty;
   REQUIRE(pty.ok());
   const Run run = start({"--serial", pty.slave_path(), "--seconds", "1.6"}, "text");
-  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  REQUIRE(
+      terrastat::test::wait_tty_configured(pty.slave_path(), B115200, std::chrono::seconds(30)));
   nv::Header h;
   h.week = 2100;
   h.ms_of_week = 123456;
