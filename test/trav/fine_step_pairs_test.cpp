@@ -4,9 +4,10 @@
 // every pair (the detector as it was before the skip), on terrain maps ingested with
 // several poses (so the common-pose term is exercised), boxes of several heights (positive
 // gaps, where the bound must use the variance floor) and noisy ground (negative gaps).
+#include <bit>
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <cstring>
+#include <cstdint>
 #include <limits>
 #include <random>
 #include <vector>
@@ -18,17 +19,16 @@ using namespace terrastat;
 
 namespace {
 
-// Every pair (f own, g patch) in scan order, the first of equal keys winning.
-TravCell reference_cell(const RingWindow& fine, const std::vector<FineDerived>& derived,
-                        CellIndex block, std::int32_t bc, const TravConfig& cfg,
-                        std::size_t& common) {
-  TravCell out;
-  const CellIndex f0{block.x * bc, block.y * bc};
-  const std::int32_t m = cfg.fine_margin_cells;
+struct Own {
   std::uint64_t returns = 0;
   double sw = 0.0;
   double swm = 0.0;
-  std::vector<std::pair<CellIndex, const FineDerived*>> own;
+  std::vector<std::pair<CellIndex, const FineDerived*>> cells;  // the valid ones
+};
+
+Own own_cells(const RingWindow& fine, const std::vector<FineDerived>& derived, CellIndex f0,
+              std::int32_t bc) {
+  Own o;
   for (std::int32_t j = 0; j < bc; ++j) {
     for (std::int32_t i = 0; i < bc; ++i) {
       const CellIndex g{f0.x + i, f0.y + j};
@@ -36,24 +36,30 @@ TravCell reference_cell(const RingWindow& fine, const std::vector<FineDerived>& 
         continue;
       }
       const FineDerived& d = derived[fine.slot(g)];
-      returns += d.returns;
+      o.returns += d.returns;
       if (d.valid) {
-        sw += d.sw;
-        swm += d.sw * d.mean;
-        own.emplace_back(g, &d);
+        o.sw += d.sw;
+        o.swm += d.sw * d.mean;
+        o.cells.emplace_back(g, &d);
       }
     }
   }
-  out.returns = static_cast<std::uint32_t>(returns);
-  if (own.empty() || out.returns < cfg.min_returns) {
-    return out;
-  }
-  out.mean_z_m = static_cast<float>(swm / sw);
-  double best_key = -std::numeric_limits<double>::infinity();
-  double best_e = 0.0;
-  double best_v = 1.0;
+  return o;
+}
+
+struct Decision {
+  double key = -std::numeric_limits<double>::infinity();
+  double e = 0.0;
+  double v = 1.0;
   double largest = 0.0;
   std::uint32_t patch = 0;
+};
+
+// Every pair (f own, g patch) in scan order, the first of equal keys winning.
+Decision every_pair(const RingWindow& fine, const std::vector<FineDerived>& derived, const Own& own,
+                    CellIndex f0, std::int32_t bc, const TravConfig& cfg, std::size_t& common) {
+  Decision best;
+  const std::int32_t m = cfg.fine_margin_cells;
   for (std::int32_t j = -m; j < bc + m; ++j) {
     for (std::int32_t i = -m; i < bc + m; ++i) {
       const CellIndex g{f0.x + i, f0.y + j};
@@ -61,34 +67,61 @@ TravCell reference_cell(const RingWindow& fine, const std::vector<FineDerived>& 
         continue;
       }
       const FineDerived& lo = derived[fine.slot(g)];
-      ++patch;
-      for (const auto& [fg, hi] : own) {
+      ++best.patch;
+      for (const auto& [fg, hi] : own.cells) {
         const double e = hi->hi - lo.lo;
         const double v = fg == g ? hi->var : pair_variance(*hi, lo, cfg.min_sigma2_m2);
         common += fg != g && v < hi->var + lo.var ? 1U : 0U;
         const double gap = e - cfg.dz_max_m;
         const double key = gap * std::fabs(gap) / v;
-        largest = e > largest ? e : largest;
-        if (key > best_key) {
-          best_key = key;
-          best_e = e;
-          best_v = v;
+        best.largest = e > best.largest ? e : best.largest;
+        if (key > best.key) {
+          best.key = key;
+          best.e = e;
+          best.v = v;
         }
       }
     }
   }
-  out.neighbours = static_cast<std::uint8_t>(patch > 255 ? 255 : patch);
-  if (patch < cfg.min_patch_cells) {
+  return best;
+}
+
+// The detector as it was: fine_step_cell visiting every pair.
+TravCell reference_cell(const RingWindow& fine, const std::vector<FineDerived>& derived,
+                        CellIndex block, std::int32_t bc, const TravConfig& cfg,
+                        std::size_t& common) {
+  TravCell out;
+  const CellIndex f0{block.x * bc, block.y * bc};
+  const Own own = own_cells(fine, derived, f0, bc);
+  out.returns = static_cast<std::uint32_t>(own.returns);
+  if (own.cells.empty() || out.returns < cfg.min_returns) {
     return out;
   }
-  const StepTail p = rise_probability(best_e, best_v, cfg.dz_max_m);
+  out.mean_z_m = static_cast<float>(own.swm / own.sw);
+  const Decision best = every_pair(fine, derived, own, f0, bc, cfg, common);
+  out.neighbours = static_cast<std::uint8_t>(best.patch > 255 ? 255 : best.patch);
+  if (best.patch < cfg.min_patch_cells) {
+    return out;
+  }
+  const StepTail p = rise_probability(best.e, best.v, cfg.dz_max_m);
   out.p_obstacle = static_cast<float>(p.p_obstacle);
   out.p_flat = static_cast<float>(p.p_flat);
-  out.dz_m = static_cast<float>(best_e);
-  out.sigma2_m2 = static_cast<float>(best_v);
-  out.obstacle_height_m = static_cast<float>(largest);
+  out.dz_m = static_cast<float>(best.e);
+  out.sigma2_m2 = static_cast<float>(best.v);
+  out.obstacle_height_m = static_cast<float>(best.largest);
   out.state = TravState::kKnown;
   return out;
+}
+
+// Bit for bit, member by member (the floats' bits: -0 and +0 differ, as they would in the
+// published snapshot's hash).
+bool same_bits(const TravCell& a, const TravCell& b) {
+  const auto bits = [](float f) { return std::bit_cast<std::uint32_t>(f); };
+  return bits(a.p_obstacle) == bits(b.p_obstacle) && bits(a.p_flat) == bits(b.p_flat) &&
+         bits(a.dz_m) == bits(b.dz_m) && bits(a.sigma2_m2) == bits(b.sigma2_m2) &&
+         bits(a.mean_z_m) == bits(b.mean_z_m) &&
+         bits(a.obstacle_height_m) == bits(b.obstacle_height_m) && a.returns == b.returns &&
+         a.state == b.state && a.neighbours == b.neighbours && a.reserved == b.reserved;
 }
 
 // Ground with noise and boxes, in sensor-frame returns of `poses` ingest calls, each pose
@@ -129,9 +162,9 @@ TEST_CASE("fine step: skipping pairs gives what visiting every pair gives, bit f
   std::mt19937_64 rng(7);
   std::size_t cells = 0;
   std::size_t known = 0;
-  std::size_t rises = 0;      // deciding pair above Δz_max (positive gap)
-  std::size_t not_top = 0;    // deciding pair is not the one with the largest rise
-  std::size_t common = 0;     // pairs whose variance had a common pose removed
+  std::size_t rises = 0;    // deciding pair above Δz_max (positive gap)
+  std::size_t not_top = 0;  // deciding pair is not the one with the largest rise
+  std::size_t common = 0;   // pairs whose variance had a common pose removed
   for (const std::int32_t margin : {2, 1, 0}) {
     for (const int poses : {1, 3, 12}) {
       TerrainMapConfig mc;
@@ -156,7 +189,7 @@ TEST_CASE("fine step: skipping pairs gives what visiting every pair gives, bit f
           const TravCell ref = reference_cell(fw, derived, b, mc.block_cells, cfg, common);
           const TravCell& got = *grid.layer().find(b);
           ++cells;
-          CHECK(std::memcmp(&ref, &got, sizeof(TravCell)) == 0);
+          CHECK(same_bits(ref, got));
           if (ref.known()) {
             ++known;
             rises += ref.dz_m > cfg.dz_max_m ? 1U : 0U;
@@ -167,7 +200,7 @@ TEST_CASE("fine step: skipping pairs gives what visiting every pair gives, bit f
     }
   }
   // Coverage: the maps hold the cases the skip must get right.
-  CHECK(cells == 9U * 20U * 20U);
+  CHECK(cells == std::size_t{9} * 20 * 20);
   CHECK(known > cells / 2);
   CHECK(rises > 20);
   CHECK(not_top > known / 4);

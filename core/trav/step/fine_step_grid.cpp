@@ -22,7 +22,8 @@ FineStepGrid::FineStepGrid(const TerrainMap& map, const TravConfig& config)
       dirty_(map.block_window().cell_count(), 0),
       dirty_list_(map.block_window().cell_count()) {
   const auto own = static_cast<std::size_t>(block_cells_) * static_cast<std::size_t>(block_cells_);
-  const auto side = static_cast<std::size_t>(block_cells_ + 2 * config_.fine_margin_cells);
+  const auto side = static_cast<std::size_t>(block_cells_) +
+                    2 * static_cast<std::size_t>(config_.fine_margin_cells);
   const std::size_t patch = side * side;
   own_hi_.resize(own);
   own_var_.resize(own);
@@ -36,8 +37,8 @@ FineStepGrid::FineStepGrid(const TerrainMap& map, const TravConfig& config)
 }
 
 FineScratch FineStepGrid::scratch() noexcept {
-  return FineScratch{own_hi_, own_var_, own_at_, own_d_, patch_lo_, patch_var_, patch_at_,
-                     patch_d_, bound_};
+  return FineScratch{own_hi_,    own_var_,  own_at_,  own_d_, patch_lo_,
+                     patch_var_, patch_at_, patch_d_, bound_};
 }
 
 void FineStepGrid::derive_block(const TerrainMap& map, CellIndex block) noexcept {
