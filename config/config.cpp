@@ -5,6 +5,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 
 #include <limits>
 #include <set>
@@ -111,6 +112,14 @@ class Reader {
 
   void fail(const std::string& what) {
     fail_at(table_ != nullptr ? table_->source().begin.line : 0, what);
+  }
+  void fail_key(std::string_view key, const std::string& what) {
+    const toml::node* n = table_ != nullptr ? table_->get(key) : nullptr;
+    if (n == nullptr) {
+      fail(what);
+      return;
+    }
+    fail_at(n->source().begin.line, what);
   }
 
   // "line N: [section] what" (line 0: unknown, left out).
@@ -275,7 +284,7 @@ const char* weight_rule(const Config& c) {
   return nullptr;
 }
 
-LoadResult from_table(const toml::table& root) {
+LoadResult from_table(const toml::table& root, const std::string& base_dir) {
   LoadResult out;
   const std::set<std::string_view> sections = {
       "terrain_map", "weights", "global_map", "traversability", "rollover", "global_tiles",
@@ -302,7 +311,7 @@ LoadResult from_table(const toml::table& root) {
   if (out.error.empty()) {
     out.error = read_global_tiles(root, out.config.global_tiles);
   }
-  read_firmware(root, out.config.firmware, out.error);
+  read_firmware(root, out.config.firmware, out.error, base_dir);
   complete_firmware(out.config);
   read_can_output(root, out.config.can_output, out.error);
   if (out.error.empty()) {
@@ -344,6 +353,9 @@ class ReaderFields final : public SectionFields {
     }
   }
   void fail(const std::string& what) override { reader_.fail(what); }
+  void fail_key(std::string_view key, const std::string& what) override {
+    reader_.fail_key(key, what);
+  }
   void done() { reader_.no_unknown_keys(); }
 
  private:
@@ -381,7 +393,7 @@ void read_section(const toml::table& table, std::string_view name, std::string_v
 // loading runs once at start-up, never on a periodic path.
 LoadResult load_string(const std::string& toml_text) {
   try {
-    return from_table(toml::parse(toml_text));
+    return from_table(toml::parse(toml_text), std::string());
   } catch (const toml::parse_error& e) {
     std::ostringstream os;
     os << "syntax error at line " << e.source().begin.line << ": " << e.description();
@@ -407,7 +419,9 @@ LoadResult load_file(const std::string& path) {
     return out;
   }
   try {
-    auto r = from_table(toml::parse_file(path));
+    // Relative paths in the file (lidar.calibration) resolve against its folder.
+    const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+    auto r = from_table(toml::parse_file(path), parent.string());
     if (!r.error.empty()) {
       // "file: line N: [section] key ..." reads as file:line in editors.
       r.error = path + ": " + r.error;

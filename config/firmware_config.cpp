@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 
 #include "config/config.hpp"
@@ -39,7 +40,52 @@ void fill_task(SectionFields& f, void* ctx) {
 struct LidarFields {
   FirmwareConfig* c;
   std::string model;
+  const std::string* base_dir;  // the configuration file's folder ("" = working directory)
 };
+
+// [lidar] calibration and return_mode (after the model is known): the file resolved against
+// the configuration's folder, loaded, validated and checked against the model; each failure
+// at its key's line.
+void fill_lidar_table(SectionFields& f, LidarFields& l) {
+  FirmwareConfig& c = *l.c;
+  pipeline::PipelineConfig& p = c.pipeline;
+  f.get("calibration", c.lidar_calibration);
+  f.get("return_mode", c.lidar_return_mode);
+  if (const auto mode = parse_return_mode(c.lidar_return_mode)) {
+    p.lidar.hdl64e_return_mode = *mode;
+  } else {
+    f.fail_key("return_mode", "return_mode '" + c.lidar_return_mode +
+                                  "' must be \"strongest\", \"last\" or \"dual\"");
+  }
+  const hal::velodyne::ModelInfo& info = hal::velodyne::model_info(p.lidar.model);
+  if (c.lidar_calibration.empty()) {
+    if (p.lidar.model == hal::velodyne::Model::kHdl64e) {
+      f.fail_key("model", "model \"" + std::string(info.name) +
+                              "\" has no built-in calibration: set calibration to the unit's "
+                              "db.xml or YAML file");
+    }
+    return;
+  }
+  std::filesystem::path path(c.lidar_calibration);
+  if (path.is_relative() && !l.base_dir->empty()) {
+    path = std::filesystem::path(*l.base_dir) / path;
+  }
+  c.lidar_calibration_path = path.lexically_normal().string();
+  std::string why;
+  auto table = hal::velodyne::load_calibration_file(c.lidar_calibration_path, &why);
+  if (!table) {
+    f.fail_key("calibration", "calibration '" + c.lidar_calibration_path + "': " + why);
+    return;
+  }
+  if (table->num_lasers != info.num_lasers) {
+    f.fail_key("calibration", "calibration '" + c.lidar_calibration_path + "' describes " +
+                                  std::to_string(table->num_lasers) + " lasers, model \"" +
+                                  std::string(info.name) + "\" has " +
+                                  std::to_string(info.num_lasers));
+    return;
+  }
+  c.lidar_calibration_table = *table;
+}
 
 void fill_lidar(SectionFields& f, void* ctx) {
   auto& l = *static_cast<LidarFields*>(ctx);
@@ -83,6 +129,7 @@ void fill_lidar(SectionFields& f, void* ctx) {
     f.fail("model '" + l.model + "' is not a known Velodyne model");
   } else {
     p.lidar.model = *model;
+    fill_lidar_table(f, l);
   }
 }
 
@@ -148,9 +195,11 @@ FirmwareConfig default_firmware_config() {
   return c;
 }
 
-void read_firmware(const toml::table& root, FirmwareConfig& c, std::string& err) {
+void read_firmware(const toml::table& root, FirmwareConfig& c, std::string& err,
+                   const std::string& base_dir) {
   read_section(root, "executive", "executive", err, fill_executive, &c.executive);
-  LidarFields lf{&c, std::string(hal::velodyne::model_info(c.pipeline.lidar.model).name)};
+  LidarFields lf{&c, std::string(hal::velodyne::model_info(c.pipeline.lidar.model).name),
+                 &base_dir};
   read_section(root, "lidar", "lidar", err, fill_lidar, &lf);
   read_section(root, "ins", "ins", err, fill_ins, &c);
   read_section(root, "map", "map", err, fill_map, &c.pipeline.map);
@@ -267,6 +316,29 @@ const char* check_gpio(const GpioRolesConfig& g) noexcept {
   return nullptr;
 }
 
+std::optional<hal::velodyne::ReturnMode> parse_return_mode(std::string_view name) noexcept {
+  using hal::velodyne::ReturnMode;
+  for (const ReturnMode m : {ReturnMode::kStrongest, ReturnMode::kLast, ReturnMode::kDual}) {
+    if (name == return_mode_name(m)) {
+      return m;
+    }
+  }
+  return std::nullopt;
+}
+
+std::string_view return_mode_name(hal::velodyne::ReturnMode mode) noexcept {
+  switch (mode) {
+    case hal::velodyne::ReturnMode::kStrongest:
+      return "strongest";
+    case hal::velodyne::ReturnMode::kLast:
+      return "last";
+    case hal::velodyne::ReturnMode::kDual:
+      return "dual";
+    default:
+      return "unknown";
+  }
+}
+
 bool parse_ipv4(const std::string& text, std::uint32_t& host_order) noexcept {
   in_addr a{};
   if (::inet_pton(AF_INET, text.c_str(), &a) != 1) {
@@ -369,6 +441,13 @@ void describe_inputs(const FirmwareConfig& c, std::ostringstream& o) {
     << "lidar.sensor_address = \"" << c.live.lidar_sensor_address << "\"\n"
     << "lidar.data_port = " << c.live.lidar_data_port << "\n"
     << "lidar.position_port = " << c.live.lidar_position_port << "\n"
+    << "lidar.calibration = \"" << c.lidar_calibration_path << "\" ("
+    << (c.lidar_calibration_table
+            ? std::to_string(c.lidar_calibration_table->num_lasers) + " lasers, from the file"
+            : std::string("the model's built-in table"))
+    << ")\n"
+    << "lidar.return_mode = \"" << return_mode_name(p.lidar.hdl64e_return_mode)
+    << "\" (HDL-64E; the other models' packets say theirs)\n"
     << "ins.good_status_mask = " << p.gate.good_status_mask << " (bit n: INS status n)\n"
     << "ins.max_speed_mps = " << p.gate.max_speed_mps << " m/s\n"
     << "ins.max_position_sigma_m = " << p.gate.max_position_sigma_m << " m\n"

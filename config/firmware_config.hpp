@@ -5,9 +5,12 @@
 // Parsed by the loader (config.cpp) through config/section_reader.hpp.
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 
+#include "hal/velodyne/calibration.hpp"
+#include "hal/velodyne/packet_format.hpp"
 #include "pipeline/stages.hpp"
 
 namespace terrastat::config {
@@ -90,7 +93,23 @@ struct FirmwareConfig {
   std::uint64_t replay_max_bytes = std::uint64_t{1} << 31U;  // inputs held in memory
 
   GpioRolesConfig gpio;  // [gpio]
+
+  // [lidar] calibration, return_mode (issue 10): the sensor's own table and, for the HDL-64E,
+  // which echoes it sends. `calibration` is a VeloView db.xml or a ros-style YAML file
+  // (hal/velodyne/calibration.hpp), relative to the configuration file's folder, loaded and
+  // checked against `model` (laser count, validate()) when the configuration is; "" = the
+  // model's built-in table (the HDL-64E has none: its file is required). `return_mode`:
+  // "strongest" | "last" | "dual"; the HDL-64E's packets do not say it, the other models'
+  // do (their byte wins, and the key is ignored for them).
+  std::string lidar_calibration;       // as written in the file ("" = built-in)
+  std::string lidar_calibration_path;  // resolved ("" = built-in)
+  std::optional<hal::velodyne::Calibration> lidar_calibration_table;  // loaded and checked
+  std::string lidar_return_mode = "strongest";
 };
+
+// The return-mode names of [lidar] return_mode; nullopt for anything else.
+std::optional<hal::velodyne::ReturnMode> parse_return_mode(std::string_view name) noexcept;
+std::string_view return_mode_name(hal::velodyne::ReturnMode mode) noexcept;
 
 // The defaults above with the lidar mounted 1.8 m above the vehicle origin (the simulator's).
 FirmwareConfig default_firmware_config();

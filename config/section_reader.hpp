@@ -26,6 +26,8 @@ class SectionFields {
   virtual void get(std::string_view key, std::uint32_t& out) = 0;
   virtual void get(std::string_view key, std::uint64_t& out) = 0;
   virtual void fail(const std::string& what) = 0;
+  // A failure of one key's value, reported at that key's line (the section's when absent).
+  virtual void fail_key(std::string_view key, const std::string& what) = 0;
 };
 
 // Reads `table[name]` (absent: nothing happens) through `fill`, reports errors as
@@ -42,7 +44,10 @@ struct Config;
 struct FirmwareConfig;
 // The loader's hooks for the firmware sections (firmware_config.cpp): read them from the
 // root table, then copy the map sections into the pipeline configuration.
-void read_firmware(const toml::table& root, FirmwareConfig& c, std::string& error);
+// `base_dir`: the configuration file's folder, against which relative paths in it resolve
+// ("" for a configuration given as text: the working directory).
+void read_firmware(const toml::table& root, FirmwareConfig& c, std::string& error,
+                   const std::string& base_dir);
 void complete_firmware(Config& c);
 
 }  // namespace terrastat::config

@@ -184,6 +184,7 @@ terrastat::firmware::ReplayRunOptions replay_options(const Cli& cli,
   o.allow_non_rt = cli.allow_non_rt || fw.executive.allow_non_rt;
   o.top_priority = fw.executive.top_priority;
   o.pipeline = fw.pipeline;
+  o.lidar_calibration = fw.lidar_calibration_table;  // [lidar] calibration; none: built-in
   o.tasks = terrastat::firmware::task_params(fw.tasks);
   o.watermark_lag_ns = static_cast<TimeNs>(fw.executive.watermark_lag_s * 1e9);
   o.max_replay_bytes = static_cast<std::size_t>(fw.replay_max_bytes);

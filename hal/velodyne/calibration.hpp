@@ -55,4 +55,9 @@ std::optional<Calibration> parse_calibration_yaml(std::string_view text, std::st
 // Picks the parser from the extension (.xml, .yaml/.yml) and validates the result.
 std::optional<Calibration> load_calibration_file(const std::string& path, std::string* error);
 
+// The calibration as the YAML parse_calibration_yaml reads (SI units, 17 significant digits:
+// it reads back bit for bit), e.g. for a simulated unit's table given to terrastatd as
+// [lidar] calibration. Init-time; allocates.
+std::string calibration_yaml_text(const Calibration& calibration);
+
 }  // namespace terrastat::hal::velodyne

@@ -2,6 +2,7 @@
 // flow maps ({a: 1, b: 2}) and block maps are both flattened to `key: value` lines, and
 // a line starting with '-' opens the next laser entry.
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "hal/velodyne/calibration.hpp"
@@ -151,6 +152,38 @@ std::optional<Calibration> parse_calibration_yaml(std::string_view text, std::st
   }
   c.compute_rings();
   return c;
+}
+
+std::string calibration_yaml_text(const Calibration& calibration) {
+  std::string out;
+  char line[160];
+  const auto put = [&](const char* key, double v) {
+    std::snprintf(line, sizeof line, "  %s: %.17g\n", key, v);
+    out += line;
+  };
+  out += "# Velodyne calibration, SI units (radians, metres)\n";
+  std::snprintf(line, sizeof line, "distance_resolution: %.17g\nnum_lasers: %zu\nlasers:\n",
+                calibration.distance_resolution_m, calibration.num_lasers);
+  out += line;
+  for (std::size_t i = 0; i < calibration.num_lasers && i < kMaxLasers; ++i) {
+    const LaserCalibration& l = calibration.lasers[i];
+    std::snprintf(line, sizeof line, "- laser_id: %zu\n", i);
+    out += line;
+    put("rot_correction", l.rot_rad);
+    put("vert_correction", l.vert_rad);
+    put("dist_correction", l.dist_m);
+    put("dist_correction_x", l.dist_x_m);
+    put("dist_correction_y", l.dist_y_m);
+    put("vert_offset_correction", l.vert_offset_m);
+    put("horiz_offset_correction", l.horiz_offset_m);
+    put("focal_distance", l.focal_distance_m);
+    put("focal_slope", l.focal_slope);
+    put("min_intensity", l.min_intensity);
+    put("max_intensity", l.max_intensity);
+    out += l.two_point ? "  two_pt_correction_available: true\n"
+                       : "  two_pt_correction_available: false\n";
+  }
+  return out;
 }
 
 }  // namespace terrastat::hal::velodyne

@@ -105,6 +105,13 @@ TEST_CASE("compiled defaults equal the shipped configuration, key by key", "[con
   CHECK(fl.lidar_position_port == dl.lidar_position_port);
   CHECK(fl.ins_source == dl.ins_source);
   CHECK(fl.ins_can_interface == dl.ins_can_interface);
+  CHECK(f.firmware.lidar_calibration == d.firmware.lidar_calibration);
+  CHECK(f.firmware.lidar_calibration_path == d.firmware.lidar_calibration_path);
+  CHECK(f.firmware.lidar_calibration_table.has_value() ==
+        d.firmware.lidar_calibration_table.has_value());
+  CHECK(f.firmware.lidar_return_mode == d.firmware.lidar_return_mode);
+  CHECK(f.firmware.pipeline.lidar.hdl64e_return_mode ==
+        d.firmware.pipeline.lidar.hdl64e_return_mode);
   const auto& fg = f.firmware.gpio;
   const auto& dg = d.firmware.gpio;
   for (const auto& [a, b] : {std::pair{&fg.heartbeat, &dg.heartbeat},

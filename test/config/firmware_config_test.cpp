@@ -2,8 +2,14 @@
 // units, every kind of mistake refused with the section's name.
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
 #include "config/config.hpp"
 #include "config/firmware_config.hpp"
+#include "hal/velodyne/encoder.hpp"
 
 using terrastat::config::load_string;
 
@@ -155,4 +161,77 @@ TEST_CASE("firmware config: the GPIO roles are read by chip and line name and ch
   CHECK(load_string("[gpio]\nheartbeat_toggle_s = 10.0\n").error.empty());
   CHECK(load_string("[ins]\nsource = \"serial\"\n[gpio]\npps_chip = \"c\"\npps_line = \"pps\"\n")
             .error.empty());  // control: PPS with the serial source
+}
+
+// [lidar] calibration and return_mode (issue 10): the unit's table from a file beside the
+// configuration, checked against the model when the configuration loads, each mistake
+// refused at its key's line; the return mode read into the HDL-64E decoder's setting.
+TEST_CASE("firmware config: the lidar's calibration file and return mode", "[config][firmware]") {
+  namespace fs = std::filesystem;
+  namespace hv = terrastat::hal::velodyne;
+  using terrastat::config::load_file;
+  const fs::path dir = fs::temp_directory_path() / ("cfg-cal-" + std::to_string(::getpid()));
+  fs::create_directories(dir / "etc");
+  fs::create_directories(dir / "cal");
+  const hv::Calibration sim = hv::simulated_hdl64e_calibration();
+  std::ofstream(dir / "cal" / "unit.yaml") << hv::calibration_yaml_text(sim);
+  // The same file cut to 16 lasers (num_lasers below the entries is accepted by the parser).
+  std::string cut = hv::calibration_yaml_text(sim);
+  cut.replace(cut.find("num_lasers: 64"), 14, "num_lasers: 16");
+  std::ofstream(dir / "cal" / "sixteen.yaml") << cut;
+  const fs::path cfg = dir / "etc" / "terrastat.toml";
+  const auto write = [&](const std::string& lidar) {
+    std::ofstream(cfg) << "# unit\n[lidar]\n" << lidar;
+  };
+
+  // Relative to the configuration's folder, not the working directory.
+  write("model = \"HDL-64E\"\ncalibration = \"../cal/unit.yaml\"\nreturn_mode = \"dual\"\n");
+  const auto ok = load_file(cfg.string());
+  REQUIRE(ok.error.empty());
+  const auto& fw = ok.config.firmware;
+  CHECK(fs::equivalent(fw.lidar_calibration_path, dir / "cal" / "unit.yaml"));
+  REQUIRE(fw.lidar_calibration_table.has_value());
+  // Read back bit for bit: the YAML carries 17 significant digits.
+  CHECK(fw.lidar_calibration_table->num_lasers == 64);
+  for (std::size_t i = 0; i < 64; ++i) {
+    CHECK(fw.lidar_calibration_table->lasers[i].vert_rad == sim.lasers[i].vert_rad);
+    CHECK(fw.lidar_calibration_table->ring[i] == sim.ring[i]);
+  }
+  CHECK(fw.pipeline.lidar.hdl64e_return_mode == hv::ReturnMode::kDual);
+  CHECK(terrastat::config::describe(fw).find("lidar.return_mode = \"dual\"") != std::string::npos);
+  CHECK(terrastat::config::describe(fw).find("(64 lasers, from the file)") != std::string::npos);
+  write("return_mode = \"last\"\n");
+  CHECK(load_file(cfg.string()).config.firmware.pipeline.lidar.hdl64e_return_mode ==
+        hv::ReturnMode::kLast);
+
+  struct Bad {
+    const char* lidar;
+    const char* expect;  // after "<file>: "
+  };
+  const Bad bad[] = {
+      // unreadable: a missing file, named as resolved, at the key's line
+      {"model = \"HDL-64E\"\n\ncalibration = \"../cal/none.yaml\"\n",
+       "line 5: [lidar] calibration '"},
+      // not this model's: 16 lasers for a 64-laser sensor
+      {"model = \"HDL-64E\"\ncalibration = \"../cal/sixteen.yaml\"\n",
+       "line 4: [lidar] calibration '"},
+      // the HDL-64E has no built-in table
+      {"model = \"HDL-64E\"\n", "line 3: [lidar] model \"HDL-64E\" has no built-in calibration"},
+      {"return_mode = \"triple\"\n", "line 3: [lidar] return_mode 'triple' must be"},
+      // a 64-laser file for a VLP-16
+      {"calibration = \"../cal/unit.yaml\"\n", "line 3: [lidar] calibration '"},
+  };
+  for (const Bad& b : bad) {
+    write(b.lidar);
+    const std::string e = load_file(cfg.string()).error;
+    INFO(b.lidar << " -> " << e);
+    CHECK(e.find(cfg.string() + ": " + b.expect) == 0);
+  }
+  write("model = \"HDL-64E\"\ncalibration = \"../cal/sixteen.yaml\"\n");
+  CHECK(load_file(cfg.string()).error.find("describes 16 lasers, model \"HDL-64E\" has 64") !=
+        std::string::npos);
+  write("calibration = \"../cal/none.yaml\"\n");
+  CHECK(load_file(cfg.string()).error.find((dir / "cal" / "none.yaml").string()) !=
+        std::string::npos);
+  fs::remove_all(dir);
 }

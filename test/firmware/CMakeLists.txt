@@ -84,3 +84,10 @@ set_tests_properties(firmware_notify_rt_tests PROPERTIES RUN_SERIAL TRUE)
 if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
   set_tests_properties(firmware_notify_rt_tests PROPERTIES DISABLED TRUE)
 endif()
+
+# An HDL-64E from the configuration alone: [lidar] calibration (a file beside the
+# configuration) and return_mode, on a simulated dual-return capture (issue 10).
+add_test(NAME firmware_hdl64e_config
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hdl64e_config_test.sh $<TARGET_FILE:terrastat>
+                 $<TARGET_FILE:terrastatd> ${PROJECT_SOURCE_DIR}/config/terrastat.toml)
+set_tests_properties(firmware_hdl64e_config PROPERTIES LABELS "firmware;exec" TIMEOUT 120)

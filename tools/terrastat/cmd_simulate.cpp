@@ -1,9 +1,13 @@
 // terrastat simulate: write the point/pose sequence of a simulated drive.
 #include <cstdio>
 #include <numbers>
+#include <optional>
 #include <span>
 
 #include "core/common/byte_io.hpp"
+#include "hal/storage/write_file.hpp"
+#include "hal/velodyne/calibration.hpp"
+#include "hal/velodyne/encoder.hpp"
 
 #include "tools/sim/drive.hpp"
 #include "tools/sim/wire_writer.hpp"
@@ -44,12 +48,29 @@ constexpr const char* kHelp =
     "                           simulated unit's calibration (hal/velodyne/encoder.hpp)\n"
     "  --return strongest|last|dual   HDL-64E return mode (default strongest; dual: 2.2 M\n"
     "                           returns/s, a second echo past edges)\n"
+    "  --calibration-out FILE.yaml   also write the calibration the capture was encoded\n"
+    "                           with, for terrastatd's [lidar] calibration (the HDL-64E has\n"
+    "                           no built-in table)\n"
     "The file is written to a temporary file and renamed when complete.\n"
     "Exit 0 success, 1 failed write, 2 usage error.\n";
 
 // --pcap/--ins: the same drive in the sensors' wire formats (tools/sim/wire_writer.hpp).
 int write_wire(const terrastat::sim::DriveConfig& cfg, const terrastat::sim::WireConfig& lidar,
-               const std::string& pcap, const std::string& ins, cli::Report& r) {
+               const std::string& pcap, const std::string& ins, const std::string& calibration,
+               cli::Report& r) {
+  namespace hv = terrastat::hal::velodyne;
+  if (!calibration.empty()) {
+    // Written first (small): a destination that cannot be written fails before the drive.
+    const auto table = lidar.lidar_model == hv::Model::kHdl64e
+                           ? std::optional<hv::Calibration>(hv::simulated_hdl64e_calibration())
+                           : hv::default_calibration(lidar.lidar_model);
+    const std::string text = hv::calibration_yaml_text(*table);
+    const std::string err = terrastat::hal::write_file_atomic(
+        calibration, std::span(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
+    if (!err.empty()) {
+      return r.fail(cli::kFailed, "--calibration-out: %s", err.c_str());
+    }
+  }
   terrastat::sim::WireConfig w = lidar;
   w.drive = cfg;
   w.progress = true;
@@ -110,8 +131,9 @@ int run(cli::Args& a, cli::Report& r) {
   const auto ins = a.value("--ins");
   const bool wire = pcap || ins;
   const terrastat::sim::WireConfig lidar = lidar_options(a);
-  if (a.ok() && !wire && (a.value("--sensor") || a.value("--return"))) {
-    a.error("options --sensor and --return go with --pcap/--ins");
+  if (a.ok() && !wire &&
+      (a.value("--sensor") || a.value("--return") || a.value("--calibration-out"))) {
+    a.error("options --sensor, --return and --calibration-out go with --pcap/--ins");
   }
   if (a.ok() && wire && (!pcap || !ins || out)) {
     a.error("options --pcap and --ins go together, without --out");
@@ -125,7 +147,7 @@ int run(cli::Args& a, cli::Report& r) {
     return r.usage("unexpected argument '%s'", a.positional()[0].c_str());
   }
   if (wire) {
-    return write_wire(cfg, lidar, *pcap, *ins, r);
+    return write_wire(cfg, lidar, *pcap, *ins, a.value_or("--calibration-out", ""), r);
   }
   // Opened before a possibly long simulation: an unwritable destination fails at once.
   cli::OutputFile file(*out);
@@ -159,7 +181,7 @@ int run(cli::Args& a, cli::Report& r) {
 int run_simulate(std::span<const std::string_view> argv) {
   cli::Args a(argv,
               {"--out", "--length", "--attitude-sigma-deg", "--seed", "--pcap", "--ins", "--sensor",
-               "--return"},
+               "--return", "--calibration-out"},
               {});
   cli::Report r("simulate", a.json(), a.quiet());
   if (a.help()) {
