@@ -206,7 +206,8 @@ BestRise best_rise(const FineScratch& s, const Gathered& n, double dz_max, doubl
   double reached = -std::numeric_limits<double>::infinity();
   for (std::uint32_t k = 0; k < n.own; ++k) {
     const double gap = (s.own_hi[k] - s.patch_lo[seed]) - dz_max;
-    const double key = gap * std::fabs(gap) / pair_v(s, k, seed, floor);
+    s.seed_v[k] = pair_v(s, k, seed, floor);  // reused when the pass reaches the seed
+    const double key = gap * std::fabs(gap) / s.seed_v[k];
     reached = key > reached ? key : reached;
   }
   BestRise best;
@@ -224,7 +225,7 @@ BestRise best_rise(const FineScratch& s, const Gathered& n, double dz_max, doubl
       if (b < reached || b <= best_key) {
         continue;
       }
-      const double v = pair_v(s, k, g, floor);
+      const double v = g == seed ? s.seed_v[k] : pair_v(s, k, g, floor);
       const double key = gap * std::fabs(gap) / v;
       if (key > best_key) {
         best_key = key;

@@ -80,7 +80,8 @@ struct FineScratch {
   std::span<double> patch_var;
   std::span<std::int32_t> patch_at;
   std::span<const FineDerived*> patch_d;
-  std::span<double> bound;  // per patch cell: an upper bound of its pairs' decision keys
+  std::span<double> bound;   // per patch cell: an upper bound of its pairs' decision keys
+  std::span<double> seed_v;  // per own cell: its pair variance with the seed patch cell
 };
 
 // The variance of the step between two different fine cells' means: the sum of the two,

@@ -34,11 +34,12 @@ FineStepGrid::FineStepGrid(const TerrainMap& map, const TravConfig& config)
   patch_at_.resize(patch);
   patch_d_.resize(patch);
   bound_.resize(patch);
+  seed_v_.resize(own);
 }
 
 FineScratch FineStepGrid::scratch() noexcept {
   return FineScratch{own_hi_,    own_var_,  own_at_,  own_d_, patch_lo_,
-                     patch_var_, patch_at_, patch_d_, bound_};
+                     patch_var_, patch_at_, patch_d_, bound_, seed_v_};
 }
 
 void FineStepGrid::derive_block(const TerrainMap& map, CellIndex block) noexcept {

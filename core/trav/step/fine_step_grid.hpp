@@ -46,7 +46,7 @@ class FineStepGrid {
   // fine_step_cell's working storage, viewed through scratch() (spans made per update, so a
   // moved or copied grid never points into another's vectors).
   [[nodiscard]] FineScratch scratch() noexcept;
-  std::vector<double> own_hi_, own_var_, patch_lo_, patch_var_, bound_;
+  std::vector<double> own_hi_, own_var_, patch_lo_, patch_var_, bound_, seed_v_;
   std::vector<std::int32_t> own_at_, patch_at_;
   std::vector<const FineDerived*> own_d_, patch_d_;
 };
