@@ -22,7 +22,8 @@ FineStepGrid::FineStepGrid(const TerrainMap& map, const TravConfig& config)
       dirty_(map.block_window().cell_count(), 0),
       dirty_list_(map.block_window().cell_count()) {
   const auto own = static_cast<std::size_t>(block_cells_) * static_cast<std::size_t>(block_cells_);
-  const auto side = static_cast<std::size_t>(block_cells_ + 2 * config_.fine_margin_cells);
+  const auto side = static_cast<std::size_t>(block_cells_) +
+                    2 * static_cast<std::size_t>(config_.fine_margin_cells);
   const std::size_t patch = side * side;
   own_hi_.resize(own);
   own_var_.resize(own);
@@ -33,11 +34,12 @@ FineStepGrid::FineStepGrid(const TerrainMap& map, const TravConfig& config)
   patch_at_.resize(patch);
   patch_d_.resize(patch);
   bound_.resize(patch);
+  seed_v_.resize(own);
 }
 
 FineScratch FineStepGrid::scratch() noexcept {
-  return FineScratch{own_hi_, own_var_, own_at_, own_d_, patch_lo_, patch_var_, patch_at_,
-                     patch_d_, bound_};
+  return FineScratch{own_hi_,    own_var_,  own_at_,  own_d_, patch_lo_,
+                     patch_var_, patch_at_, patch_d_, bound_, seed_v_};
 }
 
 void FineStepGrid::derive_block(const TerrainMap& map, CellIndex block) noexcept {
