@@ -281,8 +281,10 @@ std::string save_maps(pipeline::Pipeline& p, const std::string& dir) {
   if (!terrain) {
     return "terrain.tstat: " + err;
   }
-  err =
-      save_file(dir + "/terrain.tstat", [&](ByteSink& s) { return save_terrain_map(*terrain, s); });
+  // The map frame's geodetic origin (the INS's first accepted fix) goes into both files.
+  const MapGeodeticOrigin geodetic = p.ins().geodetic_origin();
+  err = save_file(dir + "/terrain.tstat",
+                  [&](ByteSink& s) { return save_terrain_map(*terrain, s, geodetic); });
   if (!err.empty()) {
     return err;
   }
@@ -291,7 +293,7 @@ std::string save_maps(pipeline::Pipeline& p, const std::string& dir) {
     return "traversability.tstat: " + err;
   }
   return save_file(dir + "/traversability.tstat",
-                   [&](ByteSink& s) { return save_trav_map(*trav, s); });
+                   [&](ByteSink& s) { return save_trav_map(*trav, s, geodetic); });
 }
 
 std::string write_summary(const ReplayRunReport& r, const ReplayRunOptions& o,

@@ -3,10 +3,12 @@
 // InsGate → gated poses on the pose ring for the map task, which owns the pose history.
 // Everything is counted per cause in the framer, decoder and gate. No allocation, no
 // blocking; bounded by the bytes offered.
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <span>
 
+#include "core/terrain/map_file.hpp"
 #include "hal/ins/ins_gate.hpp"
 #include "hal/ins/ins_sample.hpp"
 #include "hal/ins/novatel_decode.hpp"
@@ -40,6 +42,21 @@ class InsStage {
   [[nodiscard]] const hal::ins::InsGateStats& gate() const noexcept { return gate_.stats(); }
   [[nodiscard]] std::uint32_t last_status() const noexcept { return gate_.last_status(); }
   [[nodiscard]] const InsCounters& counters() const noexcept { return counters_; }
+  // The map frame's origin on the Earth (the first position the gate accepted: the local
+  // ENU frame's origin, docs/frames.md), for the map files; not set before that. Written
+  // once by the INS task: read it from that task, or once the tasks have stopped.
+  [[nodiscard]] MapGeodeticOrigin geodetic_origin() const noexcept {
+    if (!gate_.frame()) {
+      return {};
+    }
+    constexpr double kDegPerRad = 57.295779513082320876798;  // 180 / pi
+    const hal::ins::Geodetic& g = gate_.frame()->origin();
+    // The gate took degrees within range; the round trip through radians may leave 1 ulp.
+    return {.set = true,
+            .latitude_deg = std::clamp(g.latitude_rad * kDegPerRad, -90.0, 90.0),
+            .longitude_deg = std::clamp(g.longitude_rad * kDegPerRad, -180.0, 180.0),
+            .height_m = g.height_m};
+  }
 
  private:
   void drain_frames() noexcept;

@@ -10,6 +10,9 @@ namespace terrastat {
 namespace {
 
 constexpr char kMagic[8] = {'T', 'S', 'T', 'A', 'T', 'M', 'A', 'P'};
+constexpr std::uint32_t kGeodeticSet = 1U;
+// ±100 km about the ellipsoid: beyond any vehicle; a larger value is a corrupt field.
+constexpr double kMaxGeodeticHeightM = 1e5;
 
 std::array<std::byte, kMapHeaderBytes> encode_header(const MapFileHeader& h) noexcept {
   std::array<std::byte, kMapHeaderBytes> b{};
@@ -26,13 +29,27 @@ std::array<std::byte, kMapHeaderBytes> encode_header(const MapFileHeader& h) noe
   le::put<std::uint64_t>(b, 48,
                          std::uint64_t{h.record_bytes} * static_cast<std::uint64_t>(h.grid.nx) *
                              static_cast<std::uint64_t>(h.grid.ny));
+  le::put<std::uint32_t>(b, 56, h.geodetic.set ? kGeodeticSet : 0U);
+  le::put<double>(b, 64, h.geodetic.latitude_deg);
+  le::put<double>(b, 72, h.geodetic.longitude_deg);
+  le::put<double>(b, 80, h.geodetic.height_m);
   return b;
 }
 
 }  // namespace
 
+bool valid_geodetic_origin(const MapGeodeticOrigin& g) noexcept {
+  if (!g.set) {
+    return g.latitude_deg == 0.0 && g.longitude_deg == 0.0 && g.height_m == 0.0;
+  }
+  return g.latitude_deg >= -90.0 && g.latitude_deg <= 90.0 && g.longitude_deg >= -180.0 &&
+         g.longitude_deg <= 180.0 && std::isfinite(g.height_m) &&
+         std::abs(g.height_m) <= kMaxGeodeticHeightM;
+}
+
 MapFileWriter::MapFileWriter(ByteSink& sink, const MapFileHeader& header) noexcept
-    : sink_(sink), header_(header) {
+    // Nothing out of range reaches a file: an invalid origin fails the whole write.
+    : sink_(sink), header_(header), ok_(valid_geodetic_origin(header.geodetic)) {
   const auto h = encode_header(header);
   emit(h);
 }
@@ -82,15 +99,21 @@ bool MapFileReader::take(std::span<std::byte> out) noexcept {
 
 bool MapFileReader::open() noexcept {
   std::array<std::byte, kMapHeaderBytes> b{};
-  if (!take(b)) {
+  if (!take(std::span(b).first(kMapHeaderBytesV1))) {
     return false;
   }
   if (std::memcmp(b.data(), kMagic, sizeof kMagic) != 0) {
     return fail("not a terrastat map file (bad magic)");
   }
-  if (le::get<std::uint32_t>(b, 8) != kMapFormatVersion ||
-      le::get<std::uint32_t>(b, 12) != kMapHeaderBytes) {
+  header_.version = le::get<std::uint32_t>(b, 8);
+  const auto header_bytes = le::get<std::uint32_t>(b, 12);
+  const bool v1 = header_.version == 1 && header_bytes == kMapHeaderBytesV1;
+  const bool v2 = header_.version == 2 && header_bytes == kMapHeaderBytes;
+  if (!v1 && !v2) {
     return fail("unsupported map file format version");
+  }
+  if (v2 && !take(std::span(b).subspan(kMapHeaderBytesV1))) {
+    return false;
   }
   header_.kind = static_cast<MapKind>(le::get<std::uint32_t>(b, 16));
   header_.record_bytes = le::get<std::uint32_t>(b, 20);
@@ -107,6 +130,19 @@ bool MapFileReader::open() noexcept {
   }
   if (le::get<std::uint64_t>(b, 48) != std::uint64_t{nx} * ny * record_bytes_) {
     return fail("map file header payload size disagrees with its grid");
+  }
+  // Reserved bytes are zero in both versions (b is zero past a version 1 header).
+  const auto flags = le::get<std::uint32_t>(b, 56);
+  if ((flags & ~kGeodeticSet) != 0 || le::get<std::uint32_t>(b, 60) != 0 ||
+      le::get<std::uint64_t>(b, 88) != 0 || (v1 && flags != 0)) {
+    return fail("map file header has unknown flags or non-zero reserved bytes");
+  }
+  header_.geodetic = MapGeodeticOrigin{.set = flags == kGeodeticSet,
+                                       .latitude_deg = le::get<double>(b, 64),
+                                       .longitude_deg = le::get<double>(b, 72),
+                                       .height_m = le::get<double>(b, 80)};
+  if (!valid_geodetic_origin(header_.geodetic)) {
+    return fail("map file header has an impossible geodetic origin");
   }
   header_.grid.nx = static_cast<std::int32_t>(nx);
   header_.grid.ny = static_cast<std::int32_t>(ny);

@@ -1,10 +1,17 @@
 #pragma once
 // The map file family: one versioned format for every persisted grid (global terrain map,
 // global traversability map, ...). Layout, all little-endian:
-//   header (64 bytes): magic "TSTATMAP", format version, header size, kind, record size,
-//                      origin x/y (cells), nx, ny, resolution (m), payload bytes, reserved
+//   header (96 bytes, version 2):
+//      0  magic "TSTATMAP"          8  format version u32      12  header size u32
+//     16  kind u32                 20  record size u32         24  origin x, y (cells) i32
+//     32  nx, ny u32               40  resolution (m) f64      48  payload bytes u64
+//     56  flags u32 (bit 0: the geodetic origin below is set; other bits 0)   60  0 u32
+//     64  geodetic origin of the map frame, WGS-84: latitude (deg) f64, longitude (deg) f64,
+//         height above the ellipsoid (m) f64          88  0 u64
 //   payload: nx * ny fixed-size records, row-major from the origin
 //   trailer: CRC-32 (ISO-HDLC) of header and payload
+// Version 1 (64-byte header: bytes 0..55 as above, 56..63 zero; no geodetic origin) still
+// loads, as a map without one. Writers write version 2.
 // Readers validate the header before trusting any size in it, and verify the CRC before
 // handing out a map, so a truncated or corrupted file is refused whole.
 #include <array>
@@ -19,8 +26,24 @@
 
 namespace terrastat {
 
-inline constexpr std::uint32_t kMapFormatVersion = 1;
-inline constexpr std::size_t kMapHeaderBytes = 64;
+inline constexpr std::uint32_t kMapFormatVersion = 2;
+inline constexpr std::size_t kMapHeaderBytes = 96;    // the version written
+inline constexpr std::size_t kMapHeaderBytesV1 = 64;  // version 1, still read
+
+// Where the map frame (local ENU, docs/frames.md) sits on the Earth: the WGS-84 position
+// of its origin, when the maps were built from an INS's geodetic poses (the first position
+// its gate accepted). Not set for maps built from poses already in a local frame (a .tsq,
+// a trajectory file). A set origin has latitude in [-90, 90], longitude in [-180, 180]
+// and a finite height within ±100 km of the ellipsoid.
+struct MapGeodeticOrigin {
+  bool set = false;
+  double latitude_deg = 0.0;
+  double longitude_deg = 0.0;
+  double height_m = 0.0;
+  friend bool operator==(const MapGeodeticOrigin&, const MapGeodeticOrigin&) = default;
+};
+// True when `g` is unset with zero fields, or set within the ranges above.
+bool valid_geodetic_origin(const MapGeodeticOrigin& g) noexcept;
 
 // Kinds 1 and 2 are grids (a whole dense map, or one tile of a tiled map: the same file);
 // 3 and 4 are the manifests of tiled checkpoints (core/terrain/tile_directory.hpp).
@@ -32,9 +55,16 @@ enum class MapKind : std::uint32_t {
 };
 
 struct MapFileHeader {
+  MapFileHeader() = default;
+  MapFileHeader(MapKind k, std::uint32_t record, const GridSpec& g,
+                const MapGeodeticOrigin& geo = {}) noexcept
+      : kind(k), record_bytes(record), grid(g), geodetic(geo) {}
+
   MapKind kind = MapKind::kTerrain;
   std::uint32_t record_bytes = 0;
   GridSpec grid;
+  MapGeodeticOrigin geodetic;  // written as given (the writer refuses an invalid one)
+  std::uint32_t version = kMapFormatVersion;  // reader: the file's version
 };
 
 // Streams one map file out: header, then exactly nx*ny records, then finish().
@@ -81,8 +111,9 @@ class MapFileReader {
 // std::array<std::byte, RecordBytes>.
 template <std::size_t RecordBytes, class Cells, class Encode>
 bool save_grid(ByteSink& sink, MapKind kind, const GridSpec& grid, const Cells& cells,
-               Encode encode) noexcept {
-  MapFileWriter w(sink, MapFileHeader{kind, static_cast<std::uint32_t>(RecordBytes), grid});
+               Encode encode, const MapGeodeticOrigin& geodetic = {}) noexcept {
+  MapFileWriter w(sink,
+                  MapFileHeader(kind, static_cast<std::uint32_t>(RecordBytes), grid, geodetic));
   for (const auto& c : cells) {
     if (!w.put_record(encode(c))) {
       return false;
@@ -95,6 +126,8 @@ template <class Map>
 struct GridLoad {
   std::unique_ptr<Map> map;  // null on failure
   std::string error;
+  MapGeodeticOrigin geodetic;  // the map frame's origin on the Earth, when the file has one
+  std::uint32_t version = 0;   // the file's format version
 };
 
 // Reads a grid file into a new Map(GridSpec); `decode(record, cell)` refuses a record that
@@ -125,6 +158,8 @@ GridLoad<Map> load_grid(ByteSource& source, MapKind kind, Decode decode) {
     return out;
   }
   out.map = std::move(map);
+  out.geodetic = r.header().geodetic;
+  out.version = r.header().version;
   return out;
 }
 
@@ -134,8 +169,10 @@ inline constexpr std::size_t kTerrainRecordBytes = 32;
 std::array<std::byte, kTerrainRecordBytes> encode_terrain_record(const CellStats& c) noexcept;
 bool decode_terrain_record(std::span<const std::byte> r, CellStats& c) noexcept;
 
-// Global terrain map as a kTerrain file (32-byte records as above).
-bool save_terrain_map(const GlobalTerrainMap& map, ByteSink& sink) noexcept;
+// Global terrain map as a kTerrain file (32-byte records as above), with the map frame's
+// geodetic origin when it is known.
+bool save_terrain_map(const GlobalTerrainMap& map, ByteSink& sink,
+                      const MapGeodeticOrigin& geodetic = {}) noexcept;
 
 using TerrainMapLoad = GridLoad<GlobalTerrainMap>;
 TerrainMapLoad load_terrain_map(ByteSource& source);

@@ -31,9 +31,10 @@ bool decode_terrain_record(std::span<const std::byte> r, CellStats& c) noexcept 
          c.swd2 >= 0.0 && std::isfinite(c.zref);
 }
 
-bool save_terrain_map(const GlobalTerrainMap& map, ByteSink& sink) noexcept {
+bool save_terrain_map(const GlobalTerrainMap& map, ByteSink& sink,
+                      const MapGeodeticOrigin& geodetic) noexcept {
   return save_grid<kTerrainRecordBytes>(sink, MapKind::kTerrain, map.grid(), map.cells(),
-                                        encode_terrain_record);
+                                        encode_terrain_record, geodetic);
 }
 
 TerrainMapLoad load_terrain_map(ByteSource& source) {

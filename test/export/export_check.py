@@ -1,10 +1,14 @@
 #!/usr/bin/env python3
 """Round trips of `terrastat export` (docs/export.md) through independent readers.
 
-usage: export_check.py TERRASTAT EXPORT_DUMP MAPDIR WORKDIR PART [--mutate value|origin]
+usage: export_check.py TERRASTAT EXPORT_DUMP MAPDIR WORKDIR PART
+                       [--mutate value|origin|geodetic]
 
 PART `maps` makes a short simulated drive and its maps (`terrastat simulate` + `replay`) in
-MAPDIR (the ctest fixture the other parts share). The other parts export the terrain and
+MAPDIR (the ctest fixture the other parts share): from a `.tsq` (poses already local: maps
+without a geodetic origin) in MAPDIR/maps, and from the same kind of drive in wire formats
+(`simulate --pcap --ins`, `replay --pcap --ins`: the NovAtel stream's geodetic poses, so the
+maps carry the map frame's WGS-84 origin) in MAPDIR/geo. The other parts export the terrain and
 the traversability map found there into WORKDIR and compare every exported file with the
 same map loaded through the library (EXPORT_DUMP prints it from load_terrain_map /
 load_trav_map):
@@ -15,13 +19,21 @@ load_trav_map):
            to float32 in PCD/PLY (the writer's type; Python's float32 packing rounds to
            nearest, as the C++ cast does).
   geotiff  gdalinfo -json (size, geotransform = origin and cell size, band names, NaN nodata,
-           a local engineering CRS) and gdal_translate to raw float32 (every pixel: the
-           known cells' values, NaN for every unknown cell).
+           a local engineering CRS for the maps without a geodetic origin) and
+           gdal_translate to raw float32 (every pixel: the known cells' values, NaN for every
+           unknown cell).
+  geocrs   the geo-referenced maps: gdalinfo -json (the geotransform as above; a projected
+           CRS, transverse Mercator on WGS 84 whose natural origin is the map file's geodetic
+           origin as the library reads it) and gdaltransform (PROJ) from the GeoTIFF's CRS to
+           WGS-84 longitude/latitude at the map origin and the raster's corners, against the
+           map frame's own definition computed here: local ENU about the origin, through
+           ECEF (closed form forward, iterated inverse).
   cli      bad inputs and outputs: exit 1 with the reason, the existing outputs unchanged,
            no temporary left; usage errors exit 2.
 
---mutate changes the reference (one value by 1 mm / 0.001, or every cell shifted by one
-column, i.e. a wrong origin): the comparison must then fail. In that mode the exit status
+--mutate changes the reference (one value by 1 mm / 0.001, every cell shifted by one
+column, i.e. a wrong origin, or the geodetic origin's latitude moved by 1e-6 degree, 0.11 m):
+the comparison must then fail. In that mode the exit status
 is 0 when the mismatch was caught, 1 when it was not (a negative control).
 Exit 0 pass, 1 fail, 77 skip (GeoTIFF reader absent). In a cross build the environment
 variable TERRASTAT_TEST_EMULATOR (program and options separated by |) runs the binaries.
@@ -63,8 +75,8 @@ def run(args, **kw):
     return subprocess.run(args, capture_output=True, text=True, check=False, **kw)
 
 
-def map_paths(mapdir):
-    return [os.path.join(mapdir, "maps", n) for n in ("terrain.tstat", "traversability.tstat")]
+def map_paths(mapdir, sub="maps"):
+    return [os.path.join(mapdir, sub, n) for n in ("terrain.tstat", "traversability.tstat")]
 
 
 def make_maps(terrastat, mapdir):
@@ -72,8 +84,13 @@ def make_maps(terrastat, mapdir):
         shutil.rmtree(mapdir)
     os.makedirs(mapdir)
     seq = os.path.join(mapdir, "drive.tsq")
+    pcap, ins = os.path.join(mapdir, "drive.pcap"), os.path.join(mapdir, "drive-ins.bin")
     for args in ([terrastat, "simulate", "--length", "3", "--out", seq, "--quiet"],
-                 [terrastat, "replay", seq, "--out", os.path.join(mapdir, "maps"), "--quiet"]):
+                 [terrastat, "replay", seq, "--out", os.path.join(mapdir, "maps"), "--quiet"],
+                 [terrastat, "simulate", "--length", "3", "--pcap", pcap, "--ins", ins,
+                  "--quiet"],
+                 [terrastat, "replay", "--pcap", pcap, "--ins", ins, "--out",
+                  os.path.join(mapdir, "geo"), "--quiet"]):
         p = run(args)
         if p.returncode != 0:
             sys.exit(f"export_check: {' '.join(args)} failed: {p.stderr}")
@@ -91,6 +108,8 @@ def load_reference(dump, path, mutation):
         if f[0] == "grid":
             grid = {"kind": f[1], "ox": int(f[2]), "oy": int(f[3]), "nx": int(f[4]),
                     "ny": int(f[5]), "res": float(f[6])}
+        elif f[0] == "geodetic":
+            grid["geo"] = (f[1] == "1", float(f[2]), float(f[3]), float(f[4]))
         else:
             v = [float(x) for x in f[3:]]
             if grid["kind"] == "traversability":
@@ -108,6 +127,9 @@ def load_reference(dump, path, mutation):
     elif mutation == "origin":
         grid["ox"] += 1
         cells = {(x + 1, y): v for (x, y), v in cells.items()}
+    elif mutation == "geodetic":
+        set_, lat, lon, h = grid["geo"]
+        grid["geo"] = (set_, lat + 1e-6, lon, h)
     return grid, cells
 
 
@@ -249,6 +271,8 @@ def part_geotiff(terrastat, dump, work, maps, mutation):
             raise Mismatch(f"{tif}: size {info['size']} geotransform {info['geoTransform']}, "
                            f"expected {[nx, ny]} {gt}")
         wkt = info["coordinateSystem"]["wkt"]
+        if grid["geo"][0]:
+            raise Mismatch(f"{path}: a map from a .tsq has a geodetic origin {grid['geo']}")
         if not (wkt.startswith("ENGCRS") or wkt.startswith("LOCAL_CS")) or "metre" not in wkt:
             raise Mismatch(f"{tif}: CRS is not a local metric one: {wkt[:80]}")
         names = [b.get("description") for b in info["bands"]]
@@ -282,6 +306,114 @@ def part_geotiff(terrastat, dump, work, maps, mutation):
                                        f"map has {want!r}")
         print(f"export_check: {grid['kind']}: GeoTIFF georeference and all "
               f"{nx * ny} pixels equal ({unknown} nodata)")
+
+
+WGS84_A = 6378137.0
+WGS84_F = 1.0 / 298.257223563
+WGS84_E2 = WGS84_F * (2.0 - WGS84_F)
+
+
+def ecef(lat_deg, lon_deg, h):
+    la, lo = math.radians(lat_deg), math.radians(lon_deg)
+    n = WGS84_A / math.sqrt(1.0 - WGS84_E2 * math.sin(la) ** 2)
+    return ((n + h) * math.cos(la) * math.cos(lo), (n + h) * math.cos(la) * math.sin(lo),
+            (n * (1.0 - WGS84_E2) + h) * math.sin(la))
+
+
+def enu_to_geodetic(origin, e, n, u=0.0):
+    """The map frame's point (e, n, u) as WGS-84 (lat, lon) in degrees: local ENU about
+    `origin` (lat, lon, h), through ECEF; the inverse iterated to convergence (1e-15 rad)."""
+    lat0, lon0, h0 = origin
+    la, lo = math.radians(lat0), math.radians(lon0)
+    x0, y0, z0 = ecef(lat0, lon0, h0)
+    x = x0 - math.sin(lo) * e - math.sin(la) * math.cos(lo) * n + math.cos(la) * math.cos(lo) * u
+    y = y0 + math.cos(lo) * e - math.sin(la) * math.sin(lo) * n + math.cos(la) * math.sin(lo) * u
+    z = z0 + math.cos(la) * n + math.sin(la) * u
+    p = math.hypot(x, y)
+    lat = math.atan2(z, p * (1.0 - WGS84_E2))
+    for _ in range(20):
+        nn = WGS84_A / math.sqrt(1.0 - WGS84_E2 * math.sin(lat) ** 2)
+        h = p / math.cos(lat) - nn
+        lat = math.atan2(z, p * (1.0 - WGS84_E2 * nn / (nn + h)))
+    return math.degrees(lat), math.degrees(math.atan2(y, x))
+
+
+def wkt_parameter(wkt, name):
+    key = f'PARAMETER["{name}",'
+    i = wkt.find(key)
+    if i < 0:
+        raise Mismatch(f"the CRS has no {name}: {wkt[:200]}")
+    return float(wkt[i + len(key):].split(",", 1)[0])
+
+
+def part_geocrs(terrastat, dump, work, _maps, mutation):
+    if not shutil.which("gdalinfo") or not shutil.which("gdaltransform"):
+        print("export_check: gdalinfo/gdaltransform not installed (gdal-bin); skipped")
+        sys.exit(77)
+    for path in map_paths(os.path.dirname(os.path.dirname(_maps[0])), "geo"):
+        grid, _cells = load_reference(dump, path, mutation)
+        is_set, lat0, lon0, h0 = grid["geo"]
+        if not is_set:
+            raise Mismatch(f"{path}: a map replayed from a NovAtel stream has no geodetic origin")
+        tif = os.path.join(work, grid["kind"])
+        export(terrastat, path, tif, "tif")
+        tif += ".tif"
+        p = run(["gdalinfo", "-json", tif])
+        if p.returncode != 0:
+            raise Mismatch(f"gdalinfo {tif}: {p.stderr}")
+        info = json.loads(p.stdout)
+        res, nx, ny = grid["res"], grid["nx"], grid["ny"]
+        gt = [grid["ox"] * res, res, 0.0, (grid["oy"] + ny) * res, 0.0, -res]
+        if info["geoTransform"] != gt:
+            raise Mismatch(f"{tif}: geotransform {info['geoTransform']}, expected {gt}")
+        wkt = info["coordinateSystem"]["wkt"]
+        if not wkt.startswith("PROJCRS") or 'METHOD["Transverse Mercator"' not in wkt or \
+                'BASEGEOGCRS["WGS 84"' not in wkt:
+            raise Mismatch(f"{tif}: not transverse Mercator on WGS 84: {wkt[:200]}")
+        # The WKT prints the parameters in decimal (up to 15 significant digits): 1e-9 deg
+        # (0.1 mm) is that printing; the geodetic mutation moves the latitude by 1e-6 deg.
+        # The scale at the origin: metres at the origin's height h0 over the ellipsoid's
+        # Gaussian mean radius sqrt(M N) there (geotiff_export.hpp).
+        w = 1.0 - WGS84_E2 * math.sin(math.radians(lat0)) ** 2
+        rg = math.sqrt(WGS84_A * (1.0 - WGS84_E2) / w ** 1.5 * WGS84_A / math.sqrt(w))
+        for name, want in (("Latitude of natural origin", lat0),
+                           ("Longitude of natural origin", lon0),
+                           ("Scale factor at natural origin", (rg + h0) / rg),
+                           ("False easting", 0.0), ("False northing", 0.0)):
+            got = wkt_parameter(wkt, name)
+            if abs(got - want) > 1e-9:
+                raise Mismatch(f"{tif}: {name} {got!r}, the map file has {want!r}")
+        # Map-frame points (the origin, the raster's corners) through PROJ from the
+        # GeoTIFF's CRS to longitude/latitude, against ENU about the origin computed above.
+        srs = os.path.join(work, grid["kind"] + ".wkt")
+        with open(srs, "w") as f:
+            f.write(wkt)
+        x0, y1 = gt[0], gt[3]
+        x1, y0 = x0 + nx * res, y1 - ny * res
+        points = [(0.0, 0.0), (x0, y1), (x1, y1), (x0, y0), (x1, y0)]
+        p = run(["gdaltransform", "-s_srs", srs, "-t_srs", "+proj=longlat +datum=WGS84 +no_defs",
+                 "-output_xy"], input="".join(f"{x!r} {y!r}\n" for x, y in points))
+        if p.returncode != 0:
+            raise Mismatch(f"gdaltransform: {p.stderr}")
+        got = [tuple(float(v) for v in line.split()) for line in p.stdout.splitlines()]
+        if len(got) != len(points):
+            raise Mismatch(f"gdaltransform gave {p.stdout!r}")
+        worst = 0.0
+        for (e, n), (lon, lat) in zip(points, got):
+            rlat, rlon = enu_to_geodetic((lat0, lon0, h0), e, n)
+            # Metres on the ground: a degree of latitude ~111 km, of longitude cos(lat) that.
+            d = math.hypot((lat - rlat) * 111320.0,
+                           (lon - rlon) * 111320.0 * math.cos(math.radians(rlat)))
+            worst = max(worst, d)
+        # Transverse Mercator about the origin, scaled to its height, and the ENU tangent
+        # plane agree to O(d^3/R^2) and O(h0 d e'^2/R) (~1e-8 and ~4e-6 m at these 70 m and
+        # 200 m), PROJ's series to well under a mm this close to its central meridian: 0.1 mm
+        # still catches an origin 1e-6 deg (0.11 m) off, and a scale of 1 (2.2 mm here).
+        if worst > 1e-4:
+            raise Mismatch(f"{tif}: the CRS puts map-frame points {worst:.4f} m from where the "
+                           f"map frame has them")
+        print(f"export_check: {grid['kind']}: transverse Mercator about {lat0:.9f}, {lon0:.9f}; "
+              f"geotransform exact; map-frame points within {worst * 1e3:.6f} mm of ENU")
 
 
 def listing(d):
@@ -371,7 +503,8 @@ def main():
     if os.path.isdir(work):
         shutil.rmtree(work)
     os.makedirs(work)
-    fn = {"points": part_points, "geotiff": part_geotiff, "cli": part_cli}[part]
+    fn = {"points": part_points, "geotiff": part_geotiff, "geocrs": part_geocrs,
+          "cli": part_cli}[part]
     try:
         fn(terrastat, dump, work, maps, mutation)
     except Mismatch as e:

@@ -3,6 +3,8 @@
 // cell's statistics printed straight from the loaded cells — not through tools/export — so
 // the checker compares each exported file against the map itself.
 //   grid terrain|traversability ORIGIN_X ORIGIN_Y NX NY RESOLUTION_M
+//   geodetic SET LATITUDE_DEG LONGITUDE_DEG HEIGHT_M   (SET 1: the file has the map frame's
+//                                                       geodetic origin; 0: it has none)
 //   cell GX GY V1 V2 ...      (terrain: mean_z sigma n sw; traversability: tau sigma visits)
 // Exit 0 after printing, 1 when the file is not a map.
 #include <cmath>
@@ -15,9 +17,12 @@
 
 namespace {
 
-void print_grid(const char* kind, const terrastat::GridSpec& g) {
+void print_grid(const char* kind, const terrastat::GridSpec& g,
+                const terrastat::MapGeodeticOrigin& geo) {
   std::printf("grid %s %d %d %d %d %.17g\n", kind, g.origin.x, g.origin.y, g.nx, g.ny,
               g.resolution_m);
+  std::printf("geodetic %d %.17g %.17g %.17g\n", geo.set ? 1 : 0, geo.latitude_deg,
+              geo.longitude_deg, geo.height_m);
 }
 
 }  // namespace
@@ -32,7 +37,7 @@ int main(int argc, char** argv) {
     terrastat::hal::FileSource src(path);
     const auto t = terrastat::load_terrain_map(src);
     if (t.map) {
-      print_grid("terrain", t.map->grid());
+      print_grid("terrain", t.map->grid(), t.geodetic);
       for (std::int32_t y = 0; y < t.map->ny(); ++y) {
         for (std::int32_t x = 0; x < t.map->nx(); ++x) {
           const terrastat::CellIndex g{t.map->origin().x + x, t.map->origin().y + y};
@@ -53,7 +58,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   const terrastat::GridSpec& grid = v.map->grid();
-  print_grid("traversability", grid);
+  print_grid("traversability", grid, v.geodetic);
   for (std::int32_t y = 0; y < grid.ny; ++y) {
     for (std::int32_t x = 0; x < grid.nx; ++x) {
       const terrastat::CellIndex g{grid.origin.x + x, grid.origin.y + y};

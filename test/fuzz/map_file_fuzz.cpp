@@ -1,6 +1,8 @@
-// libFuzzer target for the map file readers (terrain and traversability): arbitrary bytes,
-// delivered in arbitrary read sizes, give a map or an error; a map that loads must save
-// again (what was accepted is representable).
+// libFuzzer target for the map file readers (terrain and traversability, format versions 1
+// and 2): arbitrary bytes, delivered in arbitrary read sizes, give a map or an error; a map
+// that loads must save again (what was accepted is representable) with its geodetic origin,
+// which must be a valid one (set within range, or unset and zero), and the saved file must
+// load back with the same origin and the same grid.
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -11,14 +13,37 @@
 
 namespace {
 
-class NullSink final : public terrastat::ByteSink {
+class VectorSink final : public terrastat::ByteSink {
  public:
   bool write(std::span<const std::byte> data) noexcept override {
-    bytes += data.size();
+    bytes.insert(bytes.end(), data.begin(), data.end());
     return true;
   }
-  std::size_t bytes = 0;
+  std::vector<std::byte> bytes;
 };
+
+std::span<const std::uint8_t> as_u8(const std::vector<std::byte>& b) {
+  return {reinterpret_cast<const std::uint8_t*>(b.data()), b.size()};
+}
+
+// The invariants for one loaded map; `save` writes it with an origin, `load` reads it back.
+template <class Load, class Save, class Reload>
+void check(const Load& loaded, Save save, Reload reload) {
+  terrastat::fuzz::require(loaded.map != nullptr || !loaded.error.empty());
+  if (!loaded.map) {
+    return;
+  }
+  terrastat::fuzz::require(terrastat::valid_geodetic_origin(loaded.geodetic));
+  terrastat::fuzz::require(loaded.version == 1 || loaded.version == 2);
+  VectorSink sink;
+  terrastat::fuzz::require(save(*loaded.map, sink, loaded.geodetic));
+  terrastat::fuzz::SpanSource again(as_u8(sink.bytes));
+  const auto back = reload(again);
+  terrastat::fuzz::require(back.map != nullptr && back.geodetic == loaded.geodetic &&
+                           back.version == terrastat::kMapFormatVersion &&
+                           back.map->grid().nx == loaded.map->grid().nx &&
+                           back.map->grid().ny == loaded.map->grid().ny);
+}
 
 }  // namespace
 
@@ -30,19 +55,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::span<const std::uint8_t> in(data + 1, size - 1);
   {
     terrastat::fuzz::SpanSource src(in, chunk);
-    const auto t = terrastat::load_terrain_map(src);
-    terrastat::fuzz::require(t.map != nullptr || !t.error.empty());
-    if (t.map) {
-      NullSink sink;
-      terrastat::fuzz::require(terrastat::save_terrain_map(*t.map, sink));
-    }
+    check(
+        terrastat::load_terrain_map(src),
+        [](const auto& m, auto& s, const auto& g) { return terrastat::save_terrain_map(m, s, g); },
+        [](auto& s) { return terrastat::load_terrain_map(s); });
   }
   terrastat::fuzz::SpanSource src(in, chunk);
-  const auto g = terrastat::load_trav_map(src);
-  terrastat::fuzz::require(g.map != nullptr || !g.error.empty());
-  if (g.map) {
-    NullSink sink;
-    terrastat::fuzz::require(terrastat::save_trav_map(*g.map, sink));
-  }
+  check(
+      terrastat::load_trav_map(src),
+      [](const auto& m, auto& s, const auto& g) { return terrastat::save_trav_map(m, s, g); },
+      [](auto& s) { return terrastat::load_trav_map(s); });
   return 0;
 }

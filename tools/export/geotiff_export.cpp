@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <mutex>
@@ -163,7 +164,60 @@ bool set_layout(TIFF* tif, const MapTable& t, std::uint32_t rows_per_strip) {
   return ok;
 }
 
-bool set_georeference(TIFF* tif, GTIF* gtif, const MapTable& t) {
+// Without a geodetic origin: a local engineering CRS in metres.
+bool set_local_crs(GTIF* gtif) {
+  bool ok = GTIFKeySet(gtif, GTModelTypeGeoKey, TYPE_SHORT, 1, KvUserDefined) != 0;
+  ok = ok && GTIFKeySet(gtif, GTRasterTypeGeoKey, TYPE_SHORT, 1, RasterPixelIsArea) != 0;
+  ok = ok && GTIFKeySet(gtif, GTCitationGeoKey, TYPE_ASCII, 0,
+                        "terrastat map frame (local ENU about the first INS fix; no geodetic "
+                        "origin in the map file)") != 0;
+  return ok && GTIFKeySet(gtif, ProjLinearUnitsGeoKey, TYPE_SHORT, 1, Linear_Meter) != 0;
+}
+
+// The scale at the natural origin that makes the projection's metres the map frame's: the
+// map frame measures at the origin's height h, the projection on the ellipsoid, where the
+// same angle spans R / (R + h) of the distance (R the Gaussian mean radius sqrt(M N) at the
+// origin's latitude). A scale of (R + h) / R puts map-frame metres on the grid (the
+// inverse of the surveyors' elevation factor). With 1, a map at 200 m would be 31 ppm too
+// small on the projection: 2.2 mm at 70 m from the origin.
+double scale_at_origin(const MapGeodeticOrigin& o) {
+  constexpr double kA = 6378137.0;                     // WGS-84 semi-major axis (m)
+  constexpr double kF = 1.0 / 298.257223563;           // WGS-84 flattening
+  constexpr double kE2 = kF * (2.0 - kF);              // first eccentricity squared
+  constexpr double kRadPerDeg = 0.017453292519943295;  // pi / 180
+  const double s = std::sin(o.latitude_deg * kRadPerDeg);
+  const double w = 1.0 - kE2 * s * s;
+  const double n = kA / std::sqrt(w);                      // prime vertical radius
+  const double m = kA * (1.0 - kE2) / (w * std::sqrt(w));  // meridian radius
+  const double r = std::sqrt(m * n);
+  return (r + o.height_m) / r;
+}
+
+// With one: transverse Mercator on WGS 84 about the origin (user-defined projection keys,
+// GeoTIFF 1.1 section 7.5.4), scaled to the origin's height.
+bool set_tm_crs(GTIF* gtif, const MapGeodeticOrigin& o) {
+  char name[160];
+  std::snprintf(name, sizeof name,
+                "terrastat map frame: transverse Mercator about %.9f, %.9f (WGS 84)",
+                o.latitude_deg, o.longitude_deg);
+  bool ok = GTIFKeySet(gtif, GTModelTypeGeoKey, TYPE_SHORT, 1, ModelTypeProjected) != 0;
+  ok = ok && GTIFKeySet(gtif, GTRasterTypeGeoKey, TYPE_SHORT, 1, RasterPixelIsArea) != 0;
+  ok = ok && GTIFKeySet(gtif, GTCitationGeoKey, TYPE_ASCII, 0, name) != 0;
+  ok = ok && GTIFKeySet(gtif, GeographicTypeGeoKey, TYPE_SHORT, 1, GCS_WGS_84) != 0;
+  ok = ok && GTIFKeySet(gtif, GeogAngularUnitsGeoKey, TYPE_SHORT, 1, Angular_Degree) != 0;
+  ok = ok && GTIFKeySet(gtif, ProjectedCSTypeGeoKey, TYPE_SHORT, 1, KvUserDefined) != 0;
+  ok = ok && GTIFKeySet(gtif, PCSCitationGeoKey, TYPE_ASCII, 0, name) != 0;
+  ok = ok && GTIFKeySet(gtif, ProjectionGeoKey, TYPE_SHORT, 1, KvUserDefined) != 0;
+  ok = ok && GTIFKeySet(gtif, ProjCoordTransGeoKey, TYPE_SHORT, 1, CT_TransverseMercator) != 0;
+  ok = ok && GTIFKeySet(gtif, ProjLinearUnitsGeoKey, TYPE_SHORT, 1, Linear_Meter) != 0;
+  ok = ok && GTIFKeySet(gtif, ProjNatOriginLatGeoKey, TYPE_DOUBLE, 1, o.latitude_deg) != 0;
+  ok = ok && GTIFKeySet(gtif, ProjNatOriginLongGeoKey, TYPE_DOUBLE, 1, o.longitude_deg) != 0;
+  ok = ok && GTIFKeySet(gtif, ProjScaleAtNatOriginGeoKey, TYPE_DOUBLE, 1, scale_at_origin(o)) != 0;
+  ok = ok && GTIFKeySet(gtif, ProjFalseEastingGeoKey, TYPE_DOUBLE, 1, 0.0) != 0;
+  return ok && GTIFKeySet(gtif, ProjFalseNorthingGeoKey, TYPE_DOUBLE, 1, 0.0) != 0;
+}
+
+bool set_georeference(TIFF* tif, GTIF* gtif, const MapTable& t, const MapGeodeticOrigin& geo) {
   const GridSpec& g = t.grid();
   const double x_min = static_cast<double>(g.origin.x) * g.resolution_m;
   const double y_max = static_cast<double>(g.origin.y + g.ny) * g.resolution_m;
@@ -171,12 +225,7 @@ bool set_georeference(TIFF* tif, GTIF* gtif, const MapTable& t) {
   std::array<double, 6> tie{0.0, 0.0, 0.0, x_min, y_max, 0.0};
   bool ok = TIFFSetField(tif, TIFFTAG_GEOPIXELSCALE, 3, scale.data()) != 0;
   ok = ok && TIFFSetField(tif, TIFFTAG_GEOTIEPOINTS, 6, tie.data()) != 0;
-  ok = ok && GTIFKeySet(gtif, GTModelTypeGeoKey, TYPE_SHORT, 1, KvUserDefined) != 0;
-  ok = ok && GTIFKeySet(gtif, GTRasterTypeGeoKey, TYPE_SHORT, 1, RasterPixelIsArea) != 0;
-  ok = ok && GTIFKeySet(gtif, GTCitationGeoKey, TYPE_ASCII, 0,
-                        "terrastat map frame (local ENU about the first INS fix; no geodetic "
-                        "origin in the map file)") != 0;
-  ok = ok && GTIFKeySet(gtif, ProjLinearUnitsGeoKey, TYPE_SHORT, 1, Linear_Meter) != 0;
+  ok = ok && (geo.set ? set_tm_crs(gtif, geo) : set_local_crs(gtif));
   ok = ok && GTIFWriteKeys(gtif) != 0;
   const std::string meta = gdal_metadata(t);
   ok = ok && TIFFSetField(tif, TIFFTAG_GDAL_METADATA, meta.c_str()) != 0;
@@ -212,7 +261,7 @@ bool write_bands(TIFF* tif, const MapTable& t, std::uint32_t rows) {
 
 }  // namespace
 
-std::string write_geotiff(const MapTable& t, ByteSink& sink) {
+std::string write_geotiff(const MapTable& t, ByteSink& sink, const MapGeodeticOrigin& geodetic) {
   register_tags_once();
   MemoryFile file;
   TiffHandles h;
@@ -228,7 +277,7 @@ std::string write_geotiff(const MapTable& t, ByteSink& sink) {
   // About 64 KiB of float32 per strip, at least one row.
   const auto row_bytes = static_cast<std::uint32_t>(t.grid().nx) * 4U;
   const std::uint32_t rows = std::max<std::uint32_t>(1, 65536U / std::max(row_bytes, 1U));
-  if (!set_layout(h.tif, t, rows) || !set_georeference(h.tif, h.gtif, t)) {
+  if (!set_layout(h.tif, t, rows) || !set_georeference(h.tif, h.gtif, t, geodetic)) {
     return "libtiff refused a GeoTIFF tag";
   }
   if (!write_bands(h.tif, t, rows)) {

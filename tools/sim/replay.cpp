@@ -180,6 +180,7 @@ ReplayResult replay_wire(const std::string& pcap_path, const std::string& ins_pa
   r.batches = p->map().counters().scans_ingested;
   r.snapshot_hash = p->snapshot_hash();
   r.snapshots = p->map().counters().publications;
+  r.geodetic = p->ins().geodetic_origin();
   (void)take_global(p->global(), std::nullopt, r, error);
   return r;
 }

@@ -63,6 +63,9 @@ struct ReplayResult {
   std::size_t batches = 0;          // scans ingested
   std::uint64_t snapshot_hash = 0;  // wire replays: chained hash of the published snapshots
   std::uint64_t snapshots = 0;
+  // The map frame's origin on the Earth: set by replay_wire (the INS's first accepted fix);
+  // a sequence's poses are already local, so replay() leaves it unset.
+  MapGeodeticOrigin geodetic;
 };
 
 // Throws std::invalid_argument on a bad configuration; `error` gets a dense output refused.

@@ -35,8 +35,10 @@ constexpr const char* kHelp =
     "as PREFIX.csv (one row per known cell: centre x_m,y_m, cell index, the layers),\n"
     "PREFIX.pcd and PREFIX.ply (binary float32 points at the cell centres, z = mean\n"
     "elevation or 0) and PREFIX.tif (GeoTIFF, one float32 band per layer, NaN nodata, the\n"
-    "map frame's origin and cell size, a local metric CRS). --format picks some (default:\n"
-    "all). Every file is written to a temporary and renamed only when all are complete.\n"
+    "map frame's origin and cell size; its CRS is transverse Mercator on WGS 84 about the\n"
+    "map origin when the map file has the map frame's geodetic origin, from an INS, else\n"
+    "a local metric one). --format picks some (default: all). Every file is written to a\n"
+    "temporary and renamed only when all are complete.\n"
     "Exit 0 success, 1 bad input or failed write, 2 usage error.\n";
 
 enum class Format { kCsv, kPcd, kPly, kTif };
@@ -99,7 +101,8 @@ class OutputSink final : public terrastat::ByteSink {
 };
 
 // One export into `file`; empty on success, else the reason.
-std::string export_one(const ex::MapTable& table, Format f, cli::OutputFile& file) {
+std::string export_one(const ex::MapTable& table, const terrastat::MapGeodeticOrigin& geodetic,
+                       Format f, cli::OutputFile& file) {
   OutputSink sink(file);
   bool ok = false;
   switch (f) {
@@ -114,11 +117,13 @@ std::string export_one(const ex::MapTable& table, Format f, cli::OutputFile& fil
       break;
     case Format::kTif: {
 #if TERRASTAT_HAVE_GEOTIFF
-      const std::string err = ex::write_geotiff(table, sink);
+      const std::string err = ex::write_geotiff(table, sink, geodetic);
       if (!err.empty()) {
         return file.ok() ? file.path() + ": " + err : file.error();
       }
       ok = true;
+#else
+      (void)geodetic;
 #endif
       break;
     }
@@ -197,7 +202,8 @@ int parse_options(cli::Args& a, cli::Report& r, Options& o) {
   return cli::kOk;
 }
 
-void report_table(cli::Report& r, const ex::MapTable& table) {
+void report_table(cli::Report& r, const ex::MapTable& table,
+                  const terrastat::MapGeodeticOrigin& geodetic) {
   const std::size_t known = table.known_cells();
   const char* kind = table.is_terrain() ? "terrain" : "traversability";
   r.say("export: %s map, %d x %d cells of %.3g m, %zu known\n", kind, table.grid().nx,
@@ -207,6 +213,18 @@ void report_table(cli::Report& r, const ex::MapTable& table) {
   r.field("cells_y", static_cast<std::int64_t>(table.grid().ny));
   r.field("resolution_m", table.grid().resolution_m);
   r.field("known_cells", static_cast<std::uint64_t>(known));
+  r.field("geodetic_origin", geodetic.set);
+  if (geodetic.set) {
+    r.say(
+        "export: map origin at %.9f, %.9f deg, %.3f m (WGS 84): the GeoTIFF is transverse "
+        "Mercator about it\n",
+        geodetic.latitude_deg, geodetic.longitude_deg, geodetic.height_m);
+    r.field("origin_latitude_deg", geodetic.latitude_deg);
+    r.field("origin_longitude_deg", geodetic.longitude_deg);
+    r.field("origin_height_m", geodetic.height_m);
+  } else {
+    r.say("export: no geodetic origin in the map file: the GeoTIFF's CRS is local (metres)\n");
+  }
 }
 
 int run(cli::Args& a, cli::Report& r) {
@@ -234,8 +252,10 @@ int run(cli::Args& a, cli::Report& r) {
   }
   const ex::MapTable table =
       m.terrain.map ? ex::MapTable(*m.terrain.map) : ex::MapTable(*m.trav.map, o.confidence);
+  const terrastat::MapGeodeticOrigin geodetic =
+      m.terrain.map ? m.terrain.geodetic : m.trav.geodetic;
   for (std::size_t k = 0; k < o.targets.size(); ++k) {
-    if (auto err = export_one(table, o.targets[k].format, *files[k]); !err.empty()) {
+    if (auto err = export_one(table, geodetic, o.targets[k].format, *files[k]); !err.empty()) {
       return r.fail(cli::kFailed, "%s", err.c_str());
     }
   }
@@ -246,7 +266,7 @@ int run(cli::Args& a, cli::Report& r) {
     }
     r.say("export: wrote %s\n", f->path().c_str());
   }
-  report_table(r, table);
+  report_table(r, table, geodetic);
   return cli::kOk;
 }
 

@@ -118,11 +118,12 @@ int write_outputs(cli::Report& rep, const terrastat::sim::ReplayResult& r,
                   const cli::Caption& caption) {
   std::filesystem::create_directories(out);
   std::string err = save_file(rep, out + "/terrain.tstat", [&](auto& sink) {
-    return terrastat::save_terrain_map(*r.global, sink);
+    return terrastat::save_terrain_map(*r.global, sink, r.geodetic);
   });
   if (err.empty()) {
-    err = save_file(rep, out + "/traversability.tstat",
-                    [&](auto& sink) { return terrastat::save_trav_map(*r.global_trav, sink); });
+    err = save_file(rep, out + "/traversability.tstat", [&](auto& sink) {
+      return terrastat::save_trav_map(*r.global_trav, sink, r.geodetic);
+    });
   }
   cli::ImageOptions images;
   images.caption = caption;

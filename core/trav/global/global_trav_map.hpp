@@ -98,7 +98,9 @@ inline constexpr std::size_t kTravRecordBytes = 24;
 std::array<std::byte, kTravRecordBytes> encode_trav_record(const GlobalTravCell& c) noexcept;
 bool decode_trav_record(std::span<const std::byte> r, GlobalTravCell& c) noexcept;
 
-bool save_trav_map(const GlobalTravMap& map, ByteSink& sink) noexcept;
+// With the map frame's geodetic origin when it is known (map_file.hpp).
+bool save_trav_map(const GlobalTravMap& map, ByteSink& sink,
+                   const MapGeodeticOrigin& geodetic = {}) noexcept;
 
 using TravMapLoad = GridLoad<GlobalTravMap>;
 TravMapLoad load_trav_map(ByteSource& source);

@@ -30,9 +30,10 @@ bool decode_trav_record(std::span<const std::byte> r, GlobalTravCell& c) noexcep
   return c.tau >= 0.0 && c.tau <= 1.0 && std::isfinite(c.variance) && c.variance > 0.0;
 }
 
-bool save_trav_map(const GlobalTravMap& map, ByteSink& sink) noexcept {
+bool save_trav_map(const GlobalTravMap& map, ByteSink& sink,
+                   const MapGeodeticOrigin& geodetic) noexcept {
   return save_grid<kTravRecordBytes>(sink, MapKind::kTraversability, map.grid(), map.cells(),
-                                     encode_trav_record);
+                                     encode_trav_record, geodetic);
 }
 
 TravMapLoad load_trav_map(ByteSource& source) {
