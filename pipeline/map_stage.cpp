@@ -88,7 +88,7 @@ void MapStage::ingest(const ScanView& scan, CellSink* cells, TravSink* trav) noe
       counters_.points_no_pose += n;
       continue;
     }
-    counters_.ingest += map_.ingest(chunk, p.pose, config_.mount);
+    counters_.ingest += map_.ingest(chunk, p.pose, config_.mount, accepted_);
   }
   const TravUpdateStats ts = grid_.update(map_, trav);
   counters_.trav_cells_handed_over += ts.cells_handed_over;

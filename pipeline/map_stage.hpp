@@ -90,6 +90,12 @@ class MapStage {
   // End of the run: every known cell to the sinks.
   void handover_all(CellSink& cells, TravSink& trav) noexcept;
 
+  // Every return the terrain map accepts from now on also goes to `accepted` (not owned;
+  // null: none), with its map-frame position and time: the analyses that need returns, not
+  // moments (the Stanley baseline's store, core/trav/baselines/stanley_feed.hpp), see
+  // exactly the map's. Set at initialisation; the sink runs inside ingest on this task.
+  void set_return_sink(ReturnSink* accepted) noexcept { accepted_ = accepted; }
+
   [[nodiscard]] const TerrainMap& terrain() const noexcept { return map_; }
   [[nodiscard]] const TravGrid& trav() const noexcept { return grid_; }
   [[nodiscard]] const hal::ins::PoseHistory& poses() const noexcept { return history_; }
@@ -103,6 +109,7 @@ class MapStage {
   hal::ins::PoseHistory history_;
   MapCounters counters_;
   std::uint64_t last_published_scans_ = 0;
+  ReturnSink* accepted_ = nullptr;
 };
 
 }  // namespace terrastat::pipeline

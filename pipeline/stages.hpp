@@ -89,6 +89,8 @@ class Pipeline {
   [[nodiscard]] const LidarStage& lidar() const noexcept { return lidar_; }
   [[nodiscard]] const InsStage& ins() const noexcept { return ins_; }
   [[nodiscard]] const MapStage& map() const noexcept { return map_; }
+  // The map stage's accepted-return hook (MapStage::set_return_sink); initialisation only.
+  void set_return_sink(ReturnSink* accepted) noexcept { map_.set_return_sink(accepted); }
   [[nodiscard]] const GlobalStage& global() const noexcept { return global_; }
   [[nodiscard]] GlobalStage& global() noexcept { return global_; }
   [[nodiscard]] const CellRing& cell_ring() const noexcept { return cells_; }

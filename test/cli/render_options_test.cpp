@@ -147,6 +147,28 @@ TEST_CASE("replay: --quiet prints nothing, --json one object", "[cli]") {
   CHECK(t.out.find("replay: wrote") != std::string::npos);
 }
 
+TEST_CASE("replay: all methods side by side, as images and as map files", "[cli]") {
+  CliFixture fx;
+  const auto r =
+      run_terrastat(fx.expand({"replay", "{W}/seq.tsq", "--extent", "10", "--out", "{W}/rm"}));
+  REQUIRE(r.exit_code == 0);
+  // Four panels (both probabilistic detectors, GESTALT, Stanley), each as wide as the
+  // trinary figure of the same grid: three would be 3 widths and two gaps.
+  const PngSize one = png_size(read_text(fx.dir / "rm/trav-trinary.png"));
+  CHECK(png_size(read_text(fx.dir / "rm/trav-compare.png")).w >= 4 * one.w);
+  for (const char* m : {"fine_step", "paper", "gestalt", "stanley"}) {
+    const std::string file = std::string("{W}/rm/trav-") + m + ".tstat";
+    INFO(m);
+    CHECK(r.out.find(std::string("rm/trav-") + m + ".tstat") != std::string::npos);
+    // Each exports and renders as any traversability map file does.
+    const auto e = run_terrastat(fx.expand(
+        {"export", file, "--out", std::string("{W}/rm/") + m, "--format", "csv", "--json"}));
+    CHECK(e.exit_code == 0);
+    CHECK(json_field(e.out, "kind") == "\"traversability\"");
+    CHECK(std::stol(json_field(e.out, "known_cells")) > 100);
+  }
+}
+
 TEST_CASE("stdio commands: --quiet prints nothing, --json only the object", "[cli]") {
   CliFixture fx;
   const auto enc = run_terrastat(

@@ -62,7 +62,49 @@ bool take_global(pipeline::GlobalStage& g, const std::optional<GlobalMapConfig>&
   return true;
 }
 
+// The Stanley baseline beside a replay: its store over the map's block window (the
+// traversability cells) and the feed from the map's accepted-return hook; none when off.
+struct StanleyRun {
+  StanleyRun(bool on, const TerrainMap& map, const StanleyConfig& c) : config(c) {
+    if (on) {
+      const RingWindow& w = map.block_window();
+      store = std::make_unique<ReturnStore>(w.nx(), w.ny(), w.origin(),
+                                            map.resolution() * map.config().block_cells, c);
+      feed.emplace(map, *store);
+    }
+  }
+  ReturnSink* sink() { return feed ? &*feed : nullptr; }
+  // The analysis at the newest return's time, into r.stanley_layer.
+  void finish(ReplayResult& r) {
+    if (!feed) {
+      return;
+    }
+    feed->finish();
+    StanleyAnalysis an(*store, config);
+    an.run(*store, feed->newest_ns());
+    r.stanley_layer = an.layer();
+    r.stanley_config = config;
+  }
+  StanleyConfig config;
+  std::unique_ptr<ReturnStore> store;
+  std::optional<StanleyReplayFeed> feed;
+};
+
 }  // namespace
+
+void StanleyReplayFeed::absorb(double x, double y, double z, TimeNs t_ns) noexcept {
+  finish();
+  newest_ns_ = t_ns > newest_ns_ ? t_ns : newest_ns_;
+  (void)store_.add(x, y, z, t_ns);  // a refusal is counted by the store
+}
+
+void StanleyReplayFeed::finish() noexcept {
+  const CellIndex now = map_.block_window().origin();
+  if (now != origin_) {
+    store_.follow(now);
+    origin_ = now;
+  }
+}
 
 ReplayResult replay(const Sequence& seq, const ReplayOptions& o, std::string* error) {
   std::size_t i = 0;
@@ -94,6 +136,8 @@ ReplayResult replay_batches(const Extrinsic& mount, const BatchSource& next, con
   mc.chunk_points = o.point_times ? o.point_chunk : 65536;
   pipeline::MapStage map(mc, start.x, start.y);
   pipeline::GlobalStage global(pipeline::at_resolutions(o.global, o.local), nullptr);
+  StanleyRun stanley(o.stanley, map.terrain(), o.stanley_config);
+  map.set_return_sink(stanley.sink());
   std::vector<PathPose> driven;
   if (have) {
     map.add_pose(b.reported);
@@ -121,6 +165,7 @@ ReplayResult replay_batches(const Extrinsic& mount, const BatchSource& next, con
   r.batches = map.counters().scans_ingested;
   r.final_layer = map.trav().layer();
   r.final_terrain = std::make_shared<const TerrainMap>(map.terrain());
+  stanley.finish(r);
   evaluate_rollover(map.terrain(), o.rollover, driven, o.rollover_path_m, r);
   map.handover_all(global.terrain(), global.trav());
   (void)take_global(global, o.window, r, error);
@@ -140,6 +185,8 @@ ReplayResult replay_wire(const std::string& pcap_path, const std::string& ins_pa
     return r;
   }
   auto p = std::make_unique<pipeline::Pipeline>(o.pipeline, *cal);
+  StanleyRun stanley(o.stanley, p->map().terrain(), o.stanley_config);
+  p->set_return_sink(stanley.sink());
   const int leap = o.pipeline.lidar.leap_seconds;
   const auto capture_gps = [leap](const hal::replay::Datagram& d) {
     return pipeline::gps_from_realtime(pipeline::RealtimeNs{d.capture_realtime_ns}, leap).ns;
@@ -174,6 +221,7 @@ ReplayResult replay_wire(const std::string& pcap_path, const std::string& ins_pa
   p->lidar_flush();
   r.final_layer = p->map().trav().layer();
   r.final_terrain = std::make_shared<const TerrainMap>(p->map().terrain());
+  stanley.finish(r);
   evaluate_rollover(p->map().terrain(), o.rollover, driven, o.rollover_path_m, r);
   p->finish();
   r.counts = p->map().counters().ingest;

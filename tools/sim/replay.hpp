@@ -17,6 +17,7 @@
 
 #include "core/terrain/global_terrain_map.hpp"
 #include "core/terrain/terrain_map.hpp"
+#include "core/trav/baselines/stanley.hpp"
 #include "core/trav/global/global_trav_map.hpp"
 #include "core/trav/grid/trav_config.hpp"
 #include "core/trav/grid/trav_layer.hpp"
@@ -44,6 +45,11 @@ struct ReplayOptions {
   // every return of a batch is placed with its batch's pose.
   bool point_times = false;
   std::size_t point_chunk = 384;
+  // The Stanley baseline beside the map (ReplayResult::stanley_layer): its per-return store
+  // fed from the map stage's accepted-return hook (StanleyReplayFeed). Defaults as
+  // terrastat reproduce runs it.
+  bool stanley = true;
+  StanleyConfig stanley_config;
 };
 
 struct ReplayResult {
@@ -63,9 +69,34 @@ struct ReplayResult {
   std::size_t batches = 0;          // scans ingested
   std::uint64_t snapshot_hash = 0;  // wire replays: chained hash of the published snapshots
   std::uint64_t snapshots = 0;
+  // The Stanley baseline (core/trav/baselines/stanley.hpp) on the returns the local map
+  // accepted, analysed at the last return's time over the final block window (cells whose
+  // returns are all older than StanleyConfig::max_age_s are unknown, by Stanley's rule).
+  std::optional<TravLayer> stanley_layer;
+  StanleyConfig stanley_config;  // what it ran with
   // The map frame's origin on the Earth: set by replay_wire (the INS's first accepted fix);
   // a sequence's poses are already local, so replay() leaves it unset.
   MapGeodeticOrigin geodetic;
+};
+
+// Feeds a Stanley return store from a map's accepted-return hook (ReturnSink), following
+// the map's block window: the map scrolls at the start of each scan's ingest, so the first
+// return after a scroll is where the store learns of it (nothing was added in between);
+// finish() follows once more for a scroll with no return after it. Newest return time
+// kept for the analysis. No allocation; runs inside ingest.
+class StanleyReplayFeed final : public ReturnSink {
+ public:
+  StanleyReplayFeed(const TerrainMap& map, ReturnStore& store) noexcept
+      : map_(map), store_(store), origin_(store.window().origin()) {}
+  void absorb(double x, double y, double z, TimeNs t_ns) noexcept override;
+  void finish() noexcept;
+  [[nodiscard]] TimeNs newest_ns() const noexcept { return newest_ns_; }
+
+ private:
+  const TerrainMap& map_;
+  ReturnStore& store_;
+  CellIndex origin_;
+  TimeNs newest_ns_ = 0;
 };
 
 // Throws std::invalid_argument on a bad configuration; `error` gets a dense output refused.
@@ -88,6 +119,8 @@ struct WireReplayOptions {
   TimeNs tick_ns = 10 * kNsPerMs;          // map job period on the data clock
   TimeNs watermark_lag_ns = 2 * kNsPerMs;  // as terrastatd's map task
   std::size_t max_bytes = std::size_t{1} << 31U;
+  bool stanley = true;  // as ReplayOptions::stanley
+  StanleyConfig stanley_config;
 };
 
 // Empty error on success. RAM only, like replay(): the pools of options.pipeline.global

@@ -22,6 +22,7 @@
 #include "tools/terrastat/files.hpp"
 #include "tools/terrastat/map_images.hpp"
 #include "tools/terrastat/memory_check.hpp"
+#include "tools/terrastat/method_layers.hpp"
 #include "tools/terrastat/report.hpp"
 
 namespace {
@@ -238,6 +239,9 @@ int write_outputs(cli::Report& r, const terrastat::sim::ReplayResult& res,
   }
   if (err.empty()) {
     err = cli::write_trav_images(res, opt.trav, out + "/trav", 4, caption, &r);
+  }
+  if (err.empty()) {
+    err = cli::write_method_maps(res, opt.trav, out, &r);
   }
   return err.empty() ? cli::kOk : r.fail(cli::kFailed, "%s", err.c_str());
 }

@@ -14,6 +14,7 @@
 #include "tools/terrastat/files.hpp"
 #include "tools/terrastat/map_images.hpp"
 #include "tools/terrastat/memory_check.hpp"
+#include "tools/terrastat/method_layers.hpp"
 #include "tools/terrastat/report.hpp"
 
 namespace {
@@ -132,6 +133,9 @@ int write_outputs(cli::Report& rep, const terrastat::sim::ReplayResult& r,
   }
   if (err.empty()) {
     err = cli::write_trav_images(r, opt.trav, out + "/trav", 4, caption, &rep);
+  }
+  if (err.empty()) {
+    err = cli::write_method_maps(r, opt.trav, out, &rep);
   }
   if (!err.empty()) {
     return rep.fail(cli::kFailed, "%s", err.c_str());

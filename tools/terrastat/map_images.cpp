@@ -4,12 +4,12 @@
 #include <utility>
 #include <vector>
 
-#include "core/trav/baselines/gestalt.hpp"
 #include "core/trav/grid/trav_grid.hpp"
 #include "tools/render/colormap.hpp"
 #include "tools/render/figure.hpp"
 #include "tools/render/trav_render.hpp"
 #include "tools/terrastat/files.hpp"
+#include "tools/terrastat/method_layers.hpp"
 #include "tools/terrastat/report.hpp"
 
 namespace terrastat::cli {
@@ -151,34 +151,17 @@ std::string write_global_trav_image(const GlobalTravMap& map, const std::string&
 
 namespace {
 
-// The configured detector, the other probabilistic one and GESTALT, each as a trinary map
-// of the same final terrain, side by side. Stanley needs per-return times that a replay's
-// terrain map does not keep (core/trav/baselines/stanley.hpp), so it is not among them.
-render::Image compare_image(const TerrainMap& terrain, const TravConfig& trav, int px,
+// Every method of method_layers() as a trinary map of the same final terrain (Stanley of
+// the same replay's returns), side by side.
+render::Image compare_image(const sim::ReplayResult& r, const TravConfig& trav, int px,
                             const Caption& caption) {
   std::vector<render::Image> panels;
-  for (const TravMethod m : {trav.method, trav.method == TravMethod::kPaper ? TravMethod::kFineStep
-                                                                            : TravMethod::kPaper}) {
-    TravConfig c = trav;
-    c.method = m;
-    TravGrid grid(terrain, c);
-    grid.recompute_all(terrain, nullptr);
-    const TravLayer& layer = grid.layer();
-    auto spec = render::trinary_spec(title(std::string("Probabilistic (") + method_name(m) + ")",
-                                           caption, local_grid_text(layer)),
-                                     trav.confidence, layer.resolution() / px, false);
+  for (const MethodLayer& m : method_layers(r, trav)) {
+    auto spec = render::trinary_spec(title(m.title, caption, local_grid_text(m.layer)),
+                                     trav.confidence, m.layer.resolution() / px, false);
     panels.push_back(
-        render::compose_figure(render::render_trinary(layer, trav.confidence, px), spec));
+        render::compose_figure(render::render_trinary(m.layer, trav.confidence, px), spec));
   }
-  GestaltConfig g;
-  g.dz_max_m = trav.dz_max_m;
-  GestaltAnalysis gestalt(terrain, g);
-  gestalt.run(terrain);
-  auto spec = render::trinary_spec(
-      title("GESTALT (step > dz_max, no data quality)", caption, local_grid_text(gestalt.layer())),
-      trav.confidence, gestalt.layer().resolution() / px, false);
-  panels.push_back(
-      render::compose_figure(render::render_trinary(gestalt.layer(), trav.confidence, px), spec));
   return render::side_by_side(panels);
 }
 
@@ -228,8 +211,8 @@ std::string write_trav_images(const sim::ReplayResult& r, const TravConfig& trav
     return err;
   }
   if (r.final_terrain) {
-    if (auto err = write_one(compare_image(*r.final_terrain, trav, px, caption),
-                             prefix + "-compare.png", report, {});
+    if (auto err =
+            write_one(compare_image(r, trav, px, caption), prefix + "-compare.png", report, {});
         !err.empty()) {
       return err;
     }

@@ -55,8 +55,9 @@ std::string write_global_trav_image(const GlobalTravMap& map, const std::string&
 
 // PREFIX-trinary.png (with the rollover path drawn), PREFIX-cost.png, PREFIX-hybrid.png of
 // the local grid at the end of a replay, PREFIX-global.png of the fused global map, and
-// PREFIX-compare.png: the configured detector beside GESTALT on the final local terrain
-// (when the replay kept it). px: pixels per local cell.
+// PREFIX-compare.png: the methods of method_layers.hpp side by side (both probabilistic
+// detectors, GESTALT, Stanley) on the final local terrain (when the replay kept it). px:
+// pixels per local cell.
 std::string write_trav_images(const sim::ReplayResult& r, const TravConfig& trav,
                               const std::string& prefix, int px, const Caption& caption,
                               Report* report = nullptr);
