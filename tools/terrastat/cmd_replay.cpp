@@ -14,6 +14,7 @@
 #include "tools/terrastat/files.hpp"
 #include "tools/terrastat/map_images.hpp"
 #include "tools/terrastat/memory_check.hpp"
+#include "tools/terrastat/method_layers.hpp"
 #include "tools/terrastat/report.hpp"
 
 namespace {
@@ -118,11 +119,12 @@ int write_outputs(cli::Report& rep, const terrastat::sim::ReplayResult& r,
                   const cli::Caption& caption) {
   std::filesystem::create_directories(out);
   std::string err = save_file(rep, out + "/terrain.tstat", [&](auto& sink) {
-    return terrastat::save_terrain_map(*r.global, sink);
+    return terrastat::save_terrain_map(*r.global, sink, r.geodetic);
   });
   if (err.empty()) {
-    err = save_file(rep, out + "/traversability.tstat",
-                    [&](auto& sink) { return terrastat::save_trav_map(*r.global_trav, sink); });
+    err = save_file(rep, out + "/traversability.tstat", [&](auto& sink) {
+      return terrastat::save_trav_map(*r.global_trav, sink, r.geodetic);
+    });
   }
   cli::ImageOptions images;
   images.caption = caption;
@@ -131,6 +133,9 @@ int write_outputs(cli::Report& rep, const terrastat::sim::ReplayResult& r,
   }
   if (err.empty()) {
     err = cli::write_trav_images(r, opt.trav, out + "/trav", 4, caption, &rep);
+  }
+  if (err.empty()) {
+    err = cli::write_method_maps(r, opt.trav, out, &rep);
   }
   if (!err.empty()) {
     return rep.fail(cli::kFailed, "%s", err.c_str());
