@@ -1,8 +1,8 @@
 // libFuzzer target for the map file readers (terrain and traversability, format versions 1
-// and 2): arbitrary bytes give a map or an error; a map
-// that loads must save again (what was accepted is representable) with its geodetic origin,
-// which must be a valid one (set within range, or unset and zero), and the saved file must
-// load back with the same origin and the same grid.
+// and 2): arbitrary bytes give a map or an error; a map that loads must save again (what
+// was accepted is representable) with its geodetic origin, which must be a valid one (set
+// within range, or unset and zero), and the saved file must load back with the same origin
+// and the same grid.
 #include <cstdint>
 #include <span>
 #include <vector>
