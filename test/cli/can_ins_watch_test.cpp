@@ -71,14 +71,15 @@ TEST_CASE("ins --can watch: counts, PGNs, the last fix and its latency", "[cli][
   // The script: one INSPVACMP (5 frames) per solution, one INSPVASDCMP (5) every 20.
   CHECK(frames_of(frames, 130816) == static_cast<std::uint64_t>(5 * kSolutions));
   CHECK(frames_of(frames, 130817) == static_cast<std::uint64_t>(5 * kSolutions / 20));
-  CHECK(s.find("1050 frames/s (PGN 130816 1000, 130817 50), 200 solutions/s") != std::string::npos);
+  CHECK(s.find("vcan0 1 s: NovAtel INSPVACMP/INSPVASDCMP; 1050 frames/s (PGN 130816 1000, "
+               "130817 50), 200 solutions/s") != std::string::npos);
   CHECK(s.find("drops: 0 in this second") != std::string::npos);
   CHECK(s.find("GPS week 2400, 216000.995 s; received 12.0 ms after it") != std::string::npos);
   CHECK(s.find("45.3500199, -75.9199363 deg, 100.05 m, INS 3") != std::string::npos);
   CHECK(s.find("0.020 0.020 0.030 m") != std::string::npos);
   // A new interval: nothing arrived in it.
   const std::string next = w.status("ins --can vcan0", 2.0, true);
-  CHECK(next.find("0 frames/s (none), 0 solutions/s\n  drops: 0") != std::string::npos);
+  CHECK(next.find("no INS PGN; 0 frames/s (none), 0 solutions/s\n  drops: 0") != std::string::npos);
   CHECK(std::count(next.begin(), next.end(), '\n') + 1 == cli::CanInsWatch::kBlockLines);
 }
 

@@ -29,6 +29,24 @@ std::uint64_t CanInsWatch::drops() const noexcept {
          d.bad_payload + d.waiting_for_week + d.unpaired;
 }
 
+namespace {
+
+// Which INS output the PGNs of this interval are (the decoder's defaults: NovAtel's CMP
+// logs on 130816/130817, the standard NMEA 2000 attitude and position PGNs).
+std::string source_of(const std::map<std::uint32_t, std::uint64_t>& pgns) {
+  const hal::ins::InsCanConfig c;
+  std::string s;
+  if (pgns.contains(c.inspvacmp_pgn) || pgns.contains(c.inspvasdcmp_pgn)) {
+    s = "NovAtel INSPVACMP/INSPVASDCMP";
+  }
+  if (pgns.contains(127257) || pgns.contains(129025) || pgns.contains(129029)) {
+    s += std::string(s.empty() ? "" : " + ") + "NMEA 2000 127257/129025/129029";
+  }
+  return s.empty() ? "no INS PGN" : s;
+}
+
+}  // namespace
+
 std::string CanInsWatch::status(const std::string& label, double elapsed_s, bool block) {
   const char* sep = block ? "\n  " : "; ";
   std::string pgns;
@@ -66,12 +84,13 @@ std::string CanInsWatch::status(const std::string& label, double elapsed_s, bool
   char buf[1024];
   std::snprintf(
       buf, sizeof buf,
-      "%s %.0f s: %llu frames/s (%s), %llu solutions/s%sdrops: %llu in this second; %llu error "
+      "%s %.0f s: %s; %llu frames/s (%s), %llu solutions/s%sdrops: %llu in this second; %llu error "
       "frames, %llu fast-packet sequence errors, %llu orphans, %llu bad frames, %llu bad "
       "payloads, %llu before the week; other traffic: %llu 11-bit frames, %llu messages of other "
       "PGNs%stime: %s%slast fix: "
       "%s%ssigma: %s",
-      label.c_str(), elapsed_s, static_cast<unsigned long long>(totals_.frames - prev_.frames),
+      label.c_str(), elapsed_s, source_of(pgns_).c_str(),
+      static_cast<unsigned long long>(totals_.frames - prev_.frames),
       pgns.empty() ? "none" : pgns.c_str(),
       static_cast<unsigned long long>(totals_.samples - prev_.samples), sep,
       static_cast<unsigned long long>(drops() - prev_drops_),

@@ -5,7 +5,8 @@
 // fast-packet reassembly, NovAtel INSPVACMP + INSPVASDCMP or NMEA 2000 127257 with
 // 129025/129029), so what the view shows is what the firmware would make of the bus.
 //
-// Per second: frames, the PGNs seen (frames of each), INS solutions completed, error frames
+// Per second: the source (NovAtel CMP logs or standard NMEA 2000 PGNs, from the PGNs seen),
+// frames, the PGNs seen (frames of each), INS solutions completed, error frames
 // and drops by cause (fast-packet sequence errors, orphans, bad frames; bad payloads, CMP
 // logs before the week is known), other traffic (11-bit frames, PGNs the decoder ignores); time
 // sync: the last solution's GPS week and seconds and its latency against the frame's receive time
