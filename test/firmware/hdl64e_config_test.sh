@@ -5,7 +5,8 @@
 # relative to the configuration file, return_mode = "dual". Checked: --print-config shows
 # both, the virtual-clock replay exits 0 having ingested scans, mapped about as many returns
 # as the simulator wrote (less those outside the map) and published valid snapshots, with no
-# allocation after init. Controls: the same capture read as "strongest" maps each second
+# allocation after init, and `terrastat replay` from the same configuration writes the same
+# maps byte for byte. Controls: the same capture read as "strongest" maps each second
 # echo as a firing of its own (far more returns: the key is what decides it), and a missing
 # file, a 16-laser table and no table at all are refused with exit 2 and file:line.
 # Usage: hdl64e_config_test.sh TERRASTAT TERRASTATD CONFIG
@@ -56,6 +57,12 @@ strongest=$(mapped "$dir/strongest/summary.txt")
 [ "$dual" -gt 300000 ] || say_fail "returns mapped in dual: $dual"
 # Read as strongest, each block pair counts as two firings: nearly twice as many returns.
 [ "$strongest" -gt $((dual * 3 / 2)) ] || say_fail "strongest ($strongest) vs dual ($dual)"
+# terrastat replay from the same configuration: the same maps, byte for byte.
+"$tool" replay --pcap "$dir/h.pcap" --ins "$dir/h.bin" --config "$dir/etc/dual.toml" \
+  --out "$dir/offline" --quiet || say_fail "terrastat replay exit"
+for m in terrain.tstat traversability.tstat; do
+  cmp -s "$dir/offline/$m" "$dir/dual/$m" || say_fail "terrastat replay's $m differs"
+done
 echo "ok: dual $dual returns mapped, strongest $strongest; $(scans "$s") scans, $(valid "$s") valid"
 
 refused() {  # refused CALIBRATION TEXT

@@ -134,7 +134,8 @@ ReplayResult replay_wire(const std::string& pcap_path, const std::string& ins_pa
   if (!feed.load(pcap_path, ins_path, o.max_bytes, error)) {
     return r;
   }
-  const auto cal = hal::velodyne::default_calibration(o.pipeline.lidar.model);
+  const auto cal = o.lidar_calibration ? o.lidar_calibration
+                                       : hal::velodyne::default_calibration(o.pipeline.lidar.model);
   if (!cal) {
     *error = "no built-in calibration for the configured lidar model";
     return r;

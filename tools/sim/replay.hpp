@@ -21,6 +21,7 @@
 #include "core/trav/grid/trav_config.hpp"
 #include "core/trav/grid/trav_layer.hpp"
 #include "core/trav/rollover/rollover.hpp"
+#include "hal/velodyne/calibration.hpp"
 #include "pipeline/stages.hpp"
 #include "tools/sim/sequence_file.hpp"
 
@@ -85,6 +86,9 @@ struct WireReplayOptions {
   TimeNs tick_ns = 10 * kNsPerMs;          // map job period on the data clock
   TimeNs watermark_lag_ns = 2 * kNsPerMs;  // as terrastatd's map task
   std::size_t max_bytes = std::size_t{1} << 31U;
+  // The lidar's table ([lidar] calibration, as terrastatd takes it); none: the model's
+  // built-in one.
+  std::optional<hal::velodyne::Calibration> lidar_calibration;
 };
 
 // Empty error on success. RAM only, like replay(): the pools of options.pipeline.global

@@ -157,6 +157,7 @@ int run_wire(cli::Args& a, cli::Report& rep, const std::string& pcap, const std:
   }
   terrastat::sim::WireReplayOptions o;
   o.pipeline = cfg.firmware.pipeline;
+  o.lidar_calibration = cfg.firmware.lidar_calibration_table;  // [lidar] calibration
   o.rollover = cfg.rollover;
   o.tick_ns = static_cast<terrastat::TimeNs>(cfg.firmware.tasks[3].period_s * 1e9);
   o.watermark_lag_ns = static_cast<terrastat::TimeNs>(cfg.firmware.executive.watermark_lag_s * 1e9);
