@@ -22,6 +22,7 @@
 #include "core/trav/grid/trav_config.hpp"
 #include "core/trav/grid/trav_layer.hpp"
 #include "core/trav/rollover/rollover.hpp"
+#include "hal/velodyne/calibration.hpp"
 #include "pipeline/stages.hpp"
 #include "tools/sim/sequence_file.hpp"
 
@@ -121,6 +122,9 @@ struct WireReplayOptions {
   std::size_t max_bytes = std::size_t{1} << 31U;
   bool stanley = true;  // as ReplayOptions::stanley
   StanleyConfig stanley_config;
+  // The lidar's table ([lidar] calibration, as terrastatd takes it); none: the model's
+  // built-in one.
+  std::optional<hal::velodyne::Calibration> lidar_calibration;
 };
 
 // Empty error on success. RAM only, like replay(): the pools of options.pipeline.global
