@@ -44,7 +44,8 @@ struct ExecutiveConfig {
   // in one ping interval (half of WatchdogSec) before the monitor withholds WATCHDOG=1.
   std::uint32_t watchdog_max_misses = 0;
   // [executive] stop_timeout_s (issue 12, the HIL bench): how long a stop waits for a task's
-  // job to end before its thread is left behind and the run fails (exit 1, maps not saved).
+  // job to end before its thread is left behind and the run fails (exit 1, maps not saved);
+  // the global-map worker gets the longer of this and 1 s.
   // 0.2 s on the ECU, where a longer job is stuck; an emulated guest ~50x slower runs a
   // healthy map job for seconds, so the bench VM raises it.
   double stop_timeout_s = 0.2;

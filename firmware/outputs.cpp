@@ -140,6 +140,17 @@ void counts_lines(const ReplayRunReport& r, const ReplayRunOptions& o, std::ostr
                 static_cast<unsigned long long>(gate.rejected_time_backwards),
                 static_cast<unsigned long long>(gate.rejected_history));
   s << line;
+  const auto& fr = p.ins().framer();
+  std::snprintf(line, sizeof line,
+                "  ins framing: %llu binary + %llu ASCII frames, dropped: %llu CRC errors, "
+                "%llu length errors, %llu ASCII format errors, %llu garbage bytes\n",
+                static_cast<unsigned long long>(fr.frames_binary),
+                static_cast<unsigned long long>(fr.frames_ascii),
+                static_cast<unsigned long long>(fr.crc_errors),
+                static_cast<unsigned long long>(fr.length_errors),
+                static_cast<unsigned long long>(fr.ascii_format_errors),
+                static_cast<unsigned long long>(fr.garbage_bytes));
+  s << line;
   map_lines(r, o, s);
 }
 

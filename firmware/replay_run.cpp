@@ -600,8 +600,10 @@ bool start_worker(const ReplayRunOptions& o, const sched::Executive& exec, Run& 
                   sched::WorkerThread& worker, ReplayRunReport& rep) {
   sched::WorkerConfig wc;
   wc.name = "global_maps";
-  // Shutdown may find it mid-checkpoint: its bound is the shutdown's second, not 200 ms.
-  wc.stop_timeout_ns = kNsPerS;
+  // Shutdown may find it mid-checkpoint: its bound is the shutdown's second, not 200 ms,
+  // or the tasks' stop bound where that is longer (a slow guest starves this SCHED_OTHER
+  // thread behind the real-time tasks: 1 s left it behind in a HIL run, exit 1, no maps).
+  wc.stop_timeout_ns = std::max(kNsPerS, o.stop_timeout_ns);
   // Away from the real-time tasks' CPUs where the machine has one to spare.
   wc.cpu =
       o.global_worker_cpu >= 0 ? o.global_worker_cpu : sched::pick_non_rt_cpu(exec.table().tasks());

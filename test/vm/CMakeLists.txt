@@ -68,12 +68,11 @@ add_test(NAME vm_hil_tests
 set_tests_properties(vm_hil_tests PROPERTIES
   LABELS vm FIXTURES_REQUIRED benchvm TIMEOUT 480 RUN_SERIAL TRUE
   ENVIRONMENT "TERRASTAT_BENCHVM_ARCH=${TERRASTAT_BENCHVM_ARCH}")
-# Off in the default stages until its timing-dependent checks are gated on the platform: on
-# the emulated (no KVM) guest it passed alone and failed twice inside tools/scripts/test.sh
-# (vcan0 down not seen by a cost job, map-valid high while inhibited, 10 snapshots), which
-# would make CI's result the host's load, not the firmware's. Run it with
-# -DTERRASTAT_HIL=ON (docs/hil.md).
-option(TERRASTAT_HIL "run the HIL bench test vm_hil_tests in ctest" OFF)
+# On by default (the vm stage): every check that depends on the platform's speed is gated
+# on a probe measured during the run and reported undecidable where the emulated guest
+# cannot decide it; the behaviour checks hold on any platform (docs/hil.md). About 2-3.5 min
+# of VM time on the loaded 2-core host. -DTERRASTAT_HIL=OFF leaves it out.
+option(TERRASTAT_HIL "run the HIL bench test vm_hil_tests in ctest" ON)
 if(NOT TERRASTAT_HIL)
   set_tests_properties(vm_hil_tests PROPERTIES DISABLED TRUE)
 endif()

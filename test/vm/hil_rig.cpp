@@ -17,14 +17,18 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <random>
 #include <sstream>
 #include <thread>
 
 #include "core/cancost/bus_time.hpp"
+#include "core/common/crc.hpp"
 #include "hal/can/socketcan.hpp"
+#include "hal/ins/novatel_protocol.hpp"
 #include "hal/replay/replay_feed.hpp"
 #include "hal/serial/serial_port.hpp"
 #include "hal/velodyne/replayer.hpp"
@@ -218,6 +222,12 @@ int wait_exit(pid_t pid, double timeout_s) {
 
 TimeNs realtime_ns() { return vm::realtime_now_ns(); }
 
+bool step_realtime(TimeNs delta_ns) {
+  const TimeNs t = realtime_ns() + delta_ns;
+  const timespec ts{static_cast<time_t>(t / kNsPerS), static_cast<long>(t % kNsPerS)};
+  return clock_settime(CLOCK_REALTIME, &ts) == 0;
+}
+
 FeedTimes feed_times() {
   const auto& f = feed();
   FeedTimes t;
@@ -231,7 +241,43 @@ FeedTimes feed_times() {
   return t;
 }
 
-void feed_ins(const std::string& device, TimeNs t0_mono, std::atomic<bool>& stop) {
+namespace {
+// One INS frame with the faults switched on now applied to it (bad status, corruption).
+struct FaultDraws {
+  std::mt19937_64 rng{12};  // fixed: the same draws every run
+  std::uniform_real_distribution<double> u{0.0, 1.0};
+  std::uniform_int_distribution<int> flip{1, 255};
+};
+void apply_faults(std::vector<std::byte>& own, InsFaults& faults, InsFed& n, FaultDraws& d) {
+  // INS status: the first body word of INSPVAX (long header), the CRC over the rest.
+  constexpr std::size_t kBody = hal::novatel::kLongHeaderBytes;
+  if (faults.bad.load() &&
+      own.size() == kBody + hal::novatel::kInsPvaXBody + hal::novatel::kCrcBytes) {
+    std::memcpy(own.data() + kBody, &faults.bad_status, sizeof faults.bad_status);
+    const std::uint32_t crc = crc32_novatel(std::span<const std::byte>(own.data(), own.size() - 4));
+    std::memcpy(own.data() + own.size() - 4, &crc, sizeof crc);
+    ++n.frames_bad_status;
+  }
+  if (faults.corrupt.load()) {
+    bool corrupted = false;
+    for (std::byte& b : own) {
+      if (d.u(d.rng) < faults.corrupt_fraction) {
+        b ^= static_cast<std::byte>(d.flip(d.rng));
+        ++n.bytes_corrupted;
+        corrupted = true;
+      }
+    }
+    n.frames_corrupted += corrupted ? 1U : 0U;
+  }
+}
+}  // namespace
+
+void feed_ins(const std::string& device, TimeNs t0_mono, std::atomic<bool>& stop, InsFaults* faults,
+              InsFed* fed) {
+  InsFed local;
+  InsFed& n = fed != nullptr ? *fed : local;
+  FaultDraws draws;
+  std::vector<std::byte> own;
   hal::serial::SerialPort port;
   // 115200 baud: the guest's 8250 (1.8432 MHz clock) goes no faster; 50 INSPVAX/s of
   // 158 bytes take 69 % of it.
@@ -243,8 +289,22 @@ void feed_ins(const std::string& device, TimeNs t0_mono, std::atomic<bool>& stop
     if (stop.load()) {
       break;
     }
-    sleep_until_mono(t0_mono + (f.t_gps_ns - frames[0].t_gps_ns));
-    auto bytes = feed().ins_bytes(f);
+    const TimeNs due = t0_mono + (f.t_gps_ns - frames[0].t_gps_ns);
+    sleep_until_mono(due);
+    n.last_frame_mono.store(due);
+    n.max_late_ns.store(std::max(n.max_late_ns.load(), monotonic_now_ns() - due));
+    if (faults != nullptr && faults->silent.load()) {
+      ++n.frames_silenced;
+      continue;
+    }
+    const auto src = feed().ins_bytes(f);
+    own.assign(src.begin(), src.end());
+    if (faults != nullptr) {
+      apply_faults(own, *faults, n, draws);
+    }
+    ++n.frames_sent;
+    n.bytes_sent += own.size();
+    std::span<const std::byte> bytes(own);
     const TimeNs give_up = monotonic_now_ns() + kNsPerS;
     while (!bytes.empty() && monotonic_now_ns() < give_up) {
       const hal::serial::IoResult r = port.write(bytes);
@@ -452,5 +512,136 @@ int raise_gpio_irq_threads(int priority) {
     }
   }
   return raised;
+}
+}  // namespace terrastat::test::hil
+
+namespace terrastat::test::hil {
+PlatformProbe::PlatformProbe() {
+  const long cpus = std::clamp(sysconf(_SC_NPROCESSORS_ONLN), 1L, 8L);
+  worst_.assign(static_cast<std::size_t>(cpus), -1);
+  for (long cpu = 0; cpu < cpus; ++cpu) {
+    threads_.emplace_back([this, cpu] {
+      cpu_set_t set;
+      CPU_ZERO(&set);
+      CPU_SET(static_cast<std::size_t>(cpu), &set);
+      sched_param sp{};
+      sp.sched_priority = 95;
+      if (pthread_setaffinity_np(pthread_self(), sizeof set, &set) != 0 ||
+          pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) != 0) {
+        return;
+      }
+      // 2 ms releases: a stall long enough to matter (half the VM's 5 ms monitor deadline)
+      // still shows, at less of the emulated CPU than cyclictest's 1 ms.
+      constexpr TimeNs kPeriod = 2 * kNsPerMs;
+      TimeNs worst = 0;
+      TimeNs next = monotonic_now_ns() + kPeriod;
+      while (!stop_.load(std::memory_order_relaxed)) {
+        sleep_until_mono(next);
+        const TimeNs now = monotonic_now_ns();
+        worst = std::max(worst, now - next);
+        // Re-phased after a late wake-up: a probe that chased missed releases back to back
+        // would spin above every task.
+        next = std::max(next + kPeriod, now + kPeriod / 2);
+      }
+      worst_[static_cast<std::size_t>(cpu)] = worst;
+    });
+  }
+}
+PlatformProbe::~PlatformProbe() { (void)finish(); }
+TimeNs PlatformProbe::finish() {
+  stop_.store(true);
+  for (std::thread& t : threads_) {
+    if (t.joinable()) {
+      t.join();
+    }
+  }
+  return worst_.empty() ? -1 : *std::max_element(worst_.begin(), worst_.end());
+}
+
+TimeNs BusWatch::now_mono() { return monotonic_now_ns(); }
+void BusWatch::nap() { std::this_thread::sleep_for(std::chrono::milliseconds(2)); }
+
+bool BusWatch::start(std::uint32_t status_id) {
+  id_ = status_id;
+  const hal::CanFilterRule only_status[] = {{status_id, 0x7FF}};
+  hal::CanSocketOptions o;
+  o.fd = false;
+  o.error_frames = false;
+  o.filters = only_status;
+  o.timestamps = true;
+  if (sock_.open("vcan0", o) != hal::CanOpenStatus::ok) {
+    return false;
+  }
+  (void)sim_line(0);  // the sysfs paths found on the caller's thread
+  thread_ = std::thread([this] { run(); });
+  return true;
+}
+
+void BusWatch::stop() {
+  stop_.store(true);
+  if (thread_.joinable()) {
+    thread_.join();
+  }
+}
+
+void BusWatch::run() {
+  sched_param sp{};
+  sp.sched_priority = 90;
+  (void)pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
+  cancost::rx::CostReceiver rx;
+  rx.init({.base_id = id_, .extended_ids = false, .fd = false, .max_age_ms = 3'600'000});
+  while (!stop_.load()) {
+    // Any event, not only POLLIN: with vcan0 down the socket reports POLLERR (ENETDOWN)
+    // until a read clears it; a loop that waited for POLLIN alone spun at SCHED_FIFO 90 and
+    // starved the test's own main thread (a hung run).
+    pollfd p{sock_.native_handle(), POLLIN, 0};
+    if (poll(&p, 1, 20) <= 0) {
+      continue;
+    }
+    hal::CanFrame f;
+    TimeNs kernel_rt = 0;
+    const hal::CanIo r = sock_.receive(f, kernel_rt);
+    if (r != hal::CanIo::ok) {
+      nap();  // ENETDOWN while vcan0 is down: the socket stays bound
+      continue;
+    }
+    LiveStatus s;
+    s.mono_ns = monotonic_now_ns();
+    (void)rx.on_frame(f.id, f.extended, f.fd, f.data.data(), f.len, 0);
+    s.info = rx.status();
+    s.ready_after = read_output(kReadyOut);
+    s.read_done_ns = monotonic_now_ns();
+    s.read_done_rt_ns = realtime_ns();
+    s.kernel_rt_ns = kernel_rt;
+    const std::lock_guard<std::mutex> lock(mutex_);
+    seen_.push_back(s);
+  }
+}
+
+std::vector<LiveStatus> BusWatch::seen() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return seen_;
+}
+std::size_t BusWatch::count() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return seen_.size();
+}
+
+long long thread_switches(pid_t pid, const std::string& comm) {
+  const std::string base = "/proc/" + std::to_string(pid) + "/task";
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(base, ec)) {
+    if (read_text(e.path().string() + "/comm") != comm) {
+      continue;
+    }
+    std::istringstream in(read_text(e.path().string() + "/status"));
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.rfind("voluntary_ctxt_switches:", 0) == 0) {
+        return std::stoll(line.substr(line.find(':') + 1));
+      }
+    }
+  }
+  return -1;
 }
 }  // namespace terrastat::test::hil

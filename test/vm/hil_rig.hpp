@@ -8,12 +8,16 @@
 
 #include <atomic>
 #include <cstdint>
+#include <mutex>
 #include <string>
+#include <thread>
+#include <utility>
 #include <vector>
 
 #include "core/cancost/rx/cost_receiver.hpp"
 #include "core/common/time.hpp"
 #include "hal/can/candump_log.hpp"
+#include "hal/can/socketcan.hpp"
 
 namespace terrastat::test::hil {
 
@@ -60,6 +64,8 @@ std::string read_until(int fd, const std::string& what, double timeout_s, std::s
 int wait_exit(pid_t pid, double timeout_s);
 
 TimeNs realtime_ns();
+// CLOCK_REALTIME stepped by delta_ns (clock_settime; fault 7). False: refused.
+bool step_realtime(TimeNs delta_ns);
 
 // Feeders, each on its own thread, paced on the data's clock from t0 (CLOCK_MONOTONIC):
 // the INS frames into the UART, the capture's datagrams to 127.0.0.1 (stop early: `stop`).
@@ -71,7 +77,31 @@ struct FeedTimes {
   TimeNs lidar_start_realtime = 0;  // when the replayer began sending
 };
 FeedTimes feed_times();
-void feed_ins(const std::string& device, TimeNs t0_mono, std::atomic<bool>& stop);
+// Faults the INS feeder injects (issue 12 faults 1-3), switched by the test's main thread
+// while it runs, so each is held until terrastatd has been seen to act on it: `silent`,
+// frames due are not sent (the receiver silent); `bad`, frames carry INS status
+// `bad_status` (CRC recomputed: a well-formed log of a receiver that lost its solution);
+// `corrupt`, every byte sent is XOR-ed with a random non-zero value with probability
+// corrupt_fraction (fixed seed: the same draws every run).
+struct InsFaults {
+  std::atomic<bool> silent{false};
+  std::atomic<bool> bad{false};
+  std::atomic<bool> corrupt{false};
+  std::uint32_t bad_status = 1;  // INS_ALIGNING
+  double corrupt_fraction = 0.01;
+};
+struct InsFed {
+  std::atomic<std::uint64_t> frames_sent{0};
+  std::atomic<std::uint64_t> frames_silenced{0};
+  std::atomic<std::uint64_t> frames_bad_status{0};
+  std::atomic<std::uint64_t> frames_corrupted{0};  // frames with at least one corrupted byte
+  std::atomic<std::uint64_t> bytes_corrupted{0};
+  std::atomic<TimeNs> last_frame_mono{0};    // when the last frame was due
+  std::atomic<std::uint64_t> bytes_sent{0};  // written into the UART
+  std::atomic<TimeNs> max_late_ns{0};        // the feeder's worst lateness behind its schedule
+};
+void feed_ins(const std::string& device, TimeNs t0_mono, std::atomic<bool>& stop,
+              InsFaults* faults = nullptr, InsFed* fed = nullptr);
 void feed_lidar(std::uint16_t data_port, std::uint16_t position_port, TimeNs t0_mono,
                 FeedTimes& times, std::uint64_t max_datagrams = 0);
 
@@ -85,6 +115,26 @@ struct Candump {
   ~Candump() { stop(); }
   bool start(const std::string& file);
   void stop();
+};
+
+// Feeder threads joined if the test leaves early (a REQUIRE): a joinable std::thread
+// destroyed would end the whole binary (std::terminate) and lose every later case.
+struct JoinAtExit {
+  std::atomic<bool>& stop;
+  std::vector<std::thread*> threads;
+  JoinAtExit(std::atomic<bool>& s, std::vector<std::thread*> t) : stop(s), threads(std::move(t)) {}
+  JoinAtExit(const JoinAtExit&) = delete;
+  JoinAtExit& operator=(const JoinAtExit&) = delete;
+  JoinAtExit(JoinAtExit&&) = delete;
+  JoinAtExit& operator=(JoinAtExit&&) = delete;
+  ~JoinAtExit() {
+    stop.store(true);
+    for (std::thread* t : threads) {
+      if (t->joinable()) {
+        t->join();
+      }
+    }
+  }
 };
 
 // A child process killed (SIGKILL) and reaped if the test leaves early.
@@ -144,6 +194,85 @@ int raise_gpio_irq_threads(int priority);
 // (nothing of terrastat running). -1: no SCHED_FIFO.
 TimeNs platform_wakeup_latency_ns(int wakeups);
 
+// The platform's wake-up latency during a run (test/firmware/threaded_replay_test.cpp's
+// method): one SCHED_FIFO thread per CPU above every task (priority 95) on 2 ms absolute
+// releases; finish() returns the worst lateness (-1: SCHED_FIFO refused). A stall of the
+// vCPU or the host shows here whatever terrastatd does, since nothing of it runs above.
+class PlatformProbe {
+ public:
+  PlatformProbe();
+  PlatformProbe(const PlatformProbe&) = delete;
+  PlatformProbe& operator=(const PlatformProbe&) = delete;
+  PlatformProbe(PlatformProbe&&) = delete;
+  PlatformProbe& operator=(PlatformProbe&&) = delete;
+  ~PlatformProbe();
+  TimeNs finish();
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::vector<std::thread> threads_;
+  std::vector<TimeNs> worst_;
+};
+
+// The status frames on vcan0 as the vehicle controller sees them, live, on their own
+// SCHED_FIFO 90 thread (the bus's other node): each decoded by the receiver library, and
+// the map-valid line read right after it arrived (ready_after). The inhibit check needs
+// the order, not a time: the firmware drops the line before it sends the frame that says
+// inhibited, so a read after that frame sees it low on any platform. vcan0 going down is
+// survived (the socket stays bound). Test code: allocates; the lists behind a mutex.
+struct LiveStatus {
+  TimeNs mono_ns = 0;          // received (CLOCK_MONOTONIC)
+  TimeNs kernel_rt_ns = 0;     // the kernel's receive stamp (CLOCK_REALTIME): ~ when sent
+  TimeNs read_done_ns = 0;     // the map-valid read finished (CLOCK_MONOTONIC)
+  TimeNs read_done_rt_ns = 0;  // the same on CLOCK_REALTIME
+  bool ready_after = false;    // the map-valid line then
+  cancost::rx::StatusInfo info;
+};
+class BusWatch {
+ public:
+  BusWatch() = default;
+  BusWatch(const BusWatch&) = delete;
+  BusWatch& operator=(const BusWatch&) = delete;
+  BusWatch(BusWatch&&) = delete;
+  BusWatch& operator=(BusWatch&&) = delete;
+  ~BusWatch() { stop(); }
+  bool start(std::uint32_t status_id = 0x600);
+  void stop();
+  [[nodiscard]] std::vector<LiveStatus> seen() const;
+  [[nodiscard]] std::size_t count() const;
+  // Waits until a status frame at index >= from satisfies `pred`; its index, or -1 after
+  // timeout_s.
+  template <class Pred>
+  long wait_for(std::size_t from, Pred pred, double timeout_s) const {
+    const TimeNs end = now_mono() + static_cast<TimeNs>(timeout_s * 1e9);
+    while (now_mono() < end) {
+      const std::vector<LiveStatus> s = seen();
+      for (std::size_t i = from; i < s.size(); ++i) {
+        if (pred(s[i])) {
+          return static_cast<long>(i);
+        }
+      }
+      nap();
+    }
+    return -1;
+  }
+
+ private:
+  static TimeNs now_mono();
+  static void nap();
+  void run();
+  mutable std::mutex mutex_;
+  std::vector<LiveStatus> seen_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+  hal::CanSocket sock_;
+  std::uint32_t id_ = 0x600;
+};
+
+// Voluntary context switches of terrastatd's thread named `comm` (one per job that sleeps
+// to its next release), or -1: how the test knows a task ran, counted in its own jobs.
+long long thread_switches(pid_t pid, const std::string& comm);
+
 // Reads candump -L logs, in order (marker and foreign frames skipped), through the receiver.
 BusLog read_bus_log(const std::vector<std::string>& paths, std::uint32_t base_id = 0x600);
 
@@ -157,6 +286,9 @@ inline constexpr const char* kVmTaskSet =
     "[tasks.lidar_rx]\nperiod_s = 0.005\nbudget_s = 0.004\ncpu = 0\n"
     "[tasks.ins_rx]\nperiod_s = 0.01\nbudget_s = 0.005\ncpu = 0\n"
     "[tasks.map]\nperiod_s = 0.02\nbudget_s = 0.016\ncpu = 0\n"
-    "[tasks.cost_tx]\ncpu = 0\n";
+    "[tasks.cost_tx]\ncpu = 0\n"
+    // A healthy map job ran 3.1 s on the emulated guest (the ECU's 0.2 s stop bound then
+    // left its thread behind: exit 1, no maps saved -- a HIL failure).
+    "[executive]\nstop_timeout_s = 20.0\n";
 
 }  // namespace terrastat::test::hil

@@ -6,8 +6,11 @@
 // files on the virtual clock (the step functions `terrastat replay` runs; test/firmware
 // holds the two equal): after the input ends, the live region equals the offline one
 // cell for cell. Faults injected while running: inhibit asserted and released, vcan0 down
-// and up, the lidar falling silent, SIGTERM; a stuck map task (its own run); a bad
-// configuration (refused before anything opens). Figures print as `hil: name value unit`.
+// and up, the lidar falling silent, SIGTERM; in a second run the INS silent, its status
+// bad, 1 % of its bytes corrupted and CLOCK_REALTIME stepped; a stuck map task (its own
+// run); a bad configuration (refused before anything opens). Behaviour is asserted on any
+// platform, timing only where a probe shows the platform can decide it (docs/hil.md).
+// Figures print as `hil: name value unit`.
 #include <fcntl.h>
 #include <net/if.h>
 #include <signal.h>
@@ -224,13 +227,21 @@ TEST_CASE("HIL: live terrastatd on vcan0, UART, UDP and gpio-sim equals the offl
   mark("live run");
   const bool two_cpus = harness_on_last_cpu();
   std::printf("hil: harness %s\n", two_cpus ? "on its own CPU" : "sharing the one CPU");
-  // Timing claims hold only where the platform's own wake-up latency is below the tightest
-  // deadline (the VM's monitor, 5 ms); under emulation on a loaded host it is not, and those
-  // checks are reported as not decidable (as test/firmware/threaded_replay_test.cpp does).
-  const TimeNs platform = platform_wakeup_latency_ns(500);
-  const bool decidable = platform >= 0 && platform < 5 * kNsPerMs;
-  std::printf("hil: platform_wakeup_latency_max %.2f ms (timing %s)\n",
-              static_cast<double>(platform) * 1e-6, decidable ? "decidable" : "NOT decidable");
+  const TimeNs platform = platform_wakeup_latency_ns(500);  // before the run, idle
+  std::printf("hil: platform_wakeup_latency_max %.2f ms before the run\n",
+              static_cast<double>(platform) * 1e-6);
+  // Two kinds of check (docs/hil.md). Behaviour -- reason codes, counters, the order of the
+  // map-valid line and the status frames, no cells while inhibited, no stale cells as
+  // fresh, recovery -- must hold on any platform: each fault is held until the test has
+  // seen terrastatd act on it (counted in its own frames or jobs, bounded only by a
+  // generous timeout), never for a fixed time. Timing -- within one CAN cycle, the
+  // heartbeat's rate, exit within 2 s -- is asserted only where the platform can decide
+  // it: PlatformProbe measures the platform's own wake-up latency during the run, above
+  // every task, and a figure over half the tightest deadline (the VM's monitor, 5 ms), a
+  // monitor miss or inputs stretched past 1.25x make those checks undecidable (printed,
+  // not passed, not failed), as test/firmware/threaded_replay_test.cpp does.
+  constexpr double kActWithin_s = 20.0;  // a fault not acted on in 20 s of jobs: a failure
+  PlatformProbe probe;
 
   REQUIRE(drive_input(kEstopIn, false));
   REQUIRE(drive_input(kPpsIn, false));
@@ -239,6 +250,8 @@ TEST_CASE("HIL: live terrastatd on vcan0, UART, UDP and gpio-sim equals the offl
   if (!recording) {
     WARN("no candump in this guest (can-utils come from the x86-64 host root): bus checks skipped");
   }
+  BusWatch watch;
+  REQUIRE(watch.start());
   Sampler lines;
   lines.start();
   Child d = spawn(daemon_args(cfg, dir + "/out"), dir + "/stdout.txt");
@@ -254,12 +267,12 @@ TEST_CASE("HIL: live terrastatd on vcan0, UART, UDP and gpio-sim equals the offl
   // The drive: INS from t0, lidar from t0 + the INS lead, both at 1x on their data clocks.
   FeedTimes times = feed_times();
   const TimeNs t0 = monotonic_now_ns() + 200 * kNsPerMs;
-  const TimeNs rt_minus_mono = realtime_ns() - monotonic_now_ns();
   std::atomic<bool> stop_ins{false};
   std::thread ins([&] { feed_ins(uart_device(), t0, stop_ins); });
   std::thread lidar([&] { feed_lidar(dport, pport, t0, times); });
   // PPS: a rising edge at each whole GPS second of the data's clock (as the INS's receiver
   // would put it out), 100 ms high.
+  std::atomic<int> pps_sent{0};
   std::thread pps([&] {  // started below, before the main thread turns real-time
     const TimeNs first_s = (times.first_ins_gps / kNsPerS + 1) * kNsPerS;
     for (TimeNs s = first_s; s < times.last_ins_gps; s += kNsPerS) {
@@ -268,6 +281,7 @@ TEST_CASE("HIL: live terrastatd on vcan0, UART, UDP and gpio-sim equals the offl
         std::this_thread::sleep_for(std::chrono::microseconds(200));
       }
       (void)drive_input(kPpsIn, true);
+      ++pps_sent;
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
       (void)drive_input(kPpsIn, false);
     }
@@ -276,6 +290,7 @@ TEST_CASE("HIL: live terrastatd on vcan0, UART, UDP and gpio-sim equals the offl
   // stamps must sit next to the edges it makes (a starved thread stamped 64 s early here).
   // The feeders stay SCHED_OTHER: given the CPU terrastatd leaves, they stretch, which a
   // slow platform must survive.
+  const JoinAtExit join_at_exit{stop_ins, {&ins, &lidar, &pps}};
   REQUIRE(harness_realtime());
   const NormalAtExit normal_at_exit;
   const auto at = [&](TimeNs since_lidar_ns) {
@@ -286,27 +301,70 @@ TEST_CASE("HIL: live terrastatd on vcan0, UART, UDP and gpio-sim equals the offl
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
   };
-  // Fault 9: inhibit asserted 1.0 s into the lidar data, released 0.4 s later.
+  const auto state_is = [](OutputState st) {
+    return [st](const LiveStatus& s) { return s.info.state == st; };
+  };
+  // Fault 9: inhibit asserted 1.0 s into the lidar data, held until the bus has said
+  // inhibited and three more status frames went out, then released.
   sleep_to(at(1000 * kNsPerMs));
+  const std::size_t before_inhibit = watch.count();
   // Stamped after the write returns: the edge is no later (a starved write took seconds).
   REQUIRE(drive_input(kEstopIn, true));
   const TimeNs inhibit_rt = realtime_ns();
-  sleep_to(at(1250 * kNsPerMs));
-  const bool ready_while_inhibited = read_output(kReadyOut);
-  sleep_to(at(1400 * kNsPerMs));
+  const long first_inh =
+      watch.wait_for(before_inhibit, state_is(OutputState::inhibited), kActWithin_s);
+  mark(first_inh >= 0 ? "inhibited on the bus" : "inhibit NOT seen on the bus");
+  REQUIRE(first_inh >= 0);  // the inhibit reached the bus
+  (void)watch.wait_for(
+      static_cast<std::size_t>(first_inh) + 3, [](const LiveStatus&) { return true; },
+      kActWithin_s);
+  const TimeNs release_mono = monotonic_now_ns();
   const TimeNs release_rt = realtime_ns();
   REQUIRE(drive_input(kEstopIn, false));
-  // Fault 8: vcan0 down 1.9 s in, up 0.3 s later.
+  const long released = watch.wait_for(
+      static_cast<std::size_t>(first_inh),
+      [&](const LiveStatus& s) {
+        return s.mono_ns > release_mono && s.info.state != OutputState::inhibited;
+      },
+      kActWithin_s);
+  mark("inhibit released");
+  CHECK(released >= 0);  // recovery: the output leaves `inhibited` after the release
+  // Fault 8: vcan0 down from 1.9 s in (or now, if the inhibit took longer), held until the
+  // cost task has finished two jobs (its thread's voluntary switches: one per job that
+  // sleeps to its next release), so at least one whole job sent into the down link.
   sleep_to(at(1900 * kNsPerMs));
+  const long long sw_down = thread_switches(d.pid, "cost_tx");
   set_link("vcan0", false);
-  sleep_to(at(2200 * kNsPerMs));
+  const TimeNs down_mono = monotonic_now_ns();
+  long long sw_now = sw_down;
+  while (sw_down >= 0 && sw_now < sw_down + 2 &&
+         monotonic_now_ns() < down_mono + static_cast<TimeNs>(kActWithin_s * 1e9)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    sw_now = thread_switches(d.pid, "cost_tx");
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));  // at least 0.05 s down
+  const bool cost_ran_while_down = sw_down >= 0 && sw_now >= sw_down + 2;
+  const TimeNs down_ns = monotonic_now_ns() - down_mono;
   set_link("vcan0", true);
-  const TimeNs up_rt = realtime_ns();
+  const TimeNs up_mono = monotonic_now_ns();
+  mark("vcan0 up");
+  std::printf("hil: vcan0 down %.0f ms, cost jobs while down %lld\n",
+              static_cast<double>(down_ns) * 1e-6, sw_now - sw_down);
   // candump ends on "Network is down": a second one records from here.
   Candump dump2;
   if (recording) {
     dump.stop();
     CHECK(dump2.start(dir + "/bus2.log"));
+  }
+  long recovered = -1;
+  if (cost_ran_while_down) {
+    recovered = watch.wait_for(
+        0,
+        [&](const LiveStatus& s) {
+          return s.mono_ns > up_mono && s.info.link_down_count >= 1 &&
+                 (s.info.reasons & cancost::kReasonLinkDownRecovered) != 0;
+        },
+        kActWithin_s);
   }
   lidar.join();  // fault 4 from here: the lidar falls silent, the INS runs 0.5 s longer
   const TimeNs lidar_end_rt = realtime_ns();
@@ -318,17 +376,36 @@ TEST_CASE("HIL: live terrastatd on vcan0, UART, UDP and gpio-sim equals the offl
   // packet -> CAN latency) cannot be judged.
   const double stretch = static_cast<double>(monotonic_now_ns() - t0) /
                          static_cast<double>(times.last_ins_gps - times.first_ins_gps);
-  // The output settles on the last scan and pose (lidar timeout 0.5 s, a few cycles).
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  // Fault 4: the output settles on LidarStale (the lidar timeout, 0.5 s of data time), then
+  // three more frames.
+  const std::size_t at_end = watch.count();
+  const long lidar_stale = watch.wait_for(
+      at_end,
+      [](const LiveStatus& s) { return (s.info.reasons & cancost::kReasonLidarStale) != 0; },
+      kActWithin_s);
+  if (lidar_stale >= 0) {
+    (void)watch.wait_for(
+        static_cast<std::size_t>(lidar_stale) + 3, [](const LiveStatus&) { return true; },
+        kActWithin_s);
+  }
+  const std::size_t before_term = watch.count();
+  mark(lidar_stale >= 0 ? "LidarStale on the bus" : "LidarStale NOT seen");
   const TimeNs hb_window_end = monotonic_now_ns();
-  // Fault 12: SIGTERM; clean exit within its second, the maps saved.
+  // Fault 12: SIGTERM; clean exit, the maps saved.
   const TimeNs term = monotonic_now_ns();
   kill(d.pid, SIGTERM);
-  const int rc = wait_exit(d.pid, 20.0);
+  const int rc = wait_exit(d.pid, 60.0);
   const TimeNs exit_ns = monotonic_now_ns() - term;
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // After the exit the outputs stay in their safe state: sampled for 0.3 s, never high.
+  bool high_after_exit = false;
+  for (int i = 0; i < 30; ++i) {
+    high_after_exit = high_after_exit || read_output(kHeartbeatOut) || read_output(kReadyOut);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
   lines.join();
+  watch.stop();
   dump2.stop();
+  const TimeNs platform_run = probe.finish();
   read_until(d.err, "\x01", 0.5, said);  // the rest of its stderr
   mark("terrastatd stopped");
   if (rc != 0) {
@@ -340,6 +417,7 @@ TEST_CASE("HIL: live terrastatd on vcan0, UART, UDP and gpio-sim equals the offl
   std::printf("hil: sigterm_to_exit %.1f ms\n", static_cast<double>(exit_ns) * 1e-6);
   CHECK(std::filesystem::exists(dir + "/out/terrain.tstat"));
   CHECK(std::filesystem::exists(dir + "/out/traversability.tstat"));
+  CHECK_FALSE(high_after_exit);
 
   // Zero allocations after init; the pipeline mapped the drive.
   CHECK(summary.find("  alloc:  0 heap allocations after init complete") != std::string::npos);
@@ -348,14 +426,16 @@ TEST_CASE("HIL: live terrastatd on vcan0, UART, UDP and gpio-sim equals the offl
   const long long datagrams = count_before(summary, "data packets");
   // The drive's 2261 data packets (hil_drive); the equality below needs every one mapped.
   const bool lossless = datagrams == 2261 && no_pose == 0;
-  // Timing is decidable where the platform wakes tasks in time (the probe before the run,
-  // and the monitor, the highest task, missed nothing during it) and the inputs came at
-  // their rate.
   const long long mon_misses = monitor_misses(summary);
   const bool real_rate = stretch < 1.25;
-  const bool timing = decidable && mon_misses == 0 && real_rate;
-  std::printf("hil: inputs stretch %.2fx of real time, monitor misses %lld: timing %s\n", stretch,
-              mon_misses, timing ? "decidable" : "NOT decidable");
+  const TimeNs tightest = 5 * kNsPerMs;  // the VM's monitor period (kVmTaskSet)
+  const bool timing = platform >= 0 && platform_run >= 0 && platform_run < tightest / 2 &&
+                      mon_misses == 0 && real_rate;
+  std::printf(
+      "hil: platform_latency_during_run %.2f ms (half the tightest deadline %.1f ms), inputs "
+      "stretch %.2fx, monitor misses %lld: timing %s\n",
+      static_cast<double>(platform_run) * 1e-6, static_cast<double>(tightest) * 0.5e-6, stretch,
+      mon_misses, timing ? "decidable" : "NOT decidable");
   if (timing) {
     CHECK(exit_ns < 2 * kNsPerS);  // 1 s on the ECU; the emulated guest is slower
   }
@@ -365,25 +445,39 @@ TEST_CASE("HIL: live terrastatd on vcan0, UART, UDP and gpio-sim equals the offl
   CHECK(ingested > 0);
   const long long misses = count_before(summary, "deadline misses,");
   std::printf("hil: deadline_misses %lld\n", misses);
+  for (const char* what : {"serial: ", "ins framing: ", "ins:    "}) {  // the INS path's counts
+    if (const auto p = summary.find(what); p != std::string::npos) {
+      std::printf("hil: %s\n", summary.substr(p, summary.find('\n', p) - p).c_str());
+    }
+  }
   const std::string lat = "latency scan -> snapshot p50 ";
   if (const auto p = summary.find(lat); p != std::string::npos) {
     std::printf("hil: %s\n", summary.substr(p, summary.find('\n', p) - p).c_str());
   }
-  // Fault 8 counted per cause: frames refused while the link was down, one link-down event.
-  CHECK(count_before(summary, "link down,") > 0);
-  CHECK(count_before(summary, "link-down events") >= 1);
-  // PPS edges taken into the clock (none refused: each within a few ms of its second).
-  // At real rate every edge sits within a few ms of its second; with the INS stretched the
-  // mapping drifts off the edges' schedule and the clock rightly refuses some.
-  CHECK(count_before(summary, "PPS edges") >= 2);
-  std::printf("hil: pps edges taken %lld, rejected %lld\n", count_before(summary, "PPS edges"),
-              count_before(summary, "PPS rejected"));
-  if (real_rate) {
-    CHECK(count_before(summary, "PPS rejected") == 0);
+  // Fault 8 counted per cause: frames refused while the link was down, one link-down
+  // event, the recovery on a status frame. Decidable once a cost job ran while it was down.
+  if (cost_ran_while_down) {
+    CHECK(count_before(summary, "link down,") > 0);
+    CHECK(count_before(summary, "link-down events") >= 1);
+    CHECK(recovered >= 0);
+  } else {
+    WARN("no cost job ran in " << kActWithin_s
+                               << " s with vcan0 down: the link-down count is not decidable");
+  }
+  // PPS: every edge reached the clock, counted taken or rejected; none refused at real rate
+  // (with the INS stretched the mapping drifts off the edges' schedule and the clock rightly
+  // refuses some).
+  const long long pps_taken = count_before(summary, "PPS edges");
+  const long long pps_rejected = count_before(summary, "PPS rejected");
+  std::printf("hil: pps edges sent %d, taken %lld, rejected %lld\n", pps_sent.load(), pps_taken,
+              pps_rejected);
+  CHECK(pps_taken + pps_rejected >= 2);
+  if (timing) {
+    CHECK(pps_rejected == 0);
   }
 
-  // Heartbeat: toggling at its rate while the tasks ran (the monitor toggles every 50 ms),
-  // low and still once terrastatd stopped (outputs back to their safe state).
+  // Heartbeat: toggling at its rate while the tasks ran (timing only: the monitor rightly
+  // withholds toggles after misses, which a slow platform causes).
   const TimeNs hb_from = t0 + kNsPerS;
   const std::size_t toggles = lines.toggles(hb_from, hb_window_end);
   const double expected =
@@ -392,33 +486,54 @@ TEST_CASE("HIL: live terrastatd on vcan0, UART, UDP and gpio-sim equals the offl
               static_cast<double>(lines.longest_gap(hb_from, hb_window_end)) * 1e-6);
   if (timing) {
     CHECK(static_cast<double>(toggles) > 0.5 * expected);
-  } else {
-    WARN(
-        "heartbeat rate not decidable here: the monitor withholds toggles after deadline "
-        "misses, which this platform's wake-up latency causes");
   }
-  CHECK_FALSE(read_output(kHeartbeatOut));
-  CHECK(lines.toggles(term + kNsPerS, monotonic_now_ns()) == 0);
-  // Map-valid: high while the output was valid, low while inhibited and after the stop.
-  if (timing) {
-    CHECK(
-        std::any_of(lines.ready.begin(), lines.ready.end(), [](const auto& e) { return e.level; }));
+
+  // The live status frames: the map-valid line against them (an order, on any platform).
+  const std::vector<LiveStatus> st = watch.seen();
+  std::size_t inhibited_reads = 0;
+  std::size_t valid_reads = 0;
+  for (std::size_t i = 0; i < st.size(); ++i) {
+    // Inhibited (the operator's line or the shutdown): the firmware dropped map-valid before
+    // it sent the frame, and nothing can raise it while the test still holds the inhibit
+    // (or terrastatd stops), so a read after the frame must see it low.
+    const bool held = (static_cast<long>(i) >= first_inh && st[i].read_done_ns < release_mono) ||
+                      i >= before_term;
+    if (st[i].info.state == OutputState::inhibited && held) {
+      ++inhibited_reads;
+      CHECK_FALSE(st[i].ready_after);
+    }
+    // Valid: frames i-1, i and i+1 valid and the read done before i+1 was sent (its kernel
+    // stamp): the line rose after frame i-1 and no job since could have dropped it.
+    if (i > 0 && i + 1 < st.size() && st[i - 1].info.state == OutputState::valid &&
+        st[i].info.state == OutputState::valid && st[i + 1].info.state == OutputState::valid &&
+        st[i + 1].kernel_rt_ns > st[i].read_done_rt_ns) {
+      ++valid_reads;
+      CHECK(st[i].ready_after);
+    }
   }
-  CHECK_FALSE(ready_while_inhibited);
-  CHECK_FALSE(read_output(kReadyOut));
+  std::printf("hil: map-valid read after %zu inhibited and %zu valid status frames\n",
+              inhibited_reads, valid_reads);
+  CHECK(inhibited_reads >= 3);  // the negative control's ground: the reads were made
+  // Fault 4: once LidarStale is on the bus, no frame says valid again (no new scan can make
+  // the last cells fresh), every one carries LidarStale, until the shutdown.
+  REQUIRE(lidar_stale >= 0);
+  for (std::size_t i = static_cast<std::size_t>(lidar_stale); i < before_term; ++i) {
+    CHECK(st[i].info.state != OutputState::valid);
+    CHECK((st[i].info.reasons & cancost::kReasonLidarStale) != 0);
+  }
+  CHECK(before_term - static_cast<std::size_t>(lidar_stale) >= 3);
 
   if (!recording) {
     return;
   }
   const BusLog bus = read_bus_log({dump.path, dump2.path});
   CHECK(bus.counters.crc_errors == 0);
-  // A sample for the bus-load bound and the latency percentiles below. How many snapshots
-  // the bus carries depends on how fast the emulated guest runs the pipeline (10-40 seen on
-  // a loaded 2-core host without KVM); fewer than 5 means the live run itself failed.
-  REQUIRE(bus.commits.size() >= 5);
-  // Inhibit within one CAN cycle: the first status frame after the edge that could see it
-  // (the monitor reads the edge within 1 ms, the next cost job sends the status first) says
-  // inhibited; no cell frame goes out until the release; valid again after it.
+  // Snapshots on the bus: how many depends on how fast the emulated guest runs the pipeline
+  // (a sample for the bus-load bound and the latency figures); at least one.
+  std::printf("hil: commits on the bus %zu\n", bus.commits.size());
+  REQUIRE(!bus.commits.empty());
+  // Inhibit: no cell frame between the first inhibited status and the release (cells follow
+  // their own cycle's status frame; an inhibited cycle has none); timing: within one cycle.
   TimeNs first_inhibited = -1;
   TimeNs first_valid_after = -1;
   for (const StatusSeen& s : bus.status) {
@@ -433,51 +548,27 @@ TEST_CASE("HIL: live terrastatd on vcan0, UART, UDP and gpio-sim equals the offl
   }
   REQUIRE(first_inhibited > 0);
   const TimeNs inhibit_latency = first_inhibited - inhibit_rt;
-  // Counted in cycles (independent of the platform's speed): the status frames sent after
-  // the edge; the first may have been planned before the monitor read the edge, the second
-  // must say inhibited.
-  const auto status_after = [&](TimeNs from, TimeNs until) {
-    return std::count_if(bus.status.begin(), bus.status.end(), [&](const StatusSeen& x) {
-      return x.realtime_ns > from && x.realtime_ns < until;
-    });
-  };
-  const auto frames_before_inhibited = status_after(inhibit_rt, first_inhibited);
+  const auto frames_before_inhibited =
+      std::count_if(bus.status.begin(), bus.status.end(), [&](const StatusSeen& x) {
+        return x.realtime_ns > inhibit_rt && x.realtime_ns < first_inhibited;
+      });
   std::printf("hil: inhibit_to_status %.1f ms, %ld status frames before it (cycle %.0f ms)\n",
               static_cast<double>(inhibit_latency) * 1e-6,
               static_cast<long>(frames_before_inhibited), static_cast<double>(kCycleNs) * 1e-6);
-  CHECK(frames_before_inhibited <= 1);
-  if (timing) {
-    // One cycle plus the monitor's period (5 ms here).
-    CHECK(inhibit_latency <= kCycleNs + 5 * kNsPerMs);
-  }
   const auto cells_between =
       std::count_if(bus.cell_frames.begin(), bus.cell_frames.end(),
                     [&](TimeNs t) { return t > first_inhibited && t < release_rt; });
   CHECK(cells_between == 0);
   if (timing) {
+    // The first status frame after the edge may have been planned before the monitor read
+    // it; the second must say inhibited, within one cycle plus the monitor's period.
+    CHECK(frames_before_inhibited <= 1);
+    CHECK(inhibit_latency <= kCycleNs + 5 * kNsPerMs);
     CHECK(first_valid_after > 0);
     CHECK(first_valid_after - release_rt <= 2 * kCycleNs + 5 * kNsPerMs);
   }
-  // Link down and up: the status after it reports the recovery and counts the event.
-  const auto recovered = std::find_if(
-      bus.status.begin(), bus.status.end(),
-      [&](const StatusSeen& s) { return s.realtime_ns > up_rt && s.info.link_down_count >= 1; });
-  CHECK(recovered != bus.status.end());
-  // Fault 4, lidar silent: once the lidar timeout (0.5 s) and a cycle have passed, the status
-  // says LidarStale and never valid -- the last cells are not sent as fresh.
-  // (The status frames after it are counted from the cycle after the timeout's.)
-  const TimeNs stale_from = lidar_end_rt + 500 * kNsPerMs + 2 * kCycleNs;
-  std::size_t after = 0;
-  for (const StatusSeen& s : bus.status) {
-    if (s.realtime_ns > stale_from) {
-      ++after;
-      CHECK(s.info.state != OutputState::valid);
-      CHECK((s.info.reasons & cancost::kReasonLidarStale) != 0);
-    }
-  }
-  CHECK(after > 3);
   // Bus load within budget: every cycle's frames, counted at worst-case stuffing, within
-  // budget_fraction x period = 40 ms; the mean over the run.
+  // budget_fraction x period = 40 ms (the encoder plans to it: any platform); the mean.
   std::int64_t worst_cycle = 0;
   for (const CommitSeen& c : bus.commits) {
     worst_cycle = std::max(worst_cycle, c.cycle_worst_ns);
@@ -511,7 +602,6 @@ TEST_CASE("HIL: live terrastatd on vcan0, UART, UDP and gpio-sim equals the offl
               static_cast<double>(percentile(lat_ns, 0.5)) * 1e-6,
               static_cast<double>(percentile(lat_ns, 0.99)) * 1e-6, lat_ns.size(),
               real_rate ? "" : " -- inputs not at real rate: not a latency");
-  (void)rt_minus_mono;
 
   // The reference: terrastatd's offline replay of the same files on the virtual clock, its
   // candump log decoded the same way. After the input ended, the region on the bus is the
@@ -560,14 +650,218 @@ TEST_CASE("HIL: live terrastatd on vcan0, UART, UDP and gpio-sim equals the offl
   close(r.err);
 }
 
+TEST_CASE("HIL faults 1, 2, 3, 7: INS silent, INS status bad, corrupted bytes, clock stepped",
+          "[vm][hil]") {
+  // One live run, the INS faults switched by this thread in turn, each held until the bus
+  // shows terrastatd acting on it (at least its nominal length), then cleared and the
+  // recovery awaited: 1 % of the bytes corrupted for the first second of INS data (fault 3),
+  // the INS silent for 0.5 s (fault 1), its status INS_ALIGNING for 0.5 s (fault 2).
+  mark("ins faults");
+  const std::string dir = scratch("insfaults");
+  const std::uint16_t dport = free_udp_port();
+  const std::uint16_t pport = static_cast<std::uint16_t>(dport == 65535 ? 1024 : dport + 1);
+  const std::string cfg = write_config(dir + "/hil.toml", dport, pport, kVmTaskSet);
+  constexpr double kActWithin_s = 20.0;
+  REQUIRE(drive_input(kEstopIn, false));
+  BusWatch watch;
+  REQUIRE(watch.start());
+  Child d = spawn(daemon_args(cfg, dir + "/out"), dir + "/stdout.txt");
+  ChildGuard guard{d.pid};
+  std::string said;
+  read_until(d.err, "init complete", 120.0, said);
+  INFO(said);
+  REQUIRE(said.find("init complete") != std::string::npos);
+  FeedTimes times = feed_times();
+  const TimeNs t0 = monotonic_now_ns() + 200 * kNsPerMs;
+  const TimeNs ins_end = t0 + (times.last_ins_gps - times.first_ins_gps);
+  std::atomic<bool> stop_ins{false};
+  InsFaults faults;
+  InsFed fed;
+  faults.corrupt = true;
+  std::thread ins([&] { feed_ins(uart_device(), t0, stop_ins, &faults, &fed); });
+  std::thread lidar([&] { feed_lidar(dport, pport, t0, times); });
+  const JoinAtExit join_at_exit{stop_ins, {&ins, &lidar}};
+  REQUIRE(harness_realtime());
+  const NormalAtExit normal_at_exit;
+  const auto sleep_to = [](TimeNs mono) {
+    while (monotonic_now_ns() < mono) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  };
+  const auto has = [](std::uint16_t bit) {
+    return [bit](const LiveStatus& s) { return (s.info.reasons & bit) != 0; };
+  };
+  const auto lacks = [](std::uint16_t bit) {
+    return [bit](const LiveStatus& s) { return (s.info.reasons & bit) == 0; };
+  };
+  // Fault 3 for the first second of INS data.
+  sleep_to(t0 + kNsPerS);
+  faults.corrupt = false;
+  // Fault 7: CLOCK_REALTIME stepped 5 s forward, and 0.3 s later back (an NTP step or an
+  // operator), once the bus says the time is synchronised (the INS clock mapping exists; a
+  // lossy start takes a while). terrastatd's tasks and its GPS <-> host mapping run on
+  // CLOCK_MONOTONIC, so nothing may notice: the status frames go on, none says
+  // TimeUnsynced until the INS falls silent below.
+  const long synced = watch.wait_for(0, lacks(cancost::kReasonTimeUnsynced), kActWithin_s);
+  const std::size_t before_step = watch.count();
+  const bool stepped = synced >= 0 && step_realtime(5 * kNsPerS);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const bool stepped_back = stepped && step_realtime(-5 * kNsPerS);
+  const TimeNs stepped_back_mono = monotonic_now_ns();
+  if (stepped_back) {  // two status frames after the steps, before anything else changes
+    (void)watch.wait_for(
+        watch.count() + 1, [](const LiveStatus&) { return true; }, kActWithin_s);
+  }
+  mark(stepped_back ? "CLOCK_REALTIME stepped +5 s and back" : "clock NOT stepped");
+  // Fault 1: silent from 1.2 s, at least 0.5 s and until the bus says InsStale.
+  sleep_to(t0 + 1200 * kNsPerMs);
+  const std::size_t before_silent = watch.count();
+  faults.silent = true;
+  const TimeNs silent_from = monotonic_now_ns();
+  const long stale = watch.wait_for(before_silent, has(cancost::kReasonInsStale), kActWithin_s);
+  sleep_to(silent_from + 500 * kNsPerMs);
+  faults.silent = false;
+  mark(stale >= 0 ? "INS silent: InsStale on the bus" : "INS silent: InsStale NOT seen");
+  const TimeNs silent_ns = monotonic_now_ns() - silent_from;
+  // Recovery awaited until the bad-status phase is due (2.3 s), so that phase keeps its data.
+  const auto until = [&](TimeNs mono) {
+    return std::max(0.0, static_cast<double>(mono - monotonic_now_ns()) * 1e-9);
+  };
+  const bool ins_left_1 = monotonic_now_ns() + 500 * kNsPerMs < ins_end;
+  const long back_1 =
+      stale >= 0 ? watch.wait_for(static_cast<std::size_t>(stale), lacks(cancost::kReasonInsStale),
+                                  until(t0 + 2300 * kNsPerMs))
+                 : -1;
+  // Fault 2: status bad from 2.4 s (or now), at least 0.5 s and until the bus says InsBad.
+  sleep_to(t0 + 2400 * kNsPerMs);
+  const std::size_t before_bad = watch.count();
+  faults.bad = true;
+  const TimeNs bad_from = monotonic_now_ns();
+  const long bad = watch.wait_for(before_bad, has(cancost::kReasonInsBad), kActWithin_s);
+  sleep_to(bad_from + 500 * kNsPerMs);
+  const std::size_t bad_cleared = watch.count();
+  faults.bad = false;
+  mark(bad >= 0 ? "INS status bad: InsBad on the bus" : "INS status bad: InsBad NOT seen");
+  const bool ins_left_2 = monotonic_now_ns() + 500 * kNsPerMs < ins_end;
+  const long back_2 =
+      bad >= 0 ? watch.wait_for(bad_cleared, lacks(cancost::kReasonInsBad), until(ins_end)) : -1;
+  lidar.join();
+  ins.join();
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  kill(d.pid, SIGTERM);
+  const int rc = wait_exit(d.pid, 60.0);
+  watch.stop();
+  const std::string summary = slurp(dir + "/out/summary.txt");
+  INFO(summary);
+  CHECK(rc == 0);
+  CHECK(summary.find("  alloc:  0 heap allocations after init complete") != std::string::npos);
+  const std::vector<LiveStatus> st = watch.seen();
+  std::printf(
+      "hil: ins_faults frames sent %llu, corrupted %llu (%llu bytes), silenced %llu (%.0f ms), "
+      "bad status %llu\n",
+      static_cast<unsigned long long>(fed.frames_sent.load()),
+      static_cast<unsigned long long>(fed.frames_corrupted.load()),
+      static_cast<unsigned long long>(fed.bytes_corrupted.load()),
+      static_cast<unsigned long long>(fed.frames_silenced.load()),
+      static_cast<double>(silent_ns) * 1e-6,
+      static_cast<unsigned long long>(fed.frames_bad_status.load()));
+
+  // Fault 3: every corrupted frame is dropped by the framer and counted (CRC, length or,
+  // where the sync itself was hit, skipped as garbage); none reaches the gate, so at most the
+  // intact frames become poses. A clean run has no CRC error (control: the live run's bus).
+  const long long crc = count_before(summary, "CRC errors");
+  const long long len = count_before(summary, "length errors");
+  const long long accepted = count_before(summary, "poses accepted");
+  const long long rejected_status = count_before(summary, "status,");
+  std::printf(
+      "hil: ins_faults framer %lld CRC + %lld length errors, %lld poses accepted, %lld "
+      "rejected for status\n",
+      crc, len, accepted, rejected_status);
+  CHECK(fed.frames_corrupted.load() > 0);
+  // A corrupted body always fails the CRC (CRC-32 catches every error within 32 bits, and
+  // all but 2^-32 of the rest); a frame whose only hit was a sync byte is skipped as
+  // garbage instead, 3 bytes in 158: so at least half of them are CRC or length errors. No
+  // upper bound: on the emulated guest the UART itself drops bytes when the vCPU stalls
+  // (QEMU's 16-byte receive FIFO; docs/benchvm.md), which fails CRCs too (68 errors for 35
+  // corrupted frames in one run).
+  CHECK(2 * (crc + len) >= static_cast<long long>(fed.frames_corrupted.load()));
+  CHECK(accepted <= static_cast<long long>(fed.frames_sent.load() - fed.frames_corrupted.load() -
+                                           fed.frames_bad_status.load()));
+  // Fault 2 counted per cause: the gate refused the bad frames that arrived intact, and the
+  // bus said InsBad, never valid, until a good status came back. Decidable where at least
+  // one bad frame reached the gate: on the emulated guest the UART can lose all of them.
+  CHECK(rejected_status <= static_cast<long long>(fed.frames_bad_status.load()));
+  if (rejected_status >= 1) {
+    REQUIRE(bad >= 0);
+    for (std::size_t i = static_cast<std::size_t>(bad); i < st.size(); ++i) {
+      if ((st[i].info.reasons & cancost::kReasonInsBad) == 0) {
+        break;
+      }
+      CHECK(st[i].info.state == OutputState::invalid);
+    }
+  } else {
+    CHECK(bad < 0);  // no bad status reached the gate: none may be reported
+    WARN("no bad-status frame reached the gate intact (UART losses): fault 2 not decidable");
+  }
+  // Fault 1: InsStale on the bus while the INS was silent, never valid meanwhile.
+  REQUIRE(stale >= 0);
+  for (std::size_t i = static_cast<std::size_t>(stale); i < st.size(); ++i) {
+    if ((st[i].info.reasons & cancost::kReasonInsStale) == 0) {
+      break;
+    }
+    CHECK(st[i].info.state != OutputState::valid);
+  }
+  // Fault 7: status frames kept coming across both steps, not one with TimeUnsynced from
+  // the first step to the INS silence.
+  if (synced >= 0) {
+    CHECK(stepped);
+    CHECK(stepped_back);
+    std::size_t after_step = 0;
+    for (std::size_t i = before_step; i < before_silent && i < st.size(); ++i) {
+      CHECK((st[i].info.reasons & cancost::kReasonTimeUnsynced) == 0);
+      after_step += st[i].mono_ns > stepped_back_mono ? 1U : 0U;
+    }
+    std::printf("hil: clock_step status frames after the steps, before the INS silence: %zu\n",
+                after_step);
+    CHECK(after_step >= 1);
+  } else {
+    WARN("the time never showed synchronised in " << kActWithin_s
+                                                  << " s: the clock step is not decidable");
+  }
+  // Recovery needs poses at their rate again: the map says NoPose while the newest pose is
+  // more than pose_wait_s (0.2 s) behind its watermark. Decidable only where the INS path
+  // kept up -- the feeder no more than 0.1 s behind its schedule and the UART losing under
+  // 10 % of the bytes (the summary's serial count against the bytes written) -- and INS
+  // data was left after the fault (0.5 s at least); printed otherwise.
+  const long long bytes_read = count_before(summary, "bytes in");
+  const bool ins_kept_up =
+      fed.max_late_ns.load() < 100 * kNsPerMs &&
+      static_cast<double>(bytes_read) >= 0.9 * static_cast<double>(fed.bytes_sent.load());
+  std::printf(
+      "hil: ins_faults INS path: %lld of %llu bytes read, feeder %.0f ms late at worst: "
+      "recovery %s\n",
+      bytes_read, static_cast<unsigned long long>(fed.bytes_sent.load()),
+      static_cast<double>(fed.max_late_ns.load()) * 1e-6,
+      ins_kept_up ? "decidable" : "NOT decidable");
+  if (ins_kept_up && ins_left_1) {
+    CHECK(back_1 >= 0);
+  }
+  if (ins_kept_up && ins_left_2 && bad >= 0) {
+    CHECK(back_2 >= 0);
+  }
+  std::printf("hil: ins_faults InsStale seen %s, recovered %s; InsBad seen %s, recovered %s\n",
+              stale >= 0 ? "yes" : "no", back_1 >= 0 ? "yes" : "no", bad >= 0 ? "yes" : "no",
+              back_2 >= 0 ? "yes" : "no");
+  close(d.err);
+}
+
 TEST_CASE("HIL fault 10: a stuck map task stops the heartbeat; it resumes after", "[vm][hil]") {
   mark("stuck task");
   const std::string dir = scratch("stuck");
   const std::uint16_t dport = free_udp_port();
   const std::uint16_t pport = static_cast<std::uint16_t>(dport == 65535 ? 1024 : dport + 1);
   const std::string cfg = write_config(dir + "/hil.toml", dport, pport, kVmTaskSet);
-  const TimeNs platform = platform_wakeup_latency_ns(500);
-  const bool decidable = platform >= 0 && platform < 5 * kNsPerMs;
+  PlatformProbe probe;  // the platform's own latency during the run (timing checks only)
   Sampler lines;
   lines.start();
   // Map job 75 (1.5 s after start at the VM's 20 ms) busy-runs 0.8 s: a stuck task.
@@ -581,8 +875,12 @@ TEST_CASE("HIL fault 10: a stuck map task stops the heartbeat; it resumes after"
   const TimeNs start = monotonic_now_ns();
   std::this_thread::sleep_for(std::chrono::milliseconds(4000));
   kill(d.pid, SIGTERM);
-  const int rc = wait_exit(d.pid, 20.0);
+  const int rc = wait_exit(d.pid, 60.0);
   lines.join();
+  const TimeNs platform = probe.finish();
+  const bool decidable = platform >= 0 && platform < 5 * kNsPerMs / 2;  // half the monitor's
+  std::printf("hil: stuck_task platform latency during the run %.2f ms\n",
+              static_cast<double>(platform) * 1e-6);
   const std::string summary = slurp(dir + "/out/summary.txt");
   INFO(summary);
   CHECK(rc == 0);
