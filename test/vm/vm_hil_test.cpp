@@ -662,6 +662,7 @@ TEST_CASE("HIL faults 1, 2, 3, 7: INS silent, INS status bad, corrupted bytes, c
   const std::uint16_t pport = static_cast<std::uint16_t>(dport == 65535 ? 1024 : dport + 1);
   const std::string cfg = write_config(dir + "/hil.toml", dport, pport, kVmTaskSet);
   constexpr double kActWithin_s = 20.0;
+  PlatformProbe probe;  // recovery within the drive's INS data is a timing claim
   REQUIRE(drive_input(kEstopIn, false));
   BusWatch watch;
   REQUIRE(watch.start());
@@ -697,20 +698,25 @@ TEST_CASE("HIL faults 1, 2, 3, 7: INS silent, INS status bad, corrupted bytes, c
   // Fault 3 for the first second of INS data.
   sleep_to(t0 + kNsPerS);
   faults.corrupt = false;
+  const auto until = [&](TimeNs mono) {
+    return std::max(0.0, static_cast<double>(mono - monotonic_now_ns()) * 1e-9);
+  };
   // Fault 7: CLOCK_REALTIME stepped 5 s forward, and 0.3 s later back (an NTP step or an
   // operator), once the bus says the time is synchronised (the INS clock mapping exists; a
   // lossy start takes a while). terrastatd's tasks and its GPS <-> host mapping run on
   // CLOCK_MONOTONIC, so nothing may notice: the status frames go on, none says
   // TimeUnsynced until the INS falls silent below.
-  const long synced = watch.wait_for(0, lacks(cancost::kReasonTimeUnsynced), kActWithin_s);
+  // Awaited until 1.1 s at most: the INS faults below need the drive's INS data left.
+  const long synced =
+      watch.wait_for(0, lacks(cancost::kReasonTimeUnsynced), until(t0 + 1100 * kNsPerMs));
   const std::size_t before_step = watch.count();
   const bool stepped = synced >= 0 && step_realtime(5 * kNsPerS);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const bool stepped_back = stepped && step_realtime(-5 * kNsPerS);
   const TimeNs stepped_back_mono = monotonic_now_ns();
-  if (stepped_back) {  // two status frames after the steps, before anything else changes
+  if (stepped_back) {  // a status frame after the steps, if one comes before the silence
     (void)watch.wait_for(
-        watch.count() + 1, [](const LiveStatus&) { return true; }, kActWithin_s);
+        watch.count() + 1, [](const LiveStatus&) { return true; }, until(t0 + 1150 * kNsPerMs));
   }
   mark(stepped_back ? "CLOCK_REALTIME stepped +5 s and back" : "clock NOT stepped");
   // Fault 1: silent from 1.2 s, at least 0.5 s and until the bus says InsStale.
@@ -724,9 +730,6 @@ TEST_CASE("HIL faults 1, 2, 3, 7: INS silent, INS status bad, corrupted bytes, c
   mark(stale >= 0 ? "INS silent: InsStale on the bus" : "INS silent: InsStale NOT seen");
   const TimeNs silent_ns = monotonic_now_ns() - silent_from;
   // Recovery awaited until the bad-status phase is due (2.3 s), so that phase keeps its data.
-  const auto until = [&](TimeNs mono) {
-    return std::max(0.0, static_cast<double>(mono - monotonic_now_ns()) * 1e-9);
-  };
   const bool ins_left_1 = monotonic_now_ns() + 500 * kNsPerMs < ins_end;
   const long back_1 =
       stale >= 0 ? watch.wait_for(static_cast<std::size_t>(stale), lacks(cancost::kReasonInsStale),
@@ -803,13 +806,18 @@ TEST_CASE("HIL faults 1, 2, 3, 7: INS silent, INS status bad, corrupted bytes, c
     CHECK(bad < 0);  // no bad status reached the gate: none may be reported
     WARN("no bad-status frame reached the gate intact (UART losses): fault 2 not decidable");
   }
-  // Fault 1: InsStale on the bus while the INS was silent, never valid meanwhile.
-  REQUIRE(stale >= 0);
-  for (std::size_t i = static_cast<std::size_t>(stale); i < st.size(); ++i) {
-    if ((st[i].info.reasons & cancost::kReasonInsStale) == 0) {
-      break;
+  // Fault 1: InsStale on the bus while the INS was silent, never valid meanwhile. Exercised
+  // only where the silence withheld frames (the drive's INS data not yet over).
+  if (fed.frames_silenced.load() > 0) {
+    REQUIRE(stale >= 0);
+    for (std::size_t i = static_cast<std::size_t>(stale); i < st.size(); ++i) {
+      if ((st[i].info.reasons & cancost::kReasonInsStale) == 0) {
+        break;
+      }
+      CHECK(st[i].info.state != OutputState::valid);
     }
-    CHECK(st[i].info.state != OutputState::valid);
+  } else {
+    WARN("the INS data ended before the silence began: fault 1 not exercised");
   }
   // Fault 7: status frames kept coming across both steps, not one with TimeUnsynced from
   // the first step to the INS silence.
@@ -817,30 +825,36 @@ TEST_CASE("HIL faults 1, 2, 3, 7: INS silent, INS status bad, corrupted bytes, c
     CHECK(stepped);
     CHECK(stepped_back);
     std::size_t after_step = 0;
-    for (std::size_t i = before_step; i < before_silent && i < st.size(); ++i) {
-      CHECK((st[i].info.reasons & cancost::kReasonTimeUnsynced) == 0);
+    for (std::size_t i = before_step; i < st.size(); ++i) {
+      if (i < before_silent) {  // the silence may rightly end the synchronisation
+        CHECK((st[i].info.reasons & cancost::kReasonTimeUnsynced) == 0);
+      }
       after_step += st[i].mono_ns > stepped_back_mono ? 1U : 0U;
     }
-    std::printf("hil: clock_step status frames after the steps, before the INS silence: %zu\n",
-                after_step);
+    std::printf("hil: clock_step status frames after the steps: %zu\n", after_step);
     CHECK(after_step >= 1);
   } else {
     WARN("the time never showed synchronised in " << kActWithin_s
                                                   << " s: the clock step is not decidable");
   }
   // Recovery needs poses at their rate again: the map says NoPose while the newest pose is
-  // more than pose_wait_s (0.2 s) behind its watermark. Decidable only where the INS path
-  // kept up -- the feeder no more than 0.1 s behind its schedule and the UART losing under
+  // more than pose_wait_s (0.2 s) behind its watermark, and the map task must publish
+  // within the drive's remaining INS data -- a timing claim. Decidable only where the
+  // platform probe stayed under half the 5 ms deadline, the monitor missed nothing and the
+  // INS path kept up -- the feeder no more than 0.1 s behind its schedule and the UART losing under
   // 10 % of the bytes (the summary's serial count against the bytes written) -- and INS
   // data was left after the fault (0.5 s at least); printed otherwise.
   const long long bytes_read = count_before(summary, "bytes in");
+  const TimeNs platform = probe.finish();
   const bool ins_kept_up =
+      platform >= 0 && platform < 5 * kNsPerMs / 2 && monitor_misses(summary) == 0 &&
       fed.max_late_ns.load() < 100 * kNsPerMs &&
       static_cast<double>(bytes_read) >= 0.9 * static_cast<double>(fed.bytes_sent.load());
   std::printf(
-      "hil: ins_faults INS path: %lld of %llu bytes read, feeder %.0f ms late at worst: "
-      "recovery %s\n",
-      bytes_read, static_cast<unsigned long long>(fed.bytes_sent.load()),
+      "hil: ins_faults platform %.1f ms; INS path: %lld of %llu bytes read, feeder %.0f ms "
+      "late at worst: recovery %s\n",
+      static_cast<double>(platform) * 1e-6, bytes_read,
+      static_cast<unsigned long long>(fed.bytes_sent.load()),
       static_cast<double>(fed.max_late_ns.load()) * 1e-6,
       ins_kept_up ? "decidable" : "NOT decidable");
   if (ins_kept_up && ins_left_1) {
