@@ -45,11 +45,16 @@ terrastat_add_vm_test(vm_cancost_tests SOURCES vm_cancost_test.cpp
 terrastat_add_vm_test(vm_firmware_can_ins_tests SOURCES vm_firmware_can_ins_test.cpp
                       LIBS terrastat_firmware)
 # terrastat ins --can on vcan0 (tools/terrastat/live_can_ins.hpp), frames from the encoder.
-terrastat_add_vm_test(vm_cli_ins_can_tests SOURCES vm_cli_ins_can_test.cpp
-                      LIBS terrastat_hal_can terrastat_hal_ins terrastat_pipeline
-                           terrastat_hal_velodyne)
-target_compile_definitions(vm_cli_ins_can_tests PRIVATE TERRASTAT_BINARY="$<TARGET_FILE:terrastat>")
-add_dependencies(vm_cli_ins_can_tests terrastat)
+# It runs the terrastat binary through popen(3), i.e. /bin/sh of the chroot: the host's
+# x86-64 shell, which the arm64 guest cannot execute (popen returns null there).
+if(TERRASTAT_BENCHVM_ARCH STREQUAL "amd64")
+  terrastat_add_vm_test(vm_cli_ins_can_tests SOURCES vm_cli_ins_can_test.cpp
+                        LIBS terrastat_hal_can terrastat_hal_ins terrastat_pipeline
+                             terrastat_hal_velodyne)
+  target_compile_definitions(vm_cli_ins_can_tests
+                             PRIVATE TERRASTAT_BINARY="$<TARGET_FILE:terrastat>")
+  add_dependencies(vm_cli_ins_can_tests terrastat)
+endif()
 
 # The HIL bench (docs/hil.md): terrastatd live in the VM on vcan0, the UART, loopback UDP and
 # gpio-sim, against its own offline replay. hil_drive writes the drive on the host first
