@@ -131,6 +131,13 @@ bool MapFileReader::open() noexcept {
   if (le::get<std::uint64_t>(b, 48) != std::uint64_t{nx} * ny * record_bytes_) {
     return fail("map file header payload size disagrees with its grid");
   }
+  // The grid is allocated before its cells are read (up to kMaxGlobalCells, 512 MiB of
+  // terrain): where the source knows its size, a header claiming more cells than follow is
+  // refused here, so a damaged or cut file costs nothing to refuse.
+  if (const auto left = source_.remaining();
+      left && *left < std::uint64_t{nx} * ny * record_bytes_) {
+    return fail("map file is shorter than its header's grid (truncated, or a damaged header)");
+  }
   // Reserved bytes are zero in both versions (b is zero past a version 1 header).
   const auto flags = le::get<std::uint32_t>(b, 56);
   if ((flags & ~kGeodeticSet) != 0 || le::get<std::uint32_t>(b, 60) != 0 ||

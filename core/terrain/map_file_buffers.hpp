@@ -4,7 +4,9 @@
 // one piece: no allocation, no per-record system call.
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <cstring>
+#include <optional>
 #include <span>
 
 #include "core/common/byte_io.hpp"
@@ -42,6 +44,9 @@ class SpanSource final : public ByteSource {
     std::memcpy(out.data(), bytes_.data() + pos_, n);
     pos_ += n;
     return n;
+  }
+  [[nodiscard]] std::optional<std::uint64_t> remaining() const noexcept override {
+    return bytes_.size() - pos_;
   }
 
  private:

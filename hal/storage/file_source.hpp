@@ -1,6 +1,10 @@
 #pragma once
-// A whole file read as a byte stream (for the map file readers).
+// A whole file read as a byte stream (for the map file readers). A regular file's size is
+// taken at open, so remaining() can tell a reader how much is left; a FIFO or device has
+// none (a stream).
+#include <cstdint>
 #include <cstdio>
+#include <optional>
 #include <string>
 
 #include "core/common/byte_io.hpp"
@@ -18,9 +22,12 @@ class FileSource final : public ByteSource {
   FileSource& operator=(FileSource&&) = delete;
   [[nodiscard]] bool is_open() const noexcept { return file_ != nullptr; }
   std::size_t read(std::span<std::byte> out) noexcept override;
+  [[nodiscard]] std::optional<std::uint64_t> remaining() const noexcept override;
 
  private:
   std::FILE* file_ = nullptr;
+  std::optional<std::uint64_t> size_;  // a regular file's size at open
+  std::uint64_t read_ = 0;
 };
 
 }  // namespace terrastat::hal

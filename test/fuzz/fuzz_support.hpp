@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <optional>
 #include <span>
 
 #include "core/common/byte_io.hpp"
@@ -31,6 +32,9 @@ class SpanSource final : public ByteSource {
     }
     at_ += n;
     return n;
+  }
+  [[nodiscard]] std::optional<std::uint64_t> remaining() const noexcept override {
+    return data_.size() - at_;
   }
 
  private:

@@ -5,8 +5,11 @@
 
 #include <catch2/catch.hpp>
 #include <cerrno>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <optional>
+#include <span>
 #include <string>
 
 #include "core/terrain/map_file.hpp"
@@ -183,5 +186,60 @@ TEST_CASE("a kill at any call of a save leaves the old file or the new one, whol
     }
   }
   CHECK(saw_new);
+  fs::remove_all(dir);
+}
+
+namespace {
+
+// A file source that counts its read() calls.
+class CountingSource final : public terrastat::ByteSource {
+ public:
+  explicit CountingSource(const std::string& path) : file_(path) {}
+  std::size_t read(std::span<std::byte> out) noexcept override {
+    ++reads;
+    return file_.read(out);
+  }
+  [[nodiscard]] std::optional<std::uint64_t> remaining() const noexcept override {
+    return file_.remaining();
+  }
+  int reads = 0;
+
+ private:
+  terrastat::hal::FileSource file_;
+};
+
+}  // namespace
+
+TEST_CASE("a header claiming more cells than the file holds is refused before allocating",
+          "[storage]") {
+  const fs::path dir = scratch();
+  const std::string path = (dir / "claims.tstat").string();
+  {
+    terrastat::hal::AtomicFileSink sink(path);
+    REQUIRE(terrastat::save_terrain_map(small_map(1.0), sink));
+    REQUIRE(sink.commit());
+  }
+  // The largest grid a header may claim (2^24 cells, 512 MiB of 32-byte terrain records),
+  // with a payload size that agrees with it, in a file of a few hundred bytes.
+  {
+    std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+    const std::uint32_t side = 4096;
+    const std::uint64_t payload = std::uint64_t{side} * side * 32U;
+    f.seekp(32);
+    f.write(reinterpret_cast<const char*>(&side), 4);  // nx (little-endian host)
+    f.write(reinterpret_cast<const char*>(&side), 4);  // ny
+    f.seekp(48);
+    f.write(reinterpret_cast<const char*>(&payload), 8);
+  }
+  REQUIRE(fs::file_size(path) < 1024);
+  CountingSource src(path);
+  REQUIRE(src.remaining() == fs::file_size(path));
+  const auto loaded = terrastat::load_terrain_map(src);
+  CHECK(loaded.map == nullptr);
+  CHECK(loaded.error.find("shorter than its header's grid") != std::string::npos);
+  // Refused from the header alone: no record was read, so the grid (allocated before the
+  // first record) never was. Before the check the loader allocated 512 MiB, then read
+  // the first record and failed on it (the negative control: reads > 2).
+  CHECK(src.reads <= 2);
   fs::remove_all(dir);
 }
