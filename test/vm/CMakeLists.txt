@@ -82,7 +82,9 @@ set_tests_properties(vm_hil_tests PROPERTIES
 # On by default (the vm stage): every check that depends on the platform's speed is gated
 # on a probe measured during the run and reported undecidable where the emulated guest
 # cannot decide it; the behaviour checks hold on any platform (docs/hil.md). About 2-3.5 min
-# of VM time on the loaded 2-core host. -DTERRASTAT_HIL=OFF leaves it out.
+# of VM time on the loaded 2-core host. -DTERRASTAT_HIL=OFF leaves it out: the presets run
+# it in the release (x86-64) stage only; the rig needs can-utils, which the arm64 guest
+# lacks, and under ASan the emulated guest is several times slower again (CMakePresets.json).
 option(TERRASTAT_HIL "run the HIL bench test vm_hil_tests in ctest" ON)
 if(NOT TERRASTAT_HIL)
   set_tests_properties(vm_hil_tests PROPERTIES DISABLED TRUE)
