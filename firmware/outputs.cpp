@@ -129,6 +129,16 @@ void counts_lines(const ReplayRunReport& r, const ReplayRunOptions& o, std::ostr
                 static_cast<unsigned long long>(lc.bad_stamp),
                 static_cast<unsigned long long>(dc.packets));
   s << line;
+  const auto& po = p.lidar().packet_order();
+  std::snprintf(line, sizeof line,
+                "  lidar order: %llu duplicates and %llu overtaken packets dropped, ~%llu lost, "
+                "%llu silences, %llu clock jumps back\n",
+                static_cast<unsigned long long>(po.duplicates),
+                static_cast<unsigned long long>(po.out_of_order),
+                static_cast<unsigned long long>(po.lost_packets),
+                static_cast<unsigned long long>(po.silences),
+                static_cast<unsigned long long>(po.clock_jumps_back));
+  s << line;
   std::snprintf(line, sizeof line,
                 "  ins:    %llu messages, %llu poses accepted, rejected: %llu status, %llu range, "
                 "%llu no sigma, %llu time, %llu ring full\n",

@@ -77,6 +77,9 @@ void LidarStage::on_datagram(std::span<const std::uint8_t> payload, RealtimeNs s
     ++counters_.bad_stamp;
     return;
   }
+  if (!order_.admit(GpsNs{*t})) {
+    return;  // a duplicate or an overtaken packet, counted by the check
+  }
   assembler_.push(payload, *t);
 }
 

@@ -2,7 +2,8 @@
 // The lidar stage (lidar task): Velodyne datagrams → decode → scan/sector assembly →
 // slot indices on the scan ring for the map task. Position packets keep the PPS state.
 // Each data packet's top-of-hour stamp is resolved to GPS time against its receive stamp
-// (CLOCK_REALTIME → GPS in clock_domains.hpp), so every return carries GPS time.
+// (CLOCK_REALTIME → GPS in clock_domains.hpp), so every return carries GPS time; then the
+// order check (packet_order.hpp) drops duplicates and overtaken packets and counts losses.
 // init() allocates the scan pool; on_datagram() allocates nothing, never blocks.
 #include <cstdint>
 #include <span>
@@ -14,6 +15,7 @@
 #include "hal/velodyne/scan_assembler.hpp"
 #include "pipeline/clock_domains.hpp"
 #include "pipeline/handoff.hpp"
+#include "pipeline/packet_order.hpp"
 
 namespace terrastat::pipeline {
 
@@ -66,12 +68,16 @@ class LidarStage final : public hal::velodyne::ScanSink {
   [[nodiscard]] const hal::velodyne::AssemblerCounters& assembler() const noexcept {
     return assembler_.counters();
   }
+  [[nodiscard]] const PacketOrderCounters& packet_order() const noexcept {
+    return order_.counters();
+  }
   [[nodiscard]] hal::velodyne::PpsStatus pps() const noexcept { return pps_; }
 
  private:
   LidarStageConfig config_;
   hal::velodyne::PacketDecoder decoder_;
   hal::velodyne::ScanAssembler assembler_;
+  PacketOrderCheck order_;
   ScanRing* ring_ = nullptr;
   LidarCounters counters_;
   hal::velodyne::PpsStatus pps_ = hal::velodyne::PpsStatus::kAbsent;

@@ -94,6 +94,30 @@ TEST_CASE("virtual-clock replay: one return moved (a 0.5 m spike) changes the ha
   CHECK(a.snapshot_hash != b.snapshot_hash);
 }
 
+TEST_CASE("virtual-clock replay: datagrams delivered twice are dropped, not mapped twice",
+          "[firmware]") {
+  const auto& d = terrastat::test::wire_drive();
+  int repeated = 0;
+  const std::string dup = terrastat::test::duplicated_copy(d, 10, &repeated);
+  const ReplayRunReport a = terrastat::firmware::run_replay(options(d.pcap, true));
+  const ReplayRunReport b = terrastat::firmware::run_replay(options(dup, true));
+  REQUIRE(a.error.empty());
+  REQUIRE(b.error.empty());
+  REQUIRE(repeated > 100);
+  const auto& la = a.pipeline->lidar();
+  const auto& lb = b.pipeline->lidar();
+  // Control: the repeats did reach the lidar stage (they are datagrams like any other) ...
+  CHECK(lb.counters().data_packets ==
+        la.counters().data_packets + static_cast<std::uint64_t>(repeated));
+  // ... and each was told apart by its stamp and dropped before the decoder.
+  CHECK(lb.packet_order().duplicates == static_cast<std::uint64_t>(repeated));
+  CHECK(la.packet_order().duplicates == 0);
+  CHECK(lb.decoder().packets == la.decoder().packets);
+  CHECK(lb.packet_order().lost_packets == 0);
+  CHECK(lb.packet_order().out_of_order == 0);
+  CHECK(b.snapshot_hash == a.snapshot_hash);
+}
+
 TEST_CASE("terrastatd's replay equals `terrastat replay` cell for cell", "[firmware]") {
   const auto& d = terrastat::test::wire_drive();
   const ReplayRunReport fw = terrastat::firmware::run_replay(options(d.pcap, true));

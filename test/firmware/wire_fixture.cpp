@@ -73,4 +73,37 @@ std::string moved_return_copy(const WireDrive& d) {
   throw std::runtime_error("capture shorter than 300 data packets");
 }
 
+std::string duplicated_copy(const WireDrive& d, int every, int* repeated) {
+  std::ifstream in(d.pcap, std::ios::binary);
+  std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (bytes.size() < 24) {
+    throw std::runtime_error("capture too short");
+  }
+  std::vector<char> out(bytes.begin(), bytes.begin() + 24);
+  std::size_t off = 24;
+  int data_seen = 0;
+  *repeated = 0;
+  while (off + 16 <= bytes.size()) {
+    const auto u = [&](std::size_t k) {
+      return static_cast<std::size_t>(static_cast<unsigned char>(bytes[off + k]));
+    };
+    const std::size_t len = u(8) | (u(9) << 8U) | (u(10) << 16U) | (u(11) << 24U);
+    const auto record = bytes.begin() + static_cast<std::ptrdiff_t>(off);
+    const auto end = record + static_cast<std::ptrdiff_t>(16 + len);
+    out.insert(out.end(), record, end);
+    if (len == 42 + 1206 && ++data_seen % every == 0) {
+      out.insert(out.end(), record, end);
+      ++*repeated;
+    }
+    off += 16 + len;
+  }
+  const std::string path = d.dir + "/duplicated.pcap";
+  std::ofstream o(path, std::ios::binary);
+  o.write(out.data(), static_cast<std::streamsize>(out.size()));
+  if (!o) {
+    throw std::runtime_error("writing " + path + " failed");
+  }
+  return path;
+}
+
 }  // namespace terrastat::test

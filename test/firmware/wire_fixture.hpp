@@ -17,4 +17,8 @@ const WireDrive& wire_drive();
 // A copy of the capture with one return moved 1 cm further (the negative control).
 std::string moved_return_copy(const WireDrive& d);
 
+// A copy of the capture in which every `every`-th data packet's record is repeated right
+// after itself (a datagram delivered twice); *repeated: how many were.
+std::string duplicated_copy(const WireDrive& d, int every, int* repeated);
+
 }  // namespace terrastat::test

@@ -1,0 +1,132 @@
+// pipeline/packet_order: the lidar packet order check against streams built here with known
+// faults, each count worked out from the construction (not from the code under test).
+#include <catch2/catch.hpp>
+
+#include <cstdint>
+#include <vector>
+
+#include "pipeline/packet_order.hpp"
+
+namespace {
+
+using terrastat::pipeline::GpsNs;
+using terrastat::pipeline::PacketOrderCheck;
+
+// A VLP-16's stamps: 1327.2 µs apart, as the sensor writes them, rounded to its 1 µs field.
+constexpr double kPeriodUs = 1327.2;
+constexpr terrastat::TimeNs kStartNs = 1'000'000'000'000;
+
+GpsNs stamp(int k) {
+  const auto us = static_cast<std::int64_t>(static_cast<double>(k) * kPeriodUs + 0.5);
+  return GpsNs{kStartNs + us * 1000};
+}
+
+}  // namespace
+
+TEST_CASE("a clean stream passes whole and the period is learned", "[packet_order]") {
+  PacketOrderCheck c;
+  constexpr int kN = 2000;
+  for (int k = 0; k < kN; ++k) {
+    REQUIRE(c.admit(stamp(k)));
+  }
+  const auto& n = c.counters();
+  CHECK(n.accepted == kN);
+  CHECK(n.duplicates == 0);
+  CHECK(n.out_of_order == 0);
+  CHECK(n.lost_packets == 0);
+  CHECK(n.silences == 0);
+  CHECK(n.clock_jumps_back == 0);
+  // The mean of gaps between stamps rounded to 1 µs: the rounding telescopes, so the mean is
+  // the true period within 1 µs / (kN - 1), i.e. under 1 ns.
+  CHECK(c.period_ns() == Approx(kPeriodUs * 1000.0).margin(1.0));
+}
+
+TEST_CASE("losses, repeats and overtaken packets, each counted as built", "[packet_order]") {
+  // Over 1000 packets, every 20th (not a multiple of 100) is lost, the 7th of each hundred is
+  // sent twice, and the 50th and 51st of each hundred are swapped. The patterns never touch
+  // the same packet or a neighbour of another's, so each fault's effect is its own:
+  //   lost k in a row: the next gap spans k+1 periods → k lost;
+  //   a repeat: one duplicate;
+  //   a swap (51 before 50): 51 arrives a period late → 1 counted lost (it cannot be told
+  //   from a loss until 50 comes), then 50 arrives behind 51 → one overtaken, dropped.
+  PacketOrderCheck c;
+  std::uint64_t lost = 0;
+  std::uint64_t repeats = 0;
+  std::uint64_t swaps = 0;
+  std::uint64_t sent_fresh = 0;
+  for (int k = 0; k < 1000; ++k) {
+    const int r = k % 100;
+    if (r == 50) {
+      REQUIRE(c.admit(stamp(k + 1)));
+      CHECK_FALSE(c.admit(stamp(k)));
+      ++swaps;
+      ++sent_fresh;  // 51 is accepted; 50 is not
+      ++k;           // 51 done
+      continue;
+    }
+    if (k % 20 == 0 && r != 0) {
+      ++lost;
+      continue;
+    }
+    REQUIRE(c.admit(stamp(k)));
+    ++sent_fresh;
+    if (r == 7) {
+      CHECK_FALSE(c.admit(stamp(k)));
+      ++repeats;
+    }
+  }
+  const auto& n = c.counters();
+  CHECK(n.accepted == sent_fresh);
+  CHECK(n.duplicates == repeats);
+  CHECK(n.out_of_order == swaps);
+  CHECK(n.lost_packets == lost + swaps);
+  CHECK(n.silences == 0);
+  CHECK(n.clock_jumps_back == 0);
+  // Control: the counts are those of this construction, which is not all-zero.
+  CHECK(lost == 40);
+  CHECK(repeats == 10);
+  CHECK(swaps == 10);
+}
+
+TEST_CASE("a long gap is a silence, a large step back a clock jump", "[packet_order]") {
+  PacketOrderCheck c;
+  int k = 0;
+  for (; k < 100; ++k) {
+    REQUIRE(c.admit(stamp(k)));
+  }
+  // 2 s of nothing (the sensor unplugged): a silence, not 1500 lost packets.
+  const int after = k + 1507;
+  for (int j = 0; j < 100; ++j) {
+    REQUIRE(c.admit(stamp(after + j)));
+  }
+  CHECK(c.counters().silences == 1);
+  CHECK(c.counters().lost_packets == 0);
+  // The sensor restarts and its stamps begin again 3 s earlier: accepted and counted, and
+  // the stream continues from there.
+  for (int j = 0; j < 100; ++j) {
+    REQUIRE(c.admit(stamp(j)));
+  }
+  CHECK(c.counters().clock_jumps_back == 1);
+  CHECK(c.counters().out_of_order == 0);
+  CHECK(c.counters().accepted == 300);
+  // A step back inside the reorder window is an overtaken packet, not a jump.
+  CHECK_FALSE(c.admit(stamp(50)));
+  CHECK(c.counters().out_of_order == 1);
+  CHECK(c.counters().clock_jumps_back == 1);
+}
+
+TEST_CASE("a stream that starts with a loss learns the true period", "[packet_order]") {
+  // Packets 0, 2, 3, 4, ...: the first gap spans two periods. Until a single period is seen
+  // the check cannot tell, so that first loss is not counted; later losses are, exactly.
+  PacketOrderCheck c;
+  REQUIRE(c.admit(stamp(0)));
+  for (int k = 2; k < 200; ++k) {
+    if (k == 100 || k == 101 || k == 102) {
+      continue;  // three in a row lost
+    }
+    REQUIRE(c.admit(stamp(k)));
+  }
+  CHECK(c.counters().lost_packets == 3);
+  // Two runs of gaps around the loss, each telescoping: within 2 µs / 193 gaps, about 10 ns.
+  CHECK(c.period_ns() == Approx(kPeriodUs * 1000.0).margin(20.0));
+}
