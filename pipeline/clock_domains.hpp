@@ -8,6 +8,7 @@
 // Realtime ↔ GPS is a fixed offset plus the leap-second count; monotonic ↔ GPS is an offset
 // that a live system estimates (hal/ins GpsHostClock from INS messages and PPS) and a
 // replay fixes at start (the replay's clock is the data's own). OS-free.
+#include <compare>
 #include <cstdint>
 
 #include "core/common/time.hpp"

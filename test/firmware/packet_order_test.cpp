@@ -2,8 +2,8 @@
 // faults, each count worked out from the construction (not from the code under test).
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstdint>
-#include <vector>
 
 #include "pipeline/packet_order.hpp"
 
@@ -17,7 +17,7 @@ constexpr double kPeriodUs = 1327.2;
 constexpr terrastat::TimeNs kStartNs = 1'000'000'000'000;
 
 GpsNs stamp(int k) {
-  const auto us = static_cast<std::int64_t>(static_cast<double>(k) * kPeriodUs + 0.5);
+  const std::int64_t us = std::llround(static_cast<double>(k) * kPeriodUs);
   return GpsNs{kStartNs + us * 1000};
 }
 
