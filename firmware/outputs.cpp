@@ -131,10 +131,11 @@ void counts_lines(const ReplayRunReport& r, const ReplayRunOptions& o, std::ostr
   s << line;
   const auto& po = p.lidar().packet_order();
   std::snprintf(line, sizeof line,
-                "  lidar order: %llu duplicates and %llu overtaken packets dropped, ~%llu lost, "
-                "%llu silences, %llu clock jumps back\n",
+                "  lidar order: dropped %llu duplicates, %llu overtaken, %llu held at a clock "
+                "jump; ~%llu lost; %llu silences, %llu clock jumps back\n",
                 static_cast<unsigned long long>(po.duplicates),
                 static_cast<unsigned long long>(po.out_of_order),
+                static_cast<unsigned long long>(po.held_at_jump),
                 static_cast<unsigned long long>(po.lost_packets),
                 static_cast<unsigned long long>(po.silences),
                 static_cast<unsigned long long>(po.clock_jumps_back));

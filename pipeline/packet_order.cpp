@@ -39,29 +39,44 @@ bool PacketOrderCheck::admit(GpsNs t) noexcept {
     ++counters_.duplicates;
     return false;
   }
-  if (gap < 0) {
-    if (-gap <= kReorderWindowNs) {
-      ++counters_.out_of_order;
-      return false;
-    }
-    ++counters_.clock_jumps_back;
-    last_ = t;
-    ++counters_.accepted;
-    return true;
+  if (gap < 0 && -gap <= kReorderWindowNs) {
+    ++counters_.out_of_order;
+    return false;
   }
-  if (gap >= kSilenceNs) {
-    ++counters_.silences;
-  } else {
-    const double period = period_ns();
-    if (period > 0.0 && static_cast<double>(gap) > 1.5 * period) {
-      counters_.lost_packets +=
-          static_cast<std::uint64_t>(std::llround(static_cast<double>(gap) / period)) - 1U;
-    }
-    learn(gap);
+  if (gap < 0 || gap >= kSilenceNs) {
+    return consider_jump(t, gap < 0);
   }
+  jump_pending_ = false;  // the old timeline is alive: whatever was pending was strays
+  const double period = period_ns();
+  if (period > 0.0 && static_cast<double>(gap) > 1.5 * period) {
+    counters_.lost_packets +=
+        static_cast<std::uint64_t>(std::llround(static_cast<double>(gap) / period)) - 1U;
+  }
+  learn(gap);
   last_ = t;
   ++counters_.accepted;
   return true;
+}
+
+bool PacketOrderCheck::consider_jump(GpsNs t, bool back) noexcept {
+  // The candidate timeline continues when this stamp follows its last one as a live stream
+  // would (later, within the reorder window); anything else starts a new candidate.
+  if (jump_pending_ && t > jump_last_ && t.ns - jump_last_.ns <= kReorderWindowNs) {
+    jump_last_ = t;
+    if (t.ns - jump_first_.ns >= kConfirmNs) {
+      jump_pending_ = false;
+      ++(back ? counters_.clock_jumps_back : counters_.silences);
+      last_ = t;
+      ++counters_.accepted;
+      return true;
+    }
+  } else {
+    jump_pending_ = true;
+    jump_first_ = t;
+    jump_last_ = t;
+  }
+  ++counters_.held_at_jump;
+  return false;
 }
 
 }  // namespace terrastat::pipeline

@@ -21,6 +21,16 @@ GpsNs stamp(int k) {
   return GpsNs{kStartNs + us * 1000};
 }
 
+// Packets from `from` on that a confirming check holds: those stamped less than kConfirmNs
+// after the first of them (the construction's own stamps, counted here).
+std::uint64_t held_from(int from) {
+  std::uint64_t n = 0;
+  while (stamp(from + static_cast<int>(n)).ns - stamp(from).ns < PacketOrderCheck::kConfirmNs) {
+    ++n;
+  }
+  return n;
+}
+
 }  // namespace
 
 TEST_CASE("a clean stream passes whole and the period is learned", "[packet_order]") {
@@ -88,30 +98,72 @@ TEST_CASE("losses, repeats and overtaken packets, each counted as built", "[pack
   CHECK(swaps == 10);
 }
 
-TEST_CASE("a long gap is a silence, a large step back a clock jump", "[packet_order]") {
+TEST_CASE("a long gap is a silence, a large step back a clock jump, both confirmed",
+          "[packet_order]") {
   PacketOrderCheck c;
   int k = 0;
   for (; k < 100; ++k) {
     REQUIRE(c.admit(stamp(k)));
   }
-  // 2 s of nothing (the sensor unplugged): a silence, not 1500 lost packets.
+  // 2 s of nothing (the sensor unplugged): a silence, not 1500 lost packets; the first
+  // kConfirmNs of the resumed stream are held until it is seen to be a stream.
   const int after = k + 1507;
+  const std::uint64_t held = held_from(after);
+  REQUIRE(held == 38);  // 38 × 1.3272 ms < 50 ms (the construction, not the code)
+  std::uint64_t accepted = 0;
   for (int j = 0; j < 100; ++j) {
-    REQUIRE(c.admit(stamp(after + j)));
+    accepted += c.admit(stamp(after + j)) ? 1U : 0U;
   }
+  CHECK(accepted == 100 - held);
   CHECK(c.counters().silences == 1);
   CHECK(c.counters().lost_packets == 0);
-  // The sensor restarts and its stamps begin again 3 s earlier: accepted and counted, and
-  // the stream continues from there.
+  CHECK(c.counters().held_at_jump == held);
+  // The sensor restarts and its stamps begin again 3 s earlier: the same.
+  accepted = 0;
   for (int j = 0; j < 100; ++j) {
-    REQUIRE(c.admit(stamp(j)));
+    accepted += c.admit(stamp(j)) ? 1U : 0U;
   }
+  CHECK(accepted == 100 - held_from(0));
   CHECK(c.counters().clock_jumps_back == 1);
   CHECK(c.counters().out_of_order == 0);
-  CHECK(c.counters().accepted == 300);
+  CHECK(c.counters().accepted == 100 + 2 * (100 - held));
   // A step back inside the reorder window is an overtaken packet, not a jump.
   CHECK_FALSE(c.admit(stamp(50)));
   CHECK(c.counters().out_of_order == 1);
+  CHECK(c.counters().clock_jumps_back == 1);
+}
+
+TEST_CASE("strays and a stale flood cannot move the check's clock", "[packet_order]") {
+  PacketOrderCheck c;
+  int k = 0;
+  for (; k < 100; ++k) {
+    REQUIRE(c.admit(stamp(k)));
+  }
+  // One datagram stamped an hour ahead, then the live stream: nothing of it is lost.
+  CHECK_FALSE(c.admit(GpsNs{stamp(k).ns + 3600 * terrastat::kNsPerS}));
+  for (; k < 200; ++k) {
+    REQUIRE(c.admit(stamp(k)));
+  }
+  CHECK(c.counters().held_at_jump == 1);
+  CHECK(c.counters().silences == 0);
+  // Ten stale copies (stamps 10 s old, themselves in order) after every live packet, for
+  // 0.5 s of stream: each live packet restarts the confirmation, so none is taken.
+  const int stale0 = 0;
+  int stale = stale0;
+  for (; k < 577; ++k) {
+    REQUIRE(c.admit(stamp(k)));
+    for (int j = 0; j < 10; ++j) {
+      CHECK_FALSE(c.admit(GpsNs{stamp(stale++).ns - 10 * terrastat::kNsPerS}));
+    }
+  }
+  CHECK(c.counters().clock_jumps_back == 0);
+  CHECK(c.counters().held_at_jump == 1 + 10 * (577 - 200));
+  // Control: the same stale stream once the live one has stopped is a restart, and taken.
+  bool taken = false;
+  for (int j = 0; j < 100 && !taken; ++j) {
+    taken = c.admit(GpsNs{stamp(stale++).ns - 10 * terrastat::kNsPerS});
+  }
+  CHECK(taken);
   CHECK(c.counters().clock_jumps_back == 1);
 }
 
