@@ -115,6 +115,8 @@ void fill_lidar(SectionFields& f, void* ctx) {
   f.get("sensor_address", live.lidar_sensor_address);
   f.get("data_port", live.lidar_data_port);
   f.get("position_port", live.lidar_position_port);
+  f.get("sensor_data_source_port", live.lidar_sensor_data_source_port);
+  f.get("sensor_position_source_port", live.lidar_sensor_position_source_port);
   // The value in the message: an address typo is the usual mistake (check_config says why
   // for every key, without the value).
   std::uint32_t ip = 0;
@@ -393,6 +395,10 @@ const char* check_live_lidar(const LiveInputConfig& l) noexcept {
   if (!port_ok(l.lidar_position_port)) {
     return "lidar.position_port must be in 1..65535";
   }
+  if (l.lidar_sensor_data_source_port > 65535 || l.lidar_sensor_position_source_port > 65535) {
+    return "lidar.sensor_data_source_port / sensor_position_source_port must be in 0..65535 "
+           "(0 = any)";
+  }
   if (l.lidar_data_port == l.lidar_position_port) {
     return "lidar.data_port and lidar.position_port must differ (one socket each)";
   }
@@ -446,6 +452,8 @@ void describe_inputs(const FirmwareConfig& c, std::ostringstream& o) {
     << "lidar.sensor_address = \"" << c.live.lidar_sensor_address << "\"\n"
     << "lidar.data_port = " << c.live.lidar_data_port << "\n"
     << "lidar.position_port = " << c.live.lidar_position_port << "\n"
+    << "lidar.sensor_data_source_port = " << c.live.lidar_sensor_data_source_port << "\n"
+    << "lidar.sensor_position_source_port = " << c.live.lidar_sensor_position_source_port << "\n"
     << "lidar.calibration = \"" << c.lidar_calibration_path << "\" ("
     << (c.lidar_calibration_table
             ? std::to_string(c.lidar_calibration_table->num_lasers) + " lasers, from the file"

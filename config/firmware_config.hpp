@@ -57,14 +57,17 @@ struct ExecutiveConfig {
 // [lidar] address, interface, sensor_address, data_port, position_port: where the Velodyne
 // sockets listen and whom they hear (hal/velodyne ReceiverConfig; docs/hardening.md). On
 // the ECU: the ECU's address on the sensor's link, that link's interface, the sensor's
-// address (factory 192.168.1.201). A datagram from any other source is dropped and counted.
+// address (factory 192.168.1.201) and its source ports (a Velodyne sends from 2368 and 8308,
+// the ports it sends to). A datagram from any other source is dropped and counted.
 struct LiveInputConfig {
-  std::string lidar_address = "0.0.0.0";         // IPv4 receive (bind) address; 0.0.0.0 = any
-  std::string lidar_interface;                   // SO_BINDTODEVICE; "" = any interface
-  std::string lidar_sensor_address = "0.0.0.0";  // accepted IPv4 source; 0.0.0.0 = any
-  std::uint32_t lidar_data_port = 2368;          // 1..65535
-  std::uint32_t lidar_position_port = 8308;      // 1..65535, not the data port
-  std::string ins_device = "/dev/ttyS1";         // NovAtel serial port
+  std::string lidar_address = "0.0.0.0";            // IPv4 receive (bind) address; 0.0.0.0 = any
+  std::string lidar_interface;                      // SO_BINDTODEVICE; "" = any interface
+  std::string lidar_sensor_address = "0.0.0.0";     // accepted IPv4 source; 0.0.0.0 = any
+  std::uint32_t lidar_data_port = 2368;             // 1..65535
+  std::uint32_t lidar_position_port = 8308;         // 1..65535, not the data port
+  std::uint32_t lidar_sensor_data_source_port = 0;  // accepted source port; 0 = any
+  std::uint32_t lidar_sensor_position_source_port = 0;  // accepted source port; 0 = any
+  std::string ins_device = "/dev/ttyS1";                // NovAtel serial port
   std::uint32_t ins_baud = 460800;
   // [ins] transport: "serial" (ins_device at ins_baud) or "can" (NovAtel INSPVACMP +
   // INSPVASDCMP or NMEA 2000 127257 + 129025/129029 on a SocketCAN interface, hal/ins

@@ -28,6 +28,8 @@ bool LiveLidarSource::open(const config::LiveInputConfig& c, std::string* error)
   rc.bind_interface = c.lidar_interface;
   rc.data_port = static_cast<std::uint16_t>(c.lidar_data_port);
   rc.position_port = static_cast<std::uint16_t>(c.lidar_position_port);
+  rc.sensor_data_src_port = static_cast<std::uint16_t>(c.lidar_sensor_data_source_port);
+  rc.sensor_position_src_port = static_cast<std::uint16_t>(c.lidar_sensor_position_source_port);
   std::string why;
   if (!rx_.open(rc, &why)) {
     *error = "lidar UDP receiver on " + c.lidar_address + ":" + std::to_string(c.lidar_data_port) +

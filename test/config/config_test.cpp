@@ -103,6 +103,8 @@ TEST_CASE("compiled defaults equal the shipped configuration, key by key", "[con
   CHECK(fl.lidar_sensor_address == dl.lidar_sensor_address);
   CHECK(fl.lidar_data_port == dl.lidar_data_port);
   CHECK(fl.lidar_position_port == dl.lidar_position_port);
+  CHECK(fl.lidar_sensor_data_source_port == dl.lidar_sensor_data_source_port);
+  CHECK(fl.lidar_sensor_position_source_port == dl.lidar_sensor_position_source_port);
   CHECK(fl.ins_source == dl.ins_source);
   CHECK(fl.ins_can_interface == dl.ins_can_interface);
   CHECK(f.firmware.lidar_calibration == d.firmware.lidar_calibration);

@@ -78,7 +78,8 @@ TEST_CASE("firmware config: mistakes are refused with their place", "[config][fi
 TEST_CASE("firmware config: the lidar receive keys are read and checked", "[config][firmware]") {
   const auto ok = load_string(
       "[lidar]\naddress = \"192.168.1.77\"\ninterface = \"eth1\"\n"
-      "sensor_address = \"192.168.1.201\"\ndata_port = 2370\nposition_port = 8310\n");
+      "sensor_address = \"192.168.1.201\"\ndata_port = 2370\nposition_port = 8310\n"
+      "sensor_data_source_port = 2368\nsensor_position_source_port = 8308\n");
   REQUIRE(ok.error.empty());
   const auto& l = ok.config.firmware.live;
   CHECK(l.lidar_address == "192.168.1.77");
@@ -86,6 +87,8 @@ TEST_CASE("firmware config: the lidar receive keys are read and checked", "[conf
   CHECK(l.lidar_sensor_address == "192.168.1.201");
   CHECK(l.lidar_data_port == 2370);
   CHECK(l.lidar_position_port == 8310);
+  CHECK(l.lidar_sensor_data_source_port == 2368);
+  CHECK(l.lidar_sensor_position_source_port == 8308);
   std::uint32_t ip = 0;
   REQUIRE(terrastat::config::parse_ipv4(l.lidar_sensor_address, ip));
   CHECK(ip == 0xC0A801C9U);  // 192.168.1.201 by hand: C0.A8.01.C9
@@ -109,6 +112,8 @@ TEST_CASE("firmware config: the lidar receive keys are read and checked", "[conf
       {"[lidar]\ninterface = \"..\"\n", "lidar.interface must be"},
       {"[lidar]\ninterface = \"abcdefghijklmnop\"\n", "lidar.interface must be"},  // 16 bytes
       {"[lidar]\nsensor_port = 2368\n", "unknown key 'sensor_port'"},
+      {"[lidar]\nsensor_data_source_port = 65536\n", "lidar.sensor_data_source_port"},
+      {"[lidar]\nsensor_position_source_port = 70000\n", "sensor_position_source_port must"},
   };
   for (const Bad& b : cases) {
     const auto r = load_string(b.toml);
@@ -119,6 +124,7 @@ TEST_CASE("firmware config: the lidar receive keys are read and checked", "[conf
   // Boundaries accepted (controls for the range checks): 1, 65535, a 15-byte name.
   CHECK(load_string("[lidar]\ndata_port = 1\nposition_port = 65535\n").error.empty());
   CHECK(load_string("[lidar]\ninterface = \"abcdefghijklmno\"\n").error.empty());
+  CHECK(load_string("[lidar]\nsensor_data_source_port = 65535\n").error.empty());
   // Configurations built in code go through the same check.
   terrastat::config::LiveInputConfig code;
   CHECK(terrastat::config::check_live_lidar(code) == nullptr);
