@@ -8,6 +8,9 @@
 #include <cerrno>
 #include <cstring>
 #include <ctime>
+#include <random>
+#include <span>
+#include <vector>
 
 #include "hal/velodyne/packet_format.hpp"
 #include "hal/velodyne/pcap_reader.hpp"
@@ -41,9 +44,79 @@ struct Socket {
   }
 };
 
+bool faults_ok(const ReplayConfig& c) {
+  const auto prob_ok = [](double p) { return p >= 0.0 && p <= 1.0; };
+  return prob_ok(c.loss) && prob_ok(c.reorder) && prob_ok(c.duplicate) &&
+         c.loss + c.reorder + c.duplicate <= 1.0;
+}
+
+// The sending end: datagrams to the configured address, the data ones through the faults.
+class Sender {
+ public:
+  Sender(const ReplayConfig& c, int fd, ReplayStats& stats)
+      : c_(c), fd_(fd), stats_(stats), rng_(c.fault_seed) {}
+
+  void position(std::span<const std::uint8_t> payload) {
+    ++(send(payload, c_.position_port) ? stats_.sent_position : stats_.send_errors);
+  }
+
+  void data(std::span<const std::uint8_t> payload) {
+    const double u = draw_(rng_);
+    if (u < c_.loss) {
+      ++stats_.lost;
+      return;
+    }
+    if (u < c_.loss + c_.reorder && held_.empty()) {
+      held_.assign(payload.begin(), payload.end());
+      ++stats_.reordered;
+      return;
+    }
+    const bool twice = u >= c_.loss + c_.reorder && u < c_.loss + c_.reorder + c_.duplicate;
+    one(payload);
+    if (twice) {
+      one(payload);
+      ++stats_.duplicated;
+    }
+    flush();
+  }
+
+  // A held datagram goes out after its successor, or last when the capture ends behind it.
+  void flush() {
+    if (!held_.empty()) {
+      one(held_);
+      held_.clear();
+    }
+  }
+
+ private:
+  void one(std::span<const std::uint8_t> payload) {
+    ++(send(payload, c_.data_port) ? stats_.sent_data : stats_.send_errors);
+  }
+  bool send(std::span<const std::uint8_t> payload, std::uint16_t port) const {
+    sockaddr_in dst{};
+    dst.sin_family = AF_INET;
+    dst.sin_port = htons(port);
+    dst.sin_addr.s_addr = htonl(c_.dest_ip);
+    const ssize_t n = ::sendto(fd_, payload.data(), payload.size(), 0,
+                               reinterpret_cast<const sockaddr*>(&dst), sizeof dst);
+    return n == static_cast<ssize_t>(payload.size());
+  }
+
+  const ReplayConfig& c_;
+  int fd_;
+  ReplayStats& stats_;
+  std::mt19937_64 rng_;
+  std::uniform_real_distribution<double> draw_{0.0, 1.0};
+  std::vector<std::uint8_t> held_;
+};
+
 }  // namespace
 
 bool replay_capture(const ReplayConfig& config, ReplayStats* stats, std::string* error) {
+  if (!faults_ok(config)) {
+    *error = "replay faults: loss, reorder and duplicate must be in [0, 1] and sum to at most 1";
+    return false;
+  }
   PcapReader reader;
   if (!reader.open(config.capture_path, error)) {
     return false;
@@ -53,11 +126,13 @@ bool replay_capture(const ReplayConfig& config, ReplayStats* stats, std::string*
   sockaddr_in src{};
   src.sin_family = AF_INET;
   src.sin_port = htons(config.source_port);
+  src.sin_addr.s_addr = htonl(config.source_ip);
   if (sock.fd < 0 || ::bind(sock.fd, reinterpret_cast<const sockaddr*>(&src), sizeof src) != 0) {
     *error = std::string("replay socket: ") + std::strerror(errno);
     return false;
   }
   *stats = {};
+  Sender sender(config, sock.fd, *stats);
   UdpDatagram d;
   TimeNs first_capture = 0;
   TimeNs last_capture = 0;
@@ -80,18 +155,13 @@ bool replay_capture(const ReplayConfig& config, ReplayStats* stats, std::string*
       const double offset = static_cast<double>(d.capture_time_ns - first_capture) / config.speed;
       sleep_until(wall_start + static_cast<TimeNs>(offset));
     }
-    sockaddr_in dst{};
-    dst.sin_family = AF_INET;
-    dst.sin_port = htons(data ? config.data_port : config.position_port);
-    dst.sin_addr.s_addr = htonl(config.dest_ip);
-    const ssize_t n = ::sendto(sock.fd, d.payload.data(), d.payload.size(), 0,
-                               reinterpret_cast<const sockaddr*>(&dst), sizeof dst);
-    if (n != static_cast<ssize_t>(d.payload.size())) {
-      ++stats->send_errors;
-      continue;
+    if (data) {
+      sender.data(d.payload);
+    } else {
+      sender.position(d.payload);
     }
-    ++(data ? stats->sent_data : stats->sent_position);
   }
+  sender.flush();
   stats->wall_seconds = to_seconds(monotonic_ns() - wall_start);
   stats->capture_seconds = to_seconds(last_capture - first_capture);
   return true;

@@ -5,7 +5,10 @@
 #include <catch2/catch.hpp>
 
 #include <atomic>
+#include <cstdint>
+#include <span>
 #include <thread>
+#include <vector>
 
 #include "hal/velodyne/replayer.hpp"
 #include "hal/velodyne/scan_assembler.hpp"
@@ -80,4 +83,121 @@ TEST_CASE("a capture replayed at 10x over loopback is received and assembled", "
   // Pacing never sends early. How late it finishes depends on the machine (it ran 10x slower
   // under qemu-aarch64), so no upper bound here: replay speed belongs in a benchmark.
   CHECK(stats.wall_seconds >= stats.capture_seconds / 10.0 - 1e-3);
+}
+
+namespace {
+
+// What arrived, in order: each data packet's top-of-hour stamp (bytes 1200..1203).
+struct Stamps final : PacketHandler {
+  std::vector<std::uint32_t> data;
+  void on_data(std::span<const std::uint8_t> p, TimeNs) noexcept override {
+    data.push_back(static_cast<std::uint32_t>(p[1200]) |
+                   (static_cast<std::uint32_t>(p[1201]) << 8U) |
+                   (static_cast<std::uint32_t>(p[1202]) << 16U) |
+                   (static_cast<std::uint32_t>(p[1203]) << 24U));
+  }
+  void on_position(std::span<const std::uint8_t>, TimeNs) noexcept override {}
+};
+
+// Replays the capture with cfg's faults to a fresh receiver; the stamps that arrived.
+Stamps replay_to_receiver(ReplayConfig cfg, ReplayStats& stats, std::uint32_t sensor_ip,
+                          ReceiverCounters* rx_counters = nullptr) {
+  ReceiverConfig rc;
+  rc.bind_ip = 0x7F000001;
+  rc.data_port = 0;
+  rc.position_port = 0;
+  rc.sensor_ip = sensor_ip;
+  UdpReceiver rx;
+  std::string error;
+  REQUIRE(rx.open(rc, &error));
+  cfg.capture_path = test::shared_data("velodyne/sample_velodyne_vlp16_gps.pcap").string();
+  cfg.data_port = rx.bound_data_port();
+  cfg.position_port = rx.bound_position_port();
+  cfg.speed = 10.0;
+  Stamps got;
+  std::atomic<bool> done{false};
+  bool ok = false;
+  terrastat::test::TestThread sender([&] {
+    ok = replay_capture(cfg, &stats, &error);
+    done = true;
+  });
+  for (int idle = 0; idle < 200;) {
+    const std::size_t n = rx.poll(got);
+    idle = (n == 0 && done) ? idle + 1 : 0;
+    if (n == 0) {
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+  }
+  sender.join();
+  REQUIRE(ok);
+  if (rx_counters != nullptr) {
+    *rx_counters = rx.counters();
+  }
+  return got;
+}
+
+}  // namespace
+
+TEST_CASE("the replayer's network faults: lost, reordered and repeated as it reports",
+          "[velodyne][data]") {
+  ReplayConfig cfg;
+  cfg.loss = 0.05;
+  cfg.reorder = 0.05;
+  cfg.duplicate = 0.05;
+  cfg.fault_seed = 7;
+  ReplayStats st;
+  const Stamps got = replay_to_receiver(cfg, st, 0x7F000001);
+  // The capture's 293 data packets, less the lost, plus the repeats (every one arrives: a
+  // 4 MiB receive buffer for 0.35 MB).
+  REQUIRE(st.send_errors == 0);
+  CHECK(st.sent_data == 293 - st.lost + st.duplicated);
+  CHECK(got.data.size() == st.sent_data);
+  // Seen from the receiving end, independently of the replayer's counts: the capture's
+  // stamps increase, so a repeat shows as an equal neighbour and a held-back packet as a
+  // step back.
+  std::uint64_t equal = 0;
+  std::uint64_t back = 0;
+  for (std::size_t i = 1; i < got.data.size(); ++i) {
+    equal += got.data[i] == got.data[i - 1] ? 1U : 0U;
+    back += got.data[i] < got.data[i - 1] ? 1U : 0U;
+  }
+  CHECK(equal == st.duplicated);
+  CHECK(back == st.reordered);
+  // Control: at these rates over 293 datagrams each fault happens (fixed seed), and with no
+  // faults asked none does.
+  CHECK(st.lost > 0);
+  CHECK(st.reordered > 0);
+  CHECK(st.duplicated > 0);
+  ReplayStats clean;
+  const Stamps all = replay_to_receiver(ReplayConfig{}, clean, 0x7F000001);
+  CHECK(all.data.size() == 293);
+  CHECK(clean.lost + clean.reordered + clean.duplicated == 0);
+}
+
+TEST_CASE("the replayer sends from another address when asked; the filter drops it",
+          "[velodyne][data]") {
+  ReplayConfig cfg;
+  cfg.source_ip = 0x7F000002;  // 127.0.0.2: another host on loopback
+  ReplayStats st;
+  ReceiverCounters rx{};
+  const Stamps got = replay_to_receiver(cfg, st, 0x7F000001, &rx);
+  CHECK(got.data.empty());
+  CHECK(rx.wrong_source == st.sent_data + st.sent_position);
+  CHECK(st.sent_data == 293);
+}
+
+TEST_CASE("the replayer refuses impossible fault probabilities", "[velodyne]") {
+  ReplayConfig cfg;
+  cfg.capture_path = "/nonexistent.pcap";
+  ReplayStats st;
+  std::string error;
+  cfg.loss = 0.6;
+  cfg.duplicate = 0.6;
+  CHECK_FALSE(replay_capture(cfg, &st, &error));
+  CHECK(error.find("sum to at most 1") != std::string::npos);
+  cfg = ReplayConfig{};
+  cfg.capture_path = "/nonexistent.pcap";
+  cfg.reorder = -0.1;
+  CHECK_FALSE(replay_capture(cfg, &st, &error));
+  CHECK(error.find("in [0, 1]") != std::string::npos);
 }
