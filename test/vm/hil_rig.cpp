@@ -8,12 +8,15 @@
 #include <sched.h>
 #include <signal.h>
 #include <sys/socket.h>
+#include <sys/uio.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <catch2/catch.hpp>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -31,6 +34,8 @@
 #include "hal/ins/novatel_protocol.hpp"
 #include "hal/replay/replay_feed.hpp"
 #include "hal/serial/serial_port.hpp"
+#include "hal/velodyne/packet_format.hpp"
+#include "hal/velodyne/pcap_reader.hpp"
 #include "hal/velodyne/replayer.hpp"
 #include "pipeline/clock_domains.hpp"
 #include "test/vm/vm_support.hpp"
@@ -333,6 +338,98 @@ void feed_lidar(std::uint16_t data_port, std::uint16_t position_port, TimeNs t0_
   if (!hal::velodyne::replay_capture(rc, &st, &err)) {
     std::fprintf(stderr, "hil: replayer: %s\n", err.c_str());  // off the main thread: no CHECK
   }
+}
+
+void feed_lidar_through(std::uint16_t data_port, std::uint16_t position_port, TimeNs t0_mono,
+                        FeedTimes& times, const hal::velodyne::ReplayConfig& net,
+                        hal::velodyne::ReplayStats* sent) {
+  sleep_until_mono(t0_mono + (times.first_pcap_gps - times.first_ins_gps));
+  hal::velodyne::ReplayConfig rc = net;
+  rc.capture_path = drive().pcap;
+  rc.data_port = data_port;
+  rc.position_port = position_port;
+  rc.speed = 1.0;
+  std::string err;
+  times.lidar_start_realtime = realtime_ns();
+  if (!hal::velodyne::replay_capture(rc, sent, &err)) {
+    std::fprintf(stderr, "hil: replayer: %s\n", err.c_str());  // off the main thread: no CHECK
+  }
+}
+
+void flood_lidar(std::uint16_t data_port, std::uint32_t source_ip, std::uint16_t source_port,
+                 double speed, std::atomic<bool>& stop, std::atomic<std::uint64_t>* sent) {
+  // The capture's data datagrams read once (re-reading it over the guest's 9p root costs
+  // more than sending them), then sent round and round at `speed` times their rate.
+  hal::velodyne::PcapReader reader;
+  std::string err;
+  if (!reader.open(drive().pcap, &err)) {
+    std::fprintf(stderr, "hil: flood: %s\n", err.c_str());
+    return;
+  }
+  std::vector<std::vector<std::uint8_t>> data;
+  TimeNs first = -1;
+  TimeNs last = 0;
+  hal::velodyne::UdpDatagram d;
+  while (reader.next(d)) {
+    if (d.dst_port == hal::velodyne::kDataPort) {
+      data.emplace_back(d.payload.begin(), d.payload.end());
+      first = first < 0 ? d.capture_time_ns : first;
+      last = d.capture_time_ns;
+    }
+  }
+  if (data.size() < 2 || last <= first) {
+    std::fprintf(stderr, "hil: flood: no data datagrams in the capture\n");
+    return;
+  }
+  const int fd = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  sockaddr_in src{};
+  src.sin_family = AF_INET;
+  src.sin_port = htons(source_port);
+  src.sin_addr.s_addr = htonl(source_ip);
+  if (fd < 0 || bind(fd, reinterpret_cast<const sockaddr*>(&src), sizeof src) != 0) {
+    std::fprintf(stderr, "hil: flood: bind: %s\n", std::strerror(errno));
+    if (fd >= 0) {
+      close(fd);
+    }
+    return;
+  }
+  sockaddr_in dst{};
+  dst.sin_family = AF_INET;
+  dst.sin_port = htons(data_port);
+  dst.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  // Sent in bursts every 5 ms, as many as are due (sendmmsg): a wake-up per datagram at
+  // 7.5 kHz is more than the emulated guest's timer and scheduler keep up with.
+  const double per_ns =
+      speed * static_cast<double>(data.size() - 1) / static_cast<double>(last - first);
+  constexpr std::size_t kBurst = 256;
+  std::array<mmsghdr, kBurst> msgs{};
+  std::array<iovec, kBurst> iov{};
+  const TimeNs start = monotonic_now_ns();
+  std::uint64_t done = 0;
+  std::size_t next = 0;
+  while (!stop.load()) {
+    sleep_until_mono(monotonic_now_ns() + 5 * kNsPerMs);
+    const auto due =
+        static_cast<std::uint64_t>(per_ns * static_cast<double>(monotonic_now_ns() - start));
+    // Behind by more than a burst (the harness preempted): the rest is skipped, no pile-up.
+    std::size_t n = static_cast<std::size_t>(std::min<std::uint64_t>(due - done, kBurst));
+    done = std::max(done, due - n);
+    for (std::size_t k = 0; k < n; ++k) {
+      auto& p = data[next++ % data.size()];
+      iov[k] = {p.data(), p.size()};
+      msgs[k] = {};
+      msgs[k].msg_hdr.msg_name = &dst;
+      msgs[k].msg_hdr.msg_namelen = sizeof dst;
+      msgs[k].msg_hdr.msg_iov = &iov[k];
+      msgs[k].msg_hdr.msg_iovlen = 1;
+    }
+    const int sent_now = n == 0 ? 0 : sendmmsg(fd, msgs.data(), static_cast<unsigned>(n), 0);
+    if (sent_now > 0) {
+      sent->fetch_add(static_cast<std::uint64_t>(sent_now));
+    }
+    done += n;
+  }
+  close(fd);
 }
 
 bool Candump::start(const std::string& file) {

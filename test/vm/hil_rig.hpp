@@ -18,6 +18,7 @@
 #include "core/common/time.hpp"
 #include "hal/can/candump_log.hpp"
 #include "hal/can/socketcan.hpp"
+#include "hal/velodyne/replayer.hpp"
 
 namespace terrastat::test::hil {
 
@@ -104,6 +105,16 @@ void feed_ins(const std::string& device, TimeNs t0_mono, std::atomic<bool>& stop
               InsFaults* faults = nullptr, InsFed* fed = nullptr);
 void feed_lidar(std::uint16_t data_port, std::uint16_t position_port, TimeNs t0_mono,
                 FeedTimes& times, std::uint64_t max_datagrams = 0);
+// The same through a lossy network (issue 12 fault 5): `net` gives the replayer's faults and
+// source (loss, reorder, duplicate, seed, source address and port); what it did goes to *sent.
+void feed_lidar_through(std::uint16_t data_port, std::uint16_t position_port, TimeNs t0_mono,
+                        FeedTimes& times, const hal::velodyne::ReplayConfig& net,
+                        hal::velodyne::ReplayStats* sent);
+// Another host's traffic to the sensor's data port (fault 6): the drive's data datagrams,
+// read once, sent round and round from source_ip:source_port (0: ephemeral) at `speed`
+// times the capture's packet rate until `stop`; each datagram sent is added to *sent.
+void flood_lidar(std::uint16_t data_port, std::uint32_t source_ip, std::uint16_t source_port,
+                 double speed, std::atomic<bool>& stop, std::atomic<std::uint64_t>* sent);
 
 // candump -L vcan0 into a file, started and confirmed (a marker frame seen) or skipped.
 struct Candump {

@@ -37,6 +37,7 @@
 #include "hal/gpio/gpio_chip.hpp"
 #include "hal/gpio/gpio_line.hpp"
 #include "pipeline/clock_domains.hpp"
+#include "test/vm/hil_helpers.hpp"
 #include "test/vm/hil_rig.hpp"
 #include "test/vm/vm_support.hpp"
 
@@ -49,137 +50,6 @@ namespace {
 
 constexpr TimeNs kCycleNs = 100 * kNsPerMs;  // [can_output] period_s
 constexpr TimeNs kToggleNs = 50 * kNsPerMs;  // [gpio] heartbeat_toggle_s
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-// `first number before label` in the summary, or -1.
-long long count_before(const std::string& text, const std::string& label) {
-  const auto at = text.find(" " + label);
-  if (at == std::string::npos) {
-    return -1;
-  }
-  auto b = at;
-  while (b > 0 && text[b - 1] >= '0' && text[b - 1] <= '9') {
-    --b;
-  }
-  return b == at ? -1 : std::stoll(text.substr(b, at - b));
-}
-
-void set_link(const char* ifname, bool up) {
-  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
-  REQUIRE(fd >= 0);
-  ifreq r{};
-  std::strncpy(r.ifr_name, ifname, IFNAMSIZ - 1);
-  REQUIRE(ioctl(fd, SIOCGIFFLAGS, &r) == 0);
-  r.ifr_flags = static_cast<short>(up ? (r.ifr_flags | IFF_UP) : (r.ifr_flags & ~IFF_UP));
-  REQUIRE(ioctl(fd, SIOCSIFFLAGS, &r) == 0);
-  close(fd);
-}
-
-// Output lines sampled every 5 ms on their own thread: level changes with their stamps.
-struct Sampler {
-  struct Edge {
-    TimeNs mono_ns;
-    bool level;
-  };
-  std::vector<Edge> heartbeat;
-  std::vector<Edge> ready;
-  std::atomic<bool> stop{false};
-  std::thread thread;
-  Sampler() = default;
-  Sampler(const Sampler&) = delete;
-  Sampler& operator=(const Sampler&) = delete;
-  Sampler(Sampler&&) = delete;
-  Sampler& operator=(Sampler&&) = delete;
-  ~Sampler() {
-    if (thread.joinable()) {
-      join();
-    }
-  }
-  void start() {
-    (void)sim_line(0);  // the sysfs paths found here, on the main thread
-    thread = std::thread([this] {
-      bool hb = read_output(kHeartbeatOut);
-      bool rd = read_output(kReadyOut);
-      while (!stop.load()) {
-        const bool h = read_output(kHeartbeatOut);
-        const bool r = read_output(kReadyOut);
-        const TimeNs t = monotonic_now_ns();
-        if (h != hb) {
-          heartbeat.push_back({t, h});
-          hb = h;
-        }
-        if (r != rd) {
-          ready.push_back({t, r});
-          rd = r;
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(5));
-      }
-    });
-  }
-  void join() {
-    stop = true;
-    if (thread.joinable()) {
-      thread.join();
-    }
-  }
-  // Longest time between heartbeat changes within [from, to].
-  [[nodiscard]] TimeNs longest_gap(TimeNs from, TimeNs to) const {
-    TimeNs last = from;
-    TimeNs gap = 0;
-    for (const Edge& e : heartbeat) {
-      if (e.mono_ns < from || e.mono_ns > to) {
-        continue;
-      }
-      gap = std::max(gap, e.mono_ns - last);
-      last = e.mono_ns;
-    }
-    return std::max(gap, to - last);
-  }
-  [[nodiscard]] std::size_t toggles(TimeNs from, TimeNs to) const {
-    return static_cast<std::size_t>(
-        std::count_if(heartbeat.begin(), heartbeat.end(),
-                      [&](const Edge& e) { return e.mono_ns >= from && e.mono_ns <= to; }));
-  }
-};
-
-TimeNs percentile(std::vector<TimeNs> v, double q) {
-  if (v.empty()) {
-    return -1;
-  }
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(std::lround(q * static_cast<double>(v.size() - 1)))];
-}
-
-// What a terrastatd run wrote: exit code, stderr, summary.
-struct RunResult {
-  int exit_code = -2;
-  std::string said;
-  std::string summary;
-};
-
-// The monitor's deadline misses from the summary's task table ("monitor prio 80 ... N misses").
-long long monitor_misses(const std::string& summary) {
-  const auto at = summary.find("\n  monitor ");
-  if (at == std::string::npos) {
-    return -1;
-  }
-  return count_before(summary.substr(at + 1, summary.find('\n', at + 1) - at - 1), "misses");
-}
-
-// Milestones on stdout (the VM console), for the budget.
-void mark(const char* what) {
-  static const TimeNs start = monotonic_now_ns();
-  std::printf("hil: t+%.1f s %s\n", static_cast<double>(monotonic_now_ns() - start) * 1e-9, what);
-  std::fflush(stdout);
-}
-
-std::vector<std::string> daemon_args(const std::string& cfg, const std::string& out) {
-  return {TERRASTATD_PATH, "--config", cfg, "--out", out, "--no-progress"};
-}
 
 }  // namespace
 
