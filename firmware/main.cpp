@@ -61,8 +61,9 @@ constexpr const char* kUsage =
     "serial port ([ins] device, baud) until SIGTERM. A replay feeds a\n"
     "Velodyne capture and a NovAtel stream at 1x on real-time threads, or on the virtual\n"
     "clock (deterministic, as fast as the CPU allows). The global maps are tiled, with cold\n"
-    "tiles and periodic checkpoints in DIR/maps (--resume continues its checkpoint; without\n"
-    "it a folder holding one is refused); at the end it writes DIR/terrain.tstat,\n"
+    "tiles and periodic checkpoints in DIR/maps (--resume continues its checkpoint where\n"
+    "there is one, else starts fresh; without it a folder holding one is refused); at the\n"
+    "end it writes DIR/terrain.tstat,\n"
     "DIR/traversability.tstat, the audit log and the summary. SIGTERM/SIGINT stop it cleanly.\n";
 
 // The options, as tables: those taking a string and where it goes, and the switches with the

@@ -858,12 +858,24 @@ bool open_global(const ReplayRunOptions& o, ReplayRunReport& rep) {
     rep.error = e.what();
     return false;
   }
-  const std::string err = rep.pipeline->global().start(o.resume ? pipeline::GlobalStart::kResume
-                                                                : pipeline::GlobalStart::kFresh);
+  pipeline::GlobalStage& g = rep.pipeline->global();
+  const std::string err =
+      g.start(o.resume ? pipeline::GlobalStart::kResumeOrFresh : pipeline::GlobalStart::kFresh);
   if (!err.empty()) {
     rep.error = "map folder " + o.map_dir + ": " + err +
                 (o.resume ? "" : " (--resume continues it; or choose another --out)");
     return false;
+  }
+  if (o.resume && !o.map_dir.empty()) {
+    // Said on stderr at start-up: which checkpoint a restart continues, or that there was none.
+    const auto what = [](bool resumed, std::uint64_t seq) {
+      return resumed ? "checkpoint #" + std::to_string(seq) + " resumed"
+                     : std::string("no checkpoint: fresh");
+    };
+    std::fprintf(stderr, "terrastatd: map folder %s: terrain %s, traversability %s\n",
+                 o.map_dir.c_str(),
+                 what(g.resumed_terrain(), g.terrain().checkpoint_sequence()).c_str(),
+                 what(g.resumed_trav(), g.trav().checkpoint_sequence()).c_str());
   }
   return true;
 }

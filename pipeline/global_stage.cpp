@@ -28,10 +28,15 @@ std::string GlobalStage::start(GlobalStart how) {
   if (store_ == nullptr) {
     return {};
   }
+  if (how == GlobalStart::kResumeOrFresh) {
+    std::string err = terrain_->resume_or_fresh(&resumed_terrain_);
+    return err.empty() ? trav_->resume_or_fresh(&resumed_trav_) : err;
+  }
   std::string err = how == GlobalStart::kResume ? terrain_->resume() : terrain_->open_fresh();
   if (err.empty()) {
     err = how == GlobalStart::kResume ? trav_->resume() : trav_->open_fresh();
   }
+  resumed_terrain_ = resumed_trav_ = err.empty() && how == GlobalStart::kResume;
   return err;
 }
 

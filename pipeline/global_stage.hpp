@@ -55,6 +55,9 @@ struct GlobalStageCounters {
 enum class GlobalStart : std::uint8_t {
   kFresh,   // refuses a store that already holds a checkpoint
   kResume,  // loads the store's checkpoint (both maps)
+  // Each map: its checkpoint where the store holds one, else fresh (terrastatd --resume:
+  // a restart after a crash at any moment, the first boot included); resumed_*() say which.
+  kResumeOrFresh,
 };
 
 class GlobalStage {
@@ -67,6 +70,8 @@ class GlobalStage {
   // Opens the store (start-up, allocates error text): empty on success, else the reason.
   // Without a store: nothing to open, always succeeds.
   std::string start(GlobalStart how);
+  [[nodiscard]] bool resumed_terrain() const noexcept { return resumed_terrain_; }
+  [[nodiscard]] bool resumed_trav() const noexcept { return resumed_trav_; }
 
   // Absorbs at most `max_items` hand-overs from each ring (bounded work per call).
   // Returns the number absorbed. Consumer side of both rings.
@@ -95,6 +100,8 @@ class GlobalStage {
   TileStore* store_;
   std::unique_ptr<TiledTerrainMap> terrain_;
   std::unique_ptr<TiledTravMap> trav_;
+  bool resumed_terrain_ = false;
+  bool resumed_trav_ = false;
   GlobalStageCounters counters_;
 };
 

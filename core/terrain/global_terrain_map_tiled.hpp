@@ -49,6 +49,7 @@ class TiledTerrainMap final : public CellSink {
 
   std::string open_fresh() { return grid_.open_fresh(); }
   std::string resume() { return grid_.resume(); }
+  std::string resume_or_fresh(bool* resumed) { return grid_.resume_or_fresh(resumed); }
 
   // Pools `stats` into the cell (exact; see CellStats::merge). A cell that cannot be kept
   // is counted by cause and its weight added to dropped_weight().

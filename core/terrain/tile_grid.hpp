@@ -126,8 +126,12 @@ class TileGrid {
   // open_fresh() refuses a folder that holds a checkpoint of this kind and removes stale
   // tile files of a run that never checkpointed; resume() loads the checkpoint (tiles stay
   // stored until needed) and removes tile files it does not name. Empty string: success.
+  // resume_or_fresh() resumes where a checkpoint exists and otherwise opens fresh, saying
+  // which in *resumed: what a restart after a crash needs, whenever the crash came (before
+  // the first checkpoint, or between the two maps' first manifests).
   std::string open_fresh();
   std::string resume();
+  std::string resume_or_fresh(bool* resumed);
 
   // The cell at `g`, brought into the pool (created empty, or read back) and marked changed;
   // nullptr when it cannot be kept (the cause is counted, the caller counts the value).

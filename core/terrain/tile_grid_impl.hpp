@@ -397,6 +397,22 @@ std::string TileGrid<Traits>::open_fresh() {
 }
 
 template <class Traits>
+std::string TileGrid<Traits>::resume_or_fresh(bool* resumed) {
+  *resumed = false;
+  if (store_ == nullptr) {
+    return {};
+  }
+  std::size_t n = 0;
+  const TileIo r = store_->read_manifest(Traits::kKind, manifest_, n);
+  if (r == TileIo::kAbsent) {
+    return open_fresh();
+  }
+  std::string err = resume();
+  *resumed = err.empty();
+  return err;
+}
+
+template <class Traits>
 std::string TileGrid<Traits>::resume() {
   if (store_ == nullptr || dir_.size() != 0) {
     return "resume needs a tile store and an empty map";

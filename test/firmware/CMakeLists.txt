@@ -12,7 +12,7 @@ terrastat_add_test(firmware_tests
 target_compile_definitions(firmware_tests PRIVATE
   TERRASTAT_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/terrastat.toml")
 terrastat_add_test(firmware_process_tests
-                   SOURCES shutdown_test.cpp wire_fixture.cpp
+                   SOURCES shutdown_test.cpp kill_restart_test.cpp wire_fixture.cpp
                    LIBS terrastat_firmware terrastat_sim LABELS "firmware;exec" TIMEOUT 300)
 target_compile_definitions(firmware_process_tests PRIVATE
   TERRASTAT_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/terrastat.toml"

@@ -218,3 +218,47 @@ TEST_CASE("global stage: the controls lose the far cells and count them",
   CHECK_FALSE(ram_only.checkpoint());  // nothing to checkpoint to: counted, not hidden
   CHECK(ram_only.counters().checkpoints_skipped == 1);
 }
+
+namespace {
+CellStats one_return() {
+  CellStats c;
+  c.add(1.25, 2.0);  // z = 1.25 m, weight 2
+  return c;
+}
+}  // namespace
+
+TEST_CASE("global stage: resume-or-fresh takes each map's checkpoint where there is one",
+          "[firmware][global][tiles]") {
+  terrastat::test::Scratch dir("global-resume-or-fresh");
+  std::string err;
+  auto store = terrastat::hal::FileTileStore::open(dir.str(), err);
+  REQUIRE(store);
+  {
+    // An empty folder (a first boot, or a run killed before its first checkpoint): both
+    // fresh; a strict resume refuses it.
+    GlobalStage strict(small_pools(), store.get());
+    CHECK_FALSE(strict.start(terrastat::pipeline::GlobalStart::kResume).empty());
+    GlobalStage g(small_pools(), store.get());
+    REQUIRE(g.start(terrastat::pipeline::GlobalStart::kResumeOrFresh).empty());
+    CHECK_FALSE(g.resumed_terrain());
+    CHECK_FALSE(g.resumed_trav());
+  }
+  {
+    // A run killed between the terrain map's first manifest and the traversability map's:
+    // written here as the terrain map alone checkpointing.
+    terrastat::TiledTerrainMap terrain(small_pools().terrain, store.get());
+    REQUIRE(terrain.open_fresh().empty());
+    terrain.absorb({3, 4}, one_return());
+    REQUIRE(terrain.checkpoint().ok);
+  }
+  GlobalStage strict(small_pools(), store.get());
+  CHECK_FALSE(strict.start(terrastat::pipeline::GlobalStart::kResume).empty());
+  GlobalStage g(small_pools(), store.get());
+  REQUIRE(g.start(terrastat::pipeline::GlobalStart::kResumeOrFresh).empty());
+  CHECK(g.resumed_terrain());
+  CHECK_FALSE(g.resumed_trav());
+  CHECK(g.terrain().checkpoint_sequence() == 1);
+  const CellStats* back = g.terrain().find({3, 4});
+  REQUIRE(back != nullptr);
+  CHECK(same(*back, one_return()));
+}

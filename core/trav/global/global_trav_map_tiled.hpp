@@ -49,6 +49,7 @@ class TiledTravMap final : public TravSink {
 
   std::string open_fresh() { return grid_.open_fresh(); }
   std::string resume() { return grid_.resume(); }
+  std::string resume_or_fresh(bool* resumed) { return grid_.resume_or_fresh(resumed); }
 
   void absorb(CellIndex cell, const TravCell& result) noexcept override;
   // One visit with an explicit (τ, σ²); invalid visits and cells that cannot be kept are
