@@ -11,6 +11,7 @@
 #include "core/terrain/map_file.hpp"
 #include "core/trav/global/global_trav_map.hpp"
 #include "firmware/sd_notify.hpp"
+#include "firmware/summary_format.hpp"
 #include "hal/storage/atomic_file.hpp"
 
 namespace terrastat::firmware {
@@ -55,21 +56,14 @@ std::string save_file(const std::string& path, Save save) {
 // One map's tile figures and its drops by cause (TileDrop), so nothing is lost unsaid.
 void tile_line(const char* name, std::uint64_t kept, const TileCounters& c, std::size_t known,
                std::size_t resident, std::ostringstream& s) {
-  char line[512];
-  std::snprintf(line, sizeof line,
-                "  %-7s %llu cells kept in %zu tiles (%zu resident), %llu evictions, %llu tile "
-                "writes, %llu reads; dropped: %llu pool exhausted, %llu store write failed, "
-                "%llu store read failed, %llu directory full, %llu invalid\n",
-                name, static_cast<unsigned long long>(kept), known, resident,
-                static_cast<unsigned long long>(c.evictions),
-                static_cast<unsigned long long>(c.tile_writes),
-                static_cast<unsigned long long>(c.tile_reads),
-                static_cast<unsigned long long>(c.dropped_by(TileDrop::kPoolExhausted)),
-                static_cast<unsigned long long>(c.dropped_by(TileDrop::kStoreWriteFailed)),
-                static_cast<unsigned long long>(c.dropped_by(TileDrop::kStoreReadFailed)),
-                static_cast<unsigned long long>(c.dropped_by(TileDrop::kDirectoryFull)),
-                static_cast<unsigned long long>(c.dropped_by(TileDrop::kInvalid)));
-  s << line;
+  s << format(
+      "  %-7s %llu cells kept in %zu tiles (%zu resident), %llu evictions, %llu tile "
+      "writes, %llu reads; dropped: %llu pool exhausted, %llu store write failed, "
+      "%llu store read failed, %llu directory full, %llu invalid\n",
+      name, u64(kept), known, resident, u64(c.evictions), u64(c.tile_writes), u64(c.tile_reads),
+      u64(c.dropped_by(TileDrop::kPoolExhausted)), u64(c.dropped_by(TileDrop::kStoreWriteFailed)),
+      u64(c.dropped_by(TileDrop::kStoreReadFailed)), u64(c.dropped_by(TileDrop::kDirectoryFull)),
+      u64(c.dropped_by(TileDrop::kInvalid)));
 }
 
 void global_lines(const pipeline::GlobalStage& g, std::ostringstream& s) {
@@ -78,15 +72,10 @@ void global_lines(const pipeline::GlobalStage& g, std::ostringstream& s) {
   tile_line("trav:", g.trav().fused(), g.trav().counters(), g.trav().known_tiles(),
             g.trav().resident_tiles(), s);
   const auto& c = g.counters();
-  char line[256];
-  std::snprintf(line, sizeof line,
-                "  checkpoints: %llu committed, %llu failed%s (terrain #%llu, trav #%llu)\n",
-                static_cast<unsigned long long>(c.checkpoints),
-                static_cast<unsigned long long>(c.checkpoint_failures),
-                g.has_store() ? "" : ", no map folder (RAM only)",
-                static_cast<unsigned long long>(g.terrain().checkpoint_sequence()),
-                static_cast<unsigned long long>(g.trav().checkpoint_sequence()));
-  s << line;
+  s << format("  checkpoints: %llu committed, %llu failed%s (terrain #%llu, trav #%llu)\n",
+              u64(c.checkpoints), u64(c.checkpoint_failures),
+              g.has_store() ? "" : ", no map folder (RAM only)",
+              u64(g.terrain().checkpoint_sequence()), u64(g.trav().checkpoint_sequence()));
 }
 
 // systemd's notifications (sd_notify.hpp) and the watchdog gate, by cause.
@@ -96,18 +85,12 @@ void notify_line(const ReplayRunReport& r, const ReplayRunOptions& o, std::ostri
     return;
   }
   const NotifyCounts n = o.notify->counts();
-  char line[320];
-  std::snprintf(line, sizeof line,
-                "  systemd: %llu notifications sent, %llu queue full, %llu no listener, %llu "
-                "other errors; watchdog interval %.3f s: %llu pings, %llu withheld\n",
-                static_cast<unsigned long long>(n.sent),
-                static_cast<unsigned long long>(n.queue_full),
-                static_cast<unsigned long long>(n.no_listener),
-                static_cast<unsigned long long>(n.other_errors),
-                static_cast<double>(o.notify->watchdog_interval_ns()) * 1e-9,
-                static_cast<unsigned long long>(r.watchdog_pings),
-                static_cast<unsigned long long>(r.watchdog_withheld));
-  s << line;
+  s << format(
+      "  systemd: %llu notifications sent, %llu queue full, %llu no listener, %llu "
+      "other errors; watchdog interval %.3f s: %llu pings, %llu withheld\n",
+      u64(n.sent), u64(n.queue_full), u64(n.no_listener), u64(n.other_errors),
+      static_cast<double>(o.notify->watchdog_interval_ns()) * 1e-9, u64(r.watchdog_pings),
+      u64(r.watchdog_withheld));
 }
 
 // The "rates and counts" part of the summary: every stage's counters by cause.
@@ -118,50 +101,31 @@ void counts_lines(const ReplayRunReport& r, const ReplayRunOptions& o, std::ostr
   const auto& lc = p.lidar().counters();
   const auto& dc = p.lidar().decoder();
   const auto& gate = p.ins().gate();
-  char line[256];
   s << "\nrates and counts\n" << r.live_counts;
-  std::snprintf(line, sizeof line,
-                "  lidar:  %llu data packets (%.0f /s), %llu position packets, %llu bad stamps, "
-                "%llu decoded packets\n",
-                static_cast<unsigned long long>(lc.data_packets),
-                r.data_seconds > 0 ? static_cast<double>(lc.data_packets) / r.data_seconds : 0.0,
-                static_cast<unsigned long long>(lc.position_packets),
-                static_cast<unsigned long long>(lc.bad_stamp),
-                static_cast<unsigned long long>(dc.packets));
-  s << line;
+  s << format(
+      "  lidar:  %llu data packets (%.0f /s), %llu position packets, %llu bad stamps, "
+      "%llu decoded packets\n",
+      u64(lc.data_packets),
+      r.data_seconds > 0 ? static_cast<double>(lc.data_packets) / r.data_seconds : 0.0,
+      u64(lc.position_packets), u64(lc.bad_stamp), u64(dc.packets));
   const auto& po = p.lidar().packet_order();
-  std::snprintf(line, sizeof line,
-                "  lidar order: dropped %llu duplicates, %llu overtaken, %llu held at a clock "
-                "jump; ~%llu lost; %llu silences, %llu clock jumps back\n",
-                static_cast<unsigned long long>(po.duplicates),
-                static_cast<unsigned long long>(po.out_of_order),
-                static_cast<unsigned long long>(po.held_at_jump),
-                static_cast<unsigned long long>(po.lost_packets),
-                static_cast<unsigned long long>(po.silences),
-                static_cast<unsigned long long>(po.clock_jumps_back));
-  s << line;
-  std::snprintf(line, sizeof line,
-                "  ins:    %llu messages, %llu poses accepted, rejected: %llu status, %llu range, "
-                "%llu no sigma, %llu time, %llu ring full\n",
-                static_cast<unsigned long long>(p.ins().counters().messages),
-                static_cast<unsigned long long>(gate.accepted),
-                static_cast<unsigned long long>(gate.rejected_status),
-                static_cast<unsigned long long>(gate.rejected_out_of_range),
-                static_cast<unsigned long long>(gate.rejected_no_sigma),
-                static_cast<unsigned long long>(gate.rejected_time_backwards),
-                static_cast<unsigned long long>(gate.rejected_history));
-  s << line;
+  s << format(
+      "  lidar order: dropped %llu duplicates, %llu overtaken, %llu held at a clock "
+      "jump; ~%llu lost; %llu silences, %llu clock jumps back\n",
+      u64(po.duplicates), u64(po.out_of_order), u64(po.held_at_jump), u64(po.lost_packets),
+      u64(po.silences), u64(po.clock_jumps_back));
+  s << format(
+      "  ins:    %llu messages, %llu poses accepted, rejected: %llu status, %llu range, "
+      "%llu no sigma, %llu time, %llu ring full\n",
+      u64(p.ins().counters().messages), u64(gate.accepted), u64(gate.rejected_status),
+      u64(gate.rejected_out_of_range), u64(gate.rejected_no_sigma),
+      u64(gate.rejected_time_backwards), u64(gate.rejected_history));
   const auto& fr = p.ins().framer();
-  std::snprintf(line, sizeof line,
-                "  ins framing: %llu binary + %llu ASCII frames, dropped: %llu CRC errors, "
-                "%llu length errors, %llu ASCII format errors, %llu garbage bytes\n",
-                static_cast<unsigned long long>(fr.frames_binary),
-                static_cast<unsigned long long>(fr.frames_ascii),
-                static_cast<unsigned long long>(fr.crc_errors),
-                static_cast<unsigned long long>(fr.length_errors),
-                static_cast<unsigned long long>(fr.ascii_format_errors),
-                static_cast<unsigned long long>(fr.garbage_bytes));
-  s << line;
+  s << format(
+      "  ins framing: %llu binary + %llu ASCII frames, dropped: %llu CRC errors, "
+      "%llu length errors, %llu ASCII format errors, %llu garbage bytes\n",
+      u64(fr.frames_binary), u64(fr.frames_ascii), u64(fr.crc_errors), u64(fr.length_errors),
+      u64(fr.ascii_format_errors), u64(fr.garbage_bytes));
   map_lines(r, o, s);
 }
 
@@ -169,47 +133,30 @@ void counts_lines(const ReplayRunReport& r, const ReplayRunOptions& o, std::ostr
 void map_lines(const ReplayRunReport& r, const ReplayRunOptions& o, std::ostringstream& s) {
   const pipeline::Pipeline& p = *r.pipeline;
   const auto& mc = p.map().counters();
-  char line[256];
-  std::snprintf(line, sizeof line,
-                "  map:    %llu scans ingested, %llu dropped without pose, %llu returns mapped "
-                "(%llu out of range, %llu out of band, %llu outside), %llu snapshots\n",
-                static_cast<unsigned long long>(mc.scans_ingested),
-                static_cast<unsigned long long>(mc.scans_no_pose),
-                static_cast<unsigned long long>(mc.ingest.accepted),
-                static_cast<unsigned long long>(mc.ingest.out_of_range),
-                static_cast<unsigned long long>(mc.ingest.out_of_band),
-                static_cast<unsigned long long>(mc.ingest.outside_map),
-                static_cast<unsigned long long>(mc.publications));
-  s << line;
-  std::snprintf(line, sizeof line,
-                "  rings:  refused scans %llu, poses %llu, terrain hand-overs %llu, trav "
-                "hand-overs %llu\n",
-                static_cast<unsigned long long>(p.scan_ring().refused()),
-                static_cast<unsigned long long>(p.pose_ring().refused()),
-                static_cast<unsigned long long>(p.cell_ring().refused()),
-                static_cast<unsigned long long>(p.trav_ring().refused()));
-  s << line;
+  s << format(
+      "  map:    %llu scans ingested, %llu dropped without pose, %llu returns mapped "
+      "(%llu out of range, %llu out of band, %llu outside), %llu snapshots\n",
+      u64(mc.scans_ingested), u64(mc.scans_no_pose), u64(mc.ingest.accepted),
+      u64(mc.ingest.out_of_range), u64(mc.ingest.out_of_band), u64(mc.ingest.outside_map),
+      u64(mc.publications));
+  s << format(
+      "  rings:  refused scans %llu, poses %llu, terrain hand-overs %llu, trav "
+      "hand-overs %llu\n",
+      u64(p.scan_ring().refused()), u64(p.pose_ring().refused()), u64(p.cell_ring().refused()),
+      u64(p.trav_ring().refused()));
   global_lines(p.global(), s);
-  std::snprintf(line, sizeof line,
-                "  output: %llu snapshots to the publisher: %llu valid, %llu invalid, %llu "
-                "stale; latency scan -> snapshot p50 %.1f ms, p99 %.1f ms, max %.1f ms\n",
-                static_cast<unsigned long long>(r.published.published),
-                static_cast<unsigned long long>(r.published.valid),
-                static_cast<unsigned long long>(r.published.invalid),
-                static_cast<unsigned long long>(r.published.stale),
-                static_cast<double>(r.latency_p50_ns) * 1e-6,
-                static_cast<double>(r.latency_p99_ns) * 1e-6,
-                static_cast<double>(r.latency_max_ns) * 1e-6);
-  s << line;
+  s << format(
+      "  output: %llu snapshots to the publisher: %llu valid, %llu invalid, %llu "
+      "stale; latency scan -> snapshot p50 %.1f ms, p99 %.1f ms, max %.1f ms\n",
+      u64(r.published.published), u64(r.published.valid), u64(r.published.invalid),
+      u64(r.published.stale), static_cast<double>(r.latency_p50_ns) * 1e-6,
+      static_cast<double>(r.latency_p99_ns) * 1e-6, static_cast<double>(r.latency_max_ns) * 1e-6);
   if (!o.can_log_path.empty()) {
-    std::snprintf(line, sizeof line, "  can:    %llu cost-cell frames -> %s (%llu lines lost)\n",
-                  static_cast<unsigned long long>(r.can_frames), o.can_log_path.c_str(),
-                  static_cast<unsigned long long>(r.can_lines_lost));
-    s << line;
+    s << format("  can:    %llu cost-cell frames -> %s (%llu lines lost)\n", u64(r.can_frames),
+                o.can_log_path.c_str(), u64(r.can_lines_lost));
   } else if (o.can_socket) {
-    std::snprintf(line, sizeof line, "  can:    %llu cost-cell frames -> SocketCAN %s\n",
-                  static_cast<unsigned long long>(r.can_frames), o.can_section.interface.c_str());
-    s << line;
+    s << format("  can:    %llu cost-cell frames -> SocketCAN %s\n", u64(r.can_frames),
+                o.can_section.interface.c_str());
   }
   s << r.can_counts << r.gpio_counts;
 }
@@ -217,7 +164,6 @@ void map_lines(const ReplayRunReport& r, const ReplayRunOptions& o, std::ostring
 // "health at the end": sensors, map, output, tasks, memory, allocations, the hash.
 void health_lines(const ReplayRunReport& r, std::uint64_t misses, std::ostringstream& s) {
   const pipeline::Pipeline& p = *r.pipeline;
-  char line[256];
   const std::uint32_t f = p.last_flags();
   s << "\nhealth at the end\n";
   s << "  ins:    " << ((f & pipeline::kSnapshotNoPose) != 0U ? "stale (no pose)" : "ok")
@@ -228,22 +174,16 @@ void health_lines(const ReplayRunReport& r, std::uint64_t misses, std::ostringst
   if (r.published.invalidations > 0) {
     s << "  output invalidated at shutdown (" << r.published.invalidations << " cost-task jobs)\n";
   }
-  std::snprintf(line, sizeof line, "  tasks:  %llu deadline misses, %llu stuck-task reports\n",
-                static_cast<unsigned long long>(misses),
-                static_cast<unsigned long long>(r.stuck_reports));
-  s << line;
+  s << format("  tasks:  %llu deadline misses, %llu stuck-task reports\n", u64(misses),
+              u64(r.stuck_reports));
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
-  std::snprintf(line, sizeof line, "  memory: %.1f MiB peak resident\n",
-                static_cast<double>(u.ru_maxrss) / 1024.0);
-  s << line;
+  s << format("  memory: %.1f MiB peak resident\n", static_cast<double>(u.ru_maxrss) / 1024.0);
   if (r.allocations_counted) {
     s << "  alloc:  " << r.allocations_after_init << " heap allocations after init complete\n";
   }
-  std::snprintf(line, sizeof line, "  hash:   %016llx over %llu published snapshots\n",
-                static_cast<unsigned long long>(r.snapshot_hash),
-                static_cast<unsigned long long>(r.snapshots));
-  s << line;
+  s << format("  hash:   %016llx over %llu published snapshots\n", u64(r.snapshot_hash),
+              u64(r.snapshots));
 }
 
 // What ran: input, clock, data span and the task table; returns the total deadline misses.
@@ -267,24 +207,18 @@ std::uint64_t summary_head(std::ostringstream& s, const ReplayRunReport& r,
                         : (r.realtime ? "threaded 1x, SCHED_FIFO, memory locked"
                                       : "threaded 1x, NOT real-time (allowed)"))
     << "\n";
-  char line[256];
-  std::snprintf(line, sizeof line, "data:       %.1f s replayed in %.2f s wall (%.1fx)%s\n",
-                r.data_seconds, r.wall_seconds,
-                r.wall_seconds > 0 ? r.data_seconds / r.wall_seconds : 0.0,
-                r.stopped_by_signal ? ", stopped by signal" : "");
-  s << line;
+  s << format("data:       %.1f s replayed in %.2f s wall (%.1fx)%s\n", r.data_seconds,
+              r.wall_seconds, r.wall_seconds > 0 ? r.data_seconds / r.wall_seconds : 0.0,
+              r.stopped_by_signal ? ", stopped by signal" : "");
   s << "\ntasks (priority, period, jobs, misses, overruns, skipped, WCET, p99 exec)\n";
   std::uint64_t misses = 0;
   for (const TaskFigures& t : r.tasks) {
-    std::snprintf(
-        line, sizeof line,
+    s << format(
         "  %-10s prio %2d  %6.1f ms  %8llu jobs  %4llu misses  %4llu overruns  %4llu "
         "skipped  WCET %8.1f us  p99 %8.1f us\n",
-        t.name.c_str(), t.priority, static_cast<double>(t.period_ns) * 1e-6,
-        static_cast<unsigned long long>(t.jobs), static_cast<unsigned long long>(t.misses),
-        static_cast<unsigned long long>(t.overruns), static_cast<unsigned long long>(t.skipped),
-        static_cast<double>(t.wcet_ns) * 1e-3, static_cast<double>(t.p99_exec_ns) * 1e-3);
-    s << line;
+        t.name.c_str(), t.priority, static_cast<double>(t.period_ns) * 1e-6, u64(t.jobs),
+        u64(t.misses), u64(t.overruns), u64(t.skipped), static_cast<double>(t.wcet_ns) * 1e-3,
+        static_cast<double>(t.p99_exec_ns) * 1e-3);
     misses += t.misses;
   }
   return misses;

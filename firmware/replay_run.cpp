@@ -7,6 +7,7 @@
 #include "firmware/live_source.hpp"
 #include "firmware/replay_source.hpp"
 #include "firmware/sd_notify.hpp"
+#include "firmware/summary_format.hpp"
 #include "firmware/watchdog_gate.hpp"
 #include "hal/storage/atomic_file.hpp"
 #include "hal/storage/file_tile_store.hpp"
@@ -206,8 +207,7 @@ std::size_t format_healthy(Run& r, std::uint64_t misses) noexcept {
   const int n = std::snprintf(r.notify_text.data(), r.notify_text.size(),
                               "WATCHDOG=1\nSTATUS=healthy: no task late, %llu deadline misses in "
                               "the last interval, %llu since start",
-                              static_cast<unsigned long long>(r.gate.last_window_misses()),
-                              static_cast<unsigned long long>(misses));
+                              u64(r.gate.last_window_misses()), u64(misses));
   return n > 0 ? std::min(static_cast<std::size_t>(n), r.notify_text.size() - 1) : 0;
 }
 
@@ -221,7 +221,7 @@ std::size_t format_unhealthy(Run& r, std::uint32_t late) noexcept {
   advance(std::snprintf(r.notify_text.data(), r.notify_text.size(),
                         "STATUS=UNHEALTHY, watchdog ping withheld: %llu deadline misses in the "
                         "last interval, %u tasks late:",
-                        static_cast<unsigned long long>(r.gate.last_window_misses()), late));
+                        u64(r.gate.last_window_misses()), late));
   for (std::size_t i = 0; i < r.exec->table().size(); ++i) {  // bounded: the task table
     if (r.watch.late(i)) {
       const std::string_view name = r.exec->table()[i].name_view();
@@ -353,8 +353,8 @@ void collect(const Exec& exec, const sched::TaskTable& table, ReplayRunReport& r
 
 void progress_line(double data_s, double total_s, const Run& run) {
   std::fprintf(stderr, "\rterrastatd: %6.1f / %.1f s of data, %llu scans, %llu snapshots", data_s,
-               total_s, static_cast<unsigned long long>(run.p->map().counters().scans_ingested),
-               static_cast<unsigned long long>(run.p->map().counters().publications));
+               total_s, u64(run.p->map().counters().scans_ingested),
+               u64(run.p->map().counters().publications));
 }
 
 }  // namespace
@@ -729,64 +729,40 @@ std::string can_ins_counts(const LiveCanInsSource& c) {
   const hal::ins::InsCanStats& d = c.decoder();
   const hal::n2k::FastPacketStats& f = c.fast_packets();
   const hal::ins::ClockMappingStats& clk = c.clock();
-  char line[640];
-  std::snprintf(
-      line, sizeof line,
+  return format(
       "  can:    %llu frames, %llu INS samples, %llu error frames, %llu link down, "
       "%llu receive errors, %llu without kernel stamp, %llu jobs at the frame limit; "
       "decoder: %llu messages, %llu ignored PGN, %llu bad payload, %llu waiting for "
       "the week, %llu unpaired; fast packets: %llu completed, %llu sequence errors, "
       "%llu orphans, %llu stale, %llu no slot; INS clock: %llu observations, %llu "
       "rejected\n",
-      static_cast<unsigned long long>(k.frames), static_cast<unsigned long long>(k.samples),
-      static_cast<unsigned long long>(k.error_frames), static_cast<unsigned long long>(k.link_down),
-      static_cast<unsigned long long>(k.receive_errors),
-      static_cast<unsigned long long>(k.no_stamp), static_cast<unsigned long long>(k.frame_limit),
-      static_cast<unsigned long long>(d.messages), static_cast<unsigned long long>(d.ignored_pgn),
-      static_cast<unsigned long long>(d.bad_payload),
-      static_cast<unsigned long long>(d.waiting_for_week),
-      static_cast<unsigned long long>(d.unpaired), static_cast<unsigned long long>(f.completed),
-      static_cast<unsigned long long>(f.sequence_errors), static_cast<unsigned long long>(f.orphan),
-      static_cast<unsigned long long>(f.stale), static_cast<unsigned long long>(f.no_slot),
-      static_cast<unsigned long long>(clk.observations),
-      static_cast<unsigned long long>(clk.rejected_latency));
-  return line;
+      u64(k.frames), u64(k.samples), u64(k.error_frames), u64(k.link_down), u64(k.receive_errors),
+      u64(k.no_stamp), u64(k.frame_limit), u64(d.messages), u64(d.ignored_pgn), u64(d.bad_payload),
+      u64(d.waiting_for_week), u64(d.unpaired), u64(f.completed), u64(f.sequence_errors),
+      u64(f.orphan), u64(f.stale), u64(f.no_slot), u64(clk.observations),
+      u64(clk.rejected_latency));
 }
 
 // The live sources' own counters by cause, for the summary (after the run).
 std::string udp_counts(const LiveLidarSource& l) {
   const hal::velodyne::ReceiverCounters& rx = l.receiver().counters();
-  char line[256];
-  std::snprintf(line, sizeof line,
-                "  udp:    %llu datagrams, %llu wrong source, %llu wrong size, %llu without "
-                "kernel stamp, %llu receive errors, %llu jobs at the batch limit\n",
-                static_cast<unsigned long long>(rx.datagrams),
-                static_cast<unsigned long long>(rx.wrong_source),
-                static_cast<unsigned long long>(rx.wrong_size),
-                static_cast<unsigned long long>(rx.missing_timestamp),
-                static_cast<unsigned long long>(rx.receive_errors),
-                static_cast<unsigned long long>(l.counters().batch_limit));
-  return line;
+  return format(
+      "  udp:    %llu datagrams, %llu wrong source, %llu wrong size, %llu without "
+      "kernel stamp, %llu receive errors, %llu jobs at the batch limit\n",
+      u64(rx.datagrams), u64(rx.wrong_source), u64(rx.wrong_size), u64(rx.missing_timestamp),
+      u64(rx.receive_errors), u64(l.counters().batch_limit));
 }
 
 std::string serial_counts(const LiveInsSource& ins) {
   const hal::serial::SerialStats& ser = ins.port().stats();
   const hal::ins::ClockMappingStats& clk = ins.clock();
-  char line[256];
-  std::snprintf(line, sizeof line,
-                "  serial: %llu bytes in %llu reads, %llu full reads, %llu read errors, %llu "
-                "hang-ups; INS clock: %llu observations, %llu rejected, %llu PPS edges, %llu "
-                "PPS rejected\n",
-                static_cast<unsigned long long>(ser.bytes_read),
-                static_cast<unsigned long long>(ser.reads),
-                static_cast<unsigned long long>(ser.full_reads),
-                static_cast<unsigned long long>(ins.counters().read_errors),
-                static_cast<unsigned long long>(ins.counters().hangups),
-                static_cast<unsigned long long>(clk.observations),
-                static_cast<unsigned long long>(clk.rejected_latency),
-                static_cast<unsigned long long>(clk.pps_edges),
-                static_cast<unsigned long long>(clk.pps_rejected));
-  return line;
+  return format(
+      "  serial: %llu bytes in %llu reads, %llu full reads, %llu read errors, %llu "
+      "hang-ups; INS clock: %llu observations, %llu rejected, %llu PPS edges, %llu "
+      "PPS rejected\n",
+      u64(ser.bytes_read), u64(ser.reads), u64(ser.full_reads), u64(ins.counters().read_errors),
+      u64(ins.counters().hangups), u64(clk.observations), u64(clk.rejected_latency),
+      u64(clk.pps_edges), u64(clk.pps_rejected));
 }
 
 std::string live_counts(const Sources& s) {
@@ -884,24 +860,15 @@ bool open_global(const ReplayRunOptions& o, ReplayRunReport& rep) {
 std::string can_counts(const CanCostPublisher& can) {
   const hal::CostTxCounters& c = can.transmitter();
   const cancost::LinkReport& l = can.transmitter_state().link();
-  char line[512];
-  std::snprintf(line, sizeof line,
-                "  can tx: %llu frames, %llu cycles planned, %llu completed, %llu deferred, %llu "
-                "abandoned; refused: %llu no buffer (ENOBUFS), %llu would block, %llu bus-off, "
-                "%llu link down, %llu errors; %u bus-off and %u link-down events; %llu jobs "
-                "inhibited\n",
-                static_cast<unsigned long long>(c.frames_sent),
-                static_cast<unsigned long long>(c.cycles_planned),
-                static_cast<unsigned long long>(c.cycles_completed),
-                static_cast<unsigned long long>(c.cycles_deferred),
-                static_cast<unsigned long long>(c.cycles_abandoned),
-                static_cast<unsigned long long>(c.tx_no_buffer),
-                static_cast<unsigned long long>(c.tx_would_block),
-                static_cast<unsigned long long>(c.tx_bus_off),
-                static_cast<unsigned long long>(c.tx_link_down),
-                static_cast<unsigned long long>(c.tx_errors), l.bus_off_events, l.link_down_events,
-                static_cast<unsigned long long>(can.inhibited_jobs()));
-  return line;
+  return format(
+      "  can tx: %llu frames, %llu cycles planned, %llu completed, %llu deferred, %llu "
+      "abandoned; refused: %llu no buffer (ENOBUFS), %llu would block, %llu bus-off, "
+      "%llu link down, %llu errors; %u bus-off and %u link-down events; %llu jobs "
+      "inhibited\n",
+      u64(c.frames_sent), u64(c.cycles_planned), u64(c.cycles_completed), u64(c.cycles_deferred),
+      u64(c.cycles_abandoned), u64(c.tx_no_buffer), u64(c.tx_would_block), u64(c.tx_bus_off),
+      u64(c.tx_link_down), u64(c.tx_errors), l.bus_off_events, l.link_down_events,
+      u64(can.inhibited_jobs()));
 }
 
 // 4. The end: last hand-overs and the local maps into the global maps, single-threaded;
