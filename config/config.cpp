@@ -209,6 +209,9 @@ void read_trav(const toml::table& root, TravConfig& t, std::string& err) {
   r.get("relief_sigmas", t.relief_sigmas);
   std::string mean_variance = "per_pose";
   r.get("mean_variance", mean_variance);
+  r.get("rise_prior_flat_weight", t.rise_prior_flat_weight);
+  r.get("rise_prior_flat_sigma_m", t.rise_prior_flat_sigma_m);
+  r.get("rise_prior_span_m", t.rise_prior_span_m);
   r.no_unknown_keys();
   if (mean_variance == "per_pose") {
     t.mean_variance = MeanVariance::kPerPose;

@@ -89,6 +89,9 @@ TEST_CASE("compiled defaults equal the shipped configuration, key by key", "[con
   CHECK(f.trav.p_max == d.trav.p_max);
   CHECK(f.trav.floor_from_sw == d.trav.floor_from_sw);
   CHECK(f.trav.min_sigma2_m2 == d.trav.min_sigma2_m2);
+  CHECK(f.trav.rise_prior_flat_weight == d.trav.rise_prior_flat_weight);
+  CHECK(f.trav.rise_prior_flat_sigma_m == d.trav.rise_prior_flat_sigma_m);
+  CHECK(f.trav.rise_prior_span_m == d.trav.rise_prior_span_m);
   CHECK(f.rollover.vehicle.track_width_m == d.rollover.vehicle.track_width_m);
   CHECK(f.rollover.vehicle.wheelbase_m == d.rollover.vehicle.wheelbase_m);
   CHECK(f.rollover.vehicle.patch_length_m == d.rollover.vehicle.patch_length_m);

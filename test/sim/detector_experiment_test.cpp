@@ -132,14 +132,18 @@ TEST_CASE("new default: obstacle calls on an accumulated map are as sure as they
   RunOptions independent;
   independent.trav.mean_variance = MeanVariance::kIndependent;
   const RunResult ri = run_sequence(world, seq, independent);
+  RunOptions flat_prior;
+  flat_prior.trav.rise_prior_flat_weight = 0.0;
+  const RunResult rf = run_sequence(world, seq, flat_prior);
   const Scores fine = score(r.cells, 0, kConf);
   const Scores old = score(ri.cells, 0, kConf);
+  const Scores flat = score(rf.cells, 0, kConf);
   const Scores gestalt = score(r.cells, 2, kConf);
   const Scores stanley = score(r.cells, 3, kConf);
   INFO("precision at 95 %: per pose "
        << fine.at[1].precision << " independent " << old.at[1].precision << "; F1 " << fine.at[1].f1
        << " GESTALT " << gestalt.at[1].f1 << " Stanley " << stanley.at[1].f1 << "; ECE "
-       << fine.reliability.ece);
+       << fine.reliability.ece << " (flat prior " << flat.reliability.ece << ")");
   REQUIRE(fine.at[1].obstacle_calls > 50);
   // The target is 95 %; the remaining false calls are cells a face's returns spill into
   // (docs/reproduction.md §6). 0.92 is two such cells under the 0.929 seen (197 calls);
@@ -149,7 +153,10 @@ TEST_CASE("new default: obstacle calls on an accumulated map are as sure as they
   CHECK(fine.at[1].free_precision >= 0.95);
   CHECK(fine.at[1].f1 >= gestalt.at[1].f1);
   CHECK(fine.at[1].f1 >= stanley.at[1].f1);
-  // Bounded, not met: the ECE's remainder is underconfidence (far flat cells seen by
-  // different poses, P(O) 0.1–0.9, almost none obstacles), measured 0.061 here.
-  CHECK(fine.reliability.ece <= 0.12);
+  // Calibrated on the accumulated map too: the prior on the rise (rise_prior.hpp) keeps far
+  // flat cells whose neighbours were seen by other poses flat. The negative control: the
+  // flat prior on the same replay (P(O) 0.1–0.9 on those cells, almost none obstacles)
+  // misses the bound (measured 0.061; with the prior 0.019).
+  CHECK(fine.reliability.ece <= 0.05);
+  CHECK(flat.reliability.ece > 0.05);
 }

@@ -14,6 +14,7 @@
 
 #include "core/trav/grid/trav_grid.hpp"
 #include "core/trav/step/fine_step.hpp"
+#include "core/trav/step/rise_prior.hpp"
 
 using namespace terrastat;
 
@@ -103,7 +104,7 @@ TravCell reference_cell(const RingWindow& fine, const std::vector<FineDerived>& 
   if (best.patch < cfg.min_patch_cells) {
     return out;
   }
-  const StepTail p = rise_probability(best.e, best.v, cfg.dz_max_m);
+  const StepTail p = rise_decision(best.e, best.v, cfg);
   out.p_obstacle = static_cast<float>(p.p_obstacle);
   out.p_flat = static_cast<float>(p.p_flat);
   out.dz_m = static_cast<float>(best.e);

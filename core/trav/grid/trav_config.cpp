@@ -32,6 +32,15 @@ const char* check_config(const TravConfig& c) noexcept {
   if (!(c.relief_sigmas >= 0.0 && c.relief_sigmas <= 4.0)) {
     return "traversability: relief_sigmas must be in [0, 4]";
   }
+  if (!(c.rise_prior_flat_weight >= 0.0 && c.rise_prior_flat_weight < 1.0)) {
+    return "traversability: rise_prior_flat_weight must be in [0, 1)";
+  }
+  if (!(c.rise_prior_flat_sigma_m > 0.0 && c.rise_prior_flat_sigma_m <= 1.0)) {
+    return "traversability: rise_prior_flat_sigma_m must be in (0, 1] m";
+  }
+  if (!(c.rise_prior_span_m > 0.0 && c.rise_prior_span_m <= 100.0)) {
+    return "traversability: rise_prior_span_m must be in (0, 100] m";
+  }
   return nullptr;
 }
 

@@ -57,6 +57,14 @@ struct TravConfig {
   double relief_sigmas = 1.0;
   // kFineStep: the variance of a fine cell's mean and the noise part of its spread.
   MeanVariance mean_variance = MeanVariance::kPerPose;
+
+  // kFineStep: the prior on the deciding rise (core/trav/step/rise_prior.hpp): with
+  // probability rise_prior_flat_weight flat ground, N(0, rise_prior_flat_sigma_m²), else
+  // spread evenly over rises ≥ 0 at (1 − weight)/rise_prior_span_m per metre. Weight 0: the
+  // flat prior on the rise (rise_probability, the method before issue 13's calibration).
+  double rise_prior_flat_weight = 0.95;
+  double rise_prior_flat_sigma_m = 0.05;
+  double rise_prior_span_m = 3.0;
 };
 
 // nullptr when usable, else what is wrong.

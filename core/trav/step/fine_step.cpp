@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "core/trav/step/normal_tail.hpp"
+#include "core/trav/step/rise_prior.hpp"
 
 namespace terrastat {
 
@@ -271,7 +272,7 @@ TravCell fine_step_cell(const RingWindow& fine, const FineDerived* derived, Cell
     return out;
   }
   const BestRise best = best_rise(scratch, n, config.dz_max_m, config.min_sigma2_m2);
-  const StepTail p = rise_probability(best.e, best.v, config.dz_max_m);
+  const StepTail p = rise_decision(best.e, best.v, config);
   out.p_obstacle = static_cast<float>(p.p_obstacle);
   out.p_flat = static_cast<float>(p.p_flat);
   out.dz_m = static_cast<float>(best.e);
