@@ -16,7 +16,7 @@ namespace {
 // One scored cell: truth (and whether it is on an obstacle's edge) and every method's call.
 CellEval evaluate_cell(const sim::World& world, CellIndex g, double cell, const Pose& end,
                        const RunOptions& o, const std::array<const TravLayer*, kMethods>& layers,
-                       const std::function<int(CellIndex)>& truth_at) {
+                       const TravLayer& flat_prior, const std::function<int(CellIndex)>& truth_at) {
   CellEval e;
   e.x = (g.x + 0.5) * cell;
   e.y = (g.y + 0.5) * cell;
@@ -36,25 +36,37 @@ CellEval evaluate_cell(const sim::World& world, CellIndex g, double cell, const 
     e.p_obstacle[m] = e.known[m] ? c->p_obstacle : 0.0F;
     e.p_flat[m] = e.known[m] ? c->p_flat : 0.0F;
   }
+  const TravCell* f = flat_prior.find(g);
+  e.flat_prior_known = f != nullptr && f->known();
+  e.flat_prior_p_obstacle = e.flat_prior_known ? f->p_obstacle : 0.0F;
+  e.flat_prior_p_flat = e.flat_prior_known ? f->p_flat : 0.0F;
   return e;
 }
 
 }  // namespace
 
-// The four analyses of one map (the Stanley store fed alongside it).
+// The four analyses of one map (the Stanley store fed alongside it), and fine_step with the
+// flat prior on the rise for the before/after comparison.
 struct Analyses {
   Analyses(const TerrainMap& map, const ReturnStore& store, TimeNs now, const RunOptions& o)
       : fine(map, with_method(o.trav, TravMethod::kFineStep)),
+        fine_flat_prior(map, flat_prior_of(o.trav)),
         paper(map, with_method(o.trav, TravMethod::kPaper)),
         gestalt(map, gestalt_config(o)),
         stanley(store, StanleyConfig{}) {
     fine.recompute_all(map, nullptr);
+    fine_flat_prior.recompute_all(map, nullptr);
     paper.recompute_all(map, nullptr);
     gestalt.run(map);
     stanley.run(store, now);
   }
   static TravConfig with_method(TravConfig c, TravMethod m) {
     c.method = m;
+    return c;
+  }
+  static TravConfig flat_prior_of(TravConfig c) {
+    c.method = TravMethod::kFineStep;
+    c.rise_prior_flat_weight = 0.0;
     return c;
   }
   static GestaltConfig gestalt_config(const RunOptions& o) {
@@ -66,6 +78,7 @@ struct Analyses {
     return {&fine.layer(), &paper.layer(), &gestalt.layer(), &stanley.layer()};
   }
   TravGrid fine;
+  TravGrid fine_flat_prior;
   TravGrid paper;
   GestaltAnalysis gestalt;
   StanleyAnalysis stanley;
@@ -123,10 +136,20 @@ RunResult run_sequence(const sim::World& world, const sim::Sequence& seq, const 
       if (std::sqrt(x * x + y * y) > o.max_range) {
         continue;
       }
-      out.cells.push_back(evaluate_cell(world, g, cell, end, o, layers, truth_at));
+      out.cells.push_back(
+          evaluate_cell(world, g, cell, end, o, layers, an.fine_flat_prior.layer(), truth_at));
     }
   }
   return out;
+}
+
+std::vector<CellEval> with_flat_prior(std::vector<CellEval> cells) {
+  for (CellEval& e : cells) {
+    e.known[0] = e.flat_prior_known;
+    e.p_obstacle[0] = e.flat_prior_p_obstacle;
+    e.p_flat[0] = e.flat_prior_p_flat;
+  }
+  return cells;
 }
 
 }  // namespace terrastat::repro

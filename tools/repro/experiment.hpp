@@ -32,7 +32,15 @@ struct CellEval {
   std::array<bool, kMethods> known{};
   std::array<float, kMethods> p_obstacle{};
   std::array<float, kMethods> p_flat{};
+  // fine_step with the flat prior on the rise (rise_prior_flat_weight = 0: the method before
+  // the prior), for the before/after comparison on the same replay.
+  bool flat_prior_known = false;
+  float flat_prior_p_obstacle = 0.0F;
+  float flat_prior_p_flat = 0.0F;
 };
+
+// The cells with fine_step's call replaced by its flat-prior call (method 0 of score()).
+std::vector<CellEval> with_flat_prior(std::vector<CellEval> cells);
 
 struct RunOptions {
   TerrainMapConfig map;  // 60 m × 60 m, 0.2 m, inverse-variance weights by default

@@ -59,6 +59,13 @@ struct Ctx {
   double prec95_drive = 0.0;
   double free95_single = 0.0;
   double free95_drive = 0.0;
+  double unknown95_single = 0.0;
+  double unknown95_drive = 0.0;
+  // The same cells with fine_step's flat prior on the rise (before issue 13's prior).
+  double flat_prior_ece_single = 0.0;
+  double flat_prior_ece_drive = 0.0;
+  double flat_prior_unknown95_drive = 0.0;
+  double flat_prior_prec95_drive = 0.0;
 
   bool world(const std::string& name, sim::World& w) {
     if (std::string e = sim::load_world(o.worlds_dir + "/" + name, w); !e.empty()) {

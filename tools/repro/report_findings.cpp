@@ -9,24 +9,33 @@ namespace {
 void findings_detector(Ctx& c) {
   c.md.f(
       "- **Calibration (target ECE ≤ 0.05): single scans %.3f (%s), accumulated scans %.3f "
-      "(%s).** Obstacle calls at 95 %% are %.1f %% / %.1f %% true obstacles (single / "
-      "accumulated; target ≥ 95 %%); free calls at 95 %% are %.2f %% / %.2f %% truly free "
-      "(target ≥ 95 %%). The variance of a cell's mean comes from per-pose statistics "
-      "(core/terrain/pass_stats.hpp): the returns of one pose share its attitude and position "
-      "error, which does not average away within the pose; the relief is read from the "
-      "spread within each pose, where that error cancels; and a step between two cells that "
-      "saw the same pose loses that pose's common error. What is left on accumulated maps "
-      "is mostly underconfidence: far flat cells whose neighbours were seen by different "
-      "poses (the rings sweep different cells each revolution) differ by ±0.15–0.2 m, a step "
-      "the data cannot decide against Δz_max = 0.35 m; P(O) 0.1–0.9 there is that step's "
-      "posterior, and almost none of those cells are obstacles (the reliability bins above). "
-      "The false obstacle calls at 95 %% are mostly cells next to a vertical face that the "
-      "face's returns spill into (range noise and attitude × height move them by 2–5 cm, and "
-      "many faces in the worlds lie on grid lines): holding no position within a fine cell, "
-      "the detector cannot tell them from the face's own cell.\n",
+      "(%s); with the flat prior on the rise (the method before the prior, on the same "
+      "replays) %.3f and %.3f.** Unknown at 95 %% is %.2f on single scans and %.2f on drives "
+      "(flat prior: %.2f on drives). Obstacle calls at 95 %% are %.1f %% / %.1f %% true "
+      "obstacles (single / accumulated; target ≥ 95 %%: %s; flat prior on drives %.1f %%); "
+      "free calls at 95 %% are %.2f %% / %.2f %% truly free (target ≥ 95 %%). What was wrong "
+      "on accumulated maps was the prior, not the variance: on the urban VLP-16 drive, flat "
+      "fine cells away from objects give E[(error of the mean / its σ)²] of 0.8–1.1 in every "
+      "range band and count of poses (per-pose statistics, core/terrain/pass_stats.hpp), and "
+      "steps between two of them 0.6–1.1 against the pair variance; but a far cell whose "
+      "neighbour was seen by another pose measures a rise of 0.4–0.6 m with σ ≈ 0.27 m, which "
+      "a flat prior on the true rise turns into P(O) 0.5–0.8 though the ground is flat. The "
+      "prior on the rise (docs/traversability.md, \"Prior on the rise\") says most rises are "
+      "flat ground; its weight (0.95) is the log-loss minimum on training seeds (each "
+      "scenario's seed + 1000, the same worlds), so these scenarios are held out. The false "
+      "obstacle calls at 95 %% are mostly cells next to a vertical face that the face's "
+      "returns spill into (range noise and attitude × height move them by 2–5 cm, and many "
+      "faces in the worlds lie on grid lines): such a cell holds ground and half the face, "
+      "with P(O) 1, and holding no position within a fine cell the detector cannot tell it "
+      "from a face inside the cell; no prior changes that.\n",
       c.ece_single, c.ece_single <= 0.05 ? "met" : "missed", c.ece_drive,
-      c.ece_drive <= 0.05 ? "met" : "missed", 100.0 * c.prec95_single, 100.0 * c.prec95_drive,
-      100.0 * c.free95_single, 100.0 * c.free95_drive);
+      c.ece_drive <= 0.05 ? "met" : "missed", c.flat_prior_ece_single, c.flat_prior_ece_drive,
+      c.unknown95_single, c.unknown95_drive, c.flat_prior_unknown95_drive, 100.0 * c.prec95_single,
+      100.0 * c.prec95_drive,
+      c.prec95_single >= 0.95 && c.prec95_drive >= 0.95 ? "met"
+      : c.prec95_single >= 0.95                         ? "met on single scans only"
+                                                        : "missed",
+      100.0 * c.flat_prior_prec95_drive, 100.0 * c.free95_single, 100.0 * c.free95_drive);
   c.md.f(
       "- **Edge alignment (target: found edge cells change by < 5 %%):** see section 4. "
       "Counting every edge cell with returns, the shift changes which cells on the box's "

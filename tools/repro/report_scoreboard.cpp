@@ -171,11 +171,18 @@ void scoreboard_summary(Ctx& c, const std::vector<CellEval>& single,
     c.ece_single = ss.reliability.ece;
     c.prec95_single = ss.at[1].precision;
     c.free95_single = ss.at[1].free_precision;
+    c.unknown95_single = ss.at[1].fraction_unknown;
+    c.flat_prior_ece_single = score(with_flat_prior(single), 0, kConf).reliability.ece;
     if (!drive.empty()) {
       const Scores sd = score(drive, 0, kConf);
       c.ece_drive = sd.reliability.ece;
       c.prec95_drive = sd.at[1].precision;
       c.free95_drive = sd.at[1].free_precision;
+      c.unknown95_drive = sd.at[1].fraction_unknown;
+      const Scores fd = score(with_flat_prior(drive), 0, kConf);
+      c.flat_prior_ece_drive = fd.reliability.ece;
+      c.flat_prior_unknown95_drive = fd.at[1].fraction_unknown;
+      c.flat_prior_prec95_drive = fd.at[1].precision;
     }
   }
   c.md.f(
