@@ -29,6 +29,12 @@ CellEval evaluate_cell(const sim::World& world, CellIndex g, double cell, const 
          {CellIndex{1, 0}, CellIndex{-1, 0}, CellIndex{0, 1}, CellIndex{0, -1}}) {
       e.edge = e.edge || truth_at(CellIndex{g.x + d.x, g.y + d.y}) == 0;
     }
+  } else {
+    for (std::int32_t dy = -1; dy <= 1; ++dy) {
+      for (std::int32_t dx = -1; dx <= 1; ++dx) {
+        e.near_obstacle = e.near_obstacle || truth_at(CellIndex{g.x + dx, g.y + dy}) == 1;
+      }
+    }
   }
   for (std::size_t m = 0; m < kMethods; ++m) {
     const TravCell* c = layers[m]->find(g);

@@ -28,7 +28,8 @@ struct CellEval {
   double range = 0.0;  // from the vehicle's last position, m
   bool truth = false;
   double relief = 0.0;
-  bool edge = false;  // truth obstacle with a free 4-neighbour
+  bool edge = false;           // truth obstacle with a free 4-neighbour
+  bool near_obstacle = false;  // truth free with a truth obstacle among its 8 neighbours
   std::array<bool, kMethods> known{};
   std::array<float, kMethods> p_obstacle{};
   std::array<float, kMethods> p_flat{};

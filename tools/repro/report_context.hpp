@@ -66,6 +66,9 @@ struct Ctx {
   double flat_prior_ece_drive = 0.0;
   double flat_prior_unknown95_drive = 0.0;
   double flat_prior_prec95_drive = 0.0;
+  // fine_step's false obstacle calls at 95 %: all, next to a true obstacle cell, P(O) > 0.999.
+  std::array<std::size_t, 3> false95_single{};
+  std::array<std::size_t, 3> false95_drive{};
 
   bool world(const std::string& name, sim::World& w) {
     if (std::string e = sim::load_world(o.worlds_dir + "/" + name, w); !e.empty()) {

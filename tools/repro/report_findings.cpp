@@ -23,8 +23,10 @@ void findings_detector(Ctx& c) {
       "a flat prior on the true rise turns into P(O) 0.5–0.8 though the ground is flat. The "
       "prior on the rise (docs/traversability.md, \"Prior on the rise\") says most rises are "
       "flat ground; its weight (0.95) is the log-loss minimum on training seeds (each "
-      "scenario's seed + 1000, the same worlds), so these scenarios are held out. The false "
-      "obstacle calls at 95 %% are mostly cells next to a vertical face that the face's "
+      "scenario's seed + 1000, the same worlds), so these scenarios are held out. Of the "
+      "false obstacle calls at 95 %%, %zu of %zu (single scans) and %zu of %zu (drives) are "
+      "next to a true obstacle cell, and %zu and %zu have P(O) > 0.999: mostly cells next to "
+      "a vertical face that the face's "
       "returns spill into (range noise and attitude × height move them by 2–5 cm, and many "
       "faces in the worlds lie on grid lines): such a cell holds ground and half the face, "
       "with P(O) 1, and holding no position within a fine cell the detector cannot tell it "
@@ -36,7 +38,9 @@ void findings_detector(Ctx& c) {
       c.prec95_single >= 0.95 && c.prec95_drive >= 0.95 ? "met"
       : c.prec95_single >= 0.95                         ? "met on single scans only"
                                                         : "missed",
-      100.0 * c.flat_prior_prec95_drive, 100.0 * c.free95_single, 100.0 * c.free95_drive);
+      100.0 * c.flat_prior_prec95_drive, 100.0 * c.free95_single, 100.0 * c.free95_drive,
+      c.false95_single[1], c.false95_single[0], c.false95_drive[1], c.false95_drive[0],
+      c.false95_single[2], c.false95_drive[2]);
   c.md.f(
       "- **Edge alignment (target: found edge cells change by < 5 %%):** see section 4. "
       "Counting every edge cell with returns, the shift changes which cells on the box's "

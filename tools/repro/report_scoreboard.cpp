@@ -164,8 +164,23 @@ bool scoreboard_row(Ctx& c, const Scenario& sc, std::vector<CellEval>& single,
   return true;
 }
 
+// fine_step's false calls at 95 %: how many, how many beside a true obstacle, how many sure.
+std::array<std::size_t, 3> false_calls(const std::vector<CellEval>& cells) {
+  std::array<std::size_t, 3> n{};
+  for (const CellEval& e : cells) {
+    if (e.known[0] && !e.truth && static_cast<double>(e.p_obstacle[0]) >= 0.95) {
+      ++n[0];
+      n[1] += e.near_obstacle ? 1U : 0U;
+      n[2] += e.p_obstacle[0] > 0.999F ? 1U : 0U;
+    }
+  }
+  return n;
+}
+
 void scoreboard_summary(Ctx& c, const std::vector<CellEval>& single,
                         const std::vector<CellEval>& drive) {
+  c.false95_single = false_calls(single);
+  c.false95_drive = false_calls(drive);
   {
     const Scores ss = score(single, 0, kConf);
     c.ece_single = ss.reliability.ece;
