@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 
+#include "core/trav/grid/trav_config.hpp"
 #include "core/trav/step/rise_prior.hpp"
 
 using namespace terrastat;
@@ -123,4 +124,22 @@ TEST_CASE("rise posterior: limits and extremes", "[trav][prior]") {
   CHECK(sure > 0.99);
   CHECK(unsure < 0.5);
   CHECK(rise_probability(0.6, 0.25 * 0.25, 0.35).p_obstacle > 0.5);
+}
+
+TEST_CASE("rise prior: the configuration is checked", "[trav][prior]") {
+  TravConfig c;
+  CHECK(check_config(c) == nullptr);  // the shipped default (0.95, 0.05 m, 3 m)
+  c.rise_prior_flat_weight = 0.0;     // the flat prior: allowed
+  CHECK(check_config(c) == nullptr);
+  c.rise_prior_flat_weight = 1.0;  // no mass left for any rise: refused
+  CHECK(check_config(c) != nullptr);
+  c = TravConfig{};
+  c.rise_prior_flat_sigma_m = 0.0;
+  CHECK(check_config(c) != nullptr);
+  c = TravConfig{};
+  c.rise_prior_span_m = -1.0;
+  CHECK(check_config(c) != nullptr);
+  c = TravConfig{};
+  c.rise_prior_flat_weight = NAN;
+  CHECK(check_config(c) != nullptr);
 }
