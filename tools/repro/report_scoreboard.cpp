@@ -164,18 +164,40 @@ bool scoreboard_row(Ctx& c, const Scenario& sc, std::vector<CellEval>& single,
   return true;
 }
 
+// fine_step's false calls at 95 %: how many, how many beside a true obstacle, how many sure.
+std::array<std::size_t, 3> false_calls(const std::vector<CellEval>& cells) {
+  std::array<std::size_t, 3> n{};
+  for (const CellEval& e : cells) {
+    if (e.known[0] && !e.truth && static_cast<double>(e.p_obstacle[0]) >= 0.95) {
+      ++n[0];
+      n[1] += e.near_obstacle ? 1U : 0U;
+      n[2] += e.p_obstacle[0] > 0.999F ? 1U : 0U;
+    }
+  }
+  return n;
+}
+
 void scoreboard_summary(Ctx& c, const std::vector<CellEval>& single,
                         const std::vector<CellEval>& drive) {
+  c.false95_single = false_calls(single);
+  c.false95_drive = false_calls(drive);
   {
     const Scores ss = score(single, 0, kConf);
     c.ece_single = ss.reliability.ece;
     c.prec95_single = ss.at[1].precision;
     c.free95_single = ss.at[1].free_precision;
+    c.unknown95_single = ss.at[1].fraction_unknown;
+    c.flat_prior_ece_single = score(with_flat_prior(single), 0, kConf).reliability.ece;
     if (!drive.empty()) {
       const Scores sd = score(drive, 0, kConf);
       c.ece_drive = sd.reliability.ece;
       c.prec95_drive = sd.at[1].precision;
       c.free95_drive = sd.at[1].free_precision;
+      c.unknown95_drive = sd.at[1].fraction_unknown;
+      const Scores fd = score(with_flat_prior(drive), 0, kConf);
+      c.flat_prior_ece_drive = fd.reliability.ece;
+      c.flat_prior_unknown95_drive = fd.at[1].fraction_unknown;
+      c.flat_prior_prec95_drive = fd.at[1].precision;
     }
   }
   c.md.f(
