@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/trav/step/fine_step_bounds.hpp"
 #include "core/trav/step/normal_tail.hpp"
 
 namespace terrastat {
@@ -151,37 +152,9 @@ double pair_v(const FineScratch& s, std::uint32_t k, std::uint32_t g, double flo
                                       : pair_variance(*s.own_d[k], *s.patch_d[g], floor);
 }
 
-// Upper bounds of a pair's decision key κ = gap·|gap|/v (gap = (hi_f − lo_g) − Δz_max)
-// without its common-pose term. v lies in [floor, max(v_f + v_g, floor)] (the covariance
-// removed is ≥ 0: every D_p ≥ 0), and rounded subtraction, multiplication and division are
-// monotone, so each bound below is ≥ the key as the key is rounded:
-//  - one pair: gap ≥ 0: gap·|gap|/floor; gap < 0: gap·|gap|/max(v_f + v_g, floor); a cell
-//    with itself is exact (v = v_f);
-//  - every pair of a patch cell g at once, when even the highest own top gives a negative
-//    gap G = (max hi_f − lo_g) − Δz_max: G·|G|/max(max v_f + v_g, floor) (each pair's gap is
-//    ≤ G < 0, its v ≤ that maximum); otherwise +∞ (no bound).
-struct OwnMax {
-  double hi = 0.0;
-  double var = 0.0;
-};
-
-double patch_bound(const OwnMax& own, double lo, double vg, double dz_max, double floor) noexcept {
-  const double gap = (own.hi - lo) - dz_max;
-  if (!(gap < 0.0)) {
-    return std::numeric_limits<double>::infinity();
-  }
-  const double sum = own.var + vg;
-  return gap * std::fabs(gap) / (sum > floor ? sum : floor);
-}
-
-double pair_bound(double gap, double own_var, bool same, double vg, double floor) noexcept {
-  const double g2 = gap * std::fabs(gap);
-  if (same) {
-    return g2 / own_var;
-  }
-  const double sum = own_var + vg;
-  return g2 / (g2 >= 0.0 ? floor : (sum > floor ? sum : floor));
-}
+using fine_bounds::OwnMax;
+using fine_bounds::pair_bound;
+using fine_bounds::patch_bound;
 
 // Pairs: f among the own cells, g anywhere in the patch; the pair with the largest key
 // decides, the first of equal keys in the fixed order (patch cell, then own cell). The key is

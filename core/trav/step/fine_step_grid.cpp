@@ -19,6 +19,8 @@ FineStepGrid::FineStepGrid(const TerrainMap& map, const TravConfig& config)
     : config_(config),
       block_cells_(checked_block_cells(map, config)),
       derived_(map.window().cell_count()),
+      by_blocks_(config.fine_margin_cells == map.config().block_cells),
+      summary_(by_blocks_ ? map.block_window().cell_count() : 0),
       dirty_(map.block_window().cell_count(), 0),
       dirty_list_(map.block_window().cell_count()) {
   const auto own = static_cast<std::size_t>(block_cells_) * static_cast<std::size_t>(block_cells_);
@@ -53,6 +55,18 @@ void FineStepGrid::derive_block(const TerrainMap& map, CellIndex block) noexcept
       }
     }
   }
+  if (by_blocks_) {
+    summary_[map.block_window().slot(block)] =
+        summarise_block(fw, derived_.data(), block, block_cells_);
+  }
+}
+
+TravCell FineStepGrid::cell(const TerrainMap& map, CellIndex block,
+                            const FineScratch& scratch) const noexcept {
+  return by_blocks_
+             ? fine_step_cell_blocks(map.window(), derived_.data(), map.block_window(),
+                                     summary_.data(), block, block_cells_, config_, scratch)
+             : fine_step_cell(map.window(), derived_.data(), block, block_cells_, config_, scratch);
 }
 
 // The block and its eight neighbours that are in the window, each at most once.
@@ -128,7 +142,7 @@ void FineStepGrid::update(TerrainMap& map, TravLayer& layer, TravSink* sink,
     const CellIndex g = dirty_list_[k];
     const std::size_t s = w.slot(g);
     dirty_[s] = 0;
-    cells[s] = fine_step_cell(map.window(), derived_.data(), g, block_cells_, config_, scratch);
+    cells[s] = cell(map, g, scratch);
   }
   st.cells_computed = dirty_count_;
   dirty_count_ = 0;
@@ -141,14 +155,20 @@ void FineStepGrid::recompute_all(const TerrainMap& map, TravLayer& layer, TravSi
   for (std::size_t s = 0; s < fine.size(); ++s) {
     derived_[s] = derive_fine(fine[s], map.pass_stats(s), config_);
   }
+  const RingWindow& bw = map.block_window();
+  for (std::int32_t ly = 0; by_blocks_ && ly < bw.ny(); ++ly) {
+    for (std::int32_t lx = 0; lx < bw.nx(); ++lx) {
+      const CellIndex b{bw.origin().x + lx, bw.origin().y + ly};
+      summary_[bw.slot(b)] = summarise_block(map.window(), derived_.data(), b, block_cells_);
+    }
+  }
   const RingWindow& w = layer.window();
   std::span<TravCell> cells = layer.mutable_slots();
   const FineScratch scratch = this->scratch();
   for (std::int32_t ly = 0; ly < w.ny(); ++ly) {
     for (std::int32_t lx = 0; lx < w.nx(); ++lx) {
       const CellIndex g{w.origin().x + lx, w.origin().y + ly};
-      cells[w.slot(g)] =
-          fine_step_cell(map.window(), derived_.data(), g, block_cells_, config_, scratch);
+      cells[w.slot(g)] = cell(map, g, scratch);
     }
   }
   for (std::size_t k = 0; k < dirty_count_; ++k) {

@@ -5,8 +5,11 @@
 // block away), so a changed block re-derives its fine cells and marks itself and its eight
 // neighbours; a cell that scrolls out marks the eight around it. update() recomputes only
 // marked cells, recompute_all() every cell, through the same fine_step_cell: the two agree
-// bit for bit. Storage is allocated in the constructor; neither update allocates, throws or
-// blocks. TravGrid owns one when its method is kFineStep.
+// bit for bit. With the shipped margin (fine_margin_cells == block_cells) each cell is
+// computed from per-block summaries (fine_step_blocks.hpp), rewritten with their blocks'
+// fine cells; otherwise from its gathered patch (fine_step_cell). Storage is allocated in the
+// constructor; neither update allocates, throws or blocks. TravGrid owns one when its method is
+// kFineStep.
 #include <cstdint>
 #include <vector>
 
@@ -16,6 +19,7 @@
 #include "core/trav/grid/trav_sink.hpp"
 #include "core/trav/grid/trav_update_stats.hpp"
 #include "core/trav/step/fine_step.hpp"
+#include "core/trav/step/fine_step_blocks.hpp"
 
 namespace terrastat {
 
@@ -36,10 +40,14 @@ class FineStepGrid {
   void derive_block(const TerrainMap& map, CellIndex block) noexcept;
   void mark_around(const RingWindow& w, CellIndex block) noexcept;
   void mark_one(const RingWindow& w, CellIndex block) noexcept;
+  [[nodiscard]] TravCell cell(const TerrainMap& map, CellIndex block,
+                              const FineScratch& scratch) const noexcept;
 
   TravConfig config_;
   std::int32_t block_cells_;
   std::vector<FineDerived> derived_;   // per fine slot (the terrain map's)
+  bool by_blocks_;                     // fine_margin_cells == block_cells
+  std::vector<FineBlock> summary_;     // per block slot (the map's block window), by_blocks_
   std::vector<std::uint8_t> dirty_;    // per cell slot: already in dirty_list_
   std::vector<CellIndex> dirty_list_;  // global block indices; capacity: every slot once
   std::size_t dirty_count_ = 0;

@@ -1,0 +1,49 @@
+#pragma once
+// The fine-step detector (fine_step.hpp) per traversability cell from per-block summaries,
+// for the shipped geometry where the patch margin equals the block (fine_margin_cells ==
+// block_cells): the patch is then exactly the 3 × 3 blocks around the cell's own, so the
+// patch's valid-cell count, its lowest bottom (the largest rise) and a bound of every pair
+// key of a block come from nine summaries, and only the fine cells of the blocks whose
+// bound can still decide are read. Bit for bit fine_step_cell (test/trav
+// fine_step_pairs_test.cpp against the loop over every pair; docs/traversability.md, "Pairs
+// that cannot decide are skipped").
+//
+// A summary is a pure function of its block's derived fine cells: it is rewritten whenever
+// they are (FineStepGrid::derive_block, recompute_all). No allocation, no exception, no
+// blocking; every loop is bounded by block_cells² (own cells) and 9·block_cells² (patch).
+#include <cstdint>
+
+#include "core/terrain/ring_window.hpp"
+#include "core/trav/grid/trav_cell.hpp"
+#include "core/trav/grid/trav_config.hpp"
+#include "core/trav/step/fine_step.hpp"
+
+namespace terrastat {
+
+// What the cells around a block need of it: its own sums (in the block's scan order, j then
+// i, so they add exactly as fine_step_cell adds them) and the extremes over its valid fine
+// cells (unused when valid == 0).
+struct FineBlock {
+  std::uint64_t returns = 0;  // returns in the block's fine cells (valid or not)
+  double sw = 0.0;            // Σ S_w over the valid fine cells
+  double swm = 0.0;           // Σ S_w·m
+  double max_hi = 0.0;        // the highest top, m
+  double max_var = 0.0;       // the largest variance of the mean, m²
+  double min_lo = 0.0;        // the lowest bottom, m
+  std::uint32_t valid = 0;    // fine cells with data
+};
+
+// The summary of `block` (global block index, whose block_cells² fine cells are all in
+// `fine`, as the terrain map's block rule guarantees) from the derived fine cells.
+FineBlock summarise_block(const RingWindow& fine, const FineDerived* derived, CellIndex block,
+                          std::int32_t block_cells) noexcept;
+
+// fine_step_cell for config.fine_margin_cells == block_cells: `blocks` is the terrain map's
+// block window (blocks outside it hold no data) and `summary` its per-slot summaries, each
+// current with `derived`. `scratch` as fine_step_cell's (only its own-cell arrays are used).
+TravCell fine_step_cell_blocks(const RingWindow& fine, const FineDerived* derived,
+                               const RingWindow& blocks, const FineBlock* summary, CellIndex block,
+                               std::int32_t block_cells, const TravConfig& config,
+                               const FineScratch& scratch) noexcept;
+
+}  // namespace terrastat
