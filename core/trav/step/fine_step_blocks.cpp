@@ -7,6 +7,15 @@
 #include "core/trav/step/fine_step_bounds.hpp"
 
 namespace terrastat {
+namespace {
+
+// The storage slot of a block's fine cell (i, j): its cells are consecutive in each storage
+// row (the header's precondition), so no ring arithmetic per cell.
+std::size_t cell_slot(const FineBlock& b, std::int32_t i, std::int32_t j, std::size_t nx) noexcept {
+  return b.first_slot + static_cast<std::size_t>(i) + static_cast<std::size_t>(j) * nx;
+}
+
+}  // namespace
 
 using fine_bounds::OwnMax;
 using fine_bounds::pair_bound;
@@ -16,9 +25,11 @@ FineBlock summarise_block(const RingWindow& fine, const FineDerived* derived, Ce
                           std::int32_t block_cells) noexcept {
   FineBlock b;
   const std::int32_t bc = block_cells;
+  b.first_slot = fine.slot(CellIndex{block.x * bc, block.y * bc});
+  const auto nx = static_cast<std::size_t>(fine.nx());
   for (std::int32_t j = 0; j < bc; ++j) {
     for (std::int32_t i = 0; i < bc; ++i) {
-      const FineDerived& d = derived[fine.slot(CellIndex{block.x * bc + i, block.y * bc + j})];
+      const FineDerived& d = derived[cell_slot(b, i, j, nx)];
       b.returns += d.returns;
       if (!d.valid) {
         continue;
@@ -43,7 +54,6 @@ namespace {
 // every pair key its fine cells give.
 struct PatchBlock {
   const FineBlock* summary = nullptr;
-  CellIndex fine0;       // its first fine cell (global)
   std::int32_t at0 = 0;  // that cell's offset in the patch, (i + m) + (j + m)·side
   double bound = 0.0;
 };
@@ -65,7 +75,7 @@ class PairSearch {
  public:
   PairSearch(const RingWindow& fine, const FineDerived* derived, const FineScratch& s,
              std::uint32_t own, std::int32_t bc, std::int32_t side, const TravConfig& c) noexcept
-      : fine_(fine),
+      : nx_(static_cast<std::size_t>(fine.nx())),
         derived_(derived),
         s_(s),
         own_(own),
@@ -92,7 +102,7 @@ class PairSearch {
  private:
   [[nodiscard]] const FineDerived& cell(const PatchBlock& b, std::int32_t i,
                                         std::int32_t j) const noexcept {
-    return derived_[fine_.slot(CellIndex{b.fine0.x + i, b.fine0.y + j})];
+    return derived_[cell_slot(*b.summary, i, j, nx_)];
   }
 
   [[nodiscard]] double pair_v(std::uint32_t k, std::int32_t at,
@@ -159,7 +169,7 @@ class PairSearch {
     }
   }
 
-  const RingWindow& fine_;
+  std::size_t nx_;  // the fine window's storage row length
   const FineDerived* derived_;
   const FineScratch& s_;
   std::uint32_t own_;
@@ -202,21 +212,21 @@ void patch_blocks(const RingWindow& blocks, const FineBlock* summary, CellIndex 
       p.min_lo = p.cells == 0 || s.min_lo < p.min_lo ? s.min_lo : p.min_lo;
       p.cells += s.valid;
       p.blocks[p.n++] = PatchBlock{
-          &s, CellIndex{b.x * bc, b.y * bc}, (dx + 1) * bc + (dy + 1) * bc * side,
+          &s, (dx + 1) * bc + (dy + 1) * bc * side,
           patch_bound(own_max, s.min_lo, s.max_var, config.dz_max_m, config.min_sigma2_m2)};
     }
   }
 }
 
 // The own block's valid fine cells, in scan order, into the scratch's own arrays.
-std::uint32_t own_cells(const RingWindow& fine, const FineDerived* derived, CellIndex block,
+std::uint32_t own_cells(const RingWindow& fine, const FineDerived* derived, const FineBlock& mine,
                         std::int32_t bc, const FineScratch& scratch) noexcept {
   const std::int32_t side = 3 * bc;
+  const auto nx = static_cast<std::size_t>(fine.nx());
   std::uint32_t own = 0;
-  const CellIndex f0{block.x * bc, block.y * bc};
   for (std::int32_t j = 0; j < bc; ++j) {
     for (std::int32_t i = 0; i < bc; ++i) {
-      const FineDerived& d = derived[fine.slot(CellIndex{f0.x + i, f0.y + j})];
+      const FineDerived& d = derived[cell_slot(mine, i, j, nx)];
       if (d.valid) {
         scratch.own_hi[own] = d.hi;
         scratch.own_var[own] = d.var;
@@ -250,7 +260,7 @@ TravCell fine_step_cell_blocks(const RingWindow& fine, const FineDerived* derive
   if (patch.cells < config.min_patch_cells) {
     return out;
   }
-  const std::uint32_t own = own_cells(fine, derived, block, bc, scratch);
+  const std::uint32_t own = own_cells(fine, derived, mine, bc, scratch);
   PairSearch search(fine, derived, scratch, own, bc, 3 * bc, config);
   const BestRise best = search.run(patch.blocks, patch.n, own_max);
   const StepTail p = rise_probability(best.e, best.v, config.dz_max_m);

@@ -11,6 +11,7 @@
 // A summary is a pure function of its block's derived fine cells: it is rewritten whenever
 // they are (FineStepGrid::derive_block, recompute_all). No allocation, no exception, no
 // blocking; every loop is bounded by block_cells² (own cells) and 9·block_cells² (patch).
+#include <cstddef>
 #include <cstdint>
 
 #include "core/terrain/ring_window.hpp"
@@ -24,17 +25,20 @@ namespace terrastat {
 // i, so they add exactly as fine_step_cell adds them) and the extremes over its valid fine
 // cells (unused when valid == 0).
 struct FineBlock {
-  std::uint64_t returns = 0;  // returns in the block's fine cells (valid or not)
-  double sw = 0.0;            // Σ S_w over the valid fine cells
-  double swm = 0.0;           // Σ S_w·m
-  double max_hi = 0.0;        // the highest top, m
-  double max_var = 0.0;       // the largest variance of the mean, m²
-  double min_lo = 0.0;        // the lowest bottom, m
-  std::uint32_t valid = 0;    // fine cells with data
+  std::uint64_t returns = 0;   // returns in the block's fine cells (valid or not)
+  double sw = 0.0;             // Σ S_w over the valid fine cells
+  double swm = 0.0;            // Σ S_w·m
+  double max_hi = 0.0;         // the highest top, m
+  double max_var = 0.0;        // the largest variance of the mean, m²
+  double min_lo = 0.0;         // the lowest bottom, m
+  std::uint32_t valid = 0;     // fine cells with data
+  std::size_t first_slot = 0;  // the fine storage slot of its cell (0, 0)
 };
 
-// The summary of `block` (global block index, whose block_cells² fine cells are all in
-// `fine`, as the terrain map's block rule guarantees) from the derived fine cells.
+// The summary of `block` (global block index) from the derived fine cells. Precondition (the
+// terrain map's block rule): the block's block_cells² fine cells are all in `fine`, and each
+// of its rows is block_cells consecutive storage slots (the window's size and origin are
+// multiples of block_cells, so a block never straddles the ring's wrap).
 FineBlock summarise_block(const RingWindow& fine, const FineDerived* derived, CellIndex block,
                           std::int32_t block_cells) noexcept;
 
