@@ -195,24 +195,34 @@ struct Patch {
   double min_lo = 0.0;
 };
 
+// The storage index (column or row) of the blocks at offsets −1, 0, +1 along one axis from
+// local index l (its storage index s), −1 where the block is outside the window: one wrap
+// per axis instead of one per block.
+std::array<std::int32_t, 3> axis_slots(std::int32_t l, std::int32_t s, std::int32_t n) noexcept {
+  return {l > 0 ? (s > 0 ? s - 1 : n - 1) : -1, s, l + 1 < n ? (s + 1 < n ? s + 1 : 0) : -1};
+}
+
 void patch_blocks(const RingWindow& blocks, const FineBlock* summary, CellIndex block,
                   std::int32_t bc, const OwnMax& own_max, const TravConfig& config,
                   Patch& p) noexcept {
   const std::int32_t side = 3 * bc;
-  for (std::int32_t dy = -1; dy <= 1; ++dy) {
-    for (std::int32_t dx = -1; dx <= 1; ++dx) {
-      const CellIndex b{block.x + dx, block.y + dy};
-      if (!blocks.contains(b)) {
+  const CellIndex l{block.x - blocks.origin().x, block.y - blocks.origin().y};
+  const CellIndex s0 = blocks.slot_xy(l.x, l.y);
+  const std::array<std::int32_t, 3> cols = axis_slots(l.x, s0.x, blocks.nx());
+  const std::array<std::int32_t, 3> rows = axis_slots(l.y, s0.y, blocks.ny());
+  for (std::size_t dy = 0; dy < 3; ++dy) {
+    for (std::size_t dx = 0; dx < 3; ++dx) {
+      if (rows[dy] < 0 || cols[dx] < 0) {
         continue;
       }
-      const FineBlock& s = summary[blocks.slot(b)];
+      const FineBlock& s = summary[blocks.slot_of_xy(CellIndex{cols[dx], rows[dy]})];
       if (s.valid == 0) {
         continue;
       }
       p.min_lo = p.cells == 0 || s.min_lo < p.min_lo ? s.min_lo : p.min_lo;
       p.cells += s.valid;
       p.blocks[p.n++] = PatchBlock{
-          &s, (dx + 1) * bc + (dy + 1) * bc * side,
+          &s, static_cast<std::int32_t>(dx) * bc + static_cast<std::int32_t>(dy) * bc * side,
           patch_bound(own_max, s.min_lo, s.max_var, config.dz_max_m, config.min_sigma2_m2)};
     }
   }

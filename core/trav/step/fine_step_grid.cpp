@@ -46,13 +46,19 @@ FineScratch FineStepGrid::scratch() noexcept {
 
 void FineStepGrid::derive_block(const TerrainMap& map, CellIndex block) noexcept {
   const RingWindow& fw = map.window();
-  for (std::int32_t j = 0; j < block_cells_; ++j) {
-    for (std::int32_t i = 0; i < block_cells_; ++i) {
-      const CellIndex g{block.x * block_cells_ + i, block.y * block_cells_ + j};
-      if (fw.contains(g)) {
-        const std::size_t s = fw.slot(g);
-        derived_[s] = derive_fine(map.slots()[s], map.pass_stats(s), config_);
-      }
+  const CellIndex first{block.x * block_cells_, block.y * block_cells_};
+  if (!fw.contains(first)) {
+    return;  // not a block of the window (the map reports only those)
+  }
+  // The window's size and origin are whole blocks, so the block's rows are runs of
+  // block_cells consecutive storage slots (no wrap inside a block).
+  const std::size_t s0 = fw.slot(first);
+  const auto nx = static_cast<std::size_t>(fw.nx());
+  const auto bc = static_cast<std::size_t>(block_cells_);
+  for (std::size_t j = 0; j < bc; ++j) {
+    for (std::size_t i = 0; i < bc; ++i) {
+      const std::size_t s = s0 + i + j * nx;
+      derived_[s] = derive_fine(map.slots()[s], map.pass_stats(s), config_);
     }
   }
   if (by_blocks_) {
