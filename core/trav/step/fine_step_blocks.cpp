@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "core/trav/step/fine_step_bounds.hpp"
+#include "core/trav/step/rise_prior.hpp"
 
 namespace terrastat {
 namespace {
@@ -273,7 +274,7 @@ TravCell fine_step_cell_blocks(const RingWindow& fine, const FineDerived* derive
   const std::uint32_t own = own_cells(fine, derived, mine, bc, scratch);
   PairSearch search(fine, derived, scratch, own, bc, 3 * bc, config);
   const BestRise best = search.run(patch.blocks, patch.n, own_max);
-  const StepTail p = rise_probability(best.e, best.v, config.dz_max_m);
+  const StepTail p = rise_decision(best.e, best.v, config);  // as fine_step_cell: the prior
   out.p_obstacle = static_cast<float>(p.p_obstacle);
   out.p_flat = static_cast<float>(p.p_flat);
   out.dz_m = static_cast<float>(best.e);
