@@ -31,6 +31,7 @@ bool LiveLidarSource::open(const config::LiveInputConfig& c, std::string* error)
   rc.sensor_data_src_port = static_cast<std::uint16_t>(c.lidar_sensor_data_source_port);
   rc.sensor_position_src_port = static_cast<std::uint16_t>(c.lidar_sensor_position_source_port);
   std::string why;
+  asked_rcvbuf_ = rc.receive_buffer_bytes;
   if (!rx_.open(rc, &why)) {
     *error = "lidar UDP receiver on " + c.lidar_address + ":" + std::to_string(c.lidar_data_port) +
              (c.lidar_interface.empty() ? "" : " (interface " + c.lidar_interface + ")") + ": " +

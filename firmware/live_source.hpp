@@ -46,6 +46,13 @@ class LiveLidarSource final : public LidarSource, private hal::velodyne::PacketH
   std::size_t poll(pipeline::GpsNs now, pipeline::Pipeline& p) noexcept override;
 
   [[nodiscard]] const hal::velodyne::UdpReceiver& receiver() const noexcept { return rx_; }
+  // The receive buffer asked for each socket, and what the kernel granted (SO_RCVBUF is
+  // capped at net.core.rmem_max without CAP_NET_ADMIN; docs/hardening.md), in bytes of
+  // payload budget (the kernel reports twice what it grants, for its own overhead).
+  [[nodiscard]] int receive_buffer_asked() const noexcept { return asked_rcvbuf_; }
+  [[nodiscard]] int receive_buffer_granted() const noexcept {
+    return rx_.effective_receive_buffer() / 2;
+  }
   [[nodiscard]] const LiveLidarCounters& counters() const noexcept { return counters_; }
 
  private:
@@ -53,6 +60,7 @@ class LiveLidarSource final : public LidarSource, private hal::velodyne::PacketH
   void on_position(std::span<const std::uint8_t> payload, TimeNs kernel_ns) noexcept override;
 
   hal::velodyne::UdpReceiver rx_;
+  int asked_rcvbuf_ = 0;
   pipeline::Pipeline* p_ = nullptr;  // set for the duration of poll()
   LiveLidarCounters counters_;
 };

@@ -701,6 +701,14 @@ bool open_live(const ReplayRunOptions& o, Sources& s, ReplayRunReport& rep) {
   if (!lidar->open(o.live_input, &rep.error)) {
     return false;
   }
+  if (lidar->receive_buffer_granted() < lidar->receive_buffer_asked()) {
+    // Not fatal (the receiver works), but a sensor burst or a stall then overflows it: said
+    // at start-up, where the bring-up sees it, and in the summary's udp line.
+    std::fprintf(stderr,
+                 "terrastatd: warning: lidar receive buffer %d KiB of %d KiB asked: "
+                 "net.core.rmem_max caps it (raise it, docs/hardening.md)\n",
+                 lidar->receive_buffer_granted() / 1024, lidar->receive_buffer_asked() / 1024);
+  }
   if (o.live_input.ins_source == "can") {
     auto can = std::make_unique<LiveCanInsSource>();
     if (!can->open(o.live_input, o.pipeline.lidar.leap_seconds, &rep.error)) {
@@ -748,9 +756,11 @@ std::string udp_counts(const LiveLidarSource& l) {
   const hal::velodyne::ReceiverCounters& rx = l.receiver().counters();
   return format(
       "  udp:    %llu datagrams, %llu wrong source, %llu wrong size, %llu without "
-      "kernel stamp, %llu receive errors, %llu jobs at the batch limit\n",
+      "kernel stamp, %llu receive errors, %llu jobs at the batch limit; receive buffer %d of "
+      "%d KiB\n",
       u64(rx.datagrams), u64(rx.wrong_source), u64(rx.wrong_size), u64(rx.missing_timestamp),
-      u64(rx.receive_errors), u64(l.counters().batch_limit));
+      u64(rx.receive_errors), u64(l.counters().batch_limit), l.receive_buffer_granted() / 1024,
+      l.receive_buffer_asked() / 1024);
 }
 
 std::string serial_counts(const LiveInsSource& ins) {
