@@ -1,7 +1,8 @@
 // End to end over loopback: the replayer sends MRPT's VLP-16 capture at 10x its recorded
 // rate, the receiver takes it in, the assembler cuts it into scans. Everything sent must
 // arrive (4 MiB of receive buffer for 0.4 MB of capture), MRPT's 4 scans must come out,
-// and the replay must take no less than a tenth of the capture's duration.
+// and the replay must take no less than a tenth of the capture's duration. Then the
+// replayer's network faults and source address, seen from the receiving end.
 #include <catch2/catch.hpp>
 
 #include <atomic>
@@ -31,28 +32,19 @@ struct Feed final : PacketHandler {
   void on_position(std::span<const std::uint8_t>, TimeNs) noexcept override { ++positions; }
 };
 
-}  // namespace
-
-TEST_CASE("a capture replayed at 10x over loopback is received and assembled", "[velodyne][data]") {
+// Replays MRPT's VLP-16 capture at 10x with cfg's faults and source to a fresh loopback
+// receiver accepting only sensor_ip, polling it into `handler` until the sender is done and
+// the sockets have been idle 200 polls; the receiver's counters into *rx_counters.
+ReplayStats replay_into(ReplayConfig cfg, std::uint32_t sensor_ip, PacketHandler& handler,
+                        ReceiverCounters* rx_counters = nullptr) {
   ReceiverConfig rc;
   rc.bind_ip = 0x7F000001;
   rc.data_port = 0;
   rc.position_port = 0;
-  rc.sensor_ip = 0x7F000001;
+  rc.sensor_ip = sensor_ip;
   UdpReceiver rx;
   std::string error;
   REQUIRE(rx.open(rc, &error));
-  DecoderConfig dc;
-  dc.model = Model::kVlp16;
-  PacketDecoder dec;
-  REQUIRE(dec.init(dc, *default_calibration(Model::kVlp16)));
-  test::VectorSink sink(64);
-  ScanAssembler assembler;
-  REQUIRE(assembler.init(&dec, &sink, 8, 40'000));
-  Feed feed;
-  feed.assembler = &assembler;
-
-  ReplayConfig cfg;
   cfg.capture_path = test::shared_data("velodyne/sample_velodyne_vlp16_gps.pcap").string();
   cfg.data_port = rx.bound_data_port();
   cfg.position_port = rx.bound_position_port();
@@ -66,18 +58,39 @@ TEST_CASE("a capture replayed at 10x over loopback is received and assembled", "
     done = true;
   });
   for (int idle = 0; idle < 200;) {
-    const std::size_t n = rx.poll(feed);
+    const std::size_t n = rx.poll(handler);
     idle = (n == 0 && done) ? idle + 1 : 0;
     if (n == 0) {
       std::this_thread::sleep_for(std::chrono::microseconds(200));
     }
   }
   sender.join();
+  INFO(error);
   REQUIRE(ok);
+  if (rx_counters != nullptr) {
+    *rx_counters = rx.counters();
+  }
+  return stats;
+}
+
+}  // namespace
+
+TEST_CASE("a capture replayed at 10x over loopback is received and assembled", "[velodyne][data]") {
+  DecoderConfig dc;
+  dc.model = Model::kVlp16;
+  PacketDecoder dec;
+  REQUIRE(dec.init(dc, *default_calibration(Model::kVlp16)));
+  test::VectorSink sink(64);
+  ScanAssembler assembler;
+  REQUIRE(assembler.init(&dec, &sink, 8, 40'000));
+  Feed feed;
+  feed.assembler = &assembler;
+  ReceiverCounters rx{};
+  const ReplayStats stats = replay_into(ReplayConfig{}, 0x7F000001, feed, &rx);
   CHECK(stats.sent_data == 293);
   CHECK(stats.sent_position == 57);
-  CHECK(rx.counters().data_accepted == 293);
-  CHECK(rx.counters().position_accepted == 57);
+  CHECK(rx.data_accepted == 293);
+  CHECK(rx.position_accepted == 57);
   CHECK(feed.positions == 57);
   CHECK(sink.slots.size() == 4);
   // Pacing never sends early. How late it finishes depends on the machine (it ran 10x slower
@@ -99,43 +112,6 @@ struct Stamps final : PacketHandler {
   void on_position(std::span<const std::uint8_t>, TimeNs) noexcept override {}
 };
 
-// Replays the capture with cfg's faults to a fresh receiver; the stamps that arrived.
-Stamps replay_to_receiver(ReplayConfig cfg, ReplayStats& stats, std::uint32_t sensor_ip,
-                          ReceiverCounters* rx_counters = nullptr) {
-  ReceiverConfig rc;
-  rc.bind_ip = 0x7F000001;
-  rc.data_port = 0;
-  rc.position_port = 0;
-  rc.sensor_ip = sensor_ip;
-  UdpReceiver rx;
-  std::string error;
-  REQUIRE(rx.open(rc, &error));
-  cfg.capture_path = test::shared_data("velodyne/sample_velodyne_vlp16_gps.pcap").string();
-  cfg.data_port = rx.bound_data_port();
-  cfg.position_port = rx.bound_position_port();
-  cfg.speed = 10.0;
-  Stamps got;
-  std::atomic<bool> done{false};
-  bool ok = false;
-  terrastat::test::TestThread sender([&] {
-    ok = replay_capture(cfg, &stats, &error);
-    done = true;
-  });
-  for (int idle = 0; idle < 200;) {
-    const std::size_t n = rx.poll(got);
-    idle = (n == 0 && done) ? idle + 1 : 0;
-    if (n == 0) {
-      std::this_thread::sleep_for(std::chrono::microseconds(200));
-    }
-  }
-  sender.join();
-  REQUIRE(ok);
-  if (rx_counters != nullptr) {
-    *rx_counters = rx.counters();
-  }
-  return got;
-}
-
 }  // namespace
 
 TEST_CASE("the replayer's network faults: lost, reordered and repeated as it reports",
@@ -145,8 +121,8 @@ TEST_CASE("the replayer's network faults: lost, reordered and repeated as it rep
   cfg.reorder = 0.05;
   cfg.duplicate = 0.05;
   cfg.fault_seed = 7;
-  ReplayStats st;
-  const Stamps got = replay_to_receiver(cfg, st, 0x7F000001);
+  Stamps got;
+  const ReplayStats st = replay_into(cfg, 0x7F000001, got);
   // The capture's 293 data packets, less the lost, plus the repeats (every one arrives: a
   // 4 MiB receive buffer for 0.35 MB).
   REQUIRE(st.send_errors == 0);
@@ -168,8 +144,8 @@ TEST_CASE("the replayer's network faults: lost, reordered and repeated as it rep
   CHECK(st.lost > 0);
   CHECK(st.reordered > 0);
   CHECK(st.duplicated > 0);
-  ReplayStats clean;
-  const Stamps all = replay_to_receiver(ReplayConfig{}, clean, 0x7F000001);
+  Stamps all;
+  const ReplayStats clean = replay_into(ReplayConfig{}, 0x7F000001, all);
   CHECK(all.data.size() == 293);
   CHECK(clean.lost + clean.reordered + clean.duplicated == 0);
 }
@@ -178,9 +154,9 @@ TEST_CASE("the replayer sends from another address when asked; the filter drops 
           "[velodyne][data]") {
   ReplayConfig cfg;
   cfg.source_ip = 0x7F000002;  // 127.0.0.2: another host on loopback
-  ReplayStats st;
+  Stamps got;
   ReceiverCounters rx{};
-  const Stamps got = replay_to_receiver(cfg, st, 0x7F000001, &rx);
+  const ReplayStats st = replay_into(cfg, 0x7F000001, got, &rx);
   CHECK(got.data.empty());
   CHECK(rx.wrong_source == st.sent_data + st.sent_position);
   CHECK(st.sent_data == 293);
