@@ -185,13 +185,12 @@ TEST_CASE("HIL faults 5, 6: a lossy network, a flood from another host, a spoofe
     CHECK(data_packets <= static_cast<long long>(sent.sent_data));
     CHECK(duplicates <= static_cast<long long>(sent.duplicated));
   }
-  // The map stayed valid through it and valid snapshots went out, where the INS kept up:
-  // on the emulated guest the UART itself can lose most INS bytes while the vCPU stalls
-  // (docs/benchvm.md), and without poses no map is valid, whatever the network did.
+  // The map stayed valid through it, where the INS kept up: on the emulated guest the UART
+  // itself can lose most INS bytes while the vCPU stalls (docs/benchvm.md), and without
+  // poses no map is valid, whatever the network did.
   const long long no_pose = count_before(summary, "dropped without pose");
   if (no_pose == 0) {
     CHECK(summary.find("  map:    valid") != std::string::npos);
-    CHECK(count_before(summary, "valid,") > 0);
   } else {
     std::printf(
         "hil: network %lld scans without pose (INS bytes lost): map validity not "
@@ -200,6 +199,13 @@ TEST_CASE("HIL faults 5, 6: a lossy network, a flood from another host, a spoofe
   }
   const long long misses = count_before(summary, "deadline misses,");
   const bool decidable = platform >= 0 && platform < 5 * kNsPerMs / 2;  // half the monitor's
+  // Valid snapshots reaching the output is a timing claim too: on a guest whose map jobs
+  // take ~1 s every snapshot is older than [can_output] stale_after_s when it is sent.
+  const long long valid_out = count_before(summary, "valid,");
+  std::printf("hil: network %lld valid snapshots to the publisher\n", valid_out);
+  if (decidable && no_pose == 0) {
+    CHECK(valid_out > 0);
+  }
   std::printf("hil: network platform latency %.2f ms, deadline misses %lld (%s)\n",
               static_cast<double>(platform) * 1e-6, misses,
               decidable ? "decidable" : "NOT decidable");
