@@ -18,6 +18,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -284,6 +285,53 @@ TEST_CASE("terrastatd live: loopback UDP and a pty INS line map the drive", "[fi
   // Every datagram came from the configured sensor address over "lo": none dropped.
   CHECK(count_before(r.summary, "datagrams,") > 0);
   CHECK(count_before(r.summary, "wrong source") == 0);
+}
+
+// Event time end to end: a live run (kernel receive stamps, the pty's pace, the executive's
+// releases on the host's clock) and the offline replay of the same two files on the
+// virtual clock ingest the same scans with the same poses, so when the live run lost
+// nothing its global maps equal the replay's byte for byte (docs/firmware.md, "Event
+// time"). The control: the replay stopped early (--stop-after) gives other maps.
+TEST_CASE("terrastatd live equals its offline replay of the same inputs, map for map",
+          "[firmware][live]") {
+  const LiveOutcome r = run_live("equal", true);
+  INFO(r.stderr_text);
+  INFO(r.summary);
+  REQUIRE(r.exit_code == 0);
+  const LiveDrive& d = live_drive();
+  const auto replay = [&d](const std::string& name, const char* stop_after) {
+    const std::string out = d.dir + "/" + name;
+    std::string cmd =
+        std::string(TERRASTATD_PATH) + " --replay " + d.pcap + " --ins " + d.ins + " --config " +
+        d.dir + "/equal.toml --virtual-clock --no-progress --out " + out +
+        (stop_after != nullptr ? std::string(" --stop-after ") + stop_after : "") + " 2>/dev/null";
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    std::ifstream summary(out + "/summary.txt");
+    return std::string(std::istreambuf_iterator<char>(summary), std::istreambuf_iterator<char>());
+  };
+  const std::string off = replay("equal-offline", nullptr);
+  INFO(off);
+  const auto slurp = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  // Nothing lost live: the same packets, poses and scans as the replay, none without pose.
+  for (const char* what : {"data packets", "poses accepted", "scans ingested"}) {
+    INFO(what);
+    CHECK(count_before(r.summary, what) == count_before(off, what));
+  }
+  CHECK(count_before(r.summary, "dropped without pose") == 0);
+  CHECK(count_before(r.summary, "scans ingested") > 5);
+  for (const char* map : {"/terrain.tstat", "/traversability.tstat"}) {
+    INFO(map);
+    const std::string live = slurp(d.dir + "/equal" + map);
+    REQUIRE(live.size() > 1000);
+    CHECK(live == slurp(d.dir + "/equal-offline" + map));
+  }
+  const std::string part = replay("equal-partial", "1.0");
+  CHECK(count_before(part, "scans ingested") < count_before(off, "scans ingested"));
+  CHECK(slurp(d.dir + "/equal-partial/traversability.tstat") !=
+        slurp(d.dir + "/equal/traversability.tstat"));
 }
 
 // The source filter end to end: the same run with lidar.sensor_address = 127.0.0.2 (a
