@@ -7,7 +7,8 @@
 # Env: TERRASTAT_BENCHVM_TIMEOUT (default 120), TERRASTAT_BENCHVM_UART (QEMU chardev for the
 # second UART; default: UDP to itself on 127.0.0.1, so the guest reads back what it sends),
 # TERRASTAT_BENCHVM_SMP (guest CPUs, default 1; the HIL test takes 2: one for the firmware's
-# real-time tasks, one for the harness that stands for the sensors).
+# real-time tasks, one for the harness that stands for the sensors). The guest also has a
+# lossless null-modem pair of 8250s, named to the command in TERRASTAT_BENCHVM_PAIR (A:B).
 source "$(dirname "$0")/common.sh"
 
 timeout_s=${TERRASTAT_BENCHVM_TIMEOUT:-120}
@@ -15,7 +16,7 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --timeout) timeout_s=$2; shift 2 ;;
     --) shift; break ;;
-    -h | --help) sed -n '2,9p' "$0"; exit 0 ;;
+    -h | --help) sed -n '2,11p' "$0"; exit 0 ;;
     *) break ;;
   esac
 done
@@ -30,6 +31,14 @@ quote() { printf "'%s' " "${1//\'/\'\\\'\'}"; }
 {
   printf 'cd %s || exit 126\n' "$(quote "$PWD")"
   echo "export OPENBLAS_NUM_THREADS=1"
+  # The null-modem pair's two ends, as the guest names them (the PCI 16550s come after the
+  # ISA ports on x86-64 and after the first PCI one on arm64): bytes written to one arrive
+  # at the other, none dropped.
+  if [ "$BENCHVM_ARCH" = amd64 ]; then
+    echo "export TERRASTAT_BENCHVM_PAIR=/dev/ttyS2:/dev/ttyS3"
+  else
+    echo "export TERRASTAT_BENCHVM_PAIR=/dev/ttyS1:/dev/ttyS2"
+  fi
   for v in TERRASTAT_SHARED_DATA CATCH_CONFIG_COLOUR; do
     [ -n "${!v:-}" ] && printf 'export %s=%s\n' "$v" "$(quote "${!v}")"
   done
@@ -45,16 +54,24 @@ boot_once() {
   local common=(-m 512 -smp "${TERRASTAT_BENCHVM_SMP:-1}" -nographic -no-reboot -nodefaults -no-user-config
     -initrd "$img/initrd.cpio.lz4" -append "$append"
     -virtfs local,path=/,mount_tag=hostroot,security_model=none,readonly=on,multidevs=remap)
+  # A null-modem pair of PCI 16550s joined by a TCP socket inside QEMU: unlike the UDP
+  # loop, a stream chardev only takes what the receiving FIFO has room for and holds the
+  # rest in the socket, so nothing is dropped while the guest is slow to drain (the HIL's
+  # INS line, docs/benchvm.md).
+  local pair=(-chardev "socket,id=nm0,host=127.0.0.1,port=$((port + 1)),server=on,wait=off"
+    -device pci-serial,chardev=nm0
+    -chardev "socket,id=nm1,host=127.0.0.1,port=$((port + 1)),reconnect=1"
+    -device pci-serial,chardev=nm1)
   local qemu
   if [ "$BENCHVM_ARCH" = amd64 ]; then
     qemu=(qemu-system-x86_64 -M pc -accel tcg -cpu max -kernel "$img/vmlinux"
-      -serial stdio -serial "$uart")
+      -serial stdio -serial "$uart" "${pair[@]}")
   else
     # virt has one PL011 (the console); the second UART is a PCI 16550, a real 8250 (ttyS0).
     # TERRASTAT_BENCHVM_UART here is a -chardev backend without id (e.g. pty, file,path=X).
     uart=${TERRASTAT_BENCHVM_UART:-udp,host=127.0.0.1,port=$port,localaddr=127.0.0.1,localport=$port}
     qemu=(qemu-system-aarch64 -M virt -accel tcg -cpu cortex-a57 -kernel "$img/root/boot/vmlinuz-"*
-      -serial stdio -chardev "$uart,id=uart1" -device pci-serial,chardev=uart1)
+      -serial stdio -chardev "$uart,id=uart1" -device pci-serial,chardev=uart1 "${pair[@]}")
   fi
   set +e
   timeout -k 5 "$timeout_s" "${qemu[@]}" "${common[@]}" </dev/null 2>"$work/qemu.err" |
