@@ -114,6 +114,13 @@ void counts_lines(const ReplayRunReport& r, const ReplayRunOptions& o, std::ostr
       "jump; ~%llu lost; %llu silences, %llu clock jumps back\n",
       u64(po.duplicates), u64(po.out_of_order), u64(po.held_at_jump), u64(po.lost_packets),
       u64(po.silences), u64(po.clock_jumps_back));
+  // The assembler's drops: a map task too far behind leaves no free scan buffer, and the
+  // packets decoded meanwhile are lost with a count here, not silently.
+  const auto& ac = p.lidar().assembler();
+  s << format(
+      "  scans:  %llu assembled; dropped: %llu with the scan ring full, %llu packets with no "
+      "free scan buffer, %llu returns past a buffer's capacity\n",
+      u64(ac.scans_published), u64(ac.scans_rejected), u64(ac.no_free_slot), u64(ac.points_lost));
   s << format(
       "  ins:    %llu messages, %llu poses accepted, rejected: %llu status, %llu range, "
       "%llu no sigma, %llu time, %llu ring full\n",

@@ -60,13 +60,17 @@ std::uint32_t Pipeline::health_flags(GpsNs watermark) const noexcept {
   return f;
 }
 
-MapJobResult Pipeline::map_job(GpsNs watermark, MonoNs release) noexcept {
-  MapJobResult r;
+void Pipeline::take_poses() noexcept {
   Pose p;
   // Bounded by the ring's capacity: the INS task cannot outrun one job by more.
   for (std::size_t i = 0; i < kPoseRingCapacity && poses_.pop(p); ++i) {
     map_.add_pose(p);
   }
+}
+
+MapJobResult Pipeline::map_job(GpsNs watermark, MonoNs release) noexcept {
+  MapJobResult r;
+  take_poses();
   for (std::size_t i = 0; i < kScanRingCapacity; ++i) {
     ScanSlot slot = 0;
     if (pending_) {
@@ -109,12 +113,31 @@ MapJobResult Pipeline::map_job(GpsNs watermark, MonoNs release) noexcept {
 void Pipeline::finish() noexcept {
   lidar_.flush();
   ins_.finish();
-  // Everything that arrived is ready now: a watermark past the last return.
+  // Everything that arrived is ready now: a watermark at the newest pose. The poses still
+  // in the ring count too: a live run stopped while its map task lagged leaves some there,
+  // and a watermark at the newest pose the task had taken left the scans after it waiting,
+  // never mapped and never counted (found by the HIL's live-equals-offline map check).
+  take_poses();
   GpsNs end{0};
   if (map_.poses().size() > 0) {
     end = GpsNs{map_.poses().newest().t_ns};
   }
   (void)map_job(end, MonoNs{0});
+  // What waits now (after the last pose) never will be mapped: counted as without pose.
+  for (std::size_t i = 0; i < kScanRingCapacity; ++i) {
+    ScanSlot slot = 0;
+    if (pending_) {
+      slot = *pending_;
+      pending_.reset();
+    } else if (!scans_.pop(slot)) {
+      break;
+    }
+    const hal::velodyne::Scan& s = lidar_.scan(slot);
+    if (!s.points.empty()) {
+      map_.count_no_pose(ScanView{s.points, GpsNs{s.t_first_ns}, GpsNs{s.t_last_ns}});
+    }
+    lidar_.release(slot);
+  }
   global_.drain_all(cells_, trav_);
   // The local maps' cells straight into the global maps: every producer has stopped, so
   // this thread is the only one left touching either side.

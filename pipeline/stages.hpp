@@ -79,7 +79,9 @@ class Pipeline {
   }
   // global worker: both global maps checkpointed (blocks on the store's I/O).
   bool global_checkpoint() noexcept { return global_.checkpoint(); }
-  // After every producer stopped: last hand-overs, local maps handed over whole, rings
+  // After every producer stopped: the poses still in their ring into the history, one last
+  // job at a watermark past every pose that arrived, the scans that still cannot be mapped
+  // (after the last pose) counted as without pose, the local maps handed over whole, rings
   // drained into the global maps (single-threaded end of a run).
   void finish() noexcept;
 
@@ -105,6 +107,7 @@ class Pipeline {
 
  private:
   [[nodiscard]] std::uint32_t health_flags(GpsNs watermark) const noexcept;
+  void take_poses() noexcept;  // the pose ring into the history, bounded by its capacity
 
   PipelineConfig config_;
   // Rings first: the stages hold references to them.
