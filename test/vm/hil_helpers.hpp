@@ -27,7 +27,7 @@ namespace terrastat::test::hil {
 using terrastat::test::vm::monotonic_now_ns;
 
 inline std::string slurp(const std::string& path) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
@@ -43,6 +43,40 @@ inline long long count_before(const std::string& text, const std::string& label)
   }
   return b == at ? -1 : std::stoll(text.substr(b, at - b));
 }
+
+// The number right after `label ` in the summary (e.g. "refused scans 0"), or -1.
+inline long long count_after(const std::string& text, const std::string& label) {
+  const auto at = text.find(label + " ");
+  if (at == std::string::npos) {
+    return -1;
+  }
+  const auto b = at + label.size() + 1;
+  auto e = b;
+  while (e < text.size() && text[e] >= '0' && text[e] <= '9') {
+    ++e;
+  }
+  return e == b ? -1 : std::stoll(text.substr(b, e - b));
+}
+
+// The ECU's bring-up (docs/hardening.md): net.core.rmem_max raised so the lidar receiver's
+// 4 MiB SO_RCVBUF is granted (the stock 208 KiB holds ~90 datagrams: a stalled emulated
+// guest overflows it), put back when the scope ends.
+class RmemMaxRaised {
+ public:
+  RmemMaxRaised() : before_(slurp(kPath)) {
+    std::ofstream(kPath) << "8388608\n";
+    REQUIRE(std::stoll(slurp(kPath)) == 8388608);
+  }
+  RmemMaxRaised(const RmemMaxRaised&) = delete;
+  RmemMaxRaised& operator=(const RmemMaxRaised&) = delete;
+  RmemMaxRaised(RmemMaxRaised&&) = delete;
+  RmemMaxRaised& operator=(RmemMaxRaised&&) = delete;
+  ~RmemMaxRaised() { std::ofstream(kPath) << before_; }
+
+ private:
+  static constexpr const char* kPath = "/proc/sys/net/core/rmem_max";
+  std::string before_;
+};
 
 inline void set_link(const char* ifname, bool up) {
   const int fd = socket(AF_INET, SOCK_DGRAM, 0);

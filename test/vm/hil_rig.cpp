@@ -76,6 +76,8 @@ const Drive& drive() {
   return d;
 }
 
+std::size_t drive_ins_frames() { return feed().ins_frames().size(); }
+
 std::string scratch(const std::string& name) {
   const char* tmp = std::getenv("TMPDIR");
   std::string dir = std::string(tmp != nullptr ? tmp : "/tmp") + "/hil-" + name;
@@ -130,7 +132,7 @@ std::string write_config(const std::string& path, std::uint16_t data_port,
       "\n[lidar]\naddress = \"127.0.0.1\"\ninterface = \"lo\"\nsensor_address = "
       "\"127.0.0.1\"\ndata_port = " +
       std::to_string(data_port) + "\nposition_port = " + std::to_string(position_port) +
-      "\nsectors_per_revolution = 1\n[ins]\ndevice = \"" + uart_device() +
+      "\nsectors_per_revolution = 1\n[ins]\ndevice = \"" + ins_line().firmware_end +
       "\"\nbaud = 115200\n"
       "[gpio]\nheartbeat_chip = \"terrastat-sim\"\nheartbeat_line = \"heartbeat_out\"\n"
       "heartbeat_toggle_s = 0.05\nmap_valid_chip = \"terrastat-sim\"\n"
@@ -154,9 +156,12 @@ std::uint16_t free_udp_port() {
   return ntohs(a.sin_port);
 }
 
-std::string uart_device() {
-  const char* env = std::getenv("TERRASTAT_BENCHVM_UART_DEV");
-  return env != nullptr ? env : "/dev/ttyS1";
+InsLine ins_line() {
+  const char* env = std::getenv("TERRASTAT_BENCHVM_PAIR");
+  const std::string pair = env != nullptr ? env : "";
+  const std::size_t colon = pair.find(':');
+  REQUIRE(colon != std::string::npos);  // tools/benchvm/run.sh names the pair's two ends
+  return {pair.substr(colon + 1), pair.substr(0, colon)};
 }
 
 Child spawn(const std::vector<std::string>& argv, const std::string& stdout_path) {

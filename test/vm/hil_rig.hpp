@@ -1,9 +1,10 @@
 #pragma once
 // The HIL rig inside the bench VM (docs/hil.md): terrastatd as a process against the guest's
-// real kernel paths, and the test's side of each wire: the NovAtel stream into the second
-// 8250 UART, the Velodyne capture over loopback UDP at 1x (hal/velodyne replayer), the
-// gpio-sim lines driven and read through sysfs, candump -L recording vcan0, and the bus log
-// read back through the receiver library (core/cancost/rx). Test code: allocates freely.
+// real kernel paths, and the test's side of each wire: the NovAtel stream into one end
+// of the VM's null-modem pair of 8250 UARTs, the Velodyne capture over loopback UDP at 1x
+// (hal/velodyne replayer), the gpio-sim lines driven and read through sysfs, candump -L recording
+// vcan0, and the bus log read back through the receiver library (core/cancost/rx). Test code:
+// allocates freely.
 #include <sys/types.h>
 
 #include <atomic>
@@ -28,6 +29,7 @@ struct Drive {
   std::string ins;
 };
 const Drive& drive();
+std::size_t drive_ins_frames();  // the INS messages in it
 
 // A scratch folder in the guest's RAM (TMPDIR), fresh per call.
 std::string scratch(const std::string& name);
@@ -52,7 +54,14 @@ std::string write_config(const std::string& path, std::uint16_t data_port,
                          bool light = true);
 
 std::uint16_t free_udp_port();
-std::string uart_device();
+// The INS line: the bench VM's null-modem pair of 8250s (TERRASTAT_BENCHVM_PAIR), lossless
+// however slowly the guest drains it (docs/benchvm.md). terrastatd reads one end, the
+// feeder writes the other.
+struct InsLine {
+  std::string firmware_end;
+  std::string feeder_end;
+};
+InsLine ins_line();
 
 struct Child {
   pid_t pid = -1;
@@ -69,7 +78,8 @@ TimeNs realtime_ns();
 bool step_realtime(TimeNs delta_ns);
 
 // Feeders, each on its own thread, paced on the data's clock from t0 (CLOCK_MONOTONIC):
-// the INS frames into the UART, the capture's datagrams to 127.0.0.1 (stop early: `stop`).
+// the INS frames into the feeder's end of the INS line, the capture's datagrams to 127.0.0.1 (stop
+// early: `stop`).
 struct FeedTimes {
   TimeNs first_ins_gps = 0;
   TimeNs first_pcap_gps = 0;  // the first datagram's capture time on the GPS clock

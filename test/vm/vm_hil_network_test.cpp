@@ -77,22 +77,7 @@ TEST_CASE("HIL faults 5, 6: a lossy network, a flood from another host, a spoofe
                     "\nsensor_position_source_port = " + std::to_string(sensor_port) + "\n");
     std::ofstream(cfg) << text;
   }
-  // The ECU's bring-up (docs/hardening.md): net.core.rmem_max raised so the receiver's
-  // 4 MiB SO_RCVBUF is granted (the stock 208 KiB holds ~90 datagrams: 12 ms of this flood).
-  const std::string rmem_path = "/proc/sys/net/core/rmem_max";
-  const std::string rmem_before = slurp(rmem_path);
-  std::ofstream(rmem_path) << "8388608\n";
-  struct Restore {
-    const std::string& path;
-    const std::string& value;
-    Restore(const std::string& p, const std::string& v) : path(p), value(v) {}
-    Restore(const Restore&) = delete;
-    Restore& operator=(const Restore&) = delete;
-    Restore(Restore&&) = delete;
-    Restore& operator=(Restore&&) = delete;
-    ~Restore() { std::ofstream(path) << value; }
-  } const restore(rmem_path, rmem_before);
-  REQUIRE(std::stoll(slurp(rmem_path)) == 8388608);
+  const RmemMaxRaised rmem;  // the flood must not overflow the receiver's own buffer
   const bool two_cpus = harness_on_last_cpu();  // the senders off terrastatd's CPU
   std::printf("hil: network harness %s\n", two_cpus ? "on its own CPU" : "sharing the one CPU");
   PlatformProbe probe;  // deadline misses are a timing claim
@@ -116,7 +101,7 @@ TEST_CASE("HIL faults 5, 6: a lossy network, a flood from another host, a spoofe
   hal::velodyne::ReplayStats sent{};
   std::atomic<std::uint64_t> flood_sent{0};
   std::atomic<std::uint64_t> spoof_sent{0};
-  std::thread ins([&] { feed_ins(uart_device(), t0, stop); });
+  std::thread ins([&] { feed_ins(ins_line().feeder_end, t0, stop); });
   std::thread lidar([&] { feed_lidar_through(dport, pport, t0, times, net, &sent); });
   // Another host (127.0.0.2) at 10x the sensor's rate; the sensor's address from an
   // ephemeral port at 1x.

@@ -112,6 +112,7 @@ TEST_CASE("HIL: live terrastatd on vcan0, UART, UDP and gpio-sim equals the offl
   // not passed, not failed), as test/firmware/threaded_replay_test.cpp does.
   constexpr double kActWithin_s = 20.0;  // a fault not acted on in 20 s of jobs: a failure
   PlatformProbe probe;
+  const RmemMaxRaised rmem;  // the equality needs every datagram
 
   REQUIRE(drive_input(kEstopIn, false));
   REQUIRE(drive_input(kPpsIn, false));
@@ -138,7 +139,7 @@ TEST_CASE("HIL: live terrastatd on vcan0, UART, UDP and gpio-sim equals the offl
   FeedTimes times = feed_times();
   const TimeNs t0 = monotonic_now_ns() + 200 * kNsPerMs;
   std::atomic<bool> stop_ins{false};
-  std::thread ins([&] { feed_ins(uart_device(), t0, stop_ins); });
+  std::thread ins([&] { feed_ins(ins_line().feeder_end, t0, stop_ins); });
   std::thread lidar([&] { feed_lidar(dport, pport, t0, times); });
   // PPS: a rising edge at each whole GPS second of the data's clock (as the INS's receiver
   // would put it out), 100 ms high.
@@ -295,7 +296,14 @@ TEST_CASE("HIL: live terrastatd on vcan0, UART, UDP and gpio-sim equals the offl
   const long long no_pose = count_before(summary, "dropped without pose");
   const long long datagrams = count_before(summary, "data packets");
   // The drive's 2261 data packets (hil_drive); the equality below needs every one mapped.
-  const bool lossless = datagrams == 2261 && no_pose == 0;
+  // ... and every INS message became a pose, no scan or pose refused by a full ring, no
+  // packet lost for want of a scan buffer (a map task far behind).
+  const long long poses = count_before(summary, "poses accepted");
+  const bool lossless =
+      datagrams == 2261 && no_pose == 0 && poses == static_cast<long long>(drive_ins_frames()) &&
+      count_after(summary, "refused scans") == 0 && count_after(summary, "scans 0, poses") == 0 &&
+      count_before(summary, "with the scan ring full") == 0 &&
+      count_before(summary, "packets with no free scan buffer") == 0;
   const long long mon_misses = monitor_misses(summary);
   const bool real_rate = stretch < 1.25;
   const TimeNs tightest = 5 * kNsPerMs;  // the VM's monitor period (kVmTaskSet)
@@ -487,34 +495,85 @@ TEST_CASE("HIL: live terrastatd on vcan0, UART, UDP and gpio-sim equals the offl
   mark("offline replay done");
   const BusLog ref = read_bus_log({off + "/cost.candump"});
   REQUIRE_FALSE(ref.commits.empty());
-  const CommitSeen& want = ref.commits.back();
-  const CommitSeen& got = bus.commits.back();
-  CHECK(got.header.nx == want.header.nx);
-  CHECK(got.header.ny == want.header.ny);
-  REQUIRE(got.codes.size() == want.codes.size());
-  const bool same_place = got.header.origin_x_cm == want.header.origin_x_cm &&
-                          got.header.origin_y_cm == want.header.origin_y_cm &&
-                          got.header.heading_raw == want.header.heading_raw;
-  std::size_t differ = 0;
-  std::size_t known = 0;
-  for (std::size_t k = 0; k < got.codes.size(); ++k) {
-    differ += got.codes[k] != want.codes[k] ? 1U : 0U;
-    known += want.codes[k] != 15 ? 1U : 0U;
+  // Every region the live bus completed (a commit with no block lagging the map) must be one
+  // the offline replay completed too, cell for cell at the same placement, and in the same
+  // order: the live run ingests the same scans with the same poses (event time), only later
+  // (the cost task's cycle, and on a stretched platform the inputs' arrival). Which of the
+  // regions each run sent depends on when its cost jobs ran, so the check is membership and
+  // order, not index or watermark (the live watermark is the host's GPS time, the replay's
+  // the data's), nor the vehicle position (the newest pose when the map job ran).
+  const auto complete = [](const CommitSeen& c) { return c.header.pending_blocks == 0; };
+  const auto same_region = [](const CommitSeen& a, const CommitSeen& b) {
+    return a.header.origin_x_cm == b.header.origin_x_cm &&
+           a.header.origin_y_cm == b.header.origin_y_cm &&
+           a.header.heading_raw == b.header.heading_raw && a.header.nx == b.header.nx &&
+           a.header.ny == b.header.ny && a.header.resolution_mm == b.header.resolution_mm &&
+           a.codes == b.codes;
+  };
+  const auto known_cells = [](const CommitSeen& c) {
+    return static_cast<std::size_t>(
+        std::count_if(c.codes.begin(), c.codes.end(), [](std::uint8_t v) { return v != 15; }));
+  };
+  std::size_t live_complete = 0;
+  std::size_t with_cells = 0;  // of them, regions with mapped cells (not all unknown)
+  std::size_t matched = 0;
+  std::size_t matched_with_cells = 0;
+  std::size_t out_of_order = 0;
+  std::size_t most_known = 0;
+  std::size_t cursor = 0;  // the offline region the previous live one equalled
+  for (const CommitSeen& c : bus.commits) {
+    if (!complete(c)) {
+      continue;
+    }
+    ++live_complete;
+    const std::size_t known = known_cells(c);
+    with_cells += known > 0 ? 1U : 0U;
+    const auto equal = [&](const CommitSeen& o) { return complete(o) && same_region(o, c); };
+    const auto hit = std::find_if(ref.commits.begin() + static_cast<std::ptrdiff_t>(cursor),
+                                  ref.commits.end(), equal);
+    if (hit != ref.commits.end()) {
+      ++matched;
+      matched_with_cells += known > 0 ? 1U : 0U;
+      cursor = static_cast<std::size_t>(hit - ref.commits.begin());
+      most_known = std::max(most_known, known);
+    } else if (std::any_of(ref.commits.begin(), ref.commits.end(), equal)) {
+      ++out_of_order;
+    }
   }
-  std::printf("hil: final_region %zu cells, %zu known, %zu differ from the offline replay\n",
-              got.codes.size(), known, differ);
-  if (lossless && real_rate) {
-    CHECK(known > 100);  // the comparison covers mapped cells, not an empty region
-  }
-  std::printf("hil: final_region placement %s the offline one\n",
-              same_place ? "equals" : "DIFFERS from");
-  if (lossless && real_rate) {
-    CHECK(same_place);
-    CHECK(differ == 0);
+  std::printf(
+      "hil: live regions %zu of %zu commits complete (%zu with mapped cells), %zu equal an "
+      "offline region in order (%zu with mapped cells, up to %zu known cells), %zu out of "
+      "order; offline %zu commits, %lld scans ingested (live %lld)\n",
+      live_complete, bus.commits.size(), with_cells, matched, matched_with_cells, most_known,
+      out_of_order, ref.commits.size(), count_before(slurp(off + "/summary.txt"), "scans ingested"),
+      ingested);
+  if (lossless) {
+    CHECK(live_complete > 0);
+    CHECK(matched == live_complete);
   } else {
     WARN(
-        "the live run lost inputs on this platform (see the hil: lines): the region is "
+        "the live run lost inputs on this platform (see the hil: lines): its regions are "
         "compared, not asserted equal");
+  }
+  // A region with mapped cells reaches the bus only from a valid snapshot: where the
+  // platform stretches the inputs past stale_after_s every snapshot is stale and the cells
+  // are withheld (never old cells as fresh), so the equality above covers empty regions
+  // only and says nothing about the cells: then printed, not passed.
+  if (lossless && with_cells == 0) {
+    std::printf(
+        "hil: no complete region with mapped cells on the bus (no valid snapshot on this "
+        "platform): the region equality is NOT decidable here; the global maps below are\n");
+  }
+  // The global maps at the end hold every scan either run ingested: byte for byte the same
+  // when the live run lost nothing (test/firmware/live_test.cpp asserts the same on the
+  // host's pty and loopback; here through the guest's 8250s, kernel UDP and SocketCAN).
+  for (const char* map : {"/terrain.tstat", "/traversability.tstat"}) {
+    const bool same = slurp(dir + "/out" + map) == slurp(off + map);
+    std::printf("hil: global map %s %s the offline replay's\n", map + 1,
+                same ? "equals" : "DIFFERS from");
+    if (lossless) {
+      CHECK(same);
+    }
   }
   close(d.err);
   close(r.err);
@@ -549,7 +608,7 @@ TEST_CASE("HIL faults 1, 2, 3, 7: INS silent, INS status bad, corrupted bytes, c
   InsFaults faults;
   InsFed fed;
   faults.corrupt = true;
-  std::thread ins([&] { feed_ins(uart_device(), t0, stop_ins, &faults, &fed); });
+  std::thread ins([&] { feed_ins(ins_line().feeder_end, t0, stop_ins, &faults, &fed); });
   std::thread lidar([&] { feed_lidar(dport, pport, t0, times); });
   const JoinAtExit join_at_exit{stop_ins, {&ins, &lidar}};
   REQUIRE(harness_realtime());
