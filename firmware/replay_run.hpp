@@ -6,6 +6,12 @@
 // drained between simulated slices (virtual). Start-up order: allocate everything, warm
 // up, init the executive, "init complete" (no allocation from here on the task paths),
 // start on a period boundary.
+//
+// replay_run.cpp holds that order and the end; the parts: run_sources (the inputs),
+// pipeline_setup (the pipeline and its map folder), can_output_setup, warm_up, run_state
+// (what the tasks share), task_entries and monitor_task (the task bodies), virtual_run and
+// threaded_run (the two executives), global_worker (the non-real-time side), run_report
+// and counter_lines (the figures for the summary).
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -117,11 +123,9 @@ struct ReplayRunReport {
   std::unique_ptr<pipeline::Pipeline> pipeline;  // finished: global maps filled, checkpointed
 };
 
+// The whole run, start-up to the end, on the calling (main) thread; blocks until the data
+// ends or o.stop_request is set. Error in the report's error (nothing started, or what
+// failed); the report owns the finished pipeline.
 ReplayRunReport run_replay(const ReplayRunOptions& options);
-
-// Warm-up of every path that allocates or faults on first use: one rollover fit (OpenBLAS
-// and LAPACKE, forced single-threaded), one lidar packet through a decoder, one INS log
-// through framer and decoder. Start-up only.
-void warm_up(const pipeline::PipelineConfig& config);
 
 }  // namespace terrastat::firmware

@@ -39,6 +39,7 @@
 #include "config/config.hpp"
 #include "firmware/replay_run.hpp"
 #include "firmware/task_set.hpp"
+#include "firmware/warm_up.hpp"
 #include "hal/ins/attitude.hpp"
 #include "hal/ins/novatel_decode.hpp"
 #include "hal/ins/novatel_encode.hpp"
