@@ -140,6 +140,10 @@ TEST_CASE("threaded 1x replay: no misses, no allocations, the virtual clock's ma
   }
   ReplayRunReport rt;
   std::uint64_t misses = 0;
+  // Budget overruns are judged on each job's thread CPU time, but a guest's thread CPU time
+  // includes the time the hypervisor held its vCPU mid-job (one failed a run here at 4.25 ms
+  // of platform latency, load 4.8): decidable on the same terms as the misses.
+  std::uint64_t overruns = 0;
   bool decidable = true;
   for (int attempt = 0; attempt < 2; ++attempt) {
     PlatformProbe probe(threaded.top_priority + 1);  // started before init: no allocation after
@@ -153,9 +157,10 @@ TEST_CASE("threaded 1x replay: no misses, no allocations, the virtual clock's ma
       WARN("SCHED_FIFO or mlockall refused: this run was NOT real-time");
     }
     misses = 0;
+    overruns = 0;
     for (const auto& t : rt.tasks) {
       CHECK(t.jobs > 0);
-      CHECK(t.overruns == 0);
+      overruns += t.overruns;
       misses += t.misses;
       if (t.misses > 0) {
         WARN(t.name << ": " << t.misses << " deadline misses (WCET " << t.wcet_ns
@@ -168,12 +173,15 @@ TEST_CASE("threaded 1x replay: no misses, no allocations, the virtual clock's ma
                   << "deadline " << tightest / 2
                   << " ns: \"no deadline misses\" is not decidable on this host");
     }
-    if (misses == 0) {
+    if (misses == 0 && overruns == 0) {
       break;
     }
   }
   if (decidable) {
     CHECK(misses == 0);
+    CHECK(overruns == 0);
+  } else if (overruns > 0) {
+    WARN(overruns << " budget overruns in a run the platform stalled: not decidable");
   }
   REQUIRE(rt.allocations_counted);
   CHECK(rt.allocations_after_init == 0);
