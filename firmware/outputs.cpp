@@ -141,9 +141,9 @@ void map_lines(const ReplayRunReport& r, const ReplayRunOptions& o, std::ostring
   const pipeline::Pipeline& p = *r.pipeline;
   const auto& mc = p.map().counters();
   s << format(
-      "  map:    %llu scans ingested, %llu dropped without pose, %llu returns mapped "
-      "(%llu out of range, %llu out of band, %llu outside), %llu snapshots\n",
-      u64(mc.scans_ingested), u64(mc.scans_no_pose), u64(mc.ingest.accepted),
+      "  map:    %llu scans ingested, %llu dropped without pose, %llu empty, %llu returns "
+      "mapped (%llu out of range, %llu out of band, %llu outside), %llu snapshots\n",
+      u64(mc.scans_ingested), u64(mc.scans_no_pose), u64(mc.scans_empty), u64(mc.ingest.accepted),
       u64(mc.ingest.out_of_range), u64(mc.ingest.out_of_band), u64(mc.ingest.outside_map),
       u64(mc.publications));
   s << format(

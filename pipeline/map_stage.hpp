@@ -60,6 +60,7 @@ enum class ScanDecision : std::uint8_t {
 struct MapCounters {
   std::uint64_t scans_ingested = 0;
   std::uint64_t scans_no_pose = 0;   // dropped: no pose for their time
+  std::uint64_t scans_empty = 0;     // published with no return (nothing to map)
   std::uint64_t chunks_no_pose = 0;  // chunks of ingested scans skipped: no pose at their middle
   std::uint64_t points_no_pose = 0;
   std::uint64_t poses_rejected = 0;  // the history refused a pose from the ring
@@ -81,6 +82,7 @@ class MapStage {
   // One step (see above). Hand-overs go to the sinks (may be null: dropped, not counted).
   void ingest(const ScanView& scan, CellSink* cells, TravSink* trav) noexcept;
   void count_no_pose(const ScanView& scan) noexcept;
+  void count_empty() noexcept { ++counters_.scans_empty; }
 
   // The snapshot of the current traversability layer. `flags` are the health bits the
   // caller adds (kSnapshotValid is set here only when a scan has been ingested and no

@@ -98,6 +98,8 @@ MapJobResult Pipeline::map_job(GpsNs watermark, MonoNs release) noexcept {
     } else if (!view.points.empty()) {
       map_.count_no_pose(view);
       ++r.no_pose;
+    } else {
+      map_.count_empty();
     }
     lidar_.release(slot);
   }
@@ -135,6 +137,8 @@ void Pipeline::finish() noexcept {
     const hal::velodyne::Scan& s = lidar_.scan(slot);
     if (!s.points.empty()) {
       map_.count_no_pose(ScanView{s.points, GpsNs{s.t_first_ns}, GpsNs{s.t_last_ns}});
+    } else {
+      map_.count_empty();
     }
     lidar_.release(slot);
   }

@@ -52,7 +52,8 @@ set_tests_properties(firmware_can_log PROPERTIES LABELS "firmware;exec" TIMEOUT 
 # qemu-aarch64 stage leaves out); serial, as it binds ports and paces at 1x.
 terrastat_add_test(firmware_live_tests
                    SOURCES live_test.cpp
-                   LIBS terrastat_firmware terrastat_sim LABELS "firmware;udp;pty" TIMEOUT 300)
+                   LIBS terrastat_firmware terrastat_sim terrastat_cancost_rx LABELS "firmware;udp;pty"
+                   TIMEOUT 300)
 target_compile_definitions(firmware_live_tests PRIVATE
   TERRASTAT_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/terrastat.toml"
   TERRASTATD_PATH="$<TARGET_FILE:terrastatd>")

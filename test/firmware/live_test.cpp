@@ -15,6 +15,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -22,10 +23,14 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <vector>
 
+#include "core/cancost/rx/cost_receiver.hpp"
+#include "hal/can/candump_log.hpp"
 #include "hal/replay/replay_feed.hpp"
 #include "hal/velodyne/replayer.hpp"
 #include "pipeline/clock_domains.hpp"
@@ -35,6 +40,7 @@
 namespace {
 
 using Clock = std::chrono::steady_clock;
+using terrastat::TimeNs;
 
 struct LiveDrive {
   std::string dir;
@@ -42,10 +48,11 @@ struct LiveDrive {
   std::string ins;
 };
 
-// The drive starts at the host's present GPS time: the lidar's top-of-hour stamps resolve
-// only within 30 minutes of the receive stamp (the shared fixture's fixed date would not).
-const LiveDrive& live_drive() {
-  static const LiveDrive d = [] {
+// A drive of `length_m` at 2 m/s starting at the host's present GPS time: the lidar's
+// top-of-hour stamps resolve only within 30 minutes of the receive stamp (the shared
+// fixture's fixed date would not).
+LiveDrive make_drive(double length_m) {
+  {
     char tmpl[] = "/tmp/terrastat-live-XXXXXX";
     const char* dir = mkdtemp(tmpl);
     if (dir == nullptr) {
@@ -55,7 +62,7 @@ const LiveDrive& live_drive() {
     timespec rt{};
     clock_gettime(CLOCK_REALTIME, &rt);
     terrastat::sim::WireConfig c;
-    c.drive.length_m = 3.0;  // 1.5 s of lidar at 2 m/s, 2.5 s of INS
+    c.drive.length_m = length_m;
     c.start_gps_ns = terrastat::pipeline::gps_from_realtime(
                          terrastat::pipeline::RealtimeNs{rt.tv_sec * terrastat::kNsPerS},
                          terrastat::pipeline::kDefaultLeapSeconds)
@@ -66,7 +73,11 @@ const LiveDrive& live_drive() {
       throw std::runtime_error(r.error);
     }
     return w;
-  }();
+  }
+}
+
+const LiveDrive& live_drive() {
+  static const LiveDrive d = make_drive(3.0);  // 1.5 s of lidar at 2 m/s, 2.5 s of INS
   return d;
 }
 
@@ -181,12 +192,39 @@ int wait_exit(pid_t pid) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+// INS frames withheld: those in [from_s, to_s) of the stream's own time; when the first
+// was withheld and the first after it sent (CLOCK_REALTIME, the CAN log's clock).
+struct InsSilence {
+  double from_s = -1.0;
+  double to_s = -1.0;
+  TimeNs began_realtime = 0;
+  TimeNs ended_realtime = 0;
+};
+
+TimeNs realtime_now() {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<TimeNs>(ts.tv_sec) * terrastat::kNsPerS + ts.tv_nsec;
+}
+
 // The NovAtel frames into the pty at their own pace from `t0` (a full pty buffer: retry).
 void feed_ins(terrastat::test::PtyPair& pty, const terrastat::hal::replay::ReplayFeed& feed,
-              Clock::time_point t0) {
+              Clock::time_point t0, InsSilence* silence = nullptr) {
   const auto frames = feed.ins_frames();
   for (const auto& f : frames) {
     std::this_thread::sleep_until(t0 + std::chrono::nanoseconds(f.t_gps_ns - frames[0].t_gps_ns));
+    if (silence != nullptr) {
+      const double at_s = 1e-9 * static_cast<double>(f.t_gps_ns - frames[0].t_gps_ns);
+      if (at_s >= silence->from_s && at_s < silence->to_s) {
+        if (silence->began_realtime == 0) {
+          silence->began_realtime = realtime_now();
+        }
+        continue;
+      }
+      if (silence->began_realtime != 0 && silence->ended_realtime == 0) {
+        silence->ended_realtime = realtime_now();
+      }
+    }
     auto bytes = feed.ins_bytes(f);
     const auto give_up = Clock::now() + std::chrono::seconds(2);
     while (!bytes.empty() && Clock::now() < give_up) {
@@ -219,8 +257,8 @@ struct LiveOutcome {
 };
 
 // terrastatd live on loopback and a pty; the INS stream is left out when !with_ins.
-LiveOutcome run_live(const std::string& name, bool with_ins, const LidarKeys& keys = {}) {
-  const LiveDrive& d = live_drive();
+LiveOutcome run_live(const std::string& name, bool with_ins, const LidarKeys& keys = {},
+                     const LiveDrive& d = live_drive(), InsSilence* silence = nullptr) {
   terrastat::hal::replay::ReplayFeed feed;
   std::string err;
   REQUIRE(feed.load(d.pcap, d.ins, std::size_t{1} << 30U, &err));
@@ -246,7 +284,7 @@ LiveOutcome run_live(const std::string& name, bool with_ins, const LidarKeys& ke
   const auto t0 = Clock::now() + std::chrono::milliseconds(100);
   std::thread ins;
   if (with_ins) {
-    ins = std::thread([&] { feed_ins(pty, feed, t0); });
+    ins = std::thread([&] { feed_ins(pty, feed, t0, silence); });
   }
   std::this_thread::sleep_until(t0 + lead);
   terrastat::hal::velodyne::ReplayConfig rc;
@@ -332,6 +370,88 @@ TEST_CASE("terrastatd live equals its offline replay of the same inputs, map for
   CHECK(count_before(part, "scans ingested") < count_before(off, "scans ingested"));
   CHECK(slurp(d.dir + "/equal-partial/traversability.tstat") !=
         slurp(d.dir + "/equal/traversability.tstat"));
+}
+
+namespace {
+// The status frames of a cost-cell candump log, decoded by the receiver library as the
+// vehicle controller would: when each was logged (CLOCK_REALTIME), its state and reasons.
+struct StatusAt {
+  TimeNs realtime_ns = 0;
+  terrastat::cancost::rx::StatusInfo info;
+};
+std::vector<StatusAt> status_frames(const std::string& candump_path) {
+  terrastat::cancost::rx::CostReceiver rx;
+  rx.init({.base_id = 0x600, .extended_ids = false, .fd = false, .max_age_ms = 3'600'000});
+  std::ifstream in(candump_path);
+  std::vector<StatusAt> out;
+  std::string line;
+  while (std::getline(in, line)) {
+    terrastat::hal::CandumpRecord rec;
+    if (!terrastat::hal::parse_candump_line(line, rec) || rec.frame.extended) {
+      continue;
+    }
+    (void)rx.on_frame(rec.frame.id, false, false, rec.frame.data.data(), rec.frame.len,
+                      static_cast<std::uint32_t>(rec.realtime_ns / 1'000'000));
+    if (rec.frame.id == 0x600) {
+      out.push_back({rec.realtime_ns, rx.status()});
+    }
+  }
+  return out;
+}
+}  // namespace
+
+// Fault 1 of the HIL matrix at its long length, on the host where 1x is real rate: the INS
+// silent for 5 s of its stream while the lidar goes on. The gap is never bridged (the pose
+// history interpolates across at most max_gap_s), so the scans in it are dropped and
+// counted, the output says InsStale and is never valid while the INS is away, and it
+// recovers once the INS is back. (The bench VM runs the 0.5 s case; its 4 s drive cannot
+// hold this one, and its emulated CPU cannot decide the recovery.)
+TEST_CASE("terrastatd live: the INS silent for 5 s: no bridged gap, InsStale, recovery",
+          "[firmware][live]") {
+  static const LiveDrive d = make_drive(18.0);  // 9 s of lidar, 10 s of INS
+  InsSilence silence{2.0, 7.0};
+  const LiveOutcome r = run_live("silent", true, {}, d, &silence);
+  INFO(r.stderr_text);
+  INFO(r.summary);
+  REQUIRE(r.exit_code == 0);
+  REQUIRE(silence.began_realtime > 0);  // the feeder withheld frames, then sent again
+  REQUIRE(silence.ended_realtime > silence.began_realtime);
+  // Every scan accounted for: mapped, dropped without pose, or empty (no return in it: its
+  // packets lost for want of a scan buffer while the queue waited for a pose, below).
+  const long long assembled = count_before(r.summary, "assembled;");
+  const long long ingested = count_before(r.summary, "scans ingested");
+  const long long no_pose = count_before(r.summary, "dropped without pose");
+  CHECK(assembled == ingested + no_pose + count_before(r.summary, "empty,"));
+  // ~100 scans a second (10 sectors a revolution): 5 s less the pose wait and the gap
+  // the history bridges (0.2 s each) is ~460 without pose; half of it is plenty of margin
+  // for a loaded host and still far above a 0.5 s silence's ~10.
+  CHECK(no_pose > 230);
+  CHECK(ingested > 200);
+  const auto status = status_frames(d.dir + "/silent/cost.candump");
+  REQUIRE(status.size() > 50);  // 10 Hz over ~10 s
+  using terrastat::cancost::OutputState;
+  const auto ins_stale = [](const StatusAt& s) {
+    return (s.info.reasons & terrastat::cancost::kReasonInsStale) != 0;
+  };
+  // Judged in the frames' order, one status frame a 100 ms cycle (the log's stamps are on
+  // the data's clock, which the INS mapping moves, so they are not a wall clock here).
+  const auto first = std::find_if(status.begin(), status.end(), ins_stale);
+  REQUIRE(first != status.end());
+  const auto after = std::find_if_not(first, status.end(), ins_stale);
+  const auto valid = [](const StatusAt& s) { return s.info.state == OutputState::valid; };
+  // The control: valid before the fault.
+  CHECK(std::any_of(status.begin(), first, valid));
+  // One unbroken InsStale stretch for the silence (5 s less the pose wait and a cost cycle,
+  // ~47 frames; 35 leaves room for a loaded host's slipped cycles), never valid in it.
+  const auto stretch = after - first;
+  CHECK(stretch >= 35);
+  CHECK(stretch <= 60);  // and not long past the silence (the INS back 5 s after it left)
+  CHECK(std::none_of(first, after, valid));
+  // Recovery: valid again once the INS is back, within 2 s (20 cycles) of the stretch's
+  // end. (InsStale comes back at the very end, when the drive's INS stream ends.)
+  const auto back = std::find_if(after, status.end(), valid);
+  REQUIRE(back != status.end());
+  CHECK(back - after <= 20);
 }
 
 // The source filter end to end: the same run with lidar.sensor_address = 127.0.0.2 (a
