@@ -143,7 +143,11 @@ CanOpenStatus CanSocket::configure(const char* ifname, const CanSocketOptions& o
       (options.filters.empty() || set_filters(fd_, options.filters)) &&
       (options.send_buffer_bytes <= 0 ||
        set_option(fd_, SOL_SOCKET, SO_SNDBUF, options.send_buffer_bytes)) &&
-      (!options.timestamps || set_option(fd_, SOL_SOCKET, SO_TIMESTAMPNS, 1));
+      (!options.timestamps || set_option(fd_, SOL_SOCKET, SO_TIMESTAMPNS, 1)) &&
+      (!options.count_drops || set_option(fd_, SOL_SOCKET, SO_RXQ_OVFL, 1)) &&
+      (options.receive_buffer_bytes <= 0 ||
+       set_option(fd_, SOL_SOCKET, SO_RCVBUFFORCE, options.receive_buffer_bytes) ||
+       set_option(fd_, SOL_SOCKET, SO_RCVBUF, options.receive_buffer_bytes));
   if (!ok) {
     return fail_open(CanOpenStatus::os_error);
   }
@@ -238,13 +242,22 @@ CanIo CanSocket::receive(CanFrame& frame) noexcept {
 }
 
 CanIo CanSocket::receive(CanFrame& frame, TimeNs& kernel_rx_realtime_ns) noexcept {
-  kernel_rx_realtime_ns = 0;
+  CanRxMeta meta;
+  const CanIo r = receive(frame, meta);
+  kernel_rx_realtime_ns = meta.kernel_rx_realtime_ns;
+  return r;
+}
+
+CanIo CanSocket::receive(CanFrame& frame, CanRxMeta& meta) noexcept {
+  meta = CanRxMeta{};
   if (fd_ < 0) {
     return CanIo::not_open;
   }
   canfd_frame kf{};
   iovec iov{&kf, sizeof(kf)};
-  alignas(cmsghdr) std::array<unsigned char, CMSG_SPACE(sizeof(timespec))> control{};
+  alignas(cmsghdr)
+      std::array<unsigned char, CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(std::uint32_t))>
+          control{};
   msghdr msg{};
   msg.msg_iov = &iov;
   msg.msg_iovlen = 1;
@@ -255,10 +268,22 @@ CanIo CanSocket::receive(CanFrame& frame, TimeNs& kernel_rx_realtime_ns) noexcep
     if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMPNS) {
       timespec ts{};
       std::memcpy(&ts, CMSG_DATA(c), sizeof(ts));
-      kernel_rx_realtime_ns = static_cast<TimeNs>(ts.tv_sec) * kNsPerS + ts.tv_nsec;
+      meta.kernel_rx_realtime_ns = static_cast<TimeNs>(ts.tv_sec) * kNsPerS + ts.tv_nsec;
+    } else if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_RXQ_OVFL) {
+      std::memcpy(&meta.drops_total, CMSG_DATA(c), sizeof(meta.drops_total));
+      meta.has_drops = true;
     }
   }
   return finish_receive(kf, n, frame);
+}
+
+int CanSocket::receive_buffer_granted() const noexcept {
+  if (fd_ < 0) {
+    return -1;
+  }
+  int v = 0;
+  socklen_t len = sizeof v;
+  return ::getsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &v, &len) == 0 ? v : -1;
 }
 
 }  // namespace terrastat::hal

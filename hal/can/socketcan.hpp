@@ -32,6 +32,18 @@ struct CanSocketOptions {
   std::span<const CanFilterRule> filters{};  // empty: accept every frame
   int send_buffer_bytes = 0;                 // SO_SNDBUF; 0 keeps the kernel default
   bool timestamps = false;                   // SO_TIMESTAMPNS: kernel receive time of each frame
+  // Receive queue in bytes: SO_RCVBUFFORCE (root: past net.core.rmem_max), else SO_RCVBUF
+  // (capped at rmem_max); 0 keeps the kernel default. receive_buffer_granted() says what the
+  // kernel gave (it doubles the request for its own bookkeeping).
+  int receive_buffer_bytes = 0;
+  bool count_drops = false;  // SO_RXQ_OVFL: the socket's drop count arrives with each frame
+};
+
+// What the kernel attached to one received frame (receive(frame, meta)).
+struct CanRxMeta {
+  TimeNs kernel_rx_realtime_ns = 0;  // SO_TIMESTAMPNS, CLOCK_REALTIME; 0: none attached
+  std::uint32_t drops_total = 0;     // SO_RXQ_OVFL: frames this socket dropped so far (wraps)
+  bool has_drops = false;            // the drop count came with this frame
 };
 
 class CanSocket {
@@ -59,6 +71,10 @@ class CanSocket {
   // Same, and with timestamps enabled the kernel's receive time of the frame (CLOCK_REALTIME,
   // as SO_TIMESTAMPNS gives it); 0 when the kernel attached none.
   CanIo receive(CanFrame& frame, TimeNs& kernel_rx_realtime_ns) noexcept;
+  // Same, with everything the kernel attached (timestamps and count_drops as opened).
+  CanIo receive(CanFrame& frame, CanRxMeta& meta) noexcept;
+  // SO_RCVBUF as the kernel reports it (bytes, its doubled figure); -1 when not open.
+  int receive_buffer_granted() const noexcept;
 
   int native_handle() const noexcept { return fd_; }  // for poll()
   bool fd_enabled() const noexcept { return fd_enabled_; }

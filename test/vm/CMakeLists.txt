@@ -12,6 +12,11 @@ endif()
 add_library(terrastat_vm_support STATIC vm_support.cpp tbf_qdisc.cpp)
 terrastat_target(terrastat_vm_support)
 target_link_libraries(terrastat_vm_support PUBLIC terrastat_core)
+# `terrastat can-record` as the tests' bus recorder (no can-utils: either guest). Users
+# depend on the terrastat target and get its path as TERRASTAT_BINARY.
+add_library(terrastat_vm_recorder STATIC can_record_process.cpp)
+terrastat_target(terrastat_vm_recorder)
+target_link_libraries(terrastat_vm_recorder PUBLIC terrastat_vm_support terrastat_hal_can)
 
 add_test(NAME vm_image COMMAND ${TERRASTAT_BENCHVM_DIR}/build.sh)
 set_tests_properties(vm_image PROPERTIES
@@ -39,6 +44,13 @@ terrastat_add_vm_test(vm_uart_tests SOURCES vm_uart_test.cpp LIBS terrastat_hal_
 if(TERRASTAT_BENCHVM_ARCH STREQUAL "amd64")
   terrastat_add_vm_test(vm_canutils_tests SOURCES vm_canutils_test.cpp LIBS terrastat_hal_can)
 endif()
+# terrastat can-record on vcan0: exact frames, stamps, drops, stop, bad cases; beside
+# can-utils' candump where the guest can run it (x86-64).
+terrastat_add_vm_test(vm_can_record_tests SOURCES vm_can_record_test.cpp
+                      LIBS terrastat_vm_recorder terrastat_hal_can)
+target_compile_definitions(vm_can_record_tests PRIVATE TERRASTAT_BINARY="$<TARGET_FILE:terrastat>"
+                           $<$<STREQUAL:${TERRASTAT_BENCHVM_ARCH},amd64>:TERRASTAT_CANDUMP_REFERENCE>)
+add_dependencies(vm_can_record_tests terrastat)
 terrastat_add_vm_test(vm_cancost_tests SOURCES vm_cancost_test.cpp
                       LIBS terrastat_hal_can terrastat_cancost terrastat_cancost_rx terrastat_core)
 # terrastatd's INS-over-CAN source on vcan0 (firmware/live_can_ins.hpp).
@@ -66,13 +78,13 @@ add_executable(vm_hil_tests vm_hil_test.cpp vm_hil_network_test.cpp hil_rig.cpp
                             ${PROJECT_SOURCE_DIR}/test/support/alloc_counter.cpp)
 terrastat_target(vm_hil_tests)
 target_link_libraries(vm_hil_tests PRIVATE terrastat_catch_main terrastat_test_support
-                      terrastat_vm_support terrastat_hal_can terrastat_hal_gpio terrastat_hal_serial
+                      terrastat_vm_support terrastat_vm_recorder terrastat_hal_can terrastat_hal_gpio terrastat_hal_serial
                       terrastat_hal_velodyne terrastat_hal_replay terrastat_cancost_rx
                       terrastat_cancost terrastat_pipeline)
 target_compile_definitions(vm_hil_tests PRIVATE
   TERRASTAT_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/terrastat.toml"
-  TERRASTATD_PATH="$<TARGET_FILE:terrastatd>")
-add_dependencies(vm_hil_tests terrastatd hil_drive)
+  TERRASTATD_PATH="$<TARGET_FILE:terrastatd>" TERRASTAT_BINARY="$<TARGET_FILE:terrastat>")
+add_dependencies(vm_hil_tests terrastatd terrastat hil_drive)
 add_test(NAME vm_hil_tests
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_run.sh $<TARGET_FILE:hil_drive>
                  $<TARGET_FILE:vm_hil_tests> ${TERRASTAT_BENCHVM_DIR})

@@ -44,16 +44,7 @@ inline long long count_before(const std::string& text, const std::string& label)
   return b == at ? -1 : std::stoll(text.substr(b, at - b));
 }
 
-inline void set_link(const char* ifname, bool up) {
-  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
-  REQUIRE(fd >= 0);
-  ifreq r{};
-  std::strncpy(r.ifr_name, ifname, IFNAMSIZ - 1);
-  REQUIRE(ioctl(fd, SIOCGIFFLAGS, &r) == 0);
-  r.ifr_flags = static_cast<short>(up ? (r.ifr_flags | IFF_UP) : (r.ifr_flags & ~IFF_UP));
-  REQUIRE(ioctl(fd, SIOCSIFFLAGS, &r) == 0);
-  close(fd);
-}
+inline void set_link(const char* ifname, bool up) { REQUIRE(vm::set_link_up(ifname, up)); }
 
 // Output lines sampled every 5 ms on their own thread: level changes with their stamps.
 struct Sampler {

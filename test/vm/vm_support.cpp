@@ -1,7 +1,12 @@
 #include "test/vm/vm_support.hpp"
 
+#include <net/if.h>
 #include <poll.h>
+#include <sys/ioctl.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
+#include <cstring>
 #include <ctime>
 #include <fstream>
 #include <sstream>
@@ -41,6 +46,22 @@ bool write_text(const std::string& path, const std::string& text) {
   out << text;
   out.flush();
   return static_cast<bool>(out);
+}
+
+bool set_link_up(const char* ifname, bool up) {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  if (fd < 0) {
+    return false;
+  }
+  ifreq r{};
+  std::strncpy(r.ifr_name, ifname, IFNAMSIZ - 1);
+  bool ok = ::ioctl(fd, SIOCGIFFLAGS, &r) == 0;
+  if (ok) {
+    r.ifr_flags = static_cast<short>(up ? (r.ifr_flags | IFF_UP) : (r.ifr_flags & ~IFF_UP));
+    ok = ::ioctl(fd, SIOCSIFFLAGS, &r) == 0;
+  }
+  ::close(fd);
+  return ok;
 }
 
 }  // namespace terrastat::test::vm

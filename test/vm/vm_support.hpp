@@ -14,5 +14,7 @@ TimeNs realtime_now_ns();
 // Whole content of a small text file without the trailing newline; "" if unreadable.
 std::string read_text(const std::string& path);
 bool write_text(const std::string& path, const std::string& text);
+// A network interface brought up or down (SIOCSIFFLAGS); false if the kernel refused.
+bool set_link_up(const char* ifname, bool up);
 
 }  // namespace terrastat::test::vm

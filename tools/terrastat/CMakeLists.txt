@@ -2,7 +2,7 @@
 # registers itself (command.hpp), so areas add commands without touching a shared list.
 file(GLOB TERRASTAT_CLI_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
 add_executable(terrastat main.cpp command.cpp args.cpp report.cpp files.cpp memory_check.cpp
-               config_option.cpp completion.cpp live_lidar.cpp live_ins.cpp live_can_ins.cpp can_ins_watch.cpp live_view.cpp novatel_capture.cpp
+               config_option.cpp completion.cpp can_recorder.cpp live_lidar.cpp live_ins.cpp live_can_ins.cpp can_ins_watch.cpp live_view.cpp novatel_capture.cpp
                map_images.cpp method_layers.cpp
                ${TERRASTAT_CLI_COMMANDS})
 target_compile_definitions(terrastat PRIVATE TERRASTAT_VERSION="${PROJECT_VERSION}")
