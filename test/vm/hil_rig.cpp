@@ -433,49 +433,22 @@ void flood_lidar(std::uint16_t data_port, std::uint32_t source_ip, std::uint16_t
 }
 
 bool Candump::start(const std::string& file) {
-  if (access("/usr/bin/candump", X_OK) != 0) {
-    return false;
-  }
   path = file;
-  const pid_t p = fork();
-  REQUIRE(p >= 0);
-  if (p == 0) {
-    // The recorder stands for another node on the bus (its own hardware): real time on the
-    // harness's CPU, or it drops frames behind terrastatd's load and commits go incomplete.
-    sched_param sp{};
-    sp.sched_priority = 85;
-    (void)sched_setscheduler(0, SCHED_FIFO, &sp);
-    const int out = open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    dup2(out, STDOUT_FILENO);
-    // A large receive buffer: a refresh cycle is ~150 frames in one burst.
-    execl("/usr/bin/candump", "candump", "-L", "-r", "2000000", "vcan0",
-          static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  pid = p;
-  // Until a marker frame shows in the file, candump may not have bound its socket.
-  hal::CanSocket s;
-  hal::CanSocketOptions o;
-  o.fd = false;
-  REQUIRE(s.open("vcan0", o) == hal::CanOpenStatus::ok);
-  hal::CanFrame marker;
-  marker.id = 0x7FF;
-  for (int i = 0; i < 200; ++i) {
-    (void)s.send(marker);
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    if (!read_text(file).empty()) {
-      return true;
-    }
-  }
-  return false;
+  // The recorder stands for another node on the bus (its own hardware): real time on the
+  // harness's CPU, or it drops frames behind terrastatd's load and commits go incomplete.
+  // A large receive queue (candump's -r 2000000): a refresh cycle is ~150 frames in one
+  // burst. Its summary (frames, drops, link-down reads) goes to the test's stderr.
+  const bool started =
+      recorder.start(TERRASTAT_BINARY, "vcan0", file, {"--rcvbuf", "2000000"}, "", 85);
+  INFO("terrastat can-record vcan0: exit " << recorder.exit_status());
+  REQUIRE(started);
+  return started;
 }
 
 void Candump::stop() {
-  if (pid > 0) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));  // the last frames written
-    kill(pid, SIGTERM);
-    waitpid(pid, nullptr, 0);
-    pid = -1;
+  if (recorder.pid() > 0) {
+    const int rc = recorder.stop();  // SIGTERM: what is queued is written, then exit 0
+    CHECK(rc == 0);
   }
 }
 

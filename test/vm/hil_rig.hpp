@@ -2,8 +2,8 @@
 // The HIL rig inside the bench VM (docs/hil.md): terrastatd as a process against the guest's
 // real kernel paths, and the test's side of each wire: the NovAtel stream into the second
 // 8250 UART, the Velodyne capture over loopback UDP at 1x (hal/velodyne replayer), the
-// gpio-sim lines driven and read through sysfs, candump -L recording vcan0, and the bus log
-// read back through the receiver library (core/cancost/rx). Test code: allocates freely.
+// gpio-sim lines driven and read through sysfs, terrastat can-record recording vcan0, and the bus
+// log read back through the receiver library (core/cancost/rx). Test code: allocates freely.
 #include <sys/types.h>
 
 #include <atomic>
@@ -19,6 +19,7 @@
 #include "hal/can/candump_log.hpp"
 #include "hal/can/socketcan.hpp"
 #include "hal/velodyne/replayer.hpp"
+#include "test/vm/can_record_process.hpp"
 
 namespace terrastat::test::hil {
 
@@ -116,14 +117,14 @@ void feed_lidar_through(std::uint16_t data_port, std::uint16_t position_port, Ti
 void flood_lidar(std::uint16_t data_port, std::uint32_t source_ip, std::uint16_t source_port,
                  double speed, std::atomic<bool>& stop, std::atomic<std::uint64_t>* sent);
 
-// candump -L vcan0 into a file, started and confirmed (a marker frame seen) or skipped.
+// The bus recorded as a candump -L log: `terrastat can-record vcan0` (test/vm/
+// can_record_process.hpp; no can-utils, so the same in both guests), SCHED_FIFO 85 on the
+// harness's CPU, started and confirmed (a marker frame seen in the log; a recorder that
+// does not start fails the test). stop(): SIGTERM, every frame queued by then written; a
+// recorder that did not exit 0 is a failed check.
 struct Candump {
-  pid_t pid = -1;
   std::string path;
-  Candump() = default;
-  Candump(const Candump&) = delete;
-  Candump& operator=(const Candump&) = delete;
-  ~Candump() { stop(); }
+  vm::CanRecordProcess recorder;
   bool start(const std::string& file);
   void stop();
 };
