@@ -88,15 +88,22 @@ add_dependencies(vm_hil_tests terrastatd terrastat hil_drive)
 add_test(NAME vm_hil_tests
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_run.sh $<TARGET_FILE:hil_drive>
                  $<TARGET_FILE:vm_hil_tests> ${TERRASTAT_BENCHVM_DIR})
+# The drive is written on the build host. A cross build: by a native hil_drive where one is
+# built (TERRASTAT_HIL_HOST_DRIVE, the aarch64 preset names the release build's), else by its
+# own through the emulator (hil_run.sh).
+list(JOIN CMAKE_CROSSCOMPILING_EMULATOR " " TERRASTAT_HIL_DRIVE_EMULATOR)
+set(TERRASTAT_HIL_HOST_DRIVE "" CACHE FILEPATH
+    "A native hil_drive for a cross build's HIL (the emulated one takes minutes)")
 set_tests_properties(vm_hil_tests PROPERTIES
   LABELS vm FIXTURES_REQUIRED benchvm TIMEOUT 480 RUN_SERIAL TRUE
-  ENVIRONMENT "TERRASTAT_BENCHVM_ARCH=${TERRASTAT_BENCHVM_ARCH}")
+  ENVIRONMENT "TERRASTAT_BENCHVM_ARCH=${TERRASTAT_BENCHVM_ARCH};TERRASTAT_HIL_DRIVE_EMULATOR=${TERRASTAT_HIL_DRIVE_EMULATOR};TERRASTAT_HIL_HOST_DRIVE=${TERRASTAT_HIL_HOST_DRIVE}")
 # On by default (the vm stage): every check that depends on the platform's speed is gated
 # on a probe measured during the run and reported undecidable where the emulated guest
-# cannot decide it; the behaviour checks hold on any platform (docs/hil.md). About 2-3.5 min
-# of VM time on the loaded 2-core host. -DTERRASTAT_HIL=OFF leaves it out: the presets run
-# it in the release (x86-64) stage only; the rig needs can-utils, which the arm64 guest
-# lacks, and under ASan the emulated guest is several times slower again (CMakePresets.json).
+# cannot decide it; the behaviour checks hold on any platform (docs/hil.md). About 1.5-4 min
+# of VM time on the loaded 2-core host, in either guest (the bus is recorded by terrastat
+# can-record, no can-utils). -DTERRASTAT_HIL=OFF leaves it out: the presets run it in the
+# release (x86-64) and aarch64 (arm64 guest) stages; not under ASan or TSan, where the
+# emulated guest is several times slower again (CMakePresets.json).
 option(TERRASTAT_HIL "run the HIL bench test vm_hil_tests in ctest" ON)
 if(NOT TERRASTAT_HIL)
   set_tests_properties(vm_hil_tests PROPERTIES DISABLED TRUE)

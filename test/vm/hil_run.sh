@@ -7,7 +7,17 @@ set -euo pipefail
 gen=$1 tests=$2 benchvm=$3
 shift 3
 dir=$(dirname "$tests")/hil-drive
-"$gen" "$dir" 6.0 50
+# A cross build (test/vm/CMakeLists.txt): the drive is input, not the system under test, so
+# a native hil_drive writes it where one is built (TERRASTAT_HIL_HOST_DRIVE: seconds);
+# otherwise the cross-built one runs through the build's emulator
+# (TERRASTAT_HIL_DRIVE_EMULATOR, e.g. qemu-aarch64 -L ...: about 2.5 min on the 2-core host).
+if [ -n "${TERRASTAT_HIL_HOST_DRIVE:-}" ] && [ -x "$TERRASTAT_HIL_HOST_DRIVE" ]; then
+  echo "hil_run: the drive from the build host's $TERRASTAT_HIL_HOST_DRIVE"
+  "$TERRASTAT_HIL_HOST_DRIVE" "$dir" 6.0 50
+else
+  # shellcheck disable=SC2086 # a command and its arguments, split on purpose
+  ${TERRASTAT_HIL_DRIVE_EMULATOR:-} "$gen" "$dir" 6.0 50
+fi
 # Two guest CPUs: terrastatd's real-time tasks pinned to CPU 0, the harness (the sensors and
 # the bus's other nodes, their own hardware on a bench) free on CPU 1.
 export TERRASTAT_BENCHVM_SMP=2
