@@ -24,7 +24,8 @@ int decode_status(int status) {
   return WIFSIGNALED(status) ? 128 + WTERMSIG(status) : -1;
 }
 
-// In the child: argv executed with stdout and stderr where asked (-1: left as they are).
+}  // namespace
+
 [[noreturn]] void exec_child(const std::vector<std::string>& argv, int out_fd, int err_fd) {
   if (out_fd >= 0) {
     dup2(out_fd, STDOUT_FILENO);
@@ -42,8 +43,6 @@ int decode_status(int status) {
   execv(args[0], args.data());
   _exit(127);
 }
-
-}  // namespace
 
 bool CanRecordProcess::start(const std::string& binary, const std::string& ifname,
                              const std::string& log, const std::vector<std::string>& extra,

@@ -43,6 +43,10 @@ class CanRecordProcess {
   int status_ = -1;
 };
 
+// In a forked child: argv[0] executed with argv, stdout and stderr moved to out_fd and
+// err_fd (-1: left as they are); _exit(127) if it cannot be executed. Never returns.
+[[noreturn]] void exec_child(const std::vector<std::string>& argv, int out_fd, int err_fd);
+
 // Runs BINARY ARGS... to its end with stdout and stderr into `output_path`; its exit code
 // (128 + N for a signal N), or -1 if it ran over timeout_s (then killed).
 int run_to_end(const std::vector<std::string>& argv, const std::string& output_path,

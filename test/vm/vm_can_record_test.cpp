@@ -139,13 +139,20 @@ long long summary_count(const std::string& text, const std::string& label) {
   return at == std::string::npos ? -1 : std::stoll(text.substr(at + label.size() + 1));
 }
 
+// The recorder on vcan0 into DIR/bus.log, its stderr in DIR/stderr.txt; started and seen
+// writing (a marker frame in the log), or the case fails.
+void start_on_vcan0(CanRecordProcess& rec, const std::string& dir,
+                    const std::vector<std::string>& extra = {}) {
+  REQUIRE(rec.start(TERRASTAT_BINARY, "vcan0", dir + "/bus.log", extra, dir + "/stderr.txt"));
+}
+
 }  // namespace
 
 TEST_CASE("can-record writes exactly the frames on its bus, in order, kernel-stamped",
           "[vm][can-record]") {
   const std::string dir = scratch("exact");
   CanRecordProcess rec;
-  REQUIRE(rec.start(TERRASTAT_BINARY, "vcan0", dir + "/bus.log", {}, dir + "/stderr.txt"));
+  start_on_vcan0(rec, dir);
   CanSocket tx;
   CanSocket other;
   open_or_fail(tx, "vcan0", true);
@@ -196,7 +203,7 @@ TEST_CASE("can-record keeps recording through link down and up, and counts it",
           "[vm][can-record]") {
   const std::string dir = scratch("link");
   CanRecordProcess rec;
-  REQUIRE(rec.start(TERRASTAT_BINARY, "vcan0", dir + "/bus.log", {}, dir + "/stderr.txt"));
+  start_on_vcan0(rec, dir);
   CanSocket tx;
   open_or_fail(tx, "vcan0", false);
   CanFrame f;
@@ -223,8 +230,7 @@ TEST_CASE("can-record: a queue overflow is counted, and written + dropped = sent
   CanRecordProcess rec;
   // The smallest receive queue the kernel allows (a few frames), and the recorder stopped
   // (SIGSTOP) while a burst goes out: the queue overflows.
-  REQUIRE(rec.start(TERRASTAT_BINARY, "vcan0", dir + "/bus.log", {"--rcvbuf", "1"},
-                    dir + "/stderr.txt"));
+  start_on_vcan0(rec, dir, {"--rcvbuf", "1"});
   CanSocket tx;
   open_or_fail(tx, "vcan0", false);
   REQUIRE(kill(rec.pid(), SIGSTOP) == 0);
@@ -260,7 +266,7 @@ TEST_CASE("can-record: a queue overflow is counted, and written + dropped = sent
 TEST_CASE("can-record stopped mid-burst leaves only whole lines", "[vm][can-record]") {
   const std::string dir = scratch("stop");
   CanRecordProcess rec;
-  REQUIRE(rec.start(TERRASTAT_BINARY, "vcan0", dir + "/bus.log", {}, dir + "/stderr.txt"));
+  start_on_vcan0(rec, dir);
   CanSocket tx;
   open_or_fail(tx, "vcan0", true);
   const std::vector<CanFrame> frames = known_frames(1000);
@@ -327,7 +333,7 @@ TEST_CASE("can-record and candump -L record the same log", "[vm][can-record]") {
   CanRecordProcess rec;
   // The marker frames start() sends also reach candump: once can-record has one, wait for
   // candump to have one too, so both see the whole burst.
-  REQUIRE(rec.start(TERRASTAT_BINARY, "vcan0", dir + "/bus.log", {}, dir + "/stderr.txt"));
+  start_on_vcan0(rec, dir);
   CanSocket tx;
   open_or_fail(tx, "vcan0", true);
   CanFrame marker;
