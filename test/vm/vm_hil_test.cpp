@@ -1,14 +1,16 @@
 // The HIL bench (docs/hil.md), in one bench-VM boot: terrastatd live as a process against
 // the guest kernel's real paths -- the cost cells on vcan0 (SocketCAN), the INS stream on
-// the second 8250 UART, the Velodyne packets over loopback UDP at 1x, the GPIO roles on
-// gpio-sim -- with candump -L recording the bus and the receiver library rebuilding the
-// region from that log. The reference is terrastatd's own offline replay of the same
-// files on the virtual clock (the step functions `terrastat replay` runs; test/firmware
-// holds the two equal): after the input ends, the live region equals the offline one
-// cell for cell. Faults injected while running: inhibit asserted and released, vcan0 down
-// and up, the lidar falling silent, SIGTERM; in a second run the INS silent, its status
-// bad, 1 % of its bytes corrupted and CLOCK_REALTIME stepped; a stuck map task (its own
-// run); a bad configuration (refused before anything opens). Behaviour is asserted on any
+// the VM's null-modem pair of 8250 UARTs, the Velodyne packets over loopback UDP at 1x, the
+// GPIO roles on gpio-sim -- with `terrastat can-record` logging the bus and the receiver
+// library rebuilding the regions from that log. The reference is terrastatd's own offline
+// replay of the same files on the virtual clock (the step functions `terrastat replay`
+// runs; test/firmware holds the two equal): when the live run lost nothing, its global
+// maps equal the offline ones byte for byte and every complete region on the bus is one the
+// offline run sent, in order, cell for cell. Faults injected while running: inhibit
+// asserted and released, vcan0 down and up, the lidar falling silent, SIGTERM; in a second
+// run the INS silent, its status bad, 1 % of its bytes corrupted and CLOCK_REALTIME
+// stepped; a stuck map task (its own run); a bad configuration (refused before anything
+// opens). Behaviour is asserted on any
 // platform, timing only where a probe shows the platform can decide it (docs/hil.md).
 // Figures print as `hil: name value unit`.
 #include <fcntl.h>
@@ -117,10 +119,7 @@ TEST_CASE("HIL: live terrastatd on vcan0, UART, UDP and gpio-sim equals the offl
   REQUIRE(drive_input(kEstopIn, false));
   REQUIRE(drive_input(kPpsIn, false));
   Candump dump;
-  const bool recording = dump.start(dir + "/bus.log");
-  if (!recording) {
-    WARN("no candump in this guest (can-utils come from the x86-64 host root): bus checks skipped");
-  }
+  REQUIRE(dump.start(dir + "/bus.log"));  // terrastat can-record, in either guest
   BusWatch watch;
   REQUIRE(watch.start());
   Sampler lines;
@@ -221,12 +220,6 @@ TEST_CASE("HIL: live terrastatd on vcan0, UART, UDP and gpio-sim equals the offl
   mark("vcan0 up");
   std::printf("hil: vcan0 down %.0f ms, cost jobs while down %lld\n",
               static_cast<double>(down_ns) * 1e-6, sw_now - sw_down);
-  // candump ends on "Network is down": a second one records from here.
-  Candump dump2;
-  if (recording) {
-    dump.stop();
-    CHECK(dump2.start(dir + "/bus2.log"));
-  }
   long recovered = -1;
   if (cost_ran_while_down) {
     recovered = watch.wait_for(
@@ -275,7 +268,7 @@ TEST_CASE("HIL: live terrastatd on vcan0, UART, UDP and gpio-sim equals the offl
   }
   lines.join();
   watch.stop();
-  dump2.stop();
+  dump.stop();
   const TimeNs platform_run = probe.finish();
   read_until(d.err, "\x01", 0.5, said);  // the rest of its stderr
   mark("terrastatd stopped");
@@ -401,10 +394,7 @@ TEST_CASE("HIL: live terrastatd on vcan0, UART, UDP and gpio-sim equals the offl
   }
   CHECK(before_term - static_cast<std::size_t>(lidar_stale) >= 3);
 
-  if (!recording) {
-    return;
-  }
-  const BusLog bus = read_bus_log({dump.path, dump2.path});
+  const BusLog bus = read_bus_log({dump.path});
   CHECK(bus.counters.crc_errors == 0);
   // Snapshots on the bus: how many depends on how fast the emulated guest runs the pipeline
   // (a sample for the bus-load bound and the latency figures); at least one.
@@ -680,6 +670,9 @@ TEST_CASE("HIL faults 1, 2, 3, 7: INS silent, INS status bad, corrupted bytes, c
   lidar.join();
   ins.join();
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  // The frames from here on say `inhibited` (shutdown) and may still carry the last fault's
+  // reason: the fault checks below end at SIGTERM.
+  const TimeNs term_mono = monotonic_now_ns();
   kill(d.pid, SIGTERM);
   const int rc = wait_exit(d.pid, 60.0);
   watch.stop();
@@ -725,7 +718,8 @@ TEST_CASE("HIL faults 1, 2, 3, 7: INS silent, INS status bad, corrupted bytes, c
   CHECK(rejected_status <= static_cast<long long>(fed.frames_bad_status.load()));
   if (rejected_status >= 1) {
     REQUIRE(bad >= 0);
-    for (std::size_t i = static_cast<std::size_t>(bad); i < st.size(); ++i) {
+    for (std::size_t i = static_cast<std::size_t>(bad); i < st.size() && st[i].mono_ns < term_mono;
+         ++i) {
       if ((st[i].info.reasons & cancost::kReasonInsBad) == 0) {
         break;
       }
@@ -739,7 +733,8 @@ TEST_CASE("HIL faults 1, 2, 3, 7: INS silent, INS status bad, corrupted bytes, c
   // only where the silence withheld frames (the drive's INS data not yet over).
   if (fed.frames_silenced.load() > 0) {
     REQUIRE(stale >= 0);
-    for (std::size_t i = static_cast<std::size_t>(stale); i < st.size(); ++i) {
+    for (std::size_t i = static_cast<std::size_t>(stale);
+         i < st.size() && st[i].mono_ns < term_mono; ++i) {
       if ((st[i].info.reasons & cancost::kReasonInsStale) == 0) {
         break;
       }
