@@ -71,9 +71,13 @@ void CanCostPublisher::job(const pipeline::CostSnapshot* latest, std::uint32_t d
   // publishing leaves the last cells going out as stale, never as fresh.
   const TimeNs now_vehicle = now_gps_ns_ != 0 ? now_gps_ns_ : view_.stamp_vehicle_ns;
   const auto before = tx_.counters().frames_sent;
-  // Inhibited: the status frame alone (no cells) until released.
-  (void)tx_.job(have_view_ && !health_.inhibit ? &view_ : nullptr, health_, now_vehicle,
-                now_realtime_ns);
+  // Inhibited: the status frame alone (no cells) until released. Likewise while the time
+  // is not synchronised (live, before the INS clock mapping): cells stamped on the host's
+  // clock would be followed, once the mapping exists, by cells stamped up to the host
+  // clock's error *earlier*, which a receiver that keeps the newest snapshot ignores (the
+  // HIL's regions stopped 15 s before the end of the drive that way).
+  const bool send_cells = have_view_ && !health_.inhibit && health_.time_synced;
+  (void)tx_.job(send_cells ? &view_ : nullptr, health_, now_vehicle, now_realtime_ns);
   counts_.frames += tx_.counters().frames_sent - before;
 }
 

@@ -241,7 +241,9 @@ TEST_CASE("HIL: live terrastatd on vcan0, UART, UDP and gpio-sim equals the offl
   const double stretch = static_cast<double>(monotonic_now_ns() - t0) /
                          static_cast<double>(times.last_ins_gps - times.first_ins_gps);
   // Fault 4: the output settles on LidarStale (the lidar timeout, 0.5 s of data time), then
-  // three more frames.
+  // 20 more frames: two refresh periods (1 s each), so the final map's region completes on
+  // the bus (a 0.4 budget sends a changed region over more than one cycle) for the
+  // comparison with the offline run.
   const std::size_t at_end = watch.count();
   const long lidar_stale = watch.wait_for(
       at_end,
@@ -249,7 +251,7 @@ TEST_CASE("HIL: live terrastatd on vcan0, UART, UDP and gpio-sim equals the offl
       kActWithin_s);
   if (lidar_stale >= 0) {
     (void)watch.wait_for(
-        static_cast<std::size_t>(lidar_stale) + 3, [](const LiveStatus&) { return true; },
+        static_cast<std::size_t>(lidar_stale) + 20, [](const LiveStatus&) { return true; },
         kActWithin_s);
   }
   const std::size_t before_term = watch.count();
@@ -476,8 +478,17 @@ TEST_CASE("HIL: live terrastatd on vcan0, UART, UDP and gpio-sim equals the offl
   // offline run's last region, cell for cell, at the same placement.
   const std::string off = dir + "/offline";
   mark("offline replay");
-  Child r = spawn({TERRASTATD_PATH, "--replay", drive().pcap, "--ins", drive().ins, "--config", cfg,
-                   "--virtual-clock", "--out", off, "--no-progress"});
+  // The reference's bus may use the whole cycle (budget_fraction 1.0: the whole 75 x 50
+  // region fits in one 100 ms cycle at 500 kbit/s), so every region it sends is complete:
+  // the snapshot of that cycle, one per scan. The live bus (0.4) completes a region only
+  // when a snapshot stays for enough cycles. The CAN budget moves no map cell.
+  std::string off_cfg = slurp(cfg);
+  const std::string budget = "budget_fraction = 0.4";
+  REQUIRE(off_cfg.find(budget) != std::string::npos);
+  off_cfg.replace(off_cfg.find(budget), budget.size(), "budget_fraction = 1.0");
+  std::ofstream(dir + "/offline.toml") << off_cfg;
+  Child r = spawn({TERRASTATD_PATH, "--replay", drive().pcap, "--ins", drive().ins, "--config",
+                   dir + "/offline.toml", "--virtual-clock", "--out", off, "--no-progress"});
   std::string rsaid;
   read_until(r.err, "\x01", 300.0, rsaid);
   INFO(rsaid);
@@ -504,55 +515,74 @@ TEST_CASE("HIL: live terrastatd on vcan0, UART, UDP and gpio-sim equals the offl
     return static_cast<std::size_t>(
         std::count_if(c.codes.begin(), c.codes.end(), [](std::uint8_t v) { return v != 15; }));
   };
+  // Regions with no mapped cell carry nothing to compare (their placement follows the
+  // first pose, which the live run may not have had yet): counted, not compared.
   std::size_t live_complete = 0;
-  std::size_t with_cells = 0;  // of them, regions with mapped cells (not all unknown)
+  std::size_t with_cells = 0;
   std::size_t matched = 0;
-  std::size_t matched_with_cells = 0;
   std::size_t out_of_order = 0;
   std::size_t most_known = 0;
   std::size_t cursor = 0;  // the offline region the previous live one equalled
+  const CommitSeen* last_live = nullptr;
   for (const CommitSeen& c : bus.commits) {
     if (!complete(c)) {
       continue;
     }
     ++live_complete;
     const std::size_t known = known_cells(c);
-    with_cells += known > 0 ? 1U : 0U;
+    if (known == 0) {
+      continue;
+    }
+    ++with_cells;
+    last_live = &c;
     const auto equal = [&](const CommitSeen& o) { return complete(o) && same_region(o, c); };
     const auto hit = std::find_if(ref.commits.begin() + static_cast<std::ptrdiff_t>(cursor),
                                   ref.commits.end(), equal);
     if (hit != ref.commits.end()) {
       ++matched;
-      matched_with_cells += known > 0 ? 1U : 0U;
       cursor = static_cast<std::size_t>(hit - ref.commits.begin());
       most_known = std::max(most_known, known);
     } else if (std::any_of(ref.commits.begin(), ref.commits.end(), equal)) {
       ++out_of_order;
+    } else {
+      std::size_t fewest = SIZE_MAX;
+      for (const CommitSeen& o : ref.commits) {
+        if (complete(o) && o.codes.size() == c.codes.size()) {
+          std::size_t n = 0;
+          for (std::size_t k = 0; k < c.codes.size(); ++k) {
+            n += o.codes[k] != c.codes[k] ? 1U : 0U;
+          }
+          fewest = std::min(fewest, n);
+        }
+      }
+      std::printf(
+          "hil: a live region (%zu known cells) equals no offline region: the closest "
+          "differs in %zu cells\n",
+          known, fewest);
     }
   }
+  // The offline run's last complete region with mapped cells: the map after every scan.
+  const auto final_off = std::find_if(ref.commits.rbegin(), ref.commits.rend(), [&](const auto& o) {
+    return complete(o) && known_cells(o) > 0;
+  });
+  const bool final_equal = last_live != nullptr && final_off != ref.commits.rend() &&
+                           same_region(*last_live, *final_off);
   std::printf(
-      "hil: live regions %zu of %zu commits complete (%zu with mapped cells), %zu equal an "
-      "offline region in order (%zu with mapped cells, up to %zu known cells), %zu out of "
-      "order; offline %zu commits, %lld scans ingested (live %lld)\n",
-      live_complete, bus.commits.size(), with_cells, matched, matched_with_cells, most_known,
-      out_of_order, ref.commits.size(), count_before(slurp(off + "/summary.txt"), "scans ingested"),
-      ingested);
+      "hil: live regions: %zu of %zu commits complete, %zu with mapped cells, %zu of them equal "
+      "an offline region in order (up to %zu known cells), %zu out of order; the last equals "
+      "the offline run's final region: %s; offline %zu commits, %lld scans ingested (live "
+      "%lld)\n",
+      live_complete, bus.commits.size(), with_cells, matched, most_known, out_of_order,
+      final_equal ? "yes" : "no", ref.commits.size(),
+      count_before(slurp(off + "/summary.txt"), "scans ingested"), ingested);
   if (lossless) {
-    CHECK(live_complete > 0);
-    CHECK(matched == live_complete);
+    CHECK(with_cells > 0);  // the final region completes in the 2 s waited above
+    CHECK(matched == with_cells);
+    CHECK(final_equal);
   } else {
     WARN(
         "the live run lost inputs on this platform (see the hil: lines): its regions are "
         "compared, not asserted equal");
-  }
-  // A region with mapped cells reaches the bus only from a valid snapshot: where the
-  // platform stretches the inputs past stale_after_s every snapshot is stale and the cells
-  // are withheld (never old cells as fresh), so the equality above covers empty regions
-  // only and says nothing about the cells: then printed, not passed.
-  if (lossless && with_cells == 0) {
-    std::printf(
-        "hil: no complete region with mapped cells on the bus (no valid snapshot on this "
-        "platform): the region equality is NOT decidable here; the global maps below are\n");
   }
   // The global maps at the end hold every scan either run ingested: byte for byte the same
   // when the live run lost nothing (test/firmware/live_test.cpp asserts the same on the
