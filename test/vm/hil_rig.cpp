@@ -457,13 +457,14 @@ void Candump::stop() {
   }
 }
 
-BusLog read_bus_log(const std::vector<std::string>& paths, std::uint32_t base_id) {
+BusLog read_bus_log(const std::vector<std::string>& paths, std::uint32_t base_id, bool fd) {
   BusLog log;
   cancost::rx::CostReceiver rx;
   // The header's clock is the data's (GPS, from the INS), seconds behind the guest's wall
   // clock: the receiver's clock follows the stamps on the GPS scale with a wide age limit,
   // so every complete snapshot is published (freshness is the status frame's business here).
-  rx.init({.base_id = base_id, .extended_ids = false, .fd = false, .max_age_ms = 3'600'000});
+  rx.init({.base_id = base_id, .extended_ids = false, .fd = fd, .max_age_ms = 3'600'000});
+  const std::uint32_t first_id = base_id + (fd ? cancost::kFdIdOffset : 0U);
   std::string line;
   std::int64_t cycle_ns = 0;
   const cancost::BusRates rates{500000, 2000000};
@@ -474,14 +475,17 @@ BusLog read_bus_log(const std::vector<std::string>& paths, std::uint32_t base_id
   std::istringstream in(all);
   while (std::getline(in, line)) {
     hal::CandumpRecord rec;
-    if (!hal::parse_candump_line(line, rec) || rec.frame.id < base_id ||
-        rec.frame.id > base_id + 3 || rec.frame.extended) {
+    if (!hal::parse_candump_line(line, rec) || rec.frame.id < first_id ||
+        rec.frame.id > first_id + 3 || rec.frame.extended || rec.frame.fd != fd) {
       continue;  // markers, other nodes
     }
     log.frames.push_back(rec);
-    const std::uint32_t kind = rec.frame.id - base_id;
-    const std::int64_t t = cancost::bus_time_ns(
-        cancost::WireBits{cancost::classic_worst_bits(rec.frame.len, false), 0}, rates);
+    const std::uint32_t kind = rec.frame.id - first_id;
+    // Bus time counted for classic frames only (the live bus); an FD log is a reference.
+    const std::int64_t t =
+        fd ? 0
+           : cancost::bus_time_ns(
+                 cancost::WireBits{cancost::classic_worst_bits(rec.frame.len, false), 0}, rates);
     log.worst_ns_total += t;
     cycle_ns = kind == 0 ? t : cycle_ns + t;
     const TimeNs gps_ms = pipeline::gps_from_realtime(pipeline::RealtimeNs{rec.realtime_ns},
@@ -490,7 +494,7 @@ BusLog read_bus_log(const std::vector<std::string>& paths, std::uint32_t base_id
                           kNsPerMs;
     const auto now_ms = static_cast<std::uint32_t>(static_cast<std::uint64_t>(gps_ms));
     const cancost::rx::FrameResult r =
-        rx.on_frame(rec.frame.id, false, false, rec.frame.data.data(), rec.frame.len, now_ms);
+        rx.on_frame(rec.frame.id, false, fd, rec.frame.data.data(), rec.frame.len, now_ms);
     if (kind == 0) {
       log.status.push_back({rec.realtime_ns, rx.status()});
     } else if (kind == 2) {

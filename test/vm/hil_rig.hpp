@@ -296,7 +296,9 @@ class BusWatch {
 long long thread_switches(pid_t pid, const std::string& comm);
 
 // Reads candump -L logs, in order (marker and foreign frames skipped), through the receiver.
-BusLog read_bus_log(const std::vector<std::string>& paths, std::uint32_t base_id = 0x600);
+// fd: the log carries the CAN FD layout (identifiers base + 8 .. + 11).
+BusLog read_bus_log(const std::vector<std::string>& paths, std::uint32_t base_id = 0x600,
+                    bool fd = false);
 
 // The VM's task set: the shipped periods at 1 ms cost most of an emulated CPU in wake-ups
 // alone (TCG), starving every non-real-time thread; five times longer periods leave it room.

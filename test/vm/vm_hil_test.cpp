@@ -478,14 +478,21 @@ TEST_CASE("HIL: live terrastatd on vcan0, UART, UDP and gpio-sim equals the offl
   // offline run's last region, cell for cell, at the same placement.
   const std::string off = dir + "/offline";
   mark("offline replay");
-  // The reference's bus may use the whole cycle (budget_fraction 1.0: the whole 75 x 50
-  // region fits in one 100 ms cycle at 500 kbit/s), so every region it sends is complete:
-  // the snapshot of that cycle, one per scan. The live bus (0.4) completes a region only
-  // when a snapshot stays for enough cycles. The CAN budget moves no map cell.
+  // The reference's bus carries every snapshot whole: CAN FD (64-byte frames at 2 Mbit/s:
+  // the 75 x 50 region in ~10 ms of bus time), the whole cycle as its budget and a cycle
+  // at the map task's period (20 ms), so each region it sends is complete and every map job's
+  // snapshot is sent. The live bus (classic, 0.4, 100 ms) completes a region only when a
+  // snapshot stays for enough cycles. The CAN output moves no map cell; the regions decode
+  // to the same cells in either layout.
   std::string off_cfg = slurp(cfg);
-  const std::string budget = "budget_fraction = 0.4";
-  REQUIRE(off_cfg.find(budget) != std::string::npos);
-  off_cfg.replace(off_cfg.find(budget), budget.size(), "budget_fraction = 1.0");
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+           {"fd = false ", "fd = true "},
+           {"budget_fraction = 0.4", "budget_fraction = 1.0"},
+           {"period_s = 0.1               # one snapshot cycle", "period_s = 0.02"},
+           {"[tasks.cost_tx]\ncpu = 0\n", "[tasks.cost_tx]\ncpu = 0\nperiod_s = 0.02\n"}}) {
+    REQUIRE(off_cfg.find(from) != std::string::npos);
+    off_cfg.replace(off_cfg.find(from), from.size(), to);
+  }
   std::ofstream(dir + "/offline.toml") << off_cfg;
   Child r = spawn({TERRASTATD_PATH, "--replay", drive().pcap, "--ins", drive().ins, "--config",
                    dir + "/offline.toml", "--virtual-clock", "--out", off, "--no-progress"});
@@ -494,7 +501,7 @@ TEST_CASE("HIL: live terrastatd on vcan0, UART, UDP and gpio-sim equals the offl
   INFO(rsaid);
   REQUIRE(wait_exit(r.pid, 60.0) == 0);
   mark("offline replay done");
-  const BusLog ref = read_bus_log({off + "/cost.candump"});
+  const BusLog ref = read_bus_log({off + "/cost.candump"}, 0x600, true);
   REQUIRE_FALSE(ref.commits.empty());
   // Every region the live bus completed (a commit with no block lagging the map) must be one
   // the offline replay completed too, cell for cell at the same placement, and in the same
