@@ -24,6 +24,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <random>
 #include <sstream>
 #include <thread>
@@ -51,16 +52,24 @@ std::string self_dir() {
   return std::filesystem::read_symlink("/proc/self/exe").parent_path().string();
 }
 
+// The drive the scenario selected (select_drive), loaded once per folder.
+std::string& selected_folder() {
+  static std::string folder = "hil-drive";
+  return folder;
+}
+
 const hal::replay::ReplayFeed& feed() {
-  static const hal::replay::ReplayFeed f = [] {
-    hal::replay::ReplayFeed r;
-    std::string err;
-    if (!r.load(drive().pcap, drive().ins, std::size_t{1} << 30U, &err)) {
-      FAIL("cannot load the drive: " << err);
-    }
-    return r;
-  }();
-  return f;
+  static std::map<std::string, hal::replay::ReplayFeed> loaded;
+  const auto at = loaded.find(selected_folder());
+  if (at != loaded.end()) {
+    return at->second;
+  }
+  hal::replay::ReplayFeed& r = loaded[selected_folder()];
+  std::string err;
+  if (!r.load(drive().pcap, drive().ins, std::size_t{1} << 30U, &err)) {
+    FAIL("cannot load the drive: " << err);
+  }
+  return r;
 }
 
 void sleep_until_mono(TimeNs t) {
@@ -70,10 +79,17 @@ void sleep_until_mono(TimeNs t) {
 
 }  // namespace
 
+void select_drive(const std::string& folder) { selected_folder() = folder; }
+
 const Drive& drive() {
-  static const Drive d{self_dir() + "/hil-drive/drive.pcap",
-                       self_dir() + "/hil-drive/drive-ins.bin"};
-  return d;
+  static std::map<std::string, Drive> drives;
+  const std::string& f = selected_folder();
+  const auto at = drives.find(f);
+  if (at != drives.end()) {
+    return at->second;
+  }
+  return drives[f] =
+             Drive{self_dir() + "/" + f + "/drive.pcap", self_dir() + "/" + f + "/drive-ins.bin"};
 }
 
 std::size_t drive_ins_frames() { return feed().ins_frames().size(); }

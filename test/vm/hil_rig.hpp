@@ -29,6 +29,10 @@ struct Drive {
   std::string pcap;
   std::string ins;
 };
+// hil_run.sh writes two: "hil-drive" (6 m, 3 s of lidar, 4 s of INS: every scenario) and
+// "hil-drive-long" (18 m, 9 s of lidar, 10 s of INS: the 5 s INS silence). A scenario
+// selects one before it starts (default the first); the feeders and feed_times() follow.
+void select_drive(const std::string& folder);
 const Drive& drive();
 std::size_t drive_ins_frames();  // the INS messages in it
 
