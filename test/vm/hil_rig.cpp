@@ -39,6 +39,7 @@
 #include "hal/velodyne/pcap_reader.hpp"
 #include "hal/velodyne/replayer.hpp"
 #include "pipeline/clock_domains.hpp"
+#include "test/vm/can_record_process.hpp"
 #include "test/vm/vm_support.hpp"
 
 namespace terrastat::test::hil {
@@ -197,18 +198,8 @@ Child spawn(const std::vector<std::string>& argv, const std::string& stdout_path
     }
     (void)sched_setaffinity(0, sizeof all, &all);  // terrastatd places its own threads
     const int out = open(stdout_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    dup2(out, STDOUT_FILENO);
-    dup2(p[1], STDERR_FILENO);
     close(p[0]);
-    std::vector<std::string> own = argv;  // writable copies: execv takes char*
-    std::vector<char*> args;
-    args.reserve(own.size() + 1);
-    for (auto& a : own) {
-      args.push_back(a.data());
-    }
-    args.push_back(nullptr);
-    execv(args[0], args.data());
-    _exit(127);
+    vm::exec_child(argv, out, p[1]);
   }
   close(p[1]);
   return {pid, p[0]};
@@ -229,6 +220,20 @@ std::string read_until(int fd, const std::string& what, double timeout_s, std::s
     said.append(buf, static_cast<std::size_t>(n));
   }
   return said;
+}
+
+Child start_daemon(const std::vector<std::string>& argv, std::string& said,
+                   const std::string& stdout_path) {
+  const Child d = spawn(argv, stdout_path);
+  read_until(d.err, "init complete", 120.0, said);
+  const bool up = said.find("init complete") != std::string::npos;
+  if (!up) {
+    kill(d.pid, SIGKILL);
+    (void)waitpid(d.pid, nullptr, 0);
+  }
+  INFO(said);
+  REQUIRE(up);
+  return d;
 }
 
 int wait_exit(pid_t pid, double timeout_s) {

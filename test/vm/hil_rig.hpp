@@ -75,6 +75,11 @@ struct Child {
 Child spawn(const std::vector<std::string>& argv, const std::string& stdout_path = "/dev/null");
 // Reads the child's stderr until `what` appears, it closes, or timeout_s passes.
 std::string read_until(int fd, const std::string& what, double timeout_s, std::string& said);
+// terrastatd (or any child) started with `argv` and awaited until its stderr says "init
+// complete" (120 s at most); `said` holds what it said. A child that does not get there is
+// killed and the test fails with its words. The caller guards the pid (ChildGuard).
+Child start_daemon(const std::vector<std::string>& argv, std::string& said,
+                   const std::string& stdout_path = "/dev/null");
 // Exit code, or -1 (killed after timeout_s, or ended by a signal).
 int wait_exit(pid_t pid, double timeout_s);
 

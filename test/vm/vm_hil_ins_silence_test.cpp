@@ -44,12 +44,10 @@ TEST_CASE("HIL fault 1 at 5 s: the INS silent, scans dropped and counted, InsSta
   REQUIRE(drive_input(kEstopIn, false));
   BusWatch watch;
   REQUIRE(watch.start());
-  Child d = spawn(daemon_args(cfg, dir + "/out"), dir + "/stdout.txt");
-  ChildGuard guard{d.pid};
   std::string said;
-  read_until(d.err, "init complete", 120.0, said);
+  Child d = start_daemon(daemon_args(cfg, dir + "/out"), said, dir + "/stdout.txt");
+  ChildGuard guard{d.pid};
   INFO(said);
-  REQUIRE(said.find("init complete") != std::string::npos);
   FeedTimes times = feed_times();
   const TimeNs t0 = monotonic_now_ns() + 200 * kNsPerMs;
   const TimeNs ins_end = t0 + (times.last_ins_gps - times.first_ins_gps);

@@ -82,12 +82,10 @@ TEST_CASE("HIL faults 5, 6: a lossy network, a flood from another host, a spoofe
   std::printf("hil: network harness %s\n", two_cpus ? "on its own CPU" : "sharing the one CPU");
   PlatformProbe probe;  // deadline misses are a timing claim
   REQUIRE(drive_input(kEstopIn, false));
-  Child d = spawn(daemon_args(cfg, dir + "/out"), dir + "/stdout.txt");
-  ChildGuard guard{d.pid};
   std::string said;
-  read_until(d.err, "init complete", 120.0, said);
+  Child d = start_daemon(daemon_args(cfg, dir + "/out"), said, dir + "/stdout.txt");
+  ChildGuard guard{d.pid};
   INFO(said);
-  REQUIRE(said.find("init complete") != std::string::npos);
   FeedTimes times = feed_times();
   const TimeNs t0 = monotonic_now_ns() + 200 * kNsPerMs;
   std::atomic<bool> stop{false};

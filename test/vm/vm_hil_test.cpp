@@ -124,12 +124,10 @@ TEST_CASE("HIL: live terrastatd on vcan0, UART, UDP and gpio-sim equals the offl
   REQUIRE(watch.start());
   Sampler lines;
   lines.start();
-  Child d = spawn(daemon_args(cfg, dir + "/out"), dir + "/stdout.txt");
-  ChildGuard guard{d.pid};
   std::string said;
-  read_until(d.err, "init complete", 120.0, said);
+  Child d = start_daemon(daemon_args(cfg, dir + "/out"), said, dir + "/stdout.txt");
+  ChildGuard guard{d.pid};
   INFO(said);
-  REQUIRE(said.find("init complete") != std::string::npos);
   mark("terrastatd initialised");
   const int irq_threads = raise_gpio_irq_threads(90);
   std::printf("hil: gpio irq threads raised to SCHED_FIFO 90: %d\n", irq_threads);
@@ -622,12 +620,10 @@ TEST_CASE("HIL faults 1, 2, 3, 7: INS silent, INS status bad, corrupted bytes, c
   REQUIRE(drive_input(kEstopIn, false));
   BusWatch watch;
   REQUIRE(watch.start());
-  Child d = spawn(daemon_args(cfg, dir + "/out"), dir + "/stdout.txt");
-  ChildGuard guard{d.pid};
   std::string said;
-  read_until(d.err, "init complete", 120.0, said);
+  Child d = start_daemon(daemon_args(cfg, dir + "/out"), said, dir + "/stdout.txt");
+  ChildGuard guard{d.pid};
   INFO(said);
-  REQUIRE(said.find("init complete") != std::string::npos);
   FeedTimes times = feed_times();
   const TimeNs t0 = monotonic_now_ns() + 200 * kNsPerMs;
   const TimeNs ins_end = t0 + (times.last_ins_gps - times.first_ins_gps);
@@ -842,11 +838,9 @@ TEST_CASE("HIL fault 10: a stuck map task stops the heartbeat; it resumes after"
   // Map job 75 (1.5 s after start at the VM's 20 ms) busy-runs 0.8 s: a stuck task.
   std::vector<std::string> args = daemon_args(cfg, dir + "/out");
   args.insert(args.end(), {"--inject-map-stall", "75:0.8"});
-  Child d = spawn(args);
-  ChildGuard guard{d.pid};
   std::string said;
-  read_until(d.err, "init complete", 120.0, said);
-  REQUIRE(said.find("init complete") != std::string::npos);
+  Child d = start_daemon(args, said);
+  ChildGuard guard{d.pid};
   const TimeNs start = monotonic_now_ns();
   std::this_thread::sleep_for(std::chrono::milliseconds(4000));
   kill(d.pid, SIGTERM);
