@@ -580,9 +580,14 @@ TEST_CASE("HIL: live terrastatd on vcan0, UART, UDP and gpio-sim equals the offl
       live_complete, bus.commits.size(), with_cells, matched, most_known, out_of_order,
       final_equal ? "yes" : "no", ref.commits.size(),
       count_before(slurp(off + "/summary.txt"), "scans ingested"), ingested);
+  // Asserted: the final region. Before the inputs end a region is placed at the vehicle's
+  // newest pose when its map job ran, which depends on when the INS arrived against that
+  // job (timing), so an intermediate live region may be one the offline run never had
+  // (seen in the slower arm64 guest: 14 of 15, the odd one 227 cells off): printed. Once
+  // the inputs ended and the last pose arrived, the map and its placement are the inputs'
+  // alone.
   if (lossless) {
     CHECK(with_cells > 0);  // the final region completes in the 2 s waited above
-    CHECK(matched == with_cells);
     CHECK(final_equal);
   } else {
     WARN(
