@@ -68,14 +68,28 @@ void Pipeline::take_poses() noexcept {
   }
 }
 
+bool Pipeline::next_scan(ScanSlot& slot) noexcept {
+  if (pending_) {
+    slot = *pending_;
+    return true;
+  }
+  return scans_.pop(slot);
+}
+
+void Pipeline::count_unmapped(const ScanView& view) noexcept {
+  if (view.points.empty()) {
+    map_.count_empty();
+  } else {
+    map_.count_no_pose(view);
+  }
+}
+
 MapJobResult Pipeline::map_job(GpsNs watermark, MonoNs release) noexcept {
   MapJobResult r;
   take_poses();
   for (std::size_t i = 0; i < kScanRingCapacity; ++i) {
     ScanSlot slot = 0;
-    if (pending_) {
-      slot = *pending_;
-    } else if (!scans_.pop(slot)) {
+    if (!next_scan(slot)) {
       break;
     }
     const hal::velodyne::Scan& s = lidar_.scan(slot);
@@ -95,11 +109,9 @@ MapJobResult Pipeline::map_job(GpsNs watermark, MonoNs release) noexcept {
         r.oldest_last_gps_ns = view.last.ns;
       }
       ++r.scans;
-    } else if (!view.points.empty()) {
-      map_.count_no_pose(view);
-      ++r.no_pose;
     } else {
-      map_.count_empty();
+      count_unmapped(view);
+      r.no_pose += view.points.empty() ? 0U : 1U;
     }
     lidar_.release(slot);
   }
@@ -128,18 +140,12 @@ void Pipeline::finish() noexcept {
   // What waits now (after the last pose) never will be mapped: counted as without pose.
   for (std::size_t i = 0; i < kScanRingCapacity; ++i) {
     ScanSlot slot = 0;
-    if (pending_) {
-      slot = *pending_;
-      pending_.reset();
-    } else if (!scans_.pop(slot)) {
+    if (!next_scan(slot)) {
       break;
     }
+    pending_.reset();
     const hal::velodyne::Scan& s = lidar_.scan(slot);
-    if (!s.points.empty()) {
-      map_.count_no_pose(ScanView{s.points, GpsNs{s.t_first_ns}, GpsNs{s.t_last_ns}});
-    } else {
-      map_.count_empty();
-    }
+    count_unmapped(ScanView{s.points, GpsNs{s.t_first_ns}, GpsNs{s.t_last_ns}});
     lidar_.release(slot);
   }
   global_.drain_all(cells_, trav_);

@@ -108,6 +108,8 @@ class Pipeline {
  private:
   [[nodiscard]] std::uint32_t health_flags(GpsNs watermark) const noexcept;
   void take_poses() noexcept;  // the pose ring into the history, bounded by its capacity
+  bool next_scan(ScanSlot& slot) noexcept;             // the held scan first, else the ring's next
+  void count_unmapped(const ScanView& view) noexcept;  // without pose, or empty
 
   PipelineConfig config_;
   // Rings first: the stages hold references to them.
