@@ -326,6 +326,8 @@ LoadResult from_table(const toml::table& root, const std::string& base_dir) {
       out.error = "[global_map] resolution_m must equal terrain_map.resolution_m";
     } else if (const char* fw = check_config(out.config.firmware)) {
       out.error = fw;
+    } else if (std::string why3 = check_scan_buffers(out.config.firmware); !why3.empty()) {
+      out.error = std::move(why3);
     } else {
       out.error = resolve_global_tiles(out.config.global_tiles, out.config.terrain);
     }

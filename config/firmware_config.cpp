@@ -90,6 +90,7 @@ void fill_lidar(SectionFields& f, void* ctx) {
   pipeline::PipelineConfig& p = l.c->pipeline;
   f.get("model", l.model);
   f.get("sectors_per_revolution", p.lidar.sectors_per_revolution);
+  f.get("spin_hz", p.lidar.spin_hz);
   f.get("scan_slots", p.lidar.scan_slots);
   std::uint64_t cap = p.lidar.scan_capacity_points;
   f.get("scan_capacity_points", cap);

@@ -126,6 +126,13 @@ FirmwareConfig default_firmware_config();
 // nullptr when usable, else what is wrong (after the map sections were copied in).
 const char* check_config(const FirmwareConfig& c) noexcept;
 
+// [lidar] scan_slots and scan_capacity_points against what the sensor can send
+// (pipeline/scan_buffers.hpp): at spin_hz x sectors_per_revolution scans a second, the slots
+// must hold map.pose_wait_s + executive.watermark_lag_s + tasks.map.period_s of scans plus
+// two, and a buffer one scan at the model's peak packet rate. "" when they do, else the
+// message with the figures (after check_config passed).
+std::string check_scan_buffers(const FirmwareConfig& c);
+
 // The [lidar] receive keys alone (part of check_config): both addresses dotted-quad IPv4,
 // the ports in 1..65535 and distinct, the interface a valid Linux interface name (at most
 // 15 bytes, no '/', ':' or white space; whether it exists is checked when the socket

@@ -6,6 +6,11 @@
 #include <net/if.h>
 
 #include <array>
+#include <cmath>
+#include <sstream>
+
+#include "hal/velodyne/model.hpp"
+#include "pipeline/scan_buffers.hpp"
 
 namespace terrastat::config {
 
@@ -50,6 +55,36 @@ const char* check_config(const FirmwareConfig& c) noexcept {
            "ins.source = \"can\" leave both \"\"";
   }
   return pipeline::check_config(c.pipeline);
+}
+
+std::string check_scan_buffers(const FirmwareConfig& c) {
+  const pipeline::LidarStageConfig& l = c.pipeline.lidar;
+  double map_period_s = 0.0;
+  for (const TaskConfig& t : c.tasks) {
+    if (std::string_view(t.name) == "map") {
+      map_period_s = t.period_s;
+    }
+  }
+  const TimeNs hold_ns =
+      c.pipeline.map.pose_wait_ns +
+      static_cast<TimeNs>(std::llround((c.executive.watermark_lag_s + map_period_s) * 1e9));
+  const pipeline::ScanBufferNeed need = pipeline::scan_buffer_need(l, hold_ns);
+  std::ostringstream o;
+  if (l.scan_slots < need.slots) {
+    o << "lidar.scan_slots = " << l.scan_slots << " is too few: at " << need.scans_per_s
+      << " scans/s (spin_hz " << l.spin_hz << " x " << l.sectors_per_revolution
+      << " sectors) a scan can wait " << need.hold_s
+      << " s (map.pose_wait_s + executive.watermark_lag_s + tasks.map.period_s), so " << need.slots
+      << " buffers are needed (the waiting scans, the one filling, the one held)";
+  } else if (l.scan_capacity_points < need.points) {
+    o << "lidar.scan_capacity_points = " << l.scan_capacity_points
+      << " is too small: one scan of the " << hal::velodyne::model_info(l.model).name
+      << " at its peak packet rate ("
+      << (l.model == hal::velodyne::Model::kHdl64e ? "return_mode as configured"
+                                                   : "dual return, which its packets may switch to")
+      << ") and " << need.scans_per_s << " scans/s holds up to " << need.points << " returns";
+  }
+  return o.str();
 }
 
 const char* check_gpio(const GpioRolesConfig& g) noexcept {

@@ -34,6 +34,7 @@ void describe_inputs(const FirmwareConfig& c, std::ostringstream& o) {
   const auto& p = c.pipeline;
   o << "lidar.model = \"" << hal::velodyne::model_info(p.lidar.model).name << "\"\n"
     << "lidar.sectors_per_revolution = " << p.lidar.sectors_per_revolution << "\n"
+    << "lidar.spin_hz = " << p.lidar.spin_hz << " Hz\n"
     << "lidar.scan_slots = " << p.lidar.scan_slots << "\n"
     << "lidar.scan_capacity_points = " << p.lidar.scan_capacity_points << " returns\n"
     << "lidar.min_range_m = " << p.lidar.min_range_m << " m\n"

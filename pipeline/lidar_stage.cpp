@@ -12,6 +12,9 @@ const char* check_config(const LidarStageConfig& c) noexcept {
   if (c.sectors_per_revolution < 1 || c.sectors_per_revolution > 36) {
     return "lidar.sectors_per_revolution must be in 1..36";
   }
+  if (!(c.spin_hz >= 5.0 && c.spin_hz <= 20.0)) {
+    return "lidar.spin_hz must be in 5..20 (the sensor's RPM / 60)";
+  }
   if (c.scan_slots < 2 || c.scan_slots >= kScanRingCapacity) {
     return "lidar.scan_slots must be in 2..63 (the scan ring holds 64)";
   }

@@ -22,8 +22,13 @@ namespace terrastat::pipeline {
 struct LidarStageConfig {
   hal::velodyne::Model model = hal::velodyne::Model::kVlp16;
   std::uint32_t sectors_per_revolution = 10;  // one scan per sector: lower latency
-  std::uint32_t scan_slots = 16;              // < kScanRingCapacity
-  std::size_t scan_capacity_points = 16384;   // returns per scan buffer
+  // The sensor's motor setting (its web page's RPM / 60), revolutions a second: not used to
+  // decode (azimuths come in the packets), only to size the scan buffers at start-up
+  // (scan_buffers.hpp). 5..20 Hz, the Velodyne range.
+  double spin_hz = 10.0;
+  // 24 needed at 10 Hz x 10 sectors with the default waits (scan_buffers.hpp); 32 leaves room.
+  std::uint32_t scan_slots = 32;             // < kScanRingCapacity
+  std::size_t scan_capacity_points = 16384;  // returns per scan buffer
   double min_range_m = 0.0;
   double max_range_m = 500.0;
   int leap_seconds = kDefaultLeapSeconds;

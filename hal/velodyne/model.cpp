@@ -32,6 +32,15 @@ std::optional<Model> model_from_name(std::string_view name) noexcept {
   return std::nullopt;
 }
 
+double peak_packet_rate_hz(Model model, ReturnMode hdl64e_mode) noexcept {
+  const double single = model_info(model).nominal_packet_rate_hz;
+  if (model != Model::kHdl64e) {
+    return 2.0 * single;
+  }
+  // Single: 6 columns of 48 us a packet; dual: 3 columns of 57.6 us (encoder.hpp).
+  return hdl64e_mode == ReturnMode::kDual ? single * (6.0 * 48.0) / (3.0 * 57.6) : single;
+}
+
 Model detect_model(std::span<const std::uint8_t> packet) noexcept {
   if (packet.size() != kDataPacketSize) {
     return Model::kUnknown;

@@ -10,6 +10,7 @@
 #include "config/config.hpp"
 #include "config/firmware_config.hpp"
 #include "hal/velodyne/encoder.hpp"
+#include "pipeline/scan_buffers.hpp"
 
 using terrastat::config::load_string;
 
@@ -32,6 +33,7 @@ TEST_CASE("firmware config: values are read", "[config][firmware]") {
   const auto r = load_string(
       "[tasks.map]\nperiod_s = 0.02\nbudget_s = 0.01\ncpu = 1\n"
       "[lidar]\nmodel = \"HDL-32E\"\nmount_z_m = 2.1\nsectors_per_revolution = 4\n"
+      "scan_capacity_points = 40000\n"
       "[ins]\nhistory_capacity = 8192\nmax_gap_s = 0.1\n"
       "[executive]\ntop_priority = 70\nallow_non_rt = true\nwatchdog_max_misses = 3\n");
   REQUIRE(r.error.empty());
@@ -49,6 +51,52 @@ TEST_CASE("firmware config: values are read", "[config][firmware]") {
   CHECK(load_string("[terrain_map]\n").config.firmware.executive.watchdog_max_misses == 0);
   CHECK(load_string("[executive]\nwatchdog_max_misses = -1\n").error.find("watchdog_max_misses") !=
         std::string::npos);
+}
+
+// The scan buffers against the sensor (pipeline/scan_buffers.hpp), figures worked by hand.
+// Slots: 10 Hz x 10 sectors = 100 scans/s; a scan waits up to pose_wait 0.2 + lag 0.002 +
+// map period 0.010 = 0.212 s: ceil(21.2) + 2 = 24. Points: a VLP-16 in dual (its packets
+// may say so) sends 2 x 754 packets/s x 384 returns; at one sector of 10 Hz that is
+// 57 907.2 a scan, + 384 for the packet that crosses the boundary: 58 292.
+TEST_CASE("firmware config: scan buffers sized from the sensor's rate", "[config][firmware]") {
+  const auto d = load_string("[terrain_map]\n");
+  REQUIRE(d.error.empty());
+  CHECK(d.config.firmware.pipeline.lidar.spin_hz == 10.0);
+  const terrastat::pipeline::ScanBufferNeed n = terrastat::pipeline::scan_buffer_need(
+      d.config.firmware.pipeline.lidar, 212 * terrastat::kNsPerMs);
+  CHECK(n.scans_per_s == 100.0);
+  CHECK(n.slots == 24);
+  CHECK(load_string("[lidar]\nscan_slots = 24\n").error.empty());
+  const std::string few = load_string("[lidar]\nscan_slots = 23\n").error;
+  CHECK(few.find("lidar.scan_slots = 23 is too few") == 0);
+  CHECK(few.find("24 buffers") != std::string::npos);
+  // The waits count: a 50 ms map period makes it ceil(25.2) + 2 = 28.
+  CHECK(load_string("[lidar]\nscan_slots = 27\n[tasks.map]\nperiod_s = 0.05\n")
+            .error.find("28 buffers") != std::string::npos);
+  // A faster motor: 20 Hz x 10 = 200 scans/s, ceil(42.4) + 2 = 45 > the default 32.
+  CHECK(load_string("[lidar]\nspin_hz = 20.0\n").error.find("45 buffers") != std::string::npos);
+  CHECK(load_string("[lidar]\nspin_hz = 20.0\nscan_slots = 45\n").error.empty());
+  for (const char* bad : {"4.9", "20.5", "0.0"}) {
+    CHECK(
+        load_string(std::string("[lidar]\nspin_hz = ") + bad + "\n").error.find("lidar.spin_hz") ==
+        0);
+  }
+  // Whole revolutions of a VLP-16: 58 292 returns a scan (above), 6 slots (ceil(2.12) + 2 = 5).
+  const std::string small =
+      load_string("[lidar]\nsectors_per_revolution = 1\nscan_capacity_points = 58291\n").error;
+  CHECK(small.find("lidar.scan_capacity_points = 58291 is too small") == 0);
+  CHECK(small.find("58292 returns") != std::string::npos);
+  CHECK(load_string("[lidar]\nsectors_per_revolution = 1\nscan_capacity_points = 58292\n")
+            .error.empty());
+  // The HDL-64E's dual is 5/3 of its single rate (3472.17 packets/s): 5786.95 x 384 / 100
+  // = 22 221.9 a scan + 384 = 22 606; strongest: 13 333.1 + 384 = 13 718.
+  terrastat::pipeline::LidarStageConfig h;
+  h.model = terrastat::hal::velodyne::Model::kHdl64e;
+  h.hdl64e_return_mode = terrastat::hal::velodyne::ReturnMode::kDual;
+  CHECK(terrastat::pipeline::scan_buffer_need(h, 0).points == 22606);
+  CHECK(terrastat::pipeline::scan_buffer_need(h, 0).slots == 2);
+  h.hdl64e_return_mode = terrastat::hal::velodyne::ReturnMode::kStrongest;
+  CHECK(terrastat::pipeline::scan_buffer_need(h, 0).points == 13718);
 }
 
 TEST_CASE("firmware config: executive.stop_timeout_s (the HIL bench's slower guest)",
@@ -202,8 +250,15 @@ TEST_CASE("firmware config: the lidar's calibration file and return mode", "[con
     std::ofstream(cfg) << "# unit\n[lidar]\n" << lidar;
   };
 
-  // Relative to the configuration's folder, not the working directory.
+  // The dual HDL-64E's scans need 22 606 returns (the scan-buffer case above): the default
+  // 16 384 is refused.
   write("model = \"HDL-64E\"\ncalibration = \"../cal/unit.yaml\"\nreturn_mode = \"dual\"\n");
+  CHECK(load_file(cfg.string()).error.find("lidar.scan_capacity_points = 16384 is too small") !=
+        std::string::npos);
+  // Relative to the configuration's folder, not the working directory.
+  write(
+      "model = \"HDL-64E\"\ncalibration = \"../cal/unit.yaml\"\nreturn_mode = \"dual\"\n"
+      "scan_capacity_points = 32768\n");
   const auto ok = load_file(cfg.string());
   REQUIRE(ok.error.empty());
   const auto& fw = ok.config.firmware;

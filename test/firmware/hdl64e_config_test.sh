@@ -22,7 +22,7 @@ mkdir -p "$dir/cal" "$dir/etc"
   --length 1 --calibration-out "$dir/cal/unit.yaml" --quiet
 # The shipped file with the HDL-64E's keys (the rest as shipped).
 config() {  # config FILE CALIBRATION RETURN_MODE
-  sed -e 's/^\[lidar\].*/&\nmodel = "HDL-64E"/' \
+  sed -e 's/^\[lidar\].*/&\nmodel = "HDL-64E"\nscan_capacity_points = 32768/' \
       -e "s|^calibration = \"\"|calibration = \"$2\"|" \
       -e "s|^return_mode = \"strongest\"|return_mode = \"$3\"|" "$shipped" > "$1"
 }

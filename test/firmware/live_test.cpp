@@ -416,12 +416,16 @@ TEST_CASE("terrastatd live: the INS silent for 5 s: no bridged gap, InsStale, re
   REQUIRE(r.exit_code == 0);
   REQUIRE(silence.began_realtime > 0);  // the feeder withheld frames, then sent again
   REQUIRE(silence.ended_realtime > silence.began_realtime);
-  // Every scan accounted for: mapped, dropped without pose, or empty (no return in it: its
-  // packets lost for want of a scan buffer while the queue waited for a pose, below).
+  // Every scan accounted for: mapped, dropped without pose, or empty.
   const long long assembled = count_before(r.summary, "assembled;");
   const long long ingested = count_before(r.summary, "scans ingested");
   const long long no_pose = count_before(r.summary, "dropped without pose");
   CHECK(assembled == ingested + no_pose + count_before(r.summary, "empty,"));
+  // The scan buffers, sized at start-up for the pose wait (pipeline/scan_buffers.hpp), held
+  // every scan that waited for a pose: no packet lost for want of one. With the 16 buffers
+  // this default had before that check, 1 548-2 873 packets a run were.
+  CHECK(count_before(r.summary, "packets with no free scan buffer") == 0);
+  CHECK(count_before(r.summary, "with the scan ring full") == 0);
   // ~100 scans a second (10 sectors a revolution): 5 s less the pose wait and the gap
   // the history bridges (0.2 s each) is ~460 without pose; half of it is plenty of margin
   // for a loaded host and still far above a 0.5 s silence's ~10.

@@ -149,7 +149,11 @@ std::string write_config(const std::string& path, std::uint16_t data_port,
       "\n[lidar]\naddress = \"127.0.0.1\"\ninterface = \"lo\"\nsensor_address = "
       "\"127.0.0.1\"\ndata_port = " +
       std::to_string(data_port) + "\nposition_port = " + std::to_string(position_port) +
-      "\nsectors_per_revolution = 1\n[ins]\ndevice = \"" + ins_line().firmware_end +
+      "\nsectors_per_revolution = 1\n"
+      // A whole VLP-16 revolution in dual return (what the config check sizes for) is
+      // 58 292 returns; 8 buffers hold the waits of kVmTaskSet's map period.
+      "scan_capacity_points = 65536\nscan_slots = 8\n[ins]\ndevice = \"" +
+      ins_line().firmware_end +
       "\"\nbaud = 115200\n"
       "[gpio]\nheartbeat_chip = \"terrastat-sim\"\nheartbeat_line = \"heartbeat_out\"\n"
       "heartbeat_toggle_s = 0.05\nmap_valid_chip = \"terrastat-sim\"\n"
