@@ -35,6 +35,7 @@
 #include "hal/velodyne/replayer.hpp"
 #include "pipeline/clock_domains.hpp"
 #include "test/ins/pty_pair.hpp"
+#include "test/support/summary_counts.hpp"
 #include "tools/sim/wire_writer.hpp"
 
 namespace {
@@ -238,17 +239,8 @@ void feed_ins(terrastat::test::PtyPair& pty, const terrastat::hal::replay::Repla
 }
 
 // `first number before label` in the summary (e.g. "scans ingested"), or -1.
-long long count_before(const std::string& text, const std::string& label) {
-  const auto at = text.find(" " + label);
-  if (at == std::string::npos) {
-    return -1;
-  }
-  auto b = at;
-  while (b > 0 && text[b - 1] >= '0' && text[b - 1] <= '9') {
-    --b;
-  }
-  return b == at ? -1 : std::stoll(text.substr(b, at - b));
-}
+using terrastat::test::count_before;
+using terrastat::test::slurp;
 
 struct LiveOutcome {
   int exit_code = -1;
@@ -349,10 +341,6 @@ TEST_CASE("terrastatd live equals its offline replay of the same inputs, map for
   };
   const std::string off = replay("equal-offline", nullptr);
   INFO(off);
-  const auto slurp = [](const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  };
   // Nothing lost live: the same packets, poses and scans as the replay, none without pose.
   for (const char* what : {"data packets", "poses accepted", "scans ingested"}) {
     INFO(what);

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "core/common/time.hpp"
+#include "test/support/summary_counts.hpp"
 #include "test/vm/hil_rig.hpp"
 #include "test/vm/vm_support.hpp"
 
@@ -26,37 +27,9 @@ namespace terrastat::test::hil {
 
 using terrastat::test::vm::monotonic_now_ns;
 
-inline std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-// `first number before label` in the summary, or -1.
-inline long long count_before(const std::string& text, const std::string& label) {
-  const auto at = text.find(" " + label);
-  if (at == std::string::npos) {
-    return -1;
-  }
-  auto b = at;
-  while (b > 0 && text[b - 1] >= '0' && text[b - 1] <= '9') {
-    --b;
-  }
-  return b == at ? -1 : std::stoll(text.substr(b, at - b));
-}
-
-// The number right after `label ` in the summary (e.g. "refused scans 0"), or -1.
-inline long long count_after(const std::string& text, const std::string& label) {
-  const auto at = text.find(label + " ");
-  if (at == std::string::npos) {
-    return -1;
-  }
-  const auto b = at + label.size() + 1;
-  auto e = b;
-  while (e < text.size() && text[e] >= '0' && text[e] <= '9') {
-    ++e;
-  }
-  return e == b ? -1 : std::stoll(text.substr(b, e - b));
-}
+using terrastat::test::count_after;
+using terrastat::test::count_before;
+using terrastat::test::slurp;
 
 // The ECU's bring-up (docs/hardening.md): net.core.rmem_max raised so the lidar receiver's
 // 4 MiB SO_RCVBUF is granted (the stock 208 KiB holds ~90 datagrams: a stalled emulated

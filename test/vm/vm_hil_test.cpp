@@ -40,6 +40,7 @@
 #include "hal/gpio/gpio_line.hpp"
 #include "pipeline/clock_domains.hpp"
 #include "test/vm/hil_helpers.hpp"
+#include "test/vm/hil_ins_fault_run.hpp"
 #include "test/vm/hil_rig.hpp"
 #include "test/vm/vm_support.hpp"
 
@@ -616,36 +617,16 @@ TEST_CASE("HIL faults 1, 2, 3, 7: INS silent, INS status bad, corrupted bytes, c
   // recovery awaited: 1 % of the bytes corrupted for the first second of INS data (fault 3),
   // the INS silent for 0.5 s (fault 1), its status INS_ALIGNING for 0.5 s (fault 2).
   mark("ins faults");
-  const std::string dir = scratch("insfaults");
-  const std::uint16_t dport = free_udp_port();
-  const std::uint16_t pport = static_cast<std::uint16_t>(dport == 65535 ? 1024 : dport + 1);
-  const std::string cfg = write_config(dir + "/hil.toml", dport, pport, kVmTaskSet);
   constexpr double kActWithin_s = 20.0;
   PlatformProbe probe;  // recovery within the drive's INS data is a timing claim
-  REQUIRE(drive_input(kEstopIn, false));
-  BusWatch watch;
-  REQUIRE(watch.start());
-  std::string said;
-  Child d = start_daemon(daemon_args(cfg, dir + "/out"), said, dir + "/stdout.txt");
-  ChildGuard guard{d.pid};
-  INFO(said);
-  FeedTimes times = feed_times();
-  const TimeNs t0 = monotonic_now_ns() + 200 * kNsPerMs;
-  const TimeNs ins_end = t0 + (times.last_ins_gps - times.first_ins_gps);
-  std::atomic<bool> stop_ins{false};
-  InsFaults faults;
-  InsFed fed;
-  faults.corrupt = true;
-  std::thread ins([&] { feed_ins(ins_line().feeder_end, t0, stop_ins, &faults, &fed); });
-  std::thread lidar([&] { feed_lidar(dport, pport, t0, times); });
-  const JoinAtExit join_at_exit{stop_ins, {&ins, &lidar}};
-  REQUIRE(harness_realtime());
-  const NormalAtExit normal_at_exit;
-  const auto sleep_to = [](TimeNs mono) {
-    while (monotonic_now_ns() < mono) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    }
-  };
+  InsFaultRun run(scratch("insfaults"), true);  // fault 3 from the first frame
+  INFO(run.said);
+  BusWatch& watch = run.watch;
+  const InsFed& fed = run.fed;
+  const TimeNs t0 = run.t0;
+  const TimeNs ins_end = run.ins_end;
+  const auto sleep_to = InsFaultRun::sleep_to;
+  const auto until = InsFaultRun::until;
   const auto has = [](std::uint16_t bit) {
     return [bit](const LiveStatus& s) { return (s.info.reasons & bit) != 0; };
   };
@@ -654,10 +635,7 @@ TEST_CASE("HIL faults 1, 2, 3, 7: INS silent, INS status bad, corrupted bytes, c
   };
   // Fault 3 for the first second of INS data.
   sleep_to(t0 + kNsPerS);
-  faults.corrupt = false;
-  const auto until = [&](TimeNs mono) {
-    return std::max(0.0, static_cast<double>(mono - monotonic_now_ns()) * 1e-9);
-  };
+  run.faults.corrupt = false;
   // Fault 7: CLOCK_REALTIME stepped 5 s forward, and 0.3 s later back (an NTP step or an
   // operator), once the bus says the time is synchronised (the INS clock mapping exists; a
   // lossy start takes a while). terrastatd's tasks and its GPS <-> host mapping run on
@@ -679,11 +657,11 @@ TEST_CASE("HIL faults 1, 2, 3, 7: INS silent, INS status bad, corrupted bytes, c
   // Fault 1: silent from 1.2 s, at least 0.5 s and until the bus says InsStale.
   sleep_to(t0 + 1200 * kNsPerMs);
   const std::size_t before_silent = watch.count();
-  faults.silent = true;
+  run.faults.silent = true;
   const TimeNs silent_from = monotonic_now_ns();
   const long stale = watch.wait_for(before_silent, has(cancost::kReasonInsStale), kActWithin_s);
   sleep_to(silent_from + 500 * kNsPerMs);
-  faults.silent = false;
+  run.faults.silent = false;
   mark(stale >= 0 ? "INS silent: InsStale on the bus" : "INS silent: InsStale NOT seen");
   const TimeNs silent_ns = monotonic_now_ns() - silent_from;
   // Recovery awaited until the bad-status phase is due (2.3 s), so that phase keeps its data.
@@ -695,26 +673,19 @@ TEST_CASE("HIL faults 1, 2, 3, 7: INS silent, INS status bad, corrupted bytes, c
   // Fault 2: status bad from 2.4 s (or now), at least 0.5 s and until the bus says InsBad.
   sleep_to(t0 + 2400 * kNsPerMs);
   const std::size_t before_bad = watch.count();
-  faults.bad = true;
+  run.faults.bad = true;
   const TimeNs bad_from = monotonic_now_ns();
   const long bad = watch.wait_for(before_bad, has(cancost::kReasonInsBad), kActWithin_s);
   sleep_to(bad_from + 500 * kNsPerMs);
   const std::size_t bad_cleared = watch.count();
-  faults.bad = false;
+  run.faults.bad = false;
   mark(bad >= 0 ? "INS status bad: InsBad on the bus" : "INS status bad: InsBad NOT seen");
   const bool ins_left_2 = monotonic_now_ns() + 500 * kNsPerMs < ins_end;
   const long back_2 =
       bad >= 0 ? watch.wait_for(bad_cleared, lacks(cancost::kReasonInsBad), until(ins_end)) : -1;
-  lidar.join();
-  ins.join();
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  // The frames from here on say `inhibited` (shutdown) and may still carry the last fault's
-  // reason: the fault checks below end at SIGTERM.
-  const TimeNs term_mono = monotonic_now_ns();
-  kill(d.pid, SIGTERM);
-  const int rc = wait_exit(d.pid, 60.0);
-  watch.stop();
-  const std::string summary = slurp(dir + "/out/summary.txt");
+  const int rc = run.finish();
+  const TimeNs term_mono = run.term_mono;
+  const std::string& summary = run.summary;
   INFO(summary);
   CHECK(rc == 0);
   CHECK(summary.find("  alloc:  0 heap allocations after init complete") != std::string::npos);
@@ -828,7 +799,6 @@ TEST_CASE("HIL faults 1, 2, 3, 7: INS silent, INS status bad, corrupted bytes, c
   std::printf("hil: ins_faults InsStale seen %s, recovered %s; InsBad seen %s, recovered %s\n",
               stale >= 0 ? "yes" : "no", back_1 >= 0 ? "yes" : "no", bad >= 0 ? "yes" : "no",
               back_2 >= 0 ? "yes" : "no");
-  close(d.err);
 }
 
 TEST_CASE("HIL fault 10: a stuck map task stops the heartbeat; it resumes after", "[vm][hil]") {
