@@ -74,7 +74,8 @@ endif()
 add_executable(hil_drive hil_drive.cpp)
 terrastat_target(hil_drive)
 target_link_libraries(hil_drive PRIVATE terrastat_sim)
-add_executable(vm_hil_tests vm_hil_test.cpp vm_hil_network_test.cpp vm_hil_ins_silence_test.cpp
+add_executable(vm_hil_tests vm_hil_test.cpp vm_hil_live_test.cpp vm_hil_ins_faults_test.cpp
+                            vm_hil_network_test.cpp vm_hil_ins_silence_test.cpp
                             hil_rig.cpp hil_ins_fault_run.cpp
                             ${PROJECT_SOURCE_DIR}/test/support/alloc_counter.cpp)
 terrastat_target(vm_hil_tests)
