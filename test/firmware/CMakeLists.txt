@@ -51,7 +51,7 @@ set_tests_properties(firmware_can_log PROPERTIES LABELS "firmware;exec" TIMEOUT 
 # Live mode as a process: loopback UDP and a pseudo-terminal (labels udp and pty, which the
 # qemu-aarch64 stage leaves out); serial, as it binds ports and paces at 1x.
 terrastat_add_test(firmware_live_tests
-                   SOURCES live_test.cpp
+                   SOURCES live_test.cpp live_rig.cpp
                    LIBS terrastat_firmware terrastat_sim terrastat_cancost_rx LABELS "firmware;udp;pty"
                    TIMEOUT 300)
 target_compile_definitions(firmware_live_tests PRIVATE
