@@ -17,8 +17,9 @@ struct CanOutputSection {
 };
 
 // Reads [can_output] of a parsed document if present (absent keys keep their defaults),
-// refusing unknown keys, wrong types and what cancost::check_config() rejects. On the first
-// problem sets err to "[can_output] ..." unless err already holds an earlier one.
+// refusing unknown keys, wrong types (both "line N: [can_output] ...", like every section)
+// and what cancost::check_config() rejects ("can_output.<key> ..."). Leaves err alone when
+// it already holds an earlier problem.
 // Table is toml::table (instantiated in can_config.cpp; a template so that this header
 // does not pull toml++ into every includer of config.hpp).
 template <class Table>

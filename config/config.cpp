@@ -52,12 +52,14 @@ class Reader {
         return;
       }
     } else if constexpr (std::is_same_v<T, bool>) {
-      if (auto v = n->value<bool>()) {
+      // Exact: toml++'s value<bool>() turns an integer into a bool, so `live_socket = 1` read
+      // as true (the [can_output] reader refused it; one reader now serves every section).
+      if (auto v = n->value_exact<bool>()) {
         out = *v;
         return;
       }
     } else if constexpr (std::is_same_v<T, std::string>) {
-      if (auto v = n->value<std::string>()) {
+      if (auto v = n->value_exact<std::string>()) {
         out = *v;
         return;
       }

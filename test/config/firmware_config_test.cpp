@@ -121,6 +121,11 @@ TEST_CASE("firmware config: mistakes are refused with their place", "[config][fi
   CHECK(load_string("[ins]\nhistory_capacity = -1\n").error.find("line 1: [ins]") == 0);
   CHECK(load_string("[executive]\ntop_priority = 3\n").error.find("executive.top_priority") == 0);
   CHECK(load_string("[tasks]\nmap = 1\n").error.find("[tasks.map] is not a table") == 0);
+  // A boolean must be one: toml++ would read 1 as true.
+  CHECK(load_string("[executive]\nallow_non_rt = 1\n").error ==
+        "line 2: [executive] allow_non_rt has the wrong type or range: expected true or false");
+  CHECK(load_string("[lidar]\nmodel = 64\n").error.find("model has the wrong type") !=
+        std::string::npos);
 }
 
 TEST_CASE("firmware config: the lidar receive keys are read and checked", "[config][firmware]") {
