@@ -1,11 +1,9 @@
 #include "config/global_map_config.hpp"
 
-#include <cstdint>
-#include <limits>
-#include <set>
-#include <string_view>
+#include <string>
 
 #include "config/global_map_config_toml.hpp"
+#include "config/section_reader.hpp"
 #include "core/terrain/map_file.hpp"
 #include "core/trav/global/global_trav_map.hpp"
 #include "core/trav/global/global_trav_map_tiled.hpp"
@@ -13,29 +11,24 @@
 namespace terrastat::config {
 namespace {
 
-constexpr std::string_view kSection = "global_tiles";
-
-template <class T>
-bool read_int(const toml::table& t, std::string_view key, T& out, std::string& err) {
-  const toml::node* n = t.get(key);
-  if (n == nullptr) {
-    return true;
-  }
-  const auto v = n->value<std::int64_t>();
-  if (!v || *v < 0 || static_cast<std::uint64_t>(*v) > std::numeric_limits<T>::max()) {
-    err = "[global_tiles] " + std::string(key) + " has the wrong type or range";
-    return false;
-  }
-  out = static_cast<T>(*v);
-  return true;
+// The loader's one typed reader (section_reader.hpp): wrong types, ranges and unknown keys
+// refused at their line.
+void fill_map(SectionFields& f, const std::string& prefix, TiledMapConfig& c) {
+  f.get(prefix + "_tile_cells", c.tile_cells);
+  f.get(prefix + "_pool_tiles", c.pool_tiles);
+  f.get(prefix + "_max_tiles", c.max_tiles);
+  f.get(prefix + "_memory_budget_mib", c.memory_budget_mib);
 }
 
-bool read_map(const toml::table& t, std::string_view prefix, TiledMapConfig& c, std::string& err) {
-  const std::string p(prefix);
-  return read_int(t, p + "_tile_cells", c.tile_cells, err) &&
-         read_int(t, p + "_pool_tiles", c.pool_tiles, err) &&
-         read_int(t, p + "_max_tiles", c.max_tiles, err) &&
-         read_int(t, p + "_memory_budget_mib", c.memory_budget_mib, err);
+void fill_global_tiles(SectionFields& f, void* ctx) {
+  auto& out = *static_cast<GlobalTilesConfig*>(ctx);
+  fill_map(f, "terrain", out.terrain);
+  fill_map(f, "trav", out.trav);
+  f.get("checkpoint_period_s", out.checkpoint_period_s);
+  if (!(out.checkpoint_period_s >= 0.0 && out.checkpoint_period_s <= 86400.0)) {
+    f.fail_key("checkpoint_period_s",
+               "checkpoint_period_s must be a number of seconds in 0..86400");
+  }
 }
 
 }  // namespace
@@ -43,35 +36,9 @@ bool read_map(const toml::table& t, std::string_view prefix, TiledMapConfig& c, 
 GlobalTilesConfig::GlobalTilesConfig() : trav(default_tiled_trav_config()) {}
 
 std::string read_global_tiles(const toml::table& root, GlobalTilesConfig& out) {
-  const toml::node* n = root.get(kSection);
-  if (n == nullptr) {
-    return {};
-  }
-  const toml::table* t = n->as_table();
-  if (t == nullptr) {
-    return "[global_tiles] is not a table";
-  }
-  static const std::set<std::string_view> keys = {
-      "terrain_tile_cells", "terrain_pool_tiles", "terrain_max_tiles", "terrain_memory_budget_mib",
-      "trav_tile_cells",    "trav_pool_tiles",    "trav_max_tiles",    "trav_memory_budget_mib",
-      "checkpoint_period_s"};
-  for (const auto& [k, v] : *t) {
-    if (keys.count(k.str()) == 0) {
-      return "[global_tiles] unknown key '" + std::string(k.str()) + "'";
-    }
-  }
   std::string err;
-  if (!read_map(*t, "terrain", out.terrain, err) || !read_map(*t, "trav", out.trav, err)) {
-    return err;
-  }
-  if (const toml::node* p = t->get("checkpoint_period_s")) {
-    const auto v = p->value<double>();
-    if (!v || !(*v >= 0.0 && *v <= 86400.0)) {
-      return "[global_tiles] checkpoint_period_s must be a number of seconds in 0..86400";
-    }
-    out.checkpoint_period_s = *v;
-  }
-  return {};
+  read_section(root, "global_tiles", "global_tiles", err, fill_global_tiles, &out);
+  return err;
 }
 
 std::string resolve_global_tiles(GlobalTilesConfig& c, const TerrainMapConfig& local) {
