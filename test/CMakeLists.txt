@@ -7,8 +7,9 @@ add_library(terrastat_catch_main_data STATIC support/catch_main_data.cpp support
 terrastat_target(terrastat_catch_main_data)
 target_link_libraries(terrastat_catch_main_data PUBLIC Catch2::Catch2)
 
-add_library(terrastat_test_support STATIC support/shared_data.cpp)
+add_library(terrastat_test_support STATIC support/shared_data.cpp support/child_process.cpp)
 terrastat_target(terrastat_test_support)
+target_link_libraries(terrastat_test_support PUBLIC Catch2::Catch2)
 
 set(TERRASTAT_DATA_SKIP_CODE 77)
 

@@ -26,6 +26,7 @@
 #include "hal/storage/file_tile_store.hpp"
 #include "pipeline/global_stage.hpp"
 #include "test/firmware/wire_fixture.hpp"
+#include "test/support/child_process.hpp"
 
 namespace {
 
@@ -38,41 +39,15 @@ struct Started {
 // terrastatd on the fixture's drive at 1x, until "init complete" is on its stderr.
 Started start(const std::string& cfg, const std::string& out, bool resume) {
   const auto& d = terrastat::test::wire_drive();
-  int err_pipe[2];
-  REQUIRE(pipe(err_pipe) == 0);
   std::vector<std::string> args = {TERRASTATD_PATH, "--replay", d.pcap,  "--ins", d.ins,
                                    "--config",      cfg,        "--out", out,     "--allow-non-rt",
                                    "--no-progress"};
   if (resume) {
     args.emplace_back("--resume");
   }
-  const pid_t pid = fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
-    const int null = open("/dev/null", O_WRONLY);
-    dup2(null, STDOUT_FILENO);
-    dup2(err_pipe[1], STDERR_FILENO);
-    close(err_pipe[0]);
-    std::vector<char*> argv;
-    for (auto& a : args) {
-      argv.push_back(a.data());
-    }
-    argv.push_back(nullptr);
-    execv(TERRASTATD_PATH, argv.data());
-    _exit(127);
-  }
-  close(err_pipe[1]);
-  Started s{pid, err_pipe[0], {}};
-  const auto t0 = std::chrono::steady_clock::now();
-  while (s.said.find("init complete") == std::string::npos &&
-         std::chrono::steady_clock::now() - t0 < std::chrono::seconds(30)) {
-    char buf[256];
-    const ssize_t n = read(s.err, buf, sizeof buf);
-    if (n <= 0) {
-      break;
-    }
-    s.said.append(buf, static_cast<std::size_t>(n));
-  }
+  const terrastat::test::ChildProcess child = terrastat::test::spawn_with_stderr(args);
+  Started s{child.pid, child.err, {}};
+  (void)terrastat::test::read_until(s.err, "init complete", 30.0, s.said);
   return s;
 }
 

@@ -128,53 +128,17 @@ std::string live_config(const std::string& path, std::uint16_t data_port,
 }
 
 Child spawn(const std::string& cfg, const std::string& out) {
-  int p[2];
-  REQUIRE(pipe(p) == 0);
-  const pid_t pid = fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
-    const int null = open("/dev/null", O_WRONLY);
-    dup2(null, STDOUT_FILENO);
-    dup2(p[1], STDERR_FILENO);
-    close(p[0]);
-    execl(TERRASTATD_PATH, "terrastatd", "--config", cfg.c_str(), "--out", out.c_str(),
-          "--allow-non-rt", "--no-progress", static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  close(p[1]);
-  return {pid, p[0]};
+  return spawn_with_stderr(
+      {TERRASTATD_PATH, "--config", cfg, "--out", out, "--allow-non-rt", "--no-progress"});
 }
 
-// Reads the child's stderr until `what` appears or it closes (bounded by a wall deadline).
 std::string read_until(int fd, const std::string& what) {
   std::string said;
-  const auto t0 = Clock::now();
-  while (said.find(what) == std::string::npos && Clock::now() - t0 < std::chrono::seconds(60)) {
-    char buf[256];
-    const ssize_t n = read(fd, buf, sizeof buf);
-    if (n <= 0) {
-      break;
-    }
-    said.append(buf, static_cast<std::size_t>(n));
-  }
+  (void)terrastat::test::read_until(fd, what, 60.0, said);
   return said;
 }
 
-int wait_exit(pid_t pid) {
-  int status = 0;
-  pid_t done = 0;
-  const auto t0 = Clock::now();
-  while ((done = waitpid(pid, &status, WNOHANG)) == 0 &&
-         Clock::now() - t0 < std::chrono::seconds(20)) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  if (done == 0) {
-    kill(pid, SIGKILL);
-    waitpid(pid, &status, 0);
-    return -1;
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
+int wait_exit(pid_t pid) { return terrastat::test::wait_exit(pid, 20.0); }
 
 // The NovAtel frames into the pty at their own pace from `t0` (a full pty buffer: retry).
 void feed_ins(terrastat::test::PtyPair& pty, const terrastat::hal::replay::ReplayFeed& feed,

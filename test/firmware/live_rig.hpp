@@ -15,6 +15,7 @@
 #include "core/common/time.hpp"
 #include "hal/replay/replay_feed.hpp"
 #include "test/ins/pty_pair.hpp"
+#include "test/support/child_process.hpp"
 
 namespace terrastat::test::live {
 
@@ -32,10 +33,7 @@ struct LidarKeys {
   std::string interface = "lo";              // SO_BINDTODEVICE (unprivileged since Linux 5.7)
 };
 
-struct Child {
-  pid_t pid = -1;
-  int err = -1;  // its stderr
-};
+using Child = ChildProcess;  // test/support/child_process.hpp
 
 // INS frames withheld: those in [from_s, to_s) of the stream's own time; when the first
 // was withheld and the first after it sent (CLOCK_REALTIME, the CAN log's clock).

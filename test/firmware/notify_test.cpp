@@ -26,6 +26,7 @@
 #include "test/firmware/notify_support.hpp"
 #include "test/firmware/wire_fixture.hpp"
 #include "test/support/alloc_counter.hpp"
+#include "test/support/child_process.hpp"
 
 using terrastat::firmware::SdNotifier;
 using terrastat::firmware::WatchdogBeat;
@@ -151,36 +152,6 @@ struct NotifiedRun {
   bool ready_after_init = false;      // "init complete" had been read when READY=1 arrived
 };
 
-// terrastatd's process with stderr into the pipe p and the variables given (empty: unset).
-pid_t spawn_daemon(const terrastat::test::WireDrive& d, const std::string& cfg,
-                   const std::string& out, const int (&p)[2], const std::string& socket,
-                   const std::string& watchdog_usec) {
-  const pid_t pid = fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
-    const int null = open("/dev/null", O_WRONLY);
-    dup2(null, STDOUT_FILENO);
-    dup2(p[1], STDERR_FILENO);
-    close(p[0]);
-    if (socket.empty()) {
-      unsetenv("NOTIFY_SOCKET");
-    } else {
-      setenv("NOTIFY_SOCKET", socket.c_str(), 1);
-    }
-    if (watchdog_usec.empty()) {
-      unsetenv("WATCHDOG_USEC");
-    } else {
-      setenv("WATCHDOG_USEC", watchdog_usec.c_str(), 1);
-    }
-    unsetenv("WATCHDOG_PID");
-    execl(TERRASTATD_PATH, "terrastatd", "--replay", d.pcap.c_str(), "--ins", d.ins.c_str(),
-          "--config", cfg.c_str(), "--out", out.c_str(), "--allow-non-rt", "--no-progress",
-          "--stop-after", "1.0", static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  return pid;
-}
-
 // The shipped configuration with a miss bound the shared machine cannot exceed: the gate's
 // bound is tested above; here the protocol, on a machine whose non-real-time threads may
 // miss deadlines.
@@ -199,16 +170,18 @@ NotifiedRun run_notified(const std::string& name, const Listener& l, const std::
   const auto& d = terrastat::test::wire_drive();
   const std::string out = d.dir + "/" + name;
   const std::string cfg = notify_config(d.dir + "/" + name + ".toml");
-  int p[2];
-  REQUIRE(pipe(p) == 0);
-  const pid_t pid = spawn_daemon(d, cfg, out, p, socket, watchdog_usec);
-  close(p[1]);
-  REQUIRE(fcntl(p[0], F_SETFL, O_NONBLOCK) == 0);
+  // The variables given (empty: unset); WATCHDOG_PID always unset.
+  const terrastat::test::ChildProcess child = terrastat::test::spawn_with_stderr(
+      {TERRASTATD_PATH, "--replay", d.pcap, "--ins", d.ins, "--config", cfg, "--out", out,
+       "--allow-non-rt", "--no-progress", "--stop-after", "1.0"},
+      {{"NOTIFY_SOCKET", socket}, {"WATCHDOG_USEC", watchdog_usec}, {"WATCHDOG_PID", ""}});
+  const pid_t pid = child.pid;
+  REQUIRE(fcntl(child.err, F_SETFL, O_NONBLOCK) == 0);
   NotifiedRun r;
   bool open_err = true;
   const auto t0 = std::chrono::steady_clock::now();
   while (open_err && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60)) {
-    pollfd fds[2] = {{p[0], POLLIN, 0}, {l.fd(), POLLIN, 0}};
+    pollfd fds[2] = {{child.err, POLLIN, 0}, {l.fd(), POLLIN, 0}};
     (void)::poll(fds, 2, 100);
     // stderr first: terrastatd writes "init complete" before it sends READY=1, so once the
     // datagram is readable the line is in the pipe and is read in this same round.
@@ -216,7 +189,7 @@ NotifiedRun run_notified(const std::string& name, const Listener& l, const std::
     if ((fds[0].revents & (POLLIN | POLLHUP)) != 0) {
       char buf[512];
       ssize_t n = 0;
-      while ((n = read(p[0], buf, sizeof buf)) > 0) {
+      while ((n = read(child.err, buf, sizeof buf)) > 0) {
         r.stderr_text.append(buf, static_cast<std::size_t>(n));
       }
       open_err = n < 0 && errno == EAGAIN;  // 0: closed (the child exited)
@@ -228,7 +201,7 @@ NotifiedRun run_notified(const std::string& name, const Listener& l, const std::
       r.messages.push_back(std::move(m));
     }
   }
-  close(p[0]);
+  close(child.err);
   int status = 0;
   waitpid(pid, &status, 0);
   for (std::string& m : l.drain()) {

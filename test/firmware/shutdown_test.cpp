@@ -19,6 +19,7 @@
 #include "hal/storage/file_tile_store.hpp"
 #include "pipeline/global_stage.hpp"
 #include "test/firmware/wire_fixture.hpp"
+#include "test/support/child_process.hpp"
 
 TEST_CASE("terrastatd: SIGTERM mid-run exits 0 within 1 s with a loadable checkpoint",
           "[firmware][process]") {
@@ -27,34 +28,14 @@ TEST_CASE("terrastatd: SIGTERM mid-run exits 0 within 1 s with a loadable checkp
   // The shipped configuration: the tiled global maps checkpoint only changed tiles, so the
   // final checkpoint fits the 1 s bound (a fixed 400 m map was a 128 MiB file to fsync).
   const std::string cfg = TERRASTAT_DEFAULT_CONFIG;
-  int err_pipe[2];
-  REQUIRE(pipe(err_pipe) == 0);
-  const pid_t pid = fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
-    const int null = open("/dev/null", O_WRONLY);
-    dup2(null, STDOUT_FILENO);
-    dup2(err_pipe[1], STDERR_FILENO);
-    close(err_pipe[0]);
-    execl(TERRASTATD_PATH, "terrastatd", "--replay", d.pcap.c_str(), "--ins", d.ins.c_str(),
-          "--config", cfg.c_str(), "--out", out.c_str(), "--allow-non-rt", "--no-progress",
-          static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  close(err_pipe[1]);
+  const terrastat::test::ChildProcess child = terrastat::test::spawn_with_stderr(
+      {TERRASTATD_PATH, "--replay", d.pcap, "--ins", d.ins, "--config", cfg, "--out", out,
+       "--allow-non-rt", "--no-progress"});
+  const pid_t pid = child.pid;
   // Start-up (loading, allocating, locking memory, warm-up) takes a while on a loaded
   // machine: wait for "init complete", then stop it 0.8 s into the 2.5 s of data.
   std::string said;
-  const auto started = std::chrono::steady_clock::now();
-  while (said.find("init complete") == std::string::npos &&
-         std::chrono::steady_clock::now() - started < std::chrono::seconds(30)) {
-    char buf[256];
-    const ssize_t n = read(err_pipe[0], buf, sizeof buf);
-    if (n <= 0) {
-      break;
-    }
-    said.append(buf, static_cast<std::size_t>(n));
-  }
+  (void)terrastat::test::read_until(child.err, "init complete", 30.0, said);
   REQUIRE(said.find("init complete") != std::string::npos);
   std::this_thread::sleep_for(std::chrono::milliseconds(800));
   int status = 0;
@@ -72,7 +53,7 @@ TEST_CASE("terrastatd: SIGTERM mid-run exits 0 within 1 s with a loadable checkp
     kill(pid, SIGKILL);
     waitpid(pid, &status, 0);
   }
-  close(err_pipe[0]);
+  close(child.err);
   INFO("SIGTERM to exit: " << seconds << " s");
   REQUIRE(done == pid);
   REQUIRE(WIFEXITED(status));

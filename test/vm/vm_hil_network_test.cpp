@@ -124,7 +124,8 @@ TEST_CASE("HIL faults 5, 6: a lossy network, a flood from another host, a spoofe
   INFO(summary);
   CHECK(rc == 0);
   CHECK(summary.find("  alloc:  0 heap allocations after init complete") != std::string::npos);
-  const long long foreign = static_cast<long long>(flood_sent.load() + spoof_sent.load());
+  const long long foreign =
+      static_cast<long long>(flood_sent.load()) + static_cast<long long>(spoof_sent.load());
   const long long wrong_source = count_before(summary, "wrong source");
   const long long data_packets = count_before(summary, "data packets (");
   const long long duplicates = count_before(summary, "duplicates,");
