@@ -8,9 +8,8 @@ namespace {
 
 // The CAN cost output live on SocketCAN: the socket, the transmitter on it, the device
 // queue checked. False with rep.error set.
-bool open_can_socket(const ReplayRunOptions& o, RunState& run,
-                     std::unique_ptr<CanCostPublisher>& can, std::unique_ptr<CanSocketOutput>& sock,
-                     ReplayRunReport& rep) {
+bool open_can_socket(const RunOptions& o, RunState& run, std::unique_ptr<CanCostPublisher>& can,
+                     std::unique_ptr<CanSocketOutput>& sock, RunReport& rep) {
   sock = std::make_unique<CanSocketOutput>();
   config::CanOutputSection section = o.can_section;
   section.protocol = *o.can;
@@ -36,9 +35,9 @@ bool open_can_socket(const ReplayRunOptions& o, RunState& run,
 
 }  // namespace
 
-bool open_can(const ReplayRunOptions& o, RunState& run, std::unique_ptr<CanCostPublisher>& can,
+bool open_can(const RunOptions& o, RunState& run, std::unique_ptr<CanCostPublisher>& can,
               std::unique_ptr<hal::AtomicFileSink>& log, std::unique_ptr<CanSocketOutput>& sock,
-              ReplayRunReport& rep) {
+              RunReport& rep) {
   if (o.can && o.can_socket) {
     return open_can_socket(o, run, can, sock, rep);
   }

@@ -12,14 +12,14 @@
 
 #include "firmware/can_publisher.hpp"
 #include "firmware/can_socket_output.hpp"
-#include "firmware/replay_run.hpp"
+#include "firmware/daemon_run.hpp"
 #include "firmware/run_state.hpp"
 #include "hal/storage/atomic_file.hpp"
 
 namespace terrastat::firmware {
 
-bool open_can(const ReplayRunOptions& o, RunState& run, std::unique_ptr<CanCostPublisher>& can,
+bool open_can(const RunOptions& o, RunState& run, std::unique_ptr<CanCostPublisher>& can,
               std::unique_ptr<hal::AtomicFileSink>& log, std::unique_ptr<CanSocketOutput>& sock,
-              ReplayRunReport& rep);
+              RunReport& rep);
 
 }  // namespace terrastat::firmware

@@ -1,7 +1,7 @@
 #pragma once
 // The summary's per-cause counter lines of the live sources and the CAN cost transmitter
 // ("  udp: ...", "  serial: ...", "  can: ...", "  can tx: ...", each ending in a newline),
-// for ReplayRunReport's live_counts and can_counts (outputs.hpp prints them). Read after
+// for RunReport's live_counts and can_counts (outputs.hpp prints them). Read after
 // the executive stopped (the counters have no other writer then); they allocate.
 #include <string>
 

@@ -41,8 +41,8 @@ std::size_t drain_can(RunState& r) noexcept {
   return n;
 }
 
-bool start_worker(const ReplayRunOptions& o, const sched::Executive& exec, RunState& run,
-                  sched::WorkerThread& worker, ReplayRunReport& rep) {
+bool start_worker(const RunOptions& o, const sched::Executive& exec, RunState& run,
+                  sched::WorkerThread& worker, RunReport& rep) {
   sched::WorkerConfig wc;
   wc.name = "global_maps";
   // Shutdown may find it mid-checkpoint: its bound is the shutdown's second, not 200 ms,

@@ -11,7 +11,7 @@
 // loadable). It may block on file I/O: it is the thread that may.
 #include <cstddef>
 
-#include "firmware/replay_run.hpp"
+#include "firmware/daemon_run.hpp"
 #include "firmware/run_state.hpp"
 #include "sched/executive.hpp"
 #include "sched/worker_thread.hpp"
@@ -26,7 +26,7 @@ std::size_t drain_can(RunState& run) noexcept;
 // Starts the worker on `run` (which must outlive it), off the executive's real-time CPUs
 // unless o.global_worker_cpu says where. Its stop bound: the longer of 1 s and the tasks'
 // stop timeout. Start-up, main thread. False with rep.error set.
-bool start_worker(const ReplayRunOptions& o, const sched::Executive& exec, RunState& run,
-                  sched::WorkerThread& worker, ReplayRunReport& rep);
+bool start_worker(const RunOptions& o, const sched::Executive& exec, RunState& run,
+                  sched::WorkerThread& worker, RunReport& rep);
 
 }  // namespace terrastat::firmware

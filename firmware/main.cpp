@@ -4,7 +4,7 @@
 //   terrastatd --config FILE --check-config | --print-config
 //   terrastatd --version
 // main() holds the order (signals, command line, configuration, the run) and the exit
-// codes; the command line is command_line.hpp, the run's options replay_options.hpp.
+// codes; the command line is command_line.hpp, the run's options run_options.hpp.
 #include <unistd.h>
 
 #include <cstdint>
@@ -16,9 +16,9 @@
 
 #include "config/config.hpp"
 #include "firmware/command_line.hpp"
+#include "firmware/daemon_run.hpp"
 #include "firmware/outputs.hpp"
-#include "firmware/replay_options.hpp"
-#include "firmware/replay_run.hpp"
+#include "firmware/run_options.hpp"
 #include "firmware/sd_notify.hpp"
 #include "firmware/signals.hpp"
 #include "test/support/alloc_counter.hpp"  // the counting allocator linked into terrastatd
@@ -63,7 +63,7 @@ int run(const CommandLine& cli, const terrastat::config::Config& cfg,
                  ec.message().c_str());
     return 1;
   }
-  firmware::ReplayRunOptions o = firmware::replay_options(cli, cfg, signals);
+  firmware::RunOptions o = firmware::run_options(cli, cfg, signals);
   o.allocation_count = count_allocations;
   // systemd (Type=notify): the socket and address prepared now; off without NOTIFY_SOCKET.
   firmware::SdNotifier notifier;
@@ -80,7 +80,7 @@ int run(const CommandLine& cli, const terrastat::config::Config& cfg,
   // a folder this run created holds only what this run put there (the map folder's lock,
   // perhaps a first checkpoint), so it goes whole; an existing one keeps its contents.
   const bool maps_created = !std::filesystem::exists(o.map_dir, ec);
-  firmware::ReplayRunReport rep = firmware::run_replay(o);
+  firmware::RunReport rep = firmware::run_daemon(o);
   if (!rep.error.empty()) {
     std::fprintf(stderr, "terrastatd: %s\n", rep.error.c_str());
     rep = {};  // the map folder's store (its lock and descriptors) closed first
@@ -91,7 +91,7 @@ int run(const CommandLine& cli, const terrastat::config::Config& cfg,
     }
     return 1;
   }
-  // The final tiled checkpoint was written by run_replay; now the single-file maps (dense
+  // The final tiled checkpoint was written by run_daemon; now the single-file maps (dense
   // windows over the known tiles), then the summary.
   err = firmware::save_maps(*rep.pipeline, cli.out);
   if (err.empty()) {

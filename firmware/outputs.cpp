@@ -79,7 +79,7 @@ void global_lines(const pipeline::GlobalStage& g, std::ostringstream& s) {
 }
 
 // systemd's notifications (sd_notify.hpp) and the watchdog gate, by cause.
-void notify_line(const ReplayRunReport& r, const ReplayRunOptions& o, std::ostringstream& s) {
+void notify_line(const RunReport& r, const RunOptions& o, std::ostringstream& s) {
   if (o.notify == nullptr || !o.notify->enabled()) {
     s << "  systemd: off (no NOTIFY_SOCKET)\n";
     return;
@@ -94,9 +94,9 @@ void notify_line(const ReplayRunReport& r, const ReplayRunOptions& o, std::ostri
 }
 
 // The "rates and counts" part of the summary: every stage's counters by cause.
-void map_lines(const ReplayRunReport& r, const ReplayRunOptions& o, std::ostringstream& s);
+void map_lines(const RunReport& r, const RunOptions& o, std::ostringstream& s);
 
-void counts_lines(const ReplayRunReport& r, const ReplayRunOptions& o, std::ostringstream& s) {
+void counts_lines(const RunReport& r, const RunOptions& o, std::ostringstream& s) {
   const pipeline::Pipeline& p = *r.pipeline;
   const auto& lc = p.lidar().counters();
   const auto& dc = p.lidar().decoder();
@@ -137,7 +137,7 @@ void counts_lines(const ReplayRunReport& r, const ReplayRunOptions& o, std::ostr
 }
 
 // The map, rings, global maps, output and CAN counters of the summary.
-void map_lines(const ReplayRunReport& r, const ReplayRunOptions& o, std::ostringstream& s) {
+void map_lines(const RunReport& r, const RunOptions& o, std::ostringstream& s) {
   const pipeline::Pipeline& p = *r.pipeline;
   const auto& mc = p.map().counters();
   s << format(
@@ -169,7 +169,7 @@ void map_lines(const ReplayRunReport& r, const ReplayRunOptions& o, std::ostring
 }
 
 // "health at the end": sensors, map, output, tasks, memory, allocations, the hash.
-void health_lines(const ReplayRunReport& r, std::uint64_t misses, std::ostringstream& s) {
+void health_lines(const RunReport& r, std::uint64_t misses, std::ostringstream& s) {
   const pipeline::Pipeline& p = *r.pipeline;
   const std::uint32_t f = p.last_flags();
   s << "\nhealth at the end\n";
@@ -194,8 +194,7 @@ void health_lines(const ReplayRunReport& r, std::uint64_t misses, std::ostringst
 }
 
 // What ran: input, clock, data span and the task table; returns the total deadline misses.
-std::uint64_t summary_head(std::ostringstream& s, const ReplayRunReport& r,
-                           const ReplayRunOptions& o) {
+std::uint64_t summary_head(std::ostringstream& s, const RunReport& r, const RunOptions& o) {
   s << "terrastatd run summary\n======================\n";
   if (o.live) {
     s << "input:      live: Velodyne UDP " << o.live_input.lidar_address << ":"
@@ -259,8 +258,7 @@ std::string save_maps(pipeline::Pipeline& p, const std::string& dir) {
                    [&](ByteSink& s) { return save_trav_map(*trav, s, geodetic); });
 }
 
-std::string write_summary(const ReplayRunReport& r, const ReplayRunOptions& o,
-                          const std::string& path) {
+std::string write_summary(const RunReport& r, const RunOptions& o, const std::string& path) {
   std::ostringstream s;
   const std::uint64_t misses = summary_head(s, r, o);
   counts_lines(r, o, s);

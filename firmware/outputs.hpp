@@ -5,14 +5,13 @@
 // buffer, not one write(2) per cell) and the one-page summary. Empty string on success.
 #include <string>
 
-#include "firmware/replay_run.hpp"
+#include "firmware/daemon_run.hpp"
 
 namespace terrastat::firmware {
 
 // Allocates the dense windows (pipeline::GlobalStage::dense_terrain); may read stored tiles.
 std::string save_maps(pipeline::Pipeline& p, const std::string& dir);
 // The summary: what ran, rates, misses, health; also printed to stdout.
-std::string write_summary(const ReplayRunReport& r, const ReplayRunOptions& o,
-                          const std::string& path);
+std::string write_summary(const RunReport& r, const RunOptions& o, const std::string& path);
 
 }  // namespace terrastat::firmware

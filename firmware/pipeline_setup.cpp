@@ -8,7 +8,7 @@
 
 namespace terrastat::firmware {
 
-bool open_pipeline(const ReplayRunOptions& o, ReplayRunReport& rep) {
+bool open_pipeline(const RunOptions& o, RunReport& rep) {
   const auto cal = o.lidar_calibration ? o.lidar_calibration
                                        : hal::velodyne::default_calibration(o.pipeline.lidar.model);
   if (!cal) {

@@ -8,10 +8,10 @@
 // Start-up, main thread: allocates, reads the folder. rep owns the store and the pipeline
 // (rep.store declared first, so it outlives the pipeline that points to it). False with
 // rep.error set, nothing started.
-#include "firmware/replay_run.hpp"
+#include "firmware/daemon_run.hpp"
 
 namespace terrastat::firmware {
 
-bool open_pipeline(const ReplayRunOptions& o, ReplayRunReport& rep);
+bool open_pipeline(const RunOptions& o, RunReport& rep);
 
 }  // namespace terrastat::firmware

@@ -20,7 +20,7 @@ TimeNs percentile(std::vector<TimeNs>& v, double q) {
 
 }  // namespace
 
-void fill_results(RunState& run, ReplayRunReport& rep) {
+void fill_results(RunState& run, RunReport& rep) {
   rep.published = run.publisher.counts();
   rep.snapshot_hash = rep.pipeline->snapshot_hash();
   rep.snapshots = rep.pipeline->map().counters().publications;
@@ -29,7 +29,7 @@ void fill_results(RunState& run, ReplayRunReport& rep) {
   rep.latency_max_ns = percentile(run.latencies, 1.0);
 }
 
-void note_allocations(const ReplayRunOptions& o, std::uint64_t at_init, ReplayRunReport& rep) {
+void note_allocations(const RunOptions& o, std::uint64_t at_init, RunReport& rep) {
   if (o.allocation_count != nullptr) {
     rep.allocations_after_init = o.allocation_count() - at_init;
     rep.allocations_counted = true;

@@ -8,7 +8,7 @@
 
 namespace terrastat::firmware {
 
-bool load_replay(const ReplayRunOptions& o, Sources& s, ReplayRunReport& rep) {
+bool load_replay(const RunOptions& o, Sources& s, RunReport& rep) {
   s.feed = std::make_unique<hal::replay::ReplayFeed>();
   if (!s.feed->load(o.pcap_path, o.ins_path, o.max_replay_bytes, &rep.error)) {
     return false;
@@ -18,7 +18,7 @@ bool load_replay(const ReplayRunOptions& o, Sources& s, ReplayRunReport& rep) {
   return true;
 }
 
-bool open_live(const ReplayRunOptions& o, Sources& s, ReplayRunReport& rep) {
+bool open_live(const RunOptions& o, Sources& s, RunReport& rep) {
   auto lidar = std::make_unique<LiveLidarSource>();
   if (!lidar->open(o.live_input, &rep.error)) {
     return false;
@@ -45,7 +45,6 @@ bool open_live(const ReplayRunOptions& o, Sources& s, ReplayRunReport& rep) {
       return false;
     }
     s.live_ins = ins.get();
-    s.live_ins_mut = ins.get();
     s.ins = std::move(ins);
   }
   s.live_lidar = lidar.get();

@@ -10,10 +10,10 @@
 #include <memory>
 #include <string>
 
+#include "firmware/daemon_run.hpp"
 #include "firmware/input_source.hpp"
 #include "firmware/live_can_ins.hpp"
 #include "firmware/live_source.hpp"
-#include "firmware/replay_run.hpp"
 #include "hal/replay/replay_feed.hpp"
 
 namespace terrastat::firmware {
@@ -22,19 +22,18 @@ struct Sources {
   std::unique_ptr<hal::replay::ReplayFeed> feed;
   std::unique_ptr<LidarSource> lidar;
   std::unique_ptr<InsSource> ins;
-  const LiveLidarSource* live_lidar = nullptr;  // the same objects, for their counters
-  const LiveInsSource* live_ins = nullptr;
+  const LiveLidarSource* live_lidar = nullptr;     // the same objects, for their counters
+  LiveInsSource* live_ins = nullptr;               // non-const: start-up gives it the PPS line
   const LiveCanInsSource* live_can_ins = nullptr;  // [ins] source = "can" instead
-  LiveInsSource* live_ins_mut = nullptr;           // the same, for the PPS line
 };
 
 // The capture and the INS stream (o.pcap_path, o.ins_path, at most o.max_replay_bytes) into
 // memory with their time indexes. False with rep.error set.
-bool load_replay(const ReplayRunOptions& o, Sources& s, ReplayRunReport& rep);
+bool load_replay(const RunOptions& o, Sources& s, RunReport& rep);
 
 // The live devices of o.live_input: a receive buffer smaller than asked is a warning on
 // stderr (not fatal). False with rep.error set (a missing device: nothing started).
-bool open_live(const ReplayRunOptions& o, Sources& s, ReplayRunReport& rep);
+bool open_live(const RunOptions& o, Sources& s, RunReport& rep);
 
 // The live sources' counter lines by cause (counter_lines.hpp), after the run.
 std::string live_counts(const Sources& s);

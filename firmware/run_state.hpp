@@ -1,8 +1,8 @@
 #pragma once
-// What terrastatd's tasks share during one run (replay_run.hpp): the pipeline, the sources,
+// What terrastatd's tasks share during one run (daemon_run.hpp): the pipeline, the sources,
 // the clock mapping, the publishers and the monitor's state, each member with one writer
 // (the comment says which task; the others read it, or read it only after the executive
-// stopped). Built at start-up by replay_run.cpp (make_run: the options copied in, pointers
+// stopped). Built at start-up by daemon_run.cpp (make_run: the options copied in, pointers
 // to objects the run owns elsewhere, the latency record reserved), then handed to the
 // executive as every task's context; nothing in it allocates after that.
 //

@@ -18,8 +18,7 @@ namespace {
 using pipeline::MonoNs;
 
 // Tasks added and the executive initialised (threads parked). False with rep.error set.
-bool init_executive(const ReplayRunOptions& o, RunState& run, sched::Executive& exec,
-                    ReplayRunReport& rep) {
+bool init_executive(const RunOptions& o, RunState& run, sched::Executive& exec, RunReport& rep) {
   if (const char* why = add_tasks(exec, run)) {
     rep.error = why;
     return false;
@@ -40,8 +39,7 @@ bool init_executive(const ReplayRunOptions& o, RunState& run, sched::Executive& 
 }
 
 // The main thread while the tasks run: progress, the end of the data, a stop request.
-void wait_for_end(const ReplayRunOptions& o, const RunState& run, const DataSpan& span,
-                  ReplayRunReport& rep) {
+void wait_for_end(const RunOptions& o, const RunState& run, const DataSpan& span, RunReport& rep) {
   TimeNs last_progress = sched::Executive::now_ns();
   while (rep.error.empty()) {
     const timespec pause{0, 50'000'000};
@@ -64,7 +62,7 @@ void wait_for_end(const ReplayRunOptions& o, const RunState& run, const DataSpan
 // systemd: READY=1 once initialised, the watchdog gate armed so that the first ping is due
 // one interval after the tasks start (epoch); STOPPING=1 when shutdown begins (after the
 // shutdown flag, so the monitor sends nothing after it).
-void notify_ready(const ReplayRunOptions& o, RunState& run, TimeNs epoch, bool realtime) {
+void notify_ready(const RunOptions& o, RunState& run, TimeNs epoch, bool realtime) {
   if (run.notify == nullptr) {
     return;
   }
@@ -81,7 +79,7 @@ void notify_stopping(RunState& run) {
 
 // The clock mapping at the start: a replay's first datum at the epoch; live, until the INS
 // clock mapping exists, the host's CLOCK_REALTIME, taken as GPS-disciplined.
-void set_start_clock(const ReplayRunOptions& o, RunState& run, const DataSpan& span, TimeNs epoch) {
+void set_start_clock(const RunOptions& o, RunState& run, const DataSpan& span, TimeNs epoch) {
   if (o.live) {
     timespec rt{};
     (void)clock_gettime(CLOCK_REALTIME, &rt);
@@ -94,7 +92,7 @@ void set_start_clock(const ReplayRunOptions& o, RunState& run, const DataSpan& s
 }
 
 // After the executive and the worker stopped: the monitor's and the audit's figures.
-void collect_threaded(const sched::Executive& exec, const RunState& run, ReplayRunReport& rep) {
+void collect_threaded(const sched::Executive& exec, const RunState& run, RunReport& rep) {
   for (std::size_t i = 0; i < exec.table().size(); ++i) {
     rep.stuck_reports += run.watch.late_episodes(i);
   }
@@ -108,8 +106,7 @@ void collect_threaded(const sched::Executive& exec, const RunState& run, ReplayR
 
 }  // namespace
 
-void run_threaded(const ReplayRunOptions& o, RunState& run, const DataSpan& span,
-                  ReplayRunReport& rep) {
+void run_threaded(const RunOptions& o, RunState& run, const DataSpan& span, RunReport& rep) {
   auto exec = std::make_unique<sched::Executive>();
   if (!init_executive(o, run, *exec, rep)) {
     return;

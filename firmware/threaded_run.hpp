@@ -11,12 +11,11 @@
 //
 // Main thread; blocks for the run, polling every 50 ms for the end of the data or a stop
 // request. No allocation after "init complete" (counted into rep). Errors in rep.error.
-#include "firmware/replay_run.hpp"
+#include "firmware/daemon_run.hpp"
 #include "firmware/run_state.hpp"
 
 namespace terrastat::firmware {
 
-void run_threaded(const ReplayRunOptions& o, RunState& run, const DataSpan& span,
-                  ReplayRunReport& rep);
+void run_threaded(const RunOptions& o, RunState& run, const DataSpan& span, RunReport& rep);
 
 }  // namespace terrastat::firmware

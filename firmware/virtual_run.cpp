@@ -12,8 +12,7 @@
 namespace terrastat::firmware {
 
 // Single thread, simulated time; the global maps and the CAN log drained between slices.
-void run_virtual(const ReplayRunOptions& o, RunState& run, const DataSpan& span,
-                 ReplayRunReport& rep) {
+void run_virtual(const RunOptions& o, RunState& run, const DataSpan& span, RunReport& rep) {
   sched::TaskTable table;
   if (const char* why = add_tasks(table, run)) {
     rep.error = why;

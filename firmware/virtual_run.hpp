@@ -8,12 +8,11 @@
 //
 // Main thread; blocks for the run (until span.end_gps on the data's clock or a stop
 // request). No allocation after "init complete" (counted into rep). Errors in rep.error.
-#include "firmware/replay_run.hpp"
+#include "firmware/daemon_run.hpp"
 #include "firmware/run_state.hpp"
 
 namespace terrastat::firmware {
 
-void run_virtual(const ReplayRunOptions& o, RunState& run, const DataSpan& span,
-                 ReplayRunReport& rep);
+void run_virtual(const RunOptions& o, RunState& run, const DataSpan& span, RunReport& rep);
 
 }  // namespace terrastat::firmware

@@ -8,7 +8,7 @@
 #include <span>
 
 #include "config/config.hpp"
-#include "firmware/replay_run.hpp"
+#include "firmware/daemon_run.hpp"
 #include "firmware/task_set.hpp"
 #include "test/firmware/wire_fixture.hpp"
 #include "test/support/alloc_counter.hpp"
@@ -16,8 +16,8 @@
 
 namespace {
 
-using terrastat::firmware::ReplayRunOptions;
-using terrastat::firmware::ReplayRunReport;
+using terrastat::firmware::RunOptions;
+using terrastat::firmware::RunReport;
 
 // The published snapshots of the fixture drive on the virtual clock, hashed
 // (pipeline/cost_snapshot.hpp). The same on x86-64-v3 and aarch64 at every optimisation
@@ -33,9 +33,9 @@ terrastat::config::Config default_config() {
   return loaded.config;
 }
 
-ReplayRunOptions options(const std::string& pcap, bool virtual_clock) {
+RunOptions options(const std::string& pcap, bool virtual_clock) {
   const auto cfg = default_config();
-  ReplayRunOptions o;
+  RunOptions o;
   o.pcap_path = pcap;
   o.ins_path = terrastat::test::wire_drive().ins;
   o.virtual_clock = virtual_clock;
@@ -63,8 +63,8 @@ std::size_t known(std::span<const terrastat::CellStats> cells) {
 
 TEST_CASE("virtual-clock replay: same snapshots every run, equal to the reference", "[firmware]") {
   const auto& d = terrastat::test::wire_drive();
-  const ReplayRunReport a = terrastat::firmware::run_replay(options(d.pcap, true));
-  const ReplayRunReport b = terrastat::firmware::run_replay(options(d.pcap, true));
+  const RunReport a = terrastat::firmware::run_daemon(options(d.pcap, true));
+  const RunReport b = terrastat::firmware::run_daemon(options(d.pcap, true));
   REQUIRE(a.error.empty());
   REQUIRE(b.error.empty());
   // Not vacuous: the run mapped the drive and published valid snapshots.
@@ -87,8 +87,8 @@ TEST_CASE("virtual-clock replay: same snapshots every run, equal to the referenc
 TEST_CASE("virtual-clock replay: one return moved (a 0.5 m spike) changes the hash", "[firmware]") {
   const auto& d = terrastat::test::wire_drive();
   const std::string moved = terrastat::test::moved_return_copy(d);
-  const ReplayRunReport a = terrastat::firmware::run_replay(options(d.pcap, true));
-  const ReplayRunReport b = terrastat::firmware::run_replay(options(moved, true));
+  const RunReport a = terrastat::firmware::run_daemon(options(d.pcap, true));
+  const RunReport b = terrastat::firmware::run_daemon(options(moved, true));
   REQUIRE(a.error.empty());
   REQUIRE(b.error.empty());
   CHECK(a.snapshot_hash != b.snapshot_hash);
@@ -99,8 +99,8 @@ TEST_CASE("virtual-clock replay: datagrams delivered twice are dropped, not mapp
   const auto& d = terrastat::test::wire_drive();
   int repeated = 0;
   const std::string dup = terrastat::test::duplicated_copy(d, 10, &repeated);
-  const ReplayRunReport a = terrastat::firmware::run_replay(options(d.pcap, true));
-  const ReplayRunReport b = terrastat::firmware::run_replay(options(dup, true));
+  const RunReport a = terrastat::firmware::run_daemon(options(d.pcap, true));
+  const RunReport b = terrastat::firmware::run_daemon(options(dup, true));
   REQUIRE(a.error.empty());
   REQUIRE(b.error.empty());
   REQUIRE(repeated > 100);
@@ -120,7 +120,7 @@ TEST_CASE("virtual-clock replay: datagrams delivered twice are dropped, not mapp
 
 TEST_CASE("terrastatd's replay equals `terrastat replay` cell for cell", "[firmware]") {
   const auto& d = terrastat::test::wire_drive();
-  const ReplayRunReport fw = terrastat::firmware::run_replay(options(d.pcap, true));
+  const RunReport fw = terrastat::firmware::run_daemon(options(d.pcap, true));
   REQUIRE(fw.error.empty());
   const auto cfg = default_config();
   terrastat::sim::WireReplayOptions o;

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "config/config.hpp"
-#include "firmware/replay_run.hpp"
+#include "firmware/daemon_run.hpp"
 #include "firmware/sd_notify.hpp"
 #include "firmware/task_set.hpp"
 #include "test/firmware/notify_support.hpp"
@@ -33,7 +33,7 @@ TEST_CASE("a stuck map job withholds the watchdog ping and names the late task",
           "[firmware][notify][threaded]") {
   auto loaded = terrastat::config::load_file(TERRASTAT_DEFAULT_CONFIG);
   REQUIRE(loaded.error.empty());
-  terrastat::firmware::ReplayRunOptions o;
+  terrastat::firmware::RunOptions o;
   o.pcap_path = terrastat::test::wire_drive().pcap;
   o.ins_path = terrastat::test::wire_drive().ins;
   o.allow_non_rt = true;
@@ -59,7 +59,7 @@ TEST_CASE("a stuck map job withholds the watchdog ping and names the late task",
       }
     }
   });
-  const terrastat::firmware::ReplayRunReport rep = terrastat::firmware::run_replay(o);
+  const terrastat::firmware::RunReport rep = terrastat::firmware::run_daemon(o);
   done.store(true);
   reader.join();
   for (std::string& x : l.drain()) {

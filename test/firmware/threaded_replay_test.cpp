@@ -19,7 +19,7 @@
 #include <span>
 
 #include "config/config.hpp"
-#include "firmware/replay_run.hpp"
+#include "firmware/daemon_run.hpp"
 #include "firmware/task_set.hpp"
 #include "test/firmware/wire_fixture.hpp"
 #include "test/support/alloc_counter.hpp"
@@ -27,13 +27,13 @@
 
 namespace {
 
-using terrastat::firmware::ReplayRunOptions;
-using terrastat::firmware::ReplayRunReport;
+using terrastat::firmware::RunOptions;
+using terrastat::firmware::RunReport;
 
-ReplayRunOptions options(bool virtual_clock) {
+RunOptions options(bool virtual_clock) {
   auto loaded = terrastat::config::load_file(TERRASTAT_DEFAULT_CONFIG);
   REQUIRE(loaded.error.empty());
-  ReplayRunOptions o;
+  RunOptions o;
   o.pcap_path = terrastat::test::wire_drive().pcap;
   o.ins_path = terrastat::test::wire_drive().ins;
   o.virtual_clock = virtual_clock;
@@ -133,12 +133,12 @@ TEST_CASE("threaded 1x replay: no misses, no allocations, the virtual clock's ma
   // platform held, the firmware must meet every deadline; a second run is allowed, and a
   // cost problem fails both. (The probe used to run after the run, for 2 s: on a loaded VM
   // it saw < 1 ms while the run beside it had stalls of 1.3-2.3 ms and misses.)
-  const ReplayRunOptions threaded = options(false);  // the task set of every run below
+  const RunOptions threaded = options(false);  // the task set of every run below
   terrastat::TimeNs tightest = INT64_MAX;
   for (const auto& t : threaded.tasks) {
     tightest = std::min(tightest, t.deadline_ns > 0 ? t.deadline_ns : t.period_ns);
   }
-  ReplayRunReport rt;
+  RunReport rt;
   std::uint64_t misses = 0;
   // Budget overruns are judged on each job's thread CPU time, but a guest's thread CPU time
   // includes the time the hypervisor held its vCPU mid-job (one failed a run here at 4.25 ms
@@ -147,7 +147,7 @@ TEST_CASE("threaded 1x replay: no misses, no allocations, the virtual clock's ma
   bool decidable = true;
   for (int attempt = 0; attempt < 2; ++attempt) {
     PlatformProbe probe(threaded.top_priority + 1);  // started before init: no allocation after
-    rt = terrastat::firmware::run_replay(threaded);
+    rt = terrastat::firmware::run_daemon(threaded);
     const terrastat::TimeNs platform = probe.finish();
     REQUIRE(rt.error.empty());
     decidable = platform >= 0 && platform < tightest / 2;
@@ -186,7 +186,7 @@ TEST_CASE("threaded 1x replay: no misses, no allocations, the virtual clock's ma
   REQUIRE(rt.allocations_counted);
   CHECK(rt.allocations_after_init == 0);
   // Event time: the same scans with the same poses, so the same maps as the virtual clock.
-  const ReplayRunReport vc = terrastat::firmware::run_replay(options(true));
+  const RunReport vc = terrastat::firmware::run_daemon(options(true));
   REQUIRE(vc.error.empty());
   CHECK(rt.pipeline->map().counters().scans_ingested ==
         vc.pipeline->map().counters().scans_ingested);
@@ -205,10 +205,10 @@ TEST_CASE("threaded 1x replay: no misses, no allocations, the virtual clock's ma
 
 TEST_CASE("threaded replay: a stuck map job is reported within one monitor period",
           "[firmware][threaded]") {
-  ReplayRunOptions o = options(false);
+  RunOptions o = options(false);
   o.stall_map_job = 50;  // 0.5 s in, well inside the replay
   o.stall_map_ns = 300 * terrastat::kNsPerMs;
-  const ReplayRunReport rt = terrastat::firmware::run_replay(o);
+  const RunReport rt = terrastat::firmware::run_daemon(o);
   REQUIRE(rt.error.empty());
   const auto map = static_cast<std::size_t>(terrastat::firmware::TaskId::kMap);
   // The stalled job overran its budget and missed its deadline, and the monitor saw it.

@@ -37,7 +37,7 @@
 #include <vector>
 
 #include "config/config.hpp"
-#include "firmware/replay_run.hpp"
+#include "firmware/daemon_run.hpp"
 #include "firmware/task_set.hpp"
 #include "firmware/warm_up.hpp"
 #include "hal/ins/attitude.hpp"
@@ -245,14 +245,14 @@ bool threaded_figures(const char* tag, const std::string& pcap, const std::strin
                       const config::FirmwareConfig& fw, const pipeline::PipelineConfig& cfg,
                       const std::optional<hal::velodyne::Calibration>& cal) {
   // Threaded 1x on the executive.
-  firmware::ReplayRunOptions o;
+  firmware::RunOptions o;
   o.pcap_path = pcap;
   o.ins_path = ins;
   o.allow_non_rt = true;
   o.pipeline = cfg;
   o.lidar_calibration = cal;
   o.tasks = firmware::task_params(fw.tasks);
-  const auto rep = firmware::run_replay(o);
+  const auto rep = firmware::run_daemon(o);
   if (!rep.error.empty()) {
     std::fprintf(stderr, "bench_firmware: %s\n", rep.error.c_str());
     return false;

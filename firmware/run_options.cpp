@@ -1,4 +1,4 @@
-#include "firmware/replay_options.hpp"
+#include "firmware/run_options.hpp"
 
 #include <cmath>
 
@@ -6,10 +6,9 @@
 
 namespace terrastat::firmware {
 
-ReplayRunOptions replay_options(const CommandLine& cli, const config::Config& cfg,
-                                const SignalWatch& sig) {
+RunOptions run_options(const CommandLine& cli, const config::Config& cfg, const SignalWatch& sig) {
   const auto& fw = cfg.firmware;
-  ReplayRunOptions o;
+  RunOptions o;
   o.pcap_path = cli.pcap;
   o.ins_path = cli.ins;
   o.virtual_clock = cli.virtual_clock;

@@ -1,5 +1,5 @@
 #pragma once
-// The run's options (ReplayRunOptions, replay_run.hpp) from the validated configuration and
+// The run's options (RunOptions, daemon_run.hpp) from the validated configuration and
 // the command line: the executive, tasks, pipeline, live inputs, GPIO roles and watchdog
 // from [executive], [tasks.*] and the rest; the input files, the output folder (OUT/maps,
 // OUT/cost.candump, the audit logs in OUT), the flags and the fault injection from the
@@ -9,12 +9,11 @@
 // Start-up, main thread; allocates (strings, the configuration's copies).
 #include "config/config.hpp"
 #include "firmware/command_line.hpp"
-#include "firmware/replay_run.hpp"
+#include "firmware/daemon_run.hpp"
 #include "firmware/signals.hpp"
 
 namespace terrastat::firmware {
 
-ReplayRunOptions replay_options(const CommandLine& cli, const config::Config& cfg,
-                                const SignalWatch& sig);
+RunOptions run_options(const CommandLine& cli, const config::Config& cfg, const SignalWatch& sig);
 
 }  // namespace terrastat::firmware

@@ -1,4 +1,4 @@
-#include "firmware/replay_run.hpp"
+#include "firmware/daemon_run.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -26,7 +26,7 @@ namespace {
 constexpr TimeNs kLiveLatencyWindowNs = 3600 * kNsPerS;
 
 // The data's time span: first datum to the end of the replay (or the stop-after limit).
-DataSpan data_span(const hal::replay::ReplayFeed& feed, const ReplayRunOptions& o, int leap) {
+DataSpan data_span(const hal::replay::ReplayFeed& feed, const RunOptions& o, int leap) {
   DataSpan d;
   d.first_gps = std::min(capture_gps(feed.datagrams().front(), leap), feed.first_ins_gps_ns());
   d.end_gps =
@@ -37,7 +37,7 @@ DataSpan data_span(const hal::replay::ReplayFeed& feed, const ReplayRunOptions& 
   return d;
 }
 
-std::unique_ptr<RunState> make_run(const ReplayRunOptions& o, pipeline::Pipeline& p,
+std::unique_ptr<RunState> make_run(const RunOptions& o, pipeline::Pipeline& p,
                                    const Sources& sources) {
   auto run = std::make_unique<RunState>();
   run->p = &p;
@@ -55,8 +55,7 @@ std::unique_ptr<RunState> make_run(const ReplayRunOptions& o, pipeline::Pipeline
 }
 
 // The data span (live: unbounded) and the latency record's capacity, at start-up.
-DataSpan plan_span(const ReplayRunOptions& o, const Sources& sources, RunState& run,
-                   ReplayRunReport& rep) {
+DataSpan plan_span(const RunOptions& o, const Sources& sources, RunState& run, RunReport& rep) {
   const DataSpan span = o.live ? DataSpan{0, std::numeric_limits<TimeNs>::max()}
                                : data_span(*sources.feed, o, run.leap);
   const TimeNs map_period = o.tasks[static_cast<std::size_t>(TaskId::kMap)].period_ns;
@@ -70,8 +69,8 @@ DataSpan plan_span(const ReplayRunOptions& o, const Sources& sources, RunState& 
 
 // 4. The end: last hand-overs and the local maps into the global maps, single-threaded;
 // the final checkpoint; the CAN log committed.
-void finish_run(const ReplayRunOptions& o, RunState& run, CanCostPublisher* can,
-                hal::AtomicFileSink* can_log, ReplayRunReport& rep) {
+void finish_run(const RunOptions& o, RunState& run, CanCostPublisher* can,
+                hal::AtomicFileSink* can_log, RunReport& rep) {
   if (run.gpio != nullptr) {
     run.gpio->safe_state();  // before the final checkpoint: nothing claims a valid map now
   }
@@ -99,8 +98,8 @@ void finish_run(const ReplayRunOptions& o, RunState& run, CanCostPublisher* can,
 
 }  // namespace
 
-ReplayRunReport run_replay(const ReplayRunOptions& o) {
-  ReplayRunReport rep;
+RunReport run_daemon(const RunOptions& o) {
+  RunReport rep;
   if (o.live && o.virtual_clock) {
     rep.error = "live input runs on the threaded executive only (no --virtual-clock)";
     return rep;
@@ -134,7 +133,7 @@ ReplayRunReport run_replay(const ReplayRunOptions& o) {
   if (gpio.any()) {
     run->gpio = &gpio;
     if (sources.live_ins != nullptr && gpio.pps() != nullptr) {
-      sources.live_ins_mut->set_pps(gpio.pps());
+      sources.live_ins->set_pps(gpio.pps());
     }
   }
   // 3. Warm-up, then the tasks.

@@ -1,13 +1,13 @@
 #pragma once
-// terrastatd on a replay: the pipeline's stages as executive tasks, fed from a capture and
-// an INS stream held in memory (hal/replay), on the threaded executive at 1× or on the
-// virtual clock (single thread, modelled job costs: deterministic, as fast as the CPU
-// allows). The global maps are owned by one non-real-time worker thread (threaded) or
-// drained between simulated slices (virtual). Start-up order: allocate everything, warm
-// up, init the executive, "init complete" (no allocation from here on the task paths),
-// start on a period boundary.
+// One terrastatd run: the pipeline's stages as executive tasks, fed live (the Velodyne UDP
+// receiver and the INS on serial or CAN: threaded only) or from a capture and an INS stream
+// held in memory (hal/replay), on the threaded executive at 1× or on the virtual clock
+// (single thread, modelled job costs: deterministic, as fast as the CPU allows). The global maps
+// are owned by one non-real-time worker thread (threaded) or drained between simulated slices
+// (virtual). Start-up order: allocate everything, warm up, init the executive, "init complete" (no
+// allocation from here on the task paths), start on a period boundary.
 //
-// replay_run.cpp holds that order and the end; the parts: run_sources (the inputs),
+// daemon_run.cpp holds that order and the end; the parts: run_sources (the inputs),
 // pipeline_setup (the pipeline and its map folder), can_output_setup, warm_up, run_state
 // (what the tasks share), task_entries and monitor_task (the task bodies), virtual_run and
 // threaded_run (the two executives), global_worker (the non-real-time side), run_report
@@ -31,7 +31,7 @@ namespace terrastat::firmware {
 
 class SdNotifier;
 
-struct ReplayRunOptions {
+struct RunOptions {
   std::string pcap_path;
   std::string ins_path;
   bool virtual_clock = false;
@@ -89,7 +89,7 @@ struct TaskFigures {
   int priority = 0;
 };
 
-struct ReplayRunReport {
+struct RunReport {
   std::string error;  // empty on success
   bool stopped_by_signal = false;
   bool realtime = false;  // SCHED_FIFO and mlockall held
@@ -126,6 +126,6 @@ struct ReplayRunReport {
 // The whole run, start-up to the end, on the calling (main) thread; blocks until the data
 // ends or o.stop_request is set. Error in the report's error (nothing started, or what
 // failed); the report owns the finished pipeline.
-ReplayRunReport run_replay(const ReplayRunOptions& options);
+RunReport run_daemon(const RunOptions& options);
 
 }  // namespace terrastat::firmware
