@@ -1,17 +1,8 @@
 #include "firmware/live_can_ins.hpp"
 
-#include <time.h>
+#include "firmware/host_clock.hpp"
 
 namespace terrastat::firmware {
-namespace {
-
-TimeNs clock_ns(clockid_t id) noexcept {
-  timespec ts{};
-  (void)clock_gettime(id, &ts);  // vDSO: no system call, never blocks
-  return static_cast<TimeNs>(ts.tv_sec) * kNsPerS + ts.tv_nsec;
-}
-
-}  // namespace
 
 bool LiveCanInsSource::open(const config::LiveInputConfig& c, int leap_seconds,
                             std::string* error) {
@@ -62,10 +53,10 @@ std::size_t LiveCanInsSource::poll(pipeline::GpsNs /*now*/, pipeline::Pipeline& 
       ++(io == hal::CanIo::link_down ? counters_.link_down : counters_.receive_errors);
       break;
     }
-    const TimeNs read_mono = clock_ns(CLOCK_MONOTONIC);
+    const TimeNs read_mono = host_monotonic_now().ns;
     if (rx_realtime == 0) {
       ++counters_.no_stamp;
-      rx_realtime = clock_ns(CLOCK_REALTIME);
+      rx_realtime = host_realtime_now().ns;
     }
     ++counters_.frames;
     ++frames;

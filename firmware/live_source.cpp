@@ -1,20 +1,10 @@
 #include "firmware/live_source.hpp"
 
-#include <time.h>
-
 #include <cstring>
 
+#include "firmware/host_clock.hpp"
+
 namespace terrastat::firmware {
-namespace {
-
-TimeNs monotonic_now_ns() noexcept {
-  timespec ts{};
-  (void)clock_gettime(CLOCK_MONOTONIC, &ts);  // vDSO: no system call, never blocks
-  return static_cast<TimeNs>(ts.tv_sec) * kNsPerS + ts.tv_nsec;
-}
-
-}  // namespace
-
 bool LiveLidarSource::open(const config::LiveInputConfig& c, std::string* error) {
   // The loader has checked these (config::check_live_lidar); checked again for callers
   // that build the configuration in code.
@@ -99,7 +89,7 @@ std::size_t LiveInsSource::poll(pipeline::GpsNs /*now*/, pipeline::Pipeline& p) 
       took = (ev.rising && clock_.observe_pps(ev.monotonic_ns)) || took;
     }
     if (took) {
-      if (const auto off = clock_.offset(monotonic_now_ns())) {  // host − gps
+      if (const auto off = clock_.offset(host_monotonic_now().ns)) {  // host − gps
         gps_minus_mono_.store(-*off, std::memory_order_relaxed);
         mapped_.store(true, std::memory_order_release);
       }
@@ -108,7 +98,7 @@ std::size_t LiveInsSource::poll(pipeline::GpsNs /*now*/, pipeline::Pipeline& p) 
   std::size_t reads = 0;
   for (int i = 0; i < kMaxReadsPerJob; ++i) {  // bounded; a full buffer means more waits
     const hal::serial::IoResult r = port_.read(buf_);
-    const TimeNs read_mono = monotonic_now_ns();
+    const TimeNs read_mono = host_monotonic_now().ns;
     if (!r.ok()) {
       ++(r.error == hal::serial::SerialError::kHangup ? counters_.hangups : counters_.read_errors);
       break;

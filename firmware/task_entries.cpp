@@ -2,6 +2,7 @@
 
 #include <array>
 
+#include "firmware/host_clock.hpp"
 #include "firmware/monitor_task.hpp"
 
 namespace terrastat::firmware {
@@ -71,9 +72,13 @@ void cost_entry(void* ctx, const sched::JobContext& job) noexcept {
   const AuditTotals audit = r.exec != nullptr ? audit_totals(*r.exec) : AuditTotals{};
   const auto misses = static_cast<std::uint32_t>(audit.misses);
   const auto overruns = static_cast<std::uint32_t>(audit.overruns);
-  // Stamped on the data's clock, so a virtual-clock run writes the same log every time.
   const GpsNs now_gps = r.clock().to_gps(MonoNs{job.release_ns});
-  const TimeNs now_rt = pipeline::realtime_from_gps(now_gps, r.leap).ns;
+  // The candump log's stamps. A replay: the data's clock, so a virtual-clock run writes the
+  // same log every time. Live: the host's CLOCK_REALTIME, as the kernel stamps a frame on a
+  // bus. (The data's clock moves back when the INS clock mapping takes over from the
+  // host's, and the log's stamps then advanced by bus time alone until it caught up.)
+  const TimeNs now_rt =
+      r.live ? host_realtime_now().ns : pipeline::realtime_from_gps(now_gps, r.leap).ns;
   r.publisher.job(latest, misses, overruns, now_rt);
   const bool inhibit = r.gpio != nullptr && r.gpio->inhibited();
   const bool stopping = r.shutdown.load(std::memory_order_acquire);

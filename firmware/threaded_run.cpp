@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "firmware/global_worker.hpp"
+#include "firmware/host_clock.hpp"
 #include "firmware/run_report.hpp"
 #include "firmware/task_entries.hpp"
 #include "sched/executive.hpp"
@@ -81,10 +82,7 @@ void notify_stopping(RunState& run) {
 // clock mapping exists, the host's CLOCK_REALTIME, taken as GPS-disciplined.
 void set_start_clock(const RunOptions& o, RunState& run, const DataSpan& span, TimeNs epoch) {
   if (o.live) {
-    timespec rt{};
-    (void)clock_gettime(CLOCK_REALTIME, &rt);
-    const TimeNs rt_ns = static_cast<TimeNs>(rt.tv_sec) * kNsPerS + rt.tv_nsec;
-    run.gps_minus_mono.store(pipeline::gps_from_realtime(pipeline::RealtimeNs{rt_ns}, run.leap).ns -
+    run.gps_minus_mono.store(pipeline::gps_from_realtime(host_realtime_now(), run.leap).ns -
                              sched::Executive::now_ns());
   } else {
     run.gps_minus_mono.store(span.first_gps - epoch);

@@ -33,15 +33,11 @@
 #include "tools/sim/wire_writer.hpp"
 
 namespace terrastat::test::live {
-namespace {
-
 TimeNs realtime_now() {
   timespec ts{};
   clock_gettime(CLOCK_REALTIME, &ts);
   return static_cast<TimeNs>(ts.tv_sec) * terrastat::kNsPerS + ts.tv_nsec;
 }
-
-}  // namespace
 
 // A drive of `length_m` at 2 m/s starting at the host's present GPS time: the lidar's
 // top-of-hour stamps resolve only within 30 minutes of the receive stamp (the shared

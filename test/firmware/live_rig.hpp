@@ -63,6 +63,8 @@ struct StatusAt {
 LiveDrive make_drive(double length_m);
 // The 3 m drive most cases share (1.5 s of lidar, 2.5 s of INS), made once.
 const LiveDrive& live_drive();
+// CLOCK_REALTIME now (the CAN log's clock live).
+TimeNs realtime_now();
 // A UDP port free on loopback now (bound to 0, read back, released).
 std::uint16_t free_udp_port();
 // The default configuration, a 100 m global extent (a fast checkpoint), no CAN socket

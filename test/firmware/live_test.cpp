@@ -28,7 +28,9 @@ using terrastat::test::count_before;
 using terrastat::test::slurp;
 
 TEST_CASE("terrastatd live: loopback UDP and a pty INS line map the drive", "[firmware][live]") {
+  const TimeNs before_rt = realtime_now();
   const LiveOutcome r = run_live("live", true);
+  const TimeNs after_rt = realtime_now();
   INFO(r.stderr_text);
   INFO(r.summary);
   CHECK(r.exit_code == 0);
@@ -41,6 +43,23 @@ TEST_CASE("terrastatd live: loopback UDP and a pty INS line map the drive", "[fi
   // Every datagram came from the configured sensor address over "lo": none dropped.
   CHECK(count_before(r.summary, "datagrams,") > 0);
   CHECK(count_before(r.summary, "wrong source") == 0);
+  // The cost log is stamped on the host's CLOCK_REALTIME live, as a kernel stamps a bus
+  // frame: every status frame within the run's wall-clock window, in order, one a 100 ms
+  // cycle. (Stamped on the data's clock, as a replay's is, they fell behind the window by
+  // the drive's age once the INS clock mapping took over, then advanced by bus time alone.)
+  const auto status = status_frames(live_drive().dir + "/live/cost.candump");
+  REQUIRE(status.size() > 10);
+  CHECK(status.front().realtime_ns >= before_rt);
+  CHECK(status.back().realtime_ns <= after_rt);
+  bool ordered = true;
+  for (std::size_t i = 1; i < status.size(); ++i) {
+    ordered = ordered && status[i].realtime_ns >= status[i - 1].realtime_ns;
+  }
+  CHECK(ordered);
+  // The cycles' span: (n - 1) periods, less what a loaded host's late releases take off
+  // the first and last (half the span is plenty of margin; compressed stamps were ~1 %).
+  const TimeNs span = status.back().realtime_ns - status.front().realtime_ns;
+  CHECK(span >= static_cast<TimeNs>(status.size() - 1) * 50 * terrastat::kNsPerMs);
 }
 
 // Event time end to end: a live run (kernel receive stamps, the pty's pace, the executive's
