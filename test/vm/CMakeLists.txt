@@ -52,7 +52,10 @@ target_compile_definitions(vm_can_record_tests PRIVATE TERRASTAT_BINARY="$<TARGE
                            $<$<STREQUAL:${TERRASTAT_BENCHVM_ARCH},amd64>:TERRASTAT_CANDUMP_REFERENCE>)
 add_dependencies(vm_can_record_tests terrastat)
 terrastat_add_vm_test(vm_cancost_tests SOURCES vm_cancost_test.cpp
-                      LIBS terrastat_hal_can terrastat_cancost terrastat_cancost_rx terrastat_core)
+                      LIBS terrastat_vm_recorder terrastat_hal_can terrastat_cancost
+                           terrastat_cancost_rx terrastat_core)
+target_compile_definitions(vm_cancost_tests PRIVATE TERRASTAT_BINARY="$<TARGET_FILE:terrastat>")
+add_dependencies(vm_cancost_tests terrastat)
 # terrastatd's INS-over-CAN source on vcan0 (firmware/live_can_ins.hpp).
 terrastat_add_vm_test(vm_firmware_can_ins_tests SOURCES vm_firmware_can_ins_test.cpp
                       LIBS terrastat_firmware)

@@ -1,21 +1,23 @@
 // The CAN cost-cell output on a real kernel (bench VM): the transmitter sends on vcan0
 // through SocketCAN, a second socket feeds the receiver library, which rebuilds the region;
-// candump (x86-64 guest) records the bus and the log decodes to the same snapshots; a full
+// `terrastat can-record` records the bus and the log decodes to the same snapshots; a full
 // device queue (vcan1 behind a 1 kbit/s token bucket) paces frames over later jobs without
 // a block; bus-off from an injected error frame stops the output until the restart, and
 // the status frame then reports it.
 #include <linux/can.h>
 #include <linux/can/error.h>
-#include <signal.h>
-#include <stdio.h>
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "hal/can/candump_log.hpp"
 #include "hal/can/cost_transmitter.hpp"
 #include "test/cancost/cancost_fixture.hpp"
+#include "test/vm/can_record_process.hpp"
 #include "test/vm/tbf_qdisc.hpp"
 #include "test/vm/vm_support.hpp"
 
@@ -117,38 +119,22 @@ TEST_CASE("transmitter on vcan0, receiver rebuilds the region", "[vm][cancost]")
   CHECK(r.usable(rig.now_ms));
 }
 
-TEST_CASE("candump records the output and the log decodes to the same snapshots", "[vm][cancost]") {
-  if (::access("/usr/bin/candump", X_OK) != 0) {
-    WARN("no candump in this guest (can-utils come from the x86-64 host root)");
-    return;
-  }
-  // The shell prints its pid and becomes `timeout`, so the test can end candump when done.
-  FILE* dump = ::popen("echo $$; exec timeout 40 candump -L vcan0", "r");
-  if (dump == nullptr) {
-    // The arm64 guest has no shell to start candump from (popen fails there); the x86-64
-    // guest runs this case in full.
-    WARN("popen failed in this guest: the candump case runs in the x86-64 bench VM only");
-    return;
-  }
-  char pid_line[32] = {};
-  REQUIRE(std::fgets(pid_line, sizeof pid_line, dump) != nullptr);
-  const pid_t candump_pid = static_cast<pid_t>(std::stol(pid_line));
+TEST_CASE("the bus recorded and the log decodes to the same snapshots", "[vm][cancost]") {
+  // `terrastat can-record` (no can-utils: the same in both guests) logs vcan0 as candump -L
+  // would; the log read back through the receiver library must give every frame sent and
+  // every cycle's commit.
+  const char* tmp = std::getenv("TMPDIR");
+  const std::string dir = std::string(tmp != nullptr ? tmp : "/tmp") + "/cancost-record";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  test::vm::CanRecordProcess recorder;
+  REQUIRE(recorder.start(TERRASTAT_BINARY, "vcan0", dir + "/bus.log", {}, dir + "/stderr.txt"));
   Rig rig;
-  // Ten jobs per cycle, 15 ms apart: bursts of ~15 frames, which candump under emulation
-  // reads before its socket buffer fills (a burst of a whole cycle lost frames there).
+  // Ten jobs per cycle, 15 ms apart: bursts of ~15 frames (a recorder under emulation reads
+  // those before its socket buffer fills; a whole cycle's burst once lost frames there).
   rig.cfg.slices_per_period = 10;
   CanSocket txs;
   open_or_fail(txs, "vcan0");
-  // Until candump prints a marker frame it may not have bound its socket yet.
-  CanFrame marker;
-  marker.id = 0x7FF;
-  char buf[512];
-  bool started = false;
-  for (int i = 0; i < 100 && !started; ++i) {
-    REQUIRE(txs.send(marker) == CanIo::ok);
-    started = wait_readable(::fileno(dump), 100) && std::fgets(buf, sizeof buf, dump) != nullptr;
-  }
-  REQUIRE(started);
   hal::SocketTxPort port(txs);
   hal::CostTransmitter tx;
   REQUIRE(tx.init(rig.cfg, port) == nullptr);
@@ -160,17 +146,19 @@ TEST_CASE("candump records the output and the log decodes to the same snapshots"
     }
   }
   const std::uint64_t sent = tx.counters().frames_sent;
+  CHECK(recorder.stop() == 0);
+  INFO(test::vm::read_text(dir + "/stderr.txt"));
   rx::CostReceiver r;
   r.init(receiver_config(rig.cfg));
   std::uint64_t lines = 0;
   int committed = 0;
-  // Blocking reads (stdio buffers lines the descriptor no longer shows as readable); if
-  // candump missed frames, its `timeout` ends it and fgets returns null.
-  while (lines < sent && std::fgets(buf, sizeof buf, dump) != nullptr) {
+  std::ifstream log(dir + "/bus.log");
+  std::string line;
+  while (std::getline(log, line)) {
     hal::CandumpRecord rec;
-    REQUIRE(hal::parse_candump_line(buf, rec));
-    if (rec.frame.id == marker.id) {
-      continue;  // more markers than the first
+    REQUIRE(hal::parse_candump_line(line, rec));
+    if (rec.frame.id == test::vm::kRecordMarkerId && !rec.frame.extended) {
+      continue;  // the recorder's start-up markers
     }
     ++lines;
     committed += r.on_frame(rec.frame.id, rec.frame.extended, rec.frame.fd, rec.frame.data.data(),
@@ -178,8 +166,6 @@ TEST_CASE("candump records the output and the log decodes to the same snapshots"
                      ? 1
                      : 0;
   }
-  ::kill(candump_pid, SIGTERM);
-  ::pclose(dump);
   CHECK(lines == sent);
   CHECK(committed == 6);
   CHECK(r.counters().crc_errors == 0);
