@@ -7,18 +7,6 @@ namespace terrastat::pipeline {
 
 namespace {
 
-// round(p * 250) for p clamped to [0, 1] (NaN to 0), halves away from zero, as lround: for
-// 0 <= x < 2^23 the truncation q is exact and so is x - q (x's own fraction bits), so
-// "q + (x - q >= 0.5)" is lround(x) bit for bit, without libm's call (which took a third of
-// the snapshot's cost) and in a form the compiler vectorises.
-inline std::uint8_t quantise_p(float p) noexcept {
-  p = p > 0.0F ? p : 0.0F;  // NaN too: lround(NaN) gave 0 as well
-  p = p < 1.0F ? p : 1.0F;
-  const float x = p * static_cast<float>(kCostScale);
-  const auto q = static_cast<std::int32_t>(x);
-  return static_cast<std::uint8_t>(q + (x - static_cast<float>(q) >= 0.5F ? 1 : 0));
-}
-
 // One run of contiguous slots into the snapshot's row-major arrays; the known count.
 std::uint32_t fill_run(const TravCell* src, std::size_t n, float* p, std::uint8_t* cost) noexcept {
   std::uint32_t known = 0;
@@ -32,10 +20,6 @@ std::uint32_t fill_run(const TravCell* src, std::size_t n, float* p, std::uint8_
 }
 
 }  // namespace
-
-std::uint8_t quantise_cost(const TravCell& c) noexcept {
-  return c.known() ? quantise_p(c.p_obstacle) : kCostUnknown;
-}
 
 void fill_cells(const TravLayer& layer, CostSnapshot& out) noexcept {
   const RingWindow& w = layer.window();

@@ -59,9 +59,23 @@ struct CostSnapshot {
 };
 static_assert(std::is_trivially_copyable_v<CostSnapshot>);
 
+// round(p * 250) for p clamped to [0, 1] (NaN to 0), halves away from zero, as lround: for
+// 0 <= x < 2^23 the truncation q is exact and so is x - q (x's own fraction bits), so
+// "q + (x - q >= 0.5)" is lround(x) bit for bit, without libm's call (which took a third of
+// the snapshot's cost) and in a form the compiler vectorises.
+inline std::uint8_t quantise_p(float p) noexcept {
+  p = p > 0.0F ? p : 0.0F;  // NaN too: lround(NaN) gave 0 as well
+  p = p < 1.0F ? p : 1.0F;
+  const float x = p * static_cast<float>(kCostScale);
+  const auto q = static_cast<std::int32_t>(x);
+  return static_cast<std::uint8_t>(q + (x - static_cast<float>(q) >= 0.5F ? 1 : 0));
+}
+
 // Quantises one cell: P(O) in [0, 1] → 0..250 (nearest, from a float: identical on every
 // target), unknown → kCostUnknown.
-std::uint8_t quantise_cost(const TravCell& c) noexcept;
+inline std::uint8_t quantise_cost(const TravCell& c) noexcept {
+  return c.known() ? quantise_p(c.p_obstacle) : kCostUnknown;
+}
 
 // Fills the snapshot's geometry and cells from a layer (nx, ny ≤ kSnapshotMaxSide, checked
 // at start-up). Leaves sequence, times and flags to the caller. No allocation.

@@ -37,6 +37,7 @@ MapStage::MapStage(const MapStageConfig& config, double centre_x, double centre_
     : config_(checked(config)),
       map_(config_.terrain, centre_x, centre_y),
       grid_(map_, config_.trav),
+      snapshot_cells_(grid_.layer().slots().size()),
       history_(config_.poses) {}
 
 void MapStage::add_pose(const Pose& pose) noexcept {
@@ -97,7 +98,7 @@ void MapStage::ingest(const ScanView& scan, CellSink* cells, TravSink* trav) noe
 
 void MapStage::publish(GpsNs watermark, MonoNs release, std::uint32_t flags,
                        CostSnapshot& out) noexcept {
-  fill_cells(grid_.layer(), out);
+  snapshot_cells_.fill(grid_.layer(), out);
   ++counters_.publications;
   out.sequence = counters_.publications;
   out.watermark_gps_ns = watermark.ns;

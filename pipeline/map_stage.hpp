@@ -28,6 +28,7 @@
 #include "hal/ins/pose_history.hpp"
 #include "pipeline/clock_domains.hpp"
 #include "pipeline/cost_snapshot.hpp"
+#include "pipeline/snapshot_cells.hpp"
 
 namespace terrastat::pipeline {
 
@@ -100,6 +101,9 @@ class MapStage {
 
   [[nodiscard]] const TerrainMap& terrain() const noexcept { return map_; }
   [[nodiscard]] const TravGrid& trav() const noexcept { return grid_; }
+  [[nodiscard]] const SnapshotCells::Counts& snapshot_counts() const noexcept {
+    return snapshot_cells_.counts();
+  }
   [[nodiscard]] const hal::ins::PoseHistory& poses() const noexcept { return history_; }
   [[nodiscard]] const MapCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] const MapStageConfig& config() const noexcept { return config_; }
@@ -108,6 +112,7 @@ class MapStage {
   MapStageConfig config_;
   TerrainMap map_;
   TravGrid grid_;
+  SnapshotCells snapshot_cells_;  // what publish() copies: the layer's cells, quantised
   hal::ins::PoseHistory history_;
   MapCounters counters_;
   std::uint64_t last_published_scans_ = 0;

@@ -5,6 +5,7 @@
 # release and ASan stages, and the arm64 bench VM runs the vm tests natively.
 terrastat_add_test(firmware_tests
                    SOURCES firmware_replay_test.cpp global_stage_test.cpp cost_quantise_test.cpp
+                           snapshot_cells_test.cpp
                            pipeline_finish_test.cpp
                            live_can_ins_test.cpp can_publisher_test.cpp packet_order_test.cpp
                            wire_fixture.cpp

@@ -291,8 +291,8 @@ void callgrind_figure(const std::string& dir, const char* which, const char* tag
   const std::string txt_path = dir + "/callgrind." + which + ".txt";
   const std::string cmd =
       "valgrind --tool=callgrind --collect-atstart=no --callgrind-out-file=" + out + " " +
-      std::string(self, static_cast<std::size_t>(n)) + " --callgrind-child " + which + " > " +
-      txt_path + " 2>/dev/null";
+      std::string(self, static_cast<std::size_t>(n)) + " --dir " + dir + " --callgrind-child " +
+      which + " > " + txt_path + " 2>/dev/null";
   if (std::system(cmd.c_str()) != 0) {
     return;
   }
@@ -359,6 +359,7 @@ struct BenchArgs {
   double seconds = 6.0;
   double hdl_seconds = 2.0;
   std::string callgrind_child;
+  std::string dir = "/tmp/terrastat_bench_firmware";  // the generated drives and callgrind files
   bool with_callgrind = true;
   bool with_threaded = true;
 };
@@ -371,6 +372,8 @@ bool parse_args(int argc, char** argv, BenchArgs& b) {
       b.seconds = std::atof(argv[++i]);
     } else if (a == "--hdl-seconds" && i + 1 < argc) {
       b.hdl_seconds = std::atof(argv[++i]);
+    } else if (a == "--dir" && i + 1 < argc) {
+      b.dir = argv[++i];
     } else if (a == "--callgrind-child" && i + 1 < argc) {
       b.callgrind_child = argv[++i];
     } else if (a == "--no-callgrind") {
@@ -379,8 +382,8 @@ bool parse_args(int argc, char** argv, BenchArgs& b) {
       b.with_threaded = false;
     } else {
       std::fprintf(stderr,
-                   "usage: bench_firmware [--seconds S] [--hdl-seconds S] [--no-callgrind] "
-                   "[--no-threaded]\n");
+                   "usage: bench_firmware [--seconds S] [--hdl-seconds S] [--dir DIR] "
+                   "[--no-callgrind] [--no-threaded]\n");
       return false;
     }
   }
@@ -399,7 +402,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::string& callgrind_child = args.callgrind_child;
-  const std::string dir = "/tmp/terrastat_bench_firmware";
+  const std::string& dir = args.dir;
   const Paths vlp{dir + "/drive.pcap", dir + "/drive.bin"};
   const Paths edges{dir + "/hdl64e-edges.pcap", dir + "/hdl64e-edges.bin"};
   const Paths every{dir + "/hdl64e-every.pcap", dir + "/hdl64e-every.bin"};

@@ -94,19 +94,21 @@ void FineStepGrid::mark_around(const RingWindow& w, CellIndex block) noexcept {
 // by the terrain map, which reports their blocks as changed.
 void FineStepGrid::follow(const RingWindow& blocks, TravLayer& layer, TravSink* sink,
                           TravUpdateStats& st) noexcept {
-  RingWindow& w = layer.mutable_window();
   const CellIndex o = blocks.origin();
-  if (o == w.origin()) {
+  if (o == layer.window().origin()) {
     return;
   }
+  RingWindow& w = layer.mutable_window();
   const CellIndex a = w.origin();
-  std::span<TravCell> cells = layer.mutable_slots();
+  const std::span<const TravCell> cells = layer.slots();
+  const auto nx = static_cast<std::size_t>(w.nx());
   st.cells_recycled += w.move_to(o, [&](CellIndex g, std::size_t slot) {
     if (sink != nullptr && cells[slot].known()) {
       sink->absorb(g, cells[slot]);
       ++st.cells_handed_over;
     }
-    cells[slot] = TravCell{};
+    layer.set(CellIndex{static_cast<std::int32_t>(slot % nx), static_cast<std::int32_t>(slot / nx)},
+              TravCell{});
   });
   const std::int32_t x0 = a.x > o.x ? a.x : o.x;
   const std::int32_t y0 = a.y > o.y ? a.y : o.y;
@@ -142,13 +144,12 @@ void FineStepGrid::update(TerrainMap& map, TravLayer& layer, TravSink* sink,
     ++changed;
   });
   st.blocks_changed = changed;
-  std::span<TravCell> cells = layer.mutable_slots();
   const FineScratch scratch = this->scratch();
   for (std::size_t k = 0; k < dirty_count_; ++k) {
     const CellIndex g = dirty_list_[k];
-    const std::size_t s = w.slot(g);
-    dirty_[s] = 0;
-    cells[s] = cell(map, g, scratch);
+    const CellIndex s = w.slot_xy(g.x - w.origin().x, g.y - w.origin().y);
+    dirty_[w.slot_of_xy(s)] = 0;
+    layer.set(s, cell(map, g, scratch));  // stamped: the snapshot copies only what changed
   }
   st.cells_computed = dirty_count_;
   dirty_count_ = 0;
