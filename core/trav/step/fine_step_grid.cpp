@@ -21,8 +21,8 @@ FineStepGrid::FineStepGrid(const TerrainMap& map, const TravConfig& config)
       derived_(map.window().cell_count()),
       by_blocks_(config.fine_margin_cells == map.config().block_cells),
       summary_(by_blocks_ ? map.block_window().cell_count() : 0),
-      dirty_(map.block_window().cell_count(), 0),
-      dirty_list_(map.block_window().cell_count()) {
+      changed_(map.block_window().nx(), map.block_window().ny()),
+      dirty_(map.block_window().nx(), map.block_window().ny()) {
   const auto own = static_cast<std::size_t>(block_cells_) * static_cast<std::size_t>(block_cells_);
   const auto side = static_cast<std::size_t>(block_cells_) +
                     2 * static_cast<std::size_t>(config_.fine_margin_cells);
@@ -75,19 +75,6 @@ TravCell FineStepGrid::cell(const TerrainMap& map, CellIndex block,
              : fine_step_cell(map.window(), derived_.data(), block, block_cells_, config_, scratch);
 }
 
-// The block and its eight neighbours that are in the window, each at most once.
-void FineStepGrid::mark_around(const RingWindow& w, CellIndex block) noexcept {
-  for (std::int32_t dy = -1; dy <= 1; ++dy) {
-    for (std::int32_t dx = -1; dx <= 1; ++dx) {
-      const CellIndex n{block.x + dx, block.y + dy};
-      if (!w.contains(n)) {
-        continue;
-      }
-      mark_one(w, n);
-    }
-  }
-}
-
 // Cells that scroll out are handed over and cleared. The cells that stay within one block
 // of them lost part of their patch: they are on the border of the old and new windows'
 // overlap, marked here (a perimeter, not the window). The fine cells that left were recycled
@@ -126,33 +113,28 @@ void FineStepGrid::follow(const RingWindow& blocks, TravLayer& layer, TravSink* 
 }
 
 void FineStepGrid::mark_one(const RingWindow& w, CellIndex block) noexcept {
-  const std::size_t s = w.slot(block);
-  if (dirty_[s] == 0) {
-    dirty_[s] = 1;
-    dirty_list_[dirty_count_++] = block;
-  }
+  dirty_.set(block.x - w.origin().x, block.y - w.origin().y);
 }
 
 void FineStepGrid::update(TerrainMap& map, TravLayer& layer, TravSink* sink,
                           TravUpdateStats& st) noexcept {
   follow(map.block_window(), layer, sink, st);
   const RingWindow& w = layer.window();
+  const CellIndex o = w.origin();  // the map's block window's, after follow()
   std::size_t changed = 0;
   map.drain_changed_blocks([&](CellIndex block) {
     derive_block(map, block);
-    mark_around(w, block);
+    changed_.set(block.x - o.x, block.y - o.y);
     ++changed;
   });
   st.blocks_changed = changed;
+  // A cell reads the blocks at most one away: each changed block, and its eight neighbours.
+  dirty_.add_dilated(changed_);
   const FineScratch scratch = this->scratch();
-  for (std::size_t k = 0; k < dirty_count_; ++k) {
-    const CellIndex g = dirty_list_[k];
-    const CellIndex s = w.slot_xy(g.x - w.origin().x, g.y - w.origin().y);
-    dirty_[w.slot_of_xy(s)] = 0;
-    layer.set(s, cell(map, g, scratch));  // stamped: the snapshot copies only what changed
-  }
-  st.cells_computed = dirty_count_;
-  dirty_count_ = 0;
+  st.cells_computed = dirty_.drain([&](std::int32_t lx, std::int32_t ly) {
+    // stamped: the snapshot copies only what changed
+    layer.set(w.slot_xy(lx, ly), cell(map, CellIndex{o.x + lx, o.y + ly}, scratch));
+  });
 }
 
 void FineStepGrid::recompute_all(const TerrainMap& map, TravLayer& layer, TravSink* sink,
@@ -178,10 +160,8 @@ void FineStepGrid::recompute_all(const TerrainMap& map, TravLayer& layer, TravSi
       cells[w.slot(g)] = cell(map, g, scratch);
     }
   }
-  for (std::size_t k = 0; k < dirty_count_; ++k) {
-    dirty_[w.slot(dirty_list_[k])] = 0;
-  }
-  dirty_count_ = 0;
+  changed_.clear();
+  dirty_.clear();
   st.blocks_changed = w.cell_count();
   st.cells_computed = w.cell_count();
 }

@@ -20,6 +20,7 @@
 #include "core/trav/grid/trav_update_stats.hpp"
 #include "core/trav/step/fine_step.hpp"
 #include "core/trav/step/fine_step_blocks.hpp"
+#include "core/trav/step/window_bits.hpp"
 
 namespace terrastat {
 
@@ -38,19 +39,20 @@ class FineStepGrid {
   void follow(const RingWindow& blocks, TravLayer& layer, TravSink* sink,
               TravUpdateStats& st) noexcept;
   void derive_block(const TerrainMap& map, CellIndex block) noexcept;
-  void mark_around(const RingWindow& w, CellIndex block) noexcept;
   void mark_one(const RingWindow& w, CellIndex block) noexcept;
   [[nodiscard]] TravCell cell(const TerrainMap& map, CellIndex block,
                               const FineScratch& scratch) const noexcept;
 
   TravConfig config_;
   std::int32_t block_cells_;
-  std::vector<FineDerived> derived_;   // per fine slot (the terrain map's)
-  bool by_blocks_;                     // fine_margin_cells == block_cells
-  std::vector<FineBlock> summary_;     // per block slot (the map's block window), by_blocks_
-  std::vector<std::uint8_t> dirty_;    // per cell slot: already in dirty_list_
-  std::vector<CellIndex> dirty_list_;  // global block indices; capacity: every slot once
-  std::size_t dirty_count_ = 0;
+  std::vector<FineDerived> derived_;  // per fine slot (the terrain map's)
+  bool by_blocks_;                    // fine_margin_cells == block_cells
+  std::vector<FineBlock> summary_;    // per block slot (the map's block window), by_blocks_
+  // Local to the layer's window (the map's block window after follow()): the blocks the
+  // map reported changed, and the cells to recompute (the changed blocks dilated by one
+  // cell, and the scroll border).
+  WindowBits changed_;
+  WindowBits dirty_;
   // fine_step_cell's working storage, viewed through scratch() (spans made per update, so a
   // moved or copied grid never points into another's vectors).
   [[nodiscard]] FineScratch scratch() noexcept;
