@@ -8,15 +8,6 @@
 #include "core/trav/step/rise_prior.hpp"
 
 namespace terrastat {
-namespace {
-
-// The storage slot of a block's fine cell (i, j): its cells are consecutive in each storage
-// row (the header's precondition), so no ring arithmetic per cell.
-std::size_t cell_slot(const FineBlock& b, std::int32_t i, std::int32_t j, std::size_t nx) noexcept {
-  return b.first_slot + static_cast<std::size_t>(i) + static_cast<std::size_t>(j) * nx;
-}
-
-}  // namespace
 
 using fine_bounds::OwnMax;
 using fine_bounds::pair_bound;
@@ -30,7 +21,11 @@ FineBlock summarise_block(const RingWindow& fine, const FineDerived* derived, Ce
   const auto nx = static_cast<std::size_t>(fine.nx());
   for (std::int32_t j = 0; j < bc; ++j) {
     for (std::int32_t i = 0; i < bc; ++i) {
-      const FineDerived& d = derived[cell_slot(b, i, j, nx)];
+      // The block's cells are consecutive in each storage row (the header's precondition),
+      // so no ring arithmetic per cell.
+      const std::size_t s =
+          b.first_slot + static_cast<std::size_t>(i) + static_cast<std::size_t>(j) * nx;
+      const FineDerived& d = derived[s];
       b.returns += d.returns;
       if (!d.valid) {
         continue;
@@ -43,6 +38,11 @@ FineBlock summarise_block(const RingWindow& fine, const FineDerived* derived, Ce
       b.max_hi = first || d.hi > b.max_hi ? d.hi : b.max_hi;
       b.max_var = first || d.var > b.max_var ? d.var : b.max_var;
       b.min_lo = first || d.lo < b.min_lo ? d.lo : b.min_lo;
+      b.hi[b.valid] = d.hi;
+      b.lo[b.valid] = d.lo;
+      b.var[b.valid] = d.var;
+      b.slot[b.valid] = static_cast<std::uint32_t>(s);
+      b.at[b.valid] = static_cast<std::uint8_t>(i + j * 3 * bc);
       ++b.valid;
     }
   }
@@ -51,11 +51,12 @@ FineBlock summarise_block(const RingWindow& fine, const FineDerived* derived, Ce
 
 namespace {
 
-// A block of the patch: where it is (dx, dy ∈ −1..1 from the cell's own) and the bound of
-// every pair key its fine cells give.
+// A block of the patch: where it is (dx, dy ∈ −1..1 from the cell's own: its cell (0, 0)'s
+// offset in the patch, (i + m) + (j + m)·side with m = bc) and the bound of every pair key
+// its fine cells give.
 struct PatchBlock {
   const FineBlock* summary = nullptr;
-  std::int32_t at0 = 0;  // that cell's offset in the patch, (i + m) + (j + m)·side
+  std::int32_t at0 = 0;
   double bound = 0.0;
 };
 
@@ -64,24 +65,31 @@ struct BestRise {
   double v = 1.0;  // its variance, m²
 };
 
+// The cell's own valid fine cells (its block's, in scan order).
+struct Own {
+  const FineBlock* block = nullptr;
+  std::uint32_t n = 0;
+  std::array<std::int32_t, kFineBlockSlots> at{};  // offsets in the patch
+  std::array<const FineDerived*, kFineBlockSlots> d{};
+};
+
 // The pair with the largest key, the first of equal keys in the patch's scan order (patch
-// cell, then own cell), as fine_step_cell decides it. The blocks are visited block by
-// block, not in scan order, so equal keys are ordered by the pair's scan position. First a
-// key some pair reaches, L: the best exact key of the own cells against the best-bounded
-// fine cell of the best-bounded block. The winner's key is ≥ L, so a block, a fine cell or
-// a pair whose bound is < L cannot be it, nor one whose bound is < the best key so far (a
-// bound equal to it can still tie and come earlier, so it is looked at); a NaN bound never
-// skips.
+// cell, then own cell), as fine_step_cell decides it. Every pair of one patch cell, the
+// seed (the best-bounded valid fine cell of the best-bounded block), is decided exactly
+// first: its best key is one some pair reaches, L, and the winner's key is >= L. Then the
+// blocks are visited block by block, not in scan order, so equal keys are ordered by the
+// pair's scan position; a block, a fine cell or a pair whose bound is below the best key so
+// far (>= L) cannot be the winner (a bound equal to it can still tie and come earlier, so
+// it is looked at); a NaN bound never skips. The seed's pairs are not looked at again.
 class PairSearch {
  public:
-  PairSearch(const RingWindow& fine, const FineDerived* derived, const FineScratch& s,
-             std::uint32_t own, std::int32_t bc, std::int32_t side, const TravConfig& c) noexcept
-      : nx_(static_cast<std::size_t>(fine.nx())),
-        derived_(derived),
-        s_(s),
+  PairSearch(const FineDerived* derived, const Own& own, std::int32_t bc,
+             const TravConfig& c) noexcept
+      : derived_(derived),
         own_(own),
-        bc_(bc),
-        side_(side),
+        own_hi_(own.block->hi.data()),
+        own_var_(own.block->var.data()),
+        bc2_(std::int64_t{bc} * bc),
         dz_(c.dz_max_m),
         floor_(c.min_sigma2_m2) {}
 
@@ -92,7 +100,7 @@ class PairSearch {
     }
     seed(blocks[seed_block], own_max);
     for (std::uint32_t b = 0; b < n; ++b) {
-      if (blocks[b].bound < reached_) {
+      if (blocks[b].bound < best_key_) {
         continue;
       }
       visit(blocks[b], own_max);
@@ -101,66 +109,57 @@ class PairSearch {
   }
 
  private:
-  [[nodiscard]] const FineDerived& cell(const PatchBlock& b, std::int32_t i,
-                                        std::int32_t j) const noexcept {
-    return derived_[cell_slot(*b.summary, i, j, nx_)];
-  }
-
   [[nodiscard]] double pair_v(std::uint32_t k, std::int32_t at,
                               const FineDerived& g) const noexcept {
-    return s_.own_at[k] == at ? s_.own_var[k] : pair_variance(*s_.own_d[k], g, floor_);
+    return own_.at[k] == at ? own_var_[k] : pair_variance(*own_.d[k], g, floor_);
   }
 
-  // L from the block's valid fine cell with the largest bound (the first of equal ones).
+  // Every pair of the block's valid fine cell with the largest bound (the first of equal
+  // ones), decided exactly.
   void seed(const PatchBlock& b, const OwnMax& own_max) noexcept {
-    double top = 0.0;
-    for (std::int32_t j = 0; j < bc_; ++j) {
-      for (std::int32_t i = 0; i < bc_; ++i) {
-        const FineDerived& g = cell(b, i, j);
-        if (!g.valid) {
-          continue;
-        }
-        const double pb = patch_bound(own_max, g.lo, g.var, dz_, floor_);
-        if (seed_d_ == nullptr || pb > top) {
-          top = pb;
-          seed_d_ = &g;
-          seed_at_ = b.at0 + i + j * side_;
-        }
-      }
+    const FineBlock& s = *b.summary;
+    std::uint32_t c = 0;
+    double top = patch_bound(own_max, s.lo[0], s.var[0], dz_, floor_);
+    for (std::uint32_t x = 1; x < s.valid; ++x) {
+      const double pb = patch_bound(own_max, s.lo[x], s.var[x], dz_, floor_);
+      c = pb > top ? x : c;
+      top = pb > top ? pb : top;
     }
-    for (std::uint32_t k = 0; k < own_; ++k) {
-      const double gap = (s_.own_hi[k] - seed_d_->lo) - dz_;
-      s_.seed_v[k] = pair_v(k, seed_at_, *seed_d_);  // reused when the pass reaches the seed
-      const double key = gap * std::fabs(gap) / s_.seed_v[k];
-      reached_ = key > reached_ ? key : reached_;
+    seed_at_ = b.at0 + s.at[c];
+    const FineDerived& g = derived_[s.slot[c]];
+    const double lo = s.lo[c];
+    for (std::uint32_t k = 0; k < own_.n; ++k) {
+      const double e = own_hi_[k] - lo;
+      const double gap = e - dz_;
+      const double v = pair_v(k, seed_at_, g);
+      take(gap * std::fabs(gap) / v, e, v, seed_at_, k);
     }
   }
 
   void visit(const PatchBlock& b, const OwnMax& own_max) noexcept {
-    for (std::int32_t j = 0; j < bc_; ++j) {
-      for (std::int32_t i = 0; i < bc_; ++i) {
-        const FineDerived& g = cell(b, i, j);
-        if (!g.valid || patch_bound(own_max, g.lo, g.var, dz_, floor_) < reached_) {
+    const FineBlock& s = *b.summary;
+    for (std::uint32_t c = 0; c < s.valid; ++c) {
+      const std::int32_t at = b.at0 + s.at[c];
+      if (at == seed_at_ || patch_bound(own_max, s.lo[c], s.var[c], dz_, floor_) < best_key_) {
+        continue;
+      }
+      const double lo = s.lo[c];
+      const double vg = s.var[c];
+      for (std::uint32_t k = 0; k < own_.n; ++k) {
+        const double e = own_hi_[k] - lo;
+        const double gap = e - dz_;
+        const double pb = pair_bound(gap, own_var_[k], own_.at[k] == at, vg, floor_);
+        if (pb < best_key_) {
           continue;
         }
-        const std::int32_t at = b.at0 + i + j * side_;
-        for (std::uint32_t k = 0; k < own_; ++k) {
-          pair(g, at, k);
-        }
+        const double v = pair_v(k, at, derived_[s.slot[c]]);
+        take(gap * std::fabs(gap) / v, e, v, at, k);
       }
     }
   }
 
-  void pair(const FineDerived& g, std::int32_t at, std::uint32_t k) noexcept {
-    const double e = s_.own_hi[k] - g.lo;
-    const double gap = e - dz_;
-    const double pb = pair_bound(gap, s_.own_var[k], s_.own_at[k] == at, g.var, floor_);
-    if (pb < reached_ || pb < best_key_) {
-      return;
-    }
-    const std::int64_t order = std::int64_t{at} * (std::int64_t{bc_} * bc_) + k;
-    const double v = &g == seed_d_ ? s_.seed_v[k] : pair_v(k, at, g);
-    const double key = gap * std::fabs(gap) / v;
+  void take(double key, double e, double v, std::int32_t at, std::uint32_t k) noexcept {
+    const std::int64_t order = std::int64_t{at} * bc2_ + k;
     if (key > best_key_ || (found_ && key == best_key_ && order < best_order_)) {
       best_key_ = key;
       best_order_ = order;
@@ -170,17 +169,14 @@ class PairSearch {
     }
   }
 
-  std::size_t nx_;  // the fine window's storage row length
   const FineDerived* derived_;
-  const FineScratch& s_;
-  std::uint32_t own_;
-  std::int32_t bc_;
-  std::int32_t side_;
+  const Own& own_;
+  const double* own_hi_;
+  const double* own_var_;
+  std::int64_t bc2_;
   double dz_;
   double floor_;
-  const FineDerived* seed_d_ = nullptr;
-  std::int32_t seed_at_ = 0;
-  double reached_ = -std::numeric_limits<double>::infinity();
+  std::int32_t seed_at_ = -1;
   double best_key_ = -std::numeric_limits<double>::infinity();
   std::int64_t best_order_ = 0;
   bool found_ = false;
@@ -190,7 +186,7 @@ class PairSearch {
 // The patch: the 3 × 3 blocks in the window that hold data, in scan order, with their
 // valid-cell count and lowest bottom.
 struct Patch {
-  std::array<PatchBlock, 9> blocks{};
+  std::array<PatchBlock, 9> blocks;
   std::uint32_t n = 0;
   std::uint32_t cells = 0;
   double min_lo = 0.0;
@@ -229,33 +225,11 @@ void patch_blocks(const RingWindow& blocks, const FineBlock* summary, CellIndex 
   }
 }
 
-// The own block's valid fine cells, in scan order, into the scratch's own arrays.
-std::uint32_t own_cells(const RingWindow& fine, const FineDerived* derived, const FineBlock& mine,
-                        std::int32_t bc, const FineScratch& scratch) noexcept {
-  const std::int32_t side = 3 * bc;
-  const auto nx = static_cast<std::size_t>(fine.nx());
-  std::uint32_t own = 0;
-  for (std::int32_t j = 0; j < bc; ++j) {
-    for (std::int32_t i = 0; i < bc; ++i) {
-      const FineDerived& d = derived[cell_slot(mine, i, j, nx)];
-      if (d.valid) {
-        scratch.own_hi[own] = d.hi;
-        scratch.own_var[own] = d.var;
-        scratch.own_at[own] = (i + bc) + (j + bc) * side;
-        scratch.own_d[own] = &d;
-        ++own;
-      }
-    }
-  }
-  return own;
-}
-
 }  // namespace
 
-TravCell fine_step_cell_blocks(const RingWindow& fine, const FineDerived* derived,
-                               const RingWindow& blocks, const FineBlock* summary, CellIndex block,
-                               std::int32_t block_cells, const TravConfig& config,
-                               const FineScratch& scratch) noexcept {
+TravCell fine_step_cell_blocks(const FineDerived* derived, const RingWindow& blocks,
+                               const FineBlock* summary, CellIndex block, std::int32_t block_cells,
+                               const TravConfig& config) noexcept {
   TravCell out;
   const std::int32_t bc = block_cells;
   const FineBlock& mine = summary[blocks.slot(block)];
@@ -271,8 +245,16 @@ TravCell fine_step_cell_blocks(const RingWindow& fine, const FineDerived* derive
   if (patch.cells < config.min_patch_cells) {
     return out;
   }
-  const std::uint32_t own = own_cells(fine, derived, mine, bc, scratch);
-  PairSearch search(fine, derived, scratch, own, bc, 3 * bc, config);
+  // The own block is the patch's middle one: its cell (0, 0) sits at (bc, bc).
+  Own own;
+  own.block = &mine;
+  own.n = mine.valid;
+  const std::int32_t mid = bc + bc * 3 * bc;
+  for (std::uint32_t k = 0; k < own.n; ++k) {
+    own.at[k] = mid + mine.at[k];
+    own.d[k] = derived + mine.slot[k];
+  }
+  PairSearch search(derived, own, bc, config);
   const BestRise best = search.run(patch.blocks, patch.n, own_max);
   const StepTail p = rise_decision(best.e, best.v, config);  // as fine_step_cell: the prior
   out.p_obstacle = static_cast<float>(p.p_obstacle);

@@ -11,6 +11,7 @@
 // A summary is a pure function of its block's derived fine cells: it is rewritten whenever
 // they are (FineStepGrid::derive_block, recompute_all). No allocation, no exception, no
 // blocking; every loop is bounded by block_cells² (own cells) and 9·block_cells² (patch).
+#include <array>
 #include <cstddef>
 #include <cstdint>
 
@@ -21,9 +22,17 @@
 
 namespace terrastat {
 
+// The largest block (block_cells) the per-block path takes: its valid fine cells are
+// copied into the summary (below), a fixed 2 × 2. Larger blocks take the per-cell patch walk.
+inline constexpr std::int32_t kFineBlockMaxCells = 2;
+inline constexpr std::size_t kFineBlockSlots =
+    static_cast<std::size_t>(kFineBlockMaxCells) * kFineBlockMaxCells;
+
 // What the cells around a block need of it: its own sums (in the block's scan order, j then
-// i, so they add exactly as fine_step_cell adds them) and the extremes over its valid fine
-// cells (unused when valid == 0).
+// i, so they add exactly as fine_step_cell adds them), the extremes over its valid fine
+// cells (unused when valid == 0), and those cells themselves, in scan order: the pair
+// search reads them as short contiguous arrays, not through the 72-byte derived cells and
+// their validity.
 struct FineBlock {
   std::uint64_t returns = 0;   // returns in the block's fine cells (valid or not)
   double sw = 0.0;             // Σ S_w over the valid fine cells
@@ -33,21 +42,29 @@ struct FineBlock {
   double min_lo = 0.0;         // the lowest bottom, m
   std::uint32_t valid = 0;     // fine cells with data
   std::size_t first_slot = 0;  // the fine storage slot of its cell (0, 0)
+  // The first `valid` entries: each valid fine cell's top, bottom and variance (as in its
+  // FineDerived), its offset in the 3·bc-wide patch of the block's own cell, i + j·3·bc,
+  // and its fine storage slot.
+  std::array<double, kFineBlockSlots> hi{};
+  std::array<double, kFineBlockSlots> lo{};
+  std::array<double, kFineBlockSlots> var{};
+  std::array<std::uint32_t, kFineBlockSlots> slot{};
+  std::array<std::uint8_t, kFineBlockSlots> at{};
 };
 
-// The summary of `block` (global block index) from the derived fine cells. Precondition (the
-// terrain map's block rule): the block's block_cells² fine cells are all in `fine`, and each
-// of its rows is block_cells consecutive storage slots (the window's size and origin are
-// multiples of block_cells, so a block never straddles the ring's wrap).
+// The summary of `block` (global block index) from the derived fine cells. Preconditions:
+// block_cells <= kFineBlockMaxCells; (the terrain map's block rule) the block's
+// block_cells² fine cells are all in `fine`, and each of its rows is block_cells consecutive
+// storage slots (the window's size and origin are multiples of block_cells, so a block never
+// straddles the ring's wrap).
 FineBlock summarise_block(const RingWindow& fine, const FineDerived* derived, CellIndex block,
                           std::int32_t block_cells) noexcept;
 
-// fine_step_cell for config.fine_margin_cells == block_cells: `blocks` is the terrain map's
-// block window (blocks outside it hold no data) and `summary` its per-slot summaries, each
-// current with `derived`. `scratch` as fine_step_cell's (only its own-cell arrays are used).
-TravCell fine_step_cell_blocks(const RingWindow& fine, const FineDerived* derived,
-                               const RingWindow& blocks, const FineBlock* summary, CellIndex block,
-                               std::int32_t block_cells, const TravConfig& config,
-                               const FineScratch& scratch) noexcept;
+// fine_step_cell for config.fine_margin_cells == block_cells <= kFineBlockMaxCells:
+// `blocks` is the terrain map's block window (blocks outside it hold no data) and `summary`
+// its per-slot summaries, each current with `derived`.
+TravCell fine_step_cell_blocks(const FineDerived* derived, const RingWindow& blocks,
+                               const FineBlock* summary, CellIndex block, std::int32_t block_cells,
+                               const TravConfig& config) noexcept;
 
 }  // namespace terrastat

@@ -19,7 +19,8 @@ FineStepGrid::FineStepGrid(const TerrainMap& map, const TravConfig& config)
     : config_(config),
       block_cells_(checked_block_cells(map, config)),
       derived_(map.window().cell_count()),
-      by_blocks_(config.fine_margin_cells == map.config().block_cells),
+      by_blocks_(config.fine_margin_cells == map.config().block_cells &&
+                 map.config().block_cells <= kFineBlockMaxCells),
       summary_(by_blocks_ ? map.block_window().cell_count() : 0),
       changed_(map.block_window().nx(), map.block_window().ny()),
       dirty_(map.block_window().nx(), map.block_window().ny()) {
@@ -70,8 +71,8 @@ void FineStepGrid::derive_block(const TerrainMap& map, CellIndex block) noexcept
 TravCell FineStepGrid::cell(const TerrainMap& map, CellIndex block,
                             const FineScratch& scratch) const noexcept {
   return by_blocks_
-             ? fine_step_cell_blocks(map.window(), derived_.data(), map.block_window(),
-                                     summary_.data(), block, block_cells_, config_, scratch)
+             ? fine_step_cell_blocks(derived_.data(), map.block_window(), summary_.data(), block,
+                                     block_cells_, config_)
              : fine_step_cell(map.window(), derived_.data(), block, block_cells_, config_, scratch);
 }
 

@@ -46,7 +46,7 @@ class FineStepGrid {
   TravConfig config_;
   std::int32_t block_cells_;
   std::vector<FineDerived> derived_;  // per fine slot (the terrain map's)
-  bool by_blocks_;                    // fine_margin_cells == block_cells
+  bool by_blocks_;                    // fine_margin_cells == block_cells <= kFineBlockMaxCells
   std::vector<FineBlock> summary_;    // per block slot (the map's block window), by_blocks_
   // Local to the layer's window (the map's block window after follow()): the blocks the
   // map reported changed, and the cells to recompute (the changed blocks dilated by one
