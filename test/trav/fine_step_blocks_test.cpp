@@ -136,7 +136,7 @@ TEST_CASE("fine step: the per-block path gives the per-cell path's cells, ties i
     for (std::int32_t ly = 0; ly < blocks.ny(); ++ly) {
       for (std::int32_t lx = 0; lx < blocks.nx(); ++lx) {
         const CellIndex b{blocks.origin().x + lx, blocks.origin().y + ly};
-        summary[blocks.slot(b)] = summarise_block(fine, derived.data(), b, kBc);
+        summarise_block(fine, derived.data(), b, kBc, summary[blocks.slot(b)]);
       }
     }
     for (std::int32_t ly = 0; ly < blocks.ny(); ++ly) {

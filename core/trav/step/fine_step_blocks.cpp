@@ -13,12 +13,18 @@ using fine_bounds::OwnMax;
 using fine_bounds::pair_bound;
 using fine_bounds::patch_bound;
 
-FineBlock summarise_block(const RingWindow& fine, const FineDerived* derived, CellIndex block,
-                          std::int32_t block_cells) noexcept {
-  FineBlock b;
+void summarise_block(const RingWindow& fine, const FineDerived* derived, CellIndex block,
+                     std::int32_t block_cells, FineBlock& b) noexcept {
   const std::int32_t bc = block_cells;
   b.first_slot = fine.slot(CellIndex{block.x * bc, block.y * bc});
   const auto nx = static_cast<std::size_t>(fine.nx());
+  std::uint64_t returns = 0;
+  double sw = 0.0;
+  double swm = 0.0;
+  double max_hi = 0.0;
+  double max_var = 0.0;
+  double min_lo = 0.0;
+  std::uint32_t valid = 0;
   for (std::int32_t j = 0; j < bc; ++j) {
     for (std::int32_t i = 0; i < bc; ++i) {
       // The block's cells are consecutive in each storage row (the header's precondition),
@@ -26,27 +32,34 @@ FineBlock summarise_block(const RingWindow& fine, const FineDerived* derived, Ce
       const std::size_t s =
           b.first_slot + static_cast<std::size_t>(i) + static_cast<std::size_t>(j) * nx;
       const FineDerived& d = derived[s];
-      b.returns += d.returns;
+      returns += d.returns;
       if (!d.valid) {
         continue;
       }
-      b.sw += d.sw;
-      b.swm += d.sw * d.mean;
+      sw += d.sw;
+      swm += d.sw * d.mean;
       // The first valid cell sets each extreme; then the same comparisons fine_step.cpp
       // folds its own and patch cells with.
-      const bool first = b.valid == 0;
-      b.max_hi = first || d.hi > b.max_hi ? d.hi : b.max_hi;
-      b.max_var = first || d.var > b.max_var ? d.var : b.max_var;
-      b.min_lo = first || d.lo < b.min_lo ? d.lo : b.min_lo;
-      b.hi[b.valid] = d.hi;
-      b.lo[b.valid] = d.lo;
-      b.var[b.valid] = d.var;
-      b.slot[b.valid] = static_cast<std::uint32_t>(s);
-      b.at[b.valid] = static_cast<std::uint8_t>(i + j * 3 * bc);
-      ++b.valid;
+      const bool first = valid == 0;
+      max_hi = first || d.hi > max_hi ? d.hi : max_hi;
+      max_var = first || d.var > max_var ? d.var : max_var;
+      min_lo = first || d.lo < min_lo ? d.lo : min_lo;
+      // Only the first `valid` entries are read: the others keep whatever they held.
+      b.hi[valid] = d.hi;
+      b.lo[valid] = d.lo;
+      b.var[valid] = d.var;
+      b.slot[valid] = static_cast<std::uint32_t>(s);
+      b.at[valid] = static_cast<std::uint8_t>(i + j * 3 * bc);
+      ++valid;
     }
   }
-  return b;
+  b.returns = returns;
+  b.sw = sw;
+  b.swm = swm;
+  b.max_hi = max_hi;
+  b.max_var = max_var;
+  b.min_lo = min_lo;
+  b.valid = valid;
 }
 
 namespace {
@@ -55,9 +68,9 @@ namespace {
 // offset in the patch, (i + m) + (j + m)·side with m = bc) and the bound of every pair key
 // its fine cells give.
 struct PatchBlock {
-  const FineBlock* summary = nullptr;
-  std::int32_t at0 = 0;
-  double bound = 0.0;
+  const FineBlock* summary;
+  std::int32_t at0;
+  double bound;
 };
 
 struct BestRise {
@@ -186,7 +199,8 @@ class PairSearch {
 // The patch: the 3 × 3 blocks in the window that hold data, in scan order, with their
 // valid-cell count and lowest bottom.
 struct Patch {
-  std::array<PatchBlock, 9> blocks;
+  // Left uninitialised on purpose: only the first n are read, each written before.
+  std::array<PatchBlock, 9> blocks;  // NOLINT(cppcoreguidelines-pro-type-member-init)
   std::uint32_t n = 0;
   std::uint32_t cells = 0;
   double min_lo = 0.0;

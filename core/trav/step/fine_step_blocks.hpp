@@ -52,13 +52,13 @@ struct FineBlock {
   std::array<std::uint8_t, kFineBlockSlots> at{};
 };
 
-// The summary of `block` (global block index) from the derived fine cells. Preconditions:
-// block_cells <= kFineBlockMaxCells; (the terrain map's block rule) the block's
+// The summary of `block` (global block index) from the derived fine cells, into `out`.
+// Preconditions: block_cells <= kFineBlockMaxCells; (the terrain map's block rule) the block's
 // block_cells² fine cells are all in `fine`, and each of its rows is block_cells consecutive
 // storage slots (the window's size and origin are multiples of block_cells, so a block never
 // straddles the ring's wrap).
-FineBlock summarise_block(const RingWindow& fine, const FineDerived* derived, CellIndex block,
-                          std::int32_t block_cells) noexcept;
+void summarise_block(const RingWindow& fine, const FineDerived* derived, CellIndex block,
+                     std::int32_t block_cells, FineBlock& out) noexcept;
 
 // fine_step_cell for config.fine_margin_cells == block_cells <= kFineBlockMaxCells:
 // `blocks` is the terrain map's block window (blocks outside it hold no data) and `summary`

@@ -63,8 +63,8 @@ void FineStepGrid::derive_block(const TerrainMap& map, CellIndex block) noexcept
     }
   }
   if (by_blocks_) {
-    summary_[map.block_window().slot(block)] =
-        summarise_block(fw, derived_.data(), block, block_cells_);
+    summarise_block(fw, derived_.data(), block, block_cells_,
+                    summary_[map.block_window().slot(block)]);
   }
 }
 
@@ -149,7 +149,7 @@ void FineStepGrid::recompute_all(const TerrainMap& map, TravLayer& layer, TravSi
   for (std::int32_t ly = 0; by_blocks_ && ly < bw.ny(); ++ly) {
     for (std::int32_t lx = 0; lx < bw.nx(); ++lx) {
       const CellIndex b{bw.origin().x + lx, bw.origin().y + ly};
-      summary_[bw.slot(b)] = summarise_block(map.window(), derived_.data(), b, block_cells_);
+      summarise_block(map.window(), derived_.data(), b, block_cells_, summary_[bw.slot(b)]);
     }
   }
   const RingWindow& w = layer.window();
