@@ -5,12 +5,12 @@
 #include <limits>
 
 #include "core/trav/step/fine_step_bounds.hpp"
+#include "core/trav/step/fine_step_lanes.hpp"
 #include "core/trav/step/rise_prior.hpp"
 
 namespace terrastat {
 
 using fine_bounds::OwnMax;
-using fine_bounds::pair_bound;
 using fine_bounds::patch_bound;
 
 void summarise_block(const RingWindow& fine, const FineDerived* derived, CellIndex block,
@@ -102,6 +102,9 @@ class PairSearch {
         own_(own),
         own_hi_(own.block->hi.data()),
         own_var_(own.block->var.data()),
+        own_hi4_(fine_lanes::load4(own.block->hi.data())),
+        own_var4_(fine_lanes::load4(own.block->var.data())),
+        own_at4_{own.at[0], own.at[1], own.at[2], own.at[3]},
         bc2_(std::int64_t{bc} * bc),
         dz_(c.dz_max_m),
         floor_(c.min_sigma2_m2) {}
@@ -131,12 +134,14 @@ class PairSearch {
   // ones), decided exactly.
   void seed(const PatchBlock& b, const OwnMax& own_max) noexcept {
     const FineBlock& s = *b.summary;
+    const fine_lanes::v4d cb =
+        fine_lanes::patch_bound4(own_max.hi, own_max.var, fine_lanes::load4(s.lo.data()),
+                                 fine_lanes::load4(s.var.data()), dz_, floor_);
     std::uint32_t c = 0;
-    double top = patch_bound(own_max, s.lo[0], s.var[0], dz_, floor_);
+    double top = cb[0];
     for (std::uint32_t x = 1; x < s.valid; ++x) {
-      const double pb = patch_bound(own_max, s.lo[x], s.var[x], dz_, floor_);
-      c = pb > top ? x : c;
-      top = pb > top ? pb : top;
+      c = cb[x] > top ? x : c;
+      top = cb[x] > top ? cb[x] : top;
     }
     seed_at_ = b.at0 + s.at[c];
     const FineDerived& g = derived_[s.slot[c]];
@@ -149,22 +154,31 @@ class PairSearch {
     }
   }
 
+  // The block's fine cells whose bound reaches the best key so far, and of their pairs those
+  // whose bound does, four bounds at a time (fine_step_lanes.hpp: the scalar bounds, lane by
+  // lane); each candidate is checked again against the best key as it is then.
   void visit(const PatchBlock& b, const OwnMax& own_max) noexcept {
     const FineBlock& s = *b.summary;
-    for (std::uint32_t c = 0; c < s.valid; ++c) {
+    const fine_lanes::v4d lo4 = fine_lanes::load4(s.lo.data());
+    const fine_lanes::v4d var4 = fine_lanes::load4(s.var.data());
+    const fine_lanes::v4d cb =
+        fine_lanes::patch_bound4(own_max.hi, own_max.var, lo4, var4, dz_, floor_);
+    for (unsigned m = fine_lanes::bits4(!(cb < best_key_), s.valid); m != 0; m &= m - 1) {
+      const auto c = static_cast<std::uint32_t>(__builtin_ctz(m));
       const std::int32_t at = b.at0 + s.at[c];
-      if (at == seed_at_ || patch_bound(own_max, s.lo[c], s.var[c], dz_, floor_) < best_key_) {
+      if (at == seed_at_ || cb[c] < best_key_) {
         continue;
       }
       const double lo = s.lo[c];
-      const double vg = s.var[c];
-      for (std::uint32_t k = 0; k < own_.n; ++k) {
-        const double e = own_hi_[k] - lo;
-        const double gap = e - dz_;
-        const double pb = pair_bound(gap, own_var_[k], own_.at[k] == at, vg, floor_);
-        if (pb < best_key_) {
+      const fine_lanes::v4d pb =
+          fine_lanes::pair_bound4(own_hi4_, own_var4_, own_at4_, lo, s.var[c], at, dz_, floor_);
+      for (unsigned q = fine_lanes::bits4(!(pb < best_key_), own_.n); q != 0; q &= q - 1) {
+        const auto k = static_cast<std::uint32_t>(__builtin_ctz(q));
+        if (pb[k] < best_key_) {
           continue;
         }
+        const double e = own_hi_[k] - lo;
+        const double gap = e - dz_;
         const double v = pair_v(k, at, derived_[s.slot[c]]);
         take(gap * std::fabs(gap) / v, e, v, at, k);
       }
@@ -186,6 +200,9 @@ class PairSearch {
   const Own& own_;
   const double* own_hi_;
   const double* own_var_;
+  fine_lanes::v4d own_hi4_;  // lanes past own_.n hold stale values, masked off
+  fine_lanes::v4d own_var4_;
+  fine_lanes::v4l own_at4_;
   std::int64_t bc2_;
   double dz_;
   double floor_;
@@ -198,9 +215,10 @@ class PairSearch {
 
 // The patch: the 3 × 3 blocks in the window that hold data, in scan order, with their
 // valid-cell count and lowest bottom.
+// NOLINTNEXTLINE(cppcoreguidelines-pro-type-member-init): blocks, on purpose (below)
 struct Patch {
-  // Left uninitialised on purpose: only the first n are read, each written before.
-  std::array<PatchBlock, 9> blocks;  // NOLINT(cppcoreguidelines-pro-type-member-init)
+  // Left uninitialised: only the first n are read, each written before.
+  std::array<PatchBlock, 9> blocks;
   std::uint32_t n = 0;
   std::uint32_t cells = 0;
   double min_lo = 0.0;
