@@ -21,11 +21,10 @@ FineDerived derive_fine(const CellStats& c, const PassStats& p, const TravConfig
   double var_mean = inv;
   // The terrain relief: the pooled spread less the part independent noise alone would give,
   // E[Σw(z − z̄)²/S_w] = (n − 1)/S_w for inverse-variance weights; per pose, the spread within
-  // each pose less its range noise (pass_stats.hpp), where the poses' errors cancel.
-  double relief2 = c.variance() - config.noise_spread_factor * (n - 1.0) * inv;
-  if (config.mean_variance == MeanVariance::kShared) {
-    var_mean = n * inv;
-  } else if (config.mean_variance == MeanVariance::kPerPose && p.has_poses()) {
+  // each pose less its range noise (pass_stats.hpp), where the poses' errors cancel (the
+  // pooled spread is then not computed at all: two divisions a fine cell).
+  double relief2 = 0.0;
+  if (config.mean_variance == MeanVariance::kPerPose && p.has_poses()) {
     var_mean = static_cast<double>(p.mean_var_num) * inv * inv;
     for (std::size_t k = 0; k < kPoseSlots; ++k) {
       d.shared[k] = static_cast<float>(static_cast<double>(p.shared[k]) * inv);
@@ -34,6 +33,9 @@ FineDerived derive_fine(const CellStats& c, const PassStats& p, const TravConfig
     relief2 = p.within_w > 0.0F
                   ? static_cast<double>(p.within_relief_num) / static_cast<double>(p.within_w)
                   : 0.0;
+  } else {
+    relief2 = c.variance() - config.noise_spread_factor * (n - 1.0) * inv;
+    var_mean = config.mean_variance == MeanVariance::kShared ? n * inv : inv;
   }
   const double h = relief2 > 0.0 ? config.relief_sigmas * std::sqrt(relief2) : 0.0;
   d.mean = c.mean();
