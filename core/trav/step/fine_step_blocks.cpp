@@ -259,15 +259,16 @@ void patch_blocks(const RingWindow& blocks, const FineBlock* summary, CellIndex 
 
 }  // namespace
 
-TravCell fine_step_cell_blocks(const FineDerived* derived, const RingWindow& blocks,
-                               const FineBlock* summary, CellIndex block, std::int32_t block_cells,
-                               const TravConfig& config) noexcept {
-  TravCell out;
+FineDecision fine_step_decide_blocks(const FineDerived* derived, const RingWindow& blocks,
+                                     const FineBlock* summary, CellIndex block,
+                                     std::int32_t block_cells, const TravConfig& config) noexcept {
+  FineDecision d;
+  TravCell& out = d.cell;
   const std::int32_t bc = block_cells;
   const FineBlock& mine = summary[blocks.slot(block)];
   out.returns = mine.returns > UINT32_MAX ? UINT32_MAX : static_cast<std::uint32_t>(mine.returns);
   if (mine.valid == 0 || out.returns < config.min_returns) {
-    return out;
+    return d;
   }
   out.mean_z_m = static_cast<float>(mine.swm / mine.sw);
   const OwnMax own_max{mine.max_hi, mine.max_var};
@@ -275,7 +276,7 @@ TravCell fine_step_cell_blocks(const FineDerived* derived, const RingWindow& blo
   patch_blocks(blocks, summary, block, bc, own_max, config, patch);
   out.neighbours = static_cast<std::uint8_t>(patch.cells > 255 ? 255 : patch.cells);
   if (patch.cells < config.min_patch_cells) {
-    return out;
+    return d;
   }
   // The own block is the patch's middle one: its cell (0, 0) sits at (bc, bc).
   Own own;
@@ -288,16 +289,33 @@ TravCell fine_step_cell_blocks(const FineDerived* derived, const RingWindow& blo
   }
   PairSearch search(derived, own, bc, config);
   const BestRise best = search.run(patch.blocks, patch.n, own_max);
-  const StepTail p = rise_decision(best.e, best.v, config);  // as fine_step_cell: the prior
-  out.p_obstacle = static_cast<float>(p.p_obstacle);
-  out.p_flat = static_cast<float>(p.p_flat);
+  d.e = best.e;
+  d.v = best.v;
+  d.decided = true;
   out.dz_m = static_cast<float>(best.e);
   out.sigma2_m2 = static_cast<float>(best.v);
   // The largest rise, (max hi_f) − (min lo_g) rounded once (fine_step.cpp's largest_rise).
   const double e = own_max.hi - patch.min_lo;
   out.obstacle_height_m = static_cast<float>(e > 0.0 ? e : 0.0);
   out.state = TravState::kKnown;
-  return out;
+  return d;
+}
+
+void fine_step_finish(FineDecision& d, const TravConfig& config) noexcept {
+  if (!d.decided) {
+    return;
+  }
+  const StepTail p = rise_decision(d.e, d.v, config);  // as fine_step_cell: the prior
+  d.cell.p_obstacle = static_cast<float>(p.p_obstacle);
+  d.cell.p_flat = static_cast<float>(p.p_flat);
+}
+
+TravCell fine_step_cell_blocks(const FineDerived* derived, const RingWindow& blocks,
+                               const FineBlock* summary, CellIndex block, std::int32_t block_cells,
+                               const TravConfig& config) noexcept {
+  FineDecision d = fine_step_decide_blocks(derived, blocks, summary, block, block_cells, config);
+  fine_step_finish(d, config);
+  return d.cell;
 }
 
 }  // namespace terrastat

@@ -67,4 +67,20 @@ TravCell fine_step_cell_blocks(const FineDerived* derived, const RingWindow& blo
                                const FineBlock* summary, CellIndex block, std::int32_t block_cells,
                                const TravConfig& config) noexcept;
 
+// fine_step_cell_blocks in two steps, for a caller that keeps the deciding rise of a slot's
+// previous computation (FineStepGrid: a cell recomputed because a neighbour block changed
+// often decides on the same pair, and the posterior is a fifth of the cell's cost): decide
+// gives the cell without P(O) and P(T) and the deciding rise (e, v) they come from; finish
+// sets them from rise_decision(e, v). decide + finish == fine_step_cell_blocks bit for bit.
+struct FineDecision {
+  TravCell cell;         // P(O), P(T) not yet set unless !decided
+  double e = 0.0;        // the deciding rise, m
+  double v = 1.0;        // its variance, m²
+  bool decided = false;  // false: the cell is unknown and complete as it is
+};
+FineDecision fine_step_decide_blocks(const FineDerived* derived, const RingWindow& blocks,
+                                     const FineBlock* summary, CellIndex block,
+                                     std::int32_t block_cells, const TravConfig& config) noexcept;
+void fine_step_finish(FineDecision& d, const TravConfig& config) noexcept;
+
 }  // namespace terrastat

@@ -1,5 +1,6 @@
 #include "core/trav/step/fine_step_grid.hpp"
 
+#include <bit>
 #include <stdexcept>
 
 namespace terrastat {
@@ -23,7 +24,8 @@ FineStepGrid::FineStepGrid(const TerrainMap& map, const TravConfig& config)
                  map.config().block_cells <= kFineBlockMaxCells),
       summary_(by_blocks_ ? map.block_window().cell_count() : 0),
       changed_(map.block_window().nx(), map.block_window().ny()),
-      dirty_(map.block_window().nx(), map.block_window().ny()) {
+      dirty_(map.block_window().nx(), map.block_window().ny()),
+      rise_(by_blocks_ ? map.block_window().cell_count() : 0) {
   const auto own = static_cast<std::size_t>(block_cells_) * static_cast<std::size_t>(block_cells_);
   const auto side = static_cast<std::size_t>(block_cells_) +
                     2 * static_cast<std::size_t>(config_.fine_margin_cells);
@@ -76,6 +78,32 @@ TravCell FineStepGrid::cell(const TerrainMap& map, CellIndex block,
              : fine_step_cell(map.window(), derived_.data(), block, block_cells_, config_, scratch);
 }
 
+TravCell FineStepGrid::cell_reusing(const TerrainMap& map, CellIndex block, std::size_t slot,
+                                    const TravCell& prev, const FineScratch& scratch) noexcept {
+  if (!by_blocks_) {
+    return cell(map, block, scratch);
+  }
+  FineDecision d = fine_step_decide_blocks(derived_.data(), map.block_window(), summary_.data(),
+                                           block, block_cells_, config_);
+  RiseMemo& m = rise_[slot];
+  if (!d.decided) {
+    m.ok = false;
+    return d.cell;
+  }
+  const auto e_bits = std::bit_cast<std::uint64_t>(d.e);
+  const auto v_bits = std::bit_cast<std::uint64_t>(d.v);
+  if (m.ok && prev.known() && m.e_bits == e_bits && m.v_bits == v_bits) {
+    // rise_decision of the same two doubles, rounded to float as before.
+    d.cell.p_obstacle = prev.p_obstacle;
+    d.cell.p_flat = prev.p_flat;
+    ++rises_reused_;
+  } else {
+    fine_step_finish(d, config_);
+  }
+  m = RiseMemo{e_bits, v_bits, true};
+  return d.cell;
+}
+
 // Cells that scroll out are handed over and cleared. The cells that stay within one block
 // of them lost part of their patch: they are on the border of the old and new windows'
 // overlap, marked here (a perimeter, not the window). The fine cells that left were recycled
@@ -97,6 +125,9 @@ void FineStepGrid::follow(const RingWindow& blocks, TravLayer& layer, TravSink* 
     }
     layer.set(CellIndex{static_cast<std::int32_t>(slot % nx), static_cast<std::int32_t>(slot / nx)},
               TravCell{});
+    if (!rise_.empty()) {
+      rise_[slot].ok = false;
+    }
   });
   const std::int32_t x0 = a.x > o.x ? a.x : o.x;
   const std::int32_t y0 = a.y > o.y ? a.y : o.y;
@@ -134,7 +165,9 @@ void FineStepGrid::update(TerrainMap& map, TravLayer& layer, TravSink* sink,
   const FineScratch scratch = this->scratch();
   st.cells_computed = dirty_.drain([&](std::int32_t lx, std::int32_t ly) {
     // stamped: the snapshot copies only what changed
-    layer.set(w.slot_xy(lx, ly), cell(map, CellIndex{o.x + lx, o.y + ly}, scratch));
+    const CellIndex sxy = w.slot_xy(lx, ly);
+    const std::size_t s = w.slot_of_xy(sxy);
+    layer.set(sxy, cell_reusing(map, CellIndex{o.x + lx, o.y + ly}, s, layer.slots()[s], scratch));
   });
 }
 
@@ -163,6 +196,9 @@ void FineStepGrid::recompute_all(const TerrainMap& map, TravLayer& layer, TravSi
   }
   changed_.clear();
   dirty_.clear();
+  for (RiseMemo& m : rise_) {
+    m.ok = false;  // the cells were written without it
+  }
   st.blocks_changed = w.cell_count();
   st.cells_computed = w.cell_count();
 }

@@ -34,6 +34,9 @@ class FineStepGrid {
   // Every fine cell re-derived, every cell recomputed; the map's change tracking untouched.
   void recompute_all(const TerrainMap& map, TravLayer& layer, TravSink* sink,
                      TravUpdateStats& st) noexcept;
+  // Cells whose P(O) and P(T) update() took from the slot's previous cell (same deciding
+  // rise, bit for bit) instead of evaluating the posterior again.
+  [[nodiscard]] std::uint64_t rises_reused() const noexcept { return rises_reused_; }
 
  private:
   void follow(const RingWindow& blocks, TravLayer& layer, TravSink* sink,
@@ -42,6 +45,10 @@ class FineStepGrid {
   void mark_one(const RingWindow& w, CellIndex block) noexcept;
   [[nodiscard]] TravCell cell(const TerrainMap& map, CellIndex block,
                               const FineScratch& scratch) const noexcept;
+  // cell() for update(): on the per-block path, P(O) and P(T) are taken from the slot's
+  // current cell `prev` when the deciding rise is the one (bit for bit) they came from.
+  [[nodiscard]] TravCell cell_reusing(const TerrainMap& map, CellIndex block, std::size_t slot,
+                                      const TravCell& prev, const FineScratch& scratch) noexcept;
 
   TravConfig config_;
   std::int32_t block_cells_;
@@ -53,6 +60,15 @@ class FineStepGrid {
   // cell, and the scroll border).
   WindowBits changed_;
   WindowBits dirty_;
+  // Per layer slot, by_blocks_: the deciding rise of the cell the slot holds, when update()
+  // wrote it (ok); cleared when the slot is written otherwise (recycled, recompute_all).
+  struct RiseMemo {
+    std::uint64_t e_bits = 0;
+    std::uint64_t v_bits = 0;
+    bool ok = false;
+  };
+  std::vector<RiseMemo> rise_;
+  std::uint64_t rises_reused_ = 0;
   // fine_step_cell's working storage, viewed through scratch() (spans made per update, so a
   // moved or copied grid never points into another's vectors).
   [[nodiscard]] FineScratch scratch() noexcept;
