@@ -210,7 +210,8 @@ StageCpu best_of_three(const Input& in, const pipeline::PipelineConfig& cfg,
 
 // The shipped configuration for an HDL-64E S3 in dual return: the simulated unit's
 // calibration, its mount, scan buffers for its returns (a 10th of a revolution holds up
-// to 22 k; a whole one 222 k).
+// to 22 k; a whole one 222 k) as many as the start-up check asks (pipeline/scan_buffers.hpp:
+// 24 at 100 scans/s, 5 at 10).
 pipeline::PipelineConfig hdl64e_config(const pipeline::PipelineConfig& base,
                                        std::uint32_t sectors) {
   pipeline::PipelineConfig c = base;
@@ -218,7 +219,7 @@ pipeline::PipelineConfig hdl64e_config(const pipeline::PipelineConfig& base,
   c.lidar.hdl64e_return_mode = hal::velodyne::ReturnMode::kDual;
   c.lidar.sectors_per_revolution = sectors;
   c.lidar.scan_capacity_points = sectors == 1 ? std::size_t{1} << 18U : std::size_t{1} << 15U;
-  c.lidar.scan_slots = sectors == 1 ? 6 : 16;
+  c.lidar.scan_slots = sectors == 1 ? 6 : 32;
   c.map.mount.z = kHdl64eMountM;
   return c;
 }
@@ -291,8 +292,8 @@ void callgrind_figure(const std::string& dir, const char* which, const char* tag
   const std::string txt_path = dir + "/callgrind." + which + ".txt";
   const std::string cmd =
       "valgrind --tool=callgrind --collect-atstart=no --callgrind-out-file=" + out + " " +
-      std::string(self, static_cast<std::size_t>(n)) + " --callgrind-child " + which + " > " +
-      txt_path + " 2>/dev/null";
+      std::string(self, static_cast<std::size_t>(n)) + " --dir " + dir + " --callgrind-child " +
+      which + " > " + txt_path + " 2>/dev/null";
   if (std::system(cmd.c_str()) != 0) {
     return;
   }
@@ -359,6 +360,7 @@ struct BenchArgs {
   double seconds = 6.0;
   double hdl_seconds = 2.0;
   std::string callgrind_child;
+  std::string dir = "/tmp/terrastat_bench_firmware";  // the generated drives and callgrind files
   bool with_callgrind = true;
   bool with_threaded = true;
 };
@@ -371,6 +373,8 @@ bool parse_args(int argc, char** argv, BenchArgs& b) {
       b.seconds = std::atof(argv[++i]);
     } else if (a == "--hdl-seconds" && i + 1 < argc) {
       b.hdl_seconds = std::atof(argv[++i]);
+    } else if (a == "--dir" && i + 1 < argc) {
+      b.dir = argv[++i];
     } else if (a == "--callgrind-child" && i + 1 < argc) {
       b.callgrind_child = argv[++i];
     } else if (a == "--no-callgrind") {
@@ -379,8 +383,8 @@ bool parse_args(int argc, char** argv, BenchArgs& b) {
       b.with_threaded = false;
     } else {
       std::fprintf(stderr,
-                   "usage: bench_firmware [--seconds S] [--hdl-seconds S] [--no-callgrind] "
-                   "[--no-threaded]\n");
+                   "usage: bench_firmware [--seconds S] [--hdl-seconds S] [--dir DIR] "
+                   "[--no-callgrind] [--no-threaded]\n");
       return false;
     }
   }
@@ -399,7 +403,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::string& callgrind_child = args.callgrind_child;
-  const std::string dir = "/tmp/terrastat_bench_firmware";
+  const std::string& dir = args.dir;
   const Paths vlp{dir + "/drive.pcap", dir + "/drive.bin"};
   const Paths edges{dir + "/hdl64e-edges.pcap", dir + "/hdl64e-edges.bin"};
   const Paths every{dir + "/hdl64e-every.pcap", dir + "/hdl64e-every.bin"};

@@ -5,58 +5,72 @@
 #include <limits>
 
 #include "core/trav/step/fine_step_bounds.hpp"
+#include "core/trav/step/fine_step_lanes.hpp"
 #include "core/trav/step/rise_prior.hpp"
 
 namespace terrastat {
-namespace {
-
-// The storage slot of a block's fine cell (i, j): its cells are consecutive in each storage
-// row (the header's precondition), so no ring arithmetic per cell.
-std::size_t cell_slot(const FineBlock& b, std::int32_t i, std::int32_t j, std::size_t nx) noexcept {
-  return b.first_slot + static_cast<std::size_t>(i) + static_cast<std::size_t>(j) * nx;
-}
-
-}  // namespace
 
 using fine_bounds::OwnMax;
-using fine_bounds::pair_bound;
 using fine_bounds::patch_bound;
 
-FineBlock summarise_block(const RingWindow& fine, const FineDerived* derived, CellIndex block,
-                          std::int32_t block_cells) noexcept {
-  FineBlock b;
+void summarise_block(const RingWindow& fine, const FineDerived* derived, CellIndex block,
+                     std::int32_t block_cells, FineBlock& b) noexcept {
   const std::int32_t bc = block_cells;
   b.first_slot = fine.slot(CellIndex{block.x * bc, block.y * bc});
   const auto nx = static_cast<std::size_t>(fine.nx());
+  std::uint64_t returns = 0;
+  double sw = 0.0;
+  double swm = 0.0;
+  double max_hi = 0.0;
+  double max_var = 0.0;
+  double min_lo = 0.0;
+  std::uint32_t valid = 0;
   for (std::int32_t j = 0; j < bc; ++j) {
     for (std::int32_t i = 0; i < bc; ++i) {
-      const FineDerived& d = derived[cell_slot(b, i, j, nx)];
-      b.returns += d.returns;
+      // The block's cells are consecutive in each storage row (the header's precondition),
+      // so no ring arithmetic per cell.
+      const std::size_t s =
+          b.first_slot + static_cast<std::size_t>(i) + static_cast<std::size_t>(j) * nx;
+      const FineDerived& d = derived[s];
+      returns += d.returns;
       if (!d.valid) {
         continue;
       }
-      b.sw += d.sw;
-      b.swm += d.sw * d.mean;
+      sw += d.sw;
+      swm += d.sw * d.mean;
       // The first valid cell sets each extreme; then the same comparisons fine_step.cpp
       // folds its own and patch cells with.
-      const bool first = b.valid == 0;
-      b.max_hi = first || d.hi > b.max_hi ? d.hi : b.max_hi;
-      b.max_var = first || d.var > b.max_var ? d.var : b.max_var;
-      b.min_lo = first || d.lo < b.min_lo ? d.lo : b.min_lo;
-      ++b.valid;
+      const bool first = valid == 0;
+      max_hi = first || d.hi > max_hi ? d.hi : max_hi;
+      max_var = first || d.var > max_var ? d.var : max_var;
+      min_lo = first || d.lo < min_lo ? d.lo : min_lo;
+      // Only the first `valid` entries are read: the others keep whatever they held.
+      b.hi[valid] = d.hi;
+      b.lo[valid] = d.lo;
+      b.var[valid] = d.var;
+      b.slot[valid] = static_cast<std::uint32_t>(s);
+      b.at[valid] = static_cast<std::uint8_t>(i + j * 3 * bc);
+      ++valid;
     }
   }
-  return b;
+  b.returns = returns;
+  b.sw = sw;
+  b.swm = swm;
+  b.max_hi = max_hi;
+  b.max_var = max_var;
+  b.min_lo = min_lo;
+  b.valid = valid;
 }
 
 namespace {
 
-// A block of the patch: where it is (dx, dy ∈ −1..1 from the cell's own) and the bound of
-// every pair key its fine cells give.
+// A block of the patch: where it is (dx, dy ∈ −1..1 from the cell's own: its cell (0, 0)'s
+// offset in the patch, (i + m) + (j + m)·side with m = bc) and the bound of every pair key
+// its fine cells give.
 struct PatchBlock {
-  const FineBlock* summary = nullptr;
-  std::int32_t at0 = 0;  // that cell's offset in the patch, (i + m) + (j + m)·side
-  double bound = 0.0;
+  const FineBlock* summary;
+  std::int32_t at0;
+  double bound;
 };
 
 struct BestRise {
@@ -64,24 +78,34 @@ struct BestRise {
   double v = 1.0;  // its variance, m²
 };
 
+// The cell's own valid fine cells (its block's, in scan order).
+struct Own {
+  const FineBlock* block = nullptr;
+  std::uint32_t n = 0;
+  std::array<std::int32_t, kFineBlockSlots> at{};  // offsets in the patch
+  std::array<const FineDerived*, kFineBlockSlots> d{};
+};
+
 // The pair with the largest key, the first of equal keys in the patch's scan order (patch
-// cell, then own cell), as fine_step_cell decides it. The blocks are visited block by
-// block, not in scan order, so equal keys are ordered by the pair's scan position. First a
-// key some pair reaches, L: the best exact key of the own cells against the best-bounded
-// fine cell of the best-bounded block. The winner's key is ≥ L, so a block, a fine cell or
-// a pair whose bound is < L cannot be it, nor one whose bound is < the best key so far (a
-// bound equal to it can still tie and come earlier, so it is looked at); a NaN bound never
-// skips.
+// cell, then own cell), as fine_step_cell decides it. Every pair of one patch cell, the
+// seed (the best-bounded valid fine cell of the best-bounded block), is decided exactly
+// first: its best key is one some pair reaches, L, and the winner's key is >= L. Then the
+// blocks are visited block by block, not in scan order, so equal keys are ordered by the
+// pair's scan position; a block, a fine cell or a pair whose bound is below the best key so
+// far (>= L) cannot be the winner (a bound equal to it can still tie and come earlier, so
+// it is looked at); a NaN bound never skips. The seed's pairs are not looked at again.
 class PairSearch {
  public:
-  PairSearch(const RingWindow& fine, const FineDerived* derived, const FineScratch& s,
-             std::uint32_t own, std::int32_t bc, std::int32_t side, const TravConfig& c) noexcept
-      : nx_(static_cast<std::size_t>(fine.nx())),
-        derived_(derived),
-        s_(s),
+  PairSearch(const FineDerived* derived, const Own& own, std::int32_t bc,
+             const TravConfig& c) noexcept
+      : derived_(derived),
         own_(own),
-        bc_(bc),
-        side_(side),
+        own_hi_(own.block->hi.data()),
+        own_var_(own.block->var.data()),
+        own_hi4_(fine_lanes::load4(own.block->hi.data())),
+        own_var4_(fine_lanes::load4(own.block->var.data())),
+        own_at4_{own.at[0], own.at[1], own.at[2], own.at[3]},
+        bc2_(std::int64_t{bc} * bc),
         dz_(c.dz_max_m),
         floor_(c.min_sigma2_m2) {}
 
@@ -92,7 +116,7 @@ class PairSearch {
     }
     seed(blocks[seed_block], own_max);
     for (std::uint32_t b = 0; b < n; ++b) {
-      if (blocks[b].bound < reached_) {
+      if (blocks[b].bound < best_key_) {
         continue;
       }
       visit(blocks[b], own_max);
@@ -101,66 +125,68 @@ class PairSearch {
   }
 
  private:
-  [[nodiscard]] const FineDerived& cell(const PatchBlock& b, std::int32_t i,
-                                        std::int32_t j) const noexcept {
-    return derived_[cell_slot(*b.summary, i, j, nx_)];
-  }
-
   [[nodiscard]] double pair_v(std::uint32_t k, std::int32_t at,
                               const FineDerived& g) const noexcept {
-    return s_.own_at[k] == at ? s_.own_var[k] : pair_variance(*s_.own_d[k], g, floor_);
+    return own_.at[k] == at ? own_var_[k] : pair_variance(*own_.d[k], g, floor_);
   }
 
-  // L from the block's valid fine cell with the largest bound (the first of equal ones).
+  // Every pair of the block's valid fine cell with the largest bound (the first of equal
+  // ones), decided exactly.
   void seed(const PatchBlock& b, const OwnMax& own_max) noexcept {
-    double top = 0.0;
-    for (std::int32_t j = 0; j < bc_; ++j) {
-      for (std::int32_t i = 0; i < bc_; ++i) {
-        const FineDerived& g = cell(b, i, j);
-        if (!g.valid) {
-          continue;
-        }
-        const double pb = patch_bound(own_max, g.lo, g.var, dz_, floor_);
-        if (seed_d_ == nullptr || pb > top) {
-          top = pb;
-          seed_d_ = &g;
-          seed_at_ = b.at0 + i + j * side_;
-        }
-      }
+    const FineBlock& s = *b.summary;
+    const fine_lanes::v4d cb =
+        fine_lanes::patch_bound4(own_max.hi, own_max.var, fine_lanes::load4(s.lo.data()),
+                                 fine_lanes::load4(s.var.data()), dz_, floor_);
+    std::uint32_t c = 0;
+    double top = cb[0];
+    for (std::uint32_t x = 1; x < s.valid; ++x) {
+      c = cb[x] > top ? x : c;
+      top = cb[x] > top ? cb[x] : top;
     }
-    for (std::uint32_t k = 0; k < own_; ++k) {
-      const double gap = (s_.own_hi[k] - seed_d_->lo) - dz_;
-      s_.seed_v[k] = pair_v(k, seed_at_, *seed_d_);  // reused when the pass reaches the seed
-      const double key = gap * std::fabs(gap) / s_.seed_v[k];
-      reached_ = key > reached_ ? key : reached_;
+    seed_at_ = b.at0 + s.at[c];
+    const FineDerived& g = derived_[s.slot[c]];
+    const double lo = s.lo[c];
+    for (std::uint32_t k = 0; k < own_.n; ++k) {
+      const double e = own_hi_[k] - lo;
+      const double gap = e - dz_;
+      const double v = pair_v(k, seed_at_, g);
+      take(gap * std::fabs(gap) / v, e, v, seed_at_, k);
     }
   }
 
+  // The block's fine cells whose bound reaches the best key so far, and of their pairs those
+  // whose bound does, four bounds at a time (fine_step_lanes.hpp: the scalar bounds, lane by
+  // lane); each candidate is checked again against the best key as it is then.
   void visit(const PatchBlock& b, const OwnMax& own_max) noexcept {
-    for (std::int32_t j = 0; j < bc_; ++j) {
-      for (std::int32_t i = 0; i < bc_; ++i) {
-        const FineDerived& g = cell(b, i, j);
-        if (!g.valid || patch_bound(own_max, g.lo, g.var, dz_, floor_) < reached_) {
+    const FineBlock& s = *b.summary;
+    const fine_lanes::v4d lo4 = fine_lanes::load4(s.lo.data());
+    const fine_lanes::v4d var4 = fine_lanes::load4(s.var.data());
+    const fine_lanes::v4d cb =
+        fine_lanes::patch_bound4(own_max.hi, own_max.var, lo4, var4, dz_, floor_);
+    for (unsigned m = fine_lanes::bits4(!(cb < best_key_), s.valid); m != 0; m &= m - 1) {
+      const auto c = static_cast<std::uint32_t>(__builtin_ctz(m));
+      const std::int32_t at = b.at0 + s.at[c];
+      if (at == seed_at_ || cb[c] < best_key_) {
+        continue;
+      }
+      const double lo = s.lo[c];
+      const fine_lanes::v4d pb =
+          fine_lanes::pair_bound4(own_hi4_, own_var4_, own_at4_, lo, s.var[c], at, dz_, floor_);
+      for (unsigned q = fine_lanes::bits4(!(pb < best_key_), own_.n); q != 0; q &= q - 1) {
+        const auto k = static_cast<std::uint32_t>(__builtin_ctz(q));
+        if (pb[k] < best_key_) {
           continue;
         }
-        const std::int32_t at = b.at0 + i + j * side_;
-        for (std::uint32_t k = 0; k < own_; ++k) {
-          pair(g, at, k);
-        }
+        const double e = own_hi_[k] - lo;
+        const double gap = e - dz_;
+        const double v = pair_v(k, at, derived_[s.slot[c]]);
+        take(gap * std::fabs(gap) / v, e, v, at, k);
       }
     }
   }
 
-  void pair(const FineDerived& g, std::int32_t at, std::uint32_t k) noexcept {
-    const double e = s_.own_hi[k] - g.lo;
-    const double gap = e - dz_;
-    const double pb = pair_bound(gap, s_.own_var[k], s_.own_at[k] == at, g.var, floor_);
-    if (pb < reached_ || pb < best_key_) {
-      return;
-    }
-    const std::int64_t order = std::int64_t{at} * (std::int64_t{bc_} * bc_) + k;
-    const double v = &g == seed_d_ ? s_.seed_v[k] : pair_v(k, at, g);
-    const double key = gap * std::fabs(gap) / v;
+  void take(double key, double e, double v, std::int32_t at, std::uint32_t k) noexcept {
+    const std::int64_t order = std::int64_t{at} * bc2_ + k;
     if (key > best_key_ || (found_ && key == best_key_ && order < best_order_)) {
       best_key_ = key;
       best_order_ = order;
@@ -170,17 +196,17 @@ class PairSearch {
     }
   }
 
-  std::size_t nx_;  // the fine window's storage row length
   const FineDerived* derived_;
-  const FineScratch& s_;
-  std::uint32_t own_;
-  std::int32_t bc_;
-  std::int32_t side_;
+  const Own& own_;
+  const double* own_hi_;
+  const double* own_var_;
+  fine_lanes::v4d own_hi4_;  // lanes past own_.n hold stale values, masked off
+  fine_lanes::v4d own_var4_;
+  fine_lanes::v4l own_at4_;
+  std::int64_t bc2_;
   double dz_;
   double floor_;
-  const FineDerived* seed_d_ = nullptr;
-  std::int32_t seed_at_ = 0;
-  double reached_ = -std::numeric_limits<double>::infinity();
+  std::int32_t seed_at_ = -1;
   double best_key_ = -std::numeric_limits<double>::infinity();
   std::int64_t best_order_ = 0;
   bool found_ = false;
@@ -189,8 +215,10 @@ class PairSearch {
 
 // The patch: the 3 × 3 blocks in the window that hold data, in scan order, with their
 // valid-cell count and lowest bottom.
+// NOLINTNEXTLINE(cppcoreguidelines-pro-type-member-init): blocks, on purpose (below)
 struct Patch {
-  std::array<PatchBlock, 9> blocks{};
+  // Left uninitialised: only the first n are read, each written before.
+  std::array<PatchBlock, 9> blocks;
   std::uint32_t n = 0;
   std::uint32_t cells = 0;
   double min_lo = 0.0;
@@ -229,39 +257,18 @@ void patch_blocks(const RingWindow& blocks, const FineBlock* summary, CellIndex 
   }
 }
 
-// The own block's valid fine cells, in scan order, into the scratch's own arrays.
-std::uint32_t own_cells(const RingWindow& fine, const FineDerived* derived, const FineBlock& mine,
-                        std::int32_t bc, const FineScratch& scratch) noexcept {
-  const std::int32_t side = 3 * bc;
-  const auto nx = static_cast<std::size_t>(fine.nx());
-  std::uint32_t own = 0;
-  for (std::int32_t j = 0; j < bc; ++j) {
-    for (std::int32_t i = 0; i < bc; ++i) {
-      const FineDerived& d = derived[cell_slot(mine, i, j, nx)];
-      if (d.valid) {
-        scratch.own_hi[own] = d.hi;
-        scratch.own_var[own] = d.var;
-        scratch.own_at[own] = (i + bc) + (j + bc) * side;
-        scratch.own_d[own] = &d;
-        ++own;
-      }
-    }
-  }
-  return own;
-}
-
 }  // namespace
 
-TravCell fine_step_cell_blocks(const RingWindow& fine, const FineDerived* derived,
-                               const RingWindow& blocks, const FineBlock* summary, CellIndex block,
-                               std::int32_t block_cells, const TravConfig& config,
-                               const FineScratch& scratch) noexcept {
-  TravCell out;
+FineDecision fine_step_decide_blocks(const FineDerived* derived, const RingWindow& blocks,
+                                     const FineBlock* summary, CellIndex block,
+                                     std::int32_t block_cells, const TravConfig& config) noexcept {
+  FineDecision d;
+  TravCell& out = d.cell;
   const std::int32_t bc = block_cells;
   const FineBlock& mine = summary[blocks.slot(block)];
   out.returns = mine.returns > UINT32_MAX ? UINT32_MAX : static_cast<std::uint32_t>(mine.returns);
   if (mine.valid == 0 || out.returns < config.min_returns) {
-    return out;
+    return d;
   }
   out.mean_z_m = static_cast<float>(mine.swm / mine.sw);
   const OwnMax own_max{mine.max_hi, mine.max_var};
@@ -269,21 +276,46 @@ TravCell fine_step_cell_blocks(const RingWindow& fine, const FineDerived* derive
   patch_blocks(blocks, summary, block, bc, own_max, config, patch);
   out.neighbours = static_cast<std::uint8_t>(patch.cells > 255 ? 255 : patch.cells);
   if (patch.cells < config.min_patch_cells) {
-    return out;
+    return d;
   }
-  const std::uint32_t own = own_cells(fine, derived, mine, bc, scratch);
-  PairSearch search(fine, derived, scratch, own, bc, 3 * bc, config);
+  // The own block is the patch's middle one: its cell (0, 0) sits at (bc, bc).
+  Own own;
+  own.block = &mine;
+  own.n = mine.valid;
+  const std::int32_t mid = bc + bc * 3 * bc;
+  for (std::uint32_t k = 0; k < own.n; ++k) {
+    own.at[k] = mid + mine.at[k];
+    own.d[k] = derived + mine.slot[k];
+  }
+  PairSearch search(derived, own, bc, config);
   const BestRise best = search.run(patch.blocks, patch.n, own_max);
-  const StepTail p = rise_decision(best.e, best.v, config);  // as fine_step_cell: the prior
-  out.p_obstacle = static_cast<float>(p.p_obstacle);
-  out.p_flat = static_cast<float>(p.p_flat);
+  d.e = best.e;
+  d.v = best.v;
+  d.decided = true;
   out.dz_m = static_cast<float>(best.e);
   out.sigma2_m2 = static_cast<float>(best.v);
   // The largest rise, (max hi_f) − (min lo_g) rounded once (fine_step.cpp's largest_rise).
   const double e = own_max.hi - patch.min_lo;
   out.obstacle_height_m = static_cast<float>(e > 0.0 ? e : 0.0);
   out.state = TravState::kKnown;
-  return out;
+  return d;
+}
+
+void fine_step_finish(FineDecision& d, const TravConfig& config) noexcept {
+  if (!d.decided) {
+    return;
+  }
+  const StepTail p = rise_decision(d.e, d.v, config);  // as fine_step_cell: the prior
+  d.cell.p_obstacle = static_cast<float>(p.p_obstacle);
+  d.cell.p_flat = static_cast<float>(p.p_flat);
+}
+
+TravCell fine_step_cell_blocks(const FineDerived* derived, const RingWindow& blocks,
+                               const FineBlock* summary, CellIndex block, std::int32_t block_cells,
+                               const TravConfig& config) noexcept {
+  FineDecision d = fine_step_decide_blocks(derived, blocks, summary, block, block_cells, config);
+  fine_step_finish(d, config);
+  return d.cell;
 }
 
 }  // namespace terrastat

@@ -1,5 +1,6 @@
 #include "core/trav/step/fine_step_grid.hpp"
 
+#include <bit>
 #include <stdexcept>
 
 namespace terrastat {
@@ -19,10 +20,12 @@ FineStepGrid::FineStepGrid(const TerrainMap& map, const TravConfig& config)
     : config_(config),
       block_cells_(checked_block_cells(map, config)),
       derived_(map.window().cell_count()),
-      by_blocks_(config.fine_margin_cells == map.config().block_cells),
+      by_blocks_(config.fine_margin_cells == map.config().block_cells &&
+                 map.config().block_cells <= kFineBlockMaxCells),
       summary_(by_blocks_ ? map.block_window().cell_count() : 0),
-      dirty_(map.block_window().cell_count(), 0),
-      dirty_list_(map.block_window().cell_count()) {
+      changed_(map.block_window().nx(), map.block_window().ny()),
+      dirty_(map.block_window().nx(), map.block_window().ny()),
+      rise_(by_blocks_ ? map.block_window().cell_count() : 0) {
   const auto own = static_cast<std::size_t>(block_cells_) * static_cast<std::size_t>(block_cells_);
   const auto side = static_cast<std::size_t>(block_cells_) +
                     2 * static_cast<std::size_t>(config_.fine_margin_cells);
@@ -62,30 +65,43 @@ void FineStepGrid::derive_block(const TerrainMap& map, CellIndex block) noexcept
     }
   }
   if (by_blocks_) {
-    summary_[map.block_window().slot(block)] =
-        summarise_block(fw, derived_.data(), block, block_cells_);
+    summarise_block(fw, derived_.data(), block, block_cells_,
+                    summary_[map.block_window().slot(block)]);
   }
 }
 
 TravCell FineStepGrid::cell(const TerrainMap& map, CellIndex block,
                             const FineScratch& scratch) const noexcept {
   return by_blocks_
-             ? fine_step_cell_blocks(map.window(), derived_.data(), map.block_window(),
-                                     summary_.data(), block, block_cells_, config_, scratch)
+             ? fine_step_cell_blocks(derived_.data(), map.block_window(), summary_.data(), block,
+                                     block_cells_, config_)
              : fine_step_cell(map.window(), derived_.data(), block, block_cells_, config_, scratch);
 }
 
-// The block and its eight neighbours that are in the window, each at most once.
-void FineStepGrid::mark_around(const RingWindow& w, CellIndex block) noexcept {
-  for (std::int32_t dy = -1; dy <= 1; ++dy) {
-    for (std::int32_t dx = -1; dx <= 1; ++dx) {
-      const CellIndex n{block.x + dx, block.y + dy};
-      if (!w.contains(n)) {
-        continue;
-      }
-      mark_one(w, n);
-    }
+TravCell FineStepGrid::cell_reusing(const TerrainMap& map, CellIndex block, std::size_t slot,
+                                    const TravCell& prev, const FineScratch& scratch) noexcept {
+  if (!by_blocks_) {
+    return cell(map, block, scratch);
   }
+  FineDecision d = fine_step_decide_blocks(derived_.data(), map.block_window(), summary_.data(),
+                                           block, block_cells_, config_);
+  RiseMemo& m = rise_[slot];
+  if (!d.decided) {
+    m.ok = false;
+    return d.cell;
+  }
+  const auto e_bits = std::bit_cast<std::uint64_t>(d.e);
+  const auto v_bits = std::bit_cast<std::uint64_t>(d.v);
+  if (m.ok && prev.known() && m.e_bits == e_bits && m.v_bits == v_bits) {
+    // rise_decision of the same two doubles, rounded to float as before.
+    d.cell.p_obstacle = prev.p_obstacle;
+    d.cell.p_flat = prev.p_flat;
+    ++rises_reused_;
+  } else {
+    fine_step_finish(d, config_);
+  }
+  m = RiseMemo{e_bits, v_bits, true};
+  return d.cell;
 }
 
 // Cells that scroll out are handed over and cleared. The cells that stay within one block
@@ -94,19 +110,24 @@ void FineStepGrid::mark_around(const RingWindow& w, CellIndex block) noexcept {
 // by the terrain map, which reports their blocks as changed.
 void FineStepGrid::follow(const RingWindow& blocks, TravLayer& layer, TravSink* sink,
                           TravUpdateStats& st) noexcept {
-  RingWindow& w = layer.mutable_window();
   const CellIndex o = blocks.origin();
-  if (o == w.origin()) {
+  if (o == layer.window().origin()) {
     return;
   }
+  RingWindow& w = layer.mutable_window();
   const CellIndex a = w.origin();
-  std::span<TravCell> cells = layer.mutable_slots();
+  const std::span<const TravCell> cells = layer.slots();
+  const auto nx = static_cast<std::size_t>(w.nx());
   st.cells_recycled += w.move_to(o, [&](CellIndex g, std::size_t slot) {
     if (sink != nullptr && cells[slot].known()) {
       sink->absorb(g, cells[slot]);
       ++st.cells_handed_over;
     }
-    cells[slot] = TravCell{};
+    layer.set(CellIndex{static_cast<std::int32_t>(slot % nx), static_cast<std::int32_t>(slot / nx)},
+              TravCell{});
+    if (!rise_.empty()) {
+      rise_[slot].ok = false;
+    }
   });
   const std::int32_t x0 = a.x > o.x ? a.x : o.x;
   const std::int32_t y0 = a.y > o.y ? a.y : o.y;
@@ -124,34 +145,30 @@ void FineStepGrid::follow(const RingWindow& blocks, TravLayer& layer, TravSink* 
 }
 
 void FineStepGrid::mark_one(const RingWindow& w, CellIndex block) noexcept {
-  const std::size_t s = w.slot(block);
-  if (dirty_[s] == 0) {
-    dirty_[s] = 1;
-    dirty_list_[dirty_count_++] = block;
-  }
+  dirty_.set(block.x - w.origin().x, block.y - w.origin().y);
 }
 
 void FineStepGrid::update(TerrainMap& map, TravLayer& layer, TravSink* sink,
                           TravUpdateStats& st) noexcept {
   follow(map.block_window(), layer, sink, st);
   const RingWindow& w = layer.window();
+  const CellIndex o = w.origin();  // the map's block window's, after follow()
   std::size_t changed = 0;
   map.drain_changed_blocks([&](CellIndex block) {
     derive_block(map, block);
-    mark_around(w, block);
+    changed_.set(block.x - o.x, block.y - o.y);
     ++changed;
   });
   st.blocks_changed = changed;
-  std::span<TravCell> cells = layer.mutable_slots();
+  // A cell reads the blocks at most one away: each changed block, and its eight neighbours.
+  dirty_.add_dilated(changed_);
   const FineScratch scratch = this->scratch();
-  for (std::size_t k = 0; k < dirty_count_; ++k) {
-    const CellIndex g = dirty_list_[k];
-    const std::size_t s = w.slot(g);
-    dirty_[s] = 0;
-    cells[s] = cell(map, g, scratch);
-  }
-  st.cells_computed = dirty_count_;
-  dirty_count_ = 0;
+  st.cells_computed = dirty_.drain([&](std::int32_t lx, std::int32_t ly) {
+    // stamped: the snapshot copies only what changed
+    const CellIndex sxy = w.slot_xy(lx, ly);
+    const std::size_t s = w.slot_of_xy(sxy);
+    layer.set(sxy, cell_reusing(map, CellIndex{o.x + lx, o.y + ly}, s, layer.slots()[s], scratch));
+  });
 }
 
 void FineStepGrid::recompute_all(const TerrainMap& map, TravLayer& layer, TravSink* sink,
@@ -165,7 +182,7 @@ void FineStepGrid::recompute_all(const TerrainMap& map, TravLayer& layer, TravSi
   for (std::int32_t ly = 0; by_blocks_ && ly < bw.ny(); ++ly) {
     for (std::int32_t lx = 0; lx < bw.nx(); ++lx) {
       const CellIndex b{bw.origin().x + lx, bw.origin().y + ly};
-      summary_[bw.slot(b)] = summarise_block(map.window(), derived_.data(), b, block_cells_);
+      summarise_block(map.window(), derived_.data(), b, block_cells_, summary_[bw.slot(b)]);
     }
   }
   const RingWindow& w = layer.window();
@@ -177,10 +194,11 @@ void FineStepGrid::recompute_all(const TerrainMap& map, TravLayer& layer, TravSi
       cells[w.slot(g)] = cell(map, g, scratch);
     }
   }
-  for (std::size_t k = 0; k < dirty_count_; ++k) {
-    dirty_[w.slot(dirty_list_[k])] = 0;
+  changed_.clear();
+  dirty_.clear();
+  for (RiseMemo& m : rise_) {
+    m.ok = false;  // the cells were written without it
   }
-  dirty_count_ = 0;
   st.blocks_changed = w.cell_count();
   st.cells_computed = w.cell_count();
 }
