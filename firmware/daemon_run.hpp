@@ -87,6 +87,7 @@ struct TaskFigures {
   TimeNs p99_exec_ns = 0;
   TimeNs period_ns = 0;
   int priority = 0;
+  TimeNs thread_cpu_ns = 0;  // threaded: the task thread's whole CPU time (0: virtual clock)
 };
 
 struct RunReport {
@@ -105,6 +106,7 @@ struct RunReport {
   std::uint32_t abandoned_tasks = 0;    // threads stop() had to leave behind
   TimeNs map_late_detection_ns = -1;    // last map late episode: detection after its deadline
   TimeNs stop_ns = 0;                   // how long Executive::stop() took
+  TimeNs worker_cpu_ns = 0;             // threaded: the global-map worker thread's CPU time
   std::uint64_t watchdog_pings = 0;     // WATCHDOG=1 sent by the monitor's gate
   std::uint64_t watchdog_withheld = 0;  // intervals judged unhealthy: no ping
   std::uint64_t can_frames = 0;         // CAN frames the transmitter sent to the log

@@ -227,6 +227,20 @@ std::uint64_t summary_head(std::ostringstream& s, const RunReport& r, const RunO
         static_cast<double>(t.p99_exec_ns) * 1e-3);
     misses += t.misses;
   }
+  if (!o.virtual_clock && r.data_seconds > 0.0) {
+    // What the run cost on the executive, every thread from creation to exit (jobs, the
+    // executive's own work, the global worker): the figure to set against the stages'.
+    TimeNs tasks_cpu = 0;
+    for (const TaskFigures& t : r.tasks) {
+      tasks_cpu += t.thread_cpu_ns;
+    }
+    const double per_s = 100.0 / (r.data_seconds * 1e9);
+    s << format(
+        "  cpu:       %.2f %% of one core over the data (task threads %.2f %%, global "
+        "worker %.2f %%)\n",
+        static_cast<double>(tasks_cpu + r.worker_cpu_ns) * per_s,
+        static_cast<double>(tasks_cpu) * per_s, static_cast<double>(r.worker_cpu_ns) * per_s);
+  }
   return misses;
 }
 

@@ -100,6 +100,9 @@ void collect_threaded(const sched::Executive& exec, const RunState& run, RunRepo
   rep.watchdog_pings = run.gate.pings();
   rep.watchdog_withheld = run.gate.withheld();
   collect(exec, exec.table(), rep);
+  for (std::size_t i = 0; i < rep.tasks.size(); ++i) {
+    rep.tasks[i].thread_cpu_ns = exec.thread_cpu_ns(i);
+  }
 }
 
 }  // namespace
@@ -140,6 +143,7 @@ void run_threaded(const RunOptions& o, RunState& run, const DataSpan& span, RunR
   if (!worker.stop() && rep.error.empty()) {
     rep.error = "the global-map worker did not stop";
   }
+  rep.worker_cpu_ns = worker.thread_cpu_ns();
   collect_threaded(*exec, run, rep);
 }
 

@@ -141,6 +141,15 @@ class Executive {
   // vs. not yet started) and may belong to the job before next_release; the lateness rule
   // (task_watch.hpp) uses next_release alone.
   [[nodiscard]] TaskProgress progress(std::size_t task) const noexcept;
+  // CPU time the task's thread used from its creation to its exit: every job, and the
+  // executive's own work around them (release, audit, sleep calls), so that the run's cost
+  // on the executive can be set against the stages' (CLOCK_THREAD_CPUTIME_ID, stored by the
+  // thread as it exits, read with acquire). 0 until the thread has exited.
+  [[nodiscard]] TimeNs thread_cpu_ns(std::size_t task) const noexcept {
+    return tasks_[task].exited.load(std::memory_order_acquire)
+               ? tasks_[task].thread_cpu_ns.load(std::memory_order_relaxed)
+               : 0;
+  }
   // Threads stop() left behind, per task and in all (stop() reported each on stderr).
   [[nodiscard]] bool abandoned(std::size_t task) const noexcept { return workers_[task].abandoned; }
   [[nodiscard]] std::uint32_t abandoned_count() const noexcept;
@@ -161,7 +170,8 @@ class Executive {
     std::atomic<TimeNs> next_release{0};
     std::atomic<TimeNs> job_start{0};
     std::atomic<std::uint64_t> sleep_errors{0};
-    std::atomic<bool> exited{false};  // set by the thread as its last act (release)
+    std::atomic<TimeNs> thread_cpu_ns{0};  // the thread's CPU time, stored before `exited`
+    std::atomic<bool> exited{false};       // set by the thread as its last act (release)
   };
   enum State : int { kIdle, kParked, kRunning, kStopping };
 

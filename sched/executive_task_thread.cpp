@@ -31,7 +31,12 @@ void* Executive::thread_main(void* arg) noexcept {
   std::memcpy(name.data(), self.table_[w->task].name.data(), name.size() - 1);
   pthread_setname_np(pthread_self(), name.data());
   self.run_task(w->task);
-  // Release: everything the thread did happens before stop() sees it gone.
+  timespec cpu{};
+  (void)clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu);
+  self.tasks_[w->task].thread_cpu_ns.store(static_cast<TimeNs>(cpu.tv_sec) * kNsPerS + cpu.tv_nsec,
+                                           std::memory_order_relaxed);
+  // Release: everything the thread did (its CPU time above included) happens before stop()
+  // or thread_cpu_ns() sees it gone.
   self.tasks_[w->task].exited.store(true, std::memory_order_release);
   return nullptr;
 }

@@ -81,6 +81,11 @@ class WorkerThread {
   [[nodiscard]] std::uint64_t wakeups() const noexcept {
     return wakeups_.load(std::memory_order_relaxed);
   }
+  // CPU time the worker thread used, creation to exit (CLOCK_THREAD_CPUTIME_ID, stored as it
+  // exits, read with acquire); 0 until it has exited.
+  [[nodiscard]] TimeNs thread_cpu_ns() const noexcept {
+    return exited_.load(std::memory_order_acquire) ? cpu_ns_.load(std::memory_order_relaxed) : 0;
+  }
 
  private:
   static void* trampoline(void* self) noexcept;
@@ -98,6 +103,7 @@ class WorkerThread {
   std::atomic<int> seq_{0};  // bumped by notify() and stop(); the futex word
   std::atomic<bool> sleeping_{false};
   std::atomic<bool> stop_{false};
+  std::atomic<TimeNs> cpu_ns_{0};  // stored before exited_
   std::atomic<bool> exited_{false};
   std::atomic<std::uint64_t> notifications_{0};
   std::atomic<std::uint64_t> wakeups_{0};

@@ -225,6 +225,16 @@ TEST_CASE("Executive: absolute-time releases, RM priorities, overrun counted and
   REQUIRE(a.deadline_misses() >= 1);
   REQUIRE(a.budget_overruns() >= 1);
   REQUIRE(a.skipped_releases() >= 2);  // 10 ms of CPU in a 4 ms period
+  // Each thread's CPU time, creation to exit: at least what its jobs burned, measured on the
+  // same thread clock (so exact whatever the load): "slow" 1 ms a job, "mid" 0.1 ms and one
+  // of 10 ms, "fast" 50 us. And it counts what the jobs did, not the wall: "fast" burned
+  // 50 us every 2 ms, so under a tenth of the 420 ms it ran (the executive's own work per
+  // job is microseconds).
+  REQUIRE(ex.thread_cpu_ns(0) >= static_cast<TimeNs>(p[0].jobs.load()) * kNsPerMs);
+  REQUIRE(ex.thread_cpu_ns(1) >=
+          static_cast<TimeNs>(p[1].jobs.load() - 1) * 100 * kNsPerUs + 10 * kNsPerMs);
+  REQUIRE(ex.thread_cpu_ns(2) >= static_cast<TimeNs>(p[2].jobs.load()) * 50 * kNsPerUs);
+  REQUIRE(ex.thread_cpu_ns(2) < 42 * kNsPerMs);
 }
 
 TEST_CASE("Executive: CPU affinity is applied, and a CPU that does not exist is refused",

@@ -126,10 +126,15 @@ TEST_CASE("WorkerThread: SCHED_OTHER, named, signals blocked, pinned; delivers e
   REQUIRE(rig->cpu.load() == 0);
   REQUIRE(rig->timed_wait_ns.load() >= 20 * kNsPerMs);
   REQUIRE(w->notifications() >= 200);
+  REQUIRE(w->thread_cpu_ns() == 0);  // still running: not yet known
   const TimeNs t0 = monotonic_now_ns();
   REQUIRE(w->stop());  // the worker sleeps up to 1 s per wait: stop must wake it
   REQUIRE(monotonic_now_ns() - t0 < 100 * kNsPerMs);
   REQUIRE_FALSE(w->running());
+  // Its CPU time once it exited: some (it summed 20 000 items), and far below the wall time
+  // it lived through (most of it asleep in the timed wait and between bursts).
+  REQUIRE(w->thread_cpu_ns() > 0);
+  REQUIRE(w->thread_cpu_ns() < rig->timed_wait_ns.load());
 }
 
 TEST_CASE("WorkerThread: stop() is bounded when the worker will not stop", "[sched][worker]") {

@@ -259,6 +259,19 @@ bool threaded_figures(const char* tag, const std::string& pcap, const std::strin
     return false;
   }
   std::printf("%s_threaded_realtime: %s\n", tag, rep.realtime ? "yes" : "no (SCHED_FIFO refused)");
+  // The run on the executive, every thread's CPU from creation to exit (jobs, releases,
+  // sleeps, hand-offs, the global worker) per second of data: what the offline figures
+  // above become once the executive runs them.
+  TimeNs threads_cpu = rep.worker_cpu_ns;
+  for (const auto& t : rep.tasks) {
+    threads_cpu += t.thread_cpu_ns;
+    std::printf("%s_threaded_cpu_%s: %.2f %% of one core\n", tag, t.name.c_str(),
+                100.0 * static_cast<double>(t.thread_cpu_ns) * 1e-9 / rep.data_seconds);
+  }
+  std::printf("%s_threaded_cpu_global_worker: %.2f %% of one core\n", tag,
+              100.0 * static_cast<double>(rep.worker_cpu_ns) * 1e-9 / rep.data_seconds);
+  std::printf("%s_threaded_cpu_total: %.2f %% of one core\n", tag,
+              100.0 * static_cast<double>(threads_cpu) * 1e-9 / rep.data_seconds);
   for (const auto& t : rep.tasks) {
     std::printf("%s_task_%s_wcet: %.1f us\n", tag, t.name.c_str(),
                 static_cast<double>(t.wcet_ns) * 1e-3);
