@@ -25,12 +25,15 @@ struct TaskConfig {
 };
 
 // The fixed task set, in this order (firmware/task_set.hpp binds entries to it). The
-// monitor runs at the shortest period and is added first, so rate-monotonic order (ties by
-// deadline, then by the order of adding) puts it above the data tasks it watches.
+// monitor is sched's TaskClass::kMonitor, above every data task whatever the periods
+// (firmware/task_entries.cpp), so its period is what the stuck-task check needs, not the
+// shortest: a late task is reported within 5 ms, twenty times inside the cost output's
+// 100 ms cycle that acts on it, and the heartbeat's 50 ms half period is 10 jobs. At 1 ms its
+// wake-ups alone cost 3.4 % of a core on the build VM (docs/firmware.md, "On the executive").
 inline constexpr std::size_t kTaskCount = 5;
 using TaskSetConfig = std::array<TaskConfig, kTaskCount>;
 inline constexpr TaskSetConfig kDefaultTaskSet = {{
-    {"monitor", 0.001, 0.0, 0.0001, -1, 2e-6},
+    {"monitor", 0.005, 0.0, 0.0001, -1, 2e-6},
     {"lidar_rx", 0.001, 0.0, 0.0005, -1, 20e-6},
     {"ins_rx", 0.005, 0.0, 0.001, -1, 10e-6},
     {"map", 0.010, 0.0, 0.008, -1, 300e-6},
