@@ -121,8 +121,16 @@ struct StageCpu {
   [[nodiscard]] double total() const { return lidar + ins + map + global; }
 };
 
+// Seconds of lidar data in a drive: rates are per second of it (the INS runs half a second
+// longer on each side). A span, so the UTC -> GPS offset cancels.
+double lidar_seconds(const Input& in) {
+  return static_cast<double>(in.lidar.back().capture_utc_ns - in.lidar.front().capture_utc_ns) *
+         1e-9;
+}
+
 // The offline loop: terrastat replay's order (lidar and INS up to the tick, one map job,
 // one global drain), thread CPU per stage.
+
 StageCpu offline(const Input& in, const pipeline::PipelineConfig& cfg,
                  const hal::velodyne::Calibration& cal, bool callgrind) {
   auto p = std::make_unique<pipeline::Pipeline>(cfg, cal);
@@ -163,10 +171,7 @@ StageCpu offline(const Input& in, const pipeline::PipelineConfig& cfg,
   s.returns = p->map().counters().ingest.total();
   s.wire_returns = p->lidar().counters().data_packets * hal::velodyne::kMaxPointsPerPacket;
   s.scans = p->map().counters().scans_ingested;
-  // Rates per second of lidar data (the INS runs half a second longer on each side).
-  s.data_s = static_cast<double>(gps_of(in.lidar.back().capture_utc_ns) -
-                                 gps_of(in.lidar.front().capture_utc_ns)) *
-             1e-9;
+  s.data_s = lidar_seconds(in);
   return s;
 }
 
@@ -243,7 +248,8 @@ void offline_figures(const Input& vlp_in, const Input& edges, const Input& every
 
 // terrastatd's threaded 1x replay. False on failure.
 bool threaded_figures(const char* tag, const std::string& pcap, const std::string& ins,
-                      const config::FirmwareConfig& fw, const pipeline::PipelineConfig& cfg,
+                      double lidar_s, const config::FirmwareConfig& fw,
+                      const pipeline::PipelineConfig& cfg,
                       const std::optional<hal::velodyne::Calibration>& cal) {
   // Threaded 1x on the executive.
   firmware::RunOptions o;
@@ -260,18 +266,19 @@ bool threaded_figures(const char* tag, const std::string& pcap, const std::strin
   }
   std::printf("%s_threaded_realtime: %s\n", tag, rep.realtime ? "yes" : "no (SCHED_FIFO refused)");
   // The run on the executive, every thread's CPU from creation to exit (jobs, releases,
-  // sleeps, hand-offs, the global worker) per second of data: what the offline figures
-  // above become once the executive runs them.
+  // sleeps, hand-offs, the global worker) per second of lidar data, as the offline figures
+  // above: what they become once the executive runs them (the wake-ups of the INS lead and
+  // tail, half a second each side, are counted in: a slight over-statement).
   TimeNs threads_cpu = rep.worker_cpu_ns;
   for (const auto& t : rep.tasks) {
     threads_cpu += t.thread_cpu_ns;
     std::printf("%s_threaded_cpu_%s: %.2f %% of one core\n", tag, t.name.c_str(),
-                100.0 * static_cast<double>(t.thread_cpu_ns) * 1e-9 / rep.data_seconds);
+                100.0 * static_cast<double>(t.thread_cpu_ns) * 1e-9 / lidar_s);
   }
   std::printf("%s_threaded_cpu_global_worker: %.2f %% of one core\n", tag,
-              100.0 * static_cast<double>(rep.worker_cpu_ns) * 1e-9 / rep.data_seconds);
+              100.0 * static_cast<double>(rep.worker_cpu_ns) * 1e-9 / lidar_s);
   std::printf("%s_threaded_cpu_total: %.2f %% of one core\n", tag,
-              100.0 * static_cast<double>(threads_cpu) * 1e-9 / rep.data_seconds);
+              100.0 * static_cast<double>(threads_cpu) * 1e-9 / lidar_s);
   for (const auto& t : rep.tasks) {
     std::printf("%s_task_%s_wcet: %.1f us\n", tag, t.name.c_str(),
                 static_cast<double>(t.wcet_ns) * 1e-3);
@@ -458,9 +465,10 @@ int main(int argc, char** argv) {
   firmware::warm_up(fw.pipeline);
   offline_figures(vlp_in, edges_in, every_in, fw);
   if (args.with_threaded &&
-      (!threaded_figures("vlp16", vlp.pcap, vlp.ins, fw, fw.pipeline, std::nullopt) ||
-       !threaded_figures("hdl64e_dual_every_echo", every.pcap, every.ins, fw,
-                         hdl64e_config(fw.pipeline, 10), hdl_cal))) {
+      (!threaded_figures("vlp16", vlp.pcap, vlp.ins, lidar_seconds(vlp_in), fw, fw.pipeline,
+                         std::nullopt) ||
+       !threaded_figures("hdl64e_dual_every_echo", every.pcap, every.ins, lidar_seconds(every_in),
+                         fw, hdl64e_config(fw.pipeline, 10), hdl_cal))) {
     return 1;
   }
   if (args.with_callgrind) {
