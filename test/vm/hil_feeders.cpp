@@ -176,31 +176,41 @@ void feed_lidar_through(std::uint16_t data_port, std::uint16_t position_port, Ti
   }
 }
 
-void flood_lidar(std::uint16_t data_port, std::uint32_t source_ip, std::uint16_t source_port,
-                 double speed, std::atomic<bool>& stop, std::atomic<std::uint64_t>* sent) {
-  // The capture's data datagrams read once (re-reading it over the guest's 9p root costs
-  // more than sending them), then sent round and round at `speed` times their rate.
+namespace {
+
+// The capture's data datagrams, read once (re-reading it over the guest's 9p root costs
+// more than sending them), and the span of their capture times. Empty on failure (said).
+struct FloodData {
+  std::vector<std::vector<std::uint8_t>> datagrams;
+  TimeNs first = -1;
+  TimeNs last = 0;
+};
+
+FloodData load_flood_data() {
+  FloodData f;
   hal::velodyne::PcapReader reader;
   std::string err;
   if (!reader.open(drive().pcap, &err)) {
     std::fprintf(stderr, "hil: flood: %s\n", err.c_str());
-    return;
+    return f;
   }
-  std::vector<std::vector<std::uint8_t>> data;
-  TimeNs first = -1;
-  TimeNs last = 0;
   hal::velodyne::UdpDatagram d;
   while (reader.next(d)) {
     if (d.dst_port == hal::velodyne::kDataPort) {
-      data.emplace_back(d.payload.begin(), d.payload.end());
-      first = first < 0 ? d.capture_time_ns : first;
-      last = d.capture_time_ns;
+      f.datagrams.emplace_back(d.payload.begin(), d.payload.end());
+      f.first = f.first < 0 ? d.capture_time_ns : f.first;
+      f.last = d.capture_time_ns;
     }
   }
-  if (data.size() < 2 || last <= first) {
+  if (f.datagrams.size() < 2 || f.last <= f.first) {
     std::fprintf(stderr, "hil: flood: no data datagrams in the capture\n");
-    return;
+    f.datagrams.clear();
   }
+  return f;
+}
+
+// A UDP socket bound to source_ip:source_port (0: ephemeral); -1 on failure (said).
+int flood_socket(std::uint32_t source_ip, std::uint16_t source_port) {
   const int fd = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
   sockaddr_in src{};
   src.sin_family = AF_INET;
@@ -211,6 +221,18 @@ void flood_lidar(std::uint16_t data_port, std::uint32_t source_ip, std::uint16_t
     if (fd >= 0) {
       close(fd);
     }
+    return -1;
+  }
+  return fd;
+}
+
+}  // namespace
+
+void flood_lidar(std::uint16_t data_port, std::uint32_t source_ip, std::uint16_t source_port,
+                 double speed, std::atomic<bool>& stop, std::atomic<std::uint64_t>* sent) {
+  FloodData data = load_flood_data();  // not const: iovec takes non-const bases
+  const int fd = data.datagrams.empty() ? -1 : flood_socket(source_ip, source_port);
+  if (fd < 0) {
     return;
   }
   sockaddr_in dst{};
@@ -219,8 +241,9 @@ void flood_lidar(std::uint16_t data_port, std::uint32_t source_ip, std::uint16_t
   dst.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
   // Sent in bursts every 5 ms, as many as are due (sendmmsg): a wake-up per datagram at
   // 7.5 kHz is more than the emulated guest's timer and scheduler keep up with.
+  const std::size_t count = data.datagrams.size();
   const double per_ns =
-      speed * static_cast<double>(data.size() - 1) / static_cast<double>(last - first);
+      speed * static_cast<double>(count - 1) / static_cast<double>(data.last - data.first);
   constexpr std::size_t kBurst = 256;
   std::array<mmsghdr, kBurst> msgs{};
   std::array<iovec, kBurst> iov{};
@@ -235,7 +258,7 @@ void flood_lidar(std::uint16_t data_port, std::uint32_t source_ip, std::uint16_t
     std::size_t n = static_cast<std::size_t>(std::min<std::uint64_t>(due - done, kBurst));
     done = std::max(done, due - n);
     for (std::size_t k = 0; k < n; ++k) {
-      auto& p = data[next++ % data.size()];
+      auto& p = data.datagrams[next++ % count];
       iov[k] = {p.data(), p.size()};
       msgs[k] = {};
       msgs[k].msg_hdr.msg_name = &dst;
