@@ -50,12 +50,17 @@ struct LocateParams {
   int weight_mode;    // 0 inverse variance, 1 paper eq. 5, 2 uniform
   float angular_var;  // dθ² + dφ², rad²
   float floor_var;    // σ_range² + σ_pos², m²
+  // The edge zone (TerrainMapConfig::edge_zone_m) in cells: a position in the cell below
+  // zone_lo or above zone_hi = 1 − zone_lo is near that edge.
+  float zone_lo, zone_hi;
 };
 
 // Per-lane verdicts: -1 where the condition holds.
 struct Located8 {
   vi ok, invalid, out_of_range, out_of_band;  // outside-map is the remainder
   vi slot, block;
+  vi edges;  // the far edges of its cell (the ray leaves by) whose zone it lies in
+             // (pass_stats.hpp kEdge*)
   vf dz, w;
 };
 
@@ -99,8 +104,10 @@ inline Located8 locate_oct(const LocateParams& k, const vf& x, const vf& y, cons
   const vi in_range = (rr >= k.r2_min) & (rr <= k.r2_max);
   const vf dz = k.r[6] * x + k.r[7] * y + k.r[8] * z;
   const vi in_band = (dz >= k.dz_lo) & (dz <= k.dz_hi);
-  const vf lx = (k.r[0] * x + k.r[1] * y + k.r[2] * z + k.x0) * k.inv_res;
-  const vf ly = (k.r[3] * x + k.r[4] * y + k.r[5] * z + k.y0) * k.inv_res;
+  const vf rx = k.r[0] * x + k.r[1] * y + k.r[2] * z;  // the ray, map frame
+  const vf ry = k.r[3] * x + k.r[4] * y + k.r[5] * z;
+  const vf lx = (rx + k.x0) * k.inv_res;
+  const vf ly = (ry + k.y0) * k.inv_res;
   const vi inside = (lx >= 0.0F) & (lx < k.nx) & (ly >= 0.0F) & (ly < k.ny);
   q.invalid = ~finite;
   q.out_of_range = finite & ~in_range;
@@ -108,16 +115,24 @@ inline Located8 locate_oct(const LocateParams& k, const vf& x, const vf& y, cons
   q.ok = finite & in_range & in_band & inside;
   // Lanes that failed are zeroed before the conversion: converting NaN or a huge float to
   // an integer is undefined. (A zeroed lane then names the origin's slot, harmlessly.)
-  const vi ix =
-      __builtin_convertvector(__builtin_bit_cast(vf, __builtin_bit_cast(vi, lx) & q.ok), vi);
-  const vi iy =
-      __builtin_convertvector(__builtin_bit_cast(vf, __builtin_bit_cast(vi, ly) & q.ok), vi);
+  const vf lx_ok = __builtin_bit_cast(vf, __builtin_bit_cast(vi, lx) & q.ok);
+  const vf ly_ok = __builtin_bit_cast(vf, __builtin_bit_cast(vi, ly) & q.ok);
+  const vi ix = __builtin_convertvector(lx_ok, vi);
+  const vi iy = __builtin_convertvector(ly_ok, vi);
   vi sx = ix + k.slot_x0;
   vi sy = iy + k.slot_y0;
   sx -= (sx >= k.nxi) & k.nxi;
   sy -= (sy >= k.nyi) & k.nyi;
   q.slot = sy * k.nxi + sx;
   q.block = (sy >> k.block_shift) * k.blocks_x + (sx >> k.block_shift);
+  // The position within the cell, lx − ix, is exact in float (ix ≤ lx < ix + 1 ≤ 2²⁴).
+  // Rejected lanes (zeroed) give any verdict, never read.
+  const vf fx = lx_ok - __builtin_convertvector(ix, vf);
+  const vf fy = ly_ok - __builtin_convertvector(iy, vf);
+  // Only the edges the ray crosses going out (its far edges): a return near the edge it
+  // came in by is on the cell's own side of any face there.
+  q.edges = ((fx < k.zone_lo) & (rx < 0.0F) & 1) | ((fx > k.zone_hi) & (rx > 0.0F) & 2) |
+            ((fy < k.zone_lo) & (ry < 0.0F) & 4) | ((fy > k.zone_hi) & (ry > 0.0F) & 8);
   q.dz = dz;
   // The weight of weight.hpp's point_weight, in float (relative error ~1e-7): one vector
   // division for eight returns instead of eight scalar ones. Rejected lanes may hold any
@@ -158,8 +173,8 @@ inline constexpr std::array<std::uint64_t, 256> kCompactLanes = [] {
 }();
 
 inline std::size_t compact_oct(const Located8& q, const vi& index, std::int32_t* index_out,
-                               std::int32_t* slot_out, std::int32_t* block_out, float* dz_out,
-                               float* w_out) noexcept {
+                               std::int32_t* slot_out, std::int32_t* block_out,
+                               std::int32_t* edges_out, float* dz_out, float* w_out) noexcept {
   const auto mask = static_cast<unsigned>(_mm256_movemask_ps(__builtin_bit_cast(__m256, q.ok)));
   const __m256i perm =
       _mm256_cvtepu8_epi32(_mm_cvtsi64_si128(static_cast<long long>(kCompactLanes[mask])));
@@ -173,6 +188,7 @@ inline std::size_t compact_oct(const Located8& q, const vi& index, std::int32_t*
   put_i(index, index_out);
   put_i(q.slot, slot_out);
   put_i(q.block, block_out);
+  put_i(q.edges, edges_out);
   put_f(q.dz, dz_out);
   put_f(q.w, w_out);
   return static_cast<std::size_t>(__builtin_popcount(mask));
@@ -181,13 +197,14 @@ inline std::size_t compact_oct(const Located8& q, const vi& index, std::int32_t*
 // Portable: every lane is written at the current count, which advances only for accepted
 // lanes (no branch per lane).
 inline std::size_t compact_oct(const Located8& q, const vi& index, std::int32_t* index_out,
-                               std::int32_t* slot_out, std::int32_t* block_out, float* dz_out,
-                               float* w_out) noexcept {
+                               std::int32_t* slot_out, std::int32_t* block_out,
+                               std::int32_t* edges_out, float* dz_out, float* w_out) noexcept {
   std::size_t n = 0;
   for (int lane = 0; lane < kLanes; ++lane) {
     index_out[n] = index[lane];
     slot_out[n] = q.slot[lane];
     block_out[n] = q.block[lane];
+    edges_out[n] = q.edges[lane];
     dz_out[n] = q.dz[lane];
     w_out[n] = q.w[lane];
     n += static_cast<std::size_t>(q.ok[lane] & 1);

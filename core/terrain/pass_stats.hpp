@@ -36,6 +36,13 @@
 //
 // Per return the map adds W_p += w, A_p += ρ − (ρf − σ_pos²)·w (the pose's constants),
 // n_p += 1 and the within-pose sums; per pose and cell, fold_open applies the formulas above.
+//
+// The far edges of the cell that every one of its returns lies near (note_edges): within
+// the map's edge_zone_m of an edge the return's ray leaves the cell by. The moments keep no
+// position, so a cell whose returns are a face standing on its edge (range noise puts about
+// half of a face's returns on each side of the line it stands on) looks like a cell with a
+// face inside it; a cell whose returns all lie along its far edge can be told apart
+// (core/trav/step/face_edge.hpp). One of the cache line's last four bytes.
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -67,6 +74,8 @@ struct alignas(64) PassStats {
   float open_a = 0.0F;
   float open_swd = 0.0F;
   float open_swd2 = 0.0F;
+  // The far edges every return so far lies near (kEdge* bits; note_edges).
+  std::uint8_t far_edges_all = 0;
 
   [[nodiscard]] bool has_poses() const noexcept { return mean_var_num > 0.0F || open_n > 0; }
 };
@@ -117,6 +126,20 @@ inline void add_return(PassStats& s, std::uint32_t pose, float w, float d, float
   s.open_swd += wd;
   s.open_swd2 += wd * d;
   ++s.open_n;
+}
+
+// Edge bits of a return's position in its cell (locate_simd.hpp): within the edge zone of
+// that edge, which its ray leaves the cell by. 0: neither.
+inline constexpr std::uint32_t kEdgeWest = 1;   // −x
+inline constexpr std::uint32_t kEdgeEast = 2;   // +x
+inline constexpr std::uint32_t kEdgeSouth = 4;  // −y
+inline constexpr std::uint32_t kEdgeNorth = 8;  // +y
+
+// A return's edge bits into the cell's: the cell's first return (`first`) sets them, every
+// later one keeps only the bits it shares.
+inline void note_edges(PassStats& s, std::uint32_t edges, bool first) noexcept {
+  const auto e = static_cast<std::uint8_t>(edges & 0xFU);
+  s.far_edges_all = first ? e : static_cast<std::uint8_t>(s.far_edges_all & e);
 }
 
 // The statistics with the open pose folded in (what a reader uses).

@@ -40,6 +40,7 @@ struct Located {
   std::int32_t index[kChunk + kLanes];  // position in the chunk, for the accepted-return hook
   std::int32_t slot[kChunk + kLanes];
   std::int32_t block[kChunk + kLanes];
+  std::int32_t edges[kChunk + kLanes];  // the far cell edges it lies near (note_edges)
   float dz[kChunk + kLanes];
   float w[kChunk + kLanes];
 };
@@ -72,6 +73,8 @@ detail::LocateParams locate_params(const RigidTransform& tf, const TerrainMapCon
                                                           : 2;
   k.angular_var = static_cast<float>(wt.angular_var);
   k.floor_var = static_cast<float>(wt.floor_var);
+  k.zone_lo = static_cast<float>(c.edge_zone_m / c.resolution_m);
+  k.zone_hi = 1.0F - k.zone_lo;
   return k;
 }
 
@@ -137,7 +140,7 @@ std::size_t locate_chunk(const detail::LocateParams& k, const LidarPoint* p, std
       __builtin_prefetch(passes + q.slot[lane], 1);
     }
     n += detail::compact_oct(q, lane_ids + static_cast<std::int32_t>(i), loc.index + n,
-                             loc.slot + n, loc.block + n, loc.dz + n, loc.w + n);
+                             loc.slot + n, loc.block + n, loc.edges + n, loc.dz + n, loc.w + n);
   }
   return n;
 }
@@ -176,6 +179,7 @@ IngestCounts TerrainMap::ingest_with(std::span<const LidarPoint> points, const R
         ps = PassStats{};  // a recycled or new cell: its previous statistics are stale
       }
       const double z = tz + static_cast<double>(loc.dz[j]);
+      note_edges(ps, static_cast<std::uint32_t>(loc.edges[j]), cell.n == 0);
       cell.add(z, static_cast<double>(loc.w[j]));
       changed[loc.block[j]] = 1;
       add_return(ps, pose_id_, loc.w[j], static_cast<float>(z - static_cast<double>(cell.zref)),

@@ -37,6 +37,9 @@ const char* check_config(const TerrainMapConfig& c) noexcept {
   if (!(c.min_range_m >= 0.0 && c.min_range_m < c.max_range_m) || !std::isfinite(c.max_range_m)) {
     return "terrain map: range gate needs 0 <= min_range_m < max_range_m";
   }
+  if (!(c.edge_zone_m >= 0.0 && c.edge_zone_m < 0.5 * c.resolution_m)) {
+    return "terrain map: edge_zone_m must be in [0, resolution_m / 2)";
+  }
   if (!weight_params_valid(c.weight)) {
     return "terrain map: weight parameters must be finite, non-negative, with a range or "
            "position noise floor above zero";

@@ -32,6 +32,13 @@ struct TerrainMapConfig {
   double max_height_m = 3.0;
   double min_range_m = 0.5;  // returns closer than this hit the vehicle itself
   double max_range_m = 120.0;
+  // Returns within this of an edge their ray leaves the cell by are in its edge zone; the
+  // cell keeps the edges every one of its returns lies near (PassStats::far_edges_all), so
+  // the detector can tell a face on the cell's edge from one inside it
+  // (core/trav/step/face_edge.hpp). About 2σ of a face return's horizontal scatter (range
+  // noise 0.02 m, the pose's position error 0.02 m). 0: no return is near an edge. Below
+  // resolution_m / 2.
+  double edge_zone_m = 0.05;
   WeightParams weight;
 };
 

@@ -1,0 +1,94 @@
+// Where a cell's returns lie within it (core/terrain/pass_stats.hpp note_edges,
+// locate_simd.hpp): the far edges (those a return's ray leaves the cell by) that every return
+// of a cell lies within edge_zone_m of. Hand-placed returns from a lidar at the origin, 0.2 m
+// cells, a 0.05 m zone (a quarter of a cell).
+#include <catch2/catch.hpp>
+#include <vector>
+
+#include "core/terrain/pass_stats.hpp"
+#include "core/terrain/terrain_map.hpp"
+
+using namespace terrastat;
+
+namespace {
+
+struct Rig {
+  TerrainMapConfig cfg;
+  Pose pose;
+  Extrinsic mount;
+  explicit Rig(double zone) {
+    cfg.cells_x = 40;
+    cfg.cells_y = 40;
+    cfg.edge_zone_m = zone;
+    mount.z = 1.8;
+  }
+};
+
+// One ingest call of `n` returns at map-frame (x, y) on the ground (the vehicle at the
+// origin, level, the lidar 1.8 m up: sensor-frame x, y are the map's).
+void put(TerrainMap& map, const Rig& r, float x, float y, int n = 3) {
+  std::vector<LidarPoint> pts(static_cast<std::size_t>(n));
+  for (LidarPoint& p : pts) {
+    p.x = x;
+    p.y = y;
+    p.z = -1.8F;
+  }
+  REQUIRE(map.ingest(pts, r.pose, r.mount).accepted == static_cast<std::uint64_t>(n));
+}
+
+std::uint32_t edges_at(const TerrainMap& map, double x, double y) {
+  return map.pass_stats(map.window().slot(map.cell_of(x, y))).far_edges_all;
+}
+
+}  // namespace
+
+TEST_CASE("far edges: a cell's returns along the edge their rays leave by", "[terrain][edges]") {
+  const Rig r(0.05);
+  TerrainMap map(r.cfg, 0.0, 0.0);
+  // Cell [3.0, 3.2) × [0, 0.2): rays heading +x, +y.
+  put(map, r, 3.19F, 0.10F);  // 1 cm from the east edge, the far one
+  CHECK(edges_at(map, 3.1, 0.1) == kEdgeEast);
+  put(map, r, 3.17F, 0.12F, 1);  // 3 cm: still in the zone
+  CHECK(edges_at(map, 3.1, 0.1) == kEdgeEast);
+  put(map, r, 3.10F, 0.10F, 1);  // one return inside: the cell is no longer a sliver
+  CHECK(edges_at(map, 3.1, 0.1) == 0);
+  // The edge a ray comes in by is not a far edge: 1 cm inside the west edge, heading +x.
+  put(map, r, 3.41F, 0.10F);
+  CHECK(edges_at(map, 3.5, 0.1) == 0);
+  // The lidar on the other side: heading −x, the west edge is the far one.
+  put(map, r, -3.19F, 0.10F);
+  CHECK(edges_at(map, -3.1, 0.1) == kEdgeWest);
+  put(map, r, -3.01F, 0.10F);
+  CHECK(edges_at(map, -3.1, 0.1) == 0);  // its east edge is where those rays came in
+  // A corner: near the east and the north edge, heading +x and +y.
+  put(map, r, 2.19F, 1.19F);
+  CHECK(edges_at(map, 2.1, 1.1) == (kEdgeEast | kEdgeNorth));
+  put(map, r, 2.19F, 1.10F, 1);  // this one only near the east edge: the bits both share
+  CHECK(edges_at(map, 2.1, 1.1) == kEdgeEast);
+  // South, heading −y.
+  put(map, r, 1.10F, -1.19F);
+  CHECK(edges_at(map, 1.1, -1.1) == kEdgeSouth);
+  // A sample without a position is near no edge, and keeps the cell from being a sliver.
+  REQUIRE(map.add_sample(-2.1, -2.1, 0.0, 100.0));
+  CHECK(edges_at(map, -2.1, -2.1) == 0);
+  // A recycled cell starts afresh with its next first return.
+  map.scroll_to(20.0, 0.0, nullptr);
+  map.scroll_to(0.0, 0.0, nullptr);
+  REQUIRE(map.find(map.cell_of(3.1, 0.1))->empty());
+  put(map, r, 3.19F, 0.10F);
+  CHECK(edges_at(map, 3.1, 0.1) == kEdgeEast);
+}
+
+TEST_CASE("far edges: a zone of 0 puts no return near an edge; the loader bounds it",
+          "[terrain][edges]") {
+  const Rig r(0.0);
+  TerrainMap map(r.cfg, 0.0, 0.0);
+  put(map, r, 3.199F, 0.10F);
+  CHECK(edges_at(map, 3.1, 0.1) == 0);
+  TerrainMapConfig c;
+  CHECK(check_config(c) == nullptr);
+  c.edge_zone_m = 0.1;  // half a cell: every return would be near an edge
+  CHECK(check_config(c) != nullptr);
+  c.edge_zone_m = -0.01;
+  CHECK(check_config(c) != nullptr);
+}
