@@ -4,12 +4,14 @@
 // every pair (the detector as it was before the skip), on terrain maps ingested with
 // several poses (so the common-pose term is exercised), boxes of several heights (positive
 // gaps, where the bound must use the variance floor) and noisy ground (negative gaps).
+#include <array>
 #include <bit>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "core/trav/grid/trav_grid.hpp"
@@ -24,11 +26,35 @@ struct Own {
   std::uint64_t returns = 0;
   double sw = 0.0;
   double swm = 0.0;
-  std::vector<std::pair<CellIndex, const FineDerived*>> cells;  // the valid ones
+  std::size_t valid = 0;
+  std::vector<std::pair<CellIndex, const FineDerived*>> cells;  // the valid higher ends
 };
 
+// The face-edge rule (core/trav/step/face_edge.hpp), written out again: every return of f
+// lies along a far edge, across which a neighbour that is no sliver itself reaches f's bottom
+// plus Δz_max.
+bool sliver(const RingWindow& fine, const std::vector<FineDerived>& derived, CellIndex g,
+            const FineDerived& d, double dz_max) {
+  const std::array<std::pair<std::uint32_t, CellIndex>, 4> across = {
+      {{kEdgeWest, {g.x - 1, g.y}},
+       {kEdgeEast, {g.x + 1, g.y}},
+       {kEdgeSouth, {g.x, g.y - 1}},
+       {kEdgeNorth, {g.x, g.y + 1}}}};
+  for (const auto& [bit, n] : across) {
+    if ((d.far_edges & bit) != 0 && fine.contains(n)) {
+      const FineDerived& o = derived[fine.slot(n)];
+      if (o.valid && o.far_edges == 0 && o.hi >= d.lo + dz_max) {
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+std::size_t g_slivers = 0;  // own cells the rule left out, over the test
+
 Own own_cells(const RingWindow& fine, const std::vector<FineDerived>& derived, CellIndex f0,
-              std::int32_t bc) {
+              std::int32_t bc, double dz_max) {
   Own o;
   for (std::int32_t j = 0; j < bc; ++j) {
     for (std::int32_t i = 0; i < bc; ++i) {
@@ -41,6 +67,11 @@ Own own_cells(const RingWindow& fine, const std::vector<FineDerived>& derived, C
       if (d.valid) {
         o.sw += d.sw;
         o.swm += d.sw * d.mean;
+        ++o.valid;
+        if (sliver(fine, derived, g, d, dz_max)) {
+          ++g_slivers;
+          continue;
+        }
         o.cells.emplace_back(g, &d);
       }
     }
@@ -93,15 +124,15 @@ TravCell reference_cell(const RingWindow& fine, const std::vector<FineDerived>& 
                         std::size_t& common) {
   TravCell out;
   const CellIndex f0{block.x * bc, block.y * bc};
-  const Own own = own_cells(fine, derived, f0, bc);
+  const Own own = own_cells(fine, derived, f0, bc, cfg.dz_max_m);
   out.returns = static_cast<std::uint32_t>(own.returns);
-  if (own.cells.empty() || out.returns < cfg.min_returns) {
+  if (own.valid == 0 || out.returns < cfg.min_returns) {
     return out;
   }
   out.mean_z_m = static_cast<float>(own.swm / own.sw);
   const Decision best = every_pair(fine, derived, own, f0, bc, cfg, common);
   out.neighbours = static_cast<std::uint8_t>(best.patch > 255 ? 255 : best.patch);
-  if (best.patch < cfg.min_patch_cells) {
+  if (best.patch < cfg.min_patch_cells || own.cells.empty()) {
     return out;
   }
   const StepTail p = rise_decision(best.e, best.v, cfg);
@@ -182,6 +213,7 @@ TEST_CASE("fine step: skipping pairs gives what visiting every pair gives, bit f
       std::vector<FineDerived> derived(fw.cell_count());
       for (std::size_t s = 0; s < derived.size(); ++s) {
         derived[s] = derive_fine(map.slots()[s], map.pass_stats(s), cfg);
+        derived[s].far_edges = derived[s].valid ? map.pass_stats(s).far_edges_all : 0;
       }
       const RingWindow& bw = grid.layer().window();
       for (std::int32_t ly = 0; ly < bw.ny(); ++ly) {
@@ -206,4 +238,5 @@ TEST_CASE("fine step: skipping pairs gives what visiting every pair gives, bit f
   CHECK(rises > 20);
   CHECK(not_top > known / 4);
   CHECK(common > cells);
+  CHECK(g_slivers > 0);  // the face-edge rule decided some cells (7 with these seeds)
 }

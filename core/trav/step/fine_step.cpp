@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/trav/step/face_edge.hpp"
 #include "core/trav/step/fine_step_bounds.hpp"
 #include "core/trav/step/normal_tail.hpp"
 #include "core/trav/step/rise_prior.hpp"
@@ -73,7 +74,8 @@ struct Gathered {
   std::uint64_t returns = 0;  // returns in the own fine cells (valid or not)
   double sw = 0.0;            // Σ S_w over the valid own cells
   double swm = 0.0;           // Σ S_w·m
-  std::uint32_t own = 0;
+  std::uint32_t valid = 0;    // valid own cells
+  std::uint32_t own = 0;      // of them, higher ends (face_edge.hpp)
   std::uint32_t patch = 0;
 };
 
@@ -84,7 +86,7 @@ struct Gathered {
 // the patch arrays unconditionally and the count advanced by its validity (no branch on the
 // data).
 Gathered gather(const RingWindow& fine, const FineDerived* derived, CellIndex f0, std::int32_t bc,
-                std::int32_t m, const FineScratch& s) noexcept {
+                std::int32_t m, double dz_max, const FineScratch& s) noexcept {
   Gathered g;
   const std::int32_t side = bc + 2 * m;
   for (std::int32_t j = 0; j < bc; ++j) {
@@ -98,6 +100,10 @@ Gathered gather(const RingWindow& fine, const FineDerived* derived, CellIndex f0
       if (d.valid) {
         g.sw += d.sw;
         g.swm += d.sw * d.mean;
+        ++g.valid;
+        if (sliver_of_neighbour(fine, derived, c, d, dz_max)) {
+          continue;  // a sliver of its neighbour's face: not a higher end here (face_edge.hpp)
+        }
         s.own_hi[g.own] = d.hi;
         s.own_var[g.own] = d.var;
         s.own_at[g.own] = (i + m) + (j + m) * side;
@@ -234,14 +240,16 @@ TravCell fine_step_cell(const RingWindow& fine, const FineDerived* derived, Cell
   TravCell out;
   const std::int32_t bc = block_cells;
   const CellIndex f0{block.x * bc, block.y * bc};
-  const Gathered n = gather(fine, derived, f0, bc, config.fine_margin_cells, scratch);
+  const Gathered n =
+      gather(fine, derived, f0, bc, config.fine_margin_cells, config.dz_max_m, scratch);
   out.returns = n.returns > UINT32_MAX ? UINT32_MAX : static_cast<std::uint32_t>(n.returns);
-  if (n.own == 0 || out.returns < config.min_returns) {
+  if (n.valid == 0 || out.returns < config.min_returns) {
     return out;
   }
   out.mean_z_m = static_cast<float>(n.swm / n.sw);
   out.neighbours = static_cast<std::uint8_t>(n.patch > 255 ? 255 : n.patch);
-  if (n.patch < config.min_patch_cells) {
+  // Unknown too when every own fine cell is a sliver of a neighbour's face (face_edge.hpp).
+  if (n.patch < config.min_patch_cells || n.own == 0) {
     return out;
   }
   const BestRise best = best_rise(scratch, n, config.dz_max_m, config.min_sigma2_m2);

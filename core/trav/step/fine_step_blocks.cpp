@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/trav/step/face_edge.hpp"
 #include "core/trav/step/fine_step_bounds.hpp"
 #include "core/trav/step/rise_prior.hpp"
 
@@ -229,22 +230,29 @@ void patch_blocks(const RingWindow& blocks, const FineBlock* summary, CellIndex 
   }
 }
 
-// The own block's valid fine cells, in scan order, into the scratch's own arrays.
+// The own block's valid fine cells that are higher ends (not a sliver of a neighbour's face,
+// face_edge.hpp), in scan order, into the scratch's own arrays.
 std::uint32_t own_cells(const RingWindow& fine, const FineDerived* derived, const FineBlock& mine,
-                        std::int32_t bc, const FineScratch& scratch) noexcept {
+                        CellIndex block, std::int32_t bc, double dz_max,
+                        const FineScratch& scratch) noexcept {
   const std::int32_t side = 3 * bc;
   const auto nx = static_cast<std::size_t>(fine.nx());
   std::uint32_t own = 0;
   for (std::int32_t j = 0; j < bc; ++j) {
     for (std::int32_t i = 0; i < bc; ++i) {
       const FineDerived& d = derived[cell_slot(mine, i, j, nx)];
-      if (d.valid) {
-        scratch.own_hi[own] = d.hi;
-        scratch.own_var[own] = d.var;
-        scratch.own_at[own] = (i + bc) + (j + bc) * side;
-        scratch.own_d[own] = &d;
-        ++own;
+      const CellIndex f{block.x * bc + i, block.y * bc + j};
+      if (!d.valid) {
+        continue;
       }
+      if (sliver_of_neighbour(fine, derived, f, d, dz_max)) {
+        continue;  // as fine_step.cpp's gather
+      }
+      scratch.own_hi[own] = d.hi;
+      scratch.own_var[own] = d.var;
+      scratch.own_at[own] = (i + bc) + (j + bc) * side;
+      scratch.own_d[own] = &d;
+      ++own;
     }
   }
   return own;
@@ -271,7 +279,16 @@ TravCell fine_step_cell_blocks(const RingWindow& fine, const FineDerived* derive
   if (patch.cells < config.min_patch_cells) {
     return out;
   }
-  const std::uint32_t own = own_cells(fine, derived, mine, bc, scratch);
+  const std::uint32_t own = own_cells(fine, derived, mine, block, bc, config.dz_max_m, scratch);
+  if (own == 0) {
+    return out;  // every own fine cell a sliver of a neighbour's face: unknown, as fine_step_cell
+  }
+  // The summary's extremes cover the slivers too: the bounds stay upper bounds (only looser);
+  // the largest rise is taken over the own cells that are higher ends, as fine_step_cell's.
+  double top = scratch.own_hi[0];
+  for (std::uint32_t k = 1; k < own; ++k) {
+    top = scratch.own_hi[k] > top ? scratch.own_hi[k] : top;
+  }
   PairSearch search(fine, derived, scratch, own, bc, 3 * bc, config);
   const BestRise best = search.run(patch.blocks, patch.n, own_max);
   const StepTail p = rise_decision(best.e, best.v, config);  // as fine_step_cell: the prior
@@ -280,7 +297,7 @@ TravCell fine_step_cell_blocks(const RingWindow& fine, const FineDerived* derive
   out.dz_m = static_cast<float>(best.e);
   out.sigma2_m2 = static_cast<float>(best.v);
   // The largest rise, (max hi_f) − (min lo_g) rounded once (fine_step.cpp's largest_rise).
-  const double e = own_max.hi - patch.min_lo;
+  const double e = top - patch.min_lo;
   out.obstacle_height_m = static_cast<float>(e > 0.0 ? e : 0.0);
   out.state = TravState::kKnown;
   return out;

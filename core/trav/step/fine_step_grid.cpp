@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "core/trav/step/face_edge.hpp"
+
 namespace terrastat {
 namespace {
 
@@ -58,13 +60,20 @@ void FineStepGrid::derive_block(const TerrainMap& map, CellIndex block) noexcept
   for (std::size_t j = 0; j < bc; ++j) {
     for (std::size_t i = 0; i < bc; ++i) {
       const std::size_t s = s0 + i + j * nx;
-      derived_[s] = derive_fine(map.slots()[s], map.pass_stats(s), config_);
+      derive_one(map, s);
     }
   }
   if (by_blocks_) {
     summary_[map.block_window().slot(block)] =
         summarise_block(fw, derived_.data(), block, block_cells_);
   }
+}
+
+void FineStepGrid::derive_one(const TerrainMap& map, std::size_t s) noexcept {
+  const PassStats p = map.pass_stats(s);
+  FineDerived& d = derived_[s];
+  d = derive_fine(map.slots()[s], p, config_);
+  d.far_edges = config_.claim_edge_faces && d.valid ? p.far_edges_all : std::uint8_t{0};
 }
 
 TravCell FineStepGrid::cell(const TerrainMap& map, CellIndex block,
@@ -159,7 +168,7 @@ void FineStepGrid::recompute_all(const TerrainMap& map, TravLayer& layer, TravSi
   follow(map.block_window(), layer, sink, st);
   const std::span<const CellStats> fine = map.slots();
   for (std::size_t s = 0; s < fine.size(); ++s) {
-    derived_[s] = derive_fine(fine[s], map.pass_stats(s), config_);
+    derive_one(map, s);
   }
   const RingWindow& bw = map.block_window();
   for (std::int32_t ly = 0; by_blocks_ && ly < bw.ny(); ++ly) {

@@ -38,6 +38,8 @@ class FineStepGrid {
   void follow(const RingWindow& blocks, TravLayer& layer, TravSink* sink,
               TravUpdateStats& st) noexcept;
   void derive_block(const TerrainMap& map, CellIndex block) noexcept;
+  // One fine slot: derive_fine and whether its highest return is on its edge (face_edge.hpp).
+  void derive_one(const TerrainMap& map, std::size_t slot) noexcept;
   void mark_around(const RingWindow& w, CellIndex block) noexcept;
   void mark_one(const RingWindow& w, CellIndex block) noexcept;
   [[nodiscard]] TravCell cell(const TerrainMap& map, CellIndex block,

@@ -1,0 +1,36 @@
+#include "core/trav/step/face_edge.hpp"
+
+#include <array>
+
+#include "core/terrain/pass_stats.hpp"
+
+namespace terrastat {
+
+bool sliver_of_neighbour(const RingWindow& fine, const FineDerived* derived, CellIndex f,
+                         const FineDerived& d, double dz_max) noexcept {
+  if (d.far_edges == 0) {
+    return false;
+  }
+  struct Across {
+    std::uint32_t bit;
+    CellIndex step;
+  };
+  static constexpr std::array<Across, 4> kAcross = {{{kEdgeWest, CellIndex{-1, 0}},
+                                                     {kEdgeEast, CellIndex{1, 0}},
+                                                     {kEdgeSouth, CellIndex{0, -1}},
+                                                     {kEdgeNorth, CellIndex{0, 1}}}};
+  const double reach = d.lo + dz_max;
+  for (const Across& a : kAcross) {
+    const CellIndex n{f.x + a.step.x, f.y + a.step.y};
+    if ((d.far_edges & a.bit) == 0 || !fine.contains(n)) {
+      continue;
+    }
+    const FineDerived& o = derived[fine.slot(n)];
+    if (o.valid && o.far_edges == 0 && o.hi >= reach) {
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace terrastat
