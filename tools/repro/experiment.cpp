@@ -16,7 +16,8 @@ namespace {
 // One scored cell: truth (and whether it is on an obstacle's edge) and every method's call.
 CellEval evaluate_cell(const sim::World& world, CellIndex g, double cell, const Pose& end,
                        const RunOptions& o, const std::array<const TravLayer*, kMethods>& layers,
-                       const TravLayer& flat_prior, const std::function<int(CellIndex)>& truth_at) {
+                       const TravLayer& flat_prior, const TravLayer& no_claim,
+                       const std::function<int(CellIndex)>& truth_at) {
   CellEval e;
   e.x = (g.x + 0.5) * cell;
   e.y = (g.y + 0.5) * cell;
@@ -46,6 +47,10 @@ CellEval evaluate_cell(const sim::World& world, CellIndex g, double cell, const 
   e.flat_prior_known = f != nullptr && f->known();
   e.flat_prior_p_obstacle = e.flat_prior_known ? f->p_obstacle : 0.0F;
   e.flat_prior_p_flat = e.flat_prior_known ? f->p_flat : 0.0F;
+  const TravCell* n = no_claim.find(g);
+  e.no_claim_known = n != nullptr && n->known();
+  e.no_claim_p_obstacle = e.no_claim_known ? n->p_obstacle : 0.0F;
+  e.no_claim_p_flat = e.no_claim_known ? n->p_flat : 0.0F;
   return e;
 }
 
@@ -57,11 +62,13 @@ struct Analyses {
   Analyses(const TerrainMap& map, const ReturnStore& store, TimeNs now, const RunOptions& o)
       : fine(map, with_method(o.trav, TravMethod::kFineStep)),
         fine_flat_prior(map, flat_prior_of(o.trav)),
+        fine_no_claim(map, no_claim_of(o.trav)),
         paper(map, with_method(o.trav, TravMethod::kPaper)),
         gestalt(map, gestalt_config(o)),
         stanley(store, StanleyConfig{}) {
     fine.recompute_all(map, nullptr);
     fine_flat_prior.recompute_all(map, nullptr);
+    fine_no_claim.recompute_all(map, nullptr);
     paper.recompute_all(map, nullptr);
     gestalt.run(map);
     stanley.run(store, now);
@@ -75,6 +82,11 @@ struct Analyses {
     c.rise_prior_flat_weight = 0.0;
     return c;
   }
+  static TravConfig no_claim_of(TravConfig c) {
+    c.method = TravMethod::kFineStep;
+    c.claim_edge_faces = false;
+    return c;
+  }
   static GestaltConfig gestalt_config(const RunOptions& o) {
     GestaltConfig gc;
     gc.dz_max_m = o.trav.dz_max_m;
@@ -85,6 +97,7 @@ struct Analyses {
   }
   TravGrid fine;
   TravGrid fine_flat_prior;
+  TravGrid fine_no_claim;
   TravGrid paper;
   GestaltAnalysis gestalt;
   StanleyAnalysis stanley;
@@ -142,8 +155,8 @@ RunResult run_sequence(const sim::World& world, const sim::Sequence& seq, const 
       if (std::sqrt(x * x + y * y) > o.max_range) {
         continue;
       }
-      out.cells.push_back(
-          evaluate_cell(world, g, cell, end, o, layers, an.fine_flat_prior.layer(), truth_at));
+      out.cells.push_back(evaluate_cell(world, g, cell, end, o, layers, an.fine_flat_prior.layer(),
+                                        an.fine_no_claim.layer(), truth_at));
     }
   }
   return out;
@@ -154,6 +167,15 @@ std::vector<CellEval> with_flat_prior(std::vector<CellEval> cells) {
     e.known[0] = e.flat_prior_known;
     e.p_obstacle[0] = e.flat_prior_p_obstacle;
     e.p_flat[0] = e.flat_prior_p_flat;
+  }
+  return cells;
+}
+
+std::vector<CellEval> without_face_rule(std::vector<CellEval> cells) {
+  for (CellEval& e : cells) {
+    e.known[0] = e.no_claim_known;
+    e.p_obstacle[0] = e.no_claim_p_obstacle;
+    e.p_flat[0] = e.no_claim_p_flat;
   }
   return cells;
 }

@@ -38,10 +38,17 @@ struct CellEval {
   bool flat_prior_known = false;
   float flat_prior_p_obstacle = 0.0F;
   float flat_prior_p_flat = 0.0F;
+  // fine_step without the face-edge rule (claim_edge_faces = false: the detector before it),
+  // for the before/after comparison on the same replay.
+  bool no_claim_known = false;
+  float no_claim_p_obstacle = 0.0F;
+  float no_claim_p_flat = 0.0F;
 };
 
 // The cells with fine_step's call replaced by its flat-prior call (method 0 of score()).
 std::vector<CellEval> with_flat_prior(std::vector<CellEval> cells);
+// The cells with fine_step's call replaced by its call without the face-edge rule.
+std::vector<CellEval> without_face_rule(std::vector<CellEval> cells);
 
 struct RunOptions {
   TerrainMapConfig map;  // 60 m × 60 m, 0.2 m, inverse-variance weights by default

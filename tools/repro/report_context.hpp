@@ -66,6 +66,13 @@ struct Ctx {
   double flat_prior_ece_drive = 0.0;
   double flat_prior_unknown95_drive = 0.0;
   double flat_prior_prec95_drive = 0.0;
+  // The same cells without the face-edge rule (claim_edge_faces = false).
+  double no_claim_prec95_single = 0.0;
+  double no_claim_prec95_drive = 0.0;
+  double no_claim_recall95_single = 0.0;
+  double no_claim_recall95_drive = 0.0;
+  double recall95_single = 0.0;
+  double recall95_drive = 0.0;
   // fine_step's false obstacle calls at 95 %: all, next to a true obstacle cell, P(O) > 0.999.
   std::array<std::size_t, 3> false95_single{};
   std::array<std::size_t, 3> false95_drive{};

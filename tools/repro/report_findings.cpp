@@ -25,12 +25,17 @@ void findings_detector(Ctx& c) {
       "flat ground; its weight (0.95) is the log-loss minimum on training seeds (each "
       "scenario's seed + 1000, the same worlds), so these scenarios are held out. Of the "
       "false obstacle calls at 95 %%, %zu of %zu (single scans) and %zu of %zu (drives) are "
-      "next to a true obstacle cell, and %zu and %zu have P(O) > 0.999: mostly cells next to "
-      "a vertical face that the face's "
-      "returns spill into (range noise and attitude × height move them by 2–5 cm, and many "
-      "faces in the worlds lie on grid lines): such a cell holds ground and half the face, "
-      "with P(O) 1, and holding no position within a fine cell the detector cannot tell it "
-      "from a face inside the cell; no prior changes that.\n",
+      "next to a true obstacle cell, and %zu and %zu have P(O) > 0.999: mostly cells in front "
+      "of a vertical face that the face's returns spill into (range noise and the pose's "
+      "error move them by 2–5 cm, and many faces in the worlds lie on grid lines), which no "
+      "prior changes. The face-edge rule (docs/traversability.md, \"A face on a cell's "
+      "edge\") takes a fine cell whose returns all lie within 5 cm of the edge their rays "
+      "leave it by, beyond which the neighbour holds the step, as a sliver of that "
+      "neighbour's face: without it, on the same replays, obstacle calls at 95 %% were "
+      "%.1f %% / %.1f %% true with recall %.3f / %.3f (with it %.3f / %.3f). What remains "
+      "are spill cells that also hold other returns (the ground just in front of the face, "
+      "which on drives another pose sees), which neither the moments nor the far-edge bits "
+      "tell from a cell with a face inside it.\n",
       c.ece_single, c.ece_single <= 0.05 ? "met" : "missed", c.ece_drive,
       c.ece_drive <= 0.05 ? "met" : "missed", c.flat_prior_ece_single, c.flat_prior_ece_drive,
       c.unknown95_single, c.unknown95_drive, c.flat_prior_unknown95_drive, 100.0 * c.prec95_single,
@@ -40,7 +45,9 @@ void findings_detector(Ctx& c) {
                                                         : "missed",
       100.0 * c.flat_prior_prec95_drive, 100.0 * c.free95_single, 100.0 * c.free95_drive,
       c.false95_single[1], c.false95_single[0], c.false95_drive[1], c.false95_drive[0],
-      c.false95_single[2], c.false95_drive[2]);
+      c.false95_single[2], c.false95_drive[2], 100.0 * c.no_claim_prec95_single,
+      100.0 * c.no_claim_prec95_drive, c.no_claim_recall95_single, c.no_claim_recall95_drive,
+      c.recall95_single, c.recall95_drive);
   c.md.f(
       "- **Edge alignment (target: found edge cells change by < 5 %%):** see section 4. "
       "Counting every edge cell with returns, the shift changes which cells on the box's "

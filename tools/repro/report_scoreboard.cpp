@@ -187,7 +187,11 @@ void scoreboard_summary(Ctx& c, const std::vector<CellEval>& single,
     c.prec95_single = ss.at[1].precision;
     c.free95_single = ss.at[1].free_precision;
     c.unknown95_single = ss.at[1].fraction_unknown;
+    c.recall95_single = ss.at[1].recall;
     c.flat_prior_ece_single = score(with_flat_prior(single), 0, kConf).reliability.ece;
+    const Scores ns = score(without_face_rule(single), 0, kConf);
+    c.no_claim_prec95_single = ns.at[1].precision;
+    c.no_claim_recall95_single = ns.at[1].recall;
     if (!drive.empty()) {
       const Scores sd = score(drive, 0, kConf);
       c.ece_drive = sd.reliability.ece;
@@ -198,6 +202,10 @@ void scoreboard_summary(Ctx& c, const std::vector<CellEval>& single,
       c.flat_prior_ece_drive = fd.reliability.ece;
       c.flat_prior_unknown95_drive = fd.at[1].fraction_unknown;
       c.flat_prior_prec95_drive = fd.at[1].precision;
+      c.recall95_drive = sd.at[1].recall;
+      const Scores nd = score(without_face_rule(drive), 0, kConf);
+      c.no_claim_prec95_drive = nd.at[1].precision;
+      c.no_claim_recall95_drive = nd.at[1].recall;
     }
   }
   c.md.f(
