@@ -12,7 +12,7 @@ bool sliver_of_neighbour(const RingWindow& fine, const FineDerived* derived, Cel
     return false;
   }
   struct Across {
-    std::uint32_t bit;
+    std::uint32_t bit = 0;
     CellIndex step;
   };
   static constexpr std::array<Across, 4> kAcross = {{{kEdgeWest, CellIndex{-1, 0}},
