@@ -37,13 +37,16 @@
 // Per return the map adds W_p += w, A_p += ρ − (ρf − σ_pos²)·w (the pose's constants),
 // n_p += 1 and the within-pose sums; per pose and cell, fold_open applies the formulas above.
 //
-// The far edges of the cell that every one of its returns lies near (note_edges): within
-// the map's edge_zone_m of an edge the return's ray leaves the cell by. The moments keep no
-// position, so a cell whose returns are a face standing on its edge (range noise puts about
-// half of a face's returns on each side of the line it stands on) looks like a cell with a
-// face inside it; a cell whose returns all lie along its far edge can be told apart
-// (core/trav/step/face_edge.hpp). One of the cache line's last four bytes.
+// The far edges of the cell that its returns lie near (note_edges): within the map's
+// edge_zone_m of an edge the return's ray leaves the cell by; for every return, and for every
+// return standing more than the map's edge_ground_m above the cell's lowest, with the height
+// of the highest return that is near no far edge. The moments keep no position, so a cell
+// whose returns are a face standing on its edge (range noise puts about half of a face's
+// returns on each side of the line it stands on) looks like a cell with a face inside it; a
+// cell whose returns all lie along its far edge, or whose only returns away from it are flat
+// ground, can be told apart (core/trav/step/face_edge.hpp). The cache line's last four bytes.
 #include <array>
+#include <climits>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -74,8 +77,20 @@ struct alignas(64) PassStats {
   float open_a = 0.0F;
   float open_swd = 0.0F;
   float open_swd2 = 0.0F;
-  // The far edges every return so far lies near (kEdge* bits; note_edges).
-  std::uint8_t far_edges_all = 0;
+  // note_edges: bits 0–3 the far edges every return lies near, bits 4–7 those every return
+  // above the lowest by more than edge_ground_m lies near (kNoHigh: none yet); the highest
+  // return near no far edge, cm above the lowest (rounded up, saturating; kNoInner: none); the
+  // lowest return, mm above zref (kNoLow: none).
+  std::uint8_t far_edges = kNoHigh << 4U;
+  std::uint8_t inner_above_cm = kNoInner;
+  std::int16_t low_mm = kNoLow;
+
+  static constexpr std::uint8_t kNoHigh = 0x0F;  // no two far edges face each other: never bits
+  static constexpr std::uint8_t kNoInner = 0xFF;
+  static constexpr std::int16_t kNoLow = INT16_MIN;
+
+  // The far edges every return lies near (0: none, or some return near none).
+  [[nodiscard]] std::uint32_t all_far_edges() const noexcept { return far_edges & 0x0FU; }
 
   [[nodiscard]] bool has_poses() const noexcept { return mean_var_num > 0.0F || open_n > 0; }
 };
@@ -135,11 +150,60 @@ inline constexpr std::uint32_t kEdgeEast = 2;   // +x
 inline constexpr std::uint32_t kEdgeSouth = 4;  // −y
 inline constexpr std::uint32_t kEdgeNorth = 8;  // +y
 
-// A return's edge bits into the cell's: the cell's first return (`first`) sets them, every
-// later one keeps only the bits it shares.
-inline void note_edges(PassStats& s, std::uint32_t edges, bool first) noexcept {
-  const auto e = static_cast<std::uint8_t>(edges & 0xFU);
-  s.far_edges_all = first ? e : static_cast<std::uint8_t>(s.far_edges_all & e);
+// A return's edge bits and height d (m above zref) into the cell's (above); `first`: the cell's
+// first return. Heights in whole mm (rounded, clamped to ±32.767 m), the inner height in cm
+// rounded up; integer arithmetic after that one rounding: the same on every target, no libm.
+inline void note_edges(PassStats& s, std::uint32_t edges, float d, bool first,
+                       std::int32_t ground_mm) noexcept {
+  const auto e = static_cast<std::uint32_t>(edges & 0x0FU);
+  float f = d * 1000.0F;
+  if (!(f == f)) {
+    f = 0.0F;  // never accepted by the map; kept harmless all the same
+  }
+  f = f > 32767.0F ? 32767.0F : (f < -32767.0F ? -32767.0F : f);
+  const auto mm = static_cast<std::int32_t>(f >= 0.0F ? f + 0.5F : f - 0.5F);
+  std::uint32_t all = first ? e : (s.far_edges & 0x0FU) & e;
+  std::uint32_t high = first ? PassStats::kNoHigh : static_cast<std::uint32_t>(s.far_edges >> 4U);
+  std::uint32_t inner = first ? PassStats::kNoInner : s.inner_above_cm;
+  std::int32_t low = first || s.low_mm == PassStats::kNoLow ? mm : s.low_mm;
+  if (mm < low) {  // a new lowest: the inner height above it grows by the drop
+    if (inner != PassStats::kNoInner) {
+      const std::uint32_t grown = inner + static_cast<std::uint32_t>((low - mm + 9) / 10);
+      inner = grown > 254U ? 254U : grown;
+    }
+    low = mm;
+  }
+  const std::int32_t above = mm - low;
+  if (e == 0) {
+    const auto cm = static_cast<std::uint32_t>((above + 9) / 10);
+    const std::uint32_t c = cm > 254U ? 254U : cm;
+    inner = inner == PassStats::kNoInner || c > inner ? c : inner;
+  }
+  if (above > ground_mm) {
+    high = high == PassStats::kNoHigh ? e : (high & e);
+  }
+  s.far_edges = static_cast<std::uint8_t>(all | (high << 4U));
+  s.inner_above_cm = static_cast<std::uint8_t>(inner);
+  s.low_mm = static_cast<std::int16_t>(low);
+}
+
+// The far edges the cell's returns make it a sliver along (face_edge.hpp): those every return
+// lies near; else those every return standing more than ground_mm above the lowest lies near,
+// when the cell has returns near no far edge and they are flat ground, within ground_mm of the
+// lowest (ground seen inside the cell, the face along its edge).
+[[nodiscard]] inline std::uint32_t sliver_edges(const PassStats& s,
+                                                std::int32_t ground_mm) noexcept {
+  const std::uint32_t all = s.far_edges & 0x0FU;
+  if (all != 0) {
+    return all;
+  }
+  const auto high = static_cast<std::uint32_t>(s.far_edges >> 4U);
+  if (high == 0 || high == PassStats::kNoHigh) {
+    return 0;
+  }
+  const bool ground_inside =
+      s.inner_above_cm != PassStats::kNoInner && std::int32_t{s.inner_above_cm} * 10 <= ground_mm;
+  return ground_inside ? high : 0;
 }
 
 // The statistics with the open pose folded in (what a reader uses).

@@ -167,6 +167,7 @@ IngestCounts TerrainMap::ingest_with(std::span<const LidarPoint> points, const R
   const auto rho = static_cast<float>(wt.shared_ratio);
   const auto kw = static_cast<float>(wt.shared_ratio * wt.floor_var - wt.position_var);
   const double range_var = range_var_;
+  const std::int32_t ground_mm = edge_ground_mm();
   for (std::size_t begin = 0; begin < points.size(); begin += kChunk) {
     const LidarPoint* p = points.data() + begin;
     const std::size_t n = locate_chunk(k, p, std::min(points.size() - begin, kChunk), cells, passes,
@@ -179,11 +180,11 @@ IngestCounts TerrainMap::ingest_with(std::span<const LidarPoint> points, const R
         ps = PassStats{};  // a recycled or new cell: its previous statistics are stale
       }
       const double z = tz + static_cast<double>(loc.dz[j]);
-      note_edges(ps, static_cast<std::uint32_t>(loc.edges[j]), cell.n == 0);
       cell.add(z, static_cast<double>(loc.w[j]));
+      const auto d = static_cast<float>(z - static_cast<double>(cell.zref));
+      note_edges(ps, static_cast<std::uint32_t>(loc.edges[j]), d, cell.n == 1, ground_mm);
       changed[loc.block[j]] = 1;
-      add_return(ps, pose_id_, loc.w[j], static_cast<float>(z - static_cast<double>(cell.zref)),
-                 rho, kw, range_var);
+      add_return(ps, pose_id_, loc.w[j], d, rho, kw, range_var);
     }
     if (accepted != nullptr) {
       give_accepted(*accepted, p, loc, n, tf);

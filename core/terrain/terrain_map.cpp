@@ -40,6 +40,9 @@ const char* check_config(const TerrainMapConfig& c) noexcept {
   if (!(c.edge_zone_m >= 0.0 && c.edge_zone_m < 0.5 * c.resolution_m)) {
     return "terrain map: edge_zone_m must be in [0, resolution_m / 2)";
   }
+  if (!(c.edge_ground_m >= 0.02 && c.edge_ground_m <= 1.0)) {
+    return "terrain map: edge_ground_m must be in [0.02, 1] m";
+  }
   if (!weight_params_valid(c.weight)) {
     return "terrain map: weight parameters must be finite, non-negative, with a range or "
            "position noise floor above zero";

@@ -33,12 +33,16 @@ struct TerrainMapConfig {
   double min_range_m = 0.5;  // returns closer than this hit the vehicle itself
   double max_range_m = 120.0;
   // Returns within this of an edge their ray leaves the cell by are in its edge zone; the
-  // cell keeps the edges every one of its returns lies near (PassStats::far_edges_all), so
-  // the detector can tell a face on the cell's edge from one inside it
+  // cell keeps the edges its returns lie near (PassStats::far_edges, note_edges), so the
+  // detector can tell a face on the cell's edge from one inside it
   // (core/trav/step/face_edge.hpp). About 2σ of a face return's horizontal scatter (range
   // noise 0.02 m, the pose's position error 0.02 m). 0: no return is near an edge. Below
   // resolution_m / 2.
   double edge_zone_m = 0.05;
+  // Returns within this of the cell's lowest are its ground for the edge bits (the returns
+  // above it must all lie along the far edge, those away from it be ground): 3–5σ of flat
+  // ground's relief and range noise (0.02–0.03 m). In [0.02, 1] m.
+  double edge_ground_m = 0.1;
   WeightParams weight;
 };
 
@@ -104,6 +108,10 @@ class TerrainMap {
   // are reset on its first return, not when it is recycled). Each ingest call is one pose;
   // add_sample's samples are independent. Not handed over (the global maps keep the paper's
   // moments).
+  // edge_ground_m in whole mm (note_edges, sliver_edges).
+  [[nodiscard]] std::int32_t edge_ground_mm() const noexcept {
+    return static_cast<std::int32_t>(config_.edge_ground_m * 1000.0 + 0.5);
+  }
   [[nodiscard]] PassStats pass_stats(std::size_t slot) const noexcept {
     return settled(passes_[slot], range_var_);
   }

@@ -37,7 +37,7 @@ void put(TerrainMap& map, const Rig& r, float x, float y, int n = 3) {
 }
 
 std::uint32_t edges_at(const TerrainMap& map, double x, double y) {
-  return map.pass_stats(map.window().slot(map.cell_of(x, y))).far_edges_all;
+  return map.pass_stats(map.window().slot(map.cell_of(x, y))).all_far_edges();
 }
 
 }  // namespace
@@ -77,6 +77,47 @@ TEST_CASE("far edges: a cell's returns along the edge their rays leave by", "[te
   REQUIRE(map.find(map.cell_of(3.1, 0.1))->empty());
   put(map, r, 3.19F, 0.10F);
   CHECK(edges_at(map, 3.1, 0.1) == kEdgeEast);
+}
+
+TEST_CASE("far edges: ground inside the cell and a face along its far edge", "[terrain][edges]") {
+  const Rig r(0.05);
+  TerrainMap map(r.cfg, 0.0, 0.0);
+  const std::int32_t g = map.edge_ground_mm();
+  REQUIRE(g == 100);
+  const auto one = [&](float x, float y, float z) {
+    std::vector<LidarPoint> p(1);
+    p[0].x = x;
+    p[0].y = y;
+    p[0].z = z - 1.8F;
+    REQUIRE(map.ingest(p, r.pose, r.mount).accepted == 1);
+  };
+  const auto at = [&](double x, double y) {
+    return map.pass_stats(map.window().slot(map.cell_of(x, y)));
+  };
+  // Cell [3.0, 3.2) × [0, 0.2): ground at 0 inside, a face's returns 1–2 cm from the east edge
+  // up to 0.9 m. Not every return is near the edge, but every one above the ground is.
+  put(map, r, 3.10F, 0.10F);
+  for (int k = 1; k < 10; ++k) {
+    one(k % 2 == 0 ? 3.19F : 3.18F, 0.05F + 0.01F * static_cast<float>(k),
+        0.1F * static_cast<float>(k));
+  }
+  CHECK(at(3.1, 0.1).all_far_edges() == 0);
+  CHECK(sliver_edges(at(3.1, 0.1), g) == kEdgeEast);
+  // A return 0.5 m up inside the cell (an object of its own): no longer a sliver.
+  one(3.09F, 0.10F, 0.5F);
+  CHECK(sliver_edges(at(3.1, 0.1), g) == 0);
+  // Negative control: no return inside the cell, the low one near another far edge (returns
+  // scattered through vegetation): not a sliver, though every high one is near the north edge.
+  one(2.19F, 1.10F, 0.0F);
+  one(2.10F, 1.19F, 1.0F);
+  CHECK(at(2.1, 1.1).all_far_edges() == 0);
+  CHECK(sliver_edges(at(2.1, 1.1), g) == 0);
+  // The lowest arriving last: the inner height is re-read from it (ground 0.3 m under the
+  // first, inner, return).
+  one(1.10F, 0.30F, 0.0F);
+  one(1.19F, 0.30F, -0.3F);
+  CHECK(at(1.1, 0.3).inner_above_cm == 30);
+  CHECK(at(1.1, 0.3).low_mm == -300);
 }
 
 TEST_CASE("far edges: a zone of 0 puts no return near an edge; the loader bounds it",

@@ -34,14 +34,14 @@ void add(std::vector<LidarPoint>& pts, double x, double y, double z) {
 // as the rings of a lidar leave it at range), the face at x0 (heights 0.05 .. 0.95,
 // returns 1–3 cm either side of the line: the range noise), the box's top (z = 1) beyond it to
 // x0 + 0.8; y in [−0.6, 0.6). One pose.
-TerrainMap scene(double x0) {
+TerrainMap scene(double x0, double ground_end = 3.0) {
   TerrainMapConfig cfg;
   cfg.cells_x = 60;
   cfg.cells_y = 60;
   TerrainMap map(cfg, 0.0, 0.0);
   std::vector<LidarPoint> pts;
   for (double y = -0.575; y < 0.6; y += 0.05) {
-    for (double x = 1.025; x < 3.0; x += 0.05) {
+    for (double x = 1.025; x < ground_end; x += 0.05) {
       add(pts, x, y, 0.0);
     }
     for (int k = 0; k < 10; ++k) {
@@ -75,7 +75,7 @@ TEST_CASE("face on a cell boundary: the sliver in front of it is the cell's beyo
           "[trav][fine][face]") {
   const TerrainMap map = scene(3.2);
   // The map's view: the fine cell in front of the line holds only returns along its east edge.
-  CHECK(map.pass_stats(map.window().slot(map.cell_of(3.1, 0.1))).far_edges_all == kEdgeEast);
+  CHECK(map.pass_stats(map.window().slot(map.cell_of(3.1, 0.1))).all_far_edges() == kEdgeEast);
   TravConfig cfg;
   TravGrid on(map, cfg);
   on.recompute_all(map, nullptr);
@@ -100,7 +100,7 @@ TEST_CASE("face on a cell boundary: the sliver in front of it is the cell's beyo
 
 TEST_CASE("face just inside a cell (beyond the zone): that cell holds it", "[trav][fine][face]") {
   const TerrainMap map = scene(3.12);
-  CHECK(map.pass_stats(map.window().slot(map.cell_of(3.1, 0.1))).far_edges_all == 0);
+  CHECK(map.pass_stats(map.window().slot(map.cell_of(3.1, 0.1))).all_far_edges() == 0);
   const TravConfig cfg;
   TravGrid on(map, cfg);
   on.recompute_all(map, nullptr);
@@ -136,7 +136,7 @@ TEST_CASE("face on a cell boundary seen from the other side: the rule follows th
   Extrinsic mount;
   mount.z = kLidarZ;
   REQUIRE(map.ingest(pts, pose, mount).accepted == pts.size());
-  CHECK(map.pass_stats(map.window().slot(map.cell_of(-3.1, 0.1))).far_edges_all == kEdgeWest);
+  CHECK(map.pass_stats(map.window().slot(map.cell_of(-3.1, 0.1))).all_far_edges() == kEdgeWest);
   const TravConfig cfg;
   TravGrid on(map, cfg);
   on.recompute_all(map, nullptr);
