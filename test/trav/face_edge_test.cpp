@@ -98,6 +98,27 @@ TEST_CASE("face on a cell boundary: the sliver in front of it is the cell's beyo
   }
 }
 
+TEST_CASE("face on a cell boundary with ground seen in front of it, inside the sliver's cell",
+          "[trav][fine][face]") {
+  // Ground up to 3.15 m: the fine cell [3.0, 3.2) holds ground inside and the face's first
+  // centimetres along its east edge (as on a drive, where another pose sees that ground).
+  const TerrainMap map = scene(3.2, 3.15);
+  const PassStats p = map.pass_stats(map.window().slot(map.cell_of(3.1, 0.1)));
+  CHECK(p.all_far_edges() == 0);
+  CHECK(sliver_edges(p, map.edge_ground_mm()) == kEdgeEast);
+  TravConfig cfg;
+  TravGrid on(map, cfg);
+  on.recompute_all(map, nullptr);
+  cfg.claim_edge_faces = false;
+  TravGrid off(map, cfg);
+  off.recompute_all(map, nullptr);
+  for (const double y : {-0.4, 0.0, 0.2}) {
+    CHECK(trinary(at(on, 3.0, y), 0.95) == Trinary::kFree);
+    CHECK(at(on, 3.4, y).p_obstacle >= 0.99F);
+    CHECK(at(off, 3.0, y).p_obstacle >= 0.95F);  // negative control
+  }
+}
+
 TEST_CASE("face just inside a cell (beyond the zone): that cell holds it", "[trav][fine][face]") {
   const TerrainMap map = scene(3.12);
   CHECK(map.pass_stats(map.window().slot(map.cell_of(3.1, 0.1))).all_far_edges() == 0);

@@ -214,7 +214,9 @@ TEST_CASE("fine step: skipping pairs gives what visiting every pair gives, bit f
       for (std::size_t s = 0; s < derived.size(); ++s) {
         derived[s] = derive_fine(map.slots()[s], map.pass_stats(s), cfg);
         derived[s].far_edges =
-            derived[s].valid ? static_cast<std::uint8_t>(map.pass_stats(s).all_far_edges()) : 0;
+            derived[s].valid
+                ? static_cast<std::uint8_t>(sliver_edges(map.pass_stats(s), map.edge_ground_mm()))
+                : std::uint8_t{0};
       }
       const RingWindow& bw = grid.layer().window();
       for (std::int32_t ly = 0; ly < bw.ny(); ++ly) {

@@ -65,10 +65,10 @@ struct TravConfig {
   double rise_prior_flat_weight = 0.95;
   double rise_prior_flat_sigma_m = 0.05;
   double rise_prior_span_m = 3.0;
-  // kFineStep: a fine cell whose returns all lie along a far edge (the terrain map's
-  // edge_zone_m), beyond which the neighbour holds the step and stands higher, is not a higher
-  // end of its cell's rises (core/trav/step/face_edge.hpp: a face on the line between two
-  // cells is the cell's beyond). false: the detector before it, bit for bit.
+  // kFineStep: a fine cell whose returns above its ground all lie along a far edge (the
+  // terrain map's edge_zone_m, edge_ground_m), beyond which the neighbour holds the step and stands
+  // higher, is not a higher end of its cell's rises (core/trav/step/face_edge.hpp: a face on the
+  // line between two cells is the cell's beyond). false: the detector before it, bit for bit.
   bool claim_edge_faces = true;
 };
 

@@ -52,7 +52,7 @@ struct FineDerived {
   std::array<std::uint32_t, kPoseSlots> pose{};
   std::uint32_t returns = 0;
   bool valid = false;  // has returns and a positive weight
-  // The far edges every one of its returns lies near (PassStats::far_edges_all, face_edge.hpp;
+  // The far edges it is a sliver along (sliver_edges of the map's PassStats, face_edge.hpp;
   // set by the grid when claim_edge_faces, not by derive_fine).
   std::uint8_t far_edges = 0;
 };

@@ -73,8 +73,9 @@ void FineStepGrid::derive_one(const TerrainMap& map, std::size_t s) noexcept {
   const PassStats p = map.pass_stats(s);
   FineDerived& d = derived_[s];
   d = derive_fine(map.slots()[s], p, config_);
-  d.far_edges = config_.claim_edge_faces && d.valid ? static_cast<std::uint8_t>(p.all_far_edges())
-                                                    : std::uint8_t{0};
+  d.far_edges = config_.claim_edge_faces && d.valid
+                    ? static_cast<std::uint8_t>(sliver_edges(p, map.edge_ground_mm()))
+                    : std::uint8_t{0};
 }
 
 TravCell FineStepGrid::cell(const TerrainMap& map, CellIndex block,
