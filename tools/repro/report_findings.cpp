@@ -29,13 +29,12 @@ void findings_detector(Ctx& c) {
       "of a vertical face that the face's returns spill into (range noise and the pose's "
       "error move them by 2–5 cm, and many faces in the worlds lie on grid lines), which no "
       "prior changes. The face-edge rule (docs/traversability.md, \"A face on a cell's "
-      "edge\") takes a fine cell whose returns all lie within 5 cm of the edge their rays "
-      "leave it by, beyond which the neighbour holds the step, as a sliver of that "
-      "neighbour's face: without it, on the same replays, obstacle calls at 95 %% were "
-      "%.1f %% / %.1f %% true with recall %.3f / %.3f (with it %.3f / %.3f). What remains "
-      "are spill cells that also hold other returns (the ground just in front of the face, "
-      "which on drives another pose sees), which neither the moments nor the far-edge bits "
-      "tell from a cell with a face inside it.\n",
+      "edge\") takes a fine cell whose returns above its ground all lie within 5 cm of the "
+      "edge their rays leave it by (any other returns being ground inside it), beyond which "
+      "the neighbour holds the step, as a sliver of that neighbour's face: without it, on the "
+      "same replays, obstacle calls at 95 %% were %.1f %% / %.1f %% true with recall %.3f / "
+      "%.3f (with it %.3f / %.3f). What remains, most of it on drives and still next to true "
+      "obstacles, was not analysed cell by cell after the rule.\n",
       c.ece_single, c.ece_single <= 0.05 ? "met" : "missed", c.ece_drive,
       c.ece_drive <= 0.05 ? "met" : "missed", c.flat_prior_ece_single, c.flat_prior_ece_drive,
       c.unknown95_single, c.unknown95_drive, c.flat_prior_unknown95_drive, 100.0 * c.prec95_single,
