@@ -2,6 +2,7 @@
 // The local, ego-centred, north-referenced, scrolling and wrapping 2.5-D terrain map of
 // weighted elevation moments (paper §3.2; docs/terrain.md). Storage is allocated once in the
 // constructor and never resized; ingest and scroll allocate nothing and never throw.
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -110,7 +111,7 @@ class TerrainMap {
   // moments).
   // edge_ground_m in whole mm (note_edges, sliver_edges).
   [[nodiscard]] std::int32_t edge_ground_mm() const noexcept {
-    return static_cast<std::int32_t>(config_.edge_ground_m * 1000.0 + 0.5);
+    return static_cast<std::int32_t>(std::lround(config_.edge_ground_m * 1000.0));
   }
   [[nodiscard]] PassStats pass_stats(std::size_t slot) const noexcept {
     return settled(passes_[slot], range_var_);
