@@ -40,6 +40,7 @@ struct Located {
   std::int32_t index[kChunk + kLanes];  // position in the chunk, for the accepted-return hook
   std::int32_t slot[kChunk + kLanes];
   std::int32_t block[kChunk + kLanes];
+  std::int32_t edges[kChunk + kLanes];  // the far cell edges it lies near (note_edges)
   float dz[kChunk + kLanes];
   float w[kChunk + kLanes];
 };
@@ -72,6 +73,8 @@ detail::LocateParams locate_params(const RigidTransform& tf, const TerrainMapCon
                                                           : 2;
   k.angular_var = static_cast<float>(wt.angular_var);
   k.floor_var = static_cast<float>(wt.floor_var);
+  k.zone_lo = static_cast<float>(c.edge_zone_m / c.resolution_m);
+  k.zone_hi = 1.0F - k.zone_lo;
   return k;
 }
 
@@ -137,7 +140,7 @@ std::size_t locate_chunk(const detail::LocateParams& k, const LidarPoint* p, std
       __builtin_prefetch(passes + q.slot[lane], 1);
     }
     n += detail::compact_oct(q, lane_ids + static_cast<std::int32_t>(i), loc.index + n,
-                             loc.slot + n, loc.block + n, loc.dz + n, loc.w + n);
+                             loc.slot + n, loc.block + n, loc.edges + n, loc.dz + n, loc.w + n);
   }
   return n;
 }
@@ -164,6 +167,7 @@ IngestCounts TerrainMap::ingest_with(std::span<const LidarPoint> points, const R
   const auto rho = static_cast<float>(wt.shared_ratio);
   const auto kw = static_cast<float>(wt.shared_ratio * wt.floor_var - wt.position_var);
   const double range_var = range_var_;
+  const std::int32_t ground_mm = edge_ground_mm();
   for (std::size_t begin = 0; begin < points.size(); begin += kChunk) {
     const LidarPoint* p = points.data() + begin;
     const std::size_t n = locate_chunk(k, p, std::min(points.size() - begin, kChunk), cells, passes,
@@ -177,9 +181,10 @@ IngestCounts TerrainMap::ingest_with(std::span<const LidarPoint> points, const R
       }
       const double z = tz + static_cast<double>(loc.dz[j]);
       cell.add(z, static_cast<double>(loc.w[j]));
+      const auto d = static_cast<float>(z - static_cast<double>(cell.zref));
+      note_edges(ps, static_cast<std::uint32_t>(loc.edges[j]), d, cell.n == 1, ground_mm);
       changed[loc.block[j]] = 1;
-      add_return(ps, pose_id_, loc.w[j], static_cast<float>(z - static_cast<double>(cell.zref)),
-                 rho, kw, range_var);
+      add_return(ps, pose_id_, loc.w[j], d, rho, kw, range_var);
     }
     if (accepted != nullptr) {
       give_accepted(*accepted, p, loc, n, tf);

@@ -2,6 +2,7 @@
 // The local, ego-centred, north-referenced, scrolling and wrapping 2.5-D terrain map of
 // weighted elevation moments (paper §3.2; docs/terrain.md). Storage is allocated once in the
 // constructor and never resized; ingest and scroll allocate nothing and never throw.
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -32,6 +33,17 @@ struct TerrainMapConfig {
   double max_height_m = 3.0;
   double min_range_m = 0.5;  // returns closer than this hit the vehicle itself
   double max_range_m = 120.0;
+  // Returns within this of an edge their ray leaves the cell by are in its edge zone; the
+  // cell keeps the edges its returns lie near (PassStats::far_edges, note_edges), so the
+  // detector can tell a face on the cell's edge from one inside it
+  // (core/trav/step/face_edge.hpp). About 2σ of a face return's horizontal scatter (range
+  // noise 0.02 m, the pose's position error 0.02 m). 0: no return is near an edge. Below
+  // resolution_m / 2.
+  double edge_zone_m = 0.05;
+  // Returns within this of the cell's lowest are its ground for the edge bits (the returns
+  // above it must all lie along the far edge, those away from it be ground): 3–5σ of flat
+  // ground's relief and range noise (0.02–0.03 m). In [0.02, 1] m.
+  double edge_ground_m = 0.1;
   WeightParams weight;
 };
 
@@ -97,6 +109,10 @@ class TerrainMap {
   // are reset on its first return, not when it is recycled). Each ingest call is one pose;
   // add_sample's samples are independent. Not handed over (the global maps keep the paper's
   // moments).
+  // edge_ground_m in whole mm (note_edges, sliver_edges).
+  [[nodiscard]] std::int32_t edge_ground_mm() const noexcept {
+    return static_cast<std::int32_t>(std::lround(config_.edge_ground_m * 1000.0));
+  }
   [[nodiscard]] PassStats pass_stats(std::size_t slot) const noexcept {
     return settled(passes_[slot], range_var_);
   }

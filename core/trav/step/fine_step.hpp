@@ -52,6 +52,9 @@ struct FineDerived {
   std::array<std::uint32_t, kPoseSlots> pose{};
   std::uint32_t returns = 0;
   bool valid = false;  // has returns and a positive weight
+  // The far edges it is a sliver along (sliver_edges of the map's PassStats, face_edge.hpp;
+  // set by the grid when claim_edge_faces, not by derive_fine).
+  std::uint8_t far_edges = 0;
 };
 
 FineDerived derive_fine(const CellStats& c, const PassStats& p, const TravConfig& config) noexcept;

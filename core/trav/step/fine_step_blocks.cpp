@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/trav/step/face_edge.hpp"
 #include "core/trav/step/fine_step_bounds.hpp"
 #include "core/trav/step/fine_step_lanes.hpp"
 #include "core/trav/step/rise_prior.hpp"
@@ -79,11 +80,15 @@ struct BestRise {
 };
 
 // The cell's own valid fine cells (its block's, in scan order).
+// The own cell's higher ends: its block's valid fine cells less the slivers of a
+// neighbour's face (face_edge.hpp), with their tops and variances.
 struct Own {
   const FineBlock* block = nullptr;
   std::uint32_t n = 0;
   std::array<std::int32_t, kFineBlockSlots> at{};  // offsets in the patch
   std::array<const FineDerived*, kFineBlockSlots> d{};
+  std::array<double, kFineBlockSlots> hi{};
+  std::array<double, kFineBlockSlots> var{};
 };
 
 // The pair with the largest key, the first of equal keys in the patch's scan order (patch
@@ -100,10 +105,10 @@ class PairSearch {
              const TravConfig& c) noexcept
       : derived_(derived),
         own_(own),
-        own_hi_(own.block->hi.data()),
-        own_var_(own.block->var.data()),
-        own_hi4_(fine_lanes::load4(own.block->hi.data())),
-        own_var4_(fine_lanes::load4(own.block->var.data())),
+        own_hi_(own.hi.data()),
+        own_var_(own.var.data()),
+        own_hi4_(fine_lanes::load4(own.hi.data())),
+        own_var4_(fine_lanes::load4(own.var.data())),
         own_at4_{own.at[0], own.at[1], own.at[2], own.at[3]},
         bc2_(std::int64_t{bc} * bc),
         dz_(c.dz_max_m),
@@ -259,9 +264,10 @@ void patch_blocks(const RingWindow& blocks, const FineBlock* summary, CellIndex 
 
 }  // namespace
 
-FineDecision fine_step_decide_blocks(const FineDerived* derived, const RingWindow& blocks,
-                                     const FineBlock* summary, CellIndex block,
-                                     std::int32_t block_cells, const TravConfig& config) noexcept {
+FineDecision fine_step_decide_blocks(const RingWindow& fine, const FineDerived* derived,
+                                     const RingWindow& blocks, const FineBlock* summary,
+                                     CellIndex block, std::int32_t block_cells,
+                                     const TravConfig& config) noexcept {
   FineDecision d;
   TravCell& out = d.cell;
   const std::int32_t bc = block_cells;
@@ -278,15 +284,32 @@ FineDecision fine_step_decide_blocks(const FineDerived* derived, const RingWindo
   if (patch.cells < config.min_patch_cells) {
     return d;
   }
-  // The own block is the patch's middle one: its cell (0, 0) sits at (bc, bc).
+  // The own block is the patch's middle one: its cell (0, 0) sits at (bc, bc). Its valid fine
+  // cells that are higher ends: not a sliver of a neighbour's face (face_edge.hpp), as
+  // fine_step.cpp's gather, in the summary's scan order.
   Own own;
   own.block = &mine;
-  own.n = mine.valid;
-  const std::int32_t mid = bc + bc * 3 * bc;
-  for (std::uint32_t k = 0; k < own.n; ++k) {
-    own.at[k] = mid + mine.at[k];
-    own.d[k] = derived + mine.slot[k];
+  const std::int32_t side = 3 * bc;
+  const std::int32_t mid = bc + bc * side;
+  double top = 0.0;
+  for (std::uint32_t k = 0; k < mine.valid; ++k) {
+    const FineDerived& fd = derived[mine.slot[k]];
+    const CellIndex f{block.x * bc + mine.at[k] % side, block.y * bc + mine.at[k] / side};
+    if (fd.far_edges != 0 && sliver_of_neighbour(fine, derived, f, fd, config.dz_max_m)) {
+      continue;
+    }
+    top = own.n == 0 || mine.hi[k] > top ? mine.hi[k] : top;
+    own.at[own.n] = mid + mine.at[k];
+    own.d[own.n] = &fd;
+    own.hi[own.n] = mine.hi[k];
+    own.var[own.n] = mine.var[k];
+    ++own.n;
   }
+  if (own.n == 0) {
+    return d;  // every own fine cell a sliver of a neighbour's face: unknown, as fine_step_cell
+  }
+  // own_max (the summary's extremes) covers the slivers too: the bounds stay upper bounds,
+  // only looser; the largest rise is taken over the higher ends, as fine_step_cell's.
   PairSearch search(derived, own, bc, config);
   const BestRise best = search.run(patch.blocks, patch.n, own_max);
   d.e = best.e;
@@ -295,7 +318,7 @@ FineDecision fine_step_decide_blocks(const FineDerived* derived, const RingWindo
   out.dz_m = static_cast<float>(best.e);
   out.sigma2_m2 = static_cast<float>(best.v);
   // The largest rise, (max hi_f) − (min lo_g) rounded once (fine_step.cpp's largest_rise).
-  const double e = own_max.hi - patch.min_lo;
+  const double e = top - patch.min_lo;
   out.obstacle_height_m = static_cast<float>(e > 0.0 ? e : 0.0);
   out.state = TravState::kKnown;
   return d;
@@ -310,10 +333,11 @@ void fine_step_finish(FineDecision& d, const TravConfig& config) noexcept {
   d.cell.p_flat = static_cast<float>(p.p_flat);
 }
 
-TravCell fine_step_cell_blocks(const FineDerived* derived, const RingWindow& blocks,
-                               const FineBlock* summary, CellIndex block, std::int32_t block_cells,
-                               const TravConfig& config) noexcept {
-  FineDecision d = fine_step_decide_blocks(derived, blocks, summary, block, block_cells, config);
+TravCell fine_step_cell_blocks(const RingWindow& fine, const FineDerived* derived,
+                               const RingWindow& blocks, const FineBlock* summary, CellIndex block,
+                               std::int32_t block_cells, const TravConfig& config) noexcept {
+  FineDecision d =
+      fine_step_decide_blocks(fine, derived, blocks, summary, block, block_cells, config);
   fine_step_finish(d, config);
   return d.cell;
 }

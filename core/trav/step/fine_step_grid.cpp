@@ -3,6 +3,8 @@
 #include <bit>
 #include <stdexcept>
 
+#include "core/trav/step/face_edge.hpp"
+
 namespace terrastat {
 namespace {
 
@@ -61,13 +63,22 @@ void FineStepGrid::derive_block(const TerrainMap& map, CellIndex block) noexcept
   for (std::size_t j = 0; j < bc; ++j) {
     for (std::size_t i = 0; i < bc; ++i) {
       const std::size_t s = s0 + i + j * nx;
-      derived_[s] = derive_fine(map.slots()[s], map.pass_stats(s), config_);
+      derive_one(map, s);
     }
   }
   if (by_blocks_) {
     summarise_block(fw, derived_.data(), block, block_cells_,
                     summary_[map.block_window().slot(block)]);
   }
+}
+
+void FineStepGrid::derive_one(const TerrainMap& map, std::size_t s) noexcept {
+  const PassStats p = map.pass_stats(s);
+  FineDerived& d = derived_[s];
+  d = derive_fine(map.slots()[s], p, config_);
+  d.far_edges = config_.claim_edge_faces && d.valid
+                    ? static_cast<std::uint8_t>(sliver_edges(p, map.edge_ground_mm()))
+                    : std::uint8_t{0};
 }
 
 TravCell FineStepGrid::cell(const TerrainMap& map, CellIndex block,
@@ -176,7 +187,7 @@ void FineStepGrid::recompute_all(const TerrainMap& map, TravLayer& layer, TravSi
   follow(map.block_window(), layer, sink, st);
   const std::span<const CellStats> fine = map.slots();
   for (std::size_t s = 0; s < fine.size(); ++s) {
-    derived_[s] = derive_fine(fine[s], map.pass_stats(s), config_);
+    derive_one(map, s);
   }
   const RingWindow& bw = map.block_window();
   for (std::int32_t ly = 0; by_blocks_ && ly < bw.ny(); ++ly) {
