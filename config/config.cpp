@@ -31,6 +31,8 @@ void read_terrain(const toml::table& root, TerrainMapConfig& t, std::string& err
   r.get("max_height_m", t.max_height_m);
   r.get("min_range_m", t.min_range_m);
   r.get("max_range_m", t.max_range_m);
+  r.get("edge_zone_m", t.edge_zone_m);
+  r.get("edge_ground_m", t.edge_ground_m);
   r.no_unknown_keys();
   if (err.empty()) {
     r.fail_check(check_config(t));
@@ -90,6 +92,7 @@ void read_trav(const toml::table& root, TravConfig& t, std::string& err) {
   r.get("rise_prior_flat_weight", t.rise_prior_flat_weight);
   r.get("rise_prior_flat_sigma_m", t.rise_prior_flat_sigma_m);
   r.get("rise_prior_span_m", t.rise_prior_span_m);
+  r.get("claim_edge_faces", t.claim_edge_faces);
   r.no_unknown_keys();
   if (mean_variance == "per_pose") {
     t.mean_variance = MeanVariance::kPerPose;

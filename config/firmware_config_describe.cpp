@@ -98,6 +98,8 @@ void describe_maps(const FirmwareConfig& c, std::ostringstream& o) {
     << "terrain_map.max_height_m = " << t.max_height_m << " m\n"
     << "terrain_map.min_range_m = " << t.min_range_m << " m\n"
     << "terrain_map.max_range_m = " << t.max_range_m << " m\n"
+    << "terrain_map.edge_zone_m = " << t.edge_zone_m << " m\n"
+    << "terrain_map.edge_ground_m = " << t.edge_ground_m << " m\n"
     << "global_tiles.terrain_tile_cells = " << p.global.terrain.tile_cells << " cells\n"
     << "global_tiles.terrain_pool_tiles = " << p.global.terrain.pool_tiles << " tiles\n"
     << "global_tiles.terrain_max_tiles = " << p.global.terrain.max_tiles << " tiles\n"
@@ -109,7 +111,9 @@ void describe_maps(const FirmwareConfig& c, std::ostringstream& o) {
     << "global_tiles.checkpoint_period_s = " << to_seconds(p.global.checkpoint_period_ns) << " s\n"
     << "traversability.dz_max_m = " << p.map.trav.dz_max_m << " m\n"
     << "traversability.confidence = " << p.map.trav.confidence << "\n"
-    << "traversability.p_max = " << p.map.trav.p_max << "\n";
+    << "traversability.p_max = " << p.map.trav.p_max << "\n"
+    << "traversability.claim_edge_faces = " << (p.map.trav.claim_edge_faces ? "true" : "false")
+    << "\n";
 }
 
 }  // namespace

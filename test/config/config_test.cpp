@@ -44,6 +44,10 @@ TEST_CASE("bad configurations are refused with the key that is wrong", "[config]
        "cells_x has the "
        "wrong type"},
       {"[terrain_map]\ncells_x = 300.0\n", "expected an integer"},
+      // The face-edge keys (face_edge.hpp): the zone below half a cell, the ground band sane.
+      {"[terrain_map]\nedge_zone_m = 0.1\n", "edge_zone_m must be in [0, resolution_m / 2)"},
+      {"[terrain_map]\nedge_ground_m = 0.01\n", "edge_ground_m must be in [0.02, 1] m"},
+      {"[traversability]\nclaim_edge_faces = 1\n", "claim_edge_faces has the wrong type"},
   };
   for (const auto& c : cases) {
     const auto r = load_string(c.toml);
@@ -60,6 +64,16 @@ TEST_CASE("absent keys keep the documented defaults", "[config]") {
   CHECK(r.config.terrain.cells_y == 300);
 }
 
+TEST_CASE("the face-edge keys are read", "[config]") {
+  const auto r = load_string(
+      "[terrain_map]\nedge_zone_m = 0.03\nedge_ground_m = 0.2\n"
+      "[traversability]\nclaim_edge_faces = false\n");
+  REQUIRE(r.error.empty());
+  CHECK(r.config.terrain.edge_zone_m == 0.03);
+  CHECK(r.config.terrain.edge_ground_m == 0.2);
+  CHECK_FALSE(r.config.trav.claim_edge_faces);
+}
+
 TEST_CASE("compiled defaults equal the shipped configuration, key by key", "[config]") {
   const auto shipped = load_file(TERRASTAT_DEFAULT_CONFIG);
   REQUIRE(shipped.error.empty());
@@ -74,6 +88,8 @@ TEST_CASE("compiled defaults equal the shipped configuration, key by key", "[con
   CHECK(f.terrain.max_height_m == d.terrain.max_height_m);
   CHECK(f.terrain.min_range_m == d.terrain.min_range_m);
   CHECK(f.terrain.max_range_m == d.terrain.max_range_m);
+  CHECK(f.terrain.edge_zone_m == d.terrain.edge_zone_m);
+  CHECK(f.terrain.edge_ground_m == d.terrain.edge_ground_m);
   CHECK(f.terrain.weight.mode == d.terrain.weight.mode);
   CHECK(f.terrain.weight.mount_sigma_rad == d.terrain.weight.mount_sigma_rad);
   CHECK(f.terrain.weight.timing_sigma_rad == d.terrain.weight.timing_sigma_rad);
@@ -92,6 +108,7 @@ TEST_CASE("compiled defaults equal the shipped configuration, key by key", "[con
   CHECK(f.trav.rise_prior_flat_weight == d.trav.rise_prior_flat_weight);
   CHECK(f.trav.rise_prior_flat_sigma_m == d.trav.rise_prior_flat_sigma_m);
   CHECK(f.trav.rise_prior_span_m == d.trav.rise_prior_span_m);
+  CHECK(f.trav.claim_edge_faces == d.trav.claim_edge_faces);
   CHECK(f.rollover.vehicle.track_width_m == d.rollover.vehicle.track_width_m);
   CHECK(f.rollover.vehicle.wheelbase_m == d.rollover.vehicle.wheelbase_m);
   CHECK(f.rollover.vehicle.patch_length_m == d.rollover.vehicle.patch_length_m);

@@ -144,7 +144,7 @@ TEST_CASE("fine step: the per-block path gives the per-cell path's cells, ties i
         const CellIndex b{blocks.origin().x + lx, blocks.origin().y + ly};
         const TravCell want = fine_step_cell(fine, derived.data(), b, kBc, cfg, scratch);
         const TravCell got =
-            fine_step_cell_blocks(derived.data(), blocks, summary.data(), b, kBc, cfg);
+            fine_step_cell_blocks(fine, derived.data(), blocks, summary.data(), b, kBc, cfg);
         ++cells;
         known += want.known() ? 1U : 0U;
         ties += want.known() && has_tie(fine, derived, b, kBc, cfg) ? 1U : 0U;

@@ -61,11 +61,13 @@ void summarise_block(const RingWindow& fine, const FineDerived* derived, CellInd
                      std::int32_t block_cells, FineBlock& out) noexcept;
 
 // fine_step_cell for config.fine_margin_cells == block_cells <= kFineBlockMaxCells:
-// `blocks` is the terrain map's block window (blocks outside it hold no data) and `summary`
-// its per-slot summaries, each current with `derived`.
-TravCell fine_step_cell_blocks(const FineDerived* derived, const RingWindow& blocks,
-                               const FineBlock* summary, CellIndex block, std::int32_t block_cells,
-                               const TravConfig& config) noexcept;
+// `fine` is the terrain map's fine window (`derived` is indexed by its slots; the sliver rule
+// of face_edge.hpp looks at the own cells' neighbours through it), `blocks` its block window
+// (blocks outside it hold no data) and `summary` its per-slot summaries, each current with
+// `derived`.
+TravCell fine_step_cell_blocks(const RingWindow& fine, const FineDerived* derived,
+                               const RingWindow& blocks, const FineBlock* summary, CellIndex block,
+                               std::int32_t block_cells, const TravConfig& config) noexcept;
 
 // fine_step_cell_blocks in two steps, for a caller that keeps the deciding rise of a slot's
 // previous computation (FineStepGrid: a cell recomputed because a neighbour block changed
@@ -78,9 +80,10 @@ struct FineDecision {
   double v = 1.0;        // its variance, m²
   bool decided = false;  // false: the cell is unknown and complete as it is
 };
-FineDecision fine_step_decide_blocks(const FineDerived* derived, const RingWindow& blocks,
-                                     const FineBlock* summary, CellIndex block,
-                                     std::int32_t block_cells, const TravConfig& config) noexcept;
+FineDecision fine_step_decide_blocks(const RingWindow& fine, const FineDerived* derived,
+                                     const RingWindow& blocks, const FineBlock* summary,
+                                     CellIndex block, std::int32_t block_cells,
+                                     const TravConfig& config) noexcept;
 void fine_step_finish(FineDecision& d, const TravConfig& config) noexcept;
 
 }  // namespace terrastat

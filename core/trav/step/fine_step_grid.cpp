@@ -84,8 +84,8 @@ void FineStepGrid::derive_one(const TerrainMap& map, std::size_t s) noexcept {
 TravCell FineStepGrid::cell(const TerrainMap& map, CellIndex block,
                             const FineScratch& scratch) const noexcept {
   return by_blocks_
-             ? fine_step_cell_blocks(derived_.data(), map.block_window(), summary_.data(), block,
-                                     block_cells_, config_)
+             ? fine_step_cell_blocks(map.window(), derived_.data(), map.block_window(),
+                                     summary_.data(), block, block_cells_, config_)
              : fine_step_cell(map.window(), derived_.data(), block, block_cells_, config_, scratch);
 }
 
@@ -94,8 +94,8 @@ TravCell FineStepGrid::cell_reusing(const TerrainMap& map, CellIndex block, std:
   if (!by_blocks_) {
     return cell(map, block, scratch);
   }
-  FineDecision d = fine_step_decide_blocks(derived_.data(), map.block_window(), summary_.data(),
-                                           block, block_cells_, config_);
+  FineDecision d = fine_step_decide_blocks(map.window(), derived_.data(), map.block_window(),
+                                           summary_.data(), block, block_cells_, config_);
   RiseMemo& m = rise_[slot];
   if (!d.decided) {
     m.ok = false;
