@@ -161,7 +161,8 @@ TEST_CASE("a row-major snapshot without classes (P(O) -1 unknown) samples the sa
   for (std::int32_t ly = 0; ly < w.ny(); ++ly) {
     for (std::int32_t lx = 0; lx < w.nx(); ++lx) {
       const TravCell& c = layer.slots()[w.slot_local(lx, ly)];
-      p[static_cast<std::size_t>(ly * w.nx() + lx)] = c.known() ? c.p_obstacle : -1.0F;
+      p[static_cast<std::size_t>(ly) * static_cast<std::size_t>(w.nx()) +
+        static_cast<std::size_t>(lx)] = c.known() ? c.p_obstacle : -1.0F;
     }
   }
   CostSnapshot flat = ring.snap;

@@ -35,6 +35,7 @@ RunResult run_terrastat(const std::vector<std::string>& args, const RunOptions& 
   std::vector<std::string> argv_s = {TERRASTAT_BINARY};
   argv_s.insert(argv_s.end(), args.begin(), args.end());
   std::vector<char*> argv;
+  argv.reserve(argv_s.size() + 1);
   for (auto& s : argv_s) {
     argv.push_back(s.data());
   }

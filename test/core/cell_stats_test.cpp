@@ -38,6 +38,7 @@ std::vector<Sample> random_samples(std::mt19937_64& rng, int n, double offset, d
   std::normal_distribution<double> z(offset, spread);
   std::uniform_real_distribution<double> w(0.1, 10.0);
   std::vector<Sample> s;
+  s.reserve(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
     s.push_back({z(rng), w(rng)});
   }

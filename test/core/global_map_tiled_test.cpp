@@ -329,7 +329,7 @@ TEST_CASE("tiled map: a 10 km drive keeps every cell with a pool of four tiles",
   }
   CHECK(tiled.counters().dropped_total() == 0);
   CHECK(tiled.resident_tiles() <= 4);
-  CHECK(tiled.known_tiles() == 625 * 2);  // y from -5 to 4 spans tiles -1 and 0
+  CHECK(tiled.known_tiles() == std::size_t{625} * 2);  // y from -5 to 4 spans tiles -1 and 0
   CHECK(std::fabs(static_cast<double>((total_weight(tiled) - given) / given)) <= 1e-12);
   CHECK(tiled.find(CellIndex{4999, 4})->n == 1);
   CHECK(fixed.dropped_outside() == 49000);  // all but the first 100 columns

@@ -129,7 +129,7 @@ TEST_CASE("scroll clears in proportion to the cells that leave", "[ring]") {
   CHECK(r.cells_recycled == 0);
   // A jump larger than the map clears everything once.
   r = map.scroll_to(500.0, -300.0, nullptr);
-  CHECK(r.cells_recycled == 300 * 300);
+  CHECK(r.cells_recycled == std::size_t{300} * 300);
 }
 
 TEST_CASE("window is centred on the vehicle in whole blocks", "[ring]") {

@@ -101,8 +101,11 @@ struct ReferenceTerrain final : CellSink {
   }
 };
 
+// Bit for bit, on purpose: the tiled and dense maps must hold the same doubles, so equal
+// values with other bits (-0.0 and 0.0, NaN payloads) must differ here. CellStats has no
+// padding (core/terrain/cell_stats.hpp asserts its size), so every byte compared is a member's.
 inline bool same_bits(const CellStats& a, const CellStats& b) noexcept {
-  return std::memcmp(&a, &b, sizeof a) == 0;
+  return std::memcmp(&a, &b, sizeof a) == 0;  // NOLINT(bugprone-suspicious-memory-comparison)
 }
 
 }  // namespace terrastat::test

@@ -25,8 +25,9 @@ void check(const terrastat::LidarPoint& p) {
                   std::isfinite(p.azimuth_rad) && std::abs(p.x) < 700.0F &&
                   std::abs(p.y) < 700.0F && std::abs(p.z) < 700.0F && p.azimuth_rad >= 0.0F &&
                   p.azimuth_rad < 6.3F;
-  if (!ok)
+  if (!ok) {
     std::abort();
+  }
 }
 
 vel::PacketDecoder& decoder(vel::Model m) {
@@ -73,18 +74,21 @@ void fuzz_data(std::span<const std::uint8_t> in) {
   // The exact size as fuzzed (mostly wrong) and the padded packet.
   const std::size_t small = std::min<std::size_t>(in[1 % in.size()] % 8, 8);
   const auto r = decoder(model).decode(in, 0, std::span(out).first(small * 48));
-  for (std::size_t i = 0; i < r.count; ++i)
+  for (std::size_t i = 0; i < r.count; ++i) {
     check(out[i]);
+  }
   const auto r2 = decoder(model).decode(pkt, 123, out);
-  for (std::size_t i = 0; i < r2.count; ++i)
+  for (std::size_t i = 0; i < r2.count; ++i) {
     check(out[i]);
+  }
 }
 
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  if (size == 0)
+  if (size == 0) {
     return 0;
+  }
   const std::span<const std::uint8_t> in(data, size);
   fuzz_data(in);
   vel::PositionError pe{};
