@@ -22,8 +22,7 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path scratch() {
-  const fs::path p =
-      fs::temp_directory_path() / ("terrastat-storage-" + std::to_string(::getpid()));
+  fs::path p = fs::temp_directory_path() / ("terrastat-storage-" + std::to_string(::getpid()));
   fs::create_directories(p);
   return p;
 }
@@ -123,7 +122,7 @@ TEST_CASE("the sink writes in buffer-sized calls, not one per record", "[storage
   REQUIRE(terrastat::save_terrain_map(m, sink));
   REQUIRE(sink.commit());
   const auto bytes = fs::file_size(path);
-  CHECK(bytes == terrastat::kMapHeaderBytes + 32 * 160000 + 4);
+  CHECK(bytes == terrastat::kMapHeaderBytes + std::uintmax_t{32} * 160000 + 4);
   // One call per MiB (rounded up); the unbuffered writer made one per record (160 002).
   CHECK(sink.write_calls() == (bytes + (1U << 20U) - 1) >> 20U);
   fs::remove_all(dir);

@@ -31,8 +31,10 @@ GlobalMapConfig dense_extent() {
   return c;
 }
 
+// Bit for bit, on purpose (equal values with other bits must differ); GlobalTravCell is two
+// doubles and two uint32, no padding, so every byte compared is a member's.
 bool same_bits(const GlobalTravCell& a, const GlobalTravCell& b) {
-  return std::memcmp(&a, &b, sizeof a) == 0;
+  return std::memcmp(&a, &b, sizeof a) == 0;  // NOLINT(bugprone-suspicious-memory-comparison)
 }
 
 // Cells where the tiled map differs in any bit from the dense one, plus dense cells with

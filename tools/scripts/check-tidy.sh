@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Fails when clang-tidy (the repository's .clang-tidy, warnings as errors) reports anything
-# in the first-party sources of the product layers or in the first-party headers they
-# include (.clang-tidy's HeaderFilterRegex). Needs a configured build folder for its
-# compile_commands.json (default build/release). About 1.5 minutes on 2 idle cores.
+# in the first-party sources of the product layers and the tests, or in the first-party
+# headers they include (.clang-tidy's HeaderFilterRegex). Needs a configured build folder for its
+# compile_commands.json (default build/release). About 1.5 minutes on 2 idle cores for the
+# product layers, several more for the tests.
 #
 # Before the real run it proves the header filter works: a probe header with a deliberate
 # finding in a first-party-shaped folder (…/core/…) must be reported, and the same header in
@@ -37,7 +38,9 @@ if [ -n "$(probe_finding third_party/include)" ]; then
   exit 1
 fi
 
-mapfile -t files < <(git ls-files -- 'core/*.cpp' 'config/*.cpp' 'sched/*.cpp' 'hal/*.cpp' 'firmware/*.cpp' 'pipeline/*.cpp' 'tools/*.cpp')
+# The tests too: their rigs fork, time and parse like product code (a child built its argv
+# with malloc after fork, found this way).
+mapfile -t files < <(git ls-files -- 'core/*.cpp' 'config/*.cpp' 'sched/*.cpp' 'hal/*.cpp' 'firmware/*.cpp' 'pipeline/*.cpp' 'tools/*.cpp' 'test/*.cpp')
 status=0
 printf '%s\n' "${files[@]}" | xargs -P"$(nproc)" -n4 clang-tidy -p "$build" --quiet >"$report" 2>&1 || status=1
 # A header's finding is reported once per translation unit that includes it: list it once.
