@@ -21,13 +21,18 @@ std::uint32_t fill_run(const TravCell* src, std::size_t n, float* p, std::uint8_
 
 }  // namespace
 
-void fill_cells(const TravLayer& layer, CostSnapshot& out) noexcept {
+void fill_window(const TravLayer& layer, CostSnapshot& out) noexcept {
   const RingWindow& w = layer.window();
   out.origin_x = w.origin().x;
   out.origin_y = w.origin().y;
   out.nx = w.nx();
   out.ny = w.ny();
   out.resolution_m = static_cast<float>(layer.resolution());
+}
+
+void fill_cells(const TravLayer& layer, CostSnapshot& out) noexcept {
+  fill_window(layer, out);
+  const RingWindow& w = layer.window();
   const std::span<const TravCell> slots = layer.slots();
   const auto nx = static_cast<std::size_t>(w.nx());
   std::uint32_t known = 0;

@@ -79,6 +79,9 @@ inline std::uint8_t quantise_cost(const TravCell& c) noexcept {
 
 // Fills the snapshot's geometry and cells from a layer (nx, ny ≤ kSnapshotMaxSide, checked
 // at start-up). Leaves sequence, times and flags to the caller. No allocation.
+// The snapshot's window fields from the layer: origin, size, resolution (fill_cells and
+// SnapshotCells::fill share it).
+void fill_window(const TravLayer& layer, CostSnapshot& out) noexcept;
 void fill_cells(const TravLayer& layer, CostSnapshot& out) noexcept;
 
 // FNV-1a 64 over the fields that describe the published output (sequence, watermark,

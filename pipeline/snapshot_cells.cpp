@@ -60,12 +60,8 @@ void SnapshotCells::fill(const TravLayer& layer, CostSnapshot& out) noexcept {
   }
   seen_ = layer.version();
   ++counts_.fills;
+  fill_window(layer, out);
   const RingWindow& w = layer.window();
-  out.origin_x = w.origin().x;
-  out.origin_y = w.origin().y;
-  out.nx = w.nx();
-  out.ny = w.ny();
-  out.resolution_m = static_cast<float>(layer.resolution());
   out.known_cells = known_;
   const auto nx = static_cast<std::size_t>(w.nx());
   std::size_t k = 0;

@@ -72,20 +72,6 @@ const LiveDrive& live_drive() {
   return d;
 }
 
-// A UDP port free on loopback now (bound to 0, read back, released).
-std::uint16_t free_udp_port() {
-  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
-  REQUIRE(fd >= 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  REQUIRE(bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0);
-  socklen_t len = sizeof a;
-  REQUIRE(getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) == 0);
-  close(fd);
-  return ntohs(a.sin_port);
-}
-
 // The default configuration, a 100 m global extent (a fast checkpoint), and live input: the
 // shipped [lidar] section is replaced by the test's.
 std::string live_config(const std::string& path, std::uint16_t data_port,

@@ -16,6 +16,7 @@
 #include "hal/replay/replay_feed.hpp"
 #include "test/ins/pty_pair.hpp"
 #include "test/support/child_process.hpp"
+#include "test/support/free_udp_port.hpp"
 
 namespace terrastat::test::live {
 
@@ -65,8 +66,7 @@ LiveDrive make_drive(double length_m);
 const LiveDrive& live_drive();
 // CLOCK_REALTIME now (the CAN log's clock live).
 TimeNs realtime_now();
-// A UDP port free on loopback now (bound to 0, read back, released).
-std::uint16_t free_udp_port();
+using terrastat::test::free_udp_port;  // test/support/free_udp_port.hpp
 // The default configuration, a 100 m global extent (a fast checkpoint), no CAN socket
 // (cells to OUT/cost.candump), and live input: the shipped [lidar] and [ins] sections
 // replaced by the test's. Written to `path`, which is returned.

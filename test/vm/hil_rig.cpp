@@ -172,19 +172,6 @@ std::string write_config(const std::string& path, std::uint16_t data_port,
   return path;
 }
 
-std::uint16_t free_udp_port() {
-  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
-  REQUIRE(fd >= 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  REQUIRE(bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0);
-  socklen_t len = sizeof a;
-  REQUIRE(getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) == 0);
-  close(fd);
-  return ntohs(a.sin_port);
-}
-
 InsLine ins_line() {
   const char* env = std::getenv("TERRASTAT_BENCHVM_PAIR");
   const std::string pair = env != nullptr ? env : "";

@@ -20,6 +20,7 @@
 #include "hal/can/candump_log.hpp"
 #include "hal/can/socketcan.hpp"
 #include "hal/velodyne/replayer.hpp"
+#include "test/support/free_udp_port.hpp"
 #include "test/vm/can_record_process.hpp"
 
 namespace terrastat::test::hil {
@@ -58,7 +59,7 @@ std::string write_config(const std::string& path, std::uint16_t data_port,
                          std::uint16_t position_port, const std::string& extra = "",
                          bool light = true);
 
-std::uint16_t free_udp_port();
+using terrastat::test::free_udp_port;  // test/support/free_udp_port.hpp
 // The INS line: the bench VM's null-modem pair of 8250s (TERRASTAT_BENCHVM_PAIR), lossless
 // however slowly the guest drains it (docs/benchvm.md). terrastatd reads one end, the
 // feeder writes the other.
