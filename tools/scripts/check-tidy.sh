@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Fails when clang-tidy (the repository's .clang-tidy, warnings as errors) reports anything
-# in the first-party sources of the product layers and the tests, or in the first-party
+# in the first-party sources of the product layers and the test rigs, or in the first-party
 # headers they include (.clang-tidy's HeaderFilterRegex). Needs a configured build folder for its
-# compile_commands.json (default build/release). About 1.5 minutes on 2 idle cores for the
-# product layers, several more for the tests.
+# compile_commands.json (default build/release). About 4 minutes on 2 cores for the product
+# layers, 4 more for the test rigs.
 #
 # Before the real run it proves the header filter works: a probe header with a deliberate
 # finding in a first-party-shaped folder (…/core/…) must be reported, and the same header in
@@ -38,9 +38,16 @@ if [ -n "$(probe_finding third_party/include)" ]; then
   exit 1
 fi
 
-# The tests too: their rigs fork, time and parse like product code (a child built its argv
-# with malloc after fork, found this way).
-mapfile -t files < <(git ls-files -- 'core/*.cpp' 'config/*.cpp' 'sched/*.cpp' 'hal/*.cpp' 'firmware/*.cpp' 'pipeline/*.cpp' 'tools/*.cpp' 'test/*.cpp')
+# The test rigs too (support, the process and live tests, the bench VM's, the CLI driver):
+# they fork, exec, time and parse like product code (a child built its argv with malloc
+# after fork, found this way). The other test files, assertions on Catch2, were checked clean
+# by hand on 2026-12-18 (all 172 took 14 minutes on two cores, which CI's budget cannot
+# carry); `TIDY_ALL_TESTS=1` takes them in again.
+test_globs=('test/support/*.cpp' 'test/firmware/*.cpp' 'test/vm/*.cpp' 'test/cli/*.cpp')
+if [ "${TIDY_ALL_TESTS:-0}" = 1 ]; then
+  test_globs=('test/*.cpp')
+fi
+mapfile -t files < <(git ls-files -- 'core/*.cpp' 'config/*.cpp' 'sched/*.cpp' 'hal/*.cpp' 'firmware/*.cpp' 'pipeline/*.cpp' 'tools/*.cpp' "${test_globs[@]}")
 status=0
 printf '%s\n' "${files[@]}" | xargs -P"$(nproc)" -n4 clang-tidy -p "$build" --quiet >"$report" 2>&1 || status=1
 # A header's finding is reported once per translation unit that includes it: list it once.
