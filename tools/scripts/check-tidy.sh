@@ -2,8 +2,8 @@
 # Fails when clang-tidy (the repository's .clang-tidy, warnings as errors) reports anything
 # in the first-party sources of the product layers and the test rigs, or in the first-party
 # headers they include (.clang-tidy's HeaderFilterRegex). Needs a configured build folder for its
-# compile_commands.json (default build/release). About 4 minutes on 2 cores for the product
-# layers, 4 more for the test rigs.
+# compile_commands.json (default build/release). About 10 minutes on the build VM's two cores
+# (product layers and test rigs, 269 files).
 #
 # Before the real run it proves the header filter works: a probe header with a deliberate
 # finding in a first-party-shaped folder (…/core/…) must be reported, and the same header in
