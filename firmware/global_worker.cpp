@@ -8,6 +8,15 @@
 namespace terrastat::firmware {
 namespace {
 
+// How long the worker sleeps when it found nothing to do. Its rings are sized for far more:
+// the cell ring (131 072 hand-overs) holds the whole 300 x 300-cell map recentred at once,
+// the CAN line ring (4096) over twenty cost cycles' frames (~150 a cycle at the default
+// 500 kbit/s budget). So what bounds the sleep is the CPU its wake-ups cost, not space: at
+// 2 ms it woke 500 times a second to find, mostly, nothing (~1 % of a core on the build VM,
+// where a wake-up costs ~17 us); at 10 ms it wakes 100 times. A stop still ends the sleep at
+// once (wait_until's word).
+constexpr TimeNs kIdleSleepNs = 10 * kNsPerMs;
+
 // The worker's whole life: hand-overs and CAN lines drained, checkpoints on wall time.
 void worker_entry(void* ctx, sched::WorkerThread& self) noexcept {
   RunState& r = *static_cast<RunState*>(ctx);
@@ -19,7 +28,7 @@ void worker_entry(void* ctx, sched::WorkerThread& self) noexcept {
       next_checkpoint = sched::Executive::now_ns() + period;
     }
     if (r.p->global_step(8192) + drain_can(r) == 0) {
-      (void)self.wait_until(sched::Executive::now_ns() + 2 * kNsPerMs);
+      (void)self.wait_until(sched::Executive::now_ns() + kIdleSleepNs);
     }
   }
 }

@@ -6,9 +6,9 @@
 // The worker (sched::WorkerThread: SCHED_OTHER, named `global_maps`, signals blocked,
 // pinned away from the real-time CPUs when asked) drains the pipeline's hand-over rings into
 // the global maps and the cost task's candump lines into the log file, then sleeps until the
-// next 2 ms or a stop. Every global.checkpoint_period_ns of wall time it checkpoints both
-// global maps (this thread only; a failure is counted and the previous checkpoint stays
-// loadable). It may block on file I/O: it is the thread that may.
+// next 10 ms (kIdleSleepNs) or a stop. Every global.checkpoint_period_ns of wall time it
+// checkpoints both global maps (this thread only; a failure is counted and the previous checkpoint
+// stays loadable). It may block on file I/O: it is the thread that may.
 #include <cstddef>
 
 #include "firmware/daemon_run.hpp"
