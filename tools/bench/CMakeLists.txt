@@ -10,6 +10,7 @@ if(TERRASTAT_BUILD_BENCH)
   endforeach()
   # bench_firmware measures terrastatd's own code: the one tools -> firmware edge.
   if(TARGET bench_firmware)
+    target_sources(bench_firmware PRIVATE busy_cpus.cpp drive_input.cpp threaded_figures.cpp)
     target_link_libraries(bench_firmware PRIVATE terrastat_firmware)
     target_compile_definitions(bench_firmware PRIVATE
       TERRASTAT_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/terrastat.toml")

@@ -19,10 +19,11 @@
 //               latency (the data clock: last return of a scan -> end of the map job
 //               that published it, which includes waiting for the INS pose after it), for
 //               the VLP-16 and the HDL-64E "every echo" drive.
+//   busy CPUs   (--busy-cpus) the threaded runs again with a SCHED_IDLE spinner on every CPU
+//               (busy_cpus.hpp): what the machine's idle state adds to the threads' CPU.
 //   callgrind   re-runs itself under valgrind's callgrind with collection on only around
 //               the offline loop: instructions per return (stable on a noisy machine and
 //               what carries over to the ECU's cores, modulo ISA), both sensors.
-#include <sys/resource.h>
 #include <time.h>
 #include <unistd.h>
 #include <valgrind/callgrind.h>
@@ -37,22 +38,27 @@
 #include <vector>
 
 #include "config/config.hpp"
-#include "firmware/daemon_run.hpp"
-#include "firmware/task_set.hpp"
 #include "firmware/warm_up.hpp"
 #include "hal/ins/attitude.hpp"
-#include "hal/ins/novatel_decode.hpp"
 #include "hal/ins/novatel_encode.hpp"
-#include "hal/ins/novatel_framer.hpp"
-#include "hal/ins/time_base.hpp"
 #include "hal/velodyne/calibration.hpp"
 #include "hal/velodyne/encoder.hpp"
 #include "hal/velodyne/packet_format.hpp"
-#include "hal/velodyne/pcap_reader.hpp"
 #include "pipeline/stages.hpp"
+#include "tools/bench/busy_cpus.hpp"
+#include "tools/bench/drive_input.hpp"
+#include "tools/bench/threaded_figures.hpp"
 #include "tools/sim/wire_writer.hpp"
 
 using namespace terrastat;
+using terrastat::bench::generate;
+using terrastat::bench::hdl64e_drive;
+using terrastat::bench::Input;
+using terrastat::bench::kHdl64eMountM;
+using terrastat::bench::lidar_seconds;
+using terrastat::bench::load_or_say;
+using terrastat::bench::Paths;
+using terrastat::bench::vlp16_drive;
 
 namespace {
 
@@ -60,56 +66,6 @@ double cpu_s() {
   timespec ts{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
-}
-
-struct Datagram {
-  TimeNs capture_utc_ns;
-  std::vector<std::uint8_t> bytes;
-};
-struct InsFrame {
-  TimeNs t_gps_ns;
-  std::vector<std::byte> bytes;
-};
-
-struct Input {
-  std::vector<Datagram> lidar;
-  std::vector<InsFrame> ins;
-  std::uint64_t returns = 0;
-  double seconds = 0.0;
-};
-
-bool load(const std::string& pcap, const std::string& ins_path, Input& in) {
-  hal::velodyne::PcapReader r;
-  std::string err;
-  if (!r.open(pcap, &err)) {
-    std::fprintf(stderr, "bench_firmware: %s\n", err.c_str());
-    return false;
-  }
-  hal::velodyne::UdpDatagram d;
-  while (r.next(d)) {
-    in.lidar.push_back({d.capture_time_ns, {d.payload.begin(), d.payload.end()}});
-  }
-  std::ifstream f(ins_path, std::ios::binary);
-  std::vector<char> raw((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  hal::novatel::Framer framer;
-  std::span<const std::byte> rest(reinterpret_cast<const std::byte*>(raw.data()), raw.size());
-  hal::novatel::Frame fr;
-  hal::novatel::Message m;
-  while (!rest.empty()) {
-    const std::size_t n = framer.write(rest);
-    rest = rest.subspan(n);
-    while (framer.next(fr)) {
-      if (hal::novatel::decode(fr, m) == hal::novatel::DecodeResult::kOk) {
-        if (const auto t = hal::ins::gps_time_from_ms(m.header.week, m.header.ms_of_week)) {
-          in.ins.push_back({*t, {fr.bytes.begin(), fr.bytes.end()}});
-        }
-      }
-    }
-    if (n == 0) {
-      break;
-    }
-  }
-  return !in.lidar.empty() && !in.ins.empty();
 }
 
 struct StageCpu {
@@ -120,13 +76,6 @@ struct StageCpu {
   double data_s = 0;
   [[nodiscard]] double total() const { return lidar + ins + map + global; }
 };
-
-// Seconds of lidar data in a drive: rates are per second of it (the INS runs half a second
-// longer on each side). A span, so the UTC -> GPS offset cancels.
-double lidar_seconds(const Input& in) {
-  return static_cast<double>(in.lidar.back().capture_utc_ns - in.lidar.front().capture_utc_ns) *
-         1e-9;
-}
 
 // The offline loop: terrastat replay's order (lidar and INS up to the tick, one map job,
 // one global drain), thread CPU per stage.
@@ -189,17 +138,9 @@ void print_stage(const char* tag, const StageCpu& s) {
   std::printf("%s_ns_per_return: %.1f ns\n", tag, 1e9 * s.total() / static_cast<double>(s.returns));
 }
 
-long rss_kib() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return u.ru_maxrss;
-}
-
 }  // namespace
 
 namespace {
-
-constexpr double kHdl64eMountM = 1.73;  // tools/sim's HDL-64E (KITTI-like mount)
 
 StageCpu best_of_three(const Input& in, const pipeline::PipelineConfig& cfg,
                        const hal::velodyne::Calibration& cal) {
@@ -246,57 +187,6 @@ void offline_figures(const Input& vlp_in, const Input& edges, const Input& every
   print_stage("hdl64e_dual_every_echo_paper_detector", best_of_three(every, paper, cal));
 }
 
-// terrastatd's threaded 1x replay. False on failure.
-bool threaded_figures(const char* tag, const std::string& pcap, const std::string& ins,
-                      double lidar_s, const config::FirmwareConfig& fw,
-                      const pipeline::PipelineConfig& cfg,
-                      const std::optional<hal::velodyne::Calibration>& cal) {
-  // Threaded 1x on the executive.
-  firmware::RunOptions o;
-  o.pcap_path = pcap;
-  o.ins_path = ins;
-  o.allow_non_rt = true;
-  o.pipeline = cfg;
-  o.lidar_calibration = cal;
-  o.tasks = firmware::task_params(fw.tasks);
-  const auto rep = firmware::run_daemon(o);
-  if (!rep.error.empty()) {
-    std::fprintf(stderr, "bench_firmware: %s\n", rep.error.c_str());
-    return false;
-  }
-  std::printf("%s_threaded_realtime: %s\n", tag, rep.realtime ? "yes" : "no (SCHED_FIFO refused)");
-  // The run on the executive, every thread's CPU from creation to exit (jobs, releases,
-  // sleeps, hand-offs, the global worker) per second of lidar data, as the offline figures
-  // above: what they become once the executive runs them (the wake-ups of the INS lead and
-  // tail, half a second each side, are counted in: a slight over-statement).
-  TimeNs threads_cpu = rep.worker_cpu_ns;
-  for (const auto& t : rep.tasks) {
-    threads_cpu += t.thread_cpu_ns;
-    std::printf("%s_threaded_cpu_%s: %.2f %% of one core\n", tag, t.name.c_str(),
-                100.0 * static_cast<double>(t.thread_cpu_ns) * 1e-9 / lidar_s);
-  }
-  std::printf("%s_threaded_cpu_global_worker: %.2f %% of one core\n", tag,
-              100.0 * static_cast<double>(rep.worker_cpu_ns) * 1e-9 / lidar_s);
-  std::printf("%s_threaded_cpu_total: %.2f %% of one core\n", tag,
-              100.0 * static_cast<double>(threads_cpu) * 1e-9 / lidar_s);
-  for (const auto& t : rep.tasks) {
-    std::printf("%s_task_%s_wcet: %.1f us\n", tag, t.name.c_str(),
-                static_cast<double>(t.wcet_ns) * 1e-3);
-    std::printf("%s_task_%s_p99: %.1f us\n", tag, t.name.c_str(),
-                static_cast<double>(t.p99_exec_ns) * 1e-3);
-    std::printf("%s_task_%s_misses: %llu\n", tag, t.name.c_str(),
-                static_cast<unsigned long long>(t.misses));
-  }
-  std::printf("%s_latency_scan_to_snapshot_p50: %.2f ms\n", tag,
-              static_cast<double>(rep.latency_p50_ns) * 1e-6);
-  std::printf("%s_latency_scan_to_snapshot_p99: %.2f ms\n", tag,
-              static_cast<double>(rep.latency_p99_ns) * 1e-6);
-  std::printf("%s_latency_scan_to_snapshot_max: %.2f ms\n", tag,
-              static_cast<double>(rep.latency_max_ns) * 1e-6);
-  std::printf("%s_rss_max: %.1f MiB\n", tag, static_cast<double>(rss_kib()) / 1024.0);
-  return true;
-}
-
 // Instructions per return: this binary again under callgrind, collecting only the loop of
 // the input `which` (vlp16, hdl64e).
 void callgrind_figure(const std::string& dir, const char* which, const char* tag) {
@@ -338,44 +228,6 @@ void callgrind_figure(const std::string& dir, const char* which, const char* tag
   }
 }
 
-struct Paths {
-  std::string pcap, ins;
-};
-
-// A drive in wire formats into dir/<name>.pcap and .bin. False on failure (said).
-bool generate(const sim::WireConfig& w, const Paths& p) {
-  const auto r = sim::write_wire_drive(sim::Scene::demo(), w, p.pcap, p.ins);
-  if (!r.error.empty()) {
-    std::fprintf(stderr, "bench_firmware: %s\n", r.error.c_str());
-    return false;
-  }
-  return true;
-}
-
-sim::WireConfig vlp16_drive(double seconds) {
-  sim::WireConfig w;
-  w.drive.length_m = 2.0 * seconds;  // at the drive's 2 m/s
-  return w;
-}
-
-sim::WireConfig hdl64e_drive(double seconds, double echo_separation_m) {
-  sim::WireConfig w;
-  w.drive.length_m = 2.0 * seconds;  // at the drive's 2 m/s
-  w.drive.lidar_height_m = kHdl64eMountM;
-  w.lidar_model = hal::velodyne::Model::kHdl64e;
-  w.lidar_return = hal::velodyne::ReturnMode::kDual;
-  w.echo_separation_m = echo_separation_m;
-  return w;
-}
-
-bool load_or_say(const Paths& p, Input& in) {
-  if (!load(p.pcap, p.ins, in)) {
-    std::fprintf(stderr, "bench_firmware: cannot read the generated input %s\n", p.pcap.c_str());
-    return false;
-  }
-  return true;
-}
-
 struct BenchArgs {
   double seconds = 6.0;
   double hdl_seconds = 2.0;
@@ -383,6 +235,7 @@ struct BenchArgs {
   std::string dir = "/tmp/terrastat_bench_firmware";  // the generated drives and callgrind files
   bool with_callgrind = true;
   bool with_threaded = true;
+  bool busy_cpus = false;  // the threaded runs again with no CPU idle (busy_cpus.hpp)
 };
 
 // False on a bad command line (said).
@@ -401,10 +254,12 @@ bool parse_args(int argc, char** argv, BenchArgs& b) {
       b.with_callgrind = false;
     } else if (a == "--no-threaded") {
       b.with_threaded = false;
+    } else if (a == "--busy-cpus") {
+      b.busy_cpus = true;
     } else {
       std::fprintf(stderr,
                    "usage: bench_firmware [--seconds S] [--hdl-seconds S] [--dir DIR] "
-                   "[--no-callgrind] [--no-threaded]\n");
+                   "[--no-callgrind] [--no-threaded] [--busy-cpus]\n");
       return false;
     }
   }
@@ -413,6 +268,29 @@ bool parse_args(int argc, char** argv, BenchArgs& b) {
     return false;
   }
   return true;
+}
+
+// The threaded runs: VLP-16 and HDL-64E every echo, then, asked, both again with no CPU
+// idle (busy_cpus.hpp: what the machine's idle state costs them). False on failure.
+bool all_threaded(const BenchArgs& args, const Paths& vlp, const Paths& every, const Input& vlp_in,
+                  const Input& every_in, const config::FirmwareConfig& fw,
+                  const hal::velodyne::Calibration& hdl_cal) {
+  const pipeline::PipelineConfig hdl = hdl64e_config(fw.pipeline, 10);
+  const auto both = [&](const std::string& suffix) {
+    return bench::threaded_figures(("vlp16" + suffix).c_str(), vlp.pcap, vlp.ins,
+                                   lidar_seconds(vlp_in), fw, fw.pipeline, std::nullopt) &&
+           bench::threaded_figures(("hdl64e_dual_every_echo" + suffix).c_str(), every.pcap,
+                                   every.ins, lidar_seconds(every_in), fw, hdl, hdl_cal);
+  };
+  if (!both("")) {
+    return false;
+  }
+  if (!args.busy_cpus) {
+    return true;
+  }
+  const bench::BusyCpus busy;
+  std::printf("busy_cpus_spinners: %zu threads (%zu refused)\n", busy.spinners(), busy.failures());
+  return busy.failures() == 0 && both("_busy_cpus");
 }
 
 }  // namespace
@@ -464,11 +342,7 @@ int main(int argc, char** argv) {
   }
   firmware::warm_up(fw.pipeline);
   offline_figures(vlp_in, edges_in, every_in, fw);
-  if (args.with_threaded &&
-      (!threaded_figures("vlp16", vlp.pcap, vlp.ins, lidar_seconds(vlp_in), fw, fw.pipeline,
-                         std::nullopt) ||
-       !threaded_figures("hdl64e_dual_every_echo", every.pcap, every.ins, lidar_seconds(every_in),
-                         fw, hdl64e_config(fw.pipeline, 10), hdl_cal))) {
+  if (args.with_threaded && !all_threaded(args, vlp, every, vlp_in, every_in, fw, hdl_cal)) {
     return 1;
   }
   if (args.with_callgrind) {
