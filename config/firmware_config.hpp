@@ -39,6 +39,10 @@ inline constexpr TaskSetConfig kDefaultTaskSet = {{
     {"map", 0.010, 0.0, 0.008, -1, 300e-6},
     {"cost_tx", 0.100, 0.0, 0.005, -1, 50e-6},
 }};
+// The map task's slot in a TaskSetConfig: the start-up checks size what waits for it (scan
+// buffers) from its period. firmware/task_set.hpp's TaskId asserts the same order.
+inline constexpr std::size_t kMapTaskIndex = 3;
+static_assert(kDefaultTaskSet[kMapTaskIndex].name == "map");
 
 struct ExecutiveConfig {
   std::int32_t top_priority = 80;  // SCHED_FIFO priority of the highest task

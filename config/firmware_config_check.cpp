@@ -59,12 +59,7 @@ const char* check_config(const FirmwareConfig& c) noexcept {
 
 std::string check_scan_buffers(const FirmwareConfig& c) {
   const pipeline::LidarStageConfig& l = c.pipeline.lidar;
-  double map_period_s = 0.0;
-  for (const TaskConfig& t : c.tasks) {
-    if (std::string_view(t.name) == "map") {
-      map_period_s = t.period_s;
-    }
-  }
+  const double map_period_s = c.tasks[kMapTaskIndex].period_s;
   const TimeNs hold_ns =
       c.pipeline.map.pose_wait_ns +
       static_cast<TimeNs>(std::llround((c.executive.watermark_lag_s + map_period_s) * 1e9));
