@@ -24,25 +24,13 @@
 #include "hal/velodyne/calibration.hpp"
 #include "hal/velodyne/encoder.hpp"
 #include "test/cli/live_ready.hpp"
+#include "test/support/free_udp_port.hpp"
 
 extern char** environ;  // NOLINT(readability-redundant-declaration): POSIX, for posix_spawn
 
 namespace {
 
 namespace vel = terrastat::hal::velodyne;
-
-// A port nothing listens on now: bound to port 0, read back, released.
-std::uint16_t free_udp_port() {
-  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  REQUIRE(::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0);
-  socklen_t len = sizeof a;
-  REQUIRE(::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) == 0);
-  ::close(fd);
-  return ntohs(a.sin_port);
-}
 
 struct Run {
   pid_t pid = -1;
@@ -97,8 +85,9 @@ void send_to(int fd, std::uint16_t port, const std::uint8_t* data, std::size_t n
 }  // namespace
 
 TEST_CASE("decode --live reports rates, drops, model, sync and the fix", "[cli][live]") {
-  const std::uint16_t data_port = free_udp_port();
-  const std::uint16_t pos_port = free_udp_port();
+  const auto ports = terrastat::test::free_udp_ports<2>();  // distinct: bound together
+  const std::uint16_t data_port = ports[0];
+  const std::uint16_t pos_port = ports[1];
   const Run run = start({"--port", std::to_string(data_port), "--position-port",
                          std::to_string(pos_port), "--seconds", "2.5", "--json"},
                         "ok");
@@ -146,8 +135,9 @@ TEST_CASE("decode --live reports rates, drops, model, sync and the fix", "[cli][
 }
 
 TEST_CASE("decode --live: plain lines once a second, with the fix", "[cli][live]") {
-  const std::uint16_t data_port = free_udp_port();
-  const std::uint16_t pos_port = free_udp_port();
+  const auto ports = terrastat::test::free_udp_ports<2>();  // distinct: bound together
+  const std::uint16_t data_port = ports[0];
+  const std::uint16_t pos_port = ports[1];
   const Run run = start({"--port", std::to_string(data_port), "--position-port",
                          std::to_string(pos_port), "--seconds", "2.2"},
                         "text");
@@ -182,8 +172,9 @@ TEST_CASE("decode --live: plain lines once a second, with the fix", "[cli][live]
 }
 
 TEST_CASE("decode --live: nothing arrives -> exit 1; misuse -> exit 2", "[cli][live]") {
-  const std::uint16_t data_port = free_udp_port();
-  const std::uint16_t pos_port = free_udp_port();
+  const auto ports = terrastat::test::free_udp_ports<2>();  // distinct: bound together
+  const std::uint16_t data_port = ports[0];
+  const std::uint16_t pos_port = ports[1];
   const Run quiet = start({"--port", std::to_string(data_port), "--position-port",
                            std::to_string(pos_port), "--seconds", "0.3", "--quiet"},
                           "none");

@@ -160,8 +160,9 @@ LiveOutcome run_live(const std::string& name, bool with_ins, const LidarKeys& ke
   REQUIRE(feed.load(d.pcap, d.ins, std::size_t{1} << 30U, &err));
   terrastat::test::PtyPair pty;
   REQUIRE(pty.ok());
-  const std::uint16_t data_port = free_udp_port();
-  const std::uint16_t position_port = free_udp_port();
+  const auto ports = free_udp_ports<2>();  // distinct: bound together
+  const std::uint16_t data_port = ports[0];
+  const std::uint16_t position_port = ports[1];
   const std::string out = d.dir + "/" + name;
   const std::string cfg =
       live_config(d.dir + "/" + name + ".toml", data_port, position_port, pty.slave_path(), keys);

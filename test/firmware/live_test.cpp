@@ -199,8 +199,9 @@ TEST_CASE("terrastatd live without INS: no scan ingested, no valid snapshot", "[
 TEST_CASE("terrastatd live: a missing INS device, interface or a bad address refuses to start",
           "[firmware][live]") {
   const LiveDrive& d = live_drive();
-  const std::uint16_t data_port = free_udp_port();
-  const std::uint16_t position_port = free_udp_port();
+  const auto ports = terrastat::test::free_udp_ports<2>();  // distinct: bound together
+  const std::uint16_t data_port = ports[0];
+  const std::uint16_t position_port = ports[1];
   SECTION("missing device") {
     const std::string cfg =
         live_config(d.dir + "/missing.toml", data_port, position_port, d.dir + "/no-such-tty");

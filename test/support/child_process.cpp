@@ -65,16 +65,18 @@ ChildProcess spawn_with_stderr(const std::vector<std::string>& argv,
   const std::vector<char*> arg_p = pointers(args);
   const std::vector<char*> env_p = pointers(environment);
   int p[2];
-  REQUIRE(pipe(p) == 0);
+  // Close-on-exec: a later child must not inherit this one's read end, which would keep the
+  // pipe open after the test closed its own (the write end is dup2'd onto the child's
+  // stderr, which clears the flag there).
+  REQUIRE(pipe2(p, O_CLOEXEC) == 0);
   const pid_t pid = fork();
   REQUIRE(pid >= 0);
   if (pid == 0) {
-    const int out = open(stdout_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int out = open(stdout_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     if (out >= 0) {
       dup2(out, STDOUT_FILENO);
     }
     dup2(p[1], STDERR_FILENO);
-    close(p[0]);
     execve(arg_p[0], arg_p.data(), env_p.data());
     _exit(127);
   }

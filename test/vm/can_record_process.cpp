@@ -26,21 +26,22 @@ int decode_status(int status) {
 
 }  // namespace
 
-[[noreturn]] void exec_child(const std::vector<std::string>& argv, int out_fd, int err_fd) {
+ExecArgv::ExecArgv(const std::vector<std::string>& argv) : strings_(argv) {
+  ptrs_.reserve(strings_.size() + 1);
+  for (std::string& a : strings_) {
+    ptrs_.push_back(a.data());
+  }
+  ptrs_.push_back(nullptr);
+}
+
+[[noreturn]] void exec_child(const ExecArgv& argv, int out_fd, int err_fd) noexcept {
   if (out_fd >= 0) {
     dup2(out_fd, STDOUT_FILENO);
   }
   if (err_fd >= 0) {
     dup2(err_fd, STDERR_FILENO);
   }
-  std::vector<std::string> own = argv;  // writable copies: execv takes char*
-  std::vector<char*> args;
-  args.reserve(own.size() + 1);
-  for (auto& a : own) {
-    args.push_back(a.data());
-  }
-  args.push_back(nullptr);
-  execv(args[0], args.data());
+  execv(argv.data()[0], argv.data());
   _exit(127);
 }
 
@@ -50,6 +51,7 @@ bool CanRecordProcess::start(const std::string& binary, const std::string& ifnam
   (void)stop();
   std::vector<std::string> argv = {binary, "can-record", ifname, "--out", log};
   argv.insert(argv.end(), extra.begin(), extra.end());
+  const ExecArgv args(argv);
   const pid_t p = fork();
   if (p < 0) {
     return false;
@@ -63,7 +65,7 @@ bool CanRecordProcess::start(const std::string& binary, const std::string& ifnam
     const int out = open("/dev/null", O_WRONLY);
     const int err =
         stderr_path.empty() ? -1 : open(stderr_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    exec_child(argv, out, err);
+    exec_child(args, out, err);
   }
   pid_ = p;
   status_ = -1;
@@ -112,13 +114,14 @@ int CanRecordProcess::stop() {
 
 int run_to_end(const std::vector<std::string>& argv, const std::string& output_path,
                double timeout_s) {
+  const ExecArgv args(argv);
   const pid_t p = fork();
   if (p < 0) {
     return -1;
   }
   if (p == 0) {
     const int out = open(output_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    exec_child(argv, out, out);
+    exec_child(args, out, out);
   }
   const TimeNs end = monotonic_now_ns() + static_cast<TimeNs>(timeout_s * 1e9);
   int status = 0;

@@ -43,9 +43,29 @@ class CanRecordProcess {
   int status_ = -1;
 };
 
+// argv as execv takes it, built before fork(): the child of a threaded process (the HIL
+// harness runs a bus watcher that allocates) may make only async-signal-safe calls until
+// exec, so it must not copy strings. Neither copied nor moved: the pointers are into its own
+// strings.
+class ExecArgv {
+ public:
+  explicit ExecArgv(const std::vector<std::string>& argv);
+  ExecArgv(const ExecArgv&) = delete;
+  ExecArgv& operator=(const ExecArgv&) = delete;
+  ExecArgv(ExecArgv&&) = delete;
+  ExecArgv& operator=(ExecArgv&&) = delete;
+  ~ExecArgv() = default;
+  [[nodiscard]] char* const* data() const noexcept { return ptrs_.data(); }
+
+ private:
+  std::vector<std::string> strings_;
+  std::vector<char*> ptrs_;
+};
+
 // In a forked child: argv[0] executed with argv, stdout and stderr moved to out_fd and
-// err_fd (-1: left as they are); _exit(127) if it cannot be executed. Never returns.
-[[noreturn]] void exec_child(const std::vector<std::string>& argv, int out_fd, int err_fd);
+// err_fd (-1: left as they are); _exit(127) if it cannot be executed. Never returns; only
+// async-signal-safe calls.
+[[noreturn]] void exec_child(const ExecArgv& argv, int out_fd, int err_fd) noexcept;
 
 // Runs BINARY ARGS... to its end with stdout and stderr into `output_path`; its exit code
 // (128 + N for a signal N), or -1 if it ran over timeout_s (then killed).

@@ -10,8 +10,9 @@
 namespace terrastat::test::hil {
 
 InsFaultRun::InsFaultRun(const std::string& dir, bool corrupt_from_start) : dir_(dir) {
-  const std::uint16_t dport = free_udp_port();
-  const std::uint16_t pport = static_cast<std::uint16_t>(dport == 65535 ? 1024 : dport + 1);
+  const auto ports = free_udp_ports<2>();  // distinct: bound together
+  const std::uint16_t dport = ports[0];
+  const std::uint16_t pport = ports[1];
   const std::string cfg = write_config(dir + "/hil.toml", dport, pport, kVmTaskSet);
   REQUIRE(drive_input(kEstopIn, false));
   REQUIRE(watch.start());

@@ -39,6 +39,7 @@
 #include "hal/velodyne/pcap_reader.hpp"
 #include "hal/velodyne/replayer.hpp"
 #include "pipeline/clock_domains.hpp"
+#include "test/support/child_process.hpp"
 #include "test/vm/can_record_process.hpp"
 #include "test/vm/hil_rig_detail.hpp"
 #include "test/vm/vm_support.hpp"
@@ -181,8 +182,11 @@ InsLine ins_line() {
 }
 
 Child spawn(const std::vector<std::string>& argv, const std::string& stdout_path) {
+  const vm::ExecArgv args(argv);  // before fork: the child may not allocate
   int p[2];
-  REQUIRE(pipe(p) == 0);
+  // Close-on-exec: a later child must not inherit this one's read end (the write end is
+  // dup2'd onto the child's stderr, which clears the flag there).
+  REQUIRE(pipe2(p, O_CLOEXEC) == 0);
   const pid_t pid = fork();
   REQUIRE(pid >= 0);
   if (pid == 0) {
@@ -196,28 +200,15 @@ Child spawn(const std::vector<std::string>& argv, const std::string& stdout_path
       CPU_SET(static_cast<std::size_t>(c), &all);
     }
     (void)sched_setaffinity(0, sizeof all, &all);  // terrastatd places its own threads
-    const int out = open(stdout_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    close(p[0]);
-    vm::exec_child(argv, out, p[1]);
+    const int out = open(stdout_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    vm::exec_child(args, out, p[1]);
   }
   close(p[1]);
   return {pid, p[0]};
 }
 
 std::string read_until(int fd, const std::string& what, double timeout_s, std::string& said) {
-  const TimeNs end = monotonic_now_ns() + static_cast<TimeNs>(timeout_s * 1e9);
-  while (said.find(what) == std::string::npos && monotonic_now_ns() < end) {
-    pollfd p{fd, POLLIN, 0};
-    if (poll(&p, 1, 100) <= 0) {
-      continue;
-    }
-    char buf[512];
-    const ssize_t n = read(fd, buf, sizeof buf);
-    if (n <= 0) {
-      break;
-    }
-    said.append(buf, static_cast<std::size_t>(n));
-  }
+  (void)test::read_until(fd, what, timeout_s, said);
   return said;
 }
 
@@ -235,20 +226,7 @@ Child start_daemon(const std::vector<std::string>& argv, std::string& said,
   return d;
 }
 
-int wait_exit(pid_t pid, double timeout_s) {
-  int status = 0;
-  pid_t done = 0;
-  const TimeNs end = monotonic_now_ns() + static_cast<TimeNs>(timeout_s * 1e9);
-  while ((done = waitpid(pid, &status, WNOHANG)) == 0 && monotonic_now_ns() < end) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  if (done == 0) {
-    kill(pid, SIGKILL);
-    waitpid(pid, &status, 0);
-    return -1;
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
+int wait_exit(pid_t pid, double timeout_s) { return test::wait_exit(pid, timeout_s); }
 
 TimeNs realtime_ns() { return vm::realtime_now_ns(); }
 
