@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "core/common/point.hpp"
 #include "hal/velodyne/model.hpp"
 #include "hal/velodyne/packet_format.hpp"
 
@@ -18,6 +19,11 @@ ScanBufferNeed scan_buffer_need(const LidarStageConfig& lidar, TimeNs hold_ns) n
   n.points = static_cast<std::size_t>(std::ceil(returns_per_s / n.scans_per_s)) +
              hal::velodyne::kMaxPointsPerPacket;
   return n;
+}
+
+std::uint64_t scan_buffer_bytes(const LidarStageConfig& lidar) noexcept {
+  return std::uint64_t{lidar.scan_slots} * std::uint64_t{lidar.scan_capacity_points} *
+         sizeof(LidarPoint);
 }
 
 }  // namespace terrastat::pipeline

@@ -34,4 +34,8 @@ struct ScanBufferNeed {
 // `hold_ns` >= 0; `lidar` passed its own check_config (spin_hz in 5..20, sectors 1..36).
 ScanBufferNeed scan_buffer_need(const LidarStageConfig& lidar, TimeNs hold_ns) noexcept;
 
+// Bytes the lidar stage's scan buffers take (the assembler's pool, allocated at its init):
+// scan_slots × scan_capacity_points returns of sizeof(LidarPoint). 16 MiB by default.
+std::uint64_t scan_buffer_bytes(const LidarStageConfig& lidar) noexcept;
+
 }  // namespace terrastat::pipeline

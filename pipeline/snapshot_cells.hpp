@@ -23,6 +23,11 @@ class SnapshotCells {
  public:
   // For layers of `slots` cells (nx·ny of the traversability window).
   explicit SnapshotCells(std::size_t slots);
+  // Bytes the constructor allocates for `slots` (the memory report, tools/terrastat
+  // memory_check.hpp): a cost byte and a P(O) float per slot.
+  [[nodiscard]] static constexpr std::size_t bytes_for(std::size_t slots) noexcept {
+    return slots * (sizeof(std::uint8_t) + sizeof(float));
+  }
 
   // As fill_cells(layer, out): geometry, cost, P(O) and the known count. Only the slots
   // stamped since the previous fill are quantised again (every slot on the first fill and

@@ -30,3 +30,7 @@ terrastat_add_test(can_ins_watch_tests SOURCES can_ins_watch_test.cpp
                    ${PROJECT_SOURCE_DIR}/tools/terrastat/can_ins_watch.cpp
                    LIBS terrastat_hal_ins terrastat_pipeline terrastat_hal_velodyne
                    LABELS "cli;can" TIMEOUT 60)
+# The memory report's figures against the bytes the real constructors allocate.
+terrastat_add_test(memory_check_tests SOURCES memory_check_test.cpp
+                   ${PROJECT_SOURCE_DIR}/tools/terrastat/memory_check.cpp
+                   LIBS terrastat_tools_libs LABELS "cli" TIMEOUT 60)

@@ -26,8 +26,12 @@ namespace {
 // Relaxed: a monotonic event counter read by the thread that wants the total; no other
 // data is published through it.
 std::atomic<std::uint64_t> g_allocations{0};
+std::atomic<std::uint64_t> g_bytes{0};
 
-void note() noexcept { g_allocations.fetch_add(1, std::memory_order_relaxed); }
+void note(std::size_t bytes) noexcept {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  g_bytes.fetch_add(bytes, std::memory_order_relaxed);
+}
 
 #if TERRASTAT_COUNT_C_ALLOC
 extern "C" {
@@ -40,7 +44,7 @@ void __libc_free(void*);                          // NOLINT(bugprone-reserved-id
 #endif
 
 void* raw_alloc(std::size_t n, std::size_t align) {
-  note();
+  note(n);
   void* p = nullptr;
 #if TERRASTAT_COUNT_C_ALLOC
   p = align <= alignof(std::max_align_t) ? __libc_malloc(n == 0 ? 1 : n)
@@ -65,25 +69,26 @@ void raw_free(void* p) noexcept {
 
 namespace terrastat::test {
 std::uint64_t allocation_count() noexcept { return g_allocations.load(std::memory_order_relaxed); }
+std::uint64_t allocated_bytes() noexcept { return g_bytes.load(std::memory_order_relaxed); }
 bool counts_c_allocations() noexcept { return TERRASTAT_COUNT_C_ALLOC != 0; }
 }  // namespace terrastat::test
 
 #if TERRASTAT_COUNT_C_ALLOC
 // NOLINTBEGIN(readability-inconsistent-declaration-parameter-name)
 extern "C" void* malloc(std::size_t n) {
-  note();
+  note(n);
   return __libc_malloc(n);
 }
 extern "C" void* calloc(std::size_t n, std::size_t s) {
-  note();
+  note(n * s);
   return __libc_calloc(n, s);
 }
 extern "C" void* realloc(void* p, std::size_t n) {
-  note();
+  note(n);
   return __libc_realloc(p, n);
 }
 extern "C" void* aligned_alloc(std::size_t a, std::size_t n) {
-  note();
+  note(n);
   return __libc_memalign(a, n);
 }
 extern "C" void free(void* p) { __libc_free(p); }

@@ -3,22 +3,73 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <limits>
 
 #include "core/terrain/cell_stats.hpp"
+#include "core/terrain/global_terrain_map_tiled.hpp"
 #include "core/terrain/pass_stats.hpp"
+#include "core/trav/global/global_trav_map.hpp"
+#include "core/trav/global/global_trav_map_tiled.hpp"
+#include "core/trav/grid/trav_cell.hpp"
+#include "core/trav/step/fine_step.hpp"
+#include "core/trav/step/fine_step_blocks.hpp"
+#include "core/trav/step/fine_step_grid.hpp"
+#include "core/trav/step/step_batch.hpp"
+#include "core/trav/step/step_chunk.hpp"
+#include "core/trav/step/step_hazard.hpp"
+#include "hal/ins/attitude.hpp"
+#include "pipeline/map_stage.hpp"
+#include "pipeline/snapshot_cells.hpp"
 
 namespace terrastat::cli {
 namespace {
 
 constexpr std::uint64_t kMiB = std::uint64_t{1} << 20;
-// Per traversability cell: the coarse cell, dirty flag, two index lists and the layer's
-// outputs; a generous bound on trav_grid.hpp's vectors (measured ~90 B, rounded up).
-constexpr std::uint64_t kTravBytesPerCell = 128;
-constexpr std::uint64_t kGlobalTravBytesPerCell = 24;  // global_trav_map.hpp records
+
+// Mirrors of private members whose element types are not visible here. Each is held to the
+// real structure by the allocation test (test/cli/memory_check_test.cpp); the integrator
+// should move these figures into the structures (TravGrid::bytes_for,
+// FineStepGrid::bytes_for) so that they cannot drift.
+// TravGrid::Pending and TravGrid::Work (core/trav/grid/trav_grid.hpp).
+struct TravPendingMirror {
+  std::uint32_t slot = 0;
+  std::uint8_t first_lane = 0;
+  StepPrep prep;
+};
+struct TravWorkMirror {
+  StepBatch batch;
+  std::array<TravPendingMirror, kStepBatch> pending;
+  CellChunk chunk;
+};
+// FineStepGrid::RiseMemo (core/trav/step/fine_step_grid.hpp).
+struct RiseMemoMirror {
+  std::uint64_t e_bits = 0;
+  std::uint64_t v_bits = 0;
+  bool ok = false;
+};
+
+std::uint64_t fine_cells(const TerrainMapConfig& t) {
+  return static_cast<std::uint64_t>(std::max(t.cells_x, 0)) *
+         static_cast<std::uint64_t>(std::max(t.cells_y, 0));
+}
+
+// The block window's sides (TerrainMap's constructor: cells / block_cells).
+std::uint64_t block_nx(const TerrainMapConfig& t) {
+  return static_cast<std::uint64_t>(std::max(t.cells_x, 0) / std::max(t.block_cells, 1));
+}
+std::uint64_t block_ny(const TerrainMapConfig& t) {
+  return static_cast<std::uint64_t>(std::max(t.cells_y, 0) / std::max(t.block_cells, 1));
+}
+std::uint64_t blocks(const TerrainMapConfig& t) { return block_nx(t) * block_ny(t); }
+
+// WindowBits(nx, ny): rows of 64-bit words.
+std::uint64_t window_bits_bytes(std::uint64_t nx, std::uint64_t ny) {
+  return ((nx + 63) / 64) * ny * sizeof(std::uint64_t);
+}
 
 std::uint64_t cells(double extent_m, double resolution_m) {
   if (!(resolution_m > 0.0) || !std::isfinite(extent_m / resolution_m)) {
@@ -49,28 +100,89 @@ std::uint64_t vm_size_bytes() {
 
 }  // namespace
 
-std::uint64_t replay_memory_bytes(const sim::ReplayOptions& o) {
-  const auto lx = static_cast<std::uint64_t>(std::max(o.local.cells_x, 0));
-  const auto ly = static_cast<std::uint64_t>(std::max(o.local.cells_y, 0));
-  const auto block = static_cast<std::uint64_t>(std::max(o.local.block_cells, 1));
-  // Per fine cell: the moments, the change flag and the per-pose statistics
-  // (core/terrain/pass_stats.hpp).
-  const std::uint64_t local = lx * ly * (sizeof(CellStats) + 1 + sizeof(PassStats));
-  const std::uint64_t trav = (lx / block + 1) * (ly / block + 1) * kTravBytesPerCell;
-  // The tiled global maps allocate at most their budgets (checked before they allocate).
-  const std::uint64_t tiled =
-      (o.global.terrain.memory_budget_mib + o.global.trav.memory_budget_mib) * kMiB;
+std::uint64_t terrain_map_bytes(const TerrainMapConfig& t) {
+  return fine_cells(t) * (sizeof(CellStats) + sizeof(PassStats)) + blocks(t) * sizeof(std::uint8_t);
+}
+
+std::uint64_t trav_layer_bytes(const TerrainMapConfig& t) {
+  return blocks(t) * (sizeof(TravCell) + sizeof(std::uint64_t)) +
+         block_ny(t) * sizeof(std::uint64_t);
+}
+
+std::uint64_t trav_grid_bytes(const TerrainMapConfig& t) {
+  const std::uint64_t n = blocks(t);
+  return trav_layer_bytes(t) + (n + 1) * sizeof(CoarseCell) + n * sizeof(std::uint8_t) +
+         2 * n * sizeof(CellIndex) + sizeof(TravWorkMirror) +
+         12 * (block_nx(t) + kChunk + 2) * sizeof(double);
+}
+
+std::uint64_t fine_step_grid_bytes(const TerrainMapConfig& t, const TravConfig& trav) {
+  if (trav.method != TravMethod::kFineStep) {
+    return 0;
+  }
+  const bool by_blocks =
+      trav.fine_margin_cells == t.block_cells && t.block_cells <= kFineBlockMaxCells;
+  const auto bc = static_cast<std::uint64_t>(std::max(t.block_cells, 1));
+  const std::uint64_t own = bc * bc;
+  const std::uint64_t side =
+      bc + 2 * static_cast<std::uint64_t>(std::max(trav.fine_margin_cells, 0));
+  const std::uint64_t patch = side * side;
+  // own_hi, own_var, seed_v, own_at, own_d; patch_lo, patch_var, bound, patch_at, patch_d
+  // (the last of each: pointers to FineDerived).
+  constexpr std::uint64_t kPointerBytes = sizeof(void*);
+  const std::uint64_t scratch = own * (3 * sizeof(double) + sizeof(std::int32_t) + kPointerBytes) +
+                                patch * (3 * sizeof(double) + sizeof(std::int32_t) + kPointerBytes);
+  // The grid itself: TravGrid holds it through a unique_ptr.
+  return sizeof(FineStepGrid) + fine_cells(t) * sizeof(FineDerived) +
+         (by_blocks ? blocks(t) * (sizeof(FineBlock) + sizeof(RiseMemoMirror)) : 0) +
+         2 * window_bits_bytes(block_nx(t), block_ny(t)) + scratch;
+}
+
+std::uint64_t snapshot_cells_bytes(const TerrainMapConfig& t) {
+  return pipeline::SnapshotCells::bytes_for(blocks(t));
+}
+
+std::uint64_t pose_history_bytes(const hal::ins::PoseHistoryConfig& poses) {
+  return std::max<std::uint64_t>(poses.capacity, 2) * (sizeof(Pose) + sizeof(hal::ins::Quaternion));
+}
+
+std::uint64_t return_store_bytes(const TerrainMapConfig& t, const StanleyConfig& s) {
+  return blocks(t) * (std::uint64_t{s.capacity} * sizeof(TimedReturn) + 2 * sizeof(std::uint32_t));
+}
+
+std::uint64_t global_stage_bytes(const pipeline::GlobalStageConfig& g) {
+  // The two maps themselves (unique_ptr members) and what each TileGrid allocates.
+  return sizeof(TiledTerrainMap) + sizeof(TiledTravMap) +
+         tile_memory(g.terrain, sizeof(TerrainTileTraits::Cell), TerrainTileTraits::kRecordBytes)
+             .total() +
+         tile_memory(g.trav, sizeof(TravTileTraits::Cell), TravTileTraits::kRecordBytes).total();
+}
+
+ReplayMemory replay_memory(const sim::ReplayOptions& o) {
+  const TerrainMapConfig& t = o.local;
+  ReplayMemory m;
+  m.terrain_map = terrain_map_bytes(t);
+  m.trav_grid = trav_grid_bytes(t);
+  m.fine_step_grid = fine_step_grid_bytes(t, o.trav);
+  m.snapshot_cells = snapshot_cells_bytes(t);
+  m.pose_history = pose_history_bytes(pipeline::MapStageConfig{}.poses);  // replay's default
+  m.stanley = o.stanley ? return_store_bytes(t, o.stanley_config) + trav_layer_bytes(t) : 0;
+  m.global = global_stage_bytes(o.global);
   // The dense output window, when one is set (else the known tiles, bounded by
   // dense_budget_mib).
   std::uint64_t window = o.global.dense_budget_mib * kMiB;
   if (o.window) {
+    const auto block = static_cast<std::uint64_t>(std::max(t.block_cells, 1));
     const std::uint64_t gx = cells(o.window->extent_x_m, o.window->resolution_m);
     const std::uint64_t gy = cells(o.window->extent_y_m, o.window->resolution_m);
     window =
-        gx * gy * sizeof(CellStats) + (gx / block + 1) * (gy / block + 1) * kGlobalTravBytesPerCell;
+        gx * gy * sizeof(CellStats) + (gx / block + 1) * (gy / block + 1) * sizeof(GlobalTravCell);
   }
-  return local + trav + tiled + window;
+  m.results = terrain_map_bytes(t) + trav_layer_bytes(t) + window;
+  return m;
 }
+
+std::uint64_t replay_memory_bytes(const sim::ReplayOptions& o) { return replay_memory(o).total(); }
 
 std::uint64_t available_memory_bytes() {
   std::uint64_t avail = std::numeric_limits<std::uint64_t>::max();
