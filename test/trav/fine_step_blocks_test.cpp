@@ -11,14 +11,23 @@
 // instead of the first (order > best_order) fails 406 of these cells, ignoring the order of
 // equal keys found block by block (key > best only) 16; halving the block bound's variance
 // fails 574 checks of fine_step_pairs_test.cpp, whose margin-2 maps take this path.
+//
+// The second case sets far-edge bits (FineDerived::far_edges, the face-edge rule of
+// face_edge.hpp) on about half the cells, so own fine cells are taken as slivers of a
+// neighbour's face (not higher ends), sometimes all of a block's (the cell is unknown): the
+// block path's own sliver branch, compared with the per-cell path's. Negative control (tried
+// by hand): the block path not skipping slivers (its sliver test in fine_step_decide_blocks
+// made false) fails 823 of its 14 400 cells and none of the first case's.
 #include <bit>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <random>
+#include <utility>
 #include <vector>
 
+#include "core/trav/step/face_edge.hpp"
 #include "core/trav/step/fine_step.hpp"
 #include "core/trav/step/fine_step_blocks.hpp"
 
@@ -35,7 +44,9 @@ bool same_bits(const TravCell& a, const TravCell& b) {
          a.state == b.state && a.neighbours == b.neighbours && a.reserved == b.reserved;
 }
 
-FineDerived random_cell(std::mt19937_64& rng) {
+// With `edges`, half the cells get a random non-empty set of far edges (drawn after the rest,
+// so the first case's cells are the ones it always had).
+FineDerived random_cell(std::mt19937_64& rng, bool edges) {
   std::uniform_int_distribution<int> pick(0, 3);
   static constexpr double kLevel[] = {0.0, 0.25, 0.5, 1.0};
   static constexpr double kRelief[] = {0.0, 0.0625, 0.125, 0.25};
@@ -53,6 +64,10 @@ FineDerived random_cell(std::mt19937_64& rng) {
   for (std::size_t k = 0; k < kPoseSlots; ++k) {
     d.pose[k] = static_cast<std::uint32_t>(pick(rng));  // 0: none; ids 1..3 often shared
     d.shared[k] = kShared[pick(rng)];
+  }
+  if (edges) {
+    std::uniform_int_distribution<unsigned> bits(1, 15);
+    d.far_edges = pick(rng) < 2 ? static_cast<std::uint8_t>(bits(rng)) : std::uint8_t{0};
   }
   return d;
 }
@@ -100,12 +115,36 @@ bool has_tie(const RingWindow& fine, const std::vector<FineDerived>& derived, Ce
   return tie;
 }
 
-}  // namespace
+struct Compared {
+  std::size_t cells = 0;
+  std::size_t known = 0;
+  std::size_t ties = 0;
+  std::size_t mismatches = 0;
+  std::size_t with_sliver = 0;  // cells with at least one own fine cell a sliver
+  std::size_t all_sliver = 0;   // cells whose valid own fine cells are all slivers
+};
 
-TEST_CASE("fine step: the per-block path gives the per-cell path's cells, ties included",
-          "[trav][fine]") {
+// Of block b's own fine cells: how many are valid, and of those slivers of a neighbour's face.
+std::pair<std::size_t, std::size_t> own_slivers(const RingWindow& fine,
+                                                const std::vector<FineDerived>& derived,
+                                                CellIndex b, std::int32_t bc, double dz_max) {
+  std::size_t valid = 0;
+  std::size_t slivers = 0;
+  for (std::int32_t j = 0; j < bc; ++j) {
+    for (std::int32_t i = 0; i < bc; ++i) {
+      const CellIndex f{b.x * bc + i, b.y * bc + j};
+      const FineDerived& d = derived[fine.slot(f)];
+      valid += d.valid ? 1U : 0U;
+      slivers += d.valid && sliver_of_neighbour(fine, derived.data(), f, d, dz_max) ? 1U : 0U;
+    }
+  }
+  return {valid, slivers};
+}
+
+// 400 rounds of random fine cells on a 12 × 12 window: every cell by both paths.
+Compared compare_paths(bool edges, std::uint64_t seed) {
   constexpr std::int32_t kBc = 2;
-  std::mt19937_64 rng(11);
+  std::mt19937_64 rng(seed);
   TravConfig cfg;
   cfg.fine_margin_cells = kBc;
   cfg.min_sigma2_m2 = 1.0 / 4096;
@@ -124,14 +163,11 @@ TEST_CASE("fine step: the per-block path gives the per-cell path's cells, ties i
   std::vector<const FineDerived*> own_d(kOwn), patch_d(kPatch);
   const FineScratch scratch{own_hi,    own_var,  own_at,  own_d, patch_lo,
                             patch_var, patch_at, patch_d, bound, seed_v};
-  std::size_t cells = 0;
-  std::size_t known = 0;
-  std::size_t ties = 0;
-  std::size_t mismatches = 0;
+  Compared c;
   for (int round = 0; round < 400; ++round) {
     cfg.dz_max_m = round % 2 == 0 ? 0.25 : 0.5;  // dyadic, so gaps are exact
     for (FineDerived& d : derived) {
-      d = random_cell(rng);
+      d = random_cell(rng, edges);
     }
     for (std::int32_t ly = 0; ly < blocks.ny(); ++ly) {
       for (std::int32_t lx = 0; lx < blocks.nx(); ++lx) {
@@ -145,16 +181,42 @@ TEST_CASE("fine step: the per-block path gives the per-cell path's cells, ties i
         const TravCell want = fine_step_cell(fine, derived.data(), b, kBc, cfg, scratch);
         const TravCell got =
             fine_step_cell_blocks(fine, derived.data(), blocks, summary.data(), b, kBc, cfg);
-        ++cells;
-        known += want.known() ? 1U : 0U;
-        ties += want.known() && has_tie(fine, derived, b, kBc, cfg) ? 1U : 0U;
-        mismatches += same_bits(want, got) ? 0U : 1U;
+        ++c.cells;
+        c.known += want.known() ? 1U : 0U;
+        c.ties += want.known() && has_tie(fine, derived, b, kBc, cfg) ? 1U : 0U;
+        c.mismatches += same_bits(want, got) ? 0U : 1U;
+        // Coverage of the sliver branch (the rule itself is face_edge_test.cpp's).
+        const auto [valid, slivers] = own_slivers(fine, derived, b, kBc, cfg.dz_max_m);
+        c.with_sliver += slivers > 0 ? 1U : 0U;
+        c.all_sliver += valid > 0 && slivers == valid ? 1U : 0U;
       }
     }
   }
-  CHECK(mismatches == 0);
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("fine step: the per-block path gives the per-cell path's cells, ties included",
+          "[trav][fine]") {
+  const Compared c = compare_paths(false, 11);
+  CHECK(c.mismatches == 0);
   // Coverage: most cells decided, and many decided among equal keys.
-  CHECK(cells == std::size_t{400} * 36);
-  CHECK(known > cells / 2);
-  CHECK(ties > cells / 50);
+  CHECK(c.cells == std::size_t{400} * 36);
+  CHECK(c.known > c.cells / 2);
+  CHECK(c.ties > c.cells / 50);
+  CHECK(c.with_sliver == 0);  // no edge bits: the sliver branch is the second case's
+}
+
+TEST_CASE("fine step: the per-block path gives the per-cell path's cells, slivers included",
+          "[trav][fine]") {
+  const Compared c = compare_paths(true, 12);
+  CHECK(c.mismatches == 0);
+  // Coverage: many cells with a sliver among their own fine cells, some made unknown by
+  // slivers alone, and still most decided, some among equal keys.
+  CHECK(c.cells == std::size_t{400} * 36);
+  CHECK(c.with_sliver > c.cells / 10);
+  CHECK(c.all_sliver > c.cells / 200);
+  CHECK(c.known > c.cells / 3);
+  CHECK(c.ties > c.cells / 100);
 }
