@@ -1,5 +1,7 @@
 // The zero-allocation tests are only as good as the counter: show it sees each kind.
+#include <array>
 #include <catch2/catch.hpp>
+#include <cstdint>
 #include <cstdlib>
 #include <memory>
 #include <vector>
@@ -26,4 +28,16 @@ TEST_CASE("allocation counter sees malloc where it can", "[alloc]") {
   const auto after_malloc = scope.count();
   std::free(escape);  // NOLINT(cppcoreguidelines-no-malloc)
   CHECK(after_malloc == 1);
+}
+
+TEST_CASE("allocation counter counts the bytes asked for", "[alloc]") {
+  // The memory report's test (test/cli/memory_check_test.cpp) stands on these figures.
+  const terrastat::test::AllocationScope scope;
+  std::vector<double> v(1000);
+  const std::uint64_t after_vector = scope.bytes();
+  auto a = std::make_unique<std::array<char, 4096>>();
+  const std::uint64_t after_array = scope.bytes();
+  CHECK(after_vector == 1000 * sizeof(double));
+  CHECK(after_array - after_vector == 4096);
+  CHECK(v.size() + a->size() == 5096);
 }
