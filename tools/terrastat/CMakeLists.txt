@@ -1,7 +1,7 @@
 # The `terrastat` command-line tool. Each subcommand is one file cmd_<name>.cpp that
 # registers itself (command.hpp), so areas add commands without touching a shared list.
 file(GLOB TERRASTAT_CLI_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
-add_executable(terrastat main.cpp command.cpp args.cpp report.cpp files.cpp memory_check.cpp can_decode_images.cpp
+add_executable(terrastat main.cpp command.cpp args.cpp report.cpp files.cpp memory_check.cpp can_decode_images.cpp ins_summary.cpp
                config_option.cpp completion.cpp can_recorder.cpp live_lidar.cpp live_ins.cpp live_can_ins.cpp can_ins_watch.cpp live_view.cpp novatel_capture.cpp
                map_images.cpp method_layers.cpp
                ${TERRASTAT_CLI_COMMANDS})
