@@ -80,7 +80,8 @@ target_link_libraries(hil_drive PRIVATE terrastat_sim)
 add_executable(vm_hil_tests vm_hil_test.cpp vm_hil_live_test.cpp vm_hil_ins_faults_test.cpp
                             vm_hil_network_test.cpp vm_hil_ins_silence_test.cpp
                             hil_rig.cpp hil_feeders.cpp hil_bus.cpp hil_platform.cpp
-                            hil_ins_fault_run.cpp
+                            hil_ins_fault_run.cpp hil_live_faults.cpp hil_live_checks.cpp
+                            hil_live_offline.cpp
                             ${PROJECT_SOURCE_DIR}/test/support/alloc_counter.cpp)
 terrastat_target(vm_hil_tests)
 target_link_libraries(vm_hil_tests PRIVATE terrastat_catch_main terrastat_test_support
