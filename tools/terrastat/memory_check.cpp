@@ -207,14 +207,17 @@ std::string check_memory(const sim::ReplayOptions& options, std::uint64_t other_
   if (need <= have) {
     return {};
   }
-  char buf[200];
+  const ReplayMemory m = replay_memory(options);
+  const auto mib = [](std::uint64_t b) {
+    return static_cast<unsigned long long>((b + kMiB - 1) / kMiB);
+  };
+  char buf[256];
   std::snprintf(buf, sizeof buf,
-                "the configuration needs about %llu MiB (terrain map %d x %d cells, global "
-                "tile budgets %llu + %llu MiB), only %llu MiB are available",
-                static_cast<unsigned long long>((need + kMiB - 1) / kMiB), options.local.cells_x,
-                options.local.cells_y,
-                static_cast<unsigned long long>(options.global.terrain.memory_budget_mib),
-                static_cast<unsigned long long>(options.global.trav.memory_budget_mib),
+                "the configuration needs about %llu MiB (terrain map %d x %d cells: local maps "
+                "%llu MiB, global tile pools %llu MiB, results %llu MiB), only %llu MiB are "
+                "available",
+                mib(need), options.local.cells_x, options.local.cells_y,
+                mib(m.total() - m.global - m.results), mib(m.global), mib(m.results),
                 static_cast<unsigned long long>(have / kMiB));
   return buf;
 }
