@@ -290,7 +290,14 @@ bool all_threaded(const BenchArgs& args, const Paths& vlp, const Paths& every, c
   }
   const bench::BusyCpus busy;
   std::printf("busy_cpus_spinners: %zu threads (%zu refused)\n", busy.spinners(), busy.failures());
-  return busy.failures() == 0 && both("_busy_cpus");
+  if (busy.failures() > 0) {
+    std::fprintf(stderr,
+                 "bench_firmware: --busy-cpus: %zu of %zu spinners could not be pinned "
+                 "or put in SCHED_IDLE\n",
+                 busy.failures(), busy.spinners());
+    return false;
+  }
+  return both("_busy_cpus");
 }
 
 }  // namespace

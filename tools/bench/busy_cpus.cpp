@@ -32,12 +32,18 @@ BusyCpus::BusyCpus() {
       if (pthread_setaffinity_np(pthread_self(), sizeof set, &set) != 0 ||
           pthread_setschedparam(pthread_self(), SCHED_IDLE, &idle) != 0) {
         failures_.fetch_add(1);
+        settled_.fetch_add(1);
         return;  // an unpinned or normal-priority spinner would take CPU from the run
       }
+      settled_.fetch_add(1);
       while (!stop_.load(std::memory_order_relaxed)) {
         cpu_relax();
       }
     });
+  }
+  // failures() is read right after construction: wait until every spinner has tried.
+  while (settled_.load() < threads_.size()) {
+    std::this_thread::yield();
   }
 }
 

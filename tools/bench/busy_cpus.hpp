@@ -20,7 +20,9 @@ namespace terrastat::bench {
 
 class BusyCpus {
  public:
-  BusyCpus();  // starts the spinners; those the kernel refuses are counted in failures()
+  // Starts the spinners and returns once each has been pinned and put in SCHED_IDLE or has
+  // given up (counted in failures()).
+  BusyCpus();
   ~BusyCpus();
   BusyCpus(const BusyCpus&) = delete;
   BusyCpus& operator=(const BusyCpus&) = delete;
@@ -34,6 +36,7 @@ class BusyCpus {
  private:
   std::atomic<bool> stop_{false};
   std::atomic<std::size_t> failures_{0};
+  std::atomic<std::size_t> settled_{0};  // spinners past their set-up, failed or not
   std::vector<std::thread> threads_;
 };
 
