@@ -43,6 +43,9 @@ inline constexpr TaskSetConfig kDefaultTaskSet = {{
 // buffers) from its period. firmware/task_set.hpp's TaskId asserts the same order.
 inline constexpr std::size_t kMapTaskIndex = 3;
 static_assert(kDefaultTaskSet[kMapTaskIndex].name == "map");
+// The monitor's: it toggles the heartbeat, so no toggle can come faster than its period.
+inline constexpr std::size_t kMonitorTaskIndex = 0;
+static_assert(kDefaultTaskSet[kMonitorTaskIndex].name == "monitor");
 
 struct ExecutiveConfig {
   std::int32_t top_priority = 80;  // SCHED_FIFO priority of the highest task

@@ -47,6 +47,13 @@ const char* check_config(const FirmwareConfig& c) noexcept {
   if (const char* why = check_gpio(c.gpio)) {
     return why;
   }
+  // The monitor toggles the heartbeat from its jobs and re-phases when it falls behind
+  // (firmware/gpio_roles.cpp): a shorter half period would silently come out at the
+  // monitor's period instead.
+  if (c.gpio.heartbeat_toggle_s < c.tasks[kMonitorTaskIndex].period_s) {
+    return "gpio.heartbeat_toggle_s must be at least tasks.monitor.period_s (the monitor "
+           "toggles it from its jobs)";
+  }
   // The PPS edges feed the serial source's clock (firmware/live_source.hpp); the CAN
   // source keeps its own mapping without a PPS input, so a PPS line there would be opened
   // and silently unused: refused instead.

@@ -16,6 +16,7 @@ namespace terrastat::firmware {
 enum class TaskId : std::size_t { kMonitor, kLidar, kIns, kMap, kCost, kCount };
 static_assert(static_cast<std::size_t>(TaskId::kCount) == config::kTaskCount);
 static_assert(static_cast<std::size_t>(TaskId::kMap) == config::kMapTaskIndex);
+static_assert(static_cast<std::size_t>(TaskId::kMonitor) == config::kMonitorTaskIndex);
 
 struct TaskParams {
   std::string_view name;

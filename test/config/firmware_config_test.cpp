@@ -214,6 +214,8 @@ TEST_CASE("firmware config: the GPIO roles are read by chip and line name and ch
        "one line cannot serve two roles"},
       {"[gpio]\nheartbeat_toggle_s = 0.0\n", "gpio.heartbeat_toggle_s"},
       {"[gpio]\nheartbeat_toggle_s = 11.0\n", "gpio.heartbeat_toggle_s"},
+      // Faster than the monitor that toggles it (5 ms by default): it would come out at 5 ms.
+      {"[gpio]\nheartbeat_toggle_s = 0.004\n", "at least tasks.monitor.period_s"},
       {"[gpio]\nheartbeat_line = 3\n", "heartbeat_line has the wrong type"},
       {"[gpio]\nwatchdog_line = \"x\"\n", "unknown key 'watchdog_line'"},
       {"[ins]\nsource = \"can\"\n[gpio]\npps_chip = \"c\"\npps_line = \"pps\"\n",
@@ -227,8 +229,10 @@ TEST_CASE("firmware config: the GPIO roles are read by chip and line name and ch
   }
   // Controls: the same line on two chips is two lines; the toggle's bounds are accepted.
   CHECK(load_string("[gpio]\ninhibit_chip = \"a\"\ninhibit_line = \"x\"\npps_chip = \"b\"\n"
-                    "pps_line = \"x\"\nheartbeat_toggle_s = 0.001\n")
+                    "pps_line = \"x\"\nheartbeat_toggle_s = 0.005\n")
             .error.empty());
+  CHECK(load_string("[tasks.monitor]\nperiod_s = 0.001\n[gpio]\nheartbeat_toggle_s = 0.001\n")
+            .error.empty());  // a faster monitor allows a faster toggle
   CHECK(load_string("[gpio]\nheartbeat_toggle_s = 10.0\n").error.empty());
   CHECK(load_string("[ins]\nsource = \"serial\"\n[gpio]\npps_chip = \"c\"\npps_line = \"pps\"\n")
             .error.empty());  // control: PPS with the serial source
