@@ -77,17 +77,27 @@ inline std::uint8_t quantise_cost(const TravCell& c) noexcept {
   return c.known() ? quantise_p(c.p_obstacle) : kCostUnknown;
 }
 
-// Fills the snapshot's geometry and cells from a layer (nx, ny ≤ kSnapshotMaxSide, checked
-// at start-up). Leaves sequence, times and flags to the caller. No allocation.
+// One cell as the snapshot publishes it: P(O) (-1: unknown) and its cost code. True when
+// known. The one rule fill_cells and SnapshotCells share.
+inline bool publish_cell(const TravCell& c, float& p, std::uint8_t& cost) noexcept {
+  const bool k = c.known();
+  p = k ? c.p_obstacle : -1.0F;
+  cost = quantise_cost(c);
+  return k;
+}
+
 // The snapshot's window fields from the layer: origin, size, resolution (fill_cells and
 // SnapshotCells::fill share it).
 void fill_window(const TravLayer& layer, CostSnapshot& out) noexcept;
+
+// Fills the snapshot's geometry and cells from a layer (nx, ny ≤ kSnapshotMaxSide, checked
+// at start-up). Leaves sequence, times and flags to the caller. No allocation.
 void fill_cells(const TravLayer& layer, CostSnapshot& out) noexcept;
 
 // FNV-1a 64 over the fields that describe the published output (sequence, watermark,
-// geometry, flags, costs, probabilities; the arrays a 64-bit word at a time), chained
-// from `seed`. Release
-// times are left out: they belong to the clock the run happened on, not to the output.
+// geometry, flags, costs, probabilities; the arrays a 64-bit word at a time), chained from
+// `seed`. Release times are left out: they belong to the clock the run happened on, not to
+// the output.
 std::uint64_t snapshot_hash(const CostSnapshot& s, std::uint64_t seed) noexcept;
 inline constexpr std::uint64_t kHashSeed = 14695981039346656037ULL;
 

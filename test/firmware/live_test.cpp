@@ -142,8 +142,9 @@ TEST_CASE("terrastatd live: the INS silent for 5 s: no bridged gap, InsStale, re
   const auto ins_stale = [](const StatusAt& s) {
     return (s.info.reasons & terrastat::cancost::kReasonInsStale) != 0;
   };
-  // Judged in the frames' order, one status frame a 100 ms cycle (the log's stamps are on
-  // the data's clock, which the INS mapping moves, so they are not a wall clock here).
+  // Judged in the frames' order, one status frame a 100 ms cycle (the log's stamps are
+  // CLOCK_REALTIME, firmware/host_clock.hpp, but the silence is known here by the frames'
+  // order only).
   const auto first = std::find_if(status.begin(), status.end(), ins_stale);
   REQUIRE(first != status.end());
   const auto after = std::find_if_not(first, status.end(), ins_stale);

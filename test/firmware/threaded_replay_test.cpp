@@ -215,9 +215,9 @@ TEST_CASE("threaded replay: a stuck map job is reported within one monitor perio
   CHECK(rt.tasks[map].overruns >= 1);
   CHECK(rt.stuck_reports >= 1);
   REQUIRE(rt.map_late_detection_ns >= 0);
-  // Within one monitor period (1 ms) of the deadline, plus the wake-up latency this VM
-  // shows at p99 (under 0.1 ms, docs/sched.md); a late wake-up beyond that is reported as
-  // a warning with the figure rather than hidden.
+  // Within one monitor period (tasks.monitor.period_s, 5 ms by default) of the deadline, plus the
+  // wake-up latency this VM shows at p99 (under 0.1 ms, docs/sched.md); a late wake-up beyond that
+  // is reported as a warning with the figure rather than hidden.
   const auto period = static_cast<terrastat::TimeNs>(o.tasks[0].period_ns);
   if (rt.map_late_detection_ns > period + period / 10) {
     WARN("detection took " << rt.map_late_detection_ns << " ns");

@@ -4,8 +4,9 @@
 // `dir`/out, the drive's INS fed through `faults` into the INS line and its datagrams to
 // loopback UDP, both paced from t0 (0.2 s after start-up), the harness SCHED_FIFO. The test
 // switches `faults` while it runs and reads `watch`; finish() lets the feeders end, waits
-// 0.5 s for the last map jobs and SIGTERMs. Leaving early (a REQUIRE) joins the feeders,
-// kills terrastatd and puts the harness back to SCHED_OTHER, in that order.
+// 0.5 s for the last map jobs and SIGTERMs. Leaving early (a REQUIRE) puts the harness back
+// to SCHED_OTHER, joins the feeders and kills terrastatd, in that order (the members below,
+// destroyed last to first).
 //
 // Not copyable or movable: the feeder threads hold references to its members.
 #include <atomic>
