@@ -11,10 +11,7 @@ namespace {
 std::uint32_t fill_run(const TravCell* src, std::size_t n, float* p, std::uint8_t* cost) noexcept {
   std::uint32_t known = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const bool k = src[i].known();
-    known += k ? 1U : 0U;
-    p[i] = k ? src[i].p_obstacle : -1.0F;
-    cost[i] = k ? quantise_p(src[i].p_obstacle) : kCostUnknown;
+    known += publish_cell(src[i], p[i], cost[i]) ? 1U : 0U;
   }
   return known;
 }

@@ -10,10 +10,7 @@ void SnapshotCells::refresh_all(const TravLayer& layer) noexcept {
   const std::span<const TravCell> cells = layer.slots();
   std::uint32_t known = 0;
   for (std::size_t s = 0; s < cells.size(); ++s) {
-    const bool k = cells[s].known();
-    known += k ? 1U : 0U;
-    p_[s] = k ? cells[s].p_obstacle : -1.0F;
-    cost_[s] = k ? quantise_p(cells[s].p_obstacle) : kCostUnknown;
+    known += publish_cell(cells[s], p_[s], cost_[s]) ? 1U : 0U;
   }
   known_ = known;
   ++counts_.whole_fills;
@@ -40,11 +37,8 @@ void SnapshotCells::refresh_changed(const TravLayer& layer) noexcept {
       if (stamp[s] <= seen) {
         continue;
       }
-      const bool k = cells[s].known();
       known -= cost[s] != kCostUnknown ? 1U : 0U;
-      known += k ? 1U : 0U;
-      p[s] = k ? cells[s].p_obstacle : -1.0F;
-      cost[s] = k ? quantise_p(cells[s].p_obstacle) : kCostUnknown;
+      known += publish_cell(cells[s], p[s], cost[s]) ? 1U : 0U;
       ++updated;
     }
   }
