@@ -240,6 +240,11 @@ std::uint64_t summary_head(std::ostringstream& s, const RunReport& r, const RunO
         "worker %.2f %%)\n",
         static_cast<double>(tasks_cpu + r.worker_cpu_ns) * per_s,
         static_cast<double>(tasks_cpu) * per_s, static_cast<double>(r.worker_cpu_ns) * per_s);
+    if (r.abandoned_tasks > 0) {
+      // A thread's CPU time is read as it exits: one stop() left behind has none to add.
+      s << format("  cpu:       %u task threads abandoned by stop(), not counted above\n",
+                  r.abandoned_tasks);
+    }
   }
   return misses;
 }
