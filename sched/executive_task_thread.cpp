@@ -3,7 +3,6 @@
 // both executives share, sched/release_logic.hpp). Thread role: the task's own thread; no
 // allocation, no lock, no blocking call other than the release sleep.
 #include <pthread.h>
-#include <time.h>
 
 #include <array>
 #include <cstring>
@@ -13,15 +12,6 @@
 #include "sched/release_logic.hpp"
 
 namespace terrastat::sched {
-namespace {
-
-TimeNs read_clock(clockid_t id) noexcept {
-  timespec ts{};
-  clock_gettime(id, &ts);
-  return static_cast<TimeNs>(ts.tv_sec) * kNsPerS + ts.tv_nsec;
-}
-
-}  // namespace
 
 void* Executive::thread_main(void* arg) noexcept {
   auto* w = static_cast<Worker*>(arg);
@@ -31,10 +21,7 @@ void* Executive::thread_main(void* arg) noexcept {
   std::memcpy(name.data(), self.table_[w->task].name.data(), name.size() - 1);
   pthread_setname_np(pthread_self(), name.data());
   self.run_task(w->task);
-  timespec cpu{};
-  (void)clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu);
-  self.tasks_[w->task].thread_cpu_ns.store(static_cast<TimeNs>(cpu.tv_sec) * kNsPerS + cpu.tv_nsec,
-                                           std::memory_order_relaxed);
+  self.tasks_[w->task].thread_cpu_ns.store(thread_cpu_now_ns(), std::memory_order_relaxed);
   // Release: everything the thread did (its CPU time above included) happens before stop()
   // or thread_cpu_ns() sees it gone.
   self.tasks_[w->task].exited.store(true, std::memory_order_release);
@@ -82,9 +69,9 @@ void Executive::run_task(std::uint32_t task) noexcept {
     t.release_ns = release;
     t.start_ns = now_ns();
     pub.job_start.store(t.start_ns, std::memory_order_relaxed);
-    const TimeNs cpu0 = read_clock(CLOCK_THREAD_CPUTIME_ID);
+    const TimeNs cpu0 = thread_cpu_now_ns();
     info.entry(info.context, {task, job, release, release + info.deadline_ns});
-    t.exec_ns = read_clock(CLOCK_THREAD_CPUTIME_ID) - cpu0;
+    t.exec_ns = thread_cpu_now_ns() - cpu0;
     t.end_ns = now_ns();
     release = complete_job(info, audits_[task], t);
     pub.next_release.store(release, std::memory_order_release);  // see progress()

@@ -24,11 +24,19 @@ const int* futex_word(const std::atomic<int>& word) noexcept {
 
 }  // namespace
 
-TimeNs monotonic_now_ns() noexcept {
+namespace {
+
+TimeNs read_clock(clockid_t id) noexcept {
   timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
+  (void)clock_gettime(id, &ts);
   return static_cast<TimeNs>(ts.tv_sec) * kNsPerS + ts.tv_nsec;
 }
+
+}  // namespace
+
+TimeNs monotonic_now_ns() noexcept { return read_clock(CLOCK_MONOTONIC); }
+
+TimeNs thread_cpu_now_ns() noexcept { return read_clock(CLOCK_THREAD_CPUTIME_ID); }
 
 WaitResult wait_until(const std::atomic<int>& word, int expected, TimeNs deadline_ns) noexcept {
   const timespec ts{static_cast<time_t>(deadline_ns / kNsPerS),

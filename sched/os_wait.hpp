@@ -31,4 +31,8 @@ void wake_all(const std::atomic<int>& word) noexcept;
 // CLOCK_MONOTONIC now, in nanoseconds.
 TimeNs monotonic_now_ns() noexcept;
 
+// The calling thread's CPU time so far (CLOCK_THREAD_CPUTIME_ID: user and system), in
+// nanoseconds. A system call (no vDSO for this clock): per job, not per item.
+TimeNs thread_cpu_now_ns() noexcept;
+
 }  // namespace terrastat::sched

@@ -5,18 +5,13 @@
 #include <algorithm>
 #include <limits>
 
+#include "sched/os_wait.hpp"
 #include "sched/release_logic.hpp"
 
 namespace terrastat::sched {
 namespace {
 
 constexpr TimeNs kNever = std::numeric_limits<TimeNs>::max();
-
-TimeNs thread_cpu_ns() noexcept {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<TimeNs>(ts.tv_sec) * kNsPerS + ts.tv_nsec;
-}
 
 }  // namespace
 
@@ -66,9 +61,9 @@ void VirtualExecutive::start_job(std::uint32_t task) noexcept {
     info.entry(info.context, ctx);
     j.exec = std::max<TimeNs>(info.cost(info.context, ctx), 0);
   } else {
-    const TimeNs cpu0 = thread_cpu_ns();
+    const TimeNs cpu0 = thread_cpu_now_ns();
     info.entry(info.context, ctx);
-    j.exec = thread_cpu_ns() - cpu0;
+    j.exec = thread_cpu_now_ns() - cpu0;
   }
   j.remaining = j.exec;
 }

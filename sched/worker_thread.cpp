@@ -96,10 +96,7 @@ void* WorkerThread::trampoline(void* self) noexcept {
   auto* w = static_cast<WorkerThread*>(self);
   pthread_setname_np(pthread_self(), w->name_);
   w->entry_(w->context_, *w);
-  timespec cpu{};
-  (void)clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu);
-  w->cpu_ns_.store(static_cast<TimeNs>(cpu.tv_sec) * kNsPerS + cpu.tv_nsec,
-                   std::memory_order_relaxed);
+  w->cpu_ns_.store(thread_cpu_now_ns(), std::memory_order_relaxed);
   w->exited_.store(true, std::memory_order_release);  // stop() may join us now
   return nullptr;
 }
