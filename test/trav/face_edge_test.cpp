@@ -11,10 +11,12 @@
 // Negative control: the same scene with the rule off (claim_edge_faces = false) calls the cell in
 // front of the line an obstacle at 95 %, the false call the rule removes.
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <vector>
 
 #include "core/terrain/terrain_map.hpp"
 #include "core/trav/grid/trav_grid.hpp"
+#include "core/trav/step/fine_step.hpp"
 
 using namespace terrastat;
 
@@ -163,4 +165,97 @@ TEST_CASE("face on a cell boundary seen from the other side: the rule follows th
   on.recompute_all(map, nullptr);
   CHECK(trinary(at(on, -3.0, 0.1), 0.95) == Trinary::kFree);
   CHECK(at(on, -3.4, 0.1).p_obstacle >= 0.99F);
+}
+
+namespace {
+
+// A 0.4 m step whose face stands on the line x = 3.2 (a cell boundary): ground (z = 0) on
+// x ∈ [1.0, 3.0), the strip in front of the face unseen; the face's returns 1–3 cm beyond the
+// line (0.05 .. 0.35 m up); its top's corner returns 1–3 cm in front of the line at the top's
+// height (range noise shortening a ray that grazes the corner), so the fine cell [3.0, 3.2)
+// holds nothing but returns 0.4 m up along its east edge. `top_beyond`: the step's top
+// (z = 0.4) goes on to 4.0 m; else beyond the line is ground (z = 0): a 3 cm plank standing in
+// the last centimetres of [3.0, 3.2). One pose.
+TerrainMap corner_scene(bool top_beyond) {
+  TerrainMapConfig cfg;
+  cfg.cells_x = 60;
+  cfg.cells_y = 60;
+  TerrainMap map(cfg, 0.0, 0.0);
+  std::vector<LidarPoint> pts;
+  for (double y = -0.575; y < 0.6; y += 0.05) {
+    for (double x = 1.025; x < 3.0; x += 0.05) {
+      add(pts, x, y, 0.0);
+    }
+    for (int k = 0; k < 3; ++k) {
+      add(pts, 3.2 - 0.01 * (k + 1), y, 0.4);
+    }
+    for (int k = 0; k < 4; ++k) {
+      add(pts, 3.2 + 0.01 * (k % 3 + 1), y, top_beyond ? 0.05 + 0.1 * k : 0.0);
+    }
+    for (double x = 3.245; x < 4.0; x += 0.05) {
+      add(pts, x, y, top_beyond ? 0.4 : 0.0);
+    }
+  }
+  Pose pose;
+  pose.sigma.roll = 0.001;
+  pose.sigma.pitch = 0.001;
+  Extrinsic mount;
+  mount.z = kLidarZ;
+  REQUIRE(map.ingest(pts, pose, mount).accepted == pts.size());
+  return map;
+}
+
+FineDerived derived_at(const TerrainMap& map, const TravConfig& cfg, double x, double y) {
+  const std::size_t s = map.window().slot(map.cell_of(x, y));
+  return derive_fine(map.slots()[s], map.pass_stats(s), cfg);
+}
+
+}  // namespace
+
+TEST_CASE("a step's top corner in front of the line: the cell beyond reaches as high",
+          "[trav][fine][face]") {
+  const TerrainMap map = corner_scene(true);
+  TravConfig cfg;
+  // Hand-worked: the front fine cell is flat at 0.4 m (lo = hi = 0.4), the neighbour beyond
+  // holds the face and the top (mean 0.3, spread 0.12 m: hi ≈ 0.42). The neighbour does not
+  // reach the front cell's bottom plus Δz_max (0.75 m), the first test of the rule; it does
+  // reach the front cell's top within two standard deviations of the means' difference (a few
+  // mm here), the second: any rise the front cell makes, the neighbour makes too.
+  const FineDerived f = derived_at(map, cfg, 3.1, 0.1);
+  const FineDerived o = derived_at(map, cfg, 3.3, 0.1);
+  REQUIRE(f.valid);
+  REQUIRE(o.valid);
+  CHECK(f.lo == Approx(0.4).margin(1e-3));
+  CHECK(f.hi == Approx(0.4).margin(1e-3));
+  CHECK(o.hi < f.lo + cfg.dz_max_m);
+  CHECK(o.hi >= f.hi - 2.0 * std::sqrt(f.var + o.var));
+  CHECK(map.pass_stats(map.window().slot(map.cell_of(3.1, 0.1))).all_far_edges() == kEdgeEast);
+  TravGrid on(map, cfg);
+  on.recompute_all(map, nullptr);
+  cfg.claim_edge_faces = false;
+  TravGrid off(map, cfg);
+  off.recompute_all(map, nullptr);
+  for (const double y : {-0.4, 0.0, 0.2}) {
+    CHECK(trinary(at(on, 3.0, y), 0.95) == Trinary::kFree);
+    CHECK(at(on, 3.4, y).p_obstacle >= 0.99F);
+    // Negative control: without the rule the corner's returns are a 0.4 m rise over the ground.
+    CHECK(at(off, 3.0, y).p_obstacle >= 0.95F);
+  }
+}
+
+TEST_CASE("a plank on the line with ground beyond: the front cell keeps its rise",
+          "[trav][fine][face]") {
+  // The same returns in front of the line, but beyond it only ground: the neighbour reaches
+  // neither test, so the 0.4 m top along the front cell's edge is the front cell's obstacle.
+  const TerrainMap map = corner_scene(false);
+  const TravConfig cfg;
+  const FineDerived f = derived_at(map, cfg, 3.1, 0.1);
+  const FineDerived o = derived_at(map, cfg, 3.3, 0.1);
+  REQUIRE(o.valid);
+  CHECK(o.hi < f.hi - 2.0 * std::sqrt(f.var + o.var));
+  TravGrid on(map, cfg);
+  on.recompute_all(map, nullptr);
+  for (const double y : {-0.4, 0.0, 0.2}) {
+    CHECK(at(on, 3.0, y).p_obstacle >= 0.95F);
+  }
 }

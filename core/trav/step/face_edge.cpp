@@ -1,6 +1,7 @@
 #include "core/trav/step/face_edge.hpp"
 
 #include <array>
+#include <cmath>
 
 #include "core/terrain/pass_stats.hpp"
 
@@ -26,7 +27,10 @@ bool sliver_of_neighbour(const RingWindow& fine, const FineDerived* derived, Cel
       continue;
     }
     const FineDerived& o = derived[fine.slot(n)];
-    if (o.valid && o.far_edges == 0 && o.hi >= reach) {
+    // f' holds the step over f's bottom, or reaches f's top within two standard deviations of
+    // the difference of their means (then every rise f makes, f' makes too).
+    const double level = d.hi - 2.0 * std::sqrt(d.var + o.var);
+    if (o.valid && o.far_edges == 0 && (o.hi >= reach || o.hi >= level)) {
       return true;
     }
   }

@@ -15,10 +15,17 @@
 //   - every return of f more than edge_ground_m above its lowest does, and f's returns away
 //     from every far edge are ground within edge_ground_m of that lowest (the ground in front
 //     of the face, which on drives another pose sees);
-// and its returns are taken as f''s, the cell across E, when
-//   - f' holds the step itself: its top reaches f's bottom plus Δz_max (hi_f' ≥ lo_f + Δz_max),
-//     and it is no sliver itself (so two cells never take each other's returns, and a sibling
-//     sliver along the same face takes nothing).
+// and its returns are taken as f''s, the cell across E, when f' is no sliver itself (so two
+// cells never take each other's returns, and a sibling sliver along the same face takes
+// nothing) and
+//   - f' holds the step itself: its top reaches f's bottom plus Δz_max (hi_f' ≥ lo_f + Δz_max);
+//     or
+//   - f' reaches f's top: hi_f' ≥ hi_f − 2√(v_f + v_f') (v the variances of the two means:
+//     level within the noise of their difference). Then every rise f makes with a lower cell,
+//     f' makes too, so no rise is lost by moving it across E. This is the case of returns of an
+//     object's top that range noise moved in front of the line its face stands on (a ray
+//     grazing the top's corner, shortened): f then holds nothing but returns at the top's
+//     height along E, its bottom is that height, and the first test cannot hold.
 // f is then not a higher end of its cell's rises; it stays a lower end for every cell, and its
 // returns and mean count as before. f' keeps its rise over f's bottom, so the obstacle is
 // attributed to the cell beyond the line, never lost; an empty f' takes nothing. A face further
