@@ -41,9 +41,13 @@ struct TerrainMapConfig {
   // resolution_m / 2.
   double edge_zone_m = 0.05;
   // Returns within this of the cell's lowest are its ground for the edge bits (the returns
-  // above it must all lie along the far edge, those away from it be ground): 3–5σ of flat
-  // ground's relief and range noise (0.02–0.03 m). In [0.02, 1] m.
-  double edge_ground_m = 0.1;
+  // above it must all lie along the far edge, those away from it be ground). It must hold the
+  // vertical scatter of flat ground's returns on an accumulated map, where each pose adds its
+  // attitude error times the range (0.3° at 10 m: σ 0.05 m; the lowest to the highest of a
+  // few hundred returns, ~5σ: 0.26 m), and stay below the traversability map's Δz_max (0.35 m),
+  // so that nothing it calls ground is a step by itself. 0.3 m: the training seeds' fit
+  // (docs/traversability.md, "A face on a cell's edge"). In [0.02, 1] m.
+  double edge_ground_m = 0.3;
   WeightParams weight;
 };
 

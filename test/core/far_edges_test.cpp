@@ -80,7 +80,8 @@ TEST_CASE("far edges: a cell's returns along the edge their rays leave by", "[te
 }
 
 TEST_CASE("far edges: ground inside the cell and a face along its far edge", "[terrain][edges]") {
-  const Rig r(0.05);
+  Rig r(0.05);
+  r.cfg.edge_ground_m = 0.1;  // the hand-worked heights below are against a 0.1 m ground
   TerrainMap map(r.cfg, 0.0, 0.0);
   const std::int32_t g = map.edge_ground_mm();
   REQUIRE(g == 100);
