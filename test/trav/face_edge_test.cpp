@@ -217,10 +217,11 @@ TEST_CASE("a step's top corner in front of the line: the cell beyond reaches as 
   const TerrainMap map = corner_scene(true);
   TravConfig cfg;
   // Hand-worked: the front fine cell is flat at 0.4 m (lo = hi = 0.4), the neighbour beyond
-  // holds the face and the top (mean 0.3, spread 0.12 m: hi ≈ 0.42). The neighbour does not
-  // reach the front cell's bottom plus Δz_max (0.75 m), the first test of the rule; it does
-  // reach the front cell's top within two standard deviations of the means' difference (a few
-  // mm here), the second: any rise the front cell makes, the neighbour makes too.
+  // holds the face and the top (mean 0.3, spread 0.12 m: lo ≈ 0.18, hi ≈ 0.42). The neighbour
+  // does not reach the front cell's bottom plus Δz_max (0.75 m), the first test of the rule;
+  // it spans the front cell's heights (top above its top, bottom below its bottom, each beyond
+  // two standard deviations of the means' difference, a few mm here), the second: any rise
+  // the front cell makes, the neighbour makes too.
   const FineDerived f = derived_at(map, cfg, 3.1, 0.1);
   const FineDerived o = derived_at(map, cfg, 3.3, 0.1);
   REQUIRE(f.valid);
@@ -229,6 +230,7 @@ TEST_CASE("a step's top corner in front of the line: the cell beyond reaches as 
   CHECK(f.hi == Approx(0.4).margin(1e-3));
   CHECK(o.hi < f.lo + cfg.dz_max_m);
   CHECK(o.hi >= f.hi - 2.0 * std::sqrt(f.var + o.var));
+  CHECK(o.lo <= f.lo - 2.0 * std::sqrt(f.var + o.var));
   CHECK(map.pass_stats(map.window().slot(map.cell_of(3.1, 0.1))).all_far_edges() == kEdgeEast);
   TravGrid on(map, cfg);
   on.recompute_all(map, nullptr);
@@ -257,5 +259,41 @@ TEST_CASE("a plank on the line with ground beyond: the front cell keeps its rise
   on.recompute_all(map, nullptr);
   for (const double y : {-0.4, 0.0, 0.2}) {
     CHECK(at(on, 3.0, y).p_obstacle >= 0.95F);
+  }
+}
+
+TEST_CASE("a ring crossing flat ground along a cell's far edge: no face, the cell stays known",
+          "[trav][fine][face]") {
+  // Flat ground (z = 0): the fine cells [2.8, 3.0) unseen, [3.0, 3.2) hit only 1–3 cm in
+  // front of its east edge (one ring crossing it at range), the ground beyond seen from 3.2 m
+  // on. The neighbour is as high as the front cell but does not reach below it: it holds no
+  // face, so the front cell is no sliver and its cell is known and free. (A rule that took
+  // any neighbour as high as f would leave the cell [2.8, 3.2) no higher end at all: unknown.)
+  TerrainMapConfig mc;
+  mc.cells_x = 60;
+  mc.cells_y = 60;
+  TerrainMap map(mc, 0.0, 0.0);
+  std::vector<LidarPoint> pts;
+  for (double y = -0.575; y < 0.6; y += 0.05) {
+    for (int k = 0; k < 3; ++k) {
+      add(pts, 3.2 - 0.01 * (k + 1), y, 0.0);
+    }
+    for (double x = 3.225; x < 4.0; x += 0.05) {
+      add(pts, x, y, 0.0);
+    }
+  }
+  Pose pose;
+  pose.sigma.roll = 0.001;
+  pose.sigma.pitch = 0.001;
+  Extrinsic mount;
+  mount.z = kLidarZ;
+  REQUIRE(map.ingest(pts, pose, mount).accepted == pts.size());
+  CHECK(map.pass_stats(map.window().slot(map.cell_of(3.1, 0.1))).all_far_edges() == kEdgeEast);
+  const TravConfig cfg;
+  TravGrid on(map, cfg);
+  on.recompute_all(map, nullptr);
+  for (const double y : {-0.4, 0.0, 0.2}) {
+    CHECK(at(on, 3.0, y).known());
+    CHECK(trinary(at(on, 3.0, y), 0.95) == Trinary::kFree);
   }
 }

@@ -32,7 +32,8 @@ struct Own {
 
 // The face-edge rule (core/trav/step/face_edge.hpp), written out again: every return of f
 // lies along a far edge, across which a neighbour that is no sliver itself reaches f's bottom
-// plus Δz_max, or f's top less twice the standard deviation of the two means' difference.
+// plus Δz_max, or spans f's heights (top above f's top, bottom below f's bottom, each by more
+// than twice the standard deviation of the two means' difference).
 bool sliver(const RingWindow& fine, const std::vector<FineDerived>& derived, CellIndex g,
             const FineDerived& d, double dz_max) {
   const std::array<std::pair<std::uint32_t, CellIndex>, 4> across = {
@@ -44,8 +45,9 @@ bool sliver(const RingWindow& fine, const std::vector<FineDerived>& derived, Cel
     if ((d.far_edges & bit) != 0 && fine.contains(n)) {
       const FineDerived& o = derived[fine.slot(n)];
       const bool step = o.hi >= d.lo + dz_max;
-      const bool level = o.hi >= d.hi - 2.0 * std::sqrt(d.var + o.var);
-      if (o.valid && o.far_edges == 0 && (step || level)) {
+      const double t = 2.0 * std::sqrt(d.var + o.var);
+      const bool spans = o.hi >= d.hi - t && o.lo <= d.lo - t;
+      if (o.valid && o.far_edges == 0 && (step || spans)) {
         return true;
       }
     }

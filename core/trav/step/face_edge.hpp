@@ -20,12 +20,16 @@
 // nothing) and
 //   - f' holds the step itself: its top reaches f's bottom plus Δz_max (hi_f' ≥ lo_f + Δz_max);
 //     or
-//   - f' reaches f's top: hi_f' ≥ hi_f − 2√(v_f + v_f') (v the variances of the two means:
-//     level within the noise of their difference). Then every rise f makes with a lower cell,
-//     f' makes too, so no rise is lost by moving it across E. This is the case of returns of an
-//     object's top that range noise moved in front of the line its face stands on (a ray
-//     grazing the top's corner, shortened): f then holds nothing but returns at the top's
-//     height along E, its bottom is that height, and the first test cannot hold.
+//   - f' spans f's heights: hi_f' ≥ hi_f − t and lo_f' ≤ lo_f − t, t = 2√(v_f + v_f') (v the
+//     variances of the two means: beyond the noise of their difference). Then every rise f
+//     makes with a lower cell, f' makes too, so no rise is lost by moving it across E; and f'
+//     reaching below f says it holds the face f's returns came off, not the same flat ground
+//     (a ring crossing flat ground along f's far edge puts f in the zone too, and f' as high
+//     as f; taken as slivers, such cells left their cells with no higher end, unknown). This
+//     is the case of returns of an object's top that range noise moved in front of the line
+//     its face stands on (a ray grazing the top's corner, shortened): f then holds nothing but
+//     returns at the top's height along E, its bottom is that height, and the first test
+//     cannot hold.
 // f is then not a higher end of its cell's rises; it stays a lower end for every cell, and its
 // returns and mean count as before. f' keeps its rise over f's bottom, so the obstacle is
 // attributed to the cell beyond the line, never lost; an empty f' takes nothing. A face further
