@@ -29,12 +29,26 @@ void findings_detector(Ctx& c) {
       "of a vertical face that the face's returns spill into (range noise and the pose's "
       "error move them by 2–5 cm, and many faces in the worlds lie on grid lines), which no "
       "prior changes. The face-edge rule (docs/traversability.md, \"A face on a cell's "
-      "edge\") takes a fine cell whose returns above its ground all lie within 5 cm of the "
-      "edge their rays leave it by (any other returns being ground inside it), beyond which "
-      "the neighbour holds the step, as a sliver of that neighbour's face: without it, on the "
-      "same replays, obstacle calls at 95 %% were %.1f %% / %.1f %% true with recall %.3f / "
-      "%.3f (with it %.3f / %.3f). What remains, most of it on drives and still next to true "
-      "obstacles, was not analysed cell by cell after the rule.\n",
+      "edge\") takes a fine cell whose returns more than 0.3 m above its lowest all lie "
+      "within 5 cm of the edge their rays leave it by (any other returns being ground inside "
+      "it), beyond which the neighbour holds the step or spans the cell's heights, as a "
+      "sliver of that neighbour's face: without it, on the same replays, obstacle calls at "
+      "95 %% were %.1f %% / %.1f %% true with recall %.3f / %.3f (with it %.3f / %.3f). The "
+      "false calls on the training seeds' drives were analysed cell by cell "
+      "(docs/traversability.md, \"What the rule leaves\"): of 50 (of 984 calls) before the "
+      "rule's last change, 32 were returns in front of a face standing in the neighbour, 4 an "
+      "object's "
+      "top carried past its far edge by range noise, 6 the end of a berm (a slope of 0.4–0.5 "
+      "read as a step across the 1.2 m patch), 6 a canopy above the 2.5 m clearance, 2 of "
+      "few returns. The second claim test (a neighbour spanning the sliver's heights: an "
+      "object's top corner in front of the line) and a ground tolerance that holds an "
+      "accumulated map's vertical scatter (0.3 m, fitted on those seeds) leave 41 there: 23 "
+      "faces (6 slivers whose many returns reach beyond the 5 cm zone, as the chance that all "
+      "n lie in a fixed zone falls with n; 4 tops' corners whose neighbour does not reach "
+      "2σ below them; 8 tall faces or a vehicle's corner with returns on both sides of the "
+      "zone; 5 others), the 4 tops, 6 berm, 6 canopy, 2 few-return cells. Telling the faces "
+      "apart needs a per-cell statistic of the returns' distances to the edge (not done); the "
+      "berm and the canopy need a rise scaled by distance and a clearance (not done).\n",
       c.ece_single, c.ece_single <= 0.05 ? "met" : "missed", c.ece_drive,
       c.ece_drive <= 0.05 ? "met" : "missed", c.flat_prior_ece_single, c.flat_prior_ece_drive,
       c.unknown95_single, c.unknown95_drive, c.flat_prior_unknown95_drive, 100.0 * c.prec95_single,
