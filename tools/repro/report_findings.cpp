@@ -5,6 +5,28 @@
 namespace terrastat::repro::report_detail {
 namespace {
 
+// The cell-by-cell analysis of the training seeds' false calls (docs/traversability.md, "What
+// the rule leaves"): measured once with a dump that is not part of the tool, so stated, not
+// recomputed; the rest of the paragraph findings_detector wrote.
+void findings_training_analysis(Ctx& c) {
+  c.md.f(
+      "The false calls on the training seeds' drives were analysed cell by cell "
+      "(docs/traversability.md, \"What the rule leaves\"): of 50 (of 984 calls) before the "
+      "rule's last change, 32 were returns in front of a face standing in the neighbour, 4 an "
+      "object's "
+      "top carried past its far edge by range noise, 6 the end of a berm (a slope of 0.4–0.5 "
+      "read as a step across the 1.2 m patch), 6 a canopy above the 2.5 m clearance, 2 of "
+      "few returns. The second claim test (a neighbour spanning the sliver's heights: an "
+      "object's top corner in front of the line) and a ground tolerance that holds an "
+      "accumulated map's vertical scatter (0.3 m, fitted on those seeds) leave 41 there: 23 "
+      "faces (6 slivers whose many returns reach beyond the 5 cm zone, as the chance that all "
+      "n lie in a fixed zone falls with n; 4 tops' corners whose neighbour does not reach "
+      "2σ below them; 8 tall faces or a vehicle's corner with returns on both sides of the "
+      "zone; 5 others), the 4 tops, 6 berm, 6 canopy, 2 few-return cells. Telling the faces "
+      "apart needs a per-cell statistic of the returns' distances to the edge (not done); the "
+      "berm and the canopy need a rise scaled by distance and a clearance (not done).\n");
+}
+
 // The new default's calibration and edge alignment (section 6).
 void findings_detector(Ctx& c) {
   c.md.f(
@@ -33,22 +55,7 @@ void findings_detector(Ctx& c) {
       "within 5 cm of the edge their rays leave it by (any other returns being ground inside "
       "it), beyond which the neighbour holds the step or spans the cell's heights, as a "
       "sliver of that neighbour's face: without it, on the same replays, obstacle calls at "
-      "95 %% were %.1f %% / %.1f %% true with recall %.3f / %.3f (with it %.3f / %.3f). The "
-      "false calls on the training seeds' drives were analysed cell by cell "
-      "(docs/traversability.md, \"What the rule leaves\"): of 50 (of 984 calls) before the "
-      "rule's last change, 32 were returns in front of a face standing in the neighbour, 4 an "
-      "object's "
-      "top carried past its far edge by range noise, 6 the end of a berm (a slope of 0.4–0.5 "
-      "read as a step across the 1.2 m patch), 6 a canopy above the 2.5 m clearance, 2 of "
-      "few returns. The second claim test (a neighbour spanning the sliver's heights: an "
-      "object's top corner in front of the line) and a ground tolerance that holds an "
-      "accumulated map's vertical scatter (0.3 m, fitted on those seeds) leave 41 there: 23 "
-      "faces (6 slivers whose many returns reach beyond the 5 cm zone, as the chance that all "
-      "n lie in a fixed zone falls with n; 4 tops' corners whose neighbour does not reach "
-      "2σ below them; 8 tall faces or a vehicle's corner with returns on both sides of the "
-      "zone; 5 others), the 4 tops, 6 berm, 6 canopy, 2 few-return cells. Telling the faces "
-      "apart needs a per-cell statistic of the returns' distances to the edge (not done); the "
-      "berm and the canopy need a rise scaled by distance and a clearance (not done).\n",
+      "95 %% were %.1f %% / %.1f %% true with recall %.3f / %.3f (with it %.3f / %.3f). ",
       c.ece_single, c.ece_single <= 0.05 ? "met" : "missed", c.ece_drive,
       c.ece_drive <= 0.05 ? "met" : "missed", c.flat_prior_ece_single, c.flat_prior_ece_drive,
       c.unknown95_single, c.unknown95_drive, c.flat_prior_unknown95_drive, 100.0 * c.prec95_single,
@@ -61,6 +68,7 @@ void findings_detector(Ctx& c) {
       c.false95_single[2], c.false95_drive[2], 100.0 * c.no_claim_prec95_single,
       100.0 * c.no_claim_prec95_drive, c.no_claim_recall95_single, c.no_claim_recall95_drive,
       c.recall95_single, c.recall95_drive);
+  findings_training_analysis(c);
   c.md.f(
       "- **Edge alignment (target: found edge cells change by < 5 %%):** see section 4. "
       "Counting every edge cell with returns, the shift changes which cells on the box's "
