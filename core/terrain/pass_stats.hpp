@@ -44,7 +44,8 @@
 // whose returns are a face standing on its edge (range noise puts about half of a face's
 // returns on each side of the line it stands on) looks like a cell with a face inside it; a
 // cell whose returns all lie along its far edge, or whose only returns away from it are flat
-// ground, can be told apart (core/trav/step/face_edge.hpp). The cache line's last four bytes.
+// ground, can be told apart (core/trav/step/face_edge.hpp). The cache line's last six bytes
+// (two of them the pending returns', note_edges; room made by a 16-bit open_n).
 #include <array>
 #include <climits>
 #include <cmath>
@@ -72,7 +73,15 @@ struct alignas(64) PassStats {
   // The open pose: its id, and per cell W_p, A_p, n_p and Σ w d, Σ w d² (d = z − the cell's
   // CellStats::zref).
   std::uint32_t open_pose = 0;
-  std::uint32_t open_n = 0;
+  // Saturating: past 65 535 returns of one pose in one cell, b W_p² / n_p and (1 − 1/n_p)
+  // move by less than 2e-5 of themselves (and the first only up: the variance over-stated).
+  std::uint16_t open_n = 0;
+  // note_edges' pending returns: those near a far edge that stood within edge_ground_m of the
+  // lowest when they came (cand_edges: the AND of their edge bits, kNoHigh: none), and how
+  // high the highest of them stands above the lowest now (cm, rounded up, saturating). When
+  // a new lowest lifts that past edge_ground_m, their bits go into the high nibble.
+  std::uint8_t cand_edges = kNoHigh;
+  std::uint8_t cand_top_cm = 0;
   float open_w = 0.0F;
   float open_a = 0.0F;
   float open_swd = 0.0F;
@@ -140,7 +149,7 @@ inline void add_return(PassStats& s, std::uint32_t pose, float w, float d, float
   s.open_a += rho - k * w;
   s.open_swd += wd;
   s.open_swd2 += wd * d;
-  ++s.open_n;
+  s.open_n = static_cast<std::uint16_t>(s.open_n + (s.open_n < UINT16_MAX ? 1U : 0U));
 }
 
 // Edge bits of a return's position in its cell (locate_simd.hpp): within the edge zone of
@@ -151,8 +160,19 @@ inline constexpr std::uint32_t kEdgeSouth = 4;  // −y
 inline constexpr std::uint32_t kEdgeNorth = 8;  // +y
 
 // A return's edge bits and height d (m above zref) into the cell's (above); `first`: the cell's
-// first return. Heights in whole mm (rounded, clamped to ±32.767 m), the inner height in cm
-// rounded up; integer arithmetic after that one rounding: the same on every target, no libm.
+// first return. Heights in whole mm (rounded, clamped to ±32.767 m), the inner and pending
+// heights in cm rounded up; integer arithmetic after that one rounding: the same on every
+// target, no libm.
+//
+// Order: a return is judged against the lowest return so far, and a lower one may come
+// later. A return near no far edge that ends up above the ground band is covered by the inner
+// height, grown by each drop. One near a far edge that stood within the band when it came is
+// pending (cand_*): when a new lowest lifts the highest pending return out of the band, the
+// AND of every pending return's bits goes into the high nibble and the pending set starts
+// again. That ANDs in some returns still inside the band (fewer edges, never more), and once
+// a return's bits are in the high nibble a later drop cannot add anything it would: the
+// edges found are always a subset of those the whole set of returns gives in any order
+// (far_edges_test checks this against that definition, in every order).
 inline void note_edges(PassStats& s, std::uint32_t edges, float d, bool first,
                        std::int32_t ground_mm) noexcept {
   const auto e = static_cast<std::uint32_t>(edges & 0x0FU);
@@ -165,11 +185,23 @@ inline void note_edges(PassStats& s, std::uint32_t edges, float d, bool first,
   std::uint32_t all = first ? e : (s.far_edges & 0x0FU) & e;
   std::uint32_t high = first ? PassStats::kNoHigh : static_cast<std::uint32_t>(s.far_edges >> 4U);
   std::uint32_t inner = first ? PassStats::kNoInner : s.inner_above_cm;
+  std::uint32_t cand = first ? PassStats::kNoHigh : s.cand_edges;
+  std::uint32_t cand_top = first ? 0U : s.cand_top_cm;
   std::int32_t low = first || s.low_mm == PassStats::kNoLow ? mm : s.low_mm;
-  if (mm < low) {  // a new lowest: the inner height above it grows by the drop
+  if (mm < low) {  // a new lowest: the heights above it grow by the drop
+    const auto drop_cm = static_cast<std::uint32_t>((low - mm + 9) / 10);
     if (inner != PassStats::kNoInner) {
-      const std::uint32_t grown = inner + static_cast<std::uint32_t>((low - mm + 9) / 10);
+      const std::uint32_t grown = inner + drop_cm;
       inner = grown > 254U ? 254U : grown;
+    }
+    if (cand != PassStats::kNoHigh) {
+      const std::uint32_t grown = cand_top + drop_cm;
+      cand_top = grown > 254U ? 254U : grown;
+      if (static_cast<std::int32_t>(cand_top) * 10 > ground_mm) {  // out of the band
+        high = high == PassStats::kNoHigh ? cand : (high & cand);
+        cand = PassStats::kNoHigh;
+        cand_top = 0;
+      }
     }
     low = mm;
   }
@@ -181,9 +213,15 @@ inline void note_edges(PassStats& s, std::uint32_t edges, float d, bool first,
   }
   if (above > ground_mm) {
     high = high == PassStats::kNoHigh ? e : (high & e);
+  } else if (e != 0) {
+    cand = cand == PassStats::kNoHigh ? e : (cand & e);
+    const auto cm = static_cast<std::uint32_t>((above + 9) / 10);
+    cand_top = cm > cand_top ? cm : cand_top;
   }
   s.far_edges = static_cast<std::uint8_t>(all | (high << 4U));
   s.inner_above_cm = static_cast<std::uint8_t>(inner);
+  s.cand_edges = static_cast<std::uint8_t>(cand);
+  s.cand_top_cm = static_cast<std::uint8_t>(cand_top);
   s.low_mm = static_cast<std::int16_t>(low);
 }
 

@@ -2,7 +2,11 @@
 // locate_simd.hpp): the far edges (those a return's ray leaves the cell by) that every return
 // of a cell lies within edge_zone_m of. Hand-placed returns from a lidar at the origin, 0.2 m
 // cells, a 0.05 m zone (a quarter of a cell).
+#include <algorithm>
+#include <array>
 #include <catch2/catch.hpp>
+#include <cmath>
+#include <random>
 #include <vector>
 
 #include "core/terrain/pass_stats.hpp"
@@ -133,4 +137,113 @@ TEST_CASE("far edges: a zone of 0 puts no return near an edge; the loader bounds
   CHECK(check_config(c) != nullptr);
   c.edge_zone_m = -0.01;
   CHECK(check_config(c) != nullptr);
+}
+
+namespace {
+
+struct Ret {
+  float z;  // m above zref
+  std::uint32_t e;
+};
+
+// The sliver edges the definition gives for a whole set of returns, with no order
+// (face_edge.hpp): those every return lies near; else those every return standing more than
+// g mm above the lowest lies near, when every return near no far edge is within g of it.
+// Written from the definition, independently of note_edges' incremental bookkeeping.
+std::uint32_t sliver_of_set(const std::vector<Ret>& rs, std::int32_t g) {
+  const auto mm = [](float z) { return static_cast<std::int32_t>(std::lround(z * 1000.0F)); };
+  std::int32_t low = mm(rs[0].z);
+  std::uint32_t all = 0x0F;
+  for (const Ret& r : rs) {
+    low = std::min(low, mm(r.z));
+    all &= r.e;
+  }
+  if (all != 0) {
+    return all;
+  }
+  std::uint32_t high = 0x0F;
+  bool any_high = false;
+  bool ground_inside = false;
+  for (const Ret& r : rs) {
+    const std::int32_t above = mm(r.z) - low;
+    if (above > g) {
+      high &= r.e;
+      any_high = true;
+    }
+    if (r.e == 0) {
+      ground_inside = true;
+      if (above > g) {
+        return 0;  // a return inside the cell, above the ground: something of its own
+      }
+    }
+  }
+  return any_high && ground_inside ? high : 0;
+}
+
+std::uint32_t sliver_in_order(const std::vector<Ret>& rs, std::int32_t g) {
+  PassStats s;
+  for (std::size_t i = 0; i < rs.size(); ++i) {
+    note_edges(s, rs[i].e, rs[i].z, i == 0, g);
+  }
+  return sliver_edges(s, g);
+}
+
+}  // namespace
+
+// The order returns arrive in must not make a sliver: each is judged against the lowest
+// return so far, and a lower one may come later (review finding: a 0.9 m return near the
+// east edge, taken as ground while it was the lowest, left out of the high edges once the
+// ground came, so the cell read as a sliver of its north neighbour while a return 0.9 m up
+// lay nowhere near north).
+TEST_CASE("far edges: the arrival order never makes a sliver the set of returns is not",
+          "[terrain][edges]") {
+  const std::int32_t g = 100;
+  // The finding's case, in all six orders: never a sliver (0.9 m near east, 0.5 m near north).
+  std::vector<Ret> rs{{0.90F, kEdgeEast}, {0.00F, 0}, {0.50F, kEdgeNorth}};
+  REQUIRE(sliver_of_set(rs, g) == 0);
+  std::sort(rs.begin(), rs.end(), [](const Ret& a, const Ret& b) { return a.z < b.z; });
+  int orders = 0;
+  do {
+    CHECK(sliver_in_order(rs, g) == 0);
+    ++orders;
+  } while (std::next_permutation(rs.begin(), rs.end(),
+                                 [](const Ret& a, const Ret& b) { return a.z < b.z; }));
+  CHECK(orders == 6);
+  // A face along the north edge over ground inside the cell: a sliver of north in every
+  // order (the pending returns cost nothing here), the face's first return arriving first
+  // included.
+  std::vector<Ret> face{{0.00F, 0},
+                        {0.02F, 0},
+                        {0.30F, kEdgeNorth},
+                        {0.50F, kEdgeNorth},
+                        {0.90F, kEdgeNorth | kEdgeEast}};
+  REQUIRE(sliver_of_set(face, g) == kEdgeNorth);
+  orders = 0;
+  do {
+    CHECK(sliver_in_order(face, g) == kEdgeNorth);
+    ++orders;
+  } while (std::next_permutation(face.begin(), face.end(),
+                                 [](const Ret& a, const Ret& b) { return a.z < b.z; }));
+  CHECK(orders == 120);
+  // Random sets in random orders: the edges found are always among those of the set (fewer
+  // are allowed: the pending returns are ANDed in together, some still inside the band).
+  std::mt19937 rng(20261218);
+  std::uniform_int_distribution<int> cm(-40, 120);
+  std::uniform_int_distribution<int> bits(0, 3);
+  const std::array<std::uint32_t, 4> pick{0, kEdgeNorth, kEdgeEast, kEdgeNorth | kEdgeEast};
+  int slivers = 0;
+  for (int t = 0; t < 4000; ++t) {
+    std::vector<Ret> set(2 + static_cast<std::size_t>(t % 6));
+    for (Ret& r : set) {
+      r = {0.01F * static_cast<float>(cm(rng)), pick[static_cast<std::size_t>(bits(rng))]};
+    }
+    const std::uint32_t want = sliver_of_set(set, g);
+    slivers += want != 0 ? 1 : 0;
+    for (int k = 0; k < 4; ++k) {
+      std::shuffle(set.begin(), set.end(), rng);
+      const std::uint32_t got = sliver_in_order(set, g);
+      CHECK((got & ~want) == 0);
+    }
+  }
+  CHECK(slivers > 200);  // the random sets do reach the sliver branch
 }

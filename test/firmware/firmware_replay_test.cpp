@@ -25,7 +25,7 @@ using terrastat::firmware::RunReport;
 // release, ASan and qemu-aarch64 stages all check it. A change to the pipeline's
 // arithmetic, the simulator or the task set changes it — and must, so update it
 // deliberately, saying why, in the same commit.
-constexpr std::uint64_t kReferenceHash = 0x05ccebb0f1f887fbULL;
+constexpr std::uint64_t kReferenceHash = 0x4cbd178ab692cf0cULL;
 
 terrastat::config::Config default_config() {
   auto loaded = terrastat::config::load_file(TERRASTAT_DEFAULT_CONFIG);
