@@ -11,6 +11,12 @@ const char* check_config(const MapStageConfig& c) noexcept {
   if (const char* why = check_config(c.trav)) {
     return why;
   }
+  // The face-edge rule takes returns within edge_ground_m of a cell's lowest for its ground
+  // (core/trav/step/face_edge.hpp): a band as tall as a step would hide one.
+  if (!(c.terrain.edge_ground_m < c.trav.dz_max_m)) {
+    return "terrain_map.edge_ground_m must be below traversability.dz_max_m (a rise it takes "
+           "for ground would be a step)";
+  }
   if (c.chunk_points == 0 || c.chunk_points > 65536) {
     return "map.chunk_points must be in 1..65536";
   }

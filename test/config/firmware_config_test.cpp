@@ -216,6 +216,8 @@ TEST_CASE("firmware config: the GPIO roles are read by chip and line name and ch
       {"[gpio]\nheartbeat_toggle_s = 11.0\n", "gpio.heartbeat_toggle_s"},
       // Faster than the monitor that toggles it (5 ms by default): it would come out at 5 ms.
       {"[gpio]\nheartbeat_toggle_s = 0.004\n", "at least tasks.monitor.period_s"},
+      // The face-edge rule's ground band as tall as the step it must not hide (0.35 m).
+      {"[terrain_map]\nedge_ground_m = 0.35\n", "edge_ground_m must be below"},
       {"[gpio]\nheartbeat_line = 3\n", "heartbeat_line has the wrong type"},
       {"[gpio]\nwatchdog_line = \"x\"\n", "unknown key 'watchdog_line'"},
       {"[ins]\nsource = \"can\"\n[gpio]\npps_chip = \"c\"\npps_line = \"pps\"\n",
