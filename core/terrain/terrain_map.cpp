@@ -88,7 +88,8 @@ TerrainMap::TerrainMap(const TerrainMapConfig& config, double centre_x, double c
       cells_(window_.cell_count()),
       changed_(blocks_.cell_count(), 0),
       passes_(window_.cell_count()),
-      range_var_(config.weight.range_sigma_m * config.weight.range_sigma_m) {}
+      range_var_(config.weight.range_sigma_m * config.weight.range_sigma_m),
+      edge_ground_mm_(static_cast<std::int32_t>(std::lround(config.edge_ground_m * 1000.0))) {}
 
 CellIndex TerrainMap::cell_of(double x, double y) const noexcept {
   return CellIndex{static_cast<std::int32_t>(std::floor(x / config_.resolution_m)),

@@ -113,10 +113,9 @@ class TerrainMap {
   // are reset on its first return, not when it is recycled). Each ingest call is one pose;
   // add_sample's samples are independent. Not handed over (the global maps keep the paper's
   // moments).
-  // edge_ground_m in whole mm (note_edges, sliver_edges).
-  [[nodiscard]] std::int32_t edge_ground_mm() const noexcept {
-    return static_cast<std::int32_t>(std::lround(config_.edge_ground_m * 1000.0));
-  }
+  // edge_ground_m in whole mm (note_edges, sliver_edges), rounded once at construction: the
+  // fine-step grid asks it per derived cell, and libm's lround cost 7 instructions a return.
+  [[nodiscard]] std::int32_t edge_ground_mm() const noexcept { return edge_ground_mm_; }
   [[nodiscard]] PassStats pass_stats(std::size_t slot) const noexcept {
     return settled(passes_[slot], range_var_);
   }
@@ -157,6 +156,7 @@ class TerrainMap {
   // Companion of cells_ (same slot): per-pose statistics, one cache line each.
   std::vector<PassStats, CacheAlignedAllocator<PassStats>> passes_;
   double range_var_ = 0.0;  // σ_range², m² (the per-pose statistics' independent part)
+  std::int32_t edge_ground_mm_ = 0;  // edge_ground_m in whole mm
   std::uint32_t pose_id_ = 0;
   IngestCounts totals_;
 };
