@@ -155,7 +155,7 @@ class TerrainMap {
   std::vector<std::uint8_t, CacheAlignedAllocator<std::uint8_t>> changed_;
   // Companion of cells_ (same slot): per-pose statistics, one cache line each.
   std::vector<PassStats, CacheAlignedAllocator<PassStats>> passes_;
-  double range_var_ = 0.0;  // σ_range², m² (the per-pose statistics' independent part)
+  double range_var_ = 0.0;           // σ_range², m² (the per-pose statistics' independent part)
   std::int32_t edge_ground_mm_ = 0;  // edge_ground_m in whole mm
   std::uint32_t pose_id_ = 0;
   IngestCounts totals_;
