@@ -66,7 +66,7 @@ LiveDrive make_drive(double length_m);
 const LiveDrive& live_drive();
 // CLOCK_REALTIME now (the CAN log's clock live).
 TimeNs realtime_now();
-using terrastat::test::free_udp_port;  // test/support/free_udp_port.hpp
+using terrastat::test::free_udp_ports;  // test/support/free_udp_port.hpp
 // The default configuration, a 100 m global extent (a fast checkpoint), no CAN socket
 // (cells to OUT/cost.candump), and live input: the shipped [lidar] and [ins] sections
 // replaced by the test's. Written to `path`, which is returned.

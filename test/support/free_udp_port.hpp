@@ -2,8 +2,9 @@
 // UDP ports free on loopback now, for the tests that run terrastatd on loopback UDP: bound to
 // port 0, read back, released (another process may take one before the caller binds it; on a
 // test machine that does not happen). Several at once stay bound until every one is read, so
-// they are distinct: two single calls can return the same port, which the config refuses
-// (the data and position ports must differ). Test code: REQUIREs on failure.
+// they are distinct: two single calls could return the same port, which the config refuses
+// (the data and position ports must differ), so there is no single-port form. Test code:
+// REQUIREs on failure.
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
@@ -36,7 +37,5 @@ std::array<std::uint16_t, N> free_udp_ports() {
   }
   return ports;
 }
-
-inline std::uint16_t free_udp_port() { return free_udp_ports<1>()[0]; }
 
 }  // namespace terrastat::test

@@ -59,7 +59,7 @@ std::string write_config(const std::string& path, std::uint16_t data_port,
                          std::uint16_t position_port, const std::string& extra = "",
                          bool light = true);
 
-using terrastat::test::free_udp_port;  // test/support/free_udp_port.hpp
+using terrastat::test::free_udp_ports;  // test/support/free_udp_port.hpp
 // The INS line: the bench VM's null-modem pair of 8250s (TERRASTAT_BENCHVM_PAIR), lossless
 // however slowly the guest drains it (docs/benchvm.md). terrastatd reads one end, the
 // feeder writes the other.

@@ -28,11 +28,9 @@ namespace live = terrastat::test::hil::live;
 TEST_CASE("HIL: live terrastatd on vcan0, UART, UDP and gpio-sim equals the offline replay",
           "[vm][hil]") {
   const std::string dir = scratch("live");
-  const std::uint16_t dport = free_udp_port();
-  std::uint16_t pport = free_udp_port();
-  while (pport == dport) {
-    pport = free_udp_port();
-  }
+  const auto ports = free_udp_ports<2>();  // distinct: bound together
+  const std::uint16_t dport = ports[0];
+  const std::uint16_t pport = ports[1];
   const std::string cfg = write_config(dir + "/hil.toml", dport, pport, kVmTaskSet);
   mark("live run");
   const bool two_cpus = harness_on_last_cpu();

@@ -60,9 +60,11 @@ TEST_CASE("HIL faults 5, 6: a lossy network, a flood from another host, a spoofe
           "[vm][hil]") {
   mark("network faults");
   const std::string dir = scratch("network");
-  const std::uint16_t dport = free_udp_port();
-  const std::uint16_t pport = static_cast<std::uint16_t>(dport == 65535 ? 1024 : dport + 1);
-  const std::uint16_t sensor_port = free_udp_port();  // the sensor's own source port
+  // Data, position and the sensor's own source port: distinct, bound together.
+  const auto ports = free_udp_ports<3>();
+  const std::uint16_t dport = ports[0];
+  const std::uint16_t pport = ports[1];
+  const std::uint16_t sensor_port = ports[2];
   std::string cfg = write_config(dir + "/hil.toml", dport, pport, kVmTaskSet);
   {
     // The sensor's source ports filtered too (a Velodyne sends from 2368 and 8308; here one

@@ -88,8 +88,9 @@ TEST_CASE("HIL fault 11: a bad configuration is refused with file:line, nothing 
 TEST_CASE("HIL fault 10: a stuck map task stops the heartbeat; it resumes after", "[vm][hil]") {
   mark("stuck task");
   const std::string dir = scratch("stuck");
-  const std::uint16_t dport = free_udp_port();
-  const std::uint16_t pport = static_cast<std::uint16_t>(dport == 65535 ? 1024 : dport + 1);
+  const auto ports = free_udp_ports<2>();  // distinct: bound together
+  const std::uint16_t dport = ports[0];
+  const std::uint16_t pport = ports[1];
   const std::string cfg = write_config(dir + "/hil.toml", dport, pport, kVmTaskSet);
   PlatformProbe probe;  // the platform's own latency during the run (timing checks only)
   Sampler lines;
