@@ -27,13 +27,18 @@ bool sliver_of_neighbour(const RingWindow& fine, const FineDerived* derived, Cel
       continue;
     }
     const FineDerived& o = derived[fine.slot(n)];
-    // f' holds the step over f's bottom, or spans f's heights: its top reaches f's top and its
-    // bottom lies below f's, each by more than two standard deviations of the difference of
-    // their means (then every rise f makes, f' makes too, and f' holds the face f's returns
-    // came off, not the same flat ground).
+    if (!o.valid || o.far_edges != 0) {
+      continue;  // an empty f' takes nothing; a sliver never takes another's returns
+    }
+    if (o.hi >= reach) {
+      return true;  // f' holds the step over f's bottom
+    }
+    // Or f' spans f's heights: its top reaches f's top and its bottom lies below f's, each by
+    // more than two standard deviations of the difference of their means (then every rise f
+    // makes, f' makes too, and f' holds the face f's returns came off, not the same flat
+    // ground). The square root only here: most neighbours are decided above.
     const double t = 2.0 * std::sqrt(d.var + o.var);
-    const bool spans = o.hi >= d.hi - t && o.lo <= d.lo - t;
-    if (o.valid && o.far_edges == 0 && (o.hi >= reach || spans)) {
+    if (o.hi >= d.hi - t && o.lo <= d.lo - t) {
       return true;
     }
   }
