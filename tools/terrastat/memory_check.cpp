@@ -3,7 +3,6 @@
 #include <sys/resource.h>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -14,13 +13,9 @@
 #include "core/terrain/pass_stats.hpp"
 #include "core/trav/global/global_trav_map.hpp"
 #include "core/trav/global/global_trav_map_tiled.hpp"
-#include "core/trav/grid/trav_cell.hpp"
-#include "core/trav/step/fine_step.hpp"
-#include "core/trav/step/fine_step_blocks.hpp"
+#include "core/trav/grid/trav_grid.hpp"
+#include "core/trav/grid/trav_layer.hpp"
 #include "core/trav/step/fine_step_grid.hpp"
-#include "core/trav/step/step_batch.hpp"
-#include "core/trav/step/step_chunk.hpp"
-#include "core/trav/step/step_hazard.hpp"
 #include "hal/ins/attitude.hpp"
 #include "pipeline/map_stage.hpp"
 #include "pipeline/snapshot_cells.hpp"
@@ -29,28 +24,6 @@ namespace terrastat::cli {
 namespace {
 
 constexpr std::uint64_t kMiB = std::uint64_t{1} << 20;
-
-// Mirrors of private members whose element types are not visible here. Each is held to the
-// real structure by the allocation test (test/cli/memory_check_test.cpp); the integrator
-// should move these figures into the structures (TravGrid::bytes_for,
-// FineStepGrid::bytes_for) so that they cannot drift.
-// TravGrid::Pending and TravGrid::Work (core/trav/grid/trav_grid.hpp).
-struct TravPendingMirror {
-  std::uint32_t slot = 0;
-  std::uint8_t first_lane = 0;
-  StepPrep prep;
-};
-struct TravWorkMirror {
-  StepBatch batch;
-  std::array<TravPendingMirror, kStepBatch> pending;
-  CellChunk chunk;
-};
-// FineStepGrid::RiseMemo (core/trav/step/fine_step_grid.hpp).
-struct RiseMemoMirror {
-  std::uint64_t e_bits = 0;
-  std::uint64_t v_bits = 0;
-  bool ok = false;
-};
 
 std::uint64_t fine_cells(const TerrainMapConfig& t) {
   return static_cast<std::uint64_t>(std::max(t.cells_x, 0)) *
@@ -65,11 +38,6 @@ std::uint64_t block_ny(const TerrainMapConfig& t) {
   return static_cast<std::uint64_t>(std::max(t.cells_y, 0) / std::max(t.block_cells, 1));
 }
 std::uint64_t blocks(const TerrainMapConfig& t) { return block_nx(t) * block_ny(t); }
-
-// WindowBits(nx, ny): rows of 64-bit words.
-std::uint64_t window_bits_bytes(std::uint64_t nx, std::uint64_t ny) {
-  return ((nx + 63) / 64) * ny * sizeof(std::uint64_t);
-}
 
 std::uint64_t cells(double extent_m, double resolution_m) {
   if (!(resolution_m > 0.0) || !std::isfinite(extent_m / resolution_m)) {
@@ -105,37 +73,14 @@ std::uint64_t terrain_map_bytes(const TerrainMapConfig& t) {
 }
 
 std::uint64_t trav_layer_bytes(const TerrainMapConfig& t) {
-  return blocks(t) * (sizeof(TravCell) + sizeof(std::uint64_t)) +
-         block_ny(t) * sizeof(std::uint64_t);
+  return TravLayer::bytes_for(static_cast<std::int32_t>(block_nx(t)),
+                              static_cast<std::int32_t>(block_ny(t)));
 }
 
-std::uint64_t trav_grid_bytes(const TerrainMapConfig& t) {
-  const std::uint64_t n = blocks(t);
-  return trav_layer_bytes(t) + (n + 1) * sizeof(CoarseCell) + n * sizeof(std::uint8_t) +
-         2 * n * sizeof(CellIndex) + sizeof(TravWorkMirror) +
-         12 * (block_nx(t) + kChunk + 2) * sizeof(double);
-}
+std::uint64_t trav_grid_bytes(const TerrainMapConfig& t) { return TravGrid::bytes_for(t); }
 
 std::uint64_t fine_step_grid_bytes(const TerrainMapConfig& t, const TravConfig& trav) {
-  if (trav.method != TravMethod::kFineStep) {
-    return 0;
-  }
-  const bool by_blocks =
-      trav.fine_margin_cells == t.block_cells && t.block_cells <= kFineBlockMaxCells;
-  const auto bc = static_cast<std::uint64_t>(std::max(t.block_cells, 1));
-  const std::uint64_t own = bc * bc;
-  const std::uint64_t side =
-      bc + 2 * static_cast<std::uint64_t>(std::max(trav.fine_margin_cells, 0));
-  const std::uint64_t patch = side * side;
-  // own_hi, own_var, seed_v, own_at, own_d; patch_lo, patch_var, bound, patch_at, patch_d
-  // (the last of each: pointers to FineDerived).
-  constexpr std::uint64_t kPointerBytes = sizeof(void*);
-  const std::uint64_t scratch = own * (3 * sizeof(double) + sizeof(std::int32_t) + kPointerBytes) +
-                                patch * (3 * sizeof(double) + sizeof(std::int32_t) + kPointerBytes);
-  // The grid itself: TravGrid holds it through a unique_ptr.
-  return sizeof(FineStepGrid) + fine_cells(t) * sizeof(FineDerived) +
-         (by_blocks ? blocks(t) * (sizeof(FineBlock) + sizeof(RiseMemoMirror)) : 0) +
-         2 * window_bits_bytes(block_nx(t), block_ny(t)) + scratch;
+  return trav.method == TravMethod::kFineStep ? FineStepGrid::bytes_for(t, trav) : 0;
 }
 
 std::uint64_t snapshot_cells_bytes(const TerrainMapConfig& t) {

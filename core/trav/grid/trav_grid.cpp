@@ -46,6 +46,17 @@ TravGrid::TravGrid(const TerrainMap& map, const TravConfig& config)
       fine_(config_.method == TravMethod::kFineStep ? std::make_unique<FineStepGrid>(map, config_)
                                                     : nullptr) {}
 
+std::uint64_t TravGrid::bytes_for(const TerrainMapConfig& t) noexcept {
+  // As the constructor: the block window (TerrainMap's, cells / block_cells) sizes everything.
+  const std::int32_t bc = t.block_cells > 0 ? t.block_cells : 1;
+  const std::int32_t nx = t.cells_x / bc > 0 ? t.cells_x / bc : 0;
+  const std::int32_t ny = t.cells_y / bc > 0 ? t.cells_y / bc : 0;
+  const auto n = static_cast<std::uint64_t>(nx) * static_cast<std::uint64_t>(ny);
+  return TravLayer::bytes_for(nx, ny) + (n + 1) * sizeof(CoarseCell) + n * sizeof(std::uint8_t) +
+         2 * n * sizeof(CellIndex) + sizeof(Work) +
+         12 * (static_cast<std::uint64_t>(nx) + kChunk + 2) * sizeof(double);
+}
+
 bool TravGrid::matches(const TerrainMap& map) noexcept {
   const RingWindow& b = map.block_window();
   const RingWindow& w = layer_.window();

@@ -32,6 +32,11 @@ class TravGrid {
   // Sized from the map's block window. Throws std::invalid_argument (initialisation only)
   // when check_config fails.
   TravGrid(const TerrainMap& map, const TravConfig& config);
+  // Bytes the constructor allocates for a map of `terrain`, not counting the object nor its
+  // FineStepGrid (kFineStep: FineStepGrid::bytes_for): the memory report
+  // (tools/terrastat/memory_check.hpp), held to the allocator's count by
+  // test/cli/memory_check_test.cpp. Kept beside the members it counts so the two change together.
+  static std::uint64_t bytes_for(const TerrainMapConfig& terrain) noexcept;
 
   // Incremental: drains the map's changed blocks. Only one consumer may drain a map.
   TravUpdateStats update(TerrainMap& map, TravSink* sink) noexcept;

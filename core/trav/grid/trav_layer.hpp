@@ -29,6 +29,14 @@ class TravLayer {
         stamp_(window_.cell_count(), 0),
         row_stamp_(static_cast<std::size_t>(window_.ny()), 0) {}
 
+  // Bytes the constructor allocates for an nx × ny window (the memory report): a cell and a
+  // stamp per slot, a stamp per row.
+  [[nodiscard]] static constexpr std::size_t bytes_for(std::int32_t nx, std::int32_t ny) noexcept {
+    const auto n = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
+    return n * (sizeof(TravCell) + sizeof(std::uint64_t)) +
+           static_cast<std::size_t>(ny) * sizeof(std::uint64_t);
+  }
+
   [[nodiscard]] const RingWindow& window() const noexcept { return window_; }
   [[nodiscard]] double resolution() const noexcept { return resolution_; }
   [[nodiscard]] const TravCell* find(CellIndex g) const noexcept {

@@ -44,6 +44,31 @@ FineStepGrid::FineStepGrid(const TerrainMap& map, const TravConfig& config)
   seed_v_.resize(own);
 }
 
+std::uint64_t FineStepGrid::bytes_for(const TerrainMapConfig& t, const TravConfig& c) noexcept {
+  // As the constructor (and TerrainMap's windows: fine cells_x × cells_y, blocks of block_cells).
+  const auto bc = static_cast<std::uint64_t>(t.block_cells > 0 ? t.block_cells : 1);
+  const std::int32_t bnx = t.cells_x / static_cast<std::int32_t>(bc);
+  const std::int32_t bny = t.cells_y / static_cast<std::int32_t>(bc);
+  const std::uint64_t fine = static_cast<std::uint64_t>(t.cells_x > 0 ? t.cells_x : 0) *
+                             static_cast<std::uint64_t>(t.cells_y > 0 ? t.cells_y : 0);
+  const std::uint64_t blocks =
+      static_cast<std::uint64_t>(bnx > 0 ? bnx : 0) * static_cast<std::uint64_t>(bny > 0 ? bny : 0);
+  const bool by_blocks =
+      c.fine_margin_cells == t.block_cells && t.block_cells <= kFineBlockMaxCells;
+  const std::uint64_t own = bc * bc;
+  const std::uint64_t side =
+      bc + 2 * static_cast<std::uint64_t>(c.fine_margin_cells > 0 ? c.fine_margin_cells : 0);
+  const std::uint64_t patch = side * side;
+  // own_hi_, own_var_, seed_v_, own_at_, own_d_; patch_lo_, patch_var_, bound_, patch_at_,
+  // patch_d_.
+  const std::uint64_t scratch =
+      own * (3 * sizeof(double) + sizeof(std::int32_t) + sizeof(const FineDerived*)) +
+      patch * (3 * sizeof(double) + sizeof(std::int32_t) + sizeof(const FineDerived*));
+  return sizeof(FineStepGrid) + fine * sizeof(FineDerived) +
+         (by_blocks ? blocks * (sizeof(FineBlock) + sizeof(RiseMemo)) : 0) +
+         2 * WindowBits::bytes_for(bnx, bny) + scratch;
+}
+
 FineScratch FineStepGrid::scratch() noexcept {
   return FineScratch{own_hi_,    own_var_,  own_at_,  own_d_, patch_lo_,
                      patch_var_, patch_at_, patch_d_, bound_, seed_v_};

@@ -28,6 +28,12 @@ class FineStepGrid {
  public:
   // Throws std::invalid_argument (initialisation only) when the margin exceeds a block.
   FineStepGrid(const TerrainMap& map, const TravConfig& config);
+  // Bytes `std::make_unique<FineStepGrid>(map, config)` allocates, the object included
+  // (TravGrid holds it so), for a map of `terrain` that check_config accepts: the memory report
+  // (tools/terrastat/memory_check.hpp), held to the allocator's count by
+  // test/cli/memory_check_test.cpp. Kept beside the members it counts so the two change together.
+  static std::uint64_t bytes_for(const TerrainMapConfig& terrain,
+                                 const TravConfig& config) noexcept;
 
   // Incremental: drains the map's changed blocks (only one consumer may drain a map).
   void update(TerrainMap& map, TravLayer& layer, TravSink* sink, TravUpdateStats& st) noexcept;

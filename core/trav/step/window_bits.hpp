@@ -21,6 +21,12 @@ class WindowBits {
         words_(static_cast<std::size_t>((nx + 63) / 64)),
         bits_(words_ * static_cast<std::size_t>(ny), 0) {}
 
+  // Bytes the constructor allocates for an nx × ny window (the memory report).
+  [[nodiscard]] static constexpr std::size_t bytes_for(std::int32_t nx, std::int32_t ny) noexcept {
+    return static_cast<std::size_t>((nx + 63) / 64) * static_cast<std::size_t>(ny) *
+           sizeof(std::uint64_t);
+  }
+
   // Precondition: 0 <= x < nx, 0 <= y < ny.
   void set(std::int32_t x, std::int32_t y) noexcept {
     bits_[row(y) + static_cast<std::size_t>(x >> 6)] |= std::uint64_t{1} << (x & 63);
