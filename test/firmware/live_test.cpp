@@ -144,13 +144,17 @@ TEST_CASE("terrastatd live: the INS silent for 5 s: no bridged gap, InsStale, re
   };
   // Judged in the frames' order, one status frame a 100 ms cycle (the log's stamps are
   // CLOCK_REALTIME, firmware/host_clock.hpp, but the silence is known here by the frames'
-  // order only).
-  const auto first = std::find_if(status.begin(), status.end(), ins_stale);
+  // order only). The silence's stretch is the first InsStale after the output was first
+  // valid: the frames before that may say InsStale too, when the first cost cycles ran before
+  // the INS's first frames were in (a loaded host's start; seen once in a ctest run, a single
+  // stale frame before any valid one).
+  const auto valid = [](const StatusAt& s) { return s.info.state == OutputState::valid; };
+  const auto first_valid = std::find_if(status.begin(), status.end(), valid);
+  // The control: valid before the fault.
+  REQUIRE(first_valid != status.end());
+  const auto first = std::find_if(first_valid, status.end(), ins_stale);
   REQUIRE(first != status.end());
   const auto after = std::find_if_not(first, status.end(), ins_stale);
-  const auto valid = [](const StatusAt& s) { return s.info.state == OutputState::valid; };
-  // The control: valid before the fault.
-  CHECK(std::any_of(status.begin(), first, valid));
   // One unbroken InsStale stretch for the silence (5 s less the pose wait and a cost cycle,
   // ~47 frames; 35 leaves room for a loaded host's slipped cycles), never valid in it.
   const auto stretch = after - first;
