@@ -25,6 +25,7 @@
 #include "firmware/cost_publisher.hpp"
 #include "firmware/task_set.hpp"
 #include "hal/velodyne/calibration.hpp"
+#include "pipeline/memory_plan.hpp"
 #include "pipeline/stages.hpp"
 
 namespace terrastat::firmware {
@@ -91,7 +92,8 @@ struct TaskFigures {
 };
 
 struct RunReport {
-  std::string error;  // empty on success
+  std::string error;                     // empty on success
+  pipeline::PipelineMemory memory_plan;  // what open_pipeline planned (pipeline/memory_plan.hpp)
   bool stopped_by_signal = false;
   bool realtime = false;  // SCHED_FIFO and mlockall held
   std::uint64_t allocations_after_init = 0;

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <new>
 #include <string>
 #include <string_view>
 
@@ -18,9 +19,12 @@
 #include "firmware/command_line.hpp"
 #include "firmware/daemon_run.hpp"
 #include "firmware/outputs.hpp"
+#include "firmware/pipeline_setup.hpp"
 #include "firmware/run_options.hpp"
 #include "firmware/sd_notify.hpp"
 #include "firmware/signals.hpp"
+#include "pipeline/memory_plan.hpp"
+#include "sched/available_memory.hpp"
 #include "test/support/alloc_counter.hpp"  // the counting allocator linked into terrastatd
 
 #ifndef TERRASTAT_VERSION
@@ -45,6 +49,18 @@ void single_threaded_blas(char** argv) {
   if (setenv("OPENBLAS_NUM_THREADS", "1", 1) == 0) {
     execv("/proc/self/exe", argv);  // returns only on failure: carry on, warm_up still limits it
   }
+}
+
+// --check-config on a valid file: that, and the memory plan and whether it fits here (the
+// file may be checked on another machine than the one it is for, so a plan too large for
+// this one is not an error).
+void say_valid(const CommandLine& cli, const terrastat::config::Config& cfg) {
+  namespace pipeline = terrastat::pipeline;
+  const pipeline::PipelineMemory plan = pipeline::pipeline_memory(cfg.firmware.pipeline);
+  const std::uint64_t have = terrastat::sched::available_memory_bytes();
+  std::printf("terrastatd: %s: configuration valid; the pipeline needs %s%s\n", cli.config.c_str(),
+              terrastat::firmware::memory_plan_line(plan).c_str(),
+              plan.total() <= have ? "" : " (more than this machine has available now)");
 }
 
 // The replay itself, its final checkpoint and summary. Exit status.
@@ -143,7 +159,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (cli.check) {
-    std::printf("terrastatd: %s: configuration valid\n", cli.config.c_str());
+    say_valid(cli, cfg);
     return 0;
   }
   if (cli.print) {
@@ -158,5 +174,14 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "terrastatd: live input needs --config FILE (and no --virtual-clock)\n");
     return 2;
   }
-  return run(cli, cfg, signals);
+  // The last resort: every start-up allocation is planned and checked first (open_pipeline),
+  // and nothing allocates on the task paths after init complete, so an exhausted heap can
+  // only come before the tasks start or after they stopped (the output files, the summary).
+  // A clear error and exit 1 then, not std::terminate's abort and core dump.
+  try {
+    return run(cli, cfg, signals);
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "terrastatd: out of memory (outside the planned pipeline)\n");
+    return 1;
+  }
 }

@@ -10,6 +10,7 @@
 
 #include "core/terrain/map_file.hpp"
 #include "core/trav/global/global_trav_map.hpp"
+#include "firmware/pipeline_setup.hpp"
 #include "firmware/sd_notify.hpp"
 #include "firmware/summary_format.hpp"
 #include "hal/storage/atomic_file.hpp"
@@ -185,7 +186,8 @@ void health_lines(const RunReport& r, std::uint64_t misses, std::ostringstream& 
               u64(r.stuck_reports));
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
-  s << format("  memory: %.1f MiB peak resident\n", static_cast<double>(u.ru_maxrss) / 1024.0);
+  s << format("  memory: %.1f MiB peak resident; planned %s\n",
+              static_cast<double>(u.ru_maxrss) / 1024.0, memory_plan_line(r.memory_plan).c_str());
   if (r.allocations_counted) {
     s << "  alloc:  " << r.allocations_after_init << " heap allocations after init complete\n";
   }

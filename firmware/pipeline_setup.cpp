@@ -1,12 +1,42 @@
 #include "firmware/pipeline_setup.hpp"
 
 #include <cstdio>
+#include <new>
 #include <stdexcept>
 #include <string>
 
 #include "hal/storage/file_tile_store.hpp"
+#include "sched/available_memory.hpp"
 
 namespace terrastat::firmware {
+namespace {
+
+constexpr std::uint64_t kMiB = std::uint64_t{1} << 20U;
+
+unsigned long long mib_up(std::uint64_t b) { return (b + kMiB - 1) / kMiB; }
+
+std::string parts(const pipeline::PipelineMemory& m) {
+  char buf[192];
+  std::snprintf(buf, sizeof buf,
+                "local maps %llu, global tile pools %llu, scan buffers %llu, rings and "
+                "snapshots %llu",
+                mib_up(m.local_maps()), mib_up(m.global), mib_up(m.scan_buffers),
+                mib_up(m.object + m.snapshots));
+  return buf;
+}
+
+}  // namespace
+
+std::string memory_refusal(const pipeline::PipelineMemory& plan, std::uint64_t available_bytes) {
+  return "the configuration needs about " + std::to_string(mib_up(plan.total())) + " MiB (" +
+         parts(plan) + "), only " + std::to_string(available_bytes / kMiB) +
+         " MiB are available (MemAvailable + SwapFree, within RLIMIT_AS and RLIMIT_DATA): "
+         "smaller [terrain_map] cells or [global_tiles] pools, or a machine with more memory";
+}
+
+std::string memory_plan_line(const pipeline::PipelineMemory& plan) {
+  return "about " + std::to_string(mib_up(plan.total())) + " MiB at start-up (" + parts(plan) + ")";
+}
 
 bool open_pipeline(const RunOptions& o, RunReport& rep) {
   const auto cal = o.lidar_calibration ? o.lidar_calibration
@@ -23,11 +53,22 @@ bool open_pipeline(const RunOptions& o, RunReport& rep) {
       return false;
     }
   }
+  rep.memory_plan = pipeline::pipeline_memory(o.pipeline);
+  const std::uint64_t available = sched::available_memory_bytes();
+  if (rep.memory_plan.total() > available) {
+    rep.error = memory_refusal(rep.memory_plan, available);
+    return false;
+  }
   try {
     rep.pipeline =
         std::make_unique<pipeline::Pipeline>(o.pipeline, *cal, 0.0, 0.0, rep.store.get());
   } catch (const std::invalid_argument& e) {
     rep.error = e.what();
+    return false;
+  } catch (const std::bad_alloc&) {
+    rep.error = "out of memory allocating the pipeline: it needs " +
+                memory_plan_line(rep.memory_plan) + ", and " + std::to_string(available / kMiB) +
+                " MiB were available just before";
     return false;
   }
   pipeline::GlobalStage& g = rep.pipeline->global();

@@ -1,4 +1,5 @@
-// The memory report (tools/terrastat/memory_check.hpp) against an independent measure: the
+// The memory plans (pipeline/memory_plan.hpp: terrastatd's start-up check; and the offline
+// tools' report, tools/terrastat/memory_check.hpp) against an independent measure: the
 // bytes the allocation counter (test/support/alloc_counter.hpp) sees while each structure's
 // real constructor runs, for a configuration unlike the defaults (odd sizes, a small tile
 // pool), so a figure that holds only for the shipped numbers is caught.
@@ -26,8 +27,10 @@
 #include "hal/velodyne/scan_assembler.hpp"
 #include "pipeline/global_stage.hpp"
 #include "pipeline/map_stage.hpp"
+#include "pipeline/memory_plan.hpp"
 #include "pipeline/scan_buffers.hpp"
 #include "pipeline/snapshot_cells.hpp"
+#include "pipeline/stages.hpp"
 #include "test/support/alloc_counter.hpp"
 #include "tools/terrastat/memory_check.hpp"
 
@@ -35,6 +38,7 @@ namespace {
 
 using terrastat::test::AllocationScope;
 namespace cli = terrastat::cli;
+namespace plan = terrastat::pipeline;  // pipeline/memory_plan.hpp
 
 constexpr std::uint64_t kSlack = 256;  // bytes; see the file comment
 
@@ -72,18 +76,18 @@ TEST_CASE("each structure's figure is what its constructor allocates") {
   const terrastat::TerrainMap map(o.local, 0.0, 0.0);
 
   CHECK(measured([&] { return std::make_unique<terrastat::TerrainMap>(o.local, 1.0, 2.0); }) ==
-        cli::terrain_map_bytes(o.local) + sizeof(terrastat::TerrainMap));
+        plan::terrain_map_bytes(o.local) + sizeof(terrastat::TerrainMap));
   CHECK(measured([&] { return std::make_unique<terrastat::FineStepGrid>(map, o.trav); }) ==
-        cli::fine_step_grid_bytes(o.local, o.trav));
+        plan::fine_step_grid_bytes(o.local, o.trav));
   CHECK(measured([&] { return std::make_unique<terrastat::TravGrid>(map, o.trav); }) ==
-        cli::trav_grid_bytes(o.local) + cli::fine_step_grid_bytes(o.local, o.trav) +
+        plan::trav_grid_bytes(o.local) + plan::fine_step_grid_bytes(o.local, o.trav) +
             sizeof(terrastat::TravGrid));
   const std::size_t slots = map.block_window().cell_count();
   CHECK(measured([&] { return std::make_unique<terrastat::pipeline::SnapshotCells>(slots); }) ==
-        cli::snapshot_cells_bytes(o.local) + sizeof(terrastat::pipeline::SnapshotCells));
+        plan::snapshot_cells_bytes(o.local) + sizeof(terrastat::pipeline::SnapshotCells));
   const terrastat::hal::ins::PoseHistoryConfig poses;
   CHECK(measured([&] { return std::make_unique<terrastat::hal::ins::PoseHistory>(poses); }) ==
-        cli::pose_history_bytes(poses) + sizeof(terrastat::hal::ins::PoseHistory));
+        plan::pose_history_bytes(poses) + sizeof(terrastat::hal::ins::PoseHistory));
   const auto& w = map.block_window();
   CHECK(measured([&] {
           return std::make_unique<terrastat::ReturnStore>(w.nx(), w.ny(), w.origin(), 0.4,
@@ -95,14 +99,14 @@ TEST_CASE("each structure's figure is what its constructor allocates") {
   CHECK(near(measured([&] {
                return std::make_unique<terrastat::pipeline::GlobalStage>(o.global, nullptr);
              }),
-             cli::global_stage_bytes(o.global) + sizeof(terrastat::pipeline::GlobalStage)));
+             plan::global_stage_bytes(o.global) + sizeof(terrastat::pipeline::GlobalStage)));
 
   // The other methods allocate no fine-step grid.
   auto paper = o.trav;
   paper.method = terrastat::TravMethod::kPaper;
-  CHECK(cli::fine_step_grid_bytes(o.local, paper) == 0);
+  CHECK(plan::fine_step_grid_bytes(o.local, paper) == 0);
   CHECK(measured([&] { return std::make_unique<terrastat::TravGrid>(map, paper); }) ==
-        cli::trav_grid_bytes(o.local) + sizeof(terrastat::TravGrid));
+        plan::trav_grid_bytes(o.local) + sizeof(terrastat::TravGrid));
 }
 
 TEST_CASE(
@@ -125,7 +129,7 @@ TEST_CASE(
   cli::ReplayMemory m = cli::replay_memory(o);
   // Of the report, the pipeline's part: the results are copies made at the end (the
   // terrain map and layers, checked by structure above) and the dense output window.
-  const std::uint64_t stanley_layer = cli::trav_layer_bytes(o.local);
+  const std::uint64_t stanley_layer = plan::trav_layer_bytes(o.local);
   const std::uint64_t pipeline_part = m.total() - m.results - stanley_layer;
   CHECK(near(pipeline_part, whole));
 
@@ -172,4 +176,36 @@ TEST_CASE("the scan buffers' figure is what the assembler's pool allocates") {
   // a state: under 256 B each) are not in the figure.
   CHECK(bytes >= figure);
   CHECK(bytes - figure < std::uint64_t{lidar.scan_slots} * 256);
+}
+
+TEST_CASE("terrastatd's start-up plan is what the pipeline's constructor allocates") {
+  // pipeline_memory (firmware/pipeline_setup.cpp checks it against the machine before the
+  // pipeline is allocated) on the odd-sized maps above, the shipped lidar stage.
+  const auto o = options();
+  plan::PipelineConfig c;
+  c.map.terrain = o.local;
+  c.map.trav = o.trav;
+  c.global = o.global;
+  const auto cal = terrastat::hal::velodyne::default_calibration(c.lidar.model);
+  REQUIRE(cal);
+  plan::PipelineMemory m = plan::pipeline_memory(c);
+  const std::uint64_t whole =
+      measured([&] { return std::make_unique<plan::Pipeline>(c, *cal, 0.0, 0.0, nullptr); });
+  // The slack: kSlack, the assembler's slot records (as above: under 256 B a slot) and the
+  // decoder's and gate's own small tables, which the plan leaves out; all far below the
+  // smallest part planned (the snapshot cells, 33 KB here).
+  const std::uint64_t slack = kSlack + std::uint64_t{c.lidar.scan_slots} * 256 + 16384;
+  CHECK(whole >= m.total() - kSlack);
+  CHECK(whole - m.total() <= slack);
+  // Negative control: the plan without any one of its parts is caught.
+  std::uint64_t* parts[] = {&m.object,         &m.snapshots,    &m.scan_buffers,
+                            &m.terrain_map,    &m.trav_grid,    &m.fine_step_grid,
+                            &m.snapshot_cells, &m.pose_history, &m.global};
+  for (std::uint64_t* part : parts) {
+    const std::uint64_t kept = *part;
+    REQUIRE(kept > slack);
+    *part = 0;
+    CHECK(whole - m.total() > slack);
+    *part = kept;
+  }
 }

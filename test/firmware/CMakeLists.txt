@@ -67,6 +67,18 @@ add_test(NAME firmware_check_config
                  ${PROJECT_SOURCE_DIR}/config/terrastat.toml)
 set_tests_properties(firmware_check_config PROPERTIES LABELS "firmware;exec" TIMEOUT 60)
 
+# A configuration too large for the machine (made small with prlimit) is refused at start-up
+# with its memory plan, exit 1, nothing left behind; the shipped one runs under the same limit.
+# Not under the sanitizers: their shadow memory needs terabytes of address space, so no
+# sanitized binary starts under an RLIMIT_AS (the plan's figures are checked there too, by
+# memory_check_tests).
+if(NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+  add_test(NAME firmware_memory_plan
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/memory_plan_test.sh $<TARGET_FILE:terrastat>
+                   $<TARGET_FILE:terrastatd> ${PROJECT_SOURCE_DIR}/config/terrastat.toml)
+  set_tests_properties(firmware_memory_plan PROPERTIES LABELS "firmware;exec" TIMEOUT 120)
+endif()
+
 # systemd readiness and watchdog (firmware/sd_notify.hpp, watchdog_gate.hpp): unit checks and
 # terrastatd under a fake systemd (a unix datagram socket named in NOTIFY_SOCKET).
 terrastat_add_test(firmware_notify_tests

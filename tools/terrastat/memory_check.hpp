@@ -5,10 +5,10 @@
 //
 // One figure per structure the replay holds at its peak (the end of the run, when the
 // results are copied out beside the live pipeline), each computed from sizeof of the
-// structure's element types times the counts its constructor sizes them to (the function
-// names the constructor it mirrors). test/cli/memory_check_test.cpp holds each figure against
-// the bytes the allocation counter sees while that constructor runs. Pure arithmetic: no
-// allocation, no I/O (but available_memory_bytes, which reads /proc).
+// structure's element types times the counts its constructor sizes them to.
+// test/cli/memory_check_test.cpp holds each figure against the bytes the allocation counter
+// sees while that constructor runs. Pure arithmetic: no allocation, no I/O (but check_memory,
+// which reads /proc through sched::available_memory_bytes).
 #include <cstdint>
 #include <string>
 
@@ -17,32 +17,16 @@
 #include "core/trav/grid/trav_config.hpp"
 #include "hal/ins/pose_history.hpp"
 #include "pipeline/global_stage.hpp"
+#include "pipeline/memory_plan.hpp"
 #include "tools/sim/replay.hpp"
 
 namespace terrastat::cli {
 
-// TerrainMap's constructor: per fine cell its moments and per-pose statistics, per block a
-// change flag.
-std::uint64_t terrain_map_bytes(const TerrainMapConfig& terrain);
-// TravLayer's constructor, on the terrain map's block window: per cell the TravCell and its
-// change stamp, per storage row a stamp.
-std::uint64_t trav_layer_bytes(const TerrainMapConfig& terrain);
-// TravGrid's constructor, less its FineStepGrid: the layer, the coarse cells (one extra),
-// the dirty flags and both index lists, the in-flight work and the full update's rows.
-std::uint64_t trav_grid_bytes(const TerrainMapConfig& terrain);
-// FineStepGrid's constructor (TravMethod::kFineStep only, else 0): per fine cell its derived
-// values, per block (on the per-block path) its summary and the memo of its deciding rise,
-// the two bit windows and the per-cell scratch.
-std::uint64_t fine_step_grid_bytes(const TerrainMapConfig& terrain, const TravConfig& trav);
-// MapStage's SnapshotCells (pipeline::SnapshotCells::bytes_for) on the block window.
-std::uint64_t snapshot_cells_bytes(const TerrainMapConfig& terrain);
-// PoseHistory's constructor: a pose and its attitude quaternion per entry.
-std::uint64_t pose_history_bytes(const hal::ins::PoseHistoryConfig& poses);
+// The per-structure figures are the pipeline's (pipeline/memory_plan.hpp): the replay holds
+// the same map stage and global stage. Here what only the offline tools hold.
+
 // ReturnStore's constructor on the block window (the replay's Stanley baseline).
 std::uint64_t return_store_bytes(const TerrainMapConfig& terrain, const StanleyConfig& stanley);
-// GlobalStage's constructor: the two tiled maps' pools, directories and buffers
-// (tile_memory, as their own budget check counts them).
-std::uint64_t global_stage_bytes(const pipeline::GlobalStageConfig& global);
 
 // The replay's figures, per structure (the functions above for its options).
 struct ReplayMemory {
@@ -65,10 +49,6 @@ ReplayMemory replay_memory(const sim::ReplayOptions& options);
 
 // Bytes the replay pipeline allocates for these options: replay_memory(options).total().
 std::uint64_t replay_memory_bytes(const sim::ReplayOptions& options);
-
-// Bytes this process may still allocate: MemAvailable + SwapFree, bounded by RLIMIT_AS and
-// RLIMIT_DATA less what is mapped now. UINT64_MAX when nothing can be read.
-std::uint64_t available_memory_bytes();
 
 // Empty when `needed` (+ `other` bytes already known, such as a loaded sequence) fits,
 // else "needs about N MiB (...), M MiB available".

@@ -60,10 +60,10 @@ std::uint64_t FineStepGrid::bytes_for(const TerrainMapConfig& t, const TravConfi
       bc + 2 * static_cast<std::uint64_t>(c.fine_margin_cells > 0 ? c.fine_margin_cells : 0);
   const std::uint64_t patch = side * side;
   // own_hi_, own_var_, seed_v_, own_at_, own_d_; patch_lo_, patch_var_, bound_, patch_at_,
-  // patch_d_.
-  const std::uint64_t scratch =
-      own * (3 * sizeof(double) + sizeof(std::int32_t) + sizeof(const FineDerived*)) +
-      patch * (3 * sizeof(double) + sizeof(std::int32_t) + sizeof(const FineDerived*));
+  // patch_d_ (the last of each: pointers to FineDerived, as wide as any object pointer).
+  constexpr std::uint64_t kPointerBytes = sizeof(void*);
+  const std::uint64_t scratch = own * (3 * sizeof(double) + sizeof(std::int32_t) + kPointerBytes) +
+                                patch * (3 * sizeof(double) + sizeof(std::int32_t) + kPointerBytes);
   return sizeof(FineStepGrid) + fine * sizeof(FineDerived) +
          (by_blocks ? blocks * (sizeof(FineBlock) + sizeof(RiseMemo)) : 0) +
          2 * WindowBits::bytes_for(bnx, bny) + scratch;
