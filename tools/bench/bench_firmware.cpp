@@ -270,17 +270,24 @@ bool parse_args(int argc, char** argv, BenchArgs& b) {
   return true;
 }
 
-// The threaded runs: VLP-16 and HDL-64E every echo, then, asked, both again with no CPU
-// idle (busy_cpus.hpp: what the machine's idle state costs them). False on failure.
+// The threaded runs: VLP-16, HDL-64E every echo, and the same with the paper's detector (what
+// the executive costs beside a pipeline a third of the size: the threaded overhead is mostly
+// per wake-up, not per return), then, asked, all again with no CPU idle (busy_cpus.hpp: what
+// the machine's idle state costs them). False on failure.
 bool all_threaded(const BenchArgs& args, const Paths& vlp, const Paths& every, const Input& vlp_in,
                   const Input& every_in, const config::FirmwareConfig& fw,
                   const hal::velodyne::Calibration& hdl_cal) {
   const pipeline::PipelineConfig hdl = hdl64e_config(fw.pipeline, 10);
+  pipeline::PipelineConfig paper = hdl;
+  paper.map.trav.method = TravMethod::kPaper;
   const auto both = [&](const std::string& suffix) {
     return bench::threaded_figures(("vlp16" + suffix).c_str(), vlp.pcap, vlp.ins,
                                    lidar_seconds(vlp_in), fw, fw.pipeline, std::nullopt) &&
            bench::threaded_figures(("hdl64e_dual_every_echo" + suffix).c_str(), every.pcap,
-                                   every.ins, lidar_seconds(every_in), fw, hdl, hdl_cal);
+                                   every.ins, lidar_seconds(every_in), fw, hdl, hdl_cal) &&
+           bench::threaded_figures(("hdl64e_dual_every_echo_paper_detector" + suffix).c_str(),
+                                   every.pcap, every.ins, lidar_seconds(every_in), fw, paper,
+                                   hdl_cal);
   };
   if (!both("")) {
     return false;
