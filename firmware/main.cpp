@@ -51,16 +51,33 @@ void single_threaded_blas(char** argv) {
   }
 }
 
-// --check-config on a valid file: that, and the memory plan and whether it fits here (the
-// file may be checked on another machine than the one it is for, so a plan too large for
-// this one is not an error).
+// --check-config on a valid file: that, and the memory plan and whether it fits here, locked
+// as a vehicle run locks it (the file may be checked on another machine than the one it is
+// for, so a plan too large for this one is not an error).
 void say_valid(const CommandLine& cli, const terrastat::config::Config& cfg) {
   namespace pipeline = terrastat::pipeline;
   const pipeline::PipelineMemory plan = pipeline::pipeline_memory(cfg.firmware.pipeline);
-  const std::uint64_t have = terrastat::sched::available_memory_bytes();
+  const std::uint64_t have =
+      terrastat::sched::available_memory_bytes(terrastat::sched::MemoryUse::kLocked);
   std::printf("terrastatd: %s: configuration valid; the pipeline needs %s%s\n", cli.config.c_str(),
               terrastat::firmware::memory_plan_line(plan).c_str(),
               plan.total() <= have ? "" : " (more than this machine has available now)");
+}
+
+// run_daemon, with a std::bad_alloc as a failed start. The pipeline's own allocation is
+// planned and checked (open_pipeline), and nothing allocates on the task paths after init
+// complete, so this is the start-up's other allocations (the replay's inputs, loaded whole;
+// the devices' buffers), before any task ran.
+terrastat::firmware::RunReport run_guarded(const terrastat::firmware::RunOptions& o) {
+  try {
+    return terrastat::firmware::run_daemon(o);
+  } catch (const std::bad_alloc&) {
+    terrastat::firmware::RunReport rep;
+    rep.error =
+        "out of memory while starting (outside the planned pipeline: the replay's inputs or "
+        "the devices' buffers)";
+    return rep;
+  }
 }
 
 // The replay itself, its final checkpoint and summary. Exit status.
@@ -96,7 +113,7 @@ int run(const CommandLine& cli, const terrastat::config::Config& cfg,
   // a folder this run created holds only what this run put there (the map folder's lock,
   // perhaps a first checkpoint), so it goes whole; an existing one keeps its contents.
   const bool maps_created = !std::filesystem::exists(o.map_dir, ec);
-  firmware::RunReport rep = firmware::run_daemon(o);
+  firmware::RunReport rep = run_guarded(o);
   if (!rep.error.empty()) {
     std::fprintf(stderr, "terrastatd: %s\n", rep.error.c_str());
     rep = {};  // the map folder's store (its lock and descriptors) closed first
@@ -174,10 +191,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "terrastatd: live input needs --config FILE (and no --virtual-clock)\n");
     return 2;
   }
-  // The last resort: every start-up allocation is planned and checked first (open_pipeline),
-  // and nothing allocates on the task paths after init complete, so an exhausted heap can
-  // only come before the tasks start or after they stopped (the output files, the summary).
-  // A clear error and exit 1 then, not std::terminate's abort and core dump.
+  // The last resort, after the run (the start's are caught in run(), which removes what it
+  // created): the single-file maps and the summary, once the checkpoint is written. A clear
+  // error and exit 1, not std::terminate's abort and core dump.
   try {
     return run(cli, cfg, signals);
   } catch (const std::bad_alloc&) {

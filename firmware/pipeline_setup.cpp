@@ -27,11 +27,15 @@ std::string parts(const pipeline::PipelineMemory& m) {
 
 }  // namespace
 
-std::string memory_refusal(const pipeline::PipelineMemory& plan, std::uint64_t available_bytes) {
-  return "the configuration needs about " + std::to_string(mib_up(plan.total())) + " MiB (" +
+std::string memory_refusal(const pipeline::PipelineMemory& plan, std::uint64_t available_bytes,
+                           bool locked) {
+  return "the pipeline needs about " + std::to_string(mib_up(plan.total())) + " MiB (" +
          parts(plan) + "), only " + std::to_string(available_bytes / kMiB) +
-         " MiB are available (MemAvailable + SwapFree, within RLIMIT_AS and RLIMIT_DATA): "
-         "smaller [terrain_map] cells or [global_tiles] pools, or a machine with more memory";
+         " MiB are available (MemAvailable" +
+         (locked ? ", no swap: the run locks its memory" : " + SwapFree") +
+         "; within RLIMIT_AS, RLIMIT_DATA and the cgroup's limit): fewer [terrain_map] cells "
+         "(cells_x, cells_y), fewer [global_tiles] pool tiles (terrain_pool_tiles, "
+         "trav_pool_tiles) or [lidar] scan_slots, or a machine with more memory";
 }
 
 std::string memory_plan_line(const pipeline::PipelineMemory& plan) {
@@ -54,9 +58,12 @@ bool open_pipeline(const RunOptions& o, RunReport& rep) {
     }
   }
   rep.memory_plan = pipeline::pipeline_memory(o.pipeline);
-  const std::uint64_t available = sched::available_memory_bytes();
+  // Threaded runs mlockall (Executive::init): their pages must fit in RAM, not swap.
+  const bool locked = !o.virtual_clock;
+  const std::uint64_t available = sched::available_memory_bytes(
+      locked ? sched::MemoryUse::kLocked : sched::MemoryUse::kPageable);
   if (rep.memory_plan.total() > available) {
-    rep.error = memory_refusal(rep.memory_plan, available);
+    rep.error = memory_refusal(rep.memory_plan, available, locked);
     return false;
   }
   try {

@@ -7,7 +7,10 @@
 //
 // Before anything is allocated, the pipeline's memory plan (pipeline/memory_plan.hpp) is
 // checked against what the machine and the process's limits can still give
-// (sched::available_memory_bytes; the replay's inputs are loaded by then): a configuration
+// (sched::available_memory_bytes, without swap for a threaded run, which locks its memory;
+// the replay's inputs are loaded by then). The plan is the pipeline's: thread stacks, the
+// devices' buffers and the audit log come after it, a few MiB (the shipped run's peak
+// resident size is ~20 MiB above its 212 MiB plan). A configuration
 // that validates but does not fit is refused with its figures, not left to std::bad_alloc or
 // the OOM killer half-way through the start. A std::bad_alloc all the same (the figure is a
 // plan: memory can go between the check and the allocation) is refused the same way.
@@ -25,9 +28,11 @@ namespace terrastat::firmware {
 
 bool open_pipeline(const RunOptions& o, RunReport& rep);
 
-// "needs about N MiB (local maps A, global tile pools B, scan buffers C, rings and snapshots
-// D), only M MiB are available" (sizes in MiB, rounded up; M rounded down).
-std::string memory_refusal(const pipeline::PipelineMemory& plan, std::uint64_t available_bytes);
+// "the pipeline needs about N MiB (local maps A, global tile pools B, scan buffers C, rings and
+// snapshots D), only M MiB are available (...): what to make smaller" (sizes in MiB, rounded
+// up; M rounded down). `locked`: the run locks its memory (no swap counted).
+std::string memory_refusal(const pipeline::PipelineMemory& plan, std::uint64_t available_bytes,
+                           bool locked);
 // "about N MiB at start-up (local maps A, global tile pools B, scan buffers C, rings and
 // snapshots D)": --check-config and the summary.
 std::string memory_plan_line(const pipeline::PipelineMemory& plan);

@@ -191,21 +191,24 @@ TEST_CASE("terrastatd's start-up plan is what the pipeline's constructor allocat
   plan::PipelineMemory m = plan::pipeline_memory(c);
   const std::uint64_t whole =
       measured([&] { return std::make_unique<plan::Pipeline>(c, *cal, 0.0, 0.0, nullptr); });
-  // The slack: kSlack, the assembler's slot records (as above: under 256 B a slot) and the
-  // decoder's and gate's own small tables, which the plan leaves out; all far below the
-  // smallest part planned (the snapshot cells, 33 KB here).
-  const std::uint64_t slack = kSlack + std::uint64_t{c.lidar.scan_slots} * 256 + 16384;
-  CHECK(whole >= m.total() - kSlack);
-  CHECK(whole - m.total() <= slack);
+  // The slack: kSlack and the assembler's slot records (as above: under 256 B a slot), which
+  // the plan leaves out. Signed: the plan may be a little above the count (tile_memory's 4 B
+  // a pool tile, above).
+  const auto slack = static_cast<std::int64_t>(kSlack + std::uint64_t{c.lidar.scan_slots} * 256);
+  const auto off = [&] {
+    return static_cast<std::int64_t>(whole) - static_cast<std::int64_t>(m.total());
+  };
+  CHECK(off() <= slack);
+  CHECK(off() >= -static_cast<std::int64_t>(kSlack));
   // Negative control: the plan without any one of its parts is caught.
   std::uint64_t* parts[] = {&m.object,         &m.snapshots,    &m.scan_buffers,
                             &m.terrain_map,    &m.trav_grid,    &m.fine_step_grid,
                             &m.snapshot_cells, &m.pose_history, &m.global};
   for (std::uint64_t* part : parts) {
     const std::uint64_t kept = *part;
-    REQUIRE(kept > slack);
+    REQUIRE(static_cast<std::int64_t>(kept) > 2 * slack);
     *part = 0;
-    CHECK(whole - m.total() > slack);
+    CHECK(off() > slack);
     *part = kept;
   }
 }

@@ -150,8 +150,9 @@ TEST_CASE("terrastatd live: the INS silent for 5 s: no bridged gap, InsStale, re
   // stale frame before any valid one).
   const auto valid = [](const StatusAt& s) { return s.info.state == OutputState::valid; };
   const auto first_valid = std::find_if(status.begin(), status.end(), valid);
-  // The control: valid before the fault.
+  // The control: valid before the fault, within the first second (10 cycles) of the run.
   REQUIRE(first_valid != status.end());
+  CHECK(first_valid - status.begin() <= 10);
   const auto first = std::find_if(first_valid, status.end(), ins_stale);
   REQUIRE(first != status.end());
   const auto after = std::find_if_not(first, status.end(), ins_stale);

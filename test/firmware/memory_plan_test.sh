@@ -36,7 +36,7 @@ got=0
 prlimit --as=$limit "$daemon" --replay "$dir/s.pcap" --ins "$dir/s.bin" --config "$dir/big.toml" \
   --virtual-clock --no-progress --out "$dir/big" > "$dir/big.log" 2>&1 || got=$?
 [ "$got" -eq 1 ] || say_fail "too large: exit $got (want 1): $(cat "$dir/big.log")"
-grep -qE 'the configuration needs about [0-9]+ MiB \(.*\), only [0-9]+ MiB are available' \
+grep -qE 'the pipeline needs about [0-9]+ MiB \(.*\), only [0-9]+ MiB are available' \
   "$dir/big.log" || say_fail "too large: message: $(cat "$dir/big.log")"
 [ ! -e "$dir/big" ] || say_fail "too large: the output folder was left behind"
 

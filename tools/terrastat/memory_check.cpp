@@ -61,7 +61,7 @@ std::uint64_t replay_memory_bytes(const sim::ReplayOptions& o) { return replay_m
 
 std::string check_memory(const sim::ReplayOptions& options, std::uint64_t other_bytes) {
   const std::uint64_t need = replay_memory_bytes(options) + other_bytes;
-  const std::uint64_t have = sched::available_memory_bytes();
+  const std::uint64_t have = sched::available_memory_bytes(sched::MemoryUse::kPageable);
   if (need <= have) {
     return {};
   }
