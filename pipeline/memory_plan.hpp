@@ -6,8 +6,9 @@
 // same figures (tools/terrastat/memory_check.hpp).
 //
 // One figure per structure, each sizeof of the structure's element types times the counts
-// its constructor sizes them to (the function names the constructor it follows; the private
-// ones answer for themselves: TravGrid::bytes_for, FineStepGrid::bytes_for, ...).
+// its constructor sizes them to, given by the structure itself beside its members
+// (TerrainMap::bytes_for, TravGrid::bytes_for, FineStepGrid::bytes_for, PoseHistory::bytes_for,
+// ...; the function names the constructor it follows), so that the two change together.
 // test/cli/memory_check_test.cpp holds each figure, and pipeline_memory as a whole, against
 // the bytes the allocation counter sees while the real constructor runs.
 //

@@ -13,20 +13,29 @@ namespace {
 
 constexpr std::uint64_t kNone = std::numeric_limits<std::uint64_t>::max();
 
-// "Key:   value kB" lines (/proc/meminfo, /proc/self/status): the value in bytes, 0 when
-// the key is missing. Line by line: some lines carry no unit.
-std::uint64_t kib_field(const char* path, const std::string& key) {
+// Two "Key:   value kB" lines of one file (/proc/meminfo, /proc/self/status), read once: the
+// values in bytes, 0 for a missing key. Line by line: some lines carry no unit.
+struct TwoFields {
+  std::uint64_t first = 0;
+  std::uint64_t second = 0;
+};
+TwoFields kib_fields(const char* path, const std::string& first, const std::string& second) {
+  TwoFields out;
   std::ifstream in(path);
   std::string line;
   while (std::getline(in, line)) {
-    if (line.compare(0, key.size() + 1, key + ":") == 0) {
-      std::istringstream fields(line.substr(key.size() + 1));
-      std::uint64_t kib = 0;
-      fields >> kib;
-      return kib * 1024;
-    }
+    const auto value = [&](const std::string& key, std::uint64_t& to) {
+      if (line.compare(0, key.size() + 1, key + ":") == 0) {
+        std::istringstream fields(line.substr(key.size() + 1));
+        std::uint64_t kib = 0;
+        fields >> kib;
+        to = kib * 1024;
+      }
+    };
+    value(first, out.first);
+    value(second, out.second);
   }
-  return 0;
+  return out;
 }
 
 // One number from a cgroup file; kNone for "max", a missing file or anything unreadable.
@@ -88,12 +97,13 @@ std::uint64_t rlimit_headroom(int resource, std::uint64_t used) {
 
 std::uint64_t available_memory_bytes(MemoryUse use) {
   std::uint64_t avail = kNone;
-  const std::uint64_t mem = kib_field("/proc/meminfo", "MemAvailable");
-  if (mem > 0) {
-    avail = mem + (use == MemoryUse::kLocked ? 0 : kib_field("/proc/meminfo", "SwapFree"));
+  const TwoFields mem = kib_fields("/proc/meminfo", "MemAvailable", "SwapFree");
+  if (mem.first > 0) {
+    avail = mem.first + (use == MemoryUse::kLocked ? 0 : mem.second);
   }
-  avail = std::min(avail, rlimit_headroom(RLIMIT_AS, kib_field("/proc/self/status", "VmSize")));
-  avail = std::min(avail, rlimit_headroom(RLIMIT_DATA, kib_field("/proc/self/status", "VmData")));
+  const TwoFields vm = kib_fields("/proc/self/status", "VmSize", "VmData");
+  avail = std::min(avail, rlimit_headroom(RLIMIT_AS, vm.first));
+  avail = std::min(avail, rlimit_headroom(RLIMIT_DATA, vm.second));
   return std::min(avail, cgroup_headroom());
 }
 

@@ -78,6 +78,19 @@ CellIndex TerrainMap::origin_for(const TerrainMapConfig& c, double x, double y) 
   return CellIndex{floor_div(cx - c.cells_x / 2, b) * b, floor_div(cy - c.cells_y / 2, b) * b};
 }
 
+CellIndex TerrainMap::block_window_size(const TerrainMapConfig& c) noexcept {
+  const std::int32_t b = c.block_cells > 0 ? c.block_cells : 1;
+  return CellIndex{c.cells_x > 0 ? c.cells_x / b : 0, c.cells_y > 0 ? c.cells_y / b : 0};
+}
+
+std::uint64_t TerrainMap::bytes_for(const TerrainMapConfig& c) noexcept {
+  const CellIndex b = block_window_size(c);
+  const std::uint64_t fine = static_cast<std::uint64_t>(c.cells_x > 0 ? c.cells_x : 0) *
+                             static_cast<std::uint64_t>(c.cells_y > 0 ? c.cells_y : 0);
+  return fine * (sizeof(CellStats) + sizeof(PassStats)) +
+         static_cast<std::uint64_t>(b.x) * static_cast<std::uint64_t>(b.y) * sizeof(std::uint8_t);
+}
+
 TerrainMap::TerrainMap(const TerrainMapConfig& config, double centre_x, double centre_y)
     : config_(checked(config)),
       window_(config.cells_x, config.cells_y, origin_for(config, centre_x, centre_y)),

@@ -80,6 +80,12 @@ class TerrainMap {
   // Starts centred on a map-frame position. Throws std::invalid_argument (initialisation
   // only) when check_config fails.
   explicit TerrainMap(const TerrainMapConfig& config, double centre_x = 0.0, double centre_y = 0.0);
+  // The block window's sides for `config` (cells / block_cells; 0 for a non-positive size):
+  // what block_window() will be, for the structures sized from it before a map exists.
+  [[nodiscard]] static CellIndex block_window_size(const TerrainMapConfig& config) noexcept;
+  // Bytes the constructor allocates (the memory plan, pipeline/memory_plan.hpp): per fine cell
+  // its moments and per-pose statistics, per block a change flag.
+  [[nodiscard]] static std::uint64_t bytes_for(const TerrainMapConfig& config) noexcept;
 
   [[nodiscard]] const TerrainMapConfig& config() const noexcept { return config_; }
   [[nodiscard]] const RingWindow& window() const noexcept { return window_; }

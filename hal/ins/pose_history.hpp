@@ -41,6 +41,11 @@ struct PoseHistoryStats {
 class PoseHistory final : public PoseSink {
  public:
   explicit PoseHistory(const PoseHistoryConfig& config);
+  // Bytes the constructor allocates (the memory plan, pipeline/memory_plan.hpp): an entry (a
+  // pose and its attitude quaternion) per sample of the capacity, at least two.
+  [[nodiscard]] static std::uint64_t bytes_for(const PoseHistoryConfig& config) noexcept {
+    return std::uint64_t{config.capacity > 2 ? config.capacity : 2} * sizeof(Entry);
+  }
 
   PushResult push(const Pose& pose) noexcept override;
   [[nodiscard]] PoseLookup at(TimeNs t_ns) const noexcept;

@@ -14,11 +14,6 @@ namespace {
 
 constexpr std::uint64_t kMiB = std::uint64_t{1} << 20;
 
-std::uint64_t blocks(const TerrainMapConfig& t) {
-  return static_cast<std::uint64_t>(std::max(t.cells_x, 0) / std::max(t.block_cells, 1)) *
-         static_cast<std::uint64_t>(std::max(t.cells_y, 0) / std::max(t.block_cells, 1));
-}
-
 std::uint64_t cells(double extent_m, double resolution_m) {
   if (!(resolution_m > 0.0) || !std::isfinite(extent_m / resolution_m)) {
     return 0;
@@ -29,7 +24,9 @@ std::uint64_t cells(double extent_m, double resolution_m) {
 }  // namespace
 
 std::uint64_t return_store_bytes(const TerrainMapConfig& t, const StanleyConfig& s) {
-  return blocks(t) * (std::uint64_t{s.capacity} * sizeof(TimedReturn) + 2 * sizeof(std::uint32_t));
+  const CellIndex b = TerrainMap::block_window_size(t);
+  const auto blocks = static_cast<std::uint64_t>(b.x) * static_cast<std::uint64_t>(b.y);
+  return blocks * (std::uint64_t{s.capacity} * sizeof(TimedReturn) + 2 * sizeof(std::uint32_t));
 }
 
 ReplayMemory replay_memory(const sim::ReplayOptions& o) {

@@ -47,10 +47,10 @@ TravGrid::TravGrid(const TerrainMap& map, const TravConfig& config)
                                                     : nullptr) {}
 
 std::uint64_t TravGrid::bytes_for(const TerrainMapConfig& t) noexcept {
-  // As the constructor: the block window (TerrainMap's, cells / block_cells) sizes everything.
-  const std::int32_t bc = t.block_cells > 0 ? t.block_cells : 1;
-  const std::int32_t nx = t.cells_x / bc > 0 ? t.cells_x / bc : 0;
-  const std::int32_t ny = t.cells_y / bc > 0 ? t.cells_y / bc : 0;
+  // As the constructor: the map's block window sizes everything.
+  const CellIndex b = TerrainMap::block_window_size(t);
+  const std::int32_t nx = b.x;
+  const std::int32_t ny = b.y;
   const auto n = static_cast<std::uint64_t>(nx) * static_cast<std::uint64_t>(ny);
   return TravLayer::bytes_for(nx, ny) + (n + 1) * sizeof(CoarseCell) + n * sizeof(std::uint8_t) +
          2 * n * sizeof(CellIndex) + sizeof(Work) +

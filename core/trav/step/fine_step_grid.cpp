@@ -45,14 +45,14 @@ FineStepGrid::FineStepGrid(const TerrainMap& map, const TravConfig& config)
 }
 
 std::uint64_t FineStepGrid::bytes_for(const TerrainMapConfig& t, const TravConfig& c) noexcept {
-  // As the constructor (and TerrainMap's windows: fine cells_x × cells_y, blocks of block_cells).
+  // As the constructor, on the map's fine window (cells_x × cells_y) and block window.
   const auto bc = static_cast<std::uint64_t>(t.block_cells > 0 ? t.block_cells : 1);
-  const std::int32_t bnx = t.cells_x / static_cast<std::int32_t>(bc);
-  const std::int32_t bny = t.cells_y / static_cast<std::int32_t>(bc);
+  const CellIndex bw = TerrainMap::block_window_size(t);
+  const std::int32_t bnx = bw.x;
+  const std::int32_t bny = bw.y;
   const std::uint64_t fine = static_cast<std::uint64_t>(t.cells_x > 0 ? t.cells_x : 0) *
                              static_cast<std::uint64_t>(t.cells_y > 0 ? t.cells_y : 0);
-  const std::uint64_t blocks =
-      static_cast<std::uint64_t>(bnx > 0 ? bnx : 0) * static_cast<std::uint64_t>(bny > 0 ? bny : 0);
+  const std::uint64_t blocks = static_cast<std::uint64_t>(bnx) * static_cast<std::uint64_t>(bny);
   const bool by_blocks =
       c.fine_margin_cells == t.block_cells && t.block_cells <= kFineBlockMaxCells;
   const std::uint64_t own = bc * bc;
